@@ -1,0 +1,27 @@
+// Shared pieces of the crane CLI: errors that map to exit codes, and the
+// subcommand registry (one file per subcommand).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace crane::apps {
+
+// Bad usage or bad input: exit code 2 with the message.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A subcommand registers its options on `sub` and returns the action to run
+// after parsing; the action returns the process exit code.
+using Action = std::function<int()>;
+Action AddKinematics(CLI::App& sub);
+Action AddModelCheck(CLI::App& sub);
+
+// Parses "a,b,c" into exactly n numbers; throws UsageError naming the option.
+std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n);
+
+}  // namespace crane::apps

@@ -1,0 +1,76 @@
+// crane: one CLI, git-style subcommands. Exit codes: 0 success, 1 a check or
+// run failed, 2 bad usage or bad input.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <map>
+
+#include "apps/cli.h"
+#include "sim/model.h"
+
+namespace crane::apps {
+
+std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, end - start);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !std::isfinite(v)) {
+      throw UsageError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
+    }
+    out.push_back(v);
+    start = end + 1;
+  }
+  if (out.size() != n) {
+    throw UsageError(fmt::format("{} '{}': expected {} comma-separated numbers, got {}", option, text, n, out.size()));
+  }
+  return out;
+}
+
+}  // namespace crane::apps
+
+int main(int argc, char** argv) {
+  using namespace crane::apps;
+  CLI::App app{"crane: a MuJoCo testbed for the HMF 2020K4 flexible loader crane"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Show every subcommand's help");
+  std::map<CLI::App*, Action> actions;
+  auto add = [&](const char* name, const char* what, Action (*make)(CLI::App&)) {
+    CLI::App* sub = app.add_subcommand(name, what);
+    actions[sub] = make(*sub);
+  };
+  add("kinematics", "Cylinder positions to joint angles and tip position, or --tip for the inverse", AddKinematics);
+  add("model-check", "Measure the MJCF crane against the paper: deflection, eigenfrequency, geometry", AddModelCheck);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "crane: {}\n", e.what());
+    return 2;
+  } catch (const crane::sim::ModelError& e) {
+    fmt::print(stderr, "crane: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "crane: error: {}\n", e.what());
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,99 @@
+// crane model-check: measures the MJCF crane when it runs (nothing stored):
+// the static deflection at the end of the laboratory path, the first vertical
+// eigenfrequency against eq. 54, and the geometry against the kinematics.
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/cli.h"
+#include "controller/filter/tip_frequency.h"
+#include "sim/analysis.h"
+
+namespace crane::apps {
+
+namespace {
+struct Options {
+  std::string model = sim::DefaultModelPath();
+  bool json = false;
+};
+
+// Section 7: the laboratory path, its end (where 56.8 mm was measured) and start.
+constexpr kinematics::CylinderPositions kLabStart{0.395, 0.6151, 4.168};
+constexpr kinematics::CylinderPositions kLabEnd{0.4869, 0.6161, 2.015};
+constexpr double kPaperDeflectionMm = 56.8;
+}  // namespace
+
+Action AddModelCheck(CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("--model", o->model, "MJCF file of the crane")->capture_default_str();
+  sub.add_flag("--json", o->json, "Print JSON");
+  return [o]() -> int {
+    auto model = sim::LoadModel(o->model);
+    auto data = sim::MakeData(model.get());
+    mjModel* m = model.get();
+    mjData* d = data.get();
+    const sim::Crane crane(m);
+    const double payload = crane.NominalPayload();
+
+    const auto defl = sim::StaticDeflection(m, d, crane, kLabEnd, payload);
+    const double defl_mm = -defl.dz * 1000.0;
+
+    nlohmann::ordered_json freq = nlohmann::json::array();
+    double worst_freq = 0.0;
+    for (double xt : {2.9, 3.2, 3.5, 3.8, 4.1, 4.4, 4.6}) {
+      const auto mode = sim::FirstVerticalMode(m, d, crane, {kLabStart.x_m, kLabStart.x_k, xt});
+      const double paper = controller::EstimatedTipFrequency(xt);
+      const double err = (mode.omega - paper) / paper * 100.0;
+      worst_freq = std::max(worst_freq, std::abs(err));
+      freq.push_back({{"x_t", xt}, {"model_rad_s", mode.omega}, {"paper_rad_s", paper}, {"error_pct", err},
+                      {"damping_ratio", mode.damping_ratio}, {"tip_mass_kg", mode.tip_mass}});
+    }
+    const auto geo = sim::CheckGeometry(m, d, crane, 6);
+    const double inverse_err = kinematics::PolynomialInverseMaxError(crane.geometry(), 200);
+
+    const double defl_err = (defl_mm - kPaperDeflectionMm) / kPaperDeflectionMm * 100.0;
+    const bool ok_defl = std::abs(defl_err) <= 5.0, ok_freq = worst_freq <= 10.0,
+               ok_fk = geo.fk_max_error <= 1e-4, ok_inv = inverse_err <= 2e-3;
+    nlohmann::ordered_json out;
+    out["model"] = o->model;
+    out["mujoco_version"] = mj_versionString();
+    out["payload_kg"] = payload;
+    out["static_deflection_mm"] = defl_mm;
+    out["static_deflection_paper_mm"] = kPaperDeflectionMm;
+    out["static_deflection_error_pct"] = defl_err;
+    out["static_deflection_x_mm"] = defl.dx * 1000.0;
+    out["natural_frequency"] = freq;
+    out["natural_frequency_max_error_pct"] = worst_freq;
+    out["fk_max_error_mm"] = geo.fk_max_error * 1000.0;
+    out["pin_max_mismatch_mm"] = geo.pin_max_mismatch * 1000.0;
+    out["geometry_poses"] = geo.poses;
+    out["actuator_inverse_max_error_mm"] = inverse_err * 1000.0;
+    out["checks"] = {{"static_deflection_within_5pct", ok_defl},
+                     {"natural_frequency_within_10pct", ok_freq},
+                     {"fk_within_0.1mm", ok_fk},
+                     {"actuator_inverse_within_2mm", ok_inv}};
+    const bool ok = ok_defl && ok_freq && ok_fk && ok_inv;
+    out["pass"] = ok;
+    if (o->json) {
+      fmt::print("{}\n", out.dump(2));
+    } else {
+      fmt::print("model          {}\nMuJoCo         {}\n", o->model, mj_versionString());
+      fmt::print("static deflection at the laboratory path's end, {} kg: {:.2f} mm (paper {:.1f} mm, {:+.1f}%)\n",
+                 payload, defl_mm, kPaperDeflectionMm, defl_err);
+      fmt::print("first vertical eigenfrequency at x_m {}, x_k {}:\n", kLabStart.x_m, kLabStart.x_k);
+      fmt::print("  x_t [m]  model [rad/s]  eq. 54 [rad/s]  error   damping ratio\n");
+      for (const auto& f : freq) {
+        fmt::print("  {:5.2f}    {:8.3f}       {:8.3f}      {:+5.1f}%   {:.3f}\n", f["x_t"].get<double>(),
+                   f["model_rad_s"].get<double>(), f["paper_rad_s"].get<double>(), f["error_pct"].get<double>(),
+                   f["damping_ratio"].get<double>());
+      }
+      fmt::print("tip vs eq. 3-4 (rigid, no load, {} poses): max {:.2e} mm; linkage pins max gap {:.2e} mm\n",
+                 geo.poses, geo.fk_max_error * 1000.0, geo.pin_max_mismatch * 1000.0);
+      fmt::print("Table 4 polynomials vs exact inverse over the strokes: max {:.3f} mm\n", inverse_err * 1000.0);
+      fmt::print("{}\n", ok ? "PASS" : "FAIL");
+    }
+    return ok ? 0 : 1;
+  };
+}
+
+}  // namespace crane::apps

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Installs what the project needs and is quick when everything is present:
+#  - Debian packages (only the missing ones, one apt-get call);
+#  - the pinned MuJoCo wheel from PyPI, unpacked into .deps/mujoco-<version>.
+# The MuJoCo version is pinned in exactly one place: cmake/mujoco.version.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+version="$(tr -d ' \n' < "$root/cmake/mujoco.version")"
+deps="$root/.deps"
+mujoco_dir="$deps/mujoco-$version"
+
+say() { echo "setup: $*" >&2; }
+
+# ---- Debian packages -------------------------------------------------------
+packages=(
+  build-essential cmake pkg-config python3 python3-pip
+  libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libfmt-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then
+    if command -v sudo >/dev/null; then sudo_cmd=(sudo); else
+      say "missing Debian packages and not root (no sudo): ${missing[*]}"; exit 1; fi
+  fi
+  say "installing Debian packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# ---- MuJoCo from the official wheel ---------------------------------------
+if [ ! -f "$mujoco_dir/.complete" ]; then
+  case "$(uname -m)" in
+    x86_64) platform=manylinux_2_28_x86_64 ;;
+    aarch64) platform=manylinux_2_28_aarch64 ;;
+    *) say "no MuJoCo wheel for $(uname -m); pass -DMUJOCO_ROOT=<dir> to CMake instead"; exit 1 ;;
+  esac
+  say "downloading the mujoco==$version wheel from PyPI"
+  mkdir -p "$deps"
+  tmp="$(mktemp -d "$deps/.tmp.XXXXXX")"
+  trap 'rm -rf "$tmp"' EXIT
+  # The C library inside does not depend on the Python version; fixing the tag
+  # makes the download the same on every machine.
+  python3 -m pip download --quiet --no-deps --only-binary=:all: \
+    --python-version 3.11 --implementation cp --platform "$platform" \
+    "mujoco==$version" -d "$tmp/wheel"
+  wheel="$(ls "$tmp"/wheel/mujoco-*.whl)"
+  python3 - "$wheel" "$tmp/unpacked" <<'PY'
+import sys, zipfile
+with zipfile.ZipFile(sys.argv[1]) as z:
+    names = [n for n in z.namelist()
+             if n.startswith(("mujoco/include/", "mujoco/plugin/")) or n.startswith("mujoco/libmujoco.so")]
+    z.extractall(sys.argv[2], members=names)
+PY
+  rm -rf "$mujoco_dir"
+  mv "$tmp/unpacked/mujoco" "$mujoco_dir"
+  # The usual library layout, so that MUJOCO_ROOT can also point at a release tarball.
+  mkdir -p "$mujoco_dir/lib"
+  mv "$mujoco_dir"/libmujoco.so.* "$mujoco_dir/lib/"
+  ln -sf "libmujoco.so.$version" "$mujoco_dir/lib/libmujoco.so"
+  touch "$mujoco_dir/.complete"
+  say "MuJoCo $version in $mujoco_dir"
+fi

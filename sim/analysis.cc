@@ -1,0 +1,171 @@
+#include "sim/analysis.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <complex>
+#include <fmt/format.h>
+#include <vector>
+
+namespace crane::sim {
+namespace {
+
+// Generalized force left over on the flexible joint and the rope [N m].
+Eigen::Vector2d Residual(const mjModel* m, mjData* d, const Crane& c) {
+  mj_forward(m, d);
+  auto r = [&](int dof) { return d->qfrc_passive[dof] + d->qfrc_actuator[dof] - d->qfrc_bias[dof]; };
+  return {r(c.flex_dof()), r(c.swing_dof())};
+}
+
+// Restores a model's flags or payload when a measurement ends, however it ends.
+struct DisableLimits {
+  mjModel* m;
+  int saved;
+  explicit DisableLimits(mjModel* model) : m(model), saved(model->opt.disableflags) {
+    m->opt.disableflags |= mjDSBL_LIMIT;
+  }
+  ~DisableLimits() { m->opt.disableflags = saved; }
+};
+
+}  // namespace
+
+StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x) {
+  c.SetPose(m, d, x);
+  const int qf = m->jnt_qposadr[m->dof_jntid[c.flex_dof()]];
+  const int qs = m->jnt_qposadr[m->dof_jntid[c.swing_dof()]];
+  // Newton on (flex, rope angle); the two are independent of the held linkages.
+  for (int it = 0; it < 50; ++it) {
+    const Eigen::Vector2d r = Residual(m, d, c);
+    if (r.norm() < 1e-7) break;
+    Eigen::Matrix2d J;
+    const double h = 1e-7;
+    for (int k = 0; k < 2; ++k) {
+      const int q = k == 0 ? qf : qs;
+      d->qpos[q] += h;
+      J.col(k) = (Residual(m, d, c) - r) / h;
+      d->qpos[q] -= h;
+    }
+    const Eigen::Vector2d step = J.fullPivLu().solve(-r);
+    d->qpos[qf] += step(0);
+    d->qpos[qs] += step(1);
+  }
+  const Eigen::Vector2d r = Residual(m, d, c);
+  if (!(r.norm() < 1e-5)) {
+    throw ModelError(fmt::format("no static equilibrium found at x = [{}, {}, {}] (residual {} N m)", x.x_m, x.x_k,
+                                 x.x_t, r.norm()));
+  }
+  return {c.Tip(d), d->qpos[qf]};
+}
+
+Deflection StaticDeflection(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x,
+                            double payload) {
+  const double saved = m->body_mass[c.payload_body()];
+  struct Restore {
+    mjModel* m; mjData* d; const Crane& c; double mass;
+    ~Restore() { c.SetPayload(m, d, mass); }
+  } restore{m, d, c, saved};
+  c.SetPayload(m, d, 0.0);
+  const auto unloaded = SolveStatic(m, d, c, x);
+  c.SetPayload(m, d, payload);
+  const auto loaded = SolveStatic(m, d, c, x);
+  return {loaded.tip.x - unloaded.tip.x, loaded.tip.z - unloaded.tip.z};
+}
+
+double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
+  mj_forward(m, d);
+  const int nv = m->nv;
+  const auto& acts = c.actuators();
+  const auto& followers = c.followers();
+  // Unknowns: one force per actuator and per follower equality; equations: qacc = 0.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nv, 6 + 8);
+  for (int i = 0; i < 6; ++i) {
+    const int dof = m->jnt_dofadr[m->actuator_trnid[2 * acts[i]]];
+    A(dof, i) = m->actuator_gear[6 * acts[i]];
+  }
+  for (int k = 0; k < 8; ++k) {
+    const int e = followers[k];
+    const mjtNum* p = m->eq_data + mjNEQDATA * e;
+    const int j2 = m->eq_obj2id[e];
+    const double x = d->qpos[m->jnt_qposadr[j2]];
+    A(m->jnt_dofadr[m->eq_obj1id[e]], 6 + k) = 1.0;
+    A(m->jnt_dofadr[j2], 6 + k) = -(p[1] + x * (2 * p[2] + x * (3 * p[3] + x * 4 * p[4])));
+  }
+  Eigen::VectorXd b(nv);
+  for (int v = 0; v < nv; ++v) b(v) = d->qfrc_bias[v] - d->qfrc_passive[v];
+  const Eigen::VectorXd f = A.completeOrthogonalDecomposition().solve(b);
+  for (int i = 0; i < 6; ++i) {
+    const int a = acts[i];
+    // Affine actuator: force = gain * ctrl + bias0 + bias1 * length + bias2 * velocity.
+    const double gain = m->actuator_gainprm[mjNGAIN * a];
+    const double bias = m->actuator_biasprm[mjNBIAS * a] + m->actuator_biasprm[mjNBIAS * a + 1] * d->actuator_length[a];
+    d->ctrl[a] = (f(i) - bias) / gain;
+  }
+  return (A * f - b).norm();
+}
+
+Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x) {
+  // Stages rest where the servos hold them; an end stop touched exactly would
+  // make the finite differences one-sided.
+  DisableLimits no_limits(m);
+  SolveStatic(m, d, c, x);
+  const double residual = HoldWithActuators(m, d, c);
+  if (!(residual < 1e-3)) throw ModelError(fmt::format("actuators cannot hold the pose (residual {})", residual));
+  mj_forward(m, d);
+
+  const int nv = m->nv, ns = 2 * nv + m->na;
+  Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A(ns, ns);
+  mjd_transitionFD(m, d, 1e-6, 1, A.data(), nullptr, nullptr, nullptr);
+  Eigen::MatrixXd Ad = A;
+
+  Eigen::MatrixXd M(nv, nv);
+  mj_fullM(m, d, M.data());  // symmetric, so row/column order does not matter
+  std::vector<mjtNum> jz(3 * nv);
+  mj_jacSite(m, d, jz.data(), nullptr, c.tip_site());
+  Eigen::Map<const Eigen::RowVectorXd> Jz(jz.data() + 2 * nv, nv);
+
+  Eigen::EigenSolver<Eigen::MatrixXd> es(Ad);
+  const double h = m->opt.timestep;
+  Mode best{0, 0, INFINITY};
+  double best_share = -1;
+  for (int i = 0; i < ns; ++i) {
+    const std::complex<double> mu = es.eigenvalues()(i);
+    if (std::abs(mu) < 1e-12) continue;
+    const std::complex<double> lambda = std::log(mu) / h;
+    const double omega = std::abs(lambda);
+    if (lambda.imag() <= 1e-6 || omega > 100.0) continue;  // one of each pair, underdamped, structural
+    const Eigen::VectorXcd vq = es.eigenvectors().col(i).head(nv);
+    const double energy = (vq.adjoint() * M.cast<std::complex<double>>() * vq)(0).real();
+    const double share = std::norm(Jz.cast<std::complex<double>>().dot(vq.conjugate())) / energy;
+    if (share > best_share) {
+      best_share = share;
+      best = {omega, -lambda.real() / omega, 1.0 / share};
+    }
+  }
+  if (best_share < 0) throw ModelError("no underdamped mode below 100 rad/s");
+  return best;
+}
+
+GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, int n) {
+  const auto& g = c.geometry();
+  GeometryCheck out{0, 0, 0};
+  auto at = [n](double lo, double hi, int i) { return lo + (hi - lo) * i / std::max(1, n - 1); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const kinematics::CylinderPositions x{
+            at(g.main_range.min_position, g.main_range.max_position, i),
+            at(g.knuckle_range.min_position, g.knuckle_range.max_position, j),
+            at(g.telescope_retracted, g.TelescopeMax(), k)};
+        c.SetPose(m, d, x, 0.0, Crane::Linkages::kExact);
+        mj_kinematics(m, d);
+        const auto tip = c.Tip(d);
+        const auto fk = kinematics::TipOf(g, x);
+        if (!fk) throw ModelError("kinematics has no tip inside the strokes");
+        out.fk_max_error = std::max(out.fk_max_error, std::hypot(tip.x - fk->x, tip.z - fk->z));
+        out.pin_max_mismatch = std::max(out.pin_max_mismatch, c.PinMismatch(m, d));
+        ++out.poses;
+      }
+  return out;
+}
+
+}  // namespace crane::sim
