@@ -88,19 +88,19 @@
             <joint name="flex" stiffness="9.05e5" damping="1.2e4"/>
             <inertial pos="0 0 0" mass="2" diaginertia="0.01 0.01 0.01"/>
             <body name="tele1" pos="1 0 0">
-              <joint name="tele1" type="slide" axis="1 0 0" range="0 1.885"/>
+              <joint name="tele1" type="slide" axis="1 0 0" range="-0.005 1.89"/>
               <inertial pos="-0.900 0 0" mass="125" diaginertia="0.8802 55.61 55.48"/>
               <geom class="tele" size="1.150 0.095 0.110" pos="-0.900 0 0"/>
               <body name="tele2">
-                <joint name="tele2" type="slide" axis="1 0 0" range="0 1.95"/>
+                <joint name="tele2" type="slide" axis="1 0 0" range="-0.005 1.955"/>
                 <inertial pos="-0.650 0 0" mass="110" diaginertia="0.5656 48.82 48.73"/>
                 <geom class="tele" size="1.150 0.080 0.095" pos="-0.650 0 0"/>
                 <body name="tele3">
-                  <joint name="tele3" type="slide" axis="1 0 0" range="0 2.0"/>
+                  <joint name="tele3" type="slide" axis="1 0 0" range="-0.005 2.005"/>
                   <inertial pos="-0.400 0 0" mass="95" diaginertia="0.3365 42.08 42.01"/>
                   <geom class="tele" size="1.150 0.065 0.080" pos="-0.400 0 0"/>
                   <body name="tele4">
-                    <joint name="tele4" type="slide" axis="1 0 0" range="0 2.1"/>
+                    <joint name="tele4" type="slide" axis="1 0 0" range="-0.005 2.105"/>
                     <inertial pos="-0.150 0 0" mass="80" diaginertia="0.1793 35.38 35.33"/>
                     <geom class="tele" size="1.150 0.050 0.065" pos="-0.150 0 0"/>
                     <site name="tip" pos="1 0 0" size="0.03" rgba="1 0 0 1"/>
@@ -127,15 +127,15 @@
     <joint name="main_rocker_follows" joint1="main_rocker" joint2="main" polycoef="-0.00011000609 0.72510944 -0.0086016834 -0.023319517 0.016230336"/>
     <joint name="main_coupler_follows" joint1="main_coupler" joint2="main" polycoef="-0.00084528796 -0.62363151 0.27273398 -0.018395335 0.016104953"/>
     <joint name="main_barrel_follows" joint1="main_barrel" joint2="main" polycoef="0.00058838094 -0.058934562 0.10712311 -0.014987794 -0.0029383253"/>
-    <joint name="main_rod_follows" joint1="main_rod" joint2="main" polycoef="0.30619955 0.34654692 0.024443062 -0.045016486 0.011568815"/>
+    <joint name="main_rod_follows" joint1="main_rod" joint2="main" polycoef="0.0000165 0.34654692 0.024443062 -0.045016486 0.011568815"/>
     <joint name="knuckle_rocker_follows" joint1="knuckle_rocker" joint2="knuckle" polycoef="0.0015472563 0.85702007 0.26895962 0.13289723 0.023469758"/>
     <joint name="knuckle_coupler_follows" joint1="knuckle_coupler" joint2="knuckle" polycoef="0.003040488 0.50040875 0.52813604 0.14911644 0.027129706"/>
     <joint name="knuckle_barrel_follows" joint1="knuckle_barrel" joint2="knuckle" polycoef="0.00054345537 0.14963856 0.08212482 0.021898561 0.0062660602"/>
-    <joint name="knuckle_rod_follows" joint1="knuckle_rod" joint2="knuckle" polycoef="0.73812847 0.30486473 0.020281959 0.023338554 0.0073561272"/>
+    <joint name="knuckle_rod_follows" joint1="knuckle_rod" joint2="knuckle" polycoef="-0.000264 0.30486473 0.020281959 0.023338554 0.0073561272"/>
   </equality>
   <actuator>
-    <position name="main" joint="main" kp="1.5e7" kv="1e5" ctrlrange="-1 1.5"/>
-    <position name="knuckle" joint="knuckle" kp="1.5e7" kv="1e5" ctrlrange="-2.3 0.3"/>
+    <position name="main" joint="main" kp="2e7" kv="1e5" ctrlrange="-1 1.5"/>
+    <position name="knuckle" joint="knuckle" kp="2e7" kv="1e5" ctrlrange="-2.3 0.3"/>
     <position name="tele1" joint="tele1" kp="2e6" kv="4e4" ctrlrange="-0.05 1.935"/>
     <position name="tele2" joint="tele2" kp="2e6" kv="4e4" ctrlrange="-0.05 2"/>
     <position name="tele3" joint="tele3" kp="2e6" kv="4e4" ctrlrange="-0.05 2.05"/>

@@ -103,12 +103,14 @@ void Crane::SetLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLay
     q(j.rod) = sensor_position;
     return;
   }
-  // The follower equalities: q1 = sum_i c_i q2^i, q2 the boom angle.
+  // The follower equalities, as MuJoCo reads them: q1 - q1_0 = sum_i c_i (q2 - q2_0)^i,
+  // q2 the boom angle, _0 the values in qpos0.
   for (int e : followers_) {
     if (m->eq_obj2id[e] != j.boom) continue;
     const mjtNum* c = m->eq_data + mjNEQDATA * e;
-    const double x = p->joint_angle;
-    q(m->eq_obj1id[e]) = c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
+    const int a1 = m->jnt_qposadr[m->eq_obj1id[e]], a2 = m->jnt_qposadr[j.boom];
+    const double x = p->joint_angle - m->qpos0[a2];
+    d->qpos[a1] = m->qpos0[a1] + c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
   }
 }
 

@@ -1,1 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+function(crane_test name)
+  add_executable(${name} ${name}.cc)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main crane_warnings ${ARGN})
+  set_target_properties(${name} PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+crane_test(kinematics_test crane::kinematics)
+crane_test(sim_model_test crane::sim)
+crane_test(cli_test crane::kinematics nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
+add_dependencies(cli_test crane)

@@ -90,7 +90,7 @@ std::optional<CylinderPositions> JointsToCylinders(const CraneGeometry& g, const
     lk = PinLengthPolynomial(g.knuckle_polynomial, q.theta_k);
   } else {
     // Search a little past the end stops so the end points themselves invert.
-    const double margin = 0.05;
+    const double margin = 0.02;
     const auto m = PinLengthExact(g.main.lengths, q.theta_m,
                                   MainPinLength(g, g.main_range.min_position - margin),
                                   MainPinLength(g, g.main_range.max_position + margin));

@@ -1,0 +1,91 @@
+// End-to-end: the crane CLI's output, exit codes and messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+
+#include "controller/kinematics/kinematics.h"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result RunCrane(const std::string& args) {
+  const std::string cmd = std::string(CRANE_BIN) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(Cli, KinematicsJsonMatchesTheLibrary) {
+  const auto r = RunCrane("kinematics --xm 0.395 --xk 0.6151 --xt 4.168 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& g = crane::kinematics::DefaultGeometry();
+  const auto tip = crane::kinematics::TipOf(g, {0.395, 0.6151, 4.168});
+  EXPECT_DOUBLE_EQ(j["tip_x_m"].get<double>(), tip->x);
+  EXPECT_DOUBLE_EQ(j["tip_z_m"].get<double>(), tip->z);
+  EXPECT_NEAR(j["length_m"]["main"].get<double>(), 1.38, 1e-12);
+  EXPECT_TRUE(j.contains("theta_m_rad") && j.contains("theta_k_rad"));
+}
+
+TEST(Cli, KinematicsInverseReturnsToTheTip) {
+  const auto fwd = nlohmann::json::parse(RunCrane("kinematics --xm 0.45 --xk 0.6 --xt 3 --json").out);
+  const std::string tip = std::to_string(fwd["tip_x_m"].get<double>()) + "," + std::to_string(fwd["tip_z_m"].get<double>());
+  const auto r = RunCrane("kinematics --tip " + tip + " --xt 3 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["x_m"].get<double>(), 0.45, 1e-5);  // to_string keeps 6 decimals of the tip
+  EXPECT_NEAR(j["x_k"].get<double>(), 0.6, 1e-5);
+}
+
+TEST(Cli, BadInputIsExitCode2NamingTheValue) {
+  auto r = RunCrane("kinematics --xm 1.38 --xk 0.6 --xt 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("x_m = 1.38"), std::string::npos) << r.out;
+  r = RunCrane("kinematics --tip 40,1 --xt 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--tip 40,1"), std::string::npos) << r.out;
+  r = RunCrane("kinematics --tip 4,x --xt 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("'x' is not a number"), std::string::npos) << r.out;
+  r = RunCrane("kinematics --xm abc --xk 0.6 --xt 3");
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = RunCrane("no-such-command");
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = RunCrane("model-check --model /nonexistent.xml");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/nonexistent.xml"), std::string::npos) << r.out;
+}
+
+TEST(Cli, HelpExitsZero) {
+  EXPECT_EQ(RunCrane("--help").code, 0);
+  EXPECT_EQ(RunCrane("kinematics --help").code, 0);
+  EXPECT_EQ(RunCrane("model-check --help").code, 0);
+}
+
+TEST(Cli, ModelCheckJsonIsComputedAndPasses) {
+  const auto r = RunCrane("model-check --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mujoco_version"], "3.17.0");
+  EXPECT_NEAR(j["static_deflection_mm"].get<double>(), 56.8, 0.05 * 56.8);
+  ASSERT_GE(j["natural_frequency"].size(), 5u);
+  for (const auto& f : j["natural_frequency"]) {
+    EXPECT_TRUE(f.contains("x_t") && f.contains("model_rad_s") && f.contains("paper_rad_s"));
+  }
+  EXPECT_LT(j["fk_max_error_mm"].get<double>(), 0.1);
+  EXPECT_LT(j["actuator_inverse_max_error_mm"].get<double>(), 2.0);
+  EXPECT_TRUE(j["pass"].get<bool>());
+}
+
+}  // namespace
