@@ -7,6 +7,7 @@
 
 #include "apps/cli.h"
 #include "controller/filter/tip_frequency.h"
+#include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 
 namespace crane::apps {
@@ -17,9 +18,9 @@ struct Options {
   bool json = false;
 };
 
-// Section 7: the laboratory path, its end (where 56.8 mm was measured) and start.
-constexpr kinematics::CylinderPositions kLabStart{0.395, 0.6151, 4.168};
-constexpr kinematics::CylinderPositions kLabEnd{0.4869, 0.6161, 2.015};
+// Section 7: the laboratory path's end (where 56.8 mm was measured) and start.
+constexpr kinematics::CylinderPositions kLabStart = kinematics::kLabPathStart;
+constexpr kinematics::CylinderPositions kLabEnd = kinematics::kLabPathEnd;
 constexpr double kPaperDeflectionMm = 56.8;
 }  // namespace
 

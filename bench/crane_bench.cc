@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
 
@@ -13,7 +14,7 @@ void BM_MjStepCrane(benchmark::State& state) {
   auto m = sim::LoadModel(sim::DefaultModelPath());
   auto d = sim::MakeData(m.get());
   const sim::Crane crane(m.get());
-  sim::SolveStatic(m.get(), d.get(), crane, {0.395, 0.6151, 4.168});
+  sim::SolveStatic(m.get(), d.get(), crane, kinematics::kLabPathStart);
   sim::HoldWithActuators(m.get(), d.get(), crane);
   for (auto _ : state) {
     mj_step(m.get(), d.get());
@@ -55,25 +56,18 @@ void BM_ActuatorKinematics(benchmark::State& state) {
 }
 BENCHMARK(BM_ActuatorKinematics);
 
-void BM_InverseActuatorPolynomial(benchmark::State& state) {
+// Arg 0: Table 4's polynomials (eq. 29); arg 1: the exact inverse of eq. 28.
+void BM_InverseActuatorKinematics(benchmark::State& state) {
   const auto& g = kinematics::DefaultGeometry();
+  const auto method = state.range(0) == 0 ? kinematics::InverseMethod::kPolynomial : kinematics::InverseMethod::kExact;
+  state.SetLabel(state.range(0) == 0 ? "polynomial" : "exact");
   double t = 0.3;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(kinematics::JointsToCylinders(g, {t, -0.4, 3.0}, kinematics::InverseMethod::kPolynomial));
+    benchmark::DoNotOptimize(kinematics::JointsToCylinders(g, {t, -0.4, 3.0}, method));
     t += 1e-9;
   }
 }
-BENCHMARK(BM_InverseActuatorPolynomial);
-
-void BM_InverseActuatorExact(benchmark::State& state) {
-  const auto& g = kinematics::DefaultGeometry();
-  double t = 0.3;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(kinematics::JointsToCylinders(g, {t, -0.4, 3.0}, kinematics::InverseMethod::kExact));
-    t += 1e-9;
-  }
-}
-BENCHMARK(BM_InverseActuatorExact);
+BENCHMARK(BM_InverseActuatorKinematics)->Arg(0)->Arg(1);
 
 }  // namespace
 

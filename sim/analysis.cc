@@ -84,11 +84,9 @@ double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
   }
   for (int k = 0; k < 8; ++k) {
     const int e = followers[k];
-    const mjtNum* p = m->eq_data + mjNEQDATA * e;
     const int j2 = m->eq_obj2id[e];
-    const double x = d->qpos[m->jnt_qposadr[j2]] - m->qpos0[m->jnt_qposadr[j2]];
     A(m->jnt_dofadr[m->eq_obj1id[e]], 6 + k) = 1.0;
-    A(m->jnt_dofadr[j2], 6 + k) = -(p[1] + x * (2 * p[2] + x * (3 * p[3] + x * 4 * p[4])));
+    A(m->jnt_dofadr[j2], 6 + k) = -EvalFollower(m, e, d->qpos[m->jnt_qposadr[j2]]).slope;
   }
   Eigen::VectorXd b(nv);
   for (int v = 0; v < nv; ++v) b(v) = d->qfrc_bias[v] - d->qfrc_passive[v];

@@ -34,6 +34,13 @@ ModelPtr LoadModel(const std::string& path) {
   return ModelPtr(m);
 }
 
+Follower EvalFollower(const mjModel* m, int e, double q2) {
+  const mjtNum* c = m->eq_data + mjNEQDATA * e;
+  const double x = q2 - m->qpos0[m->jnt_qposadr[m->eq_obj2id[e]]];
+  return {m->qpos0[m->jnt_qposadr[m->eq_obj1id[e]]] + c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4]))),
+          c[1] + x * (2 * c[2] + x * (3 * c[3] + x * 4 * c[4]))};
+}
+
 DataPtr MakeData(const mjModel* m) {
   mjData* d = mj_makeData(m);
   if (!d) throw ModelError("mj_makeData failed (out of memory?)");
@@ -103,14 +110,9 @@ void Crane::SetLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLay
     q(j.rod) = sensor_position;
     return;
   }
-  // The follower equalities, as MuJoCo reads them: q1 - q1_0 = sum_i c_i (q2 - q2_0)^i,
-  // q2 the boom angle, _0 the values in qpos0.
+  // The follower equalities of this boom.
   for (int e : followers_) {
-    if (m->eq_obj2id[e] != j.boom) continue;
-    const mjtNum* c = m->eq_data + mjNEQDATA * e;
-    const int a1 = m->jnt_qposadr[m->eq_obj1id[e]], a2 = m->jnt_qposadr[j.boom];
-    const double x = p->joint_angle - m->qpos0[a2];
-    d->qpos[a1] = m->qpos0[a1] + c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4])));
+    if (m->eq_obj2id[e] == j.boom) q(m->eq_obj1id[e]) = EvalFollower(m, e, p->joint_angle).q1;
   }
 }
 

@@ -33,6 +33,14 @@ ModelPtr LoadModel(const std::string& path);
 
 DataPtr MakeData(const mjModel* m);
 
+// A joint equality as MuJoCo reads it, q1 - q1_0 = sum_i c_i (q2 - q2_0)^i
+// with _0 the values in qpos0: q1 and dq1/dq2 for a value of q2.
+struct Follower {
+  double q1;
+  double slope;
+};
+Follower EvalFollower(const mjModel* m, int equality, double q2);
+
 // Names and indices of the crane's parts in a compiled model, and the pose
 // assembly that puts every linkage body where the cylinder lengths say.
 class Crane {

@@ -77,7 +77,7 @@ TEST(Cli, ModelCheckJsonIsComputedAndPasses) {
   const auto r = RunCrane("model-check --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["mujoco_version"], "3.17.0");
+  EXPECT_EQ(j["mujoco_version"], MUJOCO_VERSION);
   EXPECT_NEAR(j["static_deflection_mm"].get<double>(), 56.8, 0.05 * 56.8);
   ASSERT_GE(j["natural_frequency"].size(), 5u);
   for (const auto& f : j["natural_frequency"]) {

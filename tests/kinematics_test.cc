@@ -1,4 +1,5 @@
 #include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/paper_paths.h"
 
 #include <gtest/gtest.h>
 
@@ -122,9 +123,7 @@ TEST(Coordinates, LaboratoryStartIsSimulationStart) {
   EXPECT_NEAR(MainPinLength(G(), 0.395), 1.38, 1e-9);
   EXPECT_NEAR(KnucklePinLength(G(), 0.6151), 1.8, 2e-4);
   // Both paths lie inside the strokes.
-  for (const CylinderPositions& x : {CylinderPositions{0.395, 0.6151, 4.168}, CylinderPositions{0.4869, 0.6161, 2.015},
-                                     CylinderPositions{1.38 - 0.985, 1.8 - 1.185, 4.0},
-                                     CylinderPositions{1.43 - 0.985, 1.85 - 1.185, 2.0}}) {
+  for (const CylinderPositions& x : {kLabPathStart, kLabPathEnd, kSimPathStart, kSimPathEnd}) {
     EXPECT_EQ(CheckStroke(G(), x), "");
   }
 }

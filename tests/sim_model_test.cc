@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "controller/filter/tip_frequency.h"
+#include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
 
@@ -12,8 +13,8 @@ namespace crane::sim {
 namespace {
 
 using kinematics::CylinderPositions;
-constexpr CylinderPositions kLabStart{0.395, 0.6151, 4.168};
-constexpr CylinderPositions kLabEnd{0.4869, 0.6161, 2.015};
+constexpr CylinderPositions kLabStart = kinematics::kLabPathStart;
+constexpr CylinderPositions kLabEnd = kinematics::kLabPathEnd;
 
 class CraneModel : public ::testing::Test {
  protected:
