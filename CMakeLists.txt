@@ -28,6 +28,8 @@ find_package(fmt REQUIRED)
 set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")
 
 add_subdirectory(controller)
+add_subdirectory(hydraulics)
+add_subdirectory(plugins)
 add_subdirectory(sim)
 add_subdirectory(apps)
 if(CRANE_BUILD_TESTS)

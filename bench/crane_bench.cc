@@ -1,5 +1,5 @@
-// Google Benchmark: one mj_step of the crane, and the kinematics the
-// compensator calls every 10 ms.
+// Google Benchmark: one mj_step of the crane (hydraulic plugins against
+// built-in servos), and the kinematics the compensator calls every 10 ms.
 #include <benchmark/benchmark.h>
 
 #include "controller/kinematics/kinematics.h"
@@ -10,8 +10,12 @@
 namespace {
 using namespace crane;
 
+// One mj_step of the crane at rest at the laboratory start, held by the
+// hydraulic plugins (arg 1, mjcf/crane.xml) or by built-in servos (arg 0,
+// mjcf/crane_servo.xml): the plugins' cost is the difference.
 void BM_MjStepCrane(benchmark::State& state) {
-  auto m = sim::LoadModel(sim::DefaultModelPath());
+  const bool hydraulic = state.range(0) == 1;
+  auto m = sim::LoadModel(hydraulic ? sim::DefaultModelPath() : sim::ServoModelPath());
   auto d = sim::MakeData(m.get());
   const sim::Crane crane(m.get());
   sim::SolveStatic(m.get(), d.get(), crane, kinematics::kLabPathStart);
@@ -20,10 +24,36 @@ void BM_MjStepCrane(benchmark::State& state) {
     mj_step(m.get(), d.get());
     benchmark::DoNotOptimize(d->qpos[0]);
   }
+  state.SetLabel(hydraulic ? "hydraulic plugins" : "built-in servos");
   state.counters["realtime_x"] = benchmark::Counter(
       state.iterations() * m->opt.timestep, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_MjStepCrane);
+BENCHMARK(BM_MjStepCrane)->Arg(1)->Arg(0);
+
+// The hydraulic crane moving: every valve at 60 % out-stroke, restarted from
+// the laboratory start every 5 s of simulated time (restarts excluded).
+void BM_MjStepCraneMoving(benchmark::State& state) {
+  auto m = sim::LoadModel(sim::DefaultModelPath());
+  auto d = sim::MakeData(m.get());
+  auto start = sim::MakeData(m.get());
+  const sim::Crane crane(m.get());
+  sim::SolveStatic(m.get(), start.get(), crane, kinematics::kLabPathStart);
+  sim::HoldWithActuators(m.get(), start.get(), crane);
+  for (int a : crane.actuators()) start->ctrl[a] = 0.6;
+  mj_copyData(d.get(), m.get(), start.get());
+  for (auto _ : state) {
+    if (d->time > 5.0) {
+      state.PauseTiming();
+      mj_copyData(d.get(), m.get(), start.get());
+      state.ResumeTiming();
+    }
+    mj_step(m.get(), d.get());
+    benchmark::DoNotOptimize(d->qpos[0]);
+  }
+  state.counters["realtime_x"] = benchmark::Counter(
+      state.iterations() * m->opt.timestep, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MjStepCraneMoving);
 
 void BM_ForwardKinematics(benchmark::State& state) {
   const auto& g = kinematics::DefaultGeometry();

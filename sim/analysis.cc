@@ -7,8 +7,13 @@
 #include <fmt/format.h>
 #include <vector>
 
+#include "plugins/hydraulic_plugins.h"
+
 namespace crane::sim {
 namespace {
+
+// b-side pressure of a cylinder held at rest [Pa] (docs/model.md).
+constexpr double kRestPressureB = 10e5;
 
 // Generalized force left over on the flexible joint and the rope [N m].
 Eigen::Vector2d Residual(const mjModel* m, mjData* d, const Crane& c) {
@@ -26,6 +31,47 @@ struct DisableLimits {
   }
   ~DisableLimits() { m->opt.disableflags = saved; }
 };
+
+// Jacobian of one mj_step in the state [dq, qvel, act] by central
+// differences. Unlike mjd_transitionFD, each act entry gets a step scaled to
+// its size: pressures are ~1e7 Pa, where an absolute 1e-6 is lost in rounding.
+Eigen::MatrixXd TransitionJacobian(const mjModel* m, const mjData* d0) {
+  const int nv = m->nv, na = m->na, ns = 2 * nv + na;
+  DataPtr base = MakeData(m), work = MakeData(m);
+  mj_copyData(base.get(), m, d0);
+  mj_step(m, base.get());
+  std::vector<mjtNum> dq(nv);
+  auto state = [&](const mjData* d) {
+    Eigen::VectorXd y(ns);
+    mj_differentiatePos(m, dq.data(), 1.0, base->qpos, d->qpos);
+    for (int i = 0; i < nv; ++i) y(i) = dq[i];
+    for (int i = 0; i < nv; ++i) y(nv + i) = d->qvel[i];
+    for (int i = 0; i < na; ++i) y(2 * nv + i) = d->act[i];
+    return y;
+  };
+  Eigen::MatrixXd J(ns, ns);
+  for (int k = 0; k < ns; ++k) {
+    const double eps = k < 2 * nv ? 1e-6 : 1e-6 * std::max(1.0, std::abs(d0->act[k - 2 * nv]));
+    Eigen::VectorXd y[2];
+    for (int side = 0; side < 2; ++side) {
+      const double e = side == 0 ? eps : -eps;
+      mj_copyData(work.get(), m, d0);
+      if (k < nv) {
+        std::fill(dq.begin(), dq.end(), 0.0);
+        dq[k] = e;
+        mj_integratePos(m, work->qpos, dq.data(), 1.0);
+      } else if (k < 2 * nv) {
+        work->qvel[k - nv] += e;
+      } else {
+        work->act[k - 2 * nv] += e;
+      }
+      mj_step(m, work.get());
+      y[side] = state(work.get());
+    }
+    J.col(k) = (y[0] - y[1]) / (2.0 * eps);
+  }
+  return J;
+}
 
 }  // namespace
 
@@ -75,22 +121,36 @@ double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
   mj_forward(m, d);
   const int nv = m->nv;
   const auto& acts = c.actuators();
-  const auto& followers = c.followers();
-  // Unknowns: one force per actuator and per follower equality; equations: qacc = 0.
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nv, 6 + 8);
+  // Unknowns: one force per actuator; equations: qacc = 0 on every dof.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nv, 6);
   for (int i = 0; i < 6; ++i) {
     const int dof = m->jnt_dofadr[m->actuator_trnid[2 * acts[i]]];
     A(dof, i) = m->actuator_gear[6 * acts[i]];
   }
-  for (int k = 0; k < 8; ++k) {
-    const int e = followers[k];
-    const int j2 = m->eq_obj2id[e];
-    A(m->jnt_dofadr[m->eq_obj1id[e]], 6 + k) = 1.0;
-    A(m->jnt_dofadr[j2], 6 + k) = -EvalFollower(m, e, d->qpos[m->jnt_qposadr[j2]]).slope;
-  }
   Eigen::VectorXd b(nv);
   for (int v = 0; v < nv; ++v) b(v) = d->qfrc_bias[v] - d->qfrc_passive[v];
   const Eigen::VectorXd f = A.completeOrthogonalDecomposition().solve(b);
+  if (c.hydraulic()) {
+    // Pressures that give these forces at rest, valves closed, b-sides at the
+    // rest pressure a stopped cylinder keeps (docs/model.md).
+    bool ok = plugins::HoldCylinder(m, d, acts[0], f(0), kRestPressureB) &&
+              plugins::HoldCylinder(m, d, acts[1], f(1), kRestPressureB) &&
+              plugins::HoldTelescope(m, d, acts[2], {f(2), f(3), f(4), f(5)}, kRestPressureB);
+    if (!ok) throw ModelError("the crane's actuators are not the hydraulic plugins they claim to be");
+    for (int a : acts) d->ctrl[a] = 0.0;
+    mj_forward(m, d);
+    // What is left on the booms, flex and rope [N m]. The stages are left
+    // out: their imbalance, below the stages' friction, is carried by it or
+    // by the stops.
+    double r2 = 0.0;
+    for (int v = 0; v < nv; ++v) {
+      bool stage = false;
+      for (int i = 2; i < 6; ++i) stage |= v == m->jnt_dofadr[m->actuator_trnid[2 * acts[i]]];
+      const double r = d->qfrc_actuator[v] - d->qfrc_bias[v] + d->qfrc_passive[v];
+      if (!stage) r2 += r * r;
+    }
+    return std::sqrt(r2);
+  }
   for (int i = 0; i < 6; ++i) {
     const int a = acts[i];
     // Affine actuator: force = gain * ctrl + bias0 + bias1 * length + bias2 * velocity.
@@ -111,9 +171,7 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
   mj_forward(m, d);
 
   const int nv = m->nv, ns = 2 * nv + m->na;
-  Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> A(ns, ns);
-  mjd_transitionFD(m, d, 1e-6, 1, A.data(), nullptr, nullptr, nullptr);
-  Eigen::MatrixXd Ad = A;
+  const Eigen::MatrixXd Ad = TransitionJacobian(m, d);
 
   Eigen::MatrixXd M(nv, nv);
   mj_fullM(m, d, M.data());  // symmetric, so row/column order does not matter
@@ -154,8 +212,7 @@ GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, int n) 
             at(g.main_range.min_position, g.main_range.max_position, i),
             at(g.knuckle_range.min_position, g.knuckle_range.max_position, j),
             at(g.telescope_retracted, g.TelescopeMax(), k)};
-        c.SetPose(m, d, x, 0.0, Crane::Linkages::kExact);
-        mj_kinematics(m, d);
+        c.SetPose(m, d, x, 0.0);
         const auto tip = c.Tip(d);
         const auto fk = kinematics::TipOf(g, x);
         if (!fk) throw ModelError("kinematics has no tip inside the strokes");

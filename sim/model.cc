@@ -1,8 +1,11 @@
 #include "sim/model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
+
+#include "plugins/hydraulic_plugins.h"
 
 #ifndef CRANE_MJCF_DIR
 #error "CRANE_MJCF_DIR must name the folder of the shipped MJCF"
@@ -26,19 +29,14 @@ int Require(const mjModel* m, mjtObj type, const char* name) {
 }  // namespace
 
 std::string DefaultModelPath() { return std::string(CRANE_MJCF_DIR) + "/crane.xml"; }
+std::string ServoModelPath() { return std::string(CRANE_MJCF_DIR) + "/crane_servo.xml"; }
 
 ModelPtr LoadModel(const std::string& path) {
+  plugins::RegisterHydraulicPlugins();
   char error[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (!m) throw ModelError(fmt::format("{}: cannot load the model: {}", path, error));
   return ModelPtr(m);
-}
-
-Follower EvalFollower(const mjModel* m, int e, double q2) {
-  const mjtNum* c = m->eq_data + mjNEQDATA * e;
-  const double x = q2 - m->qpos0[m->jnt_qposadr[m->eq_obj2id[e]]];
-  return {m->qpos0[m->jnt_qposadr[m->eq_obj1id[e]]] + c[0] + x * (c[1] + x * (c[2] + x * (c[3] + x * c[4]))),
-          c[1] + x * (2 * c[2] + x * (3 * c[3] + x * 4 * c[4]))};
 }
 
 DataPtr MakeData(const mjModel* m) {
@@ -49,9 +47,8 @@ DataPtr MakeData(const mjModel* m) {
 
 Crane::Crane(const mjModel* m, const kinematics::CraneGeometry& g) : geometry_(g) {
   auto joint = [&](const char* n) { return Require(m, mjOBJ_JOINT, n); };
-  main_ = {joint("main"), joint("main_rocker"), joint("main_coupler"), joint("main_barrel"), joint("main_rod")};
-  knuckle_ = {joint("knuckle"), joint("knuckle_rocker"), joint("knuckle_coupler"), joint("knuckle_barrel"),
-              joint("knuckle_rod")};
+  main_ = MakeParts(m, "main", g.main, g.main_range, "column");
+  knuckle_ = MakeParts(m, "knuckle", g.knuckle, g.knuckle_range, "main_boom");
   tele_ = {joint("tele1"), joint("tele2"), joint("tele3"), joint("tele4")};
   const int flex = joint("flex"), swing = joint("swing");
   flex_dof_ = m->jnt_dofadr[flex];
@@ -62,15 +59,7 @@ Crane::Crane(const mjModel* m, const kinematics::CraneGeometry& g) : geometry_(g
   payload_body_ = Require(m, mjOBJ_BODY, "payload");
   const char* acts[] = {"main", "knuckle", "tele1", "tele2", "tele3", "tele4"};
   for (int i = 0; i < 6; ++i) actuators_[i] = Require(m, mjOBJ_ACTUATOR, acts[i]);
-  int k = 0;
-  for (const char* linkage : {"main", "knuckle"}) {
-    for (const char* part : {"rocker", "coupler", "barrel", "rod"}) {
-      const std::string name = fmt::format("{}_{}_follows", linkage, part);
-      followers_[k] = Require(m, mjOBJ_EQUALITY, name.c_str());
-      if (m->eq_type[followers_[k]] != mjEQ_JOINT) throw ModelError(fmt::format("equality '{}' must be a joint equality", name));
-      ++k;
-    }
-  }
+  hydraulic_ = m->actuator_plugin[actuators_[0]] >= 0;
   for (int i = 0; i < 2; ++i) {
     const char* linkage = i == 0 ? "main" : "knuckle";
     int j = 0;
@@ -81,57 +70,98 @@ Crane::Crane(const mjModel* m, const kinematics::CraneGeometry& g) : geometry_(g
   nominal_payload_ = m->body_mass[payload_body_];
   for (int i = 0; i < 3; ++i) nominal_inertia_[i] = m->body_inertia[3 * payload_body_ + i];
 
-  // The MJCF draws each linkage at zero joint angle; the body angles there are
-  // the references that qpos is measured from.
-  auto reference = [](const kinematics::LinkageLayout& layout, const kinematics::CylinderRange& r,
-                      const char* what) {
-    const double lo = r.reference_length + r.min_position, hi = r.reference_length + r.max_position;
-    const auto l0 = kinematics::PinLengthExact(layout.lengths, 0.0, lo, hi);
-    const auto p = l0 ? kinematics::Assemble(layout, *l0) : std::nullopt;
-    if (!p) throw ModelError(fmt::format("the {} linkage does not close at zero joint angle", what));
-    return LinkageReference{Direction(p->R - p->O), Direction(p->R - p->S), Direction(p->R - p->P)};
+}
+
+Crane::LinkageParts Crane::MakeParts(const mjModel* m, const char* name, const kinematics::LinkageLayout& layout,
+                                     const kinematics::CylinderRange& range, const char* parent) {
+  auto mocap = [&](const char* part) {
+    const std::string body = fmt::format("{}_{}", name, part);
+    const int id = m->body_mocapid[Require(m, mjOBJ_BODY, body.c_str())];
+    if (id < 0) throw ModelError(fmt::format("body '{}' must be a mocap body (drawn, placed by the kinematics)", body));
+    return id;
   };
-  main_ref_ = reference(geometry_.main, geometry_.main_range, "main");
-  knuckle_ref_ = reference(geometry_.knuckle, geometry_.knuckle_range, "knuckle");
+  LinkageParts p{};
+  p.boom_joint = Require(m, mjOBJ_JOINT, name);
+  p.boom_body = m->jnt_bodyid[p.boom_joint];
+  p.parent_body = Require(m, mjOBJ_BODY, parent);
+  p.rocker = mocap("rocker");
+  p.coupler = mocap("coupler");
+  p.barrel = mocap("barrel");
+  p.rod = mocap("rod");
+  // The MJCF draws each linkage at zero joint angle; the parts' angles there
+  // are the references their poses are measured from.
+  const double lo = range.reference_length + range.min_position, hi = range.reference_length + range.max_position;
+  const auto l0 = kinematics::PinLengthExact(layout.lengths, 0.0, lo, hi);
+  const auto a = l0 ? kinematics::Assemble(layout, *l0) : std::nullopt;
+  if (!a) throw ModelError(fmt::format("the {} linkage does not close at zero joint angle", name));
+  p.rocker_ref = Direction(a->R - a->O);
+  p.coupler_ref = Direction(a->R - a->S);
+  p.barrel_ref = Direction(a->R - a->P);
+  p.rod_ref = *l0 - range.reference_length;
+  return p;
 }
 
-void Crane::SetLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLayout& layout,
-                       const LinkageJoints& j, const LinkageReference& ref, double pin_length,
-                       double sensor_position, Linkages linkages) const {
-  const auto p = kinematics::Assemble(layout, pin_length);
-  if (!p) throw ModelError(fmt::format("a linkage cannot close at pin length {} m", pin_length));
-  auto q = [&](int joint) -> mjtNum& { return d->qpos[m->jnt_qposadr[joint]]; };
-  q(j.boom) = p->joint_angle;
-  if (linkages == Linkages::kExact) {
-    q(j.rocker) = Wrap(Direction(p->R - p->O) - ref.rocker);
-    // The coupler hangs from the boom, so its angle is relative to the boom's.
-    q(j.coupler) = Wrap(Direction(p->R - p->S) - p->joint_angle - ref.coupler);
-    q(j.barrel) = Wrap(Direction(p->R - p->P) - ref.barrel);
-    q(j.rod) = sensor_position;
-    return;
-  }
-  // The follower equalities of this boom.
-  for (int e : followers_) {
-    if (m->eq_obj2id[e] == j.boom) q(m->eq_obj1id[e]) = EvalFollower(m, e, p->joint_angle).q1;
-  }
+void Crane::PoseLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLayout& layout,
+                        const kinematics::CylinderRange& range, const LinkageParts& parts) const {
+  const double angle = d->qpos[m->jnt_qposadr[parts.boom_joint]];
+  // A joint pressed slightly past its stop is drawn at the stop.
+  const double lo = range.reference_length + range.min_position, hi = range.reference_length + range.max_position;
+  const auto a_lo = kinematics::JointAngle(layout.lengths, lo), a_hi = kinematics::JointAngle(layout.lengths, hi);
+  if (!a_lo || !a_hi) return;
+  const auto pin = kinematics::PinLengthExact(layout.lengths, std::clamp(angle, *a_lo, *a_hi), lo, hi);
+  const auto p = pin ? kinematics::Assemble(layout, *pin) : std::nullopt;
+  if (!p) return;
+  const mjtNum* frame_pos = d->xpos + 3 * parts.parent_body;
+  const mjtNum* frame_quat = d->xquat + 4 * parts.parent_body;
+  // Places a part drawn in the parent's plane frame at origin o, turned by phi about -y.
+  auto place = [&](int mocap, const Eigen::Vector2d& o, double phi) {
+    const mjtNum local[3] = {o.x(), 0.0, o.y()};
+    const mjtNum turn[4] = {std::cos(phi / 2), 0.0, -std::sin(phi / 2), 0.0};
+    mju_rotVecQuat(d->mocap_pos + 3 * mocap, local, frame_quat);
+    mju_addTo3(d->mocap_pos + 3 * mocap, frame_pos);
+    mju_mulQuat(d->mocap_quat + 4 * mocap, frame_quat, turn);
+  };
+  const Eigen::Vector2d axis = (p->R - p->P).normalized();
+  const double barrel = Direction(p->R - p->P) - parts.barrel_ref;
+  place(parts.rocker, p->O, Direction(p->R - p->O) - parts.rocker_ref);
+  place(parts.coupler, p->S, Direction(p->R - p->S) - parts.coupler_ref);
+  place(parts.barrel, p->P, barrel);
+  place(parts.rod, p->P + axis * (*pin - range.reference_length - parts.rod_ref), barrel);
 }
 
-void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex,
-                    Linkages linkages) const {
-  SetLinkage(m, d, geometry_.main, main_, main_ref_, kinematics::MainPinLength(geometry_, x.x_m), x.x_m, linkages);
-  SetLinkage(m, d, geometry_.knuckle, knuckle_, knuckle_ref_, kinematics::KnucklePinLength(geometry_, x.x_k), x.x_k,
-             linkages);
+void Crane::PoseLinkages(const mjModel* m, mjData* d) const {
+  mj_kinematics(m, d);
+  PoseLinkage(m, d, geometry_.main, geometry_.main_range, main_);
+  PoseLinkage(m, d, geometry_.knuckle, geometry_.knuckle_range, knuckle_);
+  mj_kinematics(m, d);
+}
+
+void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex) const {
+  auto boom_angle = [&](const kinematics::LinkageLayout& layout, double pin_length) {
+    const auto p = kinematics::Assemble(layout, pin_length);
+    if (!p) throw ModelError(fmt::format("a linkage cannot close at pin length {} m", pin_length));
+    return p->joint_angle;
+  };
+  d->qpos[m->jnt_qposadr[main_.boom_joint]] = boom_angle(geometry_.main, kinematics::MainPinLength(geometry_, x.x_m));
+  d->qpos[m->jnt_qposadr[knuckle_.boom_joint]] =
+      boom_angle(geometry_.knuckle, kinematics::KnucklePinLength(geometry_, x.x_k));
   const auto stages = kinematics::TelescopeSequence(geometry_, x.x_t);
   for (int i = 0; i < 4; ++i) d->qpos[m->jnt_qposadr[tele_[i]]] = stages[i];
   d->qpos[flex_qpos_] = flex;
-  const double boom = d->qpos[m->jnt_qposadr[main_.boom]] + d->qpos[m->jnt_qposadr[knuckle_.boom]];
+  const double boom = d->qpos[m->jnt_qposadr[main_.boom_joint]] + d->qpos[m->jnt_qposadr[knuckle_.boom_joint]];
   d->qpos[swing_qpos_] = -(boom + flex);  // rope plumb
   mju_zero(d->qvel, m->nv);
   if (m->na) mju_zero(d->act, m->na);
-  // Until the hydraulic plugins land, servos on the boom joints hold the angles.
-  d->ctrl[actuators_[0]] = d->qpos[m->jnt_qposadr[main_.boom]];
-  d->ctrl[actuators_[1]] = d->qpos[m->jnt_qposadr[knuckle_.boom]];
-  for (int i = 0; i < 4; ++i) d->ctrl[actuators_[2 + i]] = stages[i];
+  if (hydraulic_) {
+    // Valves neutral; the pressures are HoldWithActuators' to set.
+    for (int a : actuators_) d->ctrl[a] = 0.0;
+  } else {
+    // Servos (mjcf/crane_servo.xml) hold the angles and stages.
+    d->ctrl[actuators_[0]] = d->qpos[m->jnt_qposadr[main_.boom_joint]];
+    d->ctrl[actuators_[1]] = d->qpos[m->jnt_qposadr[knuckle_.boom_joint]];
+    for (int i = 0; i < 4; ++i) d->ctrl[actuators_[2 + i]] = stages[i];
+  }
+  PoseLinkages(m, d);
 }
 
 kinematics::TipPosition Crane::Tip(const mjData* d) const {

@@ -25,24 +25,18 @@ struct DataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-// The shipped crane (mjcf/crane.xml in the source tree).
+// The shipped crane (mjcf/crane.xml in the source tree), hydraulic.
 std::string DefaultModelPath();
+// The same structure with built-in position servos (mjcf/crane_servo.xml).
+std::string ServoModelPath();
 
 // Compiles an MJCF file; throws ModelError with the file name and MuJoCo's message.
 ModelPtr LoadModel(const std::string& path);
 
 DataPtr MakeData(const mjModel* m);
 
-// A joint equality as MuJoCo reads it, q1 - q1_0 = sum_i c_i (q2 - q2_0)^i
-// with _0 the values in qpos0: q1 and dq1/dq2 for a value of q2.
-struct Follower {
-  double q1;
-  double slope;
-};
-Follower EvalFollower(const mjModel* m, int equality, double q2);
-
-// Names and indices of the crane's parts in a compiled model, and the pose
-// assembly that puts every linkage body where the cylinder lengths say.
+// Names and indices of the crane's parts in a compiled model, the pose
+// assembly from cylinder positions, and the drawing of the linkages.
 class Crane {
  public:
   // Throws ModelError naming the first missing joint, body, site or actuator.
@@ -50,17 +44,19 @@ class Crane {
 
   const kinematics::CraneGeometry& geometry() const { return geometry_; }
 
-  // How the linkage bodies (rocker, coupler, cylinder) are placed: as the
-  // model's follower equalities say (consistent with the dynamics), or by the
-  // exact assembly of controller/kinematics (to check the MJCF's geometry).
-  enum class Linkages { kModel, kExact };
-
   // Sets qpos for the cylinder positions (sensor coordinates), flexible joint
-  // at `flex` [rad], rope hanging plumb; zero velocities; actuator targets at
-  // the pose. Throws ModelError if a linkage cannot close.
-  void SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex = 0.0,
-               Linkages linkages = Linkages::kModel) const;
+  // at `flex` [rad], rope hanging plumb, stages extended one after the other
+  // from stage 1 (the order the out-stroke gives); zero velocities, valves
+  // neutral (servo targets at the pose for crane_servo.xml). Draws the
+  // linkages and leaves the kinematics done. Throws ModelError if a linkage
+  // cannot close.
+  void SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex = 0.0) const;
 
+  // The linkage bodies (rockers, couplers, cylinder barrels and rods) carry no
+  // mass and no joints: they are mocap bodies, placed here by the exact
+  // kinematics for the present boom angles. Runs mj_kinematics before (for
+  // the booms) and after (for the drawn parts). For rendering and checks.
+  void PoseLinkages(const mjModel* m, mjData* d) const;
   // Tip (laser-tracker reflector) in the xz-plane [m]; needs kinematics done.
   kinematics::TipPosition Tip(const mjData* d) const;
 
@@ -77,28 +73,33 @@ class Crane {
   int swing_dof() const { return swing_dof_; }
   int tip_site() const { return tip_site_; }
   int payload_body() const { return payload_body_; }
+  // True when the hydraulic plugins drive the crane (mjcf/crane.xml), false
+  // for the built-in servos (mjcf/crane_servo.xml).
+  bool hydraulic() const { return hydraulic_; }
   // Actuators: main, knuckle, tele1..tele4.
   const std::array<int, 6>& actuators() const { return actuators_; }
-  // Joint equalities that make the linkage bodies follow the booms.
-  const std::array<int, 8>& followers() const { return followers_; }
 
  private:
-  struct LinkageJoints { int boom, rocker, coupler, barrel, rod; };
-  struct LinkageReference { double rocker, coupler, barrel; };
-
-  void SetLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLayout& layout,
-                  const LinkageJoints& j, const LinkageReference& ref, double pin_length,
-                  double sensor_position, Linkages linkages) const;
+  // Mocap indices of one linkage's drawn parts, its boom's joint and body,
+  // and the parts' angles in the MJCF's drawing (zero joint angle).
+  struct LinkageParts {
+    int boom_joint, boom_body, parent_body;  // parent: the body the linkage's base pins sit on
+    int rocker, coupler, barrel, rod;        // mocap ids
+    double rocker_ref, coupler_ref, barrel_ref, rod_ref;  // [rad], rod_ref [m] of sensor coordinate
+  };
+  LinkageParts MakeParts(const mjModel* m, const char* name, const kinematics::LinkageLayout& layout,
+                         const kinematics::CylinderRange& range, const char* parent);
+  void PoseLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLayout& layout,
+                   const kinematics::CylinderRange& range, const LinkageParts& parts) const;
 
   kinematics::CraneGeometry geometry_;
-  LinkageJoints main_{}, knuckle_{};
-  LinkageReference main_ref_{}, knuckle_ref_{};
+  LinkageParts main_{}, knuckle_{};
   std::array<int, 4> tele_{};
   int flex_dof_, swing_dof_, flex_qpos_, swing_qpos_, tip_site_, payload_body_;
   std::array<int, 6> actuators_{};
-  std::array<int, 8> followers_{};
   std::array<std::array<int, 3>, 2> pin_sites_{};
   double nominal_payload_;
+  bool hydraulic_ = false;
   std::array<double, 3> nominal_inertia_{};
 };
 

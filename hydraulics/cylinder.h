@@ -1,0 +1,31 @@
+// A double-acting cylinder: areas, chamber volumes over the stroke, and
+// friction that is smooth through zero velocity.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace crane::hydraulics {
+
+struct CylinderParams {
+  double bore = 0.0;        // piston diameter [m]
+  double rod = 0.0;         // rod diameter [m]
+  double stroke = 0.0;      // [m]
+  double dead_volume_a = 0.0;  // a-side (piston) volume at the retracted stop, hoses and valve ports included [m^3]
+  double dead_volume_b = 0.0;  // b-side (annulus) volume at the extended stop, likewise [m^3]
+  double coulomb = 0.0;     // Coulomb friction [N]
+  double viscous = 0.0;     // viscous friction [N s/m]
+  double coulomb_velocity = 5e-3;  // velocity over which the Coulomb force builds up (tanh) [m/s]
+
+  double AreaA() const { return std::numbers::pi / 4.0 * bore * bore; }
+  double AreaB() const { return std::numbers::pi / 4.0 * (bore * bore - rod * rod); }
+  // Chamber volumes [m^3] at piston position s [m] from the retracted stop;
+  // past a stop the volume stays at the stop's (the stop is the mechanics').
+  double VolumeA(double s) const { return dead_volume_a + AreaA() * std::clamp(s, 0.0, stroke); }
+  double VolumeB(double s) const { return dead_volume_b + AreaB() * (stroke - std::clamp(s, 0.0, stroke)); }
+  // Friction force opposing velocity v [m/s], [N].
+  double Friction(double v) const { return coulomb * std::tanh(v / coulomb_velocity) + viscous * v; }
+};
+
+}  // namespace crane::hydraulics

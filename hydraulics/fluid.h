@@ -1,0 +1,22 @@
+// Hydraulic oil with entrained air: the effective bulk modulus and its strong
+// drop at low pressure, which sets the stiffness of the oil columns.
+#pragma once
+
+namespace crane::hydraulics {
+
+// Pressures are gauge [Pa] everywhere in hydraulics/; p_atm converts to
+// absolute where the gas law needs it.
+struct Fluid {
+  double bulk_liquid = 1.6e9;   // mineral oil with the compliance of steel pipes and short hoses [Pa]
+  double air_fraction = 0.005;  // undissolved air by volume at atmospheric pressure [-]
+  double polytropic = 1.4;      // air compressed faster than heat leaves it (adiabatic) [-]
+  double p_atm = 1.01325e5;     // [Pa]
+  double p_min = -0.95e5;       // floor of a chamber's gauge pressure (vapour pressure) [Pa]
+
+  // Effective bulk modulus [Pa] of oil plus air at gauge pressure p [Pa]:
+  // 1/beta = (1 - e)/beta_liquid + e/(n p_abs), with e the air's volume
+  // fraction at p by the polytropic law.
+  double BulkModulus(double p) const;
+};
+
+}  // namespace crane::hydraulics

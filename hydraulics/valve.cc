@@ -1,0 +1,64 @@
+#include "hydraulics/valve.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hydraulics/orifice.h"
+
+namespace crane::hydraulics {
+
+double LoadSensingSupply::Pressure(double p_load) const {
+  // The cut-off is approached over 2 bar so that the flow stays smooth.
+  return SmoothMin(std::max(p_load, 0.0) + margin, max_pressure, 2e5);
+}
+
+double SpoolOpening(const DirectionalValveParams& v, double spool) {
+  spool = std::clamp(spool, -1.0, 1.0);
+  if (spool > v.deadband_out) return (spool - v.deadband_out) / (1.0 - v.deadband_out);
+  if (spool < v.deadband_in) return (spool - v.deadband_in) / (1.0 + v.deadband_in);
+  return 0.0;
+}
+
+double MeterInFlow(const DirectionalValveParams& v, const LoadSensingSupply& s, double opening, double p_load) {
+  opening = std::clamp(std::abs(opening), 0.0, 1.0);
+  if (opening <= 0.0) return 0.0;
+  const double available = s.Pressure(p_load) - p_load;
+  // The compensator throttles whatever exceeds metering_dp (corner rounded
+  // over 2 bar); below it the metering edge sees all that is left.
+  const double w = std::min(2e5, 0.5 * v.metering_dp);
+  const double dp = SmoothMin(available, v.metering_dp, w);
+  if (dp <= 0.0) return 0.0;  // load-holding check valve
+  const double k = FlowCoefficient(v.rated_flow, v.metering_dp);
+  // Scaled so that exactly rated_flow passes at metering_dp despite the laminar rounding.
+  const double scale = std::sqrt(v.metering_dp) / (v.metering_dp / std::sqrt(std::sqrt(
+                           v.metering_dp * v.metering_dp + v.dp_transition * v.dp_transition)));
+  return opening * scale * OrificeFlow(k, dp, v.dp_transition);
+}
+
+double MeterOutCoefficient(const DirectionalValveParams& v, double opening) {
+  return std::clamp(std::abs(opening), 0.0, 1.0) * FlowCoefficient(v.rated_flow, v.return_dp);
+}
+
+void SpoolStep(const DirectionalValveParams& v, double u, double dt, double& spool, double& spool_rate) {
+  // x'' = w^2 (u - x) - 2 z w x'; sub-stepped semi-implicitly, well inside
+  // its stability limit (w dt_sub <= 0.05).
+  const double w = v.spool_omega, z = v.spool_zeta;
+  const int n = std::max(1, static_cast<int>(std::ceil(dt * w / 0.05)));
+  const double h = dt / n;
+  u = std::clamp(u, -1.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    spool_rate = (spool_rate + h * w * w * (u - spool)) / (1.0 + 2.0 * z * w * h);
+    spool += h * spool_rate;
+  }
+}
+
+double CounterbalanceOpening(const CounterbalanceParams& c, double p_load, double p_pilot) {
+  const double drive = p_load + c.pilot_ratio * std::max(p_pilot, 0.0) - c.crack_pressure;
+  return SmoothStep(drive / c.opening_band);
+}
+
+double CounterbalanceCoefficient(const CounterbalanceParams& c, double opening) {
+  return opening * FlowCoefficient(c.rated_flow, c.rated_dp);
+}
+
+}  // namespace crane::hydraulics

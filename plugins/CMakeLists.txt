@@ -1,0 +1,14 @@
+# Hydraulic actuator plugins: a static library for the CLI and tests (which
+# call RegisterHydraulicPlugins) and a shared library for mj_loadPluginLibrary.
+set(CRANE_PLUGIN_SOURCES attributes.cc hydraulic_config.cc hydraulic_plugins.cc)
+
+add_library(crane_plugins_static STATIC ${CRANE_PLUGIN_SOURCES})
+add_library(crane::plugins ALIAS crane_plugins_static)
+target_include_directories(crane_plugins_static PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(crane_plugins_static PUBLIC mujoco::mujoco PRIVATE crane::hydraulics crane::kinematics
+                      fmt::fmt crane_warnings)
+
+add_library(crane_plugins SHARED register_library.cc ${CRANE_PLUGIN_SOURCES})
+target_include_directories(crane_plugins PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(crane_plugins PRIVATE mujoco::mujoco crane::hydraulics crane::kinematics fmt::fmt crane_warnings)
+set_target_properties(crane_plugins PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")

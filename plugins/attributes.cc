@@ -1,0 +1,116 @@
+#include "plugins/attributes.h"
+
+#include <charconv>
+#include <cmath>
+#include <cctype>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace crane::plugins {
+namespace {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+bool Inside(const Range& r, double v) {
+  const bool lo = r.lo_open ? v > r.lo : v >= r.lo;
+  const bool hi = r.hi_open ? v < r.hi : v <= r.hi;
+  return lo && hi;
+}
+
+std::string Describe(const Range& r) {
+  auto num = [](double v) { return std::abs(v) >= 1e299 ? std::string("inf") : fmt::format("{:g}", v); };
+  return fmt::format("{}{}, {}{}{}{}", r.lo_open ? "(" : "[", num(r.lo), num(r.hi), r.hi_open ? ")" : "]",
+                     *r.unit ? " " : "", r.unit);
+}
+
+}  // namespace
+
+std::optional<double> ParseNumber(std::string_view text) {
+  text = Trim(text);
+  if (text.empty()) return std::nullopt;
+  if (text.front() == '+') text.remove_prefix(1);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+Attributes::Attributes(const mjModel* m, int instance, std::string plugin) : m_(m), instance_(instance) {
+  const char* name = m->name_pluginadr[instance] >= 0 ? m->names + m->name_pluginadr[instance] : "";
+  where_ = *name ? fmt::format("plugin '{}' instance '{}'", plugin, name)
+                 : fmt::format("plugin '{}' instance {}", plugin, instance);
+}
+
+void Attributes::Fail(const std::string& message) const { throw ConfigError(where_ + ": " + message); }
+
+std::optional<std::string_view> Attributes::Raw(const char* key) const {
+  const char* v = mj_getPluginConfig(m_, instance_, key);
+  if (v == nullptr || Trim(v).empty()) return std::nullopt;
+  return std::string_view(v);
+}
+
+double Attributes::Number(const char* key, const Range& range, std::optional<double> fallback) const {
+  const auto raw = Raw(key);
+  if (!raw) {
+    if (fallback) return *fallback;
+    Fail(fmt::format("missing required attribute '{}' (a number in {})", key, Describe(range)));
+  }
+  const auto v = ParseNumber(*raw);
+  if (!v) Fail(fmt::format("attribute '{}' = '{}' is not a number", key, *raw));
+  if (!Inside(range, *v)) Fail(fmt::format("attribute '{}' = '{}' is outside {}", key, *raw, Describe(range)));
+  return *v;
+}
+
+std::vector<double> Attributes::List(const char* key, size_t n, const Range& range,
+                                     std::optional<std::vector<double>> fallback) const {
+  const auto raw = Raw(key);
+  if (!raw) {
+    if (fallback) return *fallback;
+    Fail(fmt::format("missing required attribute '{}' ({} numbers in {})", key, n, Describe(range)));
+  }
+  std::vector<double> out;
+  std::string_view rest = Trim(*raw);
+  while (!rest.empty()) {
+    const size_t cut = rest.find_first_of(" \t\n\r");
+    const std::string_view item = rest.substr(0, cut);
+    const auto v = ParseNumber(item);
+    if (!v) Fail(fmt::format("attribute '{}' = '{}': '{}' is not a number", key, *raw, item));
+    if (!Inside(range, *v)) {
+      Fail(fmt::format("attribute '{}' = '{}': {} is outside {}", key, *raw, item, Describe(range)));
+    }
+    out.push_back(*v);
+    rest = cut == std::string_view::npos ? std::string_view() : Trim(rest.substr(cut));
+  }
+  if (out.size() != n) Fail(fmt::format("attribute '{}' = '{}' needs {} numbers, has {}", key, *raw, n, out.size()));
+  return out;
+}
+
+int Attributes::Integer(const char* key, int lo, int hi, std::optional<int> fallback) const {
+  const auto raw = Raw(key);
+  if (!raw) {
+    if (fallback) return *fallback;
+    Fail(fmt::format("missing required attribute '{}' (an integer in [{}, {}])", key, lo, hi));
+  }
+  const std::string_view t = Trim(*raw);
+  int v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size()) Fail(fmt::format("attribute '{}' = '{}' is not an integer", key, *raw));
+  if (v < lo || v > hi) Fail(fmt::format("attribute '{}' = '{}' is outside [{}, {}]", key, *raw, lo, hi));
+  return v;
+}
+
+std::string Attributes::Choice(const char* key, const std::vector<std::string>& options) const {
+  const auto raw = Raw(key);
+  const std::string list = fmt::format("'{}'", fmt::join(options, "', '"));
+  if (!raw) Fail(fmt::format("missing required attribute '{}' (one of {})", key, list));
+  const std::string v(Trim(*raw));
+  for (const auto& o : options)
+    if (v == o) return v;
+  Fail(fmt::format("attribute '{}' = '{}' is not one of {}", key, *raw, list));
+}
+
+}  // namespace crane::plugins

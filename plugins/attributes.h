@@ -1,0 +1,69 @@
+// One strict reader for every plugin's MJCF attributes: a value is a number
+// only if all of it is (no "4.0abc"), inside its physical range, and present
+// if required. Errors name the plugin instance, the attribute and the value.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace crane::plugins {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A closed or open interval a value must lie in, with its unit for messages.
+struct Range {
+  double lo, hi;
+  bool lo_open = false, hi_open = false;
+  const char* unit = "";
+};
+inline Range Positive(const char* unit, double hi = 1e300) { return {0.0, hi, true, false, unit}; }
+inline Range NonNegative(const char* unit, double hi = 1e300) { return {0.0, hi, false, false, unit}; }
+
+class Attributes {
+ public:
+  // `plugin` is the plugin's registered name, for messages.
+  Attributes(const mjModel* m, int instance, std::string plugin);
+
+  // A number; if absent, `fallback` when given, else ConfigError "missing".
+  double Number(const char* key, const Range& range, std::optional<double> fallback = std::nullopt) const;
+  // N space-separated numbers.
+  template <size_t N>
+  std::array<double, N> Numbers(const char* key, const Range& range,
+                                std::optional<std::array<double, N>> fallback = std::nullopt) const {
+    const auto v = List(key, N, range, fallback ? std::optional(std::vector<double>(fallback->begin(), fallback->end()))
+                                                : std::nullopt);
+    std::array<double, N> out{};
+    for (size_t i = 0; i < N; ++i) out[i] = v[i];
+    return out;
+  }
+  int Integer(const char* key, int lo, int hi, std::optional<int> fallback = std::nullopt) const;
+  std::string Choice(const char* key, const std::vector<std::string>& options) const;
+
+  // "plugin 'crane.cylinder' instance 'main'": the prefix of every message.
+  const std::string& where() const { return where_; }
+  [[noreturn]] void Fail(const std::string& message) const;
+
+ private:
+  std::optional<std::string_view> Raw(const char* key) const;
+  std::vector<double> List(const char* key, size_t n, const Range& range,
+                           std::optional<std::vector<double>> fallback) const;
+
+  const mjModel* m_;
+  int instance_;
+  std::string where_;
+};
+
+// Parses all of `text` as one number; empty if any character is left over
+// or the number is not finite.
+std::optional<double> ParseNumber(std::string_view text);
+
+}  // namespace crane::plugins
