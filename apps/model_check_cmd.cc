@@ -1,6 +1,8 @@
 // crane model-check: measures the MJCF crane when it runs (nothing stored):
 // the static deflection at the end of the laboratory path, the first vertical
-// eigenfrequency against eq. 54, and the geometry against the kinematics.
+// eigenfrequency against eq. 54, the geometry against the kinematics and, for
+// the hydraulic model, the velocities at full command against Table 7 and the
+// telescope's motion sequence.
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +11,7 @@
 #include "controller/filter/tip_frequency.h"
 #include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
+#include "sim/hydraulic_analysis.h"
 
 namespace crane::apps {
 
@@ -52,6 +55,35 @@ Action AddModelCheck(CLI::App& sub) {
     const auto geo = sim::CheckGeometry(m, d, crane, 6);
     const double inverse_err = kinematics::PolynomialInverseMaxError(crane.geometry(), 200);
 
+    // Hydraulics: 1/k_ff within 5% (main, knuckle) and 15% (telescope, each
+    // pair of stages); the sequence the circuit gives.
+    nlohmann::ordered_json feedforward, sequence;
+    bool ok_ff = true;
+    if (crane.hydraulic()) {
+      for (const auto& f : sim::MeasureFeedforward(m, d, crane)) {
+        const std::string name = f.name;
+        const std::string circuit = f.circuit == 0 ? "main" : f.circuit == 1 ? "knuckle" : "telescope";
+        const char* dir = f.command > 0 ? "out" : "in";
+        const double tol = f.circuit == 2 ? 15.0 : 5.0;
+        ok_ff = ok_ff && std::abs(f.error_pct) <= tol;
+        auto& e = feedforward[circuit][dir];
+        if (name == "telescope stages 3-4") {
+          e["stages_3_4_m_s"] = f.model_m_s;
+          e["stages_3_4_error_pct"] = f.error_pct;
+        } else {
+          e["model_m_s"] = f.model_m_s;
+          e["paper_m_s"] = f.paper_m_s;
+          e["error_pct"] = f.error_pct;
+          if (f.circuit == 2) e["model_is"] = "stages 1-2 moving";
+        }
+        e["tolerance_pct"] = tol;
+      }
+      for (double u : {1.0, -1.0}) {
+        const auto t = sim::MeasureTelescopeSequence(m, d, crane, u);
+        sequence[u > 0 ? "out" : "in"] = {{"order", t.order}, {"start_s", t.start_s}, {"end_s", t.end_s}};
+      }
+    }
+
     const double defl_err = (defl_mm - kPaperDeflectionMm) / kPaperDeflectionMm * 100.0;
     const bool ok_defl = std::abs(defl_err) <= 5.0, ok_freq = worst_freq <= 10.0,
                ok_fk = geo.fk_max_error <= 1e-4, ok_inv = inverse_err <= 2e-3;
@@ -69,11 +101,15 @@ Action AddModelCheck(CLI::App& sub) {
     out["pin_max_mismatch_mm"] = geo.pin_max_mismatch * 1000.0;
     out["geometry_poses"] = geo.poses;
     out["actuator_inverse_max_error_mm"] = inverse_err * 1000.0;
+    out["hydraulic"] = crane.hydraulic();
+    out["feedforward_velocity"] = feedforward;
+    out["telescope_sequence"] = sequence;
     out["checks"] = {{"static_deflection_within_5pct", ok_defl},
                      {"natural_frequency_within_10pct", ok_freq},
                      {"fk_within_0.1mm", ok_fk},
-                     {"actuator_inverse_within_2mm", ok_inv}};
-    const bool ok = ok_defl && ok_freq && ok_fk && ok_inv;
+                     {"actuator_inverse_within_2mm", ok_inv},
+                     {"feedforward_velocity_within_tolerance", ok_ff}};
+    const bool ok = ok_defl && ok_freq && ok_fk && ok_inv && ok_ff;
     out["pass"] = ok;
     if (o->json) {
       fmt::print("{}\n", out.dump(2));
@@ -91,6 +127,31 @@ Action AddModelCheck(CLI::App& sub) {
       fmt::print("tip vs eq. 3-4 (rigid, no load, {} poses): max {:.2e} mm; linkage pins max gap {:.2e} mm\n",
                  geo.poses, geo.fk_max_error * 1000.0, geo.pin_max_mismatch * 1000.0);
       fmt::print("Table 4 polynomials vs exact inverse over the strokes: max {:.3f} mm\n", inverse_err * 1000.0);
+      if (crane.hydraulic()) {
+        fmt::print("velocity at full command (paper: 1/k_ff of Table 7):\n");
+        fmt::print("  cylinder   dir   model [m/s]  paper [m/s]  error\n");
+        for (const auto& [name, dirs] : feedforward.items()) {
+          for (const auto& [dir, e] : dirs.items()) {
+            fmt::print("  {:9}  {:4}   {:9.4f}    {:9.4f}   {:+5.1f}%  (tolerance {}%)\n", name, dir,
+                       e["model_m_s"].get<double>(), e["paper_m_s"].get<double>(), e["error_pct"].get<double>(),
+                       e["tolerance_pct"].get<double>());
+            if (e.contains("stages_3_4_m_s")) {
+              fmt::print("  {:9}  {:4}   {:9.4f}    {:9.4f}   {:+5.1f}%  (stages 3-4 moving)\n", "", "",
+                         e["stages_3_4_m_s"].get<double>(), e["paper_m_s"].get<double>(),
+                         e["stages_3_4_error_pct"].get<double>());
+            }
+          }
+        }
+        for (const auto& [dir, t] : sequence.items()) {
+          auto times = [](const nlohmann::ordered_json& v) {
+            std::string s;
+            for (const auto& x : v) s += x.is_number() ? fmt::format(" {:.2f}", x.get<double>()) : " never";
+            return s;
+          };
+          fmt::print("telescope {:3}: stages start in the order {}; start [s]{}; end [s]{}\n", dir, t["order"].dump(),
+                     times(t["start_s"]), times(t["end_s"]));
+        }
+      }
       fmt::print("{}\n", ok ? "PASS" : "FAIL");
     }
     return ok ? 0 : 1;

@@ -60,6 +60,15 @@ Crane::Crane(const mjModel* m, const kinematics::CraneGeometry& g) : geometry_(g
   const char* acts[] = {"main", "knuckle", "tele1", "tele2", "tele3", "tele4"};
   for (int i = 0; i < 6; ++i) actuators_[i] = Require(m, mjOBJ_ACTUATOR, acts[i]);
   hydraulic_ = m->actuator_plugin[actuators_[0]] >= 0;
+  if (hydraulic_) {
+    const char* sensors[] = {"main_cylinder", "knuckle_cylinder", "telescope_cylinders"};
+    for (int i = 0; i < 3; ++i) {
+      cylinder_sensors_[i] = Require(m, mjOBJ_SENSOR, sensors[i]);
+      if (m->sensor_dim[cylinder_sensors_[i]] != 3) {
+        throw ModelError(fmt::format("sensor '{}' must be the plugin sensor of its circuit (3 values)", sensors[i]));
+      }
+    }
+  }
   for (int i = 0; i < 2; ++i) {
     const char* linkage = i == 0 ? "main" : "knuckle";
     int j = 0;
@@ -162,6 +171,13 @@ void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPosit
     for (int i = 0; i < 4; ++i) d->ctrl[actuators_[2 + i]] = stages[i];
   }
   PoseLinkages(m, d);
+}
+
+Crane::CylinderReading Crane::Reading(const mjModel* m, const mjData* d, int circuit) const {
+  const int s = cylinder_sensors_.at(circuit);
+  if (s < 0) throw ModelError("the model has no hydraulic sensors (is it crane_servo.xml?)");
+  const mjtNum* v = d->sensordata + m->sensor_adr[s];
+  return {v[0], v[1], v[2]};
 }
 
 kinematics::TipPosition Crane::Tip(const mjData* d) const {

@@ -76,6 +76,14 @@ class Crane {
   // True when the hydraulic plugins drive the crane (mjcf/crane.xml), false
   // for the built-in servos (mjcf/crane_servo.xml).
   bool hydraulic() const { return hydraulic_; }
+  // What the crane's transducers give for circuit i (0 main, 1 knuckle,
+  // 2 telescope): position in sensor coordinates [m] (x_t for the
+  // telescope) and both chamber pressures [Pa]. Needs sensors computed
+  // (mj_forward or mj_step); hydraulic model only.
+  struct CylinderReading {
+    double position, p_a, p_b;
+  };
+  CylinderReading Reading(const mjModel* m, const mjData* d, int circuit) const;
   // Actuators: main, knuckle, tele1..tele4.
   const std::array<int, 6>& actuators() const { return actuators_; }
 
@@ -97,6 +105,7 @@ class Crane {
   std::array<int, 4> tele_{};
   int flex_dof_, swing_dof_, flex_qpos_, swing_qpos_, tip_site_, payload_body_;
   std::array<int, 6> actuators_{};
+  std::array<int, 3> cylinder_sensors_{-1, -1, -1};
   std::array<std::array<int, 3>, 2> pin_sites_{};
   double nominal_payload_;
   bool hydraulic_ = false;
