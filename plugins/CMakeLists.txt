@@ -5,7 +5,7 @@ set(CRANE_PLUGIN_SOURCES attributes.cc hydraulic_config.cc hydraulic_plugins.cc)
 add_library(crane_plugins_static STATIC ${CRANE_PLUGIN_SOURCES})
 add_library(crane::plugins ALIAS crane_plugins_static)
 target_include_directories(crane_plugins_static PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_plugins_static PUBLIC mujoco::mujoco PRIVATE crane::hydraulics crane::kinematics
+target_link_libraries(crane_plugins_static PUBLIC mujoco::mujoco crane::hydraulics PRIVATE crane::kinematics
                       fmt::fmt crane_warnings)
 
 add_library(crane_plugins SHARED register_library.cc ${CRANE_PLUGIN_SOURCES})

@@ -166,6 +166,8 @@ class CylinderPlugin {
     for (int i = 0; i < hydraulics::kCircuitStateSize; ++i) d->act_dot[act_ + i] = 0.0;  // advanced by Advance
   }
 
+  const hydraulics::CylinderCircuitParams& params() const { return params_; }
+
   void Hold(mjData* d, double torque, double p_b) const {
     const Motion k = MotionOf(d);
     WriteState(d, act_, hydraulics::CylinderRestState(params_, torque / k.arm, p_b));
@@ -289,6 +291,7 @@ class TelescopePlugin {
   }
 
   int first_actuator() const { return acts_[0]; }
+  const hydraulics::TelescopeCircuitParams& params() const { return params_; }
 
  private:
   TelescopePlugin(hydraulics::TelescopeCircuitParams p, double retracted, std::array<int, 4> acts,
@@ -382,6 +385,16 @@ bool HoldTelescope(const mjModel* m, mjData* d, int first_actuator, const std::a
   if (p == nullptr || p->first_actuator() != first_actuator) return false;
   p->Hold(m, d, forces, p_b);
   return true;
+}
+
+const hydraulics::CylinderCircuitParams* CylinderCircuitOf(const mjModel* m, const mjData* d, int actuator) {
+  const auto* p = PluginOf<CylinderPlugin>(m, d, actuator, kCylinderPlugin);
+  return p ? &p->params() : nullptr;
+}
+
+const hydraulics::TelescopeCircuitParams* TelescopeCircuitOf(const mjModel* m, const mjData* d, int first_actuator) {
+  const auto* p = PluginOf<TelescopePlugin>(m, d, first_actuator, kTelescopePlugin);
+  return p && p->first_actuator() == first_actuator ? &p->params() : nullptr;
 }
 
 }  // namespace crane::plugins

@@ -14,6 +14,8 @@
 
 #include <array>
 
+#include "hydraulics/circuit.h"
+
 namespace crane::plugins {
 
 inline constexpr char kCylinderPlugin[] = "crane.cylinder";
@@ -32,5 +34,11 @@ bool HoldCylinder(const mjModel* m, mjData* d, int actuator, double force, doubl
 // order); the shared pressures balance, in the least-squares sense, the stages
 // not resting on a stop (all four if every stage rests on one).
 bool HoldTelescope(const mjModel* m, mjData* d, int first_actuator, const std::array<double, 4>& forces, double p_b);
+
+// The circuit parameters a plugin instance read from the model (for tests
+// and analyses that compare against the hydraulics library); null if
+// `actuator` is not that plugin's (for the telescope: its first actuator).
+const hydraulics::CylinderCircuitParams* CylinderCircuitOf(const mjModel* m, const mjData* d, int actuator);
+const hydraulics::TelescopeCircuitParams* TelescopeCircuitOf(const mjModel* m, const mjData* d, int first_actuator);
 
 }  // namespace crane::plugins

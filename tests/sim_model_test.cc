@@ -38,19 +38,21 @@ TEST_F(CraneModel, TipMatchesAnalyticForwardKinematics) {
   EXPECT_LT(g.pin_max_mismatch, 1e-5);
 }
 
-TEST_F(CraneModel, FollowerEqualitiesDrawTheLinkagesWithin3mm) {
-  // The follower polynomials are fits: the drawn pins may part a little.
-  const auto& g = crane_->geometry();
+TEST_F(CraneModel, DrawnLinkagesMeetAtThePinsWhileTheCraneMoves) {
+  // The linkages are mocap bodies placed from the boom angles; follow a motion.
+  SolveStatic(m(), d(), *crane_, kLabStart);
+  HoldWithActuators(m(), d(), *crane_);
+  d()->ctrl[crane_->actuators()[0]] = 1.0;
+  d()->ctrl[crane_->actuators()[1]] = -1.0;
   double worst = 0.0;
-  for (int i = 0; i <= 20; ++i) {
-    const double f = i / 20.0;
-    crane_->SetPose(m(), d(), {g.main_range.min_position + f * (g.main_range.max_position - g.main_range.min_position),
-                               g.knuckle_range.min_position + f * (g.knuckle_range.max_position - g.knuckle_range.min_position),
-                               3.0});
-    mj_kinematics(m(), d());
-    worst = std::max(worst, crane_->PinMismatch(m(), d()));
+  for (int i = 0; i < 2000; ++i) {
+    mj_step(m(), d());
+    if (i % 100 == 0) {
+      crane_->PoseLinkages(m(), d());
+      worst = std::max(worst, crane_->PinMismatch(m(), d()));
+    }
   }
-  EXPECT_LT(worst, 3e-3);
+  EXPECT_LT(worst, 1e-5);
 }
 
 TEST_F(CraneModel, StaticDeflectionAtLabEndMatchesPaper) {
@@ -137,7 +139,7 @@ TEST(ModelLoading, NotACraneNamesTheMissingPart) {
     Crane c(m.get());
     FAIL();
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("'main_rocker'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'column'"), std::string::npos) << e.what();
   }
 }
 
