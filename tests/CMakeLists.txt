@@ -16,3 +16,12 @@ crane_test(plugin_test crane::sim crane::plugins crane::hydraulics)
 crane_test(cli_test crane::kinematics nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}")
 add_dependencies(cli_test crane)
+
+# The shared plugin library, loaded the way MuJoCo's tools load it.
+add_executable(plugin_library_test plugin_library_test.cc)
+target_link_libraries(plugin_library_test PRIVATE GTest::gtest_main mujoco::mujoco crane_warnings)
+target_compile_definitions(plugin_library_test PRIVATE CRANE_PLUGIN_LIBRARY="$<TARGET_FILE:crane_plugins>"
+                           CRANE_MJCF="${CRANE_MJCF_DIR}/crane.xml")
+set_target_properties(plugin_library_test PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+add_dependencies(plugin_library_test crane_plugins)
+gtest_discover_tests(plugin_library_test DISCOVERY_TIMEOUT 60)

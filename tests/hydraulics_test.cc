@@ -88,8 +88,8 @@ TEST(DirectionalValve, SpoolRespondsAsASecondOrderSystem) {
     peak = std::max(peak, x);
     if (t98 < 0 && x >= 0.98) t98 = i * dt;
   }
-  // zeta 0.8: overshoot exp(-pi z / sqrt(1 - z^2)) = 1.5%; settles in ~4 / (z w) = 0.1 s.
-  EXPECT_NEAR(peak - 1.0, 0.015, 0.005);
+  // zeta 0.8: overshoot exp(-pi z / sqrt(1 - z^2)) = 1.5%; 98% in ~0.07 s.
+  EXPECT_NEAR(peak - 1.0, 0.015, 0.003);
   EXPECT_GT(t98, 0.04);
   EXPECT_LT(t98, 0.1);
   EXPECT_NEAR(x, 1.0, 1e-6);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "controller/kinematics/kinematics.h"
 #include "controller/kinematics/paper_paths.h"
@@ -173,6 +174,36 @@ TEST_F(Hydraulic, CopyDataStepsIdenticallyAndResetRestores) {
   for (int i = 0; i < m()->nq; ++i) EXPECT_EQ(d()->qpos[i], copy->qpos[i]) << i;
   mj_resetData(m(), d());
   for (int i = 0; i < m()->na; ++i) EXPECT_EQ(d()->act[i], fresh->act[i]) << i;
+}
+
+// Keyframes carry the hydraulic state: act is part of a key.
+TEST_F(Hydraulic, KeyframeRestoresPressuresExactly) {
+  Rest(kLabStart);
+  for (int a : acts()) d()->ctrl[a] = 0.5;
+  Run(1.0);
+  // A model with one keyframe slot: the shipped one with an empty key added.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "keyframe";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path mjcf = std::filesystem::path(DefaultModelPath()).parent_path();
+  std::filesystem::copy_file(mjcf / "crane_structure.xml", dir / "crane_structure.xml",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ifstream in(DefaultModelPath());
+  std::stringstream xml;
+  xml << in.rdbuf();
+  std::string text = xml.str();
+  text.replace(text.rfind("</mujoco>"), 9, "<keyframe><key name='k'/></keyframe></mujoco>");
+  std::ofstream((dir / "crane.xml").string()) << text;
+  auto km = LoadModel((dir / "crane.xml").string());
+  auto kd = MakeData(km.get());
+  ASSERT_EQ(km->na, m()->na);
+  mj_copyData(kd.get(), km.get(), d());
+  mj_setKeyframe(km.get(), kd.get(), 0);
+  std::vector<mjtNum> act(kd->act, kd->act + km->na), qpos(kd->qpos, kd->qpos + km->nq);
+  for (int i = 0; i < 500; ++i) mj_step(km.get(), kd.get());
+  EXPECT_NE(kd->act[2], act[2]);
+  mj_resetDataKeyframe(km.get(), kd.get(), 0);
+  for (int i = 0; i < km->na; ++i) EXPECT_EQ(kd->act[i], act[i]) << i;
+  for (int i = 0; i < km->nq; ++i) EXPECT_EQ(kd->qpos[i], qpos[i]) << i;
 }
 
 // The plugin is the library: stepping hydraulics::StepCylinder by hand with
