@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -85,7 +86,30 @@ TEST(Cli, ModelCheckJsonIsComputedAndPasses) {
   }
   EXPECT_LT(j["fk_max_error_mm"].get<double>(), 0.1);
   EXPECT_LT(j["actuator_inverse_max_error_mm"].get<double>(), 2.0);
+  // The hydraulics' figures are there, per cylinder and direction.
+  for (const char* c : {"main", "knuckle", "telescope"})
+    for (const char* dir : {"out", "in"}) {
+      const auto& e = j["feedforward_velocity"][c][dir];
+      EXPECT_TRUE(e.contains("model_m_s") && e.contains("paper_m_s")) << c << " " << dir;
+    }
+  EXPECT_EQ(j["telescope_sequence"]["out"]["order"][0], 1);
+  EXPECT_EQ(j["telescope_sequence"]["out"]["order"].size(), 4u);
   EXPECT_TRUE(j["pass"].get<bool>());
+}
+
+TEST(Cli, BadPluginAttributeIsExitCode2NamingIt) {
+  // A copy of the shipped model with one attribute broken, beside the structure it includes.
+  const std::string dir = ::testing::TempDir() + "/cli_bad_attribute";
+  const std::string mjcf = std::string(CRANE_MJCF_DIR);
+  ASSERT_EQ(std::system(("mkdir -p " + dir + " && cp " + mjcf + "/crane_structure.xml " + dir + "/ && sed "
+                         "'s#<config key=\"rod\" value=\"0.100\"/>#<config key=\"rod\" value=\"1e-1x\"/>#' " +
+                         mjcf + "/crane.xml > " + dir + "/crane.xml")
+                            .c_str()),
+            0);
+  const auto r = RunCrane("model-check --model " + dir + "/crane.xml");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("attribute 'rod' = '1e-1x' is not a number"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(dir + "/crane.xml"), std::string::npos) << r.out;
 }
 
 }  // namespace
