@@ -23,9 +23,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
 
 # The shipped model, so that the CLI finds it from any working directory.
 set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")
+# The project's data: the campaign and the estimator weights trained from it.
+set(CRANE_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
 add_subdirectory(controller)
 add_subdirectory(hydraulics)

@@ -20,6 +20,9 @@ class UsageError : public std::runtime_error {
 using Action = std::function<int()>;
 Action AddKinematics(CLI::App& sub);
 Action AddModelCheck(CLI::App& sub);
+Action AddExperiment(CLI::App& sub);
+Action AddCalibrate(CLI::App& sub);
+Action AddTrain(CLI::App& sub);
 
 // Parses "a,b,c" into exactly n numbers; throws UsageError naming the option.
 std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n);

@@ -48,7 +48,11 @@ int main(int argc, char** argv) {
     actions[sub] = make(*sub);
   };
   add("kinematics", "Cylinder positions to joint angles and tip position, or --tip for the inverse", AddKinematics);
-  add("model-check", "Measure the MJCF crane against the paper: deflection, eigenfrequency, geometry", AddModelCheck);
+  add("model-check", "Measure the MJCF crane against the paper: deflection, eigenfrequency, geometry, hydraulics",
+      AddModelCheck);
+  add("experiment", "Run one of the paper's experiments with the compensator in lockstep", AddExperiment);
+  add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
+  add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -6,3 +6,18 @@ add_library(crane_kinematics STATIC
 add_library(crane::kinematics ALIAS crane_kinematics)
 target_include_directories(crane_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane_kinematics PUBLIC Eigen3::Eigen PRIVATE fmt::fmt crane_warnings)
+
+# crane::controller: the deflection compensator of Figure 3 (no MuJoCo, no
+# allocation in the cyclic step), its estimator and training.
+add_library(crane_controller STATIC
+  path/trajectory.cc
+  filter/bandpass.cc
+  estimator/estimator.cc
+  estimator/training.cc
+  estimator/campaign.cc
+  compensator/static_compensator.cc
+  deflection_controller.cc)
+add_library(crane::controller ALIAS crane_controller)
+target_include_directories(crane_controller PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(crane_controller PUBLIC crane::kinematics Eigen3::Eigen
+                      PRIVATE fmt::fmt nlohmann_json::nlohmann_json crane_warnings)

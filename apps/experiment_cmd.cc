@@ -1,0 +1,131 @@
+// crane experiment NAME: the paper's experiments on the simulated crane, the
+// controller in lockstep at 100 Hz; CSVs and a summary beside the paper's figures.
+#include <fmt/format.h>
+
+#include <filesystem>
+
+#include "apps/cli.h"
+#include "controller/estimator/estimator.h"
+#include "sim/paper_experiments.h"
+
+namespace crane::apps {
+
+namespace {
+struct Options {
+  std::string name, from, to, model, weights, out;
+  double payload = NAN, duration = NAN, transition = NAN;
+  int jobs = 0;
+  bool json = false;
+};
+
+kinematics::CylinderPositions Point(const std::string& option, const std::string& text) {
+  const auto v = ParseList(option, text, 3);
+  const kinematics::CylinderPositions x{v[0], v[1], v[2]};
+  const std::string bad = kinematics::CheckStroke(kinematics::DefaultGeometry(), x);
+  if (!bad.empty()) throw UsageError(fmt::format("{} {}: {}", option, text, bad));
+  return x;
+}
+
+std::string Mm(const nlohmann::ordered_json& v) {
+  return v.is_number() ? fmt::format("{:8.2f}", v.get<double>()) : std::string("       -");
+}
+
+void PrintTable(const nlohmann::ordered_json& s) {
+  fmt::print("experiment {}: {} -> {}, path {:.1f} s\n", s["experiment"].get<std::string>(), s["from"].dump(),
+             s["to"].dump(), s["path_duration_s"].get<double>());
+  for (const auto& r : s["runs"]) {
+    fmt::print("  run {:12} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  {}{}\n",
+               r["name"].get<std::string>(), r["payload_kg"].get<double>(), r["position_control"] ? "on" : "off",
+               r["static_compensation"] ? "on" : "off", r["dynamic_compensation"] ? "on" : "off",
+               r["ok"] ? "ok" : "FAILED: ", r.value("failure", ""));
+  }
+  if (s.contains("static_deflection_mm")) {
+    const auto& d = s["static_deflection_mm"];
+    const auto& p = s["paper"];
+    const bool paper = p.contains("static_deflection_mm");
+    fmt::print("\n  static deflection at the path's end   model [mm]   paper [mm]\n");
+    fmt::print("    uncompensated                       {}   {}\n", Mm(d["uncompensated"]),
+               paper ? Mm(p["static_deflection_mm"]["uncompensated"]) : Mm(nullptr));
+    fmt::print("    compensated                         {}   {}\n", Mm(d["compensated"]),
+               paper ? Mm(p["static_deflection_mm"]["compensated"]) : Mm(nullptr));
+    fmt::print("    reduction [%]                       {}   {}\n", Mm(s["reduction_pct"]),
+               paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
+  }
+  if (s.contains("damping_ratio")) {
+    fmt::print("\n  after the load impulse                 off        on\n");
+    auto z = [](const nlohmann::ordered_json& v) {
+      return v.is_number() ? fmt::format("{:8.3f}", v.get<double>()) : std::string("       -");
+    };
+    fmt::print("    damping ratio                     {}  {}\n", z(s["damping_ratio"]["off"]), z(s["damping_ratio"]["on"]));
+    fmt::print("    settling time to 2 mm [s]         {}  {}\n", Mm(s["settling_time_s"]["off"]),
+               Mm(s["settling_time_s"]["on"]));
+  }
+  fmt::print("\n  {:.0f} s simulated in {:.2f} s of wall time ({:.0f}x real time)\n", s["simulated_s"].get<double>(),
+             s["wall_s"].get<double>(), s["realtime_factor"].get<double>());
+  for (const auto& r : s["runs"])
+    if (r.contains("csv")) fmt::print("  wrote {}\n", r["csv"].get<std::string>());
+  if (s.contains("summary_file")) fmt::print("  wrote {}\n", s["summary_file"].get<std::string>());
+}
+}  // namespace
+
+Action AddExperiment(CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("name", o->name, "lab-path (section 7), sim-path (section 6), impulse (Figure 29)")
+      ->required()
+      ->check(CLI::IsMember(sim::ExperimentNames()));
+  sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
+  sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
+  sub.add_option("--payload", o->payload, "Payload [kg] (default 581)");
+  sub.add_option("--duration", o->duration, "Simulated time of each run [s]");
+  sub.add_option("--transition", o->transition, "Eq. 66's transition region (default 0.001; the paper's is 0.01)");
+  sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
+  sub.add_option("--weights", o->weights, "Estimator weights (default: " + sim::DefaultWeightsPath() + ")");
+  sub.add_option("--out", o->out, "Output folder for the CSVs and summary (default: out/NAME)");
+  sub.add_option("--jobs", o->jobs, "Runs in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
+  sub.add_flag("--json", o->json, "Print the summary as JSON");
+  return [o]() -> int {
+    sim::ExperimentOptions e;
+    e.name = o->name;
+    if (!o->from.empty()) e.from = Point("--from", o->from);
+    if (!o->to.empty()) e.to = Point("--to", o->to);
+    if (!std::isnan(o->payload)) {
+      if (!(o->payload >= 0.0) || !std::isfinite(o->payload)) {
+        throw UsageError(fmt::format("--payload {}: must be >= 0 kg", o->payload));
+      }
+      e.payload_kg = o->payload;
+    }
+    if (!std::isnan(o->duration)) {
+      if (!(o->duration > 0.0) || o->duration > 36000.0) {
+        throw UsageError(fmt::format("--duration {}: must be in (0, 36000] s", o->duration));
+      }
+      e.duration_s = o->duration;
+    }
+    if (!std::isnan(o->transition)) {
+      if (!(o->transition > 0.0 && o->transition <= 0.1)) {
+        throw UsageError(fmt::format("--transition {}: must be in (0, 0.1]", o->transition));
+      }
+      e.transition = o->transition;
+    }
+    e.model_path = o->model;
+    e.weights_path = o->weights;
+    e.out_dir = o->out.empty() ? "out/" + o->name : o->out;
+    e.jobs = o->jobs;
+    std::error_code ec;
+    std::filesystem::create_directories(e.out_dir, ec);
+    if (ec) throw UsageError(fmt::format("--out {}: cannot create the folder: {}", e.out_dir, ec.message()));
+    sim::ExperimentReport r;
+    try {
+      r = sim::RunExperiment(e);
+    } catch (const controller::EstimatorFileError& err) {
+      throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
+    }
+    if (o->json) {
+      fmt::print("{}\n", r.summary.dump(2));
+    } else {
+      PrintTable(r.summary);
+    }
+    return r.ok ? 0 : 1;
+  };
+}
+
+}  // namespace crane::apps

@@ -1,0 +1,69 @@
+// crane train: fits the deflection estimator (section 3.6) to a campaign.
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "apps/cli.h"
+#include "controller/estimator/campaign.h"
+#include "controller/estimator/training.h"
+
+namespace crane::apps {
+
+namespace {
+struct Options {
+  std::string campaign, out = "estimator.json", method = "lm";
+  double payload = 581.0, lambda = 1e-4, eta = 1.0;
+  int held_out_every = 7, iterations = 0, restarts = 4;
+  unsigned seed = 1;
+};
+}  // namespace
+
+Action AddTrain(CLI::App& sub) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("campaign", o->campaign, "Campaign CSV (crane calibrate, or a real laser-tracker campaign)")->required();
+  sub.add_option("--out", o->out, "Weights JSON to write")->capture_default_str();
+  sub.add_option("--method", o->method, "lm (Levenberg-Marquardt) or backprop (the paper's, eq. 44-51)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"lm", "backprop"}));
+  sub.add_option("--payload", o->payload, "Payload of the loaded measurements [kg]")->capture_default_str();
+  sub.add_option("--held-out-every", o->held_out_every, "Hold out every k-th pose for the fit error (7: coprime with the campaign's Halton bases 2, 3, 5, so the held-out poses spread over the box)")
+      ->capture_default_str()
+      ->check(CLI::Range(2, 1000));
+  sub.add_option("--lambda", o->lambda, "L2 regularization (eq. 50)")->capture_default_str()->check(CLI::Range(0.0, 1e3));
+  sub.add_option("--eta", o->eta, "Learning rate (backprop)")->capture_default_str()->check(CLI::Range(1e-9, 1e3));
+  sub.add_option("--iterations", o->iterations, "0: 400 (lm) or 300000 (backprop)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--restarts", o->restarts, "Initial weights tried (lm)")->capture_default_str()->check(CLI::Range(1, 100));
+  sub.add_option("--seed", o->seed, "Seed of the initial weights")->capture_default_str();
+  return [o]() -> int {
+    std::vector<controller::Sample> all, train, held_out;
+    try {
+      all = controller::DeflectionSamples(controller::ReadCampaign(o->campaign), o->payload, o->campaign);
+    } catch (const controller::CampaignError& e) {
+      throw UsageError(e.what());
+    }
+    controller::SplitHeldOut(all, o->held_out_every, train, held_out);
+    if (train.size() < 10) throw UsageError(fmt::format("{}: {} training poses are too few", o->campaign, train.size()));
+    controller::TrainingOptions t;
+    t.method = o->method == "lm" ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
+    t.lambda = o->lambda;
+    t.eta = o->eta;
+    t.iterations = o->iterations;
+    t.restarts = o->restarts;
+    t.seed = o->seed;
+    const auto start = std::chrono::steady_clock::now();
+    auto e = controller::Train(train, held_out, t);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    auto info = e.info();
+    info.data = o->campaign;
+    info.payload_kg = o->payload;
+    e = controller::DeflectionEstimator(e.network(), info);
+    e.Save(o->out);
+    fmt::print("trained {} on {} poses ({} iterations, {:.2f} s): training RMS {:.3f} mm; held out ({} poses) RMS "
+               "{:.3f} mm, max {:.3f} mm\nwrote {}\n",
+               info.method, info.training_points, info.iterations, s, info.training_rms_mm, info.held_out_points,
+               info.held_out_rms_mm, info.held_out_max_mm, o->out);
+    return 0;
+  };
+}
+
+}  // namespace crane::apps

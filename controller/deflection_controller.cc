@@ -1,0 +1,81 @@
+#include "controller/deflection_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "controller/filter/tip_frequency.h"
+
+namespace crane::controller {
+
+DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
+                                           const DeflectionEstimator* estimator)
+    : config_(config), geometry_(geometry), bandpass_(config.sample_time) {
+  if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
+  if (config_.static_compensation && !compensator_) {
+    throw std::invalid_argument("static compensation needs a deflection estimator");
+  }
+}
+
+void DeflectionController::Reset() {
+  bandpass_.Reset();
+  has_previous_ = false;
+  out_ = ControllerOutput{};
+}
+
+const ControllerOutput& DeflectionController::Step(const CraneState& s) {
+  const auto& c = config_;
+  out_.time = s.time;
+  const PathSample ref = path_.Sample(s.time);
+  out_.reference = ref.position;
+  out_.reference_velocity = ref.velocity;
+  out_.modified_reference = ref.position;
+  std::array<double, 3> velocity = ref.velocity;
+
+  // Static compensator: modified main and knuckle references.
+  out_.delta.setZero();
+  if (c.static_compensation && compensator_) {
+    const auto r = compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]});
+    out_.delta = r.delta;
+    if (r.ok) {
+      const double lim = c.reference_change_limit;
+      out_.modified_reference[0] = ref.position[0] + std::clamp(r.modified.x_m - ref.position[0], -lim, lim);
+      out_.modified_reference[1] = ref.position[1] + std::clamp(r.modified.x_k - ref.position[1], -lim, lim);
+    }
+    // Feedforward of the modified reference's own rate.
+    if (has_previous_) {
+      for (int i = 0; i < 2; ++i) velocity[i] = (out_.modified_reference[i] - previous_modified_[i]) / c.sample_time;
+    }
+  }
+  previous_modified_ = out_.modified_reference;
+  has_previous_ = true;
+
+  // Path control: feedback plus direction-dependent feedforward.
+  std::array<double, 3> u{};
+  for (int i = 0; i < 3; ++i) {
+    if (c.position_control) {
+      out_.u_fb[i] = c.kp[i] * (out_.modified_reference[i] - s.position[i]);
+      out_.u_ff[i] = (velocity[i] >= 0.0 ? c.kff_out[i] : c.kff_in[i]) * velocity[i];
+    } else {
+      out_.u_fb[i] = out_.u_ff[i] = 0.0;
+    }
+    u[i] = out_.u_ff[i] + out_.u_fb[i];
+  }
+
+  // Dynamic compensator on the main valve.
+  out_.p_load_bar = (s.p_a[kMain] - c.main_area_ratio * s.p_b[kMain]) * 1e-5;  // eq. 52
+  out_.omega_f = EstimatedTipFrequency(s.position[kTelescope]);                 // eq. 54, 58
+  const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
+  // Eq. 57 with the sign that damps: a rising load pressure (the load pulling
+  // harder) lowers the boom (docs/model.md, "Dynamic compensator").
+  out_.u_comp = c.dynamic_compensation ? std::clamp(-c.k_pl * band, -c.u_comp_limit, c.u_comp_limit) : 0.0;
+  u[kMain] += out_.u_comp;
+
+  for (int i = 0; i < 3; ++i) {
+    const double v = std::clamp(u[i], -1.0, 1.0);
+    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(c.deadband[i], v) : v, -1.0, 1.0);
+  }
+  return out_;
+}
+
+}  // namespace crane::controller

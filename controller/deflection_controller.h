@@ -1,0 +1,98 @@
+// The control system of Figure 3 at 100 Hz: path control in actuator space
+// (trajectory, position feedback, direction-dependent velocity feedforward,
+// deadband compensation eq. 66), the static deflection compensator
+// (Figure 14) on the main and knuckle references, and the dynamic
+// compensator (section 4: load pressure eq. 52 through the adaptive bandpass
+// eq. 55-62 at eq. 54's frequency) on the main valve. Each block switches on
+// and off on its own; the code path is the same. Setup allocates, Step does
+// not. Units: m, s, Pa inside; k_pL per bar as in Table 7.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "controller/compensator/static_compensator.h"
+#include "controller/estimator/estimator.h"
+#include "controller/filter/bandpass.h"
+#include "controller/io/crane_io.h"
+#include "controller/kinematics/kinematics.h"
+#include "controller/path/deadband.h"
+#include "controller/path/trajectory.h"
+
+namespace crane::controller {
+
+struct ControllerConfig {
+  double sample_time = 0.01;                      // [s]
+  // Table 7.
+  std::array<double, 3> kp{15.0, 20.0, 2.0};      // position feedback [1/m]
+  std::array<double, 3> kff_out{30.16, 26.51, 3.33};  // velocity feedforward, extending [s/m]
+  std::array<double, 3> kff_in{18.37, 14.72, 3.7};    // retracting [s/m]
+  double k_pl = 0.02;                             // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
+  // Table 6 and eq. 66's transition region u~. The paper's u~ = 0.01 leaves
+  // the position loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm
+  // knuckle): the valve stays shut below it, and at this crane's levers
+  // (15-18 mm of tip per mm of cylinder) the tip ends up to ~20 mm off
+  // depending on the direction it came from. 0.001 (0.07 / 0.05 mm) is the
+  // default; SetTransition(0.01) restores the paper's (docs/model.md).
+  std::array<Deadband, 3> deadband{Deadband{0.24, -0.22, 0.001}, Deadband{0.20, -0.31, 0.001},
+                                   Deadband{0.33, -0.33, 0.001}};
+  void SetTransition(double u) {
+    for (auto& d : deadband) d.transition = u;
+  }
+  // Main cylinder's area ratio A_b / A_a for eq. 52 (160/100 mm, docs/model.md).
+  double main_area_ratio = 0.609375;
+  // Blocks.
+  bool position_control = true;       // trajectory, feedback, feedforward
+  bool static_compensation = false;   // Figure 14 (needs an estimator)
+  bool dynamic_compensation = false;  // section 4
+  bool deadband_compensation = true;  // eq. 66 on every valve command
+  // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
+  // on what the compensators may add).
+  double u_comp_limit = 0.5;                 // [-]
+  double reference_change_limit = 0.05;      // [m]
+  InverseActuator inverse = InverseActuator::kTable;
+};
+
+// Everything one step computed, for logging.
+struct ControllerOutput {
+  double time = 0.0;
+  std::array<double, 3> reference{};           // x_ref [m]
+  std::array<double, 3> modified_reference{};  // x-hat_ref [m]
+  std::array<double, 3> reference_velocity{};  // [m/s]
+  std::array<double, 3> u_ff{}, u_fb{};        // [-]
+  double u_comp = 0.0;                         // [-], main valve
+  double p_load_bar = 0.0;                     // eq. 52 [bar]
+  double omega_f = 0.0;                        // bandpass centre [rad/s]
+  Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // estimated deflection [m]
+  ValveCommand command;                        // after deadband compensation, in [-1, 1]
+};
+
+class DeflectionController {
+ public:
+  // `estimator` must outlive the controller; required if static compensation is on.
+  DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
+                       const DeflectionEstimator* estimator);
+
+  // The path to follow (position control); before its start it holds its start.
+  void SetPath(const Trajectory& path) { path_ = path; }
+  void Reset();
+
+  // One 10 ms step from the sensors; the command is in the result.
+  const ControllerOutput& Step(const CraneState& state);
+
+  const ControllerConfig& config() const { return config_; }
+  ControllerConfig& config() { return config_; }
+
+ private:
+  ControllerConfig config_;
+  kinematics::CraneGeometry geometry_;
+  std::optional<StaticCompensator> compensator_;
+  Trajectory path_;
+  AdaptiveBandpass bandpass_;
+  ControllerOutput out_;
+  std::array<double, 3> previous_modified_{};
+  bool has_previous_ = false;
+};
+
+}  // namespace crane::controller

@@ -1,0 +1,101 @@
+#include "controller/estimator/campaign.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace crane::controller {
+
+const char* const kCampaignHeader = "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m";
+
+std::vector<Measurement> ReadCampaign(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw CampaignError(fmt::format("{}: cannot open the campaign file", path));
+  std::string line;
+  if (!std::getline(f, line) || line != kCampaignHeader) {
+    throw CampaignError(fmt::format("{}:1: expected the header '{}'", path, kCampaignHeader));
+  }
+  static const char* names[] = {"point", "payload_kg", "x_m_m", "x_k_m", "x_t_m", "tip_x_m", "tip_z_m"};
+  std::vector<Measurement> rows;
+  int n = 1;
+  while (std::getline(f, line)) {
+    ++n;
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::stringstream s(line);
+    std::string item;
+    int col = 0;
+    while (std::getline(s, item, ',')) {
+      if (col >= 7) throw CampaignError(fmt::format("{}:{}: more than 7 columns", path, n));
+      char* end = nullptr;
+      const double d = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !std::isfinite(d)) {
+        throw CampaignError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item));
+      }
+      v.push_back(d);
+      ++col;
+    }
+    if (v.size() != 7) throw CampaignError(fmt::format("{}:{}: expected 7 columns, found {}", path, n, v.size()));
+    if (v[0] != std::floor(v[0]) || v[0] < 0) {
+      throw CampaignError(fmt::format("{}:{}: column 'point': '{}' is not a pose number", path, n, v[0]));
+    }
+    if (v[1] < 0) throw CampaignError(fmt::format("{}:{}: column 'payload_kg': {} is negative", path, n, v[1]));
+    rows.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6]});
+  }
+  if (rows.empty()) throw CampaignError(fmt::format("{}: no measurements", path));
+  return rows;
+}
+
+void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw CampaignError(fmt::format("{}: cannot write", tmp));
+  fmt::print(f, "{}\n", kCampaignHeader);
+  for (const auto& r : rows) {
+    fmt::print(f, "{},{:g},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f}\n", r.point, r.payload_kg, r.x_m, r.x_k, r.x_t, r.tip_x,
+               r.tip_z);
+  }
+  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw CampaignError(fmt::format("{}: cannot write", path));
+  }
+}
+
+std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, double payload_kg,
+                                      const std::string& where) {
+  std::map<int, std::pair<const Measurement*, const Measurement*>> poses;
+  for (const auto& r : rows) {
+    auto& p = poses[r.point];
+    if (r.payload_kg == 0.0) {
+      if (p.first) throw CampaignError(fmt::format("{}: pose {} is measured twice without payload", where, r.point));
+      p.first = &r;
+    } else if (r.payload_kg == payload_kg) {
+      if (p.second) throw CampaignError(fmt::format("{}: pose {} is measured twice with {} kg", where, r.point, payload_kg));
+      p.second = &r;
+    }
+  }
+  std::vector<Sample> out;
+  for (const auto& [point, p] : poses) {
+    if (!p.first || !p.second) {
+      throw CampaignError(fmt::format("{}: pose {} lacks its measurement {}", where, point,
+                                      p.first ? fmt::format("with {} kg", payload_kg) : "without payload"));
+    }
+    Sample s;
+    s.x = 0.5 * Eigen::Vector3d(p.first->x_m + p.second->x_m, p.first->x_k + p.second->x_k, p.first->x_t + p.second->x_t);
+    s.delta = Eigen::Vector2d(p.second->tip_x - p.first->tip_x, p.second->tip_z - p.first->tip_z);
+    out.push_back(s);
+  }
+  return out;
+}
+
+void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train, std::vector<Sample>& held_out) {
+  train.clear();
+  held_out.clear();
+  for (size_t i = 0; i < all.size(); ++i) (every >= 2 && i % every == every - 1 ? held_out : train).push_back(all[i]);
+}
+
+}  // namespace crane::controller

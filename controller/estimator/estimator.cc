@@ -1,0 +1,181 @@
+#include "controller/estimator/estimator.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace crane::controller {
+
+Forward Propagate(const Network& n, const Eigen::Vector3d& x) {
+  Forward f;
+  f.s_x = ((x - n.x_min).array() * 2.0 / (n.x_max - n.x_min).array() - 1.0).matrix();  // eq. 30, [-1, 1]
+  f.h = (n.w_h * f.s_x + n.b_h).array().tanh().matrix();                                 // eq. 35-36
+  f.y = (n.w_y * f.h + n.b_y).array().tanh().matrix();                                   // eq. 37-38
+  f.s_y = ((f.y.array() + 1.0) * 0.5 * (n.y_max - n.y_min).array() + n.y_min.array()).matrix();  // eq. 39
+  return f;
+}
+
+namespace {
+
+using nlohmann::json;
+
+template <class M>
+json MatrixJson(const M& m) {
+  json rows = json::array();
+  for (int r = 0; r < m.rows(); ++r) {
+    json row = json::array();
+    for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+template <class V>
+json VectorJson(const V& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
+}
+
+// Reads a key of the expected shape, or throws naming it.
+class Reader {
+ public:
+  Reader(const json& j, const std::string& where) : j_(j), where_(where) {}
+  [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
+    throw EstimatorFileError(fmt::format("{}: key '{}': {}", where_, key, what));
+  }
+  const json& At(const std::string& key) const {
+    if (!j_.is_object() || !j_.contains(key)) Fail(key, "missing");
+    return j_.at(key);
+  }
+  double Number(const json& v, const std::string& key) const {
+    if (!v.is_number()) Fail(key, fmt::format("expected a number, found {}", v.dump()));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) Fail(key, "not finite");
+    return d;
+  }
+  template <int R, int C>
+  Eigen::Matrix<double, R, C> Matrix(const std::string& key) const {
+    const json& v = At(key);
+    Eigen::Matrix<double, R, C> m;
+    if (C == 1) {
+      if (!v.is_array() || v.size() != R) Fail(key, fmt::format("expected {} numbers", R));
+      for (int r = 0; r < R; ++r) m(r, 0) = Number(v[r], fmt::format("{}[{}]", key, r));
+      return m;
+    }
+    if (!v.is_array() || v.size() != R) Fail(key, fmt::format("expected {} rows of {} numbers", R, C));
+    for (int r = 0; r < R; ++r) {
+      if (!v[r].is_array() || v[r].size() != C) Fail(fmt::format("{}[{}]", key, r), fmt::format("expected {} numbers", C));
+      for (int c = 0; c < C; ++c) m(r, c) = Number(v[r][c], fmt::format("{}[{}][{}]", key, r, c));
+    }
+    return m;
+  }
+
+ private:
+  const json& j_;
+  std::string where_;
+};
+
+}  // namespace
+
+std::string DeflectionEstimator::ToJson() const {
+  json j;
+  j["format"] = "crane-deflection-estimator";
+  j["version"] = kFormatVersion;
+  j["inputs"] = {"x_m", "x_k", "x_t"};
+  j["outputs"] = {"delta_x", "delta_z"};
+  j["units"] = "m";
+  j["deflection"] = "tip with payload minus tip without, same cylinder positions";
+  j["hidden"] = kHidden;
+  j["x_min"] = VectorJson(net_.x_min);
+  j["x_max"] = VectorJson(net_.x_max);
+  j["y_min"] = VectorJson(net_.y_min);
+  j["y_max"] = VectorJson(net_.y_max);
+  j["W_h"] = MatrixJson(net_.w_h);
+  j["b_h"] = VectorJson(net_.b_h);
+  j["W_y"] = MatrixJson(net_.w_y);
+  j["b_y"] = VectorJson(net_.b_y);
+  j["training"] = {{"method", info_.method},
+                   {"data", info_.data},
+                   {"payload_kg", info_.payload_kg},
+                   {"training_points", info_.training_points},
+                   {"held_out_points", info_.held_out_points},
+                   {"training_rms_mm", info_.training_rms_mm},
+                   {"held_out_rms_mm", info_.held_out_rms_mm},
+                   {"held_out_max_mm", info_.held_out_max_mm},
+                   {"iterations", info_.iterations}};
+  return j.dump(2) + "\n";
+}
+
+DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const std::string& where) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw EstimatorFileError(fmt::format("{}: not valid JSON: {}", where, e.what()));
+  }
+  const Reader r(j, where);
+  if (r.At("format") != "crane-deflection-estimator") r.Fail("format", "expected \"crane-deflection-estimator\"");
+  const json& version = r.At("version");
+  if (!version.is_number_integer() || version.get<int>() != kFormatVersion) {
+    r.Fail("version", fmt::format("this build reads version {}, the file has {}", kFormatVersion, version.dump()));
+  }
+  const json& hidden = r.At("hidden");
+  if (!hidden.is_number_integer() || hidden.get<int>() != kHidden) {
+    r.Fail("hidden", fmt::format("expected {} hidden units, the file has {}", kHidden, hidden.dump()));
+  }
+  Network n;
+  n.x_min = r.Matrix<3, 1>("x_min");
+  n.x_max = r.Matrix<3, 1>("x_max");
+  n.y_min = r.Matrix<2, 1>("y_min");
+  n.y_max = r.Matrix<2, 1>("y_max");
+  for (int i = 0; i < 3; ++i)
+    if (!(n.x_max(i) > n.x_min(i))) r.Fail("x_max", fmt::format("x_max[{}] must exceed x_min[{}]", i, i));
+  for (int i = 0; i < 2; ++i)
+    if (!(n.y_max(i) > n.y_min(i))) r.Fail("y_max", fmt::format("y_max[{}] must exceed y_min[{}]", i, i));
+  n.w_h = r.Matrix<kHidden, kInputs>("W_h");
+  n.b_h = r.Matrix<kHidden, 1>("b_h");
+  n.w_y = r.Matrix<kOutputs, kHidden>("W_y");
+  n.b_y = r.Matrix<kOutputs, 1>("b_y");
+  TrainingInfo info;
+  if (j.contains("training") && j["training"].is_object()) {
+    const json& t = j["training"];
+    info.method = t.value("method", "");
+    info.data = t.value("data", "");
+    info.payload_kg = t.value("payload_kg", 0.0);
+    info.training_points = t.value("training_points", 0);
+    info.held_out_points = t.value("held_out_points", 0);
+    info.training_rms_mm = t.value("training_rms_mm", 0.0);
+    info.held_out_rms_mm = t.value("held_out_rms_mm", 0.0);
+    info.held_out_max_mm = t.value("held_out_max_mm", 0.0);
+    info.iterations = t.value("iterations", 0);
+  }
+  return DeflectionEstimator(n, info);
+}
+
+void DeflectionEstimator::Save(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << ToJson();
+    f.flush();
+    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", tmp));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(fmt::format("{}: cannot write", path));
+  }
+}
+
+DeflectionEstimator DeflectionEstimator::Load(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw EstimatorFileError(fmt::format("{}: cannot open the estimator's weights", path));
+  std::stringstream s;
+  s << f.rdbuf();
+  return FromJson(s.str(), path);
+}
+
+}  // namespace crane::controller

@@ -1,0 +1,55 @@
+// Training the deflection estimator (section 3.6.2) from measured points:
+// the paper's backpropagation with L2 regularization (eq. 44-51) and a
+// Levenberg-Marquardt fit of the same regularized cost (the default: the
+// same or lower error in a fraction of the time).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "controller/estimator/estimator.h"
+
+namespace crane::controller {
+
+struct Sample {
+  Eigen::Vector3d x;      // cylinder positions [m]
+  Eigen::Vector2d delta;  // measured deflection (x, z) [m]
+};
+
+enum class TrainingMethod { kLevenbergMarquardt, kBackprop };
+
+struct TrainingOptions {
+  TrainingMethod method = TrainingMethod::kLevenbergMarquardt;
+  int iterations = 0;       // 0: 400 (Levenberg-Marquardt) or 300000 (backprop, the paper's)
+  double eta = 1.0;         // learning rate (backprop), section 3.6.3
+  double lambda = 1e-4;     // L2 regularization of W_h, eq. 50-51
+  unsigned seed = 1;        // initial weights (deterministic)
+  int restarts = 4;         // Levenberg-Marquardt: best of this many initial weights
+};
+
+struct FitError {
+  double rms_mm = 0.0;  // root mean square of |estimate - measured| over the points [mm]
+  double max_mm = 0.0;
+};
+FitError Evaluate(const DeflectionEstimator& e, const std::vector<Sample>& points);
+
+// Fits the network to `train` (scaling ranges from it, eq. 31-32, 42-43);
+// the returned estimator's info has the errors on `held_out`.
+DeflectionEstimator Train(const std::vector<Sample>& train, const std::vector<Sample>& held_out,
+                          const TrainingOptions& options);
+
+// The network's weights as one vector (W_h row by row, b_h, W_y row by row, b_y).
+inline constexpr int kParameters = kHidden * kInputs + kHidden + kOutputs * kHidden + kOutputs;
+Eigen::VectorXd Pack(const Network& n);
+void Unpack(const Eigen::VectorXd& p, Network& n);  // keeps n's scaling
+
+// The regularized cost C* of eq. 50 over the points, and its exact gradient.
+double Cost(const Network& n, const std::vector<Sample>& points, double lambda);
+Eigen::VectorXd CostGradient(const Network& n, const std::vector<Sample>& points, double lambda);
+
+// One update of the paper's backpropagation, eq. 45-51 as written (eq. 45
+// takes dC/dy = s_y - y_training, without the output scaling; eq. 51
+// regularizes W_h with lambda W_h).
+void BackpropStep(Network& n, const std::vector<Sample>& points, double eta, double lambda);
+
+}  // namespace crane::controller

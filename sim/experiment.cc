@@ -1,0 +1,172 @@
+#include "sim/experiment.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+
+#include "sim/analysis.h"
+#include "sim/sim_crane.h"
+
+namespace crane::sim {
+
+double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
+                    double fraction) {
+  const controller::ControllerConfig c;
+  controller::Vec3 v_max{};
+  const controller::Vec3 a{from.x_m, from.x_k, from.x_t}, b{to.x_m, to.x_k, to.x_t};
+  for (int i = 0; i < 3; ++i) v_max[i] = 1.0 / (b[i] >= a[i] ? c.kff_out[i] : c.kff_in[i]);
+  return controller::Trajectory::Duration(a, b, v_max, fraction);
+}
+
+namespace {
+
+// The CSV's columns, one row per controller step. Units in the names.
+constexpr const char* kHeader =
+    "time_s,ref_main_m,ref_knuckle_m,ref_telescope_m,modref_main_m,modref_knuckle_m,modref_telescope_m,"
+    "x_main_m,x_knuckle_m,x_telescope_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa,p_a_knuckle_pa,p_b_knuckle_pa,"
+    "p_a_telescope_pa,p_b_telescope_pa,u_ff_main,u_ff_knuckle,u_ff_telescope,u_fb_main,u_fb_knuckle,"
+    "u_fb_telescope,u_comp,u_main,u_knuckle,u_telescope\n";
+
+// Writes to path.tmp and renames on Close, so a failed run leaves no CSV.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path) : path_(std::move(path)) {
+    if (path_.empty()) return;
+    f_ = std::fopen((path_ + ".tmp").c_str(), "w");
+    if (!f_) throw ModelError(fmt::format("{}: cannot write", path_ + ".tmp"));
+  }
+  ~AtomicFile() {
+    if (f_) {
+      std::fclose(f_);
+      std::remove((path_ + ".tmp").c_str());
+    }
+  }
+  std::FILE* get() { return f_; }
+  void Close() {
+    if (!f_) return;
+    const bool ok = std::fflush(f_) == 0 && std::fclose(f_) == 0;
+    f_ = nullptr;
+    if (!ok || std::rename((path_ + ".tmp").c_str(), path_.c_str()) != 0) {
+      std::remove((path_ + ".tmp").c_str());
+      throw ModelError(fmt::format("{}: cannot write", path_));
+    }
+  }
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+};
+
+}  // namespace
+
+RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
+                      const controller::DeflectionEstimator* estimator, const std::string& csv_path) {
+  auto model = LoadModel(model_path);
+  auto data = MakeData(model.get());
+  mjModel* m = model.get();
+  mjData* d = data.get();
+  const Crane crane(m);
+  crane.SetPayload(m, d, spec.payload_kg);
+  SolveStatic(m, d, crane, spec.from);
+  HoldWithActuators(m, d, crane);
+  d->time = 0.0;
+
+  controller::DeflectionController ctrl(spec.controller, crane.geometry(), estimator);
+  const double duration = spec.path_duration > 0 ? spec.path_duration : PathDuration(spec.from, spec.to);
+  ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t},
+                                      {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
+  SimulatedCrane io(m, d, crane);
+  if (spec.impulse) io.SetLoadImpulse(spec.impulse->time, spec.impulse->time + spec.impulse->duration, spec.impulse->force);
+
+  RunResult r;
+  r.name = spec.name;
+  r.csv = csv_path;
+  AtomicFile csv(csv_path);
+  if (csv.get()) std::fputs(kHeader, csv.get());
+  const double ts = spec.controller.sample_time;
+  const long ticks = std::lround(spec.duration / ts);
+  controller::CraneState state;
+  for (long k = 0; k <= ticks; ++k) {
+    const double t = k * ts;  // exact 100 Hz grid of simulated time
+    if (io.Read(t, ts, state) != controller::IoStatus::kOk) {
+      r.ok = false;
+      r.failure = io.fault();
+      break;
+    }
+    const auto& o = ctrl.Step(state);
+    if (io.Write(t, ts, o.command) != controller::IoStatus::kOk) {
+      r.ok = false;
+      r.failure = io.fault();
+      break;
+    }
+    const auto tip = io.TrackerTip();
+    r.time.push_back(t);
+    r.tip_x.push_back(tip.x);
+    r.tip_z.push_back(tip.z);
+    r.u_comp.push_back(o.u_comp);
+    if (csv.get()) {
+      fmt::print(csv.get(), "{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+                 "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+                 "{:.9g},{:.9g},{:.9g}\n",
+                 t, o.reference[0], o.reference[1], o.reference[2], o.modified_reference[0], o.modified_reference[1],
+                 o.modified_reference[2], state.position[0], state.position[1], state.position[2], tip.x, tip.z,
+                 state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1], state.p_a[2], state.p_b[2], o.u_ff[0],
+                 o.u_ff[1], o.u_ff[2], o.u_fb[0], o.u_fb[1], o.u_fb[2], o.u_comp, o.command.u[0], o.command.u[1],
+                 o.command.u[2]);
+    }
+  }
+  r.simulated_s = d->time;
+  if (r.ok) csv.Close();  // a failed run leaves no CSV
+  return r;
+}
+
+double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window) {
+  if (t.empty()) return NAN;
+  const double from = t.back() - window;
+  double sum = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= from - 1e-9) sum += z[i], ++n;
+  return sum / n;
+}
+
+DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
+                  double band, double floor) {
+  DecayFit f;
+  // The decaying extrema after `from`, up to the first that is smaller than
+  // `floor` (what follows is the residue the valves' deadband leaves, not
+  // the decay of the mode).
+  std::vector<double> te, ae;
+  for (size_t i = 1; i + 1 < t.size(); ++i) {
+    if (t[i] < from) continue;
+    const double a = z[i - 1] - z_final, b = z[i] - z_final, c = z[i + 1] - z_final;
+    const bool extremum = (b > a && b >= c) || (b < a && b <= c);
+    if (!extremum) continue;
+    if (std::abs(b) < floor) break;
+    te.push_back(t[i]);
+    ae.push_back(std::log(std::abs(b)));
+  }
+  f.extrema = static_cast<int>(te.size());
+  if (te.size() >= 2) {
+    // ln|A| = a - sigma t, least squares; half a period between extrema.
+    Eigen::MatrixXd A(te.size(), 2);
+    Eigen::VectorXd y(te.size());
+    for (size_t i = 0; i < te.size(); ++i) A(i, 0) = 1.0, A(i, 1) = te[i], y(i) = ae[i];
+    const Eigen::Vector2d p = A.colPivHouseholderQr().solve(y);
+    const double sigma = -p(1);
+    f.omega_d = M_PI * (te.size() - 1) / (te.back() - te.front());
+    f.damping_ratio = sigma / std::sqrt(sigma * sigma + f.omega_d * f.omega_d);
+  } else {
+    f.damping_ratio = NAN;  // fewer than two extrema above the floor: not an oscillation
+  }
+  double last_out = from;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= from && std::abs(z[i] - z_final) > band) last_out = t[i];
+  f.settling_time_s = last_out - from;
+  return f;
+}
+
+}  // namespace crane::sim

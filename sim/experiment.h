@@ -1,0 +1,70 @@
+// The paper's experiments on the simulated crane, run with the controller in
+// lockstep (controller at exactly 100 Hz of simulated time, physics at the
+// model's step): one run is a path (or a rest) with a payload, a set of
+// compensator blocks and an optional load impulse; its time series goes to a
+// CSV written atomically.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/deflection_controller.h"
+#include "controller/estimator/estimator.h"
+
+namespace crane::sim {
+
+struct Impulse {
+  double time = 20.0;      // start [s]
+  double duration = 0.1;   // [s]
+  double force = 4000.0;   // upward on the payload [N]: 400 N s
+};
+
+struct RunSpec {
+  std::string name;
+  double payload_kg = 581.0;
+  controller::ControllerConfig controller;
+  kinematics::CylinderPositions from{}, to{};
+  double path_start = 1.0;       // [s]
+  double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
+  double duration = 30.0;        // simulated [s]
+  std::optional<Impulse> impulse;
+};
+
+// Shortest path duration [s] with every cylinder's peak velocity within
+// `fraction` of its full-command velocity (1/k_ff of Table 7).
+double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
+                    double fraction = 0.7);
+
+struct RunResult {
+  std::string name;
+  std::string csv;                    // path written
+  std::vector<double> time, tip_x, tip_z;  // 100 Hz [s, m]
+  std::vector<double> u_comp;
+  double simulated_s = 0.0;
+  bool ok = true;
+  std::string failure;                // why not ok (divergence, fault)
+};
+
+// Runs one spec on its own copy of the model at `model_path`, writing the
+// CSV to `csv_path` ("" to skip). Throws ModelError for a bad model.
+RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
+                      const controller::DeflectionEstimator* estimator, const std::string& csv_path);
+
+// Mean of z over the last `window` [s] of a run [m].
+double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window);
+
+struct DecayFit {
+  double damping_ratio = 0.0;   // from the decay of the extrema of z - z_final
+  double omega_d = 0.0;         // damped frequency [rad/s]
+  double settling_time_s = 0.0; // from `from` until |z - z_final| stays within `band`
+  int extrema = 0;              // how many extrema the fit used
+};
+// The oscillation of z after time `from` [s]: its successive extrema, until
+// the first smaller than `floor` [m], are fitted with ln|A| = a - sigma t
+// (least squares); zeta = sigma / sqrt(sigma^2 + omega_d^2), omega_d from
+// the extrema's spacing; NaN with fewer than two extrema.
+DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
+                  double band = 2e-3, double floor = 1e-3);
+
+}  // namespace crane::sim

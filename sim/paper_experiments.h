@@ -1,0 +1,43 @@
+// The paper's experiments (sections 6 and 7, Figure 29) as named, runnable
+// units: `lab-path`, `sim-path`, `impulse`, with overrides, their runs in
+// parallel, CSVs and a summary beside the paper's figures.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/experiment.h"
+
+namespace crane::sim {
+
+// data/estimator_581kg.json in the source tree.
+std::string DefaultWeightsPath();
+
+struct ExperimentOptions {
+  std::string name;  // lab-path | sim-path | impulse
+  std::optional<kinematics::CylinderPositions> from, to;
+  std::optional<double> payload_kg, duration_s;
+  std::optional<double> transition;  // eq. 66's u~ (default ControllerConfig's)
+  std::string model_path;    // "" : the shipped crane
+  std::string weights_path;  // "" : DefaultWeightsPath()
+  std::string out_dir;       // "" : no files
+  int jobs = 0;              // runs in parallel; 0: one per core
+};
+
+const std::vector<std::string>& ExperimentNames();
+
+// The runs an experiment consists of (with the options applied).
+std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o);
+
+struct ExperimentReport {
+  nlohmann::ordered_json summary;
+  std::vector<RunResult> runs;
+  bool ok = true;  // every run finished
+};
+
+// Runs and measures; throws ModelError / EstimatorFileError for bad input.
+ExperimentReport RunExperiment(const ExperimentOptions& o);
+
+}  // namespace crane::sim

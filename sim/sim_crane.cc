@@ -1,0 +1,61 @@
+#include "sim/sim_crane.h"
+
+#include <cmath>
+#include <fmt/format.h>
+
+namespace crane::sim {
+
+using controller::IoStatus;
+
+SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane) : m_(m), d_(d), crane_(crane) {
+  if (!crane.hydraulic()) throw ModelError("the simulated crane needs the hydraulic model (mjcf/crane.xml)");
+  // mj_step1 / mj_step2 split: sensors are current when read, ctrl set between.
+  mj_step1(m_, d_);
+}
+
+void SimulatedCrane::SetLoadImpulse(double from, double to, double force) {
+  impulse_from_ = from;
+  impulse_to_ = to;
+  impulse_force_ = force;
+}
+
+IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state) {
+  if (!fault_.empty()) return IoStatus::kFault;
+  const double h = m_->opt.timestep;
+  const int body = crane_.payload_body();
+  while (d_->time < time - 0.5 * h) {
+    const bool pushing = d_->time >= impulse_from_ - 0.5 * h && d_->time < impulse_to_ - 0.5 * h;
+    d_->xfrc_applied[6 * body + 2] = pushing ? impulse_force_ : 0.0;
+    mj_step2(m_, d_);
+    mj_step1(m_, d_);
+    for (int w = 0; w < mjNWARNING; ++w) {
+      if (d_->warning[w].number > 0) {
+        fault_ = fmt::format("MuJoCo warning {} at t = {:.3f} s (the simulation diverged)", w, d_->time);
+        return IoStatus::kFault;
+      }
+    }
+  }
+  state.time = d_->time;
+  for (int i = 0; i < 3; ++i) {
+    const auto r = crane_.Reading(m_, d_, i);
+    if (!std::isfinite(r.position) || !std::isfinite(r.p_a) || !std::isfinite(r.p_b)) {
+      fault_ = fmt::format("sensor {} not finite at t = {:.3f} s", i, d_->time);
+      return IoStatus::kFault;
+    }
+    state.position[i] = r.position;
+    state.p_a[i] = r.p_a;
+    state.p_b[i] = r.p_b;
+  }
+  return IoStatus::kOk;
+}
+
+IoStatus SimulatedCrane::Write(double, double, const controller::ValveCommand& command) {
+  if (!fault_.empty()) return IoStatus::kFault;
+  const auto& a = crane_.actuators();
+  d_->ctrl[a[0]] = command.u[0];
+  d_->ctrl[a[1]] = command.u[1];
+  for (int i = 2; i < 6; ++i) d_->ctrl[a[i]] = command.u[2];  // one telescope valve
+  return IoStatus::kOk;
+}
+
+}  // namespace crane::sim

@@ -1,0 +1,41 @@
+// The MuJoCo crane behind the controller's interface (controller/io): Read
+// steps the physics in lockstep up to the requested time and returns what the
+// crane's transducers give; Write sets the valve commands held until the next
+// write. The virtual laser tracker and the load impulse are for evaluation
+// and never reach the controller.
+#pragma once
+
+#include <string>
+
+#include "controller/io/crane_io.h"
+#include "sim/model.h"
+
+namespace crane::sim {
+
+class SimulatedCrane : public controller::CraneInterface {
+ public:
+  // Drives m and d (not owned) from their present state; the crane must be
+  // the hydraulic one.
+  SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane);
+
+  controller::IoStatus Read(double time, double period, controller::CraneState& state) override;
+  controller::IoStatus Write(double time, double period, const controller::ValveCommand& command) override;
+
+  // A vertical force [N] on the payload during [from, to) [s]: the
+  // laboratory's "load rapidly lifted", an impulse of force * (to - from).
+  void SetLoadImpulse(double from, double to, double force);
+
+  // Evaluation only: the laser tracker's tip [m] at the last read.
+  kinematics::TipPosition TrackerTip() const { return crane_.Tip(d_); }
+  const std::string& fault() const { return fault_; }
+  double time() const { return d_->time; }
+
+ private:
+  const mjModel* m_;
+  mjData* d_;
+  const Crane& crane_;
+  double impulse_from_ = 0.0, impulse_to_ = 0.0, impulse_force_ = 0.0;
+  std::string fault_;
+};
+
+}  // namespace crane::sim
