@@ -16,6 +16,7 @@ struct Options {
   double payload = NAN, duration = NAN, transition = NAN;
   int jobs = 0;
   bool json = false;
+  std::string payload_adaptation;
 };
 
 kinematics::CylinderPositions Point(const std::string& option, const std::string& text) {
@@ -78,6 +79,10 @@ Action AddExperiment(CLI::App& sub) {
   sub.add_option("--payload", o->payload, "Payload [kg] (default 581)");
   sub.add_option("--duration", o->duration, "Simulated time of each run [s]");
   sub.add_option("--transition", o->transition, "Eq. 66's transition region (default 0.001; the paper's is 0.01)");
+  sub.add_option("--payload-adaptation", o->payload_adaptation,
+                 "on (default): scale the static compensation by the payload estimated from the load pressure; off: "
+                 "the paper's compensator")
+      ->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--weights", o->weights, "Estimator weights (default: " + sim::DefaultWeightsPath() + ")");
   sub.add_option("--out", o->out, "Output folder for the CSVs and summary (default: out/NAME)");
@@ -106,6 +111,7 @@ Action AddExperiment(CLI::App& sub) {
       }
       e.transition = o->transition;
     }
+    if (!o->payload_adaptation.empty()) e.payload_adaptation = o->payload_adaptation == "on";
     e.model_path = o->model;
     e.weights_path = o->weights;
     e.out_dir = o->out.empty() ? "out/" + o->name : o->out;

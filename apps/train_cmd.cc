@@ -50,13 +50,14 @@ Action AddTrain(CLI::App& sub) {
     t.iterations = o->iterations;
     t.restarts = o->restarts;
     t.seed = o->seed;
+    t.payload_kg = o->payload;
     const auto start = std::chrono::steady_clock::now();
     auto e = controller::Train(train, held_out, t);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     auto info = e.info();
     info.data = o->campaign;
     info.payload_kg = o->payload;
-    e = controller::DeflectionEstimator(e.network(), info);
+    e = controller::DeflectionEstimator(e.network(), info, e.payload_model());
     e.Save(o->out);
     fmt::print("trained {} on {} poses ({} iterations, {:.2f} s): training RMS {:.3f} mm; held out ({} poses) RMS "
                "{:.3f} mm, max {:.3f} mm\nwrote {}\n",

@@ -10,16 +10,20 @@ namespace crane::controller {
 
 DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                                            const DeflectionEstimator* estimator)
-    : config_(config), geometry_(geometry), bandpass_(config.sample_time) {
+    : config_(config), geometry_(geometry), bandpass_(config.sample_time), estimator_(estimator) {
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
   if (config_.static_compensation && !compensator_) {
     throw std::invalid_argument("static compensation needs a deflection estimator");
+  }
+  if (config_.static_compensation && config_.payload_adaptation && !estimator->payload_model()) {
+    throw std::invalid_argument("payload adaptation needs an estimator with a payload model (crane train)");
   }
 }
 
 void DeflectionController::Reset() {
   bandpass_.Reset();
   has_previous_ = false;
+  p_load_primed_ = false;
   out_ = ControllerOutput{};
 }
 
@@ -32,10 +36,23 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   out_.modified_reference = ref.position;
   std::array<double, 3> velocity = ref.velocity;
 
+  // Load pressure (eq. 52) and, for payload adaptation, its low-passed value.
+  out_.p_load_bar = (s.p_a[kMain] - c.main_area_ratio * s.p_b[kMain]) * 1e-5;
+  const double k = c.sample_time / (c.payload_filter_s + c.sample_time);
+  p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (out_.p_load_bar - p_load_filtered_) : out_.p_load_bar;
+  p_load_primed_ = true;
+  double scale = 1.0;
+  out_.payload_kg = NAN;
+  if (c.payload_adaptation && estimator_ && estimator_->payload_model()) {
+    const auto& pm = *estimator_->payload_model();
+    out_.payload_kg = pm.Payload(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]), p_load_filtered_);
+    scale = std::clamp(out_.payload_kg / pm.payload_kg, 0.0, 1.5);
+  }
+
   // Static compensator: modified main and knuckle references.
   out_.delta.setZero();
   if (c.static_compensation && compensator_) {
-    const auto r = compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]});
+    const auto r = compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]}, scale);
     out_.delta = r.delta;
     if (r.ok) {
       const double lim = c.reference_change_limit;
@@ -63,7 +80,6 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   }
 
   // Dynamic compensator on the main valve.
-  out_.p_load_bar = (s.p_a[kMain] - c.main_area_ratio * s.p_b[kMain]) * 1e-5;  // eq. 52
   out_.omega_f = EstimatedTipFrequency(s.position[kTelescope]);                 // eq. 54, 58
   const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
   // Eq. 57 with the sign that damps: a rising load pressure (the load pulling

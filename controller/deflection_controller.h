@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -47,6 +48,11 @@ struct ControllerConfig {
   bool static_compensation = false;   // Figure 14 (needs an estimator)
   bool dynamic_compensation = false;  // section 4
   bool deadband_compensation = true;  // eq. 66 on every valve command
+  // Not in the paper: scale the static compensator's estimate by the payload
+  // estimated from the main cylinder's static load pressure (the estimator's
+  // payload model), so that one estimator serves other payloads.
+  bool payload_adaptation = false;
+  double payload_filter_s = 1.0;      // low-pass time constant of the load pressure [s]
   // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
   // on what the compensators may add).
   double u_comp_limit = 0.5;                 // [-]
@@ -64,7 +70,8 @@ struct ControllerOutput {
   double u_comp = 0.0;                         // [-], main valve
   double p_load_bar = 0.0;                     // eq. 52 [bar]
   double omega_f = 0.0;                        // bandpass centre [rad/s]
-  Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // estimated deflection [m]
+  Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // estimated deflection [m], as used
+  double payload_kg = NAN;                     // estimated payload (payload adaptation) [kg]
   ValveCommand command;                        // after deadband compensation, in [-1, 1]
 };
 
@@ -91,8 +98,11 @@ class DeflectionController {
   Trajectory path_;
   AdaptiveBandpass bandpass_;
   ControllerOutput out_;
+  const DeflectionEstimator* estimator_;
   std::array<double, 3> previous_modified_{};
   bool has_previous_ = false;
+  double p_load_filtered_ = 0.0;  // [bar]
+  bool p_load_primed_ = false;
 };
 
 }  // namespace crane::controller

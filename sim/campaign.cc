@@ -65,6 +65,8 @@ std::vector<controller::Measurement> RunCampaign(const std::string& model_path, 
           r.x_t = crane.Reading(m, d, 2).position;
           r.tip_x = tip.x;
           r.tip_z = tip.z;
+          r.p_a_main = crane.Reading(m, d, 0).p_a;
+          r.p_b_main = crane.Reading(m, d, 0).p_b;
           rows[2 * i + k] = r;
         }
         const int n = ++done;

@@ -28,7 +28,7 @@ constexpr const char* kHeader =
     "time_s,ref_main_m,ref_knuckle_m,ref_telescope_m,modref_main_m,modref_knuckle_m,modref_telescope_m,"
     "x_main_m,x_knuckle_m,x_telescope_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa,p_a_knuckle_pa,p_b_knuckle_pa,"
     "p_a_telescope_pa,p_b_telescope_pa,u_ff_main,u_ff_knuckle,u_ff_telescope,u_fb_main,u_fb_knuckle,"
-    "u_fb_telescope,u_comp,u_main,u_knuckle,u_telescope\n";
+    "u_fb_telescope,u_comp,u_main,u_knuckle,u_telescope,payload_estimate_kg\n";
 
 // Writes to path.tmp and renames on Close, so a failed run leaves no CSV.
 class AtomicFile {
@@ -110,12 +110,12 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
     if (csv.get()) {
       fmt::print(csv.get(), "{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
                  "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-                 "{:.9g},{:.9g},{:.9g}\n",
+                 "{:.9g},{:.9g},{:.9g},{:.6g}\n",
                  t, o.reference[0], o.reference[1], o.reference[2], o.modified_reference[0], o.modified_reference[1],
                  o.modified_reference[2], state.position[0], state.position[1], state.position[2], tip.x, tip.z,
                  state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1], state.p_a[2], state.p_b[2], o.u_ff[0],
                  o.u_ff[1], o.u_ff[2], o.u_fb[0], o.u_fb[1], o.u_fb[2], o.u_comp, o.command.u[0], o.command.u[1],
-                 o.command.u[2]);
+                 o.command.u[2], o.payload_kg);
     }
   }
   r.simulated_s = d->time;

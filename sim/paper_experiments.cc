@@ -32,6 +32,7 @@ controller::ControllerConfig Blocks(bool position, bool stat, bool dyn) {
   c.position_control = position;
   c.static_compensation = stat;
   c.dynamic_compensation = dyn;
+  c.payload_adaptation = stat;
   return c;
 }
 
@@ -70,8 +71,9 @@ const std::vector<std::string>& ExperimentNames() {
 
 std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
   auto runs = ExperimentRunsAsSpecified(o);
-  if (o.transition) {
-    for (auto& r : runs) r.controller.SetTransition(*o.transition);
+  for (auto& r : runs) {
+    if (o.transition) r.controller.SetTransition(*o.transition);
+    if (o.payload_adaptation) r.controller.payload_adaptation = r.controller.static_compensation && *o.payload_adaptation;
   }
   return runs;
 }
@@ -115,7 +117,15 @@ ExperimentReport RunExperiment(const ExperimentOptions& o) {
   const bool needs_estimator =
       std::any_of(specs.begin(), specs.end(), [](const RunSpec& s) { return s.controller.static_compensation; });
   const std::string weights = o.weights_path.empty() ? DefaultWeightsPath() : o.weights_path;
-  if (needs_estimator) estimator = controller::DeflectionEstimator::Load(weights);
+  if (needs_estimator) {
+    estimator = controller::DeflectionEstimator::Load(weights);
+    const bool adapt =
+        std::any_of(specs.begin(), specs.end(), [](const RunSpec& s) { return s.controller.payload_adaptation; });
+    if (adapt && !estimator->payload_model()) {
+      throw controller::EstimatorFileError(fmt::format(
+          "{}: key 'payload_model': missing, payload adaptation needs it (or use --payload-adaptation off)", weights));
+    }
+  }
 
   ExperimentReport report;
   report.runs.resize(specs.size());
@@ -166,6 +176,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o) {
   s["to"] = {specs[0].to.x_m, specs[0].to.x_k, specs[0].to.x_t};
   s["path_duration_s"] = specs[0].path_duration;
   s["deadband_transition"] = specs[0].controller.deadband[0].transition;
+  s["payload_adaptation"] = specs.back().controller.payload_adaptation;
 
   auto final_z = [&](int i) { return FinalValue(report.runs[i].time, report.runs[i].tip_z, kSettleWindow); };
   if (o.name == "lab-path" || o.name == "sim-path") {

@@ -20,6 +20,7 @@ struct ExperimentOptions {
   std::optional<kinematics::CylinderPositions> from, to;
   std::optional<double> payload_kg, duration_s;
   std::optional<double> transition;  // eq. 66's u~ (default ControllerConfig's)
+  std::optional<bool> payload_adaptation;  // default on where the static compensator is
   std::string model_path;    // "" : the shipped crane
   std::string weights_path;  // "" : DefaultWeightsPath()
   std::string out_dir;       // "" : no files

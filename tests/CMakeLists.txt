@@ -11,6 +11,7 @@ endfunction()
 
 crane_test(kinematics_test crane::kinematics)
 crane_test(hydraulics_test crane::hydraulics)
+crane_test(controller_test crane::controller)
 crane_test(sim_model_test crane::sim)
 crane_test(plugin_test crane::sim crane::plugins crane::hydraulics)
 crane_test(cli_test crane::kinematics nlohmann_json::nlohmann_json)

@@ -24,12 +24,12 @@ double StaticCompensator::PinLength(const kinematics::LinkageTable& table, const
   return length;
 }
 
-StaticCompensator::Result StaticCompensator::Modify(const kinematics::CylinderPositions& ref) const {
+StaticCompensator::Result StaticCompensator::Modify(const kinematics::CylinderPositions& ref, double scale) const {
   Result out{ref, Eigen::Vector2d::Zero(), false};
   const auto q = kinematics::CylindersToJoints(g_, ref);
   if (!q) return out;
   const auto tip = kinematics::ForwardKinematics(g_.dh, q->theta_m, q->theta_k, q->x_t);
-  out.delta = estimator_->Estimate(Eigen::Vector3d(ref.x_m, ref.x_k, ref.x_t));
+  out.delta = scale * estimator_->Estimate(Eigen::Vector3d(ref.x_m, ref.x_k, ref.x_t));
   const auto aim = kinematics::InverseKinematics(g_.dh, {tip.x - out.delta.x(), tip.z - out.delta.y()}, ref.x_t);
   if (!aim) return out;
   out.modified.x_m = PinLength(main_table_, g_.main_polynomial, aim->theta_m) - g_.main_range.reference_length;

@@ -30,7 +30,9 @@ class StaticCompensator {
     Eigen::Vector2d delta;                   // estimated deflection [m]
     bool ok;                                 // false: out of reach, modified = reference
   };
-  Result Modify(const kinematics::CylinderPositions& reference) const;
+  // `scale` multiplies the estimated deflection (payload over the
+  // estimator's payload; 1 for the paper's compensator).
+  Result Modify(const kinematics::CylinderPositions& reference, double scale = 1.0) const;
 
  private:
   double PinLength(const kinematics::LinkageTable& table, const std::array<double, 10>& poly, double angle) const;

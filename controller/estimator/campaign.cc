@@ -9,7 +9,7 @@
 
 namespace crane::controller {
 
-const char* const kCampaignHeader = "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m";
+const char* const kCampaignHeader = "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa";
 
 std::vector<Measurement> ReadCampaign(const std::string& path) {
   std::ifstream f(path);
@@ -18,7 +18,9 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
   if (!std::getline(f, line) || line != kCampaignHeader) {
     throw CampaignError(fmt::format("{}:1: expected the header '{}'", path, kCampaignHeader));
   }
-  static const char* names[] = {"point", "payload_kg", "x_m_m", "x_k_m", "x_t_m", "tip_x_m", "tip_z_m"};
+  static const char* names[] = {"point", "payload_kg", "x_m_m", "x_k_m", "x_t_m", "tip_x_m", "tip_z_m",
+                                "p_a_main_pa", "p_b_main_pa"};
+  constexpr size_t kColumns = 9;
   std::vector<Measurement> rows;
   int n = 1;
   while (std::getline(f, line)) {
@@ -29,7 +31,7 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
     std::string item;
     int col = 0;
     while (std::getline(s, item, ',')) {
-      if (col >= 7) throw CampaignError(fmt::format("{}:{}: more than 7 columns", path, n));
+      if (col >= static_cast<int>(kColumns)) throw CampaignError(fmt::format("{}:{}: more than {} columns", path, n, kColumns));
       char* end = nullptr;
       const double d = std::strtod(item.c_str(), &end);
       if (item.empty() || *end != '\0' || !std::isfinite(d)) {
@@ -38,12 +40,14 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
       v.push_back(d);
       ++col;
     }
-    if (v.size() != 7) throw CampaignError(fmt::format("{}:{}: expected 7 columns, found {}", path, n, v.size()));
+    if (v.size() != kColumns) {
+      throw CampaignError(fmt::format("{}:{}: expected {} columns, found {}", path, n, kColumns, v.size()));
+    }
     if (v[0] != std::floor(v[0]) || v[0] < 0) {
       throw CampaignError(fmt::format("{}:{}: column 'point': '{}' is not a pose number", path, n, v[0]));
     }
     if (v[1] < 0) throw CampaignError(fmt::format("{}:{}: column 'payload_kg': {} is negative", path, n, v[1]));
-    rows.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6]});
+    rows.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
   }
   if (rows.empty()) throw CampaignError(fmt::format("{}: no measurements", path));
   return rows;
@@ -55,8 +59,8 @@ void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows
   if (!f) throw CampaignError(fmt::format("{}: cannot write", tmp));
   fmt::print(f, "{}\n", kCampaignHeader);
   for (const auto& r : rows) {
-    fmt::print(f, "{},{:g},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f}\n", r.point, r.payload_kg, r.x_m, r.x_k, r.x_t, r.tip_x,
-               r.tip_z);
+    fmt::print(f, "{},{:g},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.1f},{:.1f}\n", r.point, r.payload_kg, r.x_m, r.x_k,
+               r.x_t, r.tip_x, r.tip_z, r.p_a_main, r.p_b_main);
   }
   const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
   if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
@@ -66,7 +70,7 @@ void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows
 }
 
 std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, double payload_kg,
-                                      const std::string& where) {
+                                      const std::string& where, double area_ratio) {
   std::map<int, std::pair<const Measurement*, const Measurement*>> poses;
   for (const auto& r : rows) {
     auto& p = poses[r.point];
@@ -87,6 +91,8 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
     Sample s;
     s.x = 0.5 * Eigen::Vector3d(p.first->x_m + p.second->x_m, p.first->x_k + p.second->x_k, p.first->x_t + p.second->x_t);
     s.delta = Eigen::Vector2d(p.second->tip_x - p.first->tip_x, p.second->tip_z - p.first->tip_z);
+    s.p_load_unloaded_bar = (p.first->p_a_main - area_ratio * p.first->p_b_main) * 1e-5;  // eq. 52
+    s.p_load_loaded_bar = (p.second->p_a_main - area_ratio * p.second->p_b_main) * 1e-5;
     out.push_back(s);
   }
   return out;

@@ -17,9 +17,10 @@ struct Measurement {
   double payload_kg = 0.0;
   double x_m = 0.0, x_k = 0.0, x_t = 0.0;  // sensors [m]
   double tip_x = 0.0, tip_z = 0.0;         // tracker [m]
+  double p_a_main = 0.0, p_b_main = 0.0;   // main cylinder's chamber pressures [Pa]
 };
 
-// "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m"
+// "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa"
 extern const char* const kCampaignHeader;
 
 // Bad campaign file: the message names the file, the line and the column.
@@ -34,9 +35,10 @@ void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows
 
 // Pairs each pose's unloaded and loaded rows into a training sample:
 // delta = tip(loaded) - tip(unloaded) at the mean of the two rows'
-// positions. Every pose needs exactly one unloaded row and one with `payload_kg`.
+// positions, and both load pressures (eq. 52 with `area_ratio`). Every pose
+// needs exactly one unloaded row and one with `payload_kg`.
 std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, double payload_kg,
-                                      const std::string& where);
+                                      const std::string& where, double area_ratio = 0.609375);
 
 // Every k-th sample (k >= 2) held out, the rest for training.
 void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train, std::vector<Sample>& held_out);

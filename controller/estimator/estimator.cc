@@ -18,6 +18,29 @@ Forward Propagate(const Network& n, const Eigen::Vector3d& x) {
   return f;
 }
 
+Eigen::Matrix<double, PayloadModel::kTerms, 1> PayloadModel::Basis(const Eigen::Vector3d& u) {
+  Eigen::Matrix<double, kTerms, 1> b;
+  int k = 0;
+  b(k++) = 1.0;
+  for (int i = 0; i < 3; ++i) b(k++) = u(i);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) b(k++) = u(i) * u(j);
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j)
+      for (int l = j; l < 3; ++l) b(k++) = u(i) * u(j) * u(l);
+  return b;
+}
+
+Eigen::Vector3d PayloadModel::Scale(const Eigen::Vector3d& x) const {
+  return ((x - x_min).array() * 2.0 / (x_max - x_min).array() - 1.0).matrix();
+}
+
+double PayloadModel::Payload(const Eigen::Vector3d& x, double p_load_bar) const {
+  const auto b = Basis(Scale(x));
+  const double p0 = unloaded.dot(b), p1 = loaded.dot(b);
+  return payload_kg * (p_load_bar - p0) / (p1 - p0);
+}
+
 namespace {
 
 using nlohmann::json;
@@ -107,6 +130,15 @@ std::string DeflectionEstimator::ToJson() const {
                    {"held_out_rms_mm", info_.held_out_rms_mm},
                    {"held_out_max_mm", info_.held_out_max_mm},
                    {"iterations", info_.iterations}};
+  if (payload_) {
+    j["payload_model"] = {{"payload_kg", payload_->payload_kg},
+                          {"area_ratio", payload_->area_ratio},
+                          {"x_min", VectorJson(payload_->x_min)},
+                          {"x_max", VectorJson(payload_->x_max)},
+                          {"basis", "cubic in scaled x_m, x_k, x_t"},
+                          {"unloaded_bar", VectorJson(payload_->unloaded)},
+                          {"loaded_bar", VectorJson(payload_->loaded)}};
+  }
   return j.dump(2) + "\n";
 }
 
@@ -140,6 +172,22 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
   n.b_h = r.Matrix<kHidden, 1>("b_h");
   n.w_y = r.Matrix<kOutputs, kHidden>("W_y");
   n.b_y = r.Matrix<kOutputs, 1>("b_y");
+  std::optional<PayloadModel> payload;
+  if (j.contains("payload_model")) {
+    const Reader p(j["payload_model"], where + ": payload_model");
+    PayloadModel m;
+    m.payload_kg = p.Number(p.At("payload_kg"), "payload_kg");
+    m.area_ratio = p.Number(p.At("area_ratio"), "area_ratio");
+    if (!(m.payload_kg > 0)) p.Fail("payload_kg", "must be > 0");
+    if (!(m.area_ratio > 0 && m.area_ratio < 1)) p.Fail("area_ratio", "must be in (0, 1)");
+    m.x_min = p.Matrix<3, 1>("x_min");
+    m.x_max = p.Matrix<3, 1>("x_max");
+    for (int i = 0; i < 3; ++i)
+      if (!(m.x_max(i) > m.x_min(i))) p.Fail("x_max", fmt::format("x_max[{}] must exceed x_min[{}]", i, i));
+    m.unloaded = p.Matrix<PayloadModel::kTerms, 1>("unloaded_bar");
+    m.loaded = p.Matrix<PayloadModel::kTerms, 1>("loaded_bar");
+    payload = m;
+  }
   TrainingInfo info;
   if (j.contains("training") && j["training"].is_object()) {
     const json& t = j["training"];
@@ -153,7 +201,7 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
     info.held_out_max_mm = t.value("held_out_max_mm", 0.0);
     info.iterations = t.value("iterations", 0);
   }
-  return DeflectionEstimator(n, info);
+  return DeflectionEstimator(n, info, payload);
 }
 
 void DeflectionEstimator::Save(const std::string& path) const {

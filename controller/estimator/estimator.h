@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,27 @@ struct Forward {
 
 Forward Propagate(const Network& n, const Eigen::Vector3d& x);
 
+// Payload from the main cylinder's load pressure (eq. 52), fitted from the
+// same campaign: the static load pressure without payload, p0(x), and with
+// the campaign's payload, p1(x), each a cubic polynomial of the scaled
+// cylinder positions. At rest the load pressure grows linearly with the
+// payload, so payload ~ m_train (p_L - p0) / (p1 - p0): the static
+// compensator scales its estimate by that ratio (the deflection is linear
+// in the payload, docs/model.md).
+struct PayloadModel {
+  static constexpr int kTerms = 20;  // 1, x, x^2, x^3 products of 3 inputs
+  double payload_kg = 0.0;
+  double area_ratio = 0.0;  // A_b / A_a of the main cylinder, for eq. 52
+  Eigen::Vector3d x_min = Eigen::Vector3d::Zero(), x_max = Eigen::Vector3d::Ones();
+  Eigen::Matrix<double, kTerms, 1> unloaded = Eigen::Matrix<double, kTerms, 1>::Zero();  // p0 [bar]
+  Eigen::Matrix<double, kTerms, 1> loaded = Eigen::Matrix<double, kTerms, 1>::Zero();    // p1 [bar]
+
+  static Eigen::Matrix<double, kTerms, 1> Basis(const Eigen::Vector3d& scaled);
+  Eigen::Vector3d Scale(const Eigen::Vector3d& x) const;
+  // Payload [kg] at positions x [m] for a static load pressure [bar].
+  double Payload(const Eigen::Vector3d& x, double p_load_bar) const;
+};
+
 // Bad weights file (malformed, wrong version or sizes, not finite): the
 // message names the file and the key.
 class EstimatorFileError : public std::runtime_error {
@@ -59,13 +81,15 @@ class DeflectionEstimator {
   static constexpr int kFormatVersion = 1;
 
   DeflectionEstimator() = default;
-  DeflectionEstimator(Network n, TrainingInfo info) : net_(std::move(n)), info_(std::move(info)) {}
+  DeflectionEstimator(Network n, TrainingInfo info, std::optional<PayloadModel> payload = std::nullopt)
+      : net_(std::move(n)), info_(std::move(info)), payload_(std::move(payload)) {}
 
   // Estimated deflection [m] (x, z) at cylinder positions x [m].
   Eigen::Vector2d Estimate(const Eigen::Vector3d& x) const { return Propagate(net_, x).s_y; }
 
   const Network& network() const { return net_; }
   const TrainingInfo& info() const { return info_; }
+  const std::optional<PayloadModel>& payload_model() const { return payload_; }
 
   // Versioned JSON; Save writes atomically (temporary file, then rename).
   void Save(const std::string& path) const;
@@ -76,6 +100,7 @@ class DeflectionEstimator {
  private:
   Network net_;
   TrainingInfo info_;
+  std::optional<PayloadModel> payload_;
 };
 
 }  // namespace crane::controller

@@ -210,10 +210,34 @@ DeflectionEstimator Train(const std::vector<Sample>& train, const std::vector<Sa
   info.iterations = iterations_used;
   DeflectionEstimator e(best, info);
   const FitError tr = Evaluate(e, train), ho = Evaluate(e, held_out);
+  std::optional<PayloadModel> payload;
+  if (o.payload_kg > 0) payload = FitPayloadModel(train, o.payload_kg, o.area_ratio);
   info.training_rms_mm = tr.rms_mm;
   info.held_out_rms_mm = ho.rms_mm;
   info.held_out_max_mm = ho.max_mm;
-  return DeflectionEstimator(best, info);
+  return DeflectionEstimator(best, info, payload);
+}
+
+PayloadModel FitPayloadModel(const std::vector<Sample>& train, double payload_kg, double area_ratio) {
+  PayloadModel m;
+  m.payload_kg = payload_kg;
+  m.area_ratio = area_ratio;
+  m.x_min = m.x_max = train.front().x;
+  for (const auto& s : train) m.x_min = m.x_min.cwiseMin(s.x), m.x_max = m.x_max.cwiseMax(s.x);
+  Eigen::MatrixXd A(train.size(), PayloadModel::kTerms);
+  Eigen::VectorXd b0(train.size()), b1(train.size());
+  for (size_t i = 0; i < train.size(); ++i) {
+    if (!std::isfinite(train[i].p_load_unloaded_bar) || !std::isfinite(train[i].p_load_loaded_bar)) {
+      throw std::invalid_argument("the campaign has no main-cylinder pressures for the payload model");
+    }
+    A.row(i) = PayloadModel::Basis(m.Scale(train[i].x)).transpose();
+    b0(i) = train[i].p_load_unloaded_bar;
+    b1(i) = train[i].p_load_loaded_bar;
+  }
+  const auto qr = A.colPivHouseholderQr();
+  m.unloaded = qr.solve(b0);
+  m.loaded = qr.solve(b1);
+  return m;
 }
 
 }  // namespace crane::controller

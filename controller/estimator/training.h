@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "controller/estimator/estimator.h"
@@ -14,6 +15,7 @@ namespace crane::controller {
 struct Sample {
   Eigen::Vector3d x;      // cylinder positions [m]
   Eigen::Vector2d delta;  // measured deflection (x, z) [m]
+  double p_load_unloaded_bar = NAN, p_load_loaded_bar = NAN;  // main load pressure (eq. 52) at rest [bar]
 };
 
 enum class TrainingMethod { kLevenbergMarquardt, kBackprop };
@@ -25,6 +27,10 @@ struct TrainingOptions {
   double lambda = 1e-4;     // L2 regularization of W_h, eq. 50-51
   unsigned seed = 1;        // initial weights (deterministic)
   int restarts = 4;         // Levenberg-Marquardt: best of this many initial weights
+  // > 0: also fit the payload model from the samples' pressures, for this
+  // payload [kg] and main-cylinder area ratio (A_b / A_a; 160/100 mm).
+  double payload_kg = 0.0;
+  double area_ratio = 0.609375;
 };
 
 struct FitError {
@@ -37,6 +43,9 @@ FitError Evaluate(const DeflectionEstimator& e, const std::vector<Sample>& point
 // the returned estimator's info has the errors on `held_out`.
 DeflectionEstimator Train(const std::vector<Sample>& train, const std::vector<Sample>& held_out,
                           const TrainingOptions& options);
+
+// The payload model (estimator.h) from the samples' load pressures, least squares.
+PayloadModel FitPayloadModel(const std::vector<Sample>& train, double payload_kg, double area_ratio);
 
 // The network's weights as one vector (W_h row by row, b_h, W_y row by row, b_y).
 inline constexpr int kParameters = kHidden * kInputs + kHidden + kOutputs * kHidden + kOutputs;

@@ -1,0 +1,420 @@
+// The controller's blocks against hand-computed cases (no MuJoCo).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <complex>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <new>
+
+#include "controller/compensator/static_compensator.h"
+#include "controller/deflection_controller.h"
+#include "controller/estimator/campaign.h"
+#include "controller/estimator/estimator.h"
+#include "controller/estimator/training.h"
+#include "controller/filter/bandpass.h"
+#include "controller/filter/tip_frequency.h"
+#include "controller/kinematics/paper_paths.h"
+#include "controller/path/deadband.h"
+#include "controller/path/trajectory.h"
+
+// Counts heap allocations, to check that the cyclic step makes none.
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace crane::controller {
+namespace {
+
+TEST(Deadband, Eq66AtAndAroundTheEdges) {
+  const Deadband d{0.24, -0.22, 0.01};  // Table 6, main
+  EXPECT_EQ(CompensateDeadband(d, 0.0), 0.0);
+  // Inside the transition region: the straight line to the deadband edge.
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, 0.005), 0.12);
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, 0.01), 0.24);
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, -0.005), -0.11);
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, -0.01), -0.22);
+  // Past it: the deadband plus the rest of the range.
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, 0.5), 0.24 + 0.76 * 0.5);
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, -0.5), -0.22 - 0.78 * 0.5);
+  EXPECT_DOUBLE_EQ(CompensateDeadband(d, -1.0), -1.0);
+  // The two branches meet where u+ + (1 - u+) u = u+ u / u~: continuous there.
+  const double cross = 0.24 / (0.24 / 0.01 - 0.76);
+  EXPECT_NEAR(CompensateDeadband(d, cross - 1e-12), CompensateDeadband(d, cross + 1e-12), 1e-9);
+  // Continuous and monotonic everywhere.
+  double prev = CompensateDeadband(d, -1.0);
+  for (double u = -1.0 + 1e-4; u <= 1.0; u += 1e-4) {
+    const double v = CompensateDeadband(d, u);
+    EXPECT_GE(v, prev - 1e-15) << u;
+    EXPECT_LT(v - prev, 24.0 * 1e-4 + 1e-12) << u;  // slope at most u+ / u~
+    prev = v;
+  }
+}
+
+// Eq. 58-62 as a z-domain transfer function: 2 (1-a) a (1 - z^-1) / (1 - a z^-1)^2.
+TEST(Bandpass, MatchesItsZTransferFunction) {
+  const double ts = 0.01, w = 7.6, a = 1.0 / (1.0 + w * ts);
+  AdaptiveBandpass f(ts);
+  double x1 = 0, y1 = 0, y2 = 0;
+  std::srand(3);
+  for (int k = 0; k < 3000; ++k) {
+    const double x = 100.0 + 10.0 * std::sin(0.05 * k) + (std::rand() % 1000) * 1e-3;
+    if (k == 0) x1 = x;  // primed: no step from zero
+    const double y = 2.0 * a * y1 - a * a * y2 + 2.0 * (1.0 - a) * a * (x - x1);
+    EXPECT_NEAR(f.Step(x, w), y, 1e-9) << k;
+    y2 = y1, y1 = y, x1 = x;
+  }
+}
+
+// Measured gain and phase of the digital filter against eq. 55.
+std::complex<double> MeasuredResponse(double w_f, double w) {
+  AdaptiveBandpass f(0.01);
+  double ss = 0, sc = 0;
+  const int settle = 20000, n = 40000;
+  for (int k = 0; k < settle + n; ++k) {
+    const double t = k * 0.01, y = f.Step(std::sin(w * t), w_f);
+    if (k >= settle) ss += y * std::sin(w * t), sc += y * std::cos(w * t);
+  }
+  return {2.0 * ss / n, 2.0 * sc / n};  // y = Re * sin + Im * cos: gain |.|, phase arg
+}
+
+TEST(Bandpass, FollowsTheAnalyticBandpassOfEq55) {
+  const double w_f = 7.6;
+  const auto c = MeasuredResponse(w_f, w_f);
+  EXPECT_NEAR(std::abs(c), 1.0, 0.05);
+  EXPECT_NEAR(std::arg(c) * 180.0 / M_PI, 0.0, 2.0);
+  for (double r : {0.5, 2.0}) {
+    const auto m = MeasuredResponse(w_f, r * w_f);
+    EXPECT_NEAR(std::abs(m), 2 * r / (1 + r * r), 0.1 * 0.8) << r;
+  }
+  // paper-checks.md: 0.963 at the centre, 0.788 at half, 0.755 at twice.
+  EXPECT_NEAR(std::abs(c), 0.963, 0.002);
+  EXPECT_NEAR(std::abs(MeasuredResponse(w_f, 0.5 * w_f)), 0.788, 0.002);
+  EXPECT_NEAR(std::abs(MeasuredResponse(w_f, 2.0 * w_f)), 0.755, 0.002);
+}
+
+TEST(Bandpass, CentreFollowsTheTelescopeWithoutAStep) {
+  // A constant load pressure gives no output while x_t, and so omega_f, moves.
+  AdaptiveBandpass f(0.01);
+  for (int k = 0; k < 2000; ++k) {
+    const double xt = 4.168 - 2.153 * std::min(1.0, k / 1500.0);
+    EXPECT_EQ(f.Step(123.4, EstimatedTipFrequency(xt)), 0.0) << k;
+  }
+  // With an oscillating input, a jump in omega_f does not jump the output.
+  AdaptiveBandpass g(0.01);
+  double prev = 0, biggest = 0, at_jump = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double w = k < 1000 ? EstimatedTipFrequency(4.168) : EstimatedTipFrequency(2.015);
+    const double y = g.Step(120.0 + 5.0 * std::sin(6.5 * k * 0.01), w);
+    if (k > 500 && k < 1000) biggest = std::max(biggest, std::abs(y - prev));
+    if (k == 1000) at_jump = std::abs(y - prev);
+    prev = y;
+  }
+  EXPECT_LT(at_jump, 1.2 * biggest);
+}
+
+Network SmallNetwork() {
+  Network n;
+  for (int j = 0; j < kHidden; ++j) {
+    for (int k = 0; k < kInputs; ++k) n.w_h(j, k) = 0.1 * (j + 1) - 0.2 * k;
+    n.b_h(j) = 0.05 * j - 0.2;
+    n.w_y(0, j) = 0.3 - 0.05 * j;
+    n.w_y(1, j) = -0.1 + 0.02 * j;
+  }
+  n.b_y << 0.1, -0.2;
+  n.x_min << 0.3, 0.5, 2.0;
+  n.x_max << 0.6, 0.7, 4.5;
+  n.y_min << -0.06, -0.15;
+  n.y_max << 0.07, -0.04;
+  return n;
+}
+
+TEST(Estimator, ForwardPassIsTheHandComputedNetwork) {
+  const Network n = SmallNetwork();
+  const double x[3] = {0.45, 0.61, 3.3};
+  // Eq. 30-39 written out with scalars.
+  double sx[3], h[kHidden], out[2];
+  for (int k = 0; k < 3; ++k) sx[k] = (x[k] - n.x_min(k)) * (1.0 - -1.0) / (n.x_max(k) - n.x_min(k)) + -1.0;
+  for (int j = 0; j < kHidden; ++j) {
+    double z = n.b_h(j);
+    for (int k = 0; k < 3; ++k) z += n.w_h(j, k) * sx[k];
+    h[j] = std::tanh(z);
+  }
+  for (int o = 0; o < 2; ++o) {
+    double z = n.b_y(o);
+    for (int j = 0; j < kHidden; ++j) z += n.w_y(o, j) * h[j];
+    const double y = std::tanh(z);
+    out[o] = (y - -1.0) * (n.y_max(o) - n.y_min(o)) / (1.0 - -1.0) + n.y_min(o);
+  }
+  const DeflectionEstimator e(n, {});
+  const Eigen::Vector2d d = e.Estimate({x[0], x[1], x[2]});
+  EXPECT_NEAR(d(0), out[0], 1e-15);
+  EXPECT_NEAR(d(1), out[1], 1e-15);
+  // One value worked by hand: x at the middle of every range gives s_x = 0,
+  // so h = tanh(b_h) and the rest follows.
+  double z0 = n.b_y(0);
+  for (int j = 0; j < kHidden; ++j) z0 += n.w_y(0, j) * std::tanh(0.05 * j - 0.2);
+  const double mid = (std::tanh(z0) + 1.0) / 2.0 * 0.13 - 0.06;
+  EXPECT_NEAR(e.Estimate(0.5 * (n.x_min + n.x_max))(0), mid, 1e-15);
+}
+
+std::vector<Sample> Synthetic(int n, unsigned seed) {
+  std::vector<Sample> s;
+  std::srand(seed);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d x(0.3 + 0.3 * (std::rand() % 1000) / 1000.0, 0.5 + 0.2 * (std::rand() % 1000) / 1000.0,
+                            2.0 + 2.5 * (std::rand() % 1000) / 1000.0);
+    // A smooth deflection field like the crane's: grows with x_t, turns with the boom angles.
+    const double dz = -0.02 - 0.02 * (x(2) - 2.0) * (x(2) - 2.0) * (1.0 + 0.5 * (x(0) - 0.45));
+    const double dx = 0.3 * dz * std::sin(3.0 * (x(0) - 0.45) - 2.0 * (x(1) - 0.6));
+    s.push_back({x, {dx, dz}});
+  }
+  return s;
+}
+
+TEST(Training, CostGradientMatchesFiniteDifferences) {
+  const auto pts = Synthetic(40, 5);
+  Network n = SmallNetwork();
+  const double lambda = 1e-2;
+  const Eigen::VectorXd g = CostGradient(n, pts, lambda);
+  const Eigen::VectorXd p = Pack(n);
+  for (int i = 0; i < kParameters; ++i) {
+    Network a = n, b = n;
+    Eigen::VectorXd pa = p, pb = p;
+    const double h = 1e-6;
+    pa(i) += h;
+    pb(i) -= h;
+    Unpack(pa, a);
+    Unpack(pb, b);
+    const double fd = (Cost(a, pts, lambda) - Cost(b, pts, lambda)) / (2 * h);
+    EXPECT_NEAR(g(i), fd, 1e-6 * std::max(1.0, std::abs(fd)) + 1e-9) << "parameter " << i;
+  }
+}
+
+TEST(Training, BackpropStepIsEq45To51) {
+  // With unit output scaling, eq. 45's dC/dy is the true gradient, so the
+  // step is -eta (grad C / N) with eq. 51's extra -eta lambda W_h.
+  auto pts = Synthetic(30, 7);
+  Network n = SmallNetwork();
+  n.y_min << -1.0, -1.0;
+  n.y_max << 1.0, 1.0;
+  const double eta = 0.5, lambda = 1e-3, N = pts.size();
+  Network stepped = n;
+  BackpropStep(stepped, pts, eta, lambda);
+  Eigen::VectorXd expected = Pack(n) - eta * CostGradient(n, pts, 0.0) / N;
+  for (int j = 0; j < kHidden * kInputs; ++j) expected(j) -= eta * lambda * Pack(n)(j);
+  EXPECT_LT((Pack(stepped) - expected).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(Training, BothMethodsFitASmoothField) {
+  const auto train = Synthetic(200, 11), held = Synthetic(50, 13);
+  double biggest = 0;
+  for (const auto& s : train) biggest = std::max(biggest, s.delta.norm() * 1000.0);  // ~160 mm
+  TrainingOptions lm;
+  const auto a = Train(train, held, lm);
+  TrainingOptions bp;
+  bp.method = TrainingMethod::kBackprop;
+  bp.iterations = 1;
+  const auto untrained = Train(train, held, bp);
+  bp.iterations = 5000;
+  const auto b = Train(train, held, bp);
+  std::printf("[ figures  ] held-out RMS: untrained %.2f mm, backprop (5000) %.2f mm, Levenberg-Marquardt %.3f mm"
+              " (field up to %.0f mm)\n", untrained.info().held_out_rms_mm, b.info().held_out_rms_mm,
+              a.info().held_out_rms_mm, biggest);
+  EXPECT_LT(a.info().held_out_rms_mm, 0.02 * biggest) << "Levenberg-Marquardt within 2% of the field";
+  EXPECT_LT(b.info().held_out_rms_mm, untrained.info().held_out_rms_mm / 3.0) << "backprop learns";
+  EXPECT_LT(a.info().held_out_rms_mm, b.info().held_out_rms_mm);
+  EXPECT_EQ(a.info().method, "levenberg-marquardt");
+  EXPECT_EQ(b.info().method, "backprop");
+}
+
+class Files : public ::testing::Test {
+ protected:
+  std::string Path(const std::string& name) {
+    const auto dir = std::filesystem::path(::testing::TempDir()) / "controller_files";
+    std::filesystem::create_directories(dir);
+    return (dir / name).string();
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const auto p = Path(name);
+    std::ofstream(p) << text;
+    return p;
+  }
+  static std::string ErrorOf(const std::string& path) {
+    try {
+      DeflectionEstimator::Load(path);
+    } catch (const EstimatorFileError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(Files, WeightsRoundTripExactly) {
+  const DeflectionEstimator e(SmallNetwork(), {"levenberg-marquardt", "c.csv", 581, 300, 60, 0.9, 2.1, 0.5, 40});
+  const auto p = Path("w.json");
+  e.Save(p);
+  const auto back = DeflectionEstimator::Load(p);
+  for (double xt : {2.0, 3.1, 4.4}) {
+    const Eigen::Vector3d x(0.41, 0.63, xt);
+    EXPECT_EQ(back.Estimate(x), e.Estimate(x));
+  }
+  EXPECT_EQ(back.info().held_out_rms_mm, 0.9);
+  EXPECT_FALSE(std::filesystem::exists(p + ".tmp"));
+}
+
+TEST_F(Files, BadWeightsNameWhatIsWrong) {
+  const std::string good = DeflectionEstimator(SmallNetwork(), {}).ToJson();
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  EXPECT_NE(ErrorOf(Path("none.json")).find("cannot open"), std::string::npos);
+  const auto p1 = Write("a.json", "{ not json");
+  EXPECT_NE(ErrorOf(p1).find(p1 + ": not valid JSON"), std::string::npos) << ErrorOf(p1);
+  const auto p2 = Write("b.json", with("\"version\": 1", "\"version\": 2"));
+  EXPECT_NE(ErrorOf(p2).find("key 'version': this build reads version 1, the file has 2"), std::string::npos) << ErrorOf(p2);
+  const auto p3 = Write("c.json", with("\"hidden\": 10", "\"hidden\": 12"));
+  EXPECT_NE(ErrorOf(p3).find("key 'hidden'"), std::string::npos) << ErrorOf(p3);
+  const auto p4 = Write("d.json", with("\"b_y\"", "\"b_z\""));
+  EXPECT_NE(ErrorOf(p4).find("key 'b_y': missing"), std::string::npos) << ErrorOf(p4);
+  const auto p5 = Write("e.json", with("\"format\": \"crane-deflection-estimator\"", "\"format\": \"other\""));
+  EXPECT_NE(ErrorOf(p5).find("key 'format'"), std::string::npos) << ErrorOf(p5);
+  std::string s = good;
+  s.replace(s.find("\"b_h\": ["), 8, "\"b_h\": [\"x\", ");
+  const auto p6 = Write("f.json", s);
+  EXPECT_NE(ErrorOf(p6).find("key 'b_h"), std::string::npos) << ErrorOf(p6);
+}
+
+TEST_F(Files, CampaignRoundTripAndBadRowsNamed) {
+  std::vector<Measurement> rows{{0, 0, 0.4, 0.6, 3.0, 7.0, 1.0, 100e5, 10e5}, {0, 581, 0.4, 0.6, 3.0, 6.99, 0.95, 150e5, 10e5},
+                                {1, 0, 0.5, 0.6, 2.0, 6.0, 2.0, 90e5, 5e5}, {1, 581, 0.5, 0.6, 2.0, 5.995, 1.96, 130e5, 5e5}};
+  const auto p = Path("c.csv");
+  WriteCampaign(p, rows);
+  const auto back = ReadCampaign(p);
+  ASSERT_EQ(back.size(), 4u);
+  const auto samples = DeflectionSamples(back, 581, p);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_NEAR(samples[0].delta(1), -0.05, 1e-9);
+  EXPECT_NEAR(samples[1].delta(0), -0.005, 1e-9);
+  EXPECT_NEAR(samples[0].p_load_loaded_bar, 150.0 - 0.609375 * 10.0, 1e-9);  // eq. 52
+  auto error = [](const std::string& path) {
+    try {
+      DeflectionSamples(ReadCampaign(path), 581, path);
+    } catch (const CampaignError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string h = std::string(kCampaignHeader) + "\n";
+  EXPECT_NE(error(Write("h.csv", "a,b\n")).find(":1: expected the header"), std::string::npos);
+  EXPECT_NE(error(Write("n.csv", h + "0,0,0.4,0.6,3.0,7.0,1.0,1,1\n0,581,0.4,abc,3.0,7.0,1.0,1,1\n")).find(":3: column 'x_k_m': 'abc'"),
+            std::string::npos);
+  EXPECT_NE(error(Write("m.csv", h + "0,0,0.4,0.6,3.0,7.0\n")).find(":2: expected 9 columns"), std::string::npos);
+  EXPECT_NE(error(Write("p.csv", h + "0,0,0.4,0.6,3.0,7.0,1.0,1,1\n")).find("pose 0 lacks its measurement with 581 kg"),
+            std::string::npos);
+}
+
+TEST(Trajectory, SmoothSynchronizedQuintic) {
+  const Vec3 a{0.395, 0.6151, 4.168}, b{0.4869, 0.6161, 2.015};
+  const Vec3 vmax{1 / 30.16, 1 / 26.51, 1 / 3.7};
+  const double T = Trajectory::Duration(a, b, vmax, 0.75);
+  const Trajectory t(a, b, 1.0, T);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(t.Sample(0.0).position[i], a[i]);
+    EXPECT_EQ(t.Sample(1.0 + T + 1.0).position[i], b[i]);
+    EXPECT_EQ(t.Sample(1.0).velocity[i], 0.0);
+    EXPECT_NEAR(t.Sample(1.0 + T / 2).position[i], 0.5 * (a[i] + b[i]), 1e-12);
+    EXPECT_NEAR(std::abs(t.Sample(1.0 + T / 2).velocity[i]), 1.875 * std::abs(b[i] - a[i]) / T, 1e-12);
+    EXPECT_LE(std::abs(t.Sample(1.0 + T / 2).velocity[i]), 0.75 * vmax[i] + 1e-12);
+  }
+  // The telescope (largest stroke over speed) sets the duration.
+  EXPECT_NEAR(1.875 * 2.153 / T, 0.75 / 3.7, 1e-12);
+}
+
+TEST(StaticCompensator, MovesTheUnloadedTipByMinusTheEstimate) {
+  // An estimator that says "0 in x, -50 mm in z" everywhere: all weights zero,
+  // output range [-0.05, -0.05 + 1e-9] gives s_y at its mid-point.
+  Network n;
+  n.y_min << -1e-9, -0.05 - 1e-9;
+  n.y_max << 1e-9, -0.05 + 1e-9;
+  const DeflectionEstimator e(n, {});
+  const auto& g = kinematics::DefaultGeometry();
+  const StaticCompensator c(g, e);
+  const kinematics::CylinderPositions ref = kinematics::kLabPathEnd;
+  const auto r = c.Modify(ref);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.modified.x_t, ref.x_t);
+  const auto tip = *kinematics::TipOf(g, ref), aimed = *kinematics::TipOf(g, r.modified);
+  EXPECT_NEAR(aimed.x - tip.x, 0.0, 1e-6);
+  EXPECT_NEAR(aimed.z - tip.z, 0.05, 1e-6);
+  // The paper's polynomials give nearly the same within their 0.42 mm.
+  const StaticCompensator p(g, e, InverseActuator::kPolynomial);
+  EXPECT_NEAR(p.Modify(ref).modified.x_m, r.modified.x_m, 1e-3);
+}
+
+TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
+  const auto& g = kinematics::DefaultGeometry();
+  const DeflectionEstimator e(SmallNetwork(), {});
+  ControllerConfig cfg;
+  cfg.static_compensation = cfg.dynamic_compensation = true;
+  DeflectionController c(cfg, g, &e);
+  c.SetPath(Trajectory({0.395, 0.6151, 4.168}, {0.4869, 0.6161, 2.015}, 0.5, 20.0));
+  CraneState s;
+  s.position = {0.395, 0.6151, 4.168};
+  s.p_a = {130e5, 116e5, 1e5};
+  s.p_b = {10e5, 10e5, 10e5};
+  const long before = g_allocations;
+  for (int k = 0; k < 3000; ++k) {
+    s.time = k * 0.01;
+    s.p_a[0] = 130e5 + 5e5 * std::sin(7.0 * s.time);
+    const auto& o = c.Step(s);
+    for (double u : o.command.u) ASSERT_TRUE(u >= -1.0 && u <= 1.0);
+  }
+  EXPECT_EQ(g_allocations - before, 0) << "allocations in 3000 steps";
+
+  // Everything off: nothing commanded.
+  ControllerConfig off;
+  off.position_control = false;
+  DeflectionController quiet(off, g, nullptr);
+  for (int k = 0; k < 100; ++k) {
+    s.time = k * 0.01;
+    s.p_a[0] = 130e5 + 5e5 * std::sin(7.0 * s.time);
+    const auto& o = quiet.Step(s);
+    EXPECT_EQ(o.command.u[0], 0.0);
+    EXPECT_EQ(o.command.u[1], 0.0);
+    EXPECT_EQ(o.command.u[2], 0.0);
+  }
+  // Dynamic only: the main valve moves, the others do not.
+  off.dynamic_compensation = true;
+  DeflectionController dyn(off, g, nullptr);
+  double most = 0;
+  for (int k = 0; k < 300; ++k) {
+    s.time = k * 0.01;
+    s.p_a[0] = 130e5 + 5e5 * std::sin(7.0 * s.time);
+    const auto& o = dyn.Step(s);
+    most = std::max(most, std::abs(o.command.u[0]));
+    EXPECT_EQ(o.command.u[1], 0.0);
+    EXPECT_EQ(o.command.u[2], 0.0);
+    EXPECT_EQ(o.u_ff[0], 0.0);
+  }
+  EXPECT_GT(most, 0.2);  // 5 bar at the centre frequency: k_pL 0.02 x 5 = 0.1 before eq. 66
+  // Static compensation without an estimator is a setup error.
+  ControllerConfig bad;
+  bad.static_compensation = true;
+  EXPECT_THROW(DeflectionController(bad, g, nullptr), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace crane::controller
