@@ -1,0 +1,178 @@
+// The compensator in lockstep with the simulated crane: the paper's
+// experiments and the acceptance figures, measured; tolerances stated.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include "controller/estimator/campaign.h"
+#include "controller/estimator/training.h"
+#include "controller/kinematics/paper_paths.h"
+#include "sim/campaign.h"
+#include "sim/model.h"
+#include "sim/paper_experiments.h"
+
+namespace crane::sim {
+namespace {
+
+ExperimentReport RunNamed(const std::string& name, std::function<void(ExperimentOptions&)> edit = {}) {
+  ExperimentOptions o;
+  o.name = name;
+  if (edit) edit(o);
+  return RunExperiment(o);
+}
+
+double Reduction(const ExperimentReport& r) { return r.summary["reduction_pct"].get<double>(); }
+
+// 1. Section 7: the static deflection at the laboratory path's end.
+TEST(Experiment, LabPathDeflectionReducedByAtLeast97Percent) {
+  const auto r = RunNamed("lab-path");
+  ASSERT_TRUE(r.ok);
+  const auto& d = r.summary["static_deflection_mm"];
+  std::printf("[ figures  ] lab-path: uncompensated %.2f mm, compensated %.2f mm, reduction %.2f%% (paper 56.8, 5.7, "
+              "90%%); %.0fx real time\n",
+              d["uncompensated"].get<double>(), d["compensated"].get<double>(), Reduction(r),
+              r.summary["realtime_factor"].get<double>());
+  EXPECT_NEAR(d["uncompensated"].get<double>(), 56.8, 0.05 * 56.8);
+  EXPECT_GE(Reduction(r), 97.0);
+}
+
+// 1. Other paths inside the trained workspace, and other payloads with the
+// 581 kg estimator (through its payload model).
+TEST(Experiment, ReductionHoldsOnOtherPathsAndPayloads) {
+  struct Case {
+    const char* what;
+    kinematics::CylinderPositions from, to;
+    double payload;
+  };
+  const Case cases[] = {
+      {"up and out", {0.35, 0.55, 2.2}, {0.55, 0.70, 4.2}, 581.0},
+      {"down and in", {0.55, 0.70, 4.3}, {0.36, 0.56, 2.5}, 581.0},
+      {"lab path, 400 kg", kinematics::kLabPathStart, kinematics::kLabPathEnd, 400.0},
+  };
+  for (const auto& k : cases) {
+    const auto r = RunNamed("lab-path", [&](ExperimentOptions& o) {
+      o.from = k.from;
+      o.to = k.to;
+      o.payload_kg = k.payload;
+    });
+    ASSERT_TRUE(r.ok) << k.what;
+    std::printf("[ figures  ] %s: uncompensated %.2f mm, compensated %.2f mm, reduction %.2f%%\n", k.what,
+                r.summary["static_deflection_mm"]["uncompensated"].get<double>(),
+                r.summary["static_deflection_mm"]["compensated"].get<double>(), Reduction(r));
+    EXPECT_GE(Reduction(r), 90.0) << k.what;
+  }
+}
+
+// 2. The dynamic compensator at least triples the damping ratio and at least
+// halves the settling time after a load impulse.
+TEST(Experiment, DynamicCompensatorTriplesDampingAndHalvesSettling) {
+  for (const char* name : {"impulse", "sim-path"}) {
+    const auto r = RunNamed(name);
+    ASSERT_TRUE(r.ok) << name;
+    const auto& z = r.summary["damping_ratio"];
+    const auto& t = r.summary["settling_time_s"];
+    std::printf("[ figures  ] %s: damping ratio %.3f -> %.3f, settling %.2f s -> %.2f s\n", name,
+                z["off"].get<double>(), z["on"].get<double>(), t["off"].get<double>(), t["on"].get<double>());
+    EXPECT_GE(z["on"].get<double>(), 3.0 * z["off"].get<double>()) << name;
+    EXPECT_LE(t["on"].get<double>(), 0.5 * t["off"].get<double>()) << name;
+  }
+}
+
+// 3. No growing oscillation over 120 s with compensation.
+TEST(Experiment, CompensatedRunsDoNotOscillateOver120s) {
+  for (const char* name : {"lab-path", "sim-path"}) {
+    ExperimentOptions o;
+    o.name = name;
+    o.duration_s = 120.0;
+    auto specs = ExperimentRuns(o);
+    const RunSpec& spec = specs.back();  // payload and both compensators
+    ASSERT_TRUE(spec.controller.static_compensation && spec.controller.dynamic_compensation);
+    const auto est = controller::DeflectionEstimator::Load(DefaultWeightsPath());
+    const auto run = RunLockstep(DefaultModelPath(), spec, &est, "");
+    ASSERT_TRUE(run.ok) << run.failure;
+    const double zf = FinalValue(run.time, run.tip_z, 10.0);
+    auto swing = [&](double a, double b) {
+      double m = 0;
+      for (size_t i = 0; i < run.time.size(); ++i)
+        if (run.time[i] >= a && run.time[i] < b) m = std::max(m, std::abs(run.tip_z[i] - zf));
+      return m;
+    };
+    std::printf("[ figures  ] %s compensated: tip swing 40-60 s %.3f mm, 100-120 s %.3f mm\n", name,
+                swing(40, 60) * 1e3, swing(100, 120.01) * 1e3);
+    EXPECT_LE(swing(100, 120.01), swing(40, 60) + 1e-4) << name;
+    EXPECT_LT(swing(100, 120.01), 1e-3) << name;
+  }
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// 4. The same experiment twice gives byte-identical CSVs, whatever the parallelism.
+TEST(Experiment, ByteIdenticalCsvForOneAndTwoJobs) {
+  const auto base = std::filesystem::path(::testing::TempDir()) / "determinism";
+  std::vector<std::string> dirs;
+  for (int jobs : {1, 2}) {
+    const auto dir = (base / std::to_string(jobs)).string();
+    std::filesystem::create_directories(dir);
+    const auto r = RunNamed("sim-path", [&](ExperimentOptions& o) {
+      o.out_dir = dir;
+      o.jobs = jobs;
+    });
+    ASSERT_TRUE(r.ok);
+    dirs.push_back(dir);
+  }
+  for (const char* run : {"no-payload", "payload", "compensated"}) {
+    const std::string name = std::string("sim-path_") + run + ".csv";
+    const std::string a = ReadAll(dirs[0] + "/" + name), b = ReadAll(dirs[1] + "/" + name);
+    EXPECT_GT(a.size(), 100000u) << name;
+    EXPECT_TRUE(a == b) << name << " differs between --jobs 1 and 2";
+    EXPECT_FALSE(std::filesystem::exists(dirs[0] + "/" + name + ".tmp"));
+  }
+}
+
+// The committed data (data/) is what the project's commands produce:
+//   crane calibrate --out data/campaign_581kg.csv
+//   crane train data/campaign_581kg.csv --out data/estimator_581kg.json
+TEST(Experiment, CommittedCampaignAndWeightsRegenerate) {
+  const std::string data = std::filesystem::path(DefaultWeightsPath()).parent_path().string();
+  const auto committed = controller::ReadCampaign(data + "/campaign_581kg.csv");
+  const auto fresh = RunCampaign(DefaultModelPath(), CampaignOptions{});
+  ASSERT_EQ(fresh.size(), committed.size());
+  double worst_tip = 0, worst_p = 0;
+  for (size_t i = 0; i < fresh.size(); ++i) {
+    ASSERT_EQ(fresh[i].point, committed[i].point);
+    ASSERT_EQ(fresh[i].payload_kg, committed[i].payload_kg);
+    worst_tip = std::max({worst_tip, std::abs(fresh[i].tip_x - committed[i].tip_x), std::abs(fresh[i].tip_z - committed[i].tip_z),
+                          std::abs(fresh[i].x_m - committed[i].x_m), std::abs(fresh[i].x_t - committed[i].x_t)});
+    worst_p = std::max(worst_p, std::abs(fresh[i].p_a_main - committed[i].p_a_main));
+  }
+  EXPECT_LT(worst_tip, 1e-8);  // the CSV keeps 9 decimals of a metre
+  EXPECT_LT(worst_p, 1.0);     // and 0.1 Pa
+  std::vector<controller::Sample> all, train, held;
+  all = controller::DeflectionSamples(fresh, 581.0, "fresh campaign");
+  controller::SplitHeldOut(all, 7, train, held);
+  controller::TrainingOptions t;
+  t.payload_kg = 581.0;
+  const auto e = controller::Train(train, held, t);
+  const auto kept = controller::DeflectionEstimator::Load(DefaultWeightsPath());
+  std::printf("[ figures  ] regenerated: held-out RMS %.3f mm (committed %.3f mm), max %.3f mm\n",
+              e.info().held_out_rms_mm, kept.info().held_out_rms_mm, e.info().held_out_max_mm);
+  EXPECT_NEAR(e.info().held_out_rms_mm, kept.info().held_out_rms_mm, 0.05);
+  EXPECT_LT(e.info().held_out_rms_mm, 1.5);
+  double worst = 0;
+  for (const auto& s : held) worst = std::max(worst, (e.Estimate(s.x) - kept.Estimate(s.x)).norm());
+  EXPECT_LT(worst, 5e-4);  // the two estimators agree within 0.5 mm on the held-out poses
+}
+
+}  // namespace
+}  // namespace crane::sim
