@@ -116,9 +116,6 @@ Action AddExperiment(CLI::App& sub) {
     e.weights_path = o->weights;
     e.out_dir = o->out.empty() ? "out/" + o->name : o->out;
     e.jobs = o->jobs;
-    std::error_code ec;
-    std::filesystem::create_directories(e.out_dir, ec);
-    if (ec) throw UsageError(fmt::format("--out {}: cannot create the folder: {}", e.out_dir, ec.message()));
     sim::ExperimentReport r;
     try {
       r = sim::RunExperiment(e);

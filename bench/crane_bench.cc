@@ -2,10 +2,14 @@
 // built-in servos), and the kinematics the compensator calls every 10 ms.
 #include <benchmark/benchmark.h>
 
+#include "controller/deflection_controller.h"
+#include "controller/estimator/campaign.h"
+#include "controller/estimator/training.h"
 #include "controller/kinematics/kinematics.h"
 #include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
+#include "sim/paper_experiments.h"
 
 namespace {
 using namespace crane;
@@ -98,6 +102,63 @@ void BM_InverseActuatorKinematics(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_InverseActuatorKinematics)->Arg(0)->Arg(1);
+
+
+// One 100 Hz controller step with every block on (path control, static
+// compensator with payload adaptation, dynamic compensator), the project's
+// estimator. Goal: at most 5 us.
+void BM_ControllerStep(benchmark::State& state) {
+  const auto est = controller::DeflectionEstimator::Load(sim::DefaultWeightsPath());
+  controller::ControllerConfig c;
+  c.static_compensation = c.dynamic_compensation = c.payload_adaptation = true;
+  controller::DeflectionController ctrl(c, kinematics::DefaultGeometry(), &est);
+  ctrl.SetPath(controller::Trajectory({0.395, 0.6151, 4.168}, {0.4869, 0.6161, 2.015}, 0.5, 20.0));
+  controller::CraneState s;
+  s.position = {0.42, 0.615, 3.5};
+  s.p_a = {130e5, 116e5, 20e5};
+  s.p_b = {10e5, 10e5, 22e5};
+  double t = 0;
+  for (auto _ : state) {
+    s.time = t;
+    s.p_a[0] = 130e5 + 5e5 * std::sin(7.0 * t);
+    benchmark::DoNotOptimize(ctrl.Step(s).command.u[0]);
+    t = t < 25.0 ? t + 0.01 : 0.0;
+  }
+}
+BENCHMARK(BM_ControllerStep);
+
+// Training on the project's campaign (data/campaign_581kg.csv, every 7th
+// pose held out): Levenberg-Marquardt (arg 0, the default) against the
+// paper's backpropagation, 3e5 iterations (arg 1).
+void BM_TrainEstimator(benchmark::State& state) {
+  const std::string path = std::string(sim::DefaultWeightsPath()).replace(sim::DefaultWeightsPath().rfind('/'),
+                                                                         std::string::npos, "/campaign_581kg.csv");
+  const auto all = controller::DeflectionSamples(controller::ReadCampaign(path), 581.0, path);
+  std::vector<controller::Sample> train, held;
+  controller::SplitHeldOut(all, 7, train, held);
+  controller::TrainingOptions o;
+  o.method = state.range(0) == 0 ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
+  double rms = 0;
+  for (auto _ : state) rms = controller::Train(train, held, o).info().held_out_rms_mm;
+  state.SetLabel(state.range(0) == 0 ? "levenberg-marquardt" : "backprop (paper)");
+  state.counters["held_out_rms_mm"] = rms;
+}
+BENCHMARK(BM_TrainEstimator)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The whole lab-path experiment (three runs, in parallel on this machine's cores).
+void BM_LabPathExperiment(benchmark::State& state) {
+  sim::ExperimentOptions o;
+  o.name = "lab-path";
+  double factor = 0, simulated = 0;
+  for (auto _ : state) {
+    const auto r = sim::RunExperiment(o);
+    factor = r.summary["realtime_factor"].get<double>();
+    simulated = r.summary["simulated_s"].get<double>();
+  }
+  state.counters["simulated_s"] = simulated;
+  state.counters["realtime_x"] = factor;
+}
+BENCHMARK(BM_LabPathExperiment)->Iterations(3)->Unit(benchmark::kSecond);
 
 }  // namespace
 

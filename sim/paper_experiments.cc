@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <mutex>
@@ -127,6 +128,11 @@ ExperimentReport RunExperiment(const ExperimentOptions& o) {
     }
   }
 
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (ec) throw ModelError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
+  }
   ExperimentReport report;
   report.runs.resize(specs.size());
   std::atomic<int> next{0};

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdlib>
+#include <fstream>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -110,6 +111,48 @@ TEST(Cli, BadPluginAttributeIsExitCode2NamingIt) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("attribute 'rod' = '1e-1x' is not a number"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(dir + "/crane.xml"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ExperimentBadInputIsExitCode2NamingTheValue) {
+  auto r = RunCrane("experiment lab-path --from 1.38,0.6,3");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("x_m = 1.38"), std::string::npos) << r.out;
+  r = RunCrane("experiment lab-path --to 0.4,0.6");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--to '0.4,0.6'"), std::string::npos) << r.out;
+  r = RunCrane("experiment lab-path --payload -5");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--payload -5"), std::string::npos) << r.out;
+  r = RunCrane("experiment no-such-experiment");
+  EXPECT_EQ(r.code, 2) << r.out;
+  const std::string out = ::testing::TempDir() + "/cli_experiment_bad";
+  ASSERT_EQ(std::system(("rm -rf " + out).c_str()), 0);
+  r = RunCrane("experiment lab-path --weights /nonexistent/w.json --out " + out);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/w.json"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::ifstream(out + "/lab-path_summary.json").good()) << "no output after bad input";
+  EXPECT_NE(std::system(("test -d " + out).c_str()), 0) << "not even the folder";
+  const std::string bad = ::testing::TempDir() + "/bad_campaign.csv";
+  std::ofstream(bad) << "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa\n0,0,0.4,x,3,7,1,1,1\n";
+  r = RunCrane("train " + bad + " --out " + ::testing::TempDir() + "/w.json");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(bad + ":2: column 'x_k_m': 'x'"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
+  const std::string out = ::testing::TempDir() + "/cli_impulse";
+  const auto r = RunCrane("experiment impulse --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["damping_ratio"]["on"].get<double>(), j["damping_ratio"]["off"].get<double>());
+  EXPECT_TRUE(j.contains("settling_time_s") && j.contains("realtime_factor") && j.contains("wall_s"));
+  EXPECT_NEAR(j["simulated_s"].get<double>(), 40.0, 1e-6);
+  for (const char* run : {"dynamic-off", "dynamic-on"}) {
+    std::ifstream f(out + "/impulse_" + run + ".csv");
+    std::string header;
+    ASSERT_TRUE(std::getline(f, header)) << run;
+    EXPECT_EQ(header.rfind("time_s,ref_main_m", 0), 0u) << header;
+  }
 }
 
 }  // namespace
