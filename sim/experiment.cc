@@ -118,7 +118,7 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                  o.command.u[2], o.payload_kg);
     }
   }
-  r.simulated_s = d->time;
+  r.simulated_s = std::round(d->time * 1e6) / 1e6;  // the sum of 1 ms steps, to the microsecond
   if (r.ok) csv.Close();  // a failed run leaves no CSV
   return r;
 }
