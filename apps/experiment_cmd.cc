@@ -11,13 +11,6 @@
 namespace crane::apps {
 
 namespace {
-struct Options {
-  std::string name, from, to, model, weights, out;
-  double payload = NAN, duration = NAN, transition = NAN;
-  int jobs = 0;
-  bool json = false;
-  std::string payload_adaptation;
-};
 
 kinematics::CylinderPositions Point(const std::string& option, const std::string& text) {
   const auto v = ParseList(option, text, 3);
@@ -31,7 +24,9 @@ std::string Mm(const nlohmann::ordered_json& v) {
   return v.is_number() ? fmt::format("{:8.2f}", v.get<double>()) : std::string("       -");
 }
 
-void PrintTable(const nlohmann::ordered_json& s) {
+}  // namespace
+
+void PrintExperimentTable(const nlohmann::ordered_json& s) {
   fmt::print("experiment {}: {} -> {}, path {:.1f} s\n", s["experiment"].get<std::string>(), s["from"].dump(),
              s["to"].dump(), s["path_duration_s"].get<double>());
   for (const auto& r : s["runs"]) {
@@ -67,10 +62,9 @@ void PrintTable(const nlohmann::ordered_json& s) {
     if (r.contains("csv")) fmt::print("  wrote {}\n", r["csv"].get<std::string>());
   if (s.contains("summary_file")) fmt::print("  wrote {}\n", s["summary_file"].get<std::string>());
 }
-}  // namespace
 
-Action AddExperiment(CLI::App& sub) {
-  auto o = std::make_shared<Options>();
+void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
+  auto* o = &a;
   sub.add_option("name", o->name, "lab-path (section 7), sim-path (section 6), impulse (Figure 29)")
       ->required()
       ->check(CLI::IsMember(sim::ExperimentNames()));
@@ -85,10 +79,12 @@ Action AddExperiment(CLI::App& sub) {
       ->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--weights", o->weights, "Estimator weights (default: " + sim::DefaultWeightsPath() + ")");
-  sub.add_option("--out", o->out, "Output folder for the CSVs and summary (default: out/NAME)");
+  sub.add_option("--out", o->out, "Output folder for the CSVs, summary (and video, plots) (default: out/NAME)");
   sub.add_option("--jobs", o->jobs, "Runs in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
-  sub.add_flag("--json", o->json, "Print the summary as JSON");
-  return [o]() -> int {
+}
+
+sim::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
+    const auto* o = &a;
     sim::ExperimentOptions e;
     e.name = o->name;
     if (!o->from.empty()) e.from = Point("--from", o->from);
@@ -116,16 +112,26 @@ Action AddExperiment(CLI::App& sub) {
     e.weights_path = o->weights;
     e.out_dir = o->out.empty() ? "out/" + o->name : o->out;
     e.jobs = o->jobs;
+    return e;
+}
+
+Action AddExperiment(CLI::App& sub) {
+  auto o = std::make_shared<ExperimentArgs>();
+  AddExperimentArgs(sub, *o);
+  auto json = std::make_shared<bool>(false);
+  sub.add_flag("--json", *json, "Print the summary as JSON");
+  return [o, json]() -> int {
+    const sim::ExperimentOptions e = ExperimentOptionsFrom(*o);
     sim::ExperimentReport r;
     try {
       r = sim::RunExperiment(e);
     } catch (const controller::EstimatorFileError& err) {
       throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
     }
-    if (o->json) {
+    if (*json) {
       fmt::print("{}\n", r.summary.dump(2));
     } else {
-      PrintTable(r.summary);
+      PrintExperimentTable(r.summary);
     }
     return r.ok ? 0 : 1;
   };

@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   add("model-check", "Measure the MJCF crane against the paper: deflection, eigenfrequency, geometry, hydraulics",
       AddModelCheck);
   add("experiment", "Run one of the paper's experiments with the compensator in lockstep", AddExperiment);
+  add("render", "Run an experiment and render the comparison video and plots", AddRender);
   add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
   add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
   try {

@@ -40,7 +40,10 @@
   </default>
   <worldbody>
     <light name="sun" pos="2 -6 8" dir="-0.2 0.6 -0.8" directional="true" castshadow="true" />
-    <geom name="floor" type="plane" size="12 6 0.1" material="grid" group="0" />
+    <!-- Drawn only: the laboratory floor 2.6 m below the column base, on a
+         pedestal, so that the payload (1.8 m below the tip) hangs above it. -->
+    <geom name="floor" type="plane" pos="0 0 -2.6" size="12 6 0.1" material="grid" group="0" />
+    <geom name="pedestal" type="box" pos="-0.1 0 -1.3" size="0.5 0.4 1.3" rgba="0.35 0.35 0.38 1" group="0" />
     <body name="column">
       <geom name="column" type="box" pos="-0.2 0 0.75" size="0.17 0.17 0.75" rgba="0.85 0.45 0.1 1" />
       <geom name="column_head" type="box" pos="-0.25 0 1.5" size="0.12 0.15 0.12" rgba="0.85 0.45 0.1 1" />

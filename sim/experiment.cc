@@ -63,7 +63,8 @@ class AtomicFile {
 }  // namespace
 
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
-                      const controller::DeflectionEstimator* estimator, const std::string& csv_path) {
+                      const controller::DeflectionEstimator* estimator, const std::string& csv_path,
+                      const std::function<void(const mjModel*, const mjData*)>& observer) {
   auto model = LoadModel(model_path);
   auto data = MakeData(model.get());
   mjModel* m = model.get();
@@ -79,6 +80,7 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
   ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t},
                                       {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
   SimulatedCrane io(m, d, crane);
+  if (observer) io.SetObserver(observer);
   if (spec.impulse) io.SetLoadImpulse(spec.impulse->time, spec.impulse->time + spec.impulse->duration, spec.impulse->force);
 
   RunResult r;

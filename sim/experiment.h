@@ -5,12 +5,14 @@
 // CSV written atomically.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "controller/deflection_controller.h"
 #include "controller/estimator/estimator.h"
+#include "sim/model.h"
 
 namespace crane::sim {
 
@@ -48,8 +50,11 @@ struct RunResult {
 
 // Runs one spec on its own copy of the model at `model_path`, writing the
 // CSV to `csv_path` ("" to skip). Throws ModelError for a bad model.
+// `observer`, if given, sees the state after every physics step (recording
+// for rendering; it must not change the state).
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
-                      const controller::DeflectionEstimator* estimator, const std::string& csv_path);
+                      const controller::DeflectionEstimator* estimator, const std::string& csv_path,
+                      const std::function<void(const mjModel*, const mjData*)>& observer = {});
 
 // Mean of z over the last `window` [s] of a run [m].
 double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window);

@@ -110,7 +110,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
 
 }  // namespace
 
-ExperimentReport RunExperiment(const ExperimentOptions& o) {
+ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<StepObserver>& observers) {
   const auto start = std::chrono::steady_clock::now();
   const auto specs = ExperimentRuns(o);
   const std::string model = o.model_path.empty() ? DefaultModelPath() : o.model_path;
@@ -142,7 +142,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& o) {
     for (int i = next++; i < static_cast<int>(specs.size()); i = next++) {
       try {
         const std::string csv = o.out_dir.empty() ? "" : fmt::format("{}/{}_{}.csv", o.out_dir, o.name, specs[i].name);
-        report.runs[i] = RunLockstep(model, specs[i], estimator ? &*estimator : nullptr, csv);
+        report.runs[i] = RunLockstep(model, specs[i], estimator ? &*estimator : nullptr, csv,
+                                     i < static_cast<int>(observers.size()) ? observers[i] : StepObserver{});
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

@@ -39,6 +39,8 @@ struct ExperimentReport {
 };
 
 // Runs and measures; throws ModelError / EstimatorFileError for bad input.
-ExperimentReport RunExperiment(const ExperimentOptions& o);
+// observers[i], if given, sees run i's every physics step.
+using StepObserver = std::function<void(const mjModel*, const mjData*)>;
+ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<StepObserver>& observers = {});
 
 }  // namespace crane::sim

@@ -28,6 +28,7 @@ IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state
     d_->xfrc_applied[6 * body + 2] = pushing ? impulse_force_ : 0.0;
     mj_step2(m_, d_);
     mj_step1(m_, d_);
+    if (observer_) observer_(m_, d_);
     for (int w = 0; w < mjNWARNING; ++w) {
       if (d_->warning[w].number > 0) {
         fault_ = fmt::format("MuJoCo warning {} at t = {:.3f} s (the simulation diverged)", w, d_->time);

@@ -5,6 +5,7 @@
 // and never reach the controller.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "controller/io/crane_io.h"
@@ -25,6 +26,14 @@ class SimulatedCrane : public controller::CraneInterface {
   // laboratory's "load rapidly lifted", an impulse of force * (to - from).
   void SetLoadImpulse(double from, double to, double force);
 
+  // Called after every physics step (and once at the start) with the state;
+  // for recording, it must not change d.
+  using Observer = std::function<void(const mjModel*, const mjData*)>;
+  void SetObserver(Observer observer) {
+    observer_ = std::move(observer);
+    if (observer_) observer_(m_, d_);
+  }
+
   // Evaluation only: the laser tracker's tip [m] at the last read.
   kinematics::TipPosition TrackerTip() const { return crane_.Tip(d_); }
   const std::string& fault() const { return fault_; }
@@ -36,6 +45,7 @@ class SimulatedCrane : public controller::CraneInterface {
   const Crane& crane_;
   double impulse_from_ = 0.0, impulse_to_ = 0.0, impulse_force_ = 0.0;
   std::string fault_;
+  Observer observer_;
 };
 
 }  // namespace crane::sim

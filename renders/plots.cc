@@ -1,0 +1,79 @@
+#include "renders/plots.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+#include "renders/gl_context.h"
+
+namespace crane::renders {
+namespace {
+
+// CSV columns (sim/experiment.cc): 1 time, 2-4 ref, 5-7 modified ref,
+// 8-10 x, 11 tip x, 12 tip z, 19-21 u_ff, 22-24 u_fb, 25 u_comp.
+std::string Lines(const std::vector<PlotRun>& runs, const std::string& using_expr) {
+  std::string s;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    s += fmt::format("{}'{}' using {} with lines lw 2 title '{}'", i ? ", " : "", runs[i].csv, using_expr, runs[i].name);
+  }
+  return s;
+}
+
+void Gnuplot(const std::string& script, const std::string& png) {
+  const std::string tmp = png + ".tmp";
+  std::FILE* p = popen("gnuplot 2>&1", "w");
+  if (!p) throw RenderError("cannot start gnuplot");
+  std::fputs(fmt::format("set output '{}'\n", tmp).c_str(), p);
+  std::fputs(script.c_str(), p);
+  std::fputs("\nunset output\n", p);
+  const int status = pclose(p);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || std::rename(tmp.c_str(), png.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw RenderError(fmt::format("gnuplot failed drawing {}", png));
+  }
+}
+
+}  // namespace
+
+bool GnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
+
+std::vector<std::string> WritePlots(const std::string& experiment, const std::vector<PlotRun>& runs,
+                                    const std::string& out_dir, int width, int height) {
+  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  const std::string head = fmt::format(
+      "set terminal pngcairo size {},{} font 'sans,12'\nset datafile separator ','\nset grid\nset key outside right\n",
+      width, height);
+  std::vector<std::string> out;
+  auto png = [&](const std::string& what) { return fmt::format("{}/{}_{}.png", out_dir, experiment, what); };
+
+  // Figures 23, 27, 29: tip z against time.
+  out.push_back(png("tip_z"));
+  Gnuplot(head + fmt::format("set title '{}: vertical tip position'\nset xlabel 'time [s]'\nset ylabel 'z_{{tip}} [m]'\n"
+                             "plot {}\n",
+                             experiment, Lines(runs, "1:12")),
+          out.back());
+  // Figure 26: the tip's path in the xz-plane.
+  out.push_back(png("tip_path"));
+  Gnuplot(head + fmt::format("set title '{}: tip path'\nset xlabel 'x_{{tip}} [m]'\nset ylabel 'z_{{tip}} [m]'\n"
+                             "plot {}\n",
+                             experiment, Lines(runs, "11:12")),
+          out.back());
+  // Figures 24, 28: the compensators' contributions, for the last run (the compensated one).
+  const PlotRun& c = runs.back();
+  out.push_back(png("compensation"));
+  Gnuplot(head + fmt::format(
+                     "set multiplot layout 2,1 title '{}: {} run'\n"
+                     "set ylabel '{{/Symbol D}}x_{{ref}} [mm]'\nset xlabel 'time [s]'\n"
+                     "plot '{}' using 1:(1000*($5-$2)) with lines lw 2 title 'main', "
+                     "'{}' using 1:(1000*($6-$3)) with lines lw 2 title 'knuckle'\n"
+                     "set ylabel 'main valve command [-]'\n"
+                     "plot '{}' using 1:25 with lines lw 2 title 'u_{{comp}}', "
+                     "'{}' using 1:($19+$22) with lines lw 2 title 'u_{{FF}} + u_{{FB}}'\n"
+                     "unset multiplot\n",
+                     experiment, c.name, c.csv, c.csv, c.csv, c.csv),
+          out.back());
+  return out;
+}
+
+}  // namespace crane::renders

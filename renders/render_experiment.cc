@@ -1,0 +1,104 @@
+#include "renders/render_experiment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fmt/format.h>
+
+#include "renders/ffmpeg_encoder.h"
+#include "renders/frame_recorder.h"
+#include "renders/gl_context.h"
+#include "renders/plots.h"
+
+namespace crane::renders {
+
+RenderResult RenderExperiment(const RenderOptions& o) {
+  const auto& s = o.settings;
+  const std::string model_path = o.experiment.model_path.empty() ? sim::DefaultModelPath() : o.experiment.model_path;
+  auto model = sim::LoadModel(model_path);
+  if (s.width < 64 || s.height < 64 || s.width % 2 || s.height % 2) {
+    throw sim::ModelError(fmt::format("--width {} --height {}: must be even and at least 64 (H.264 in yuv420p)",
+                                      s.width, s.height));
+  }
+  if (s.width > model->vis.global.offwidth || s.height > model->vis.global.offheight) {
+    throw sim::ModelError(fmt::format("--width {} --height {}: larger than the model's offscreen buffer {}x{} "
+                                      "(<visual><global offwidth offheight> in {})",
+                                      s.width, s.height, model->vis.global.offwidth, model->vis.global.offheight,
+                                      model_path));
+  }
+  if (!(s.fps >= 1.0 && s.fps <= 240.0)) throw sim::ModelError(fmt::format("--fps {}: must be in [1, 240]", s.fps));
+  if (!FfmpegEncoder::Available()) throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
+  if (o.plots && !GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox)");
+  if (o.experiment.out_dir.empty()) throw sim::ModelError("rendering needs an output folder");
+
+  // Record every run at the frame times while the experiment runs.
+  const auto specs = sim::ExperimentRuns(o.experiment);
+  std::vector<FrameRecorder> recorders(specs.size(), FrameRecorder(s.fps));
+  std::vector<sim::StepObserver> observers;
+  for (auto& r : recorders) observers.push_back([&r](const mjModel* m, const mjData* d) { r(m, d); });
+  RenderResult out;
+  out.report = sim::RunExperiment(o.experiment, observers);
+  if (!out.report.ok) throw RenderError("a run failed; nothing rendered (see the summary)");
+
+  // Solid: the last run (compensated); ghost: the one before; reference: the
+  // unloaded run's tip if there is one, else where the solid's tip starts.
+  const int n = static_cast<int>(specs.size());
+  const int solid = n - 1, ghost = n - 2;
+  const int reference = specs[0].payload_kg == 0.0 ? 0 : -1;
+  int frames = static_cast<int>(recorders[solid].frames().size());
+  for (const auto& r : recorders) frames = std::min<int>(frames, r.frames().size());
+  auto track = [&](int run, const std::string& name) {
+    TipTrack t;
+    t.name = name;
+    auto m = model.get();
+    auto d = sim::MakeData(m);
+    const sim::Crane crane(m);
+    for (int k = 0; k < frames; ++k) {
+      mju_copy(d->qpos, recorders[run].frames()[k].qpos.data(), m->nq);
+      mj_kinematics(m, d.get());
+      const auto tip = crane.Tip(d.get());
+      t.x.push_back(tip.x);
+      t.z.push_back(tip.z);
+    }
+    return t;
+  };
+  const TipTrack solid_t = track(solid, specs[solid].name), ghost_t = track(ghost, specs[ghost].name);
+  TipTrack ref_t = reference >= 0 ? track(reference, "reference") : solid_t;
+  if (reference < 0) {
+    ref_t.name = "reference";
+    std::fill(ref_t.x.begin(), ref_t.x.end(), solid_t.x.front());
+    std::fill(ref_t.z.begin(), ref_t.z.end(), solid_t.z.front());
+  }
+  double x_max = 0, z_min = 1e9, z_max = -1e9;
+  for (const TipTrack* t : {&solid_t, &ghost_t, static_cast<const TipTrack*>(&ref_t)})
+    for (int k = 0; k < frames; ++k) {
+      x_max = std::max(x_max, t->x[k]);
+      z_min = std::min(z_min, t->z[k] - 2.0);  // the payload hangs below
+      z_max = std::max(z_max, t->z[k]);
+    }
+
+  out.video = o.video.empty() ? fmt::format("{}/{}.mp4", o.experiment.out_dir, o.experiment.name) : o.video;
+  const auto start = std::chrono::steady_clock::now();
+  {
+    GlContext gl(s.width, s.height);
+    ComparisonRenderer renderer(model.get(), s, x_max, z_min, z_max);
+    FfmpegEncoder video(out.video, s.width, s.height, s.fps, s.best);
+    std::vector<unsigned char> rgb;
+    for (int k = 0; k < frames; ++k) {
+      renderer.Render(k, k / s.fps, recorders[solid].frames()[k].qpos.data(), recorders[ghost].frames()[k].qpos.data(),
+                      solid_t, ghost_t, ref_t, rgb);
+      video.Write(rgb.data());
+      if (o.progress) o.progress(k + 1, frames);
+    }
+    video.Finish();
+  }
+  out.render_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.frames = frames;
+  if (o.plots) {
+    std::vector<PlotRun> runs;
+    for (size_t i = 0; i < specs.size(); ++i) runs.push_back({specs[i].name, out.report.runs[i].csv});
+    out.plots = WritePlots(o.experiment.name, runs, o.experiment.out_dir);
+  }
+  return out;
+}
+
+}  // namespace crane::renders
