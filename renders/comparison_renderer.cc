@@ -9,11 +9,12 @@
 namespace crane::renders {
 namespace {
 
-constexpr float kGhost[4] = {0.35f, 0.55f, 0.95f, 0.35f};
-constexpr float kSolidTrail[4] = {0.95f, 0.3f, 0.1f, 1.0f};
-constexpr float kGhostTrail[4] = {0.3f, 0.5f, 1.0f, 1.0f};
-constexpr float kReference[4] = {0.1f, 0.9f, 0.2f, 1.0f};
-constexpr int kTrailFrames = 300;  // 10 s at 30 fps
+// Colors nothing else in the scene has, so a frame can be read back for them.
+constexpr float kGhost[4] = {0.8f, 0.8f, 0.85f, 0.3f};      // translucent grey crane
+constexpr float kSolidTrail[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // magenta: compensated tip
+constexpr float kGhostTrail[4] = {0.0f, 1.0f, 1.0f, 1.0f};  // cyan: uncompensated tip
+constexpr float kReference[4] = {0.1f, 0.9f, 0.2f, 1.0f};   // green: the unloaded tip
+constexpr double kTrailSeconds = 10.0;  // how far back a trail reaches [s]
 constexpr int kTrailSegments = 100;
 
 }  // namespace
@@ -73,7 +74,7 @@ ComparisonRenderer::~ComparisonRenderer() {
 }
 
 void ComparisonRenderer::AddTrail(const TipTrack& t, int k, const float rgba[4]) {
-  const int from = std::max(0, k - kTrailFrames);
+  const int from = std::max(0, k - static_cast<int>(kTrailSeconds * s_.fps));
   const int step = std::max(1, (k - from) / kTrailSegments);
   for (int i = from; i + step <= k && scn_.ngeom < scn_.maxgeom; i += step) {
     mjvGeom* g = scn_.geoms + scn_.ngeom;
@@ -99,9 +100,16 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     for (int c = 0; c < 4; ++c) scn_.geoms[i].rgba[c] = kGhost[c];
   AddTrail(ghost, k, kGhostTrail);
   AddTrail(solid, k, kSolidTrail);
-  if (scn_.ngeom < scn_.maxgeom) {
-    const mjtNum size[3] = {0.07, 0.07, 0.07}, pos[3] = {reference.x[k], -0.3, reference.z[k]};
-    mjv_initGeom(scn_.geoms + scn_.ngeom, mjGEOM_SPHERE, size, pos, nullptr, kReference);
+  // Markers: each tip, and the reference.
+  const TipTrack* marked[3] = {&reference, &solid, &ghost};
+  const float* colors_m[3] = {kReference, kSolidTrail, kGhostTrail};
+  for (int i = 0; i < 3 && scn_.ngeom < scn_.maxgeom; ++i) {
+    const mjtNum r = i == 0 ? 0.09 : 0.05;
+    // All in front of the crane, the tips nearer the camera than the
+    // reference: a tip on the reference shows inside a green ring.
+    const mjtNum size[3] = {r, r, r}, pos[3] = {marked[i]->x[k], i == 0 ? -0.4 : -0.55, marked[i]->z[k]};
+    mjv_initGeom(scn_.geoms + scn_.ngeom, mjGEOM_SPHERE, size, pos, nullptr, colors_m[i]);
+    scn_.geoms[scn_.ngeom].emission = 0.6f;  // keeps its color whatever the light
     scn_.geoms[scn_.ngeom++].category = mjCAT_DECOR;
   }
   const mjrRect full{0, 0, s_.width, s_.height};
@@ -109,7 +117,7 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
 
   // Labels: time, runs, vertical tip error against the reference.
   const std::string left = fmt::format("time\n{} (solid)\n{} (ghost)\nreference tip", solid.name, ghost.name);
-  const std::string right = fmt::format("{:.2f} s\ndz {:+.1f} mm\ndz {:+.1f} mm\ngreen marker", time,
+  const std::string right = fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta)\ndz {:+.1f} mm (cyan)\ngreen", time,
                                         (solid.z[k] - reference.z[k]) * 1000.0, (ghost.z[k] - reference.z[k]) * 1000.0);
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, full, left.c_str(), right.c_str(), &con_);
 

@@ -15,6 +15,7 @@ crane_test(controller_test crane::controller)
 crane_test(sim_model_test crane::sim)
 crane_test(plugin_test crane::sim crane::plugins crane::hydraulics)
 crane_test(experiment_test crane::sim crane::controller)
+crane_test(render_test crane::renders)
 crane_test(cli_test crane::kinematics nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_MJCF_DIR="${CRANE_MJCF_DIR}")
