@@ -65,6 +65,14 @@ ComparisonRenderer::ComparisonRenderer(const mjModel* m, const RenderSettings& s
   std::snprintf(fig_.xlabel, sizeof(fig_.xlabel), "time [s]");
 }
 
+void ComparisonRenderer::SetSamples(const mjModel*, int samples) {
+  mjr_freeContext(&con_);
+  m_->vis.quality.offsamples = samples;
+  mjr_defaultContext(&con_);
+  mjr_makeContext(m_, &con_, mjFONTSCALE_100);
+  mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+}
+
 ComparisonRenderer::~ComparisonRenderer() {
   mjr_freeContext(&con_);
   mjv_freeScene(&scn_);

@@ -34,6 +34,13 @@ class ComparisonRenderer {
                      double view_z_max);
   ~ComparisonRenderer();
 
+  // For measuring what each quality setting costs (bench/render_bench.cc).
+  void SetFeatures(bool shadows, bool reflections) {
+    scn_.flags[mjRND_SHADOW] = shadows;
+    scn_.flags[mjRND_REFLECTION] = reflections;
+  }
+  void SetSamples(const mjModel* m, int samples);
+
   // Frame k: the solid and the ghost crane at their joint positions, the
   // tracks up to frame k. rgb: width*height*3, bottom row first.
   void Render(int k, double time, const mjtNum* solid_qpos, const mjtNum* ghost_qpos, const TipTrack& solid,

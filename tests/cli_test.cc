@@ -155,4 +155,18 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
   }
 }
 
+TEST(Cli, RenderBadInputIsExitCode2) {
+  auto r = RunCrane("render no-such-experiment");
+  EXPECT_EQ(r.code, 2) << r.out;
+  r = RunCrane("render impulse --video /proc/no/such/dir/clip.mp4");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/proc/no/such/dir/clip.mp4"), std::string::npos) << r.out;
+  r = RunCrane("render impulse --out /proc/forbidden/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/proc/forbidden/out"), std::string::npos) << r.out;
+  r = RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--width 641"), std::string::npos) << r.out;
+}
+
 }  // namespace

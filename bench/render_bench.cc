@@ -1,0 +1,82 @@
+// Google Benchmark: what rendering costs. Frames of the comparison scene at
+// 640x480 with each quality setting on its own, then rendering plus H.264
+// encoding of a clip at `fast` and `best`. llvmpipe's threads are read from
+// LP_NUM_THREADS when the process starts: run this binary with
+// LP_NUM_THREADS=1 and =2 to see what they cost.
+#include <benchmark/benchmark.h>
+#include <mujoco/mujoco.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "controller/kinematics/paper_paths.h"
+#include "renders/comparison_renderer.h"
+#include "renders/ffmpeg_encoder.h"
+#include "renders/gl_context.h"
+#include "sim/analysis.h"
+#include "sim/model.h"
+
+namespace {
+using namespace crane;
+
+struct Scene {
+  sim::ModelPtr m = sim::LoadModel(sim::DefaultModelPath());
+  sim::DataPtr d = sim::MakeData(m.get());
+  renders::TipTrack solid{"compensated", {}, {}}, ghost{"payload", {}, {}}, reference{"reference", {}, {}};
+  Scene() {
+    const sim::Crane c(m.get());
+    sim::SolveStatic(m.get(), d.get(), c, kinematics::kLabPathEnd);
+    for (int k = 0; k < 300; ++k) {
+      for (auto* t : {&solid, &ghost, &reference}) {
+        t->x.push_back(6.2 + 0.001 * k);
+        t->z.push_back(3.2 - (t == &ghost ? 0.057 : 0.0));
+      }
+    }
+  }
+};
+
+// arg: 0 fast, 1 shadows, 2 reflections, 3 4x multisampling, 4 best (all three).
+void BM_RenderFrame(benchmark::State& state) {
+  Scene s;
+  renders::RenderSettings rs{640, 480, 30.0, state.range(0) == 4};
+  renders::GlContext gl(rs.width, rs.height);
+  renders::ComparisonRenderer r(s.m.get(), rs, 9.0, -1.0, 3.5);
+  r.SetFeatures(state.range(0) == 1 || state.range(0) == 4, state.range(0) == 2 || state.range(0) == 4);
+  if (state.range(0) == 3) r.SetSamples(s.m.get(), 4);
+  std::vector<unsigned char> rgb;
+  int k = 0;
+  for (auto _ : state) {
+    r.Render(k, k / 30.0, s.d->qpos, s.d->qpos, s.solid, s.ghost, s.reference, rgb);
+    k = (k + 1) % 300;
+  }
+  const char* names[] = {"fast", "shadows", "reflections", "4x multisampling", "best"};
+  state.SetLabel(names[state.range(0)]);
+  state.counters["fps"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderFrame)->DenseRange(0, 4)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// Render and encode 300 frames (10 s at 30 fps): arg 0 fast, 1 best.
+void BM_RenderAndEncodeClip(benchmark::State& state) {
+  Scene s;
+  renders::RenderSettings rs{640, 480, 30.0, state.range(0) == 1};
+  renders::GlContext gl(rs.width, rs.height);
+  renders::ComparisonRenderer r(s.m.get(), rs, 9.0, -1.0, 3.5);
+  std::vector<unsigned char> rgb;
+  for (auto _ : state) {
+    renders::FfmpegEncoder video("/tmp/crane_render_bench.mp4", rs.width, rs.height, rs.fps, rs.best);
+    for (int k = 0; k < 300; ++k) {
+      r.Render(k, k / 30.0, s.d->qpos, s.d->qpos, s.solid, s.ghost, s.reference, rgb);
+      video.Write(rgb.data());
+    }
+    video.Finish();
+  }
+  std::remove("/tmp/crane_render_bench.mp4");
+  state.SetLabel(state.range(0) == 1 ? "best" : "fast");
+  state.counters["fps"] = benchmark::Counter(300.0 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["x_realtime"] = benchmark::Counter(10.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderAndEncodeClip)->Arg(0)->Arg(1)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
