@@ -24,6 +24,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # The shipped model, so that the CLI finds it from any working directory.
 set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")

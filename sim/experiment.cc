@@ -66,10 +66,27 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const controller::DeflectionEstimator* estimator, const std::string& csv_path,
                       const std::function<void(const mjModel*, const mjData*)>& observer) {
   auto model = LoadModel(model_path);
-  auto data = MakeData(model.get());
+  return RunLockstep(model.get(), spec, estimator, csv_path, observer);
+}
+
+RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller::DeflectionEstimator* estimator,
+                      const std::string& csv_path,
+                      const std::function<void(const mjModel*, const mjData*)>& observer) {
+  ModelPtr model(mj_copyModel(nullptr, base));
+  if (!model) throw ModelError("cannot copy the model");
   mjModel* m = model.get();
+  auto data = MakeData(m);
   mjData* d = data.get();
   const Crane crane(m);
+  const auto& ov = spec.overrides;
+  if (ov.flex_stiffness) m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]] = *ov.flex_stiffness;
+  if (ov.flex_damping) m->dof_damping[crane.flex_dof()] = *ov.flex_damping;
+  if (ov.telescope_friction) {
+    for (int i = 2; i < 6; ++i) m->dof_frictionloss[m->jnt_dofadr[m->actuator_trnid[2 * crane.actuators()[i]]]] = *ov.telescope_friction;
+  }
+  // The unloaded crane's static tip at the path's end: what a deflection is measured from.
+  crane.SetPayload(m, d, 0.0);
+  const double unloaded_tip_z = SolveStatic(m, d, crane, spec.to).tip.z;
   crane.SetPayload(m, d, spec.payload_kg);
   SolveStatic(m, d, crane, spec.from);
   HoldWithActuators(m, d, crane);
@@ -81,11 +98,15 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                                       {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
   SimulatedCrane io(m, d, crane);
   if (observer) io.SetObserver(observer);
-  if (spec.impulse) io.SetLoadImpulse(spec.impulse->time, spec.impulse->time + spec.impulse->duration, spec.impulse->force);
+  std::vector<Impulse> impulses;
+  if (spec.impulse) impulses.push_back(*spec.impulse);
+  impulses.insert(impulses.end(), spec.more_impulses.begin(), spec.more_impulses.end());
+  size_t next_impulse = 0;
 
   RunResult r;
   r.name = spec.name;
   r.csv = csv_path;
+  r.unloaded_tip_z = unloaded_tip_z;
   AtomicFile csv(csv_path);
   if (csv.get()) std::fputs(kHeader, csv.get());
   const double ts = spec.controller.sample_time;
@@ -93,6 +114,11 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
   controller::CraneState state;
   for (long k = 0; k <= ticks; ++k) {
     const double t = k * ts;  // exact 100 Hz grid of simulated time
+    // Impulses in time order; each takes over once the previous one has ended.
+    while (next_impulse < impulses.size() && impulses[next_impulse].time <= t + 1e-9) {
+      const auto& i = impulses[next_impulse++];
+      io.SetLoadImpulse(i.time, i.time + i.duration, i.force);
+    }
     if (io.Read(t, ts, state) != controller::IoStatus::kOk) {
       r.ok = false;
       r.failure = io.fault();

@@ -5,6 +5,7 @@
 // CSV written atomically.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -22,8 +23,16 @@ struct Impulse {
   double force = 4000.0;   // upward on the payload [N]: 400 N s
 };
 
+// Changes to the compiled model for one run (a scenario's model_overrides).
+struct ModelOverrides {
+  std::optional<double> flex_stiffness;      // [N m/rad]
+  std::optional<double> flex_damping;        // [N m s/rad]
+  std::optional<double> telescope_friction;  // Coulomb friction of each stage (frictionloss) [N]
+};
+
 struct RunSpec {
   std::string name;
+  ModelOverrides overrides;
   double payload_kg = 581.0;
   controller::ControllerConfig controller;
   kinematics::CylinderPositions from{}, to{};
@@ -31,6 +40,7 @@ struct RunSpec {
   double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
   double duration = 30.0;        // simulated [s]
   std::optional<Impulse> impulse;
+  std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
 };
 
 // Shortest path duration [s] with every cylinder's peak velocity within
@@ -40,6 +50,7 @@ double PathDuration(const kinematics::CylinderPositions& from, const kinematics:
 
 struct RunResult {
   std::string name;
+  double unloaded_tip_z = NAN;        // static tip z without payload at the path's end [m]
   std::string csv;                    // path written
   std::vector<double> time, tip_x, tip_z;  // 100 Hz [s, m]
   std::vector<double> u_comp;
@@ -54,6 +65,10 @@ struct RunResult {
 // for rendering; it must not change the state).
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const controller::DeflectionEstimator* estimator, const std::string& csv_path,
+                      const std::function<void(const mjModel*, const mjData*)>& observer = {});
+// The same on a copy of an already compiled model (shared by a batch's workers).
+RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller::DeflectionEstimator* estimator,
+                      const std::string& csv_path,
                       const std::function<void(const mjModel*, const mjData*)>& observer = {});
 
 // Mean of z over the last `window` [s] of a run [m].

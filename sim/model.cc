@@ -15,7 +15,6 @@ namespace crane::sim {
 namespace {
 
 double Direction(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
-double Wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 int Require(const mjModel* m, mjtObj type, const char* name) {
   const int id = mj_name2id(m, type, name);

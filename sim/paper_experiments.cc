@@ -14,6 +14,9 @@
 
 #include "controller/kinematics/paper_paths.h"
 #include "sim/model.h"
+#include "sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
 
 #ifndef CRANE_DATA_DIR
 #error "CRANE_DATA_DIR must name the folder of the project's data"
@@ -24,33 +27,6 @@ namespace {
 
 using nlohmann::ordered_json;
 constexpr double kSettleWindow = 5.0;     // final value: mean over the last 5 s [s]
-constexpr double kPathStart = 0.5;        // [s]
-constexpr double kSpeedFraction = 0.75;   // peak path velocity over 1/k_ff
-constexpr double kSettleAfterPath = 20.0; // [s]
-
-controller::ControllerConfig Blocks(bool position, bool stat, bool dyn) {
-  controller::ControllerConfig c;
-  c.position_control = position;
-  c.static_compensation = stat;
-  c.dynamic_compensation = dyn;
-  c.payload_adaptation = stat;
-  return c;
-}
-
-RunSpec Run(const std::string& name, double payload, controller::ControllerConfig c, kinematics::CylinderPositions from,
-            kinematics::CylinderPositions to, double duration, std::optional<Impulse> impulse) {
-  RunSpec r;
-  r.name = name;
-  r.payload_kg = payload;
-  r.controller = c;
-  r.from = from;
-  r.to = to;
-  r.path_start = kPathStart;
-  r.path_duration = PathDuration(from, to, kSpeedFraction);
-  r.duration = duration;
-  r.impulse = impulse;
-  return r;
-}
 
 double Round(double v, int digits) {
   const double s = std::pow(10.0, digits);
@@ -64,6 +40,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o);
 }  // namespace
 
 std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
+std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
 
 const std::vector<std::string>& ExperimentNames() {
   static const std::vector<std::string> names{"lab-path", "sim-path", "impulse"};
@@ -81,31 +58,45 @@ std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
 
 namespace {
 
+// The experiment's runs from its scenario files (scenarios/NAME/RUN.yaml),
+// with the command line's overrides put into the YAML before it is read, so
+// that they are validated like the file.
 std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
-  const double payload = o.payload_kg.value_or(581.0);
+  std::vector<std::string> runs;
   if (o.name == "lab-path" || o.name == "sim-path") {
-    const bool lab = o.name == "lab-path";
-    const auto from = o.from.value_or(lab ? kinematics::kLabPathStart : kinematics::kSimPathStart);
-    const auto to = o.to.value_or(lab ? kinematics::kLabPathEnd : kinematics::kSimPathEnd);
-    const double path_end = kPathStart + PathDuration(from, to, kSpeedFraction);
-    // Section 6: a load impulse at t = 20 s in every run.
-    const std::optional<Impulse> impulse = lab ? std::nullopt : std::optional<Impulse>(Impulse{});
-    const double duration = o.duration_s.value_or(lab ? path_end + kSettleAfterPath : std::max(40.0, path_end + 20.0));
-    return {Run("no-payload", 0.0, Blocks(true, false, false), from, to, duration, impulse),
-            Run("payload", payload, Blocks(true, false, false), from, to, duration, impulse),
-            Run("compensated", payload, Blocks(true, true, true), from, to, duration, impulse)};
+    runs = {"no-payload", "payload", "compensated"};
+  } else if (o.name == "impulse") {
+    runs = {"dynamic-off", "dynamic-on"};
+  } else {
+    throw ModelError(fmt::format("unknown experiment '{}' (one of lab-path, sim-path, impulse)", o.name));
   }
-  if (o.name == "impulse") {
-    // Figure 29: position control off, only the dynamic compensator, at
-    // Figure 15's pose (x_t 3.288 m); the load lifted at t = 2 s.
-    auto pose = o.from.value_or(kinematics::CylinderPositions{kinematics::kLabPathStart.x_m,
-                                                              kinematics::kLabPathStart.x_k, 3.288});
-    const double duration = o.duration_s.value_or(20.0);
-    const Impulse impulse{2.0, 0.1, 4000.0};
-    return {Run("dynamic-off", payload, Blocks(false, false, false), pose, pose, duration, impulse),
-            Run("dynamic-on", payload, Blocks(false, false, true), pose, pose, duration, impulse)};
+  std::vector<RunSpec> specs;
+  for (const auto& run : runs) {
+    const std::string file = fmt::format("{}/{}/{}.yaml", ScenarioDir(), o.name, run);
+    YAML::Node n;
+    try {
+      n = YAML::LoadFile(file);
+    } catch (const YAML::Exception& e) {
+      throw ModelError(fmt::format("{}: cannot read the experiment's scenario: {}", file, e.what()));
+    }
+    auto triple = [](const kinematics::CylinderPositions& x) {
+      YAML::Node v;
+      v.push_back(x.x_m);
+      v.push_back(x.x_k);
+      v.push_back(x.x_t);
+      return v;
+    };
+    if (o.from) n["path"]["from"] = triple(*o.from);
+    if (o.to) n["path"]["to"] = triple(*o.to);
+    if (o.payload_kg && n["payload"].as<double>() > 0.0) n["payload"] = *o.payload_kg;
+    if (o.duration_s) n["duration"] = *o.duration_s;
+    try {
+      specs.push_back(ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run);
+    } catch (const ScenarioError& e) {
+      throw ModelError(e.what());
+    }
   }
-  throw ModelError(fmt::format("unknown experiment '{}' (one of lab-path, sim-path, impulse)", o.name));
+  return specs;
 }
 
 }  // namespace

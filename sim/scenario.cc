@@ -1,0 +1,257 @@
+#include "sim/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <set>
+
+#include "controller/kinematics/kinematics.h"
+
+namespace crane::sim {
+namespace {
+
+// Strict access to one mapping: every key must be known, every value of its
+// type and range; messages carry file:line and the key path.
+class Map {
+ public:
+  Map(const YAML::Node& n, std::string path, const std::string& where, std::set<std::string> keys)
+      : n_(n), path_(std::move(path)), where_(where) {
+    if (!n.IsMap()) Fail(n, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      if (!keys.count(key)) {
+        std::string known;
+        for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
+        Fail(kv.first, Path(key), fmt::format("unknown key (known here: {})", known));
+      }
+    }
+  }
+  [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+    throw ScenarioError(fmt::format("{}:{}: {}: {}", where_, at.Mark().line + 1, key, what));
+  }
+  std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool Has(const std::string& key) const { return n_[key].IsDefined() && !n_[key].IsNull(); }
+  YAML::Node Get(const std::string& key) const { return n_[key]; }
+  const YAML::Node& node() const { return n_; }
+
+  double Number(const std::string& key, double lo, double hi, const char* unit, std::optional<double> fallback,
+                bool lo_open = false) const {
+    if (!Has(key)) {
+      if (fallback) return *fallback;
+      Fail(n_, Path(key), "missing (required)");
+    }
+    return NumberAt(n_[key], Path(key), lo, hi, unit, lo_open);
+  }
+  double NumberAt(const YAML::Node& v, const std::string& key, double lo, double hi, const char* unit,
+                  bool lo_open = false) const {
+    double d = 0;
+    if (!v.IsScalar() || !YAML::convert<double>::decode(v, d) || !std::isfinite(d)) {
+      Fail(v, key, fmt::format("expected a number, found '{}'", v.IsScalar() ? v.Scalar() : std::string("a list or map")));
+    }
+    if (d < lo || d > hi || (lo_open && d == lo)) {
+      Fail(v, key, fmt::format("{} is outside {}{}, {}] {}", d, lo_open ? "(" : "[", lo, hi, unit));
+    }
+    return d;
+  }
+  bool Bool(const std::string& key, bool fallback) const {
+    if (!Has(key)) return fallback;
+    bool b = false;
+    if (!n_[key].IsScalar() || !YAML::convert<bool>::decode(n_[key], b)) {
+      Fail(n_[key], Path(key), fmt::format("expected true or false, found '{}'", n_[key].Scalar()));
+    }
+    return b;
+  }
+  std::string String(const std::string& key, std::optional<std::string> fallback) const {
+    if (!Has(key)) {
+      if (fallback) return *fallback;
+      Fail(n_, Path(key), "missing (required)");
+    }
+    if (!n_[key].IsScalar()) Fail(n_[key], Path(key), "expected a string");
+    return n_[key].Scalar();
+  }
+  std::array<double, 3> Triple(const std::string& key, double lo, double hi, const char* unit,
+                               std::optional<std::array<double, 3>> fallback) const {
+    if (!Has(key)) {
+      if (fallback) return *fallback;
+      Fail(n_, Path(key), "missing (required)");
+    }
+    const YAML::Node v = n_[key];
+    if (!v.IsSequence() || v.size() != 3) Fail(v, Path(key), "expected a list of 3 numbers [main, knuckle, telescope]");
+    std::array<double, 3> out{};
+    for (int i = 0; i < 3; ++i) out[i] = NumberAt(v[i], fmt::format("{}[{}]", Path(key), i), lo, hi, unit);
+    return out;
+  }
+
+ private:
+  YAML::Node n_;
+  std::string path_;
+  const std::string& where_;
+};
+
+std::string Resolve(const std::string& p, const std::string& base_dir) {
+  if (p.empty() || p == "default") return "";
+  const std::filesystem::path path(p);
+  return path.is_absolute() ? p : (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+}  // namespace
+
+Scenario ParseScenario(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
+  const Map top(node, "", where,
+                {"name", "duration", "payload", "model", "weights", "path", "impulses", "controller", "model_overrides"});
+  Scenario sc;
+  RunSpec& r = sc.run;
+  r.name = top.String("name", std::nullopt);
+  if (r.name.empty() || r.name.find_first_of("/\\ ") != std::string::npos) {
+    top.Fail(top.Get("name"), "name", fmt::format("'{}' must be a non-empty word (no spaces or slashes)", r.name));
+  }
+  r.payload_kg = top.Number("payload", 0.0, 5000.0, "kg", 581.0);
+  sc.model_path = Resolve(top.String("model", "default"), base_dir);
+  sc.weights_path = Resolve(top.String("weights", "default"), base_dir);
+
+  if (!top.Has("path")) top.Fail(node, "path", "missing (required)");
+  const Map path(top.Get("path"), "path", where, {"from", "to", "start", "duration", "speed_fraction"});
+  const auto& g = kinematics::DefaultGeometry();
+  auto point = [&](const std::string& key, std::optional<std::array<double, 3>> fallback) {
+    const auto v = path.Triple(key, -100.0, 100.0, "m", fallback);
+    const kinematics::CylinderPositions x{v[0], v[1], v[2]};
+    const std::string bad = kinematics::CheckStroke(g, x);
+    if (!bad.empty()) path.Fail(path.Get(key), path.Path(key), bad);
+    return x;
+  };
+  r.from = point("from", std::nullopt);
+  r.to = point("to", std::array<double, 3>{r.from.x_m, r.from.x_k, r.from.x_t});
+  r.path_start = path.Number("start", 0.0, 36000.0, "s", 0.5);
+  const double fraction = path.Number("speed_fraction", 0.0, 1.0, "(of 1/k_ff)", 0.75, true);
+  r.path_duration = path.Has("duration") ? path.Number("duration", 0.0, 36000.0, "s", std::nullopt, true)
+                                         : PathDuration(r.from, r.to, fraction);
+  r.duration = top.Number("duration", 0.0, 36000.0, "s", r.path_start + r.path_duration + 20.0, true);
+
+  if (top.Has("impulses")) {
+    const YAML::Node list = top.Get("impulses");
+    if (!list.IsSequence()) top.Fail(list, "impulses", "expected a list of {time, duration, force}");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const Map imp(list[i], fmt::format("impulses[{}]", i), where, {"time", "duration", "force"});
+      Impulse p;
+      p.time = imp.Number("time", 0.0, 36000.0, "s", std::nullopt);
+      p.duration = imp.Number("duration", 0.0, 10.0, "s", 0.1, true);
+      p.force = imp.Number("force", -1e5, 1e5, "N", std::nullopt);
+      if (i == 0) r.impulse = p; else r.more_impulses.push_back(p);
+    }
+    for (size_t i = 1; i < list.size(); ++i) {
+      const double prev = i == 1 ? r.impulse->time + r.impulse->duration
+                                 : r.more_impulses[i - 2].time + r.more_impulses[i - 2].duration;
+      if (r.more_impulses[i - 1].time < prev) {
+        top.Fail(list[i], fmt::format("impulses[{}].time", i), "impulses must be in time order and not overlap");
+      }
+    }
+  }
+
+  auto& c = r.controller;
+  if (top.Has("controller")) {
+    const Map ctl(top.Get("controller"), "controller", where,
+                  {"position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
+                   "deadband_compensation", "kp", "kff_out", "kff_in", "k_pl", "transition", "u_comp_limit",
+                   "reference_change_limit", "payload_filter"});
+    c.position_control = ctl.Bool("position_control", true);
+    c.static_compensation = ctl.Bool("static_compensation", false);
+    c.dynamic_compensation = ctl.Bool("dynamic_compensation", false);
+    c.payload_adaptation = ctl.Bool("payload_adaptation", c.static_compensation);
+    c.deadband_compensation = ctl.Bool("deadband_compensation", true);
+    c.kp = ctl.Triple("kp", 0.0, 1000.0, "1/m", c.kp);
+    c.kff_out = ctl.Triple("kff_out", 0.0, 1000.0, "s/m", c.kff_out);
+    c.kff_in = ctl.Triple("kff_in", 0.0, 1000.0, "s/m", c.kff_in);
+    c.k_pl = ctl.Number("k_pl", 0.0, 1.0, "1/bar", c.k_pl);
+    c.SetTransition(ctl.Number("transition", 0.0, 0.1, "", c.deadband[0].transition, true));
+    c.u_comp_limit = ctl.Number("u_comp_limit", 0.0, 1.0, "", c.u_comp_limit);
+    c.reference_change_limit = ctl.Number("reference_change_limit", 0.0, 0.5, "m", c.reference_change_limit);
+    c.payload_filter_s = ctl.Number("payload_filter", 0.0, 100.0, "s", c.payload_filter_s, true);
+  } else {
+    c.position_control = true;
+    c.static_compensation = c.dynamic_compensation = c.payload_adaptation = false;
+  }
+  if (c.payload_adaptation && !c.static_compensation) {
+    top.Fail(top.Get("controller"), "controller.payload_adaptation", "needs static_compensation: true");
+  }
+  if (top.Has("model_overrides")) {
+    const Map mo(top.Get("model_overrides"), "model_overrides", where,
+                 {"flex_stiffness", "flex_damping", "telescope_friction"});
+    if (mo.Has("flex_stiffness")) r.overrides.flex_stiffness = mo.Number("flex_stiffness", 0.0, 1e9, "N m/rad", std::nullopt, true);
+    if (mo.Has("flex_damping")) r.overrides.flex_damping = mo.Number("flex_damping", 0.0, 1e8, "N m s/rad", std::nullopt);
+    if (mo.Has("telescope_friction")) r.overrides.telescope_friction = mo.Number("telescope_friction", 0.0, 1e6, "N", std::nullopt);
+  }
+  return sc;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  YAML::Node n;
+  try {
+    n = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ScenarioError(fmt::format("{}: cannot open the scenario file", path));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, e.mark.line + 1, e.msg));
+  }
+  return ParseScenario(n, path, std::filesystem::path(path).parent_path().string());
+}
+
+std::string ScenarioYaml(const Scenario& s) {
+  const RunSpec& r = s.run;
+  const auto& c = r.controller;
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  auto triple = [&](const std::array<double, 3>& v) {
+    e << YAML::Flow << YAML::BeginSeq << v[0] << v[1] << v[2] << YAML::EndSeq;
+  };
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << r.name;
+  e << YAML::Key << "duration" << YAML::Value << r.duration;
+  e << YAML::Key << "payload" << YAML::Value << r.payload_kg;
+  e << YAML::Key << "model" << YAML::Value << (s.model_path.empty() ? "default" : s.model_path);
+  e << YAML::Key << "weights" << YAML::Value << (s.weights_path.empty() ? "default" : s.weights_path);
+  e << YAML::Key << "path" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "from" << YAML::Value;
+  triple({r.from.x_m, r.from.x_k, r.from.x_t});
+  e << YAML::Key << "to" << YAML::Value;
+  triple({r.to.x_m, r.to.x_k, r.to.x_t});
+  e << YAML::Key << "start" << YAML::Value << r.path_start;
+  e << YAML::Key << "duration" << YAML::Value << r.path_duration;
+  e << YAML::EndMap;
+  e << YAML::Key << "impulses" << YAML::Value << YAML::BeginSeq;
+  std::vector<Impulse> all;
+  if (r.impulse) all.push_back(*r.impulse);
+  all.insert(all.end(), r.more_impulses.begin(), r.more_impulses.end());
+  for (const auto& i : all) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << i.time << YAML::Key << "duration"
+      << YAML::Value << i.duration << YAML::Key << "force" << YAML::Value << i.force << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "position_control" << YAML::Value << c.position_control;
+  e << YAML::Key << "static_compensation" << YAML::Value << c.static_compensation;
+  e << YAML::Key << "dynamic_compensation" << YAML::Value << c.dynamic_compensation;
+  e << YAML::Key << "payload_adaptation" << YAML::Value << c.payload_adaptation;
+  e << YAML::Key << "deadband_compensation" << YAML::Value << c.deadband_compensation;
+  e << YAML::Key << "kp" << YAML::Value;
+  triple(c.kp);
+  e << YAML::Key << "kff_out" << YAML::Value;
+  triple(c.kff_out);
+  e << YAML::Key << "kff_in" << YAML::Value;
+  triple(c.kff_in);
+  e << YAML::Key << "k_pl" << YAML::Value << c.k_pl;
+  e << YAML::Key << "transition" << YAML::Value << c.deadband[0].transition;
+  e << YAML::Key << "u_comp_limit" << YAML::Value << c.u_comp_limit;
+  e << YAML::Key << "reference_change_limit" << YAML::Value << c.reference_change_limit;
+  e << YAML::Key << "payload_filter" << YAML::Value << c.payload_filter_s;
+  e << YAML::EndMap;
+  e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
+  if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;
+  if (r.overrides.flex_damping) e << YAML::Key << "flex_damping" << YAML::Value << *r.overrides.flex_damping;
+  if (r.overrides.telescope_friction) e << YAML::Key << "telescope_friction" << YAML::Value << *r.overrides.telescope_friction;
+  e << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace crane::sim

@@ -1,0 +1,39 @@
+// Scenario files: one run of the simulated crane described in YAML (path,
+// payload, load impulses, compensator blocks, gains, model overrides,
+// duration, estimator weights), read strictly: an unknown key, a wrong type,
+// a value outside its physical range or a missing required field is an
+// error naming the file, the line and the key path. Schema: docs/scenario.md.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "sim/experiment.h"
+
+namespace YAML {
+class Node;
+}
+
+namespace crane::sim {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario {
+  RunSpec run;               // everything the lockstep run needs
+  std::string model_path;    // resolved ("" : the shipped crane)
+  std::string weights_path;  // resolved ("" : data/estimator_581kg.json)
+};
+
+// Reads and validates `path`; relative model and weights paths are relative to it.
+Scenario LoadScenario(const std::string& path);
+// The same from a YAML node (sweeps build theirs); `where` names the file for messages.
+Scenario ParseScenario(const YAML::Node& node, const std::string& where, const std::string& base_dir);
+
+// The fully resolved scenario, every key with its value, as YAML that
+// LoadScenario reads back to the same run.
+std::string ScenarioYaml(const Scenario& s);
+
+}  // namespace crane::sim
