@@ -29,6 +29,8 @@ Action AddCalibrate(CLI::App& sub);
 Action AddTrain(CLI::App& sub);
 
 Action AddRender(CLI::App& sub);
+Action AddBatch(CLI::App& sub);
+Action AddBatchMerge(CLI::App& sub);
 
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {

@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
       AddModelCheck);
   add("experiment", "Run one of the paper's experiments with the compensator in lockstep", AddExperiment);
   add("render", "Run an experiment and render the comparison video and plots", AddRender);
+  add("batch", "Run every case of a sweep file in parallel (resumable, sliced with --shard)", AddBatch);
+  add("batch-merge", "Join the summaries of a sweep's shards", AddBatchMerge);
   add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
   add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
   try {

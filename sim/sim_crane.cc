@@ -37,10 +37,20 @@ IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state
     }
   }
   state.time = d_->time;
+  const auto& g = crane_.geometry();
+  const double lo[3] = {g.main_range.min_position, g.knuckle_range.min_position, g.telescope_retracted};
+  const double hi[3] = {g.main_range.max_position, g.knuckle_range.max_position, g.TelescopeMax()};
+  static const char* names[3] = {"main", "knuckle", "telescope"};
   for (int i = 0; i < 3; ++i) {
     const auto r = crane_.Reading(m_, d_, i);
     if (!std::isfinite(r.position) || !std::isfinite(r.p_a) || !std::isfinite(r.p_b)) {
-      fault_ = fmt::format("sensor {} not finite at t = {:.3f} s", i, d_->time);
+      fault_ = fmt::format("{} sensor not finite at t = {:.3f} s", names[i], d_->time);
+      return IoStatus::kFault;
+    }
+    // A cylinder pressed 5 mm or more past its stop: the simulation is not to be trusted.
+    if (r.position < lo[i] - 5e-3 || r.position > hi[i] + 5e-3) {
+      fault_ = fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], r.position,
+                           lo[i], hi[i], d_->time);
       return IoStatus::kFault;
     }
     state.position[i] = r.position;

@@ -1,0 +1,84 @@
+// crane batch SWEEP / crane batch-merge DIR...: sweeps of scenario files,
+// in parallel, resumable, sliced for Slurm job arrays.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+
+#include "apps/cli.h"
+#include "controller/estimator/estimator.h"
+#include "sim/batch.h"
+
+namespace crane::apps {
+
+namespace {
+struct BatchArgs {
+  std::string sweep, out, shard;
+  int jobs = 0;
+};
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+};
+}  // namespace
+
+Action AddBatch(CLI::App& sub) {
+  auto o = std::make_shared<BatchArgs>();
+  sub.add_option("sweep", o->sweep, "Sweep file (docs/scenario.md)")->required();
+  sub.add_option("--out", o->out, "Output folder (default: out/batch/<sweep name>)");
+  sub.add_option("--jobs", o->jobs, "Cases in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--shard", o->shard, "Run the I-th of N slices, I/N (default: from SLURM_ARRAY_TASK_ID, else all)");
+  sub.footer("Cases already complete in the output folder are skipped: rerun the same command after an interruption.\n"
+             "Exit codes: 0 every case ran, 1 some case failed (recorded in the summary), 2 bad input.");
+  return [o]() -> int {
+    sim::Sweep sweep;
+    try {
+      sweep = sim::LoadSweep(o->sweep);
+    } catch (const sim::ScenarioError& e) {
+      throw UsageError(e.what());
+    }
+    sim::BatchOptions b;
+    b.shard = sim::ParseShard(o->shard);
+    b.jobs = o->jobs;
+    b.out_dir = o->out.empty() ? "out/batch/" + sweep.name : o->out;
+    const bool tty = isatty(fileno(stderr));
+    const auto start = std::chrono::steady_clock::now();
+    b.progress = [&](int done, int failed, int total) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (tty) {
+        const int width = 30, full = total ? width * done / total : width;
+        fmt::print(stderr, "\r[{}{}] {}/{} done, {} failed, {:.0f} s left   ", std::string(full, '#'),
+                   std::string(width - full, '.'), done, total, failed, s / done * (total - done));
+        if (done == total) fmt::print(stderr, "\n");
+      } else {
+        fmt::print(stderr, "batch: {}/{} done, {} failed\n", done, total, failed);
+      }
+    };
+    sim::BatchReport r;
+    try {
+      r = sim::RunBatch(sweep, b);
+    } catch (const controller::EstimatorFileError& e) {
+      throw UsageError(e.what());
+    }
+    fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} failed\nwrote {}\nwrote {}\n",
+               sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
+               r.summary_json);
+    return r.failed ? 1 : 0;
+  };
+}
+
+Action AddBatchMerge(CLI::App& sub) {
+  auto o = std::make_shared<MergeArgs>();
+  sub.add_option("dirs", o->dirs, "Batch output folders (shards of one sweep)")->required();
+  sub.add_option("--out", o->out, "Folder for the merged summary")->required();
+  return [o]() -> int {
+    const auto m = sim::MergeBatches(o->dirs, o->out);
+    fmt::print("merged {} cases from {} folders\n", m.rows.size(), o->dirs.size());
+    for (const auto& c : m.missing) fmt::print("missing: {}\n", c);
+    for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);
+    fmt::print("wrote {}\nwrote {}\n", m.summary_csv, m.summary_json);
+    return m.missing.empty() && m.duplicates.empty() ? 0 : 1;
+  };
+}
+
+}  // namespace crane::apps

@@ -1,0 +1,64 @@
+// Headless batches: a sweep file names a base scenario and the keys to vary
+// (lists, ranges, cartesian product, zip); every case runs in parallel on
+// one compiled model (each worker its own copy and state), each output is
+// written atomically, a case already complete in the output folder is
+// skipped, and --shard slices a sweep deterministically for Slurm arrays.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/scenario.h"
+
+namespace crane::sim {
+
+struct SweepCase {
+  std::string id;                                            // "case-0007"
+  std::vector<std::pair<std::string, std::string>> varied;   // key path -> value as written
+  Scenario scenario;
+};
+
+struct Sweep {
+  std::string name, file;
+  std::vector<std::string> varied_keys;
+  std::vector<SweepCase> cases;
+};
+
+// Reads, expands and validates every case before anything runs; throws
+// ScenarioError naming the file, line and key.
+Sweep LoadSweep(const std::string& path);
+
+struct Shard {
+  int index = 1, count = 1;  // 1-based: case i belongs to shard (i % count) + 1
+  bool Owns(int case_index) const { return case_index % count == index - 1; }
+};
+// "I/N", or SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT (0- or 1-based as
+// Slurm's --array gives them: min..max is mapped to 1..N), else 1/1.
+Shard ParseShard(const std::string& text);
+
+struct BatchOptions {
+  std::string out_dir;
+  int jobs = 0;  // 0: one per core
+  Shard shard;
+  std::function<void(int done, int failed, int total)> progress;
+};
+
+struct BatchReport {
+  int total = 0, ran = 0, skipped = 0, failed = 0;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
+  std::string summary_csv, summary_json;
+};
+
+BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o);
+
+struct MergeReport {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  std::vector<std::string> missing, duplicates;
+  std::string summary_csv, summary_json;
+};
+// Joins shard folders' case summaries into one table in out_dir.
+MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+}  // namespace crane::sim
