@@ -1,0 +1,273 @@
+// Scenario files, sweeps and batches: strict validation, expansion, shards,
+// interruption and resume of a real batch process, determinism.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sim/batch.h"
+#include "sim/paper_experiments.h"
+#include "sim/scenario.h"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+namespace crane::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Dir(const std::string& name) {
+  const auto d = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string p = dir + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+const char* kGood =
+    "name: test\n"
+    "payload: 581\n"
+    "duration: 12\n"
+    "path:\n"
+    "  from: [0.395, 0.6151, 3.288]\n"
+    "impulses:\n"
+    "  - {time: 2, duration: 0.1, force: 4000}\n"
+    "controller:\n"
+    "  position_control: false\n"
+    "  dynamic_compensation: true\n";
+
+std::string ErrorOf(const std::string& path) {
+  try {
+    LoadScenario(path);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, GoodFileRoundTripsThroughItsResolvedForm) {
+  const std::string d = Dir("scenario_good");
+  const Scenario a = LoadScenario(Write(d, "a.yaml", kGood));
+  EXPECT_EQ(a.run.name, "test");
+  EXPECT_EQ(a.run.duration, 12.0);
+  ASSERT_TRUE(a.run.impulse.has_value());
+  EXPECT_EQ(a.run.impulse->force, 4000.0);
+  EXPECT_FALSE(a.run.controller.position_control);
+  const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
+  EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
+}
+
+TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
+  const std::string d = Dir("scenario_bad");
+  const std::string good = kGood;
+  struct Case {
+    std::string text, expect;
+  };
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  const Case cases[] = {
+      {good + "colour: red\n", ":11: colour: unknown key"},
+      {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  kpp: 3\n"), ":11: controller.kpp: unknown key"},
+      {with("payload: 581", "payload: heavy"), ":2: payload: expected a number, found 'heavy'"},
+      {with("payload: 581", "payload: -5"), ":2: payload: -5 is outside [0, 5000] kg"},
+      {with("name: test\n", ""), ":1: name: missing (required)"},
+      {with("path:\n  from: [0.395, 0.6151, 3.288]\n", ""), "path: missing (required)"},
+      {with("[0.395, 0.6151, 3.288]", "[0.395, 0.6151]"), ":5: path.from: expected a list of 3 numbers"},
+      {with("[0.395, 0.6151, 3.288]", "[1.38, 0.6151, 3.288]"), ":5: path.from: x_m = 1.38"},
+      {with("position_control: false", "position_control: maybe"), ":9: controller.position_control: expected true or false"},
+      {with("  - {time: 2, duration: 0.1, force: 4000}\n", "  force: 4000\n"), ":7: impulses: expected a list"},
+      {with("  - {time: 2, duration: 0.1, force: 4000}\n", "  - {time: 2, duration: 0.1, force: 4000}\n  - {time: 1, force: 10}\n"),
+       ":8: impulses[1].time: impulses must be in time order"},
+      {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  payload_adaptation: true\n"),
+       "controller.payload_adaptation: needs static_compensation: true"},
+      {with("duration: 12", "duration: 0"), ":3: duration: 0 is outside (0, 36000] s"},
+      {with("name: test", "name: two words"), ":1: name: 'two words' must be a non-empty word"},
+      {with("path:\n", "path: [\n"), "not valid YAML"},
+      {with("  - {time: 2, duration: 0.1, force: 4000}", "  - {time: 2, duration: 0.1, force: 4000, colour: 1}"),
+       ":7: impulses[0].colour: unknown key"},
+  };
+  int n = 0;
+  for (const auto& k : cases) {
+    const std::string path = Write(d, fmt::format("bad{}.yaml", n++), k.text);
+    const std::string e = ErrorOf(path);
+    EXPECT_NE(e.find(path), std::string::npos) << e;
+    EXPECT_NE(e.find(k.expect), std::string::npos) << "expected '" << k.expect << "' in: " << e;
+  }
+  EXPECT_GE(n, 10);
+}
+
+TEST(Sweep, ExpandsProductsZipsAndRanges) {
+  const std::string d = Dir("sweep_expand");
+  Write(d, "base.yaml", kGood);
+  const auto s = LoadSweep(Write(d, "s.yaml",
+                                 "base: base.yaml\n"
+                                 "product:\n"
+                                 "  payload: [300, 581]\n"
+                                 "  controller.k_pl: {from: 0.0, to: 0.03, step: 0.01}\n"
+                                 "zip:\n"
+                                 "  duration: [10, 11, 12]\n"
+                                 "  path.from: [[0.395, 0.6151, 3.0], [0.395, 0.6151, 3.2], [0.395, 0.6151, 3.4]]\n"));
+  ASSERT_EQ(s.cases.size(), 2u * 4u * 3u);
+  EXPECT_EQ(s.varied_keys, (std::vector<std::string>{"payload", "controller.k_pl", "duration", "path.from"}));
+  // Zip fastest, then the last product key.
+  EXPECT_EQ(s.cases[0].scenario.run.duration, 10.0);
+  EXPECT_EQ(s.cases[1].scenario.run.duration, 11.0);
+  EXPECT_EQ(s.cases[2].scenario.run.from.x_t, 3.4);
+  EXPECT_DOUBLE_EQ(s.cases[3].scenario.run.controller.k_pl, 0.01);
+  EXPECT_DOUBLE_EQ(s.cases[9].scenario.run.controller.k_pl, 0.03);  // inclusive end
+  EXPECT_EQ(s.cases[12].scenario.run.payload_kg, 581.0);
+  EXPECT_EQ(s.cases[23].id, "case-0023");
+  const auto x = LoadSweep(Write(d, "x.yaml", "base: base.yaml\nproduct:\n  controller.k_pl: {from: 0.0, to: 0.03, step: 0.01, end: exclusive}\n"));
+  EXPECT_EQ(x.cases.size(), 3u);
+  const auto one = LoadSweep(Write(d, "one.yaml", "base: base.yaml\n"));
+  EXPECT_EQ(one.cases.size(), 1u);
+}
+
+TEST(Sweep, BadSweepsNameTheirKey) {
+  const std::string d = Dir("sweep_bad");
+  Write(d, "base.yaml", kGood);
+  auto error = [&](const std::string& text) {
+    try {
+      LoadSweep(Write(d, "s.yaml", text));
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("base: base.yaml\nvary: {}\n").find(":2: vary: unknown key"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nzip:\n  payload: [1, 2]\n  duration: [10]\n").find("zip.duration: has 1 values"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  controller.kpp: [1]\n").find(":3: controller.kpp: case-0000"), std::string::npos)
+      << error("base: base.yaml\nproduct:\n  controller.kpp: [1]\n");
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1, step: 0}\n").find("step > 0"), std::string::npos);
+  EXPECT_NE(error("base: none.yaml\n").find("cannot read the scenario"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [-1]\n").find("payload: -1 is outside"), std::string::npos);
+}
+
+TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
+  for (int n = 1; n <= 7; ++n) {
+    std::vector<int> owners(50, 0);
+    for (int i = 1; i <= n; ++i)
+      for (int c = 0; c < 50; ++c) owners[c] += Shard{i, n}.Owns(c);
+    for (int c = 0; c < 50; ++c) EXPECT_EQ(owners[c], 1) << "case " << c << " of " << n << " shards";
+  }
+  EXPECT_EQ(ParseShard("2/5").index, 2);
+  EXPECT_THROW(ParseShard("6/5"), ModelError);
+  EXPECT_THROW(ParseShard("x"), ModelError);
+  setenv("SLURM_ARRAY_TASK_ID", "3", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "0", 1);
+  const Shard s = ParseShard("");
+  EXPECT_EQ(s.index, 4);
+  EXPECT_EQ(s.count, 4);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  unsetenv("SLURM_ARRAY_TASK_COUNT");
+  unsetenv("SLURM_ARRAY_TASK_MIN");
+}
+
+std::string SmallSweep(const std::string& d, int cases) {
+  Write(d, "base.yaml", kGood);
+  std::string payloads;
+  for (int i = 0; i < cases; ++i) payloads += (i ? ", " : "") + std::to_string(300 + 25 * i);
+  return Write(d, "s.yaml", "base: base.yaml\nproduct:\n  payload: [" + payloads + "]\n");
+}
+
+TEST(Batch, SameOutputsForOneAndTwoJobs) {
+  const std::string d = Dir("batch_jobs");
+  const auto sweep = LoadSweep(SmallSweep(d, 4));
+  BatchOptions a{d + "/one", 1, {}, {}}, b{d + "/two", 2, {}, {}};
+  const auto ra = RunBatch(sweep, a), rb = RunBatch(sweep, b);
+  EXPECT_EQ(ra.failed, 0);
+  for (const auto& c : sweep.cases) {
+    const std::string x = ReadAll(a.out_dir + "/" + c.id + "/run.csv"), y = ReadAll(b.out_dir + "/" + c.id + "/run.csv");
+    EXPECT_GT(x.size(), 10000u);
+    EXPECT_TRUE(x == y) << c.id;
+  }
+  EXPECT_EQ(ReadAll(a.out_dir + "/summary.csv"), ReadAll(b.out_dir + "/summary.csv"));
+}
+
+TEST(Batch, KilledBatchResumesAndLosesNothing) {
+  const std::string d = Dir("batch_kill");
+  const std::string sweep = SmallSweep(d, 10);
+  // The uninterrupted reference.
+  BatchOptions ref{d + "/ref", 2, {}, {}};
+  RunBatch(LoadSweep(sweep), ref);
+  // A real batch process, SIGKILLed once a few cases are complete.
+  const std::string out = d + "/killed";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(CRANE_BIN, CRANE_BIN, "batch", sweep.c_str(), "--out", out.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  auto complete = [&] {
+    int n = 0;
+    for (int i = 0; i < 10; ++i) n += fs::exists(fmt::format("{}/case-{:04d}/summary.json", out, i));
+    return n;
+  };
+  const auto start = std::chrono::steady_clock::now();
+  while (complete() < 3 && std::chrono::steady_clock::now() - start < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const int before = complete();
+  ASSERT_GE(before, 3);
+  ASSERT_LT(before, 10) << "the batch finished before it could be killed";
+  // Started again with the same command: what was complete is skipped.
+  const std::string cmd = std::string(CRANE_BIN) + " batch " + sweep + " --out " + out + " --jobs 1 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  EXPECT_EQ(pclose(p), 0) << text;
+  EXPECT_NE(text.find(fmt::format("{} already complete", before)), std::string::npos) << text;
+  std::printf("[ figures  ] killed after %d of 10 cases; resumed: %s", before, text.substr(0, text.find('\n') + 1).c_str());
+  for (int i = 0; i < 10; ++i) {
+    const std::string c = fmt::format("/case-{:04d}/run.csv", i);
+    EXPECT_TRUE(ReadAll(ref.out_dir + c) == ReadAll(out + c)) << c;
+  }
+  EXPECT_EQ(ReadAll(ref.out_dir + "/summary.csv"), ReadAll(out + "/summary.csv"));
+}
+
+TEST(Batch, ShardsMergeToTheLocalTable) {
+  const std::string d = Dir("batch_merge");
+  const auto sweep = LoadSweep(SmallSweep(d, 5));
+  RunBatch(sweep, BatchOptions{d + "/all", 2, {}, {}});
+  RunBatch(sweep, BatchOptions{d + "/s1", 1, {1, 2}, {}});
+  const auto m0 = MergeBatches({d + "/s1"}, d + "/partial");
+  EXPECT_EQ(m0.missing.size(), 2u);  // shard 2 of 2 holds cases 1 and 3
+  RunBatch(sweep, BatchOptions{d + "/s2", 1, {2, 2}, {}});
+  const auto m = MergeBatches({d + "/s1", d + "/s2"}, d + "/merged");
+  EXPECT_TRUE(m.missing.empty());
+  EXPECT_TRUE(m.duplicates.empty());
+  EXPECT_EQ(ReadAll(d + "/merged/summary.csv"), ReadAll(d + "/all/summary.csv"));
+  const auto dup = MergeBatches({d + "/s1", d + "/all"}, d + "/dup");
+  EXPECT_EQ(dup.duplicates.size(), 3u);
+}
+
+}  // namespace
+}  // namespace crane::sim
