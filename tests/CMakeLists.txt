@@ -32,3 +32,9 @@ target_compile_definitions(plugin_library_test PRIVATE CRANE_PLUGIN_LIBRARY="$<T
 set_target_properties(plugin_library_test PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
 add_dependencies(plugin_library_test crane_plugins)
 gtest_discover_tests(plugin_library_test DISCOVERY_TIMEOUT 60)
+
+# A single-node Slurm cluster in a temporary folder (skipped, exit 77, only
+# when slurm-wlm cannot be installed).
+add_test(NAME Slurm.ArraySweepMergesToTheLocalTable
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Slurm.ArraySweepMergesToTheLocalTable PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# A single-node Slurm (slurmctld and slurmd on 127.0.0.1, auth/none) in this
+# test's own temporary folder: a small sweep submitted as an array job with
+# scripts/slurm_sweep.sh, merged, and compared with the same sweep run
+# locally. Both daemons are stopped whatever the outcome. Skipped (exit 77)
+# only when the Slurm packages cannot be installed.
+# Usage: slurm_test.sh CRANE_BIN SOURCE_DIR
+set -euo pipefail
+crane="$1"; src="$2"
+if ! command -v slurmctld > /dev/null || ! command -v slurmd > /dev/null || ! command -v sbatch > /dev/null; then
+  if ! (apt-get install -y slurm-wlm > /dev/null 2>&1 || (apt-get update > /dev/null 2>&1 && apt-get install -y slurm-wlm > /dev/null 2>&1)); then
+    echo "SKIPPED: the Slurm packages (slurm-wlm) cannot be installed here"
+    exit 77
+  fi
+fi
+t="$(mktemp -d "${TMPDIR:-/tmp}/crane-slurm.XXXXXX")"
+stop() {
+  local pids=""
+  for d in slurmd slurmctld; do
+    if [ -f "$t/$d.pid" ]; then pids="$pids $(cat "$t/$d.pid")"; fi
+  done
+  for p in $pids; do kill "$p" 2> /dev/null || true; done
+  for i in $(seq 40); do  # up to 10 s to shut down, then forced
+    alive=""
+    for p in $pids; do if kill -0 "$p" 2> /dev/null; then alive="$alive $p"; fi; done
+    [ -z "$alive" ] && break
+    sleep 0.25
+  done
+  for p in $pids; do kill -9 "$p" 2> /dev/null || true; done
+  rm -rf "$t"
+}
+trap stop EXIT
+port=$(( 20000 + RANDOM % 20000 ))
+mkdir -p "$t/state" "$t/spool"
+cat > "$t/slurm.conf" <<CONF
+ClusterName=cranetest
+SlurmctldHost=localhost(127.0.0.1)
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
+AuthType=auth/none
+CredType=cred/none
+SlurmUser=root
+SlurmdUser=root
+StateSaveLocation=$t/state
+SlurmdSpoolDir=$t/spool
+SlurmctldPidFile=$t/slurmctld.pid
+SlurmdPidFile=$t/slurmd.pid
+SlurmctldLogFile=$t/slurmctld.log
+SlurmdLogFile=$t/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SchedulerType=sched/builtin
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+MpiDefault=none
+ReturnToService=2
+JobCompType=jobcomp/none
+AccountingStorageType=accounting_storage/none
+NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
+PartitionName=test Nodes=localhost Default=YES MaxTime=INFINITE State=UP
+CONF
+export SLURM_CONF="$t/slurm.conf"
+slurmctld -c -i
+slurmd -N localhost
+for i in $(seq 60); do
+  if sinfo -h -o %t 2> /dev/null | grep -q idle; then break; fi
+  sleep 0.5
+done
+sinfo -h -o %t | grep -q idle || { echo "FAIL: the node never came up"; tail -5 "$t"/*.log; exit 1; }
+
+# A 4-case sweep of short impulse runs.
+sed 's/^duration: 20/duration: 6/' "$src/scenarios/impulse/dynamic-on.yaml" > "$t/base.yaml"
+printf 'base: base.yaml\nproduct:\n  payload: [300, 400, 500, 581]\n' > "$t/sweep.yaml"
+bash "$src/scripts/slurm_sweep.sh" "$t/sweep.yaml" "$t/cluster" 2 --partition=test
+for i in $(seq 240); do
+  if [ -z "$(squeue -h 2> /dev/null)" ] && [ -f "$t/cluster/merged/summary.csv" ]; then break; fi
+  sleep 0.5
+done
+[ -f "$t/cluster/merged/summary.csv" ] || { echo "FAIL: no merged table"; cat "$t"/cluster/slurm-*.out; exit 1; }
+"$crane" batch "$t/sweep.yaml" --out "$t/local" > /dev/null 2>&1
+if diff "$t/cluster/merged/summary.csv" "$t/local/summary.csv"; then
+  echo "1 passed, 0 failed: the Slurm array's merged table equals the local run ($(($(wc -l < "$t/local/summary.csv") - 1)) cases)"
+else
+  echo "FAIL: the merged table differs from the local run"
+  exit 1
+fi
