@@ -254,12 +254,19 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   WriteAtomic(o.out_dir + "/manifest.json", manifest.dump(2) + "\n");
 
   // One compiled model and one estimator per distinct file, shared read-only.
+  // (A case with other hydraulic parameters compiles its own: cached by file and overrides.)
   std::map<std::string, ModelPtr> models;
   std::map<std::string, std::unique_ptr<controller::DeflectionEstimator>> estimators;
+  auto model_key = [](const Scenario& sc) {
+    std::string k = sc.model_path.empty() ? DefaultModelPath() : sc.model_path;
+    for (const auto& [inst, cfg] : sc.run.plugin_overrides)
+      for (const auto& [key, value] : cfg) k += "|" + inst + "." + key + "=" + value;
+    return k;
+  };
   for (int i : mine) {
     const auto& sc = sweep.cases[i].scenario;
     const std::string m = sc.model_path.empty() ? DefaultModelPath() : sc.model_path;
-    if (!models.count(m)) models[m] = LoadModel(m);
+    if (!models.count(model_key(sc))) models[model_key(sc)] = LoadModel(m, sc.run.plugin_overrides);
     if (sc.run.controller.static_compensation) {
       const std::string w = sc.weights_path.empty() ? DefaultWeightsPath() : sc.weights_path;
       if (!estimators.count(w)) estimators[w] = std::make_unique<controller::DeflectionEstimator>(controller::DeflectionEstimator::Load(w));
@@ -288,7 +295,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         fs::create_directories(dir);
         WriteAtomic(dir + "/scenario.yaml", yaml);
         const auto& sc = c.scenario;
-        const mjModel* m = models.at(sc.model_path.empty() ? DefaultModelPath() : sc.model_path).get();
+        const mjModel* m = models.at(model_key(sc)).get();
         const controller::DeflectionEstimator* e = nullptr;
         if (sc.run.controller.static_compensation) e = estimators.at(sc.weights_path.empty() ? DefaultWeightsPath() : sc.weights_path).get();
         RunResult r;

@@ -65,7 +65,7 @@ class AtomicFile {
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const controller::DeflectionEstimator* estimator, const std::string& csv_path,
                       const std::function<void(const mjModel*, const mjData*)>& observer) {
-  auto model = LoadModel(model_path);
+  auto model = LoadModel(model_path, spec.plugin_overrides);
   return RunLockstep(model.get(), spec, estimator, csv_path, observer);
 }
 

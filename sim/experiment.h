@@ -33,6 +33,7 @@ struct ModelOverrides {
 struct RunSpec {
   std::string name;
   ModelOverrides overrides;
+  PluginOverrides plugin_overrides;  // hydraulic parameters, applied when the model is compiled
   double payload_kg = 581.0;
   controller::ControllerConfig controller;
   kinematics::CylinderPositions from{}, to{};

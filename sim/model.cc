@@ -1,6 +1,8 @@
 #include "sim/model.h"
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
@@ -35,6 +37,44 @@ ModelPtr LoadModel(const std::string& path) {
   char error[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (!m) throw ModelError(fmt::format("{}: cannot load the model: {}", path, error));
+  return ModelPtr(m);
+}
+
+ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides) {
+  if (overrides.empty()) return LoadModel(path);
+  plugins::RegisterHydraulicPlugins();
+  std::ifstream f(path);
+  if (!f) throw ModelError(fmt::format("{}: cannot open the model", path));
+  std::stringstream text;
+  text << f.rdbuf();
+  std::string xml = text.str();
+  for (const auto& [instance, configs] : overrides) {
+    const std::string open = fmt::format("<instance name=\"{}\">", instance);
+    const size_t begin = xml.find(open);
+    if (begin == std::string::npos) {
+      throw ModelError(fmt::format("{}: no plugin instance '{}' to override", path, instance));
+    }
+    for (const auto& [key, value] : configs) {
+      const size_t end = xml.find("</instance>", begin);
+      const std::string tag = fmt::format("<config key=\"{}\"", key);
+      const size_t at = xml.find(tag, begin);
+      const std::string config = fmt::format("<config key=\"{}\" value=\"{}\"/>", key, value);
+      if (at != std::string::npos && at < end) {
+        xml.replace(at, xml.find("/>", at) + 2 - at, config);
+      } else {
+        xml.insert(begin + open.size(), config);
+      }
+    }
+  }
+  // The edited text under the file's own name, so that its includes resolve
+  // beside it on disk.
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  mj_addBufferVFS(&vfs, path.c_str(), xml.data(), static_cast<int>(xml.size()));
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), &vfs, error, sizeof(error));
+  mj_deleteVFS(&vfs);
+  if (!m) throw ModelError(fmt::format("{} (with overrides): cannot load the model: {}", path, error));
   return ModelPtr(m);
 }
 

@@ -5,6 +5,7 @@
 #include <mujoco/mujoco.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,11 @@ std::string ServoModelPath();
 
 // Compiles an MJCF file; throws ModelError with the file name and MuJoCo's message.
 ModelPtr LoadModel(const std::string& path);
+
+// Plugin attributes to set before compiling: instance name -> key -> value
+// (replacing the file's value, or added). The file itself is not changed.
+using PluginOverrides = std::map<std::string, std::map<std::string, std::string>>;
+ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides);
 
 DataPtr MakeData(const mjModel* m);
 

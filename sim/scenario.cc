@@ -176,7 +176,16 @@ Scenario ParseScenario(const YAML::Node& node, const std::string& where, const s
   }
   if (top.Has("model_overrides")) {
     const Map mo(top.Get("model_overrides"), "model_overrides", where,
-                 {"flex_stiffness", "flex_damping", "telescope_friction"});
+                 {"flex_stiffness", "flex_damping", "telescope_friction", "bulk_modulus", "valve_flow"});
+    if (mo.Has("bulk_modulus")) {
+      const double b = mo.Number("bulk_modulus", 1e7, 5e9, "Pa", std::nullopt);
+      for (const char* i : {"main", "knuckle", "telescope"}) r.plugin_overrides[i]["bulk_liquid"] = fmt::format("{}", b);
+    }
+    if (mo.Has("valve_flow")) {
+      const auto q = mo.Triple("valve_flow", 1e-6, 1.0, "m^3/s", std::nullopt);
+      const char* instances[] = {"main", "knuckle", "telescope"};
+      for (int i = 0; i < 3; ++i) r.plugin_overrides[instances[i]]["rated_flow"] = fmt::format("{}", q[i]);
+    }
     if (mo.Has("flex_stiffness")) r.overrides.flex_stiffness = mo.Number("flex_stiffness", 0.0, 1e9, "N m/rad", std::nullopt, true);
     if (mo.Has("flex_damping")) r.overrides.flex_damping = mo.Number("flex_damping", 0.0, 1e8, "N m s/rad", std::nullopt);
     if (mo.Has("telescope_friction")) r.overrides.telescope_friction = mo.Number("telescope_friction", 0.0, 1e6, "N", std::nullopt);
@@ -249,6 +258,15 @@ std::string ScenarioYaml(const Scenario& s) {
   if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;
   if (r.overrides.flex_damping) e << YAML::Key << "flex_damping" << YAML::Value << *r.overrides.flex_damping;
   if (r.overrides.telescope_friction) e << YAML::Key << "telescope_friction" << YAML::Value << *r.overrides.telescope_friction;
+  const auto& po = r.plugin_overrides;
+  if (po.count("main") && po.at("main").count("bulk_liquid")) {
+    e << YAML::Key << "bulk_modulus" << YAML::Value << std::stod(po.at("main").at("bulk_liquid"));
+  }
+  if (po.count("main") && po.at("main").count("rated_flow")) {
+    e << YAML::Key << "valve_flow" << YAML::Value;
+    triple({std::stod(po.at("main").at("rated_flow")), std::stod(po.at("knuckle").at("rated_flow")),
+            std::stod(po.at("telescope").at("rated_flow"))});
+  }
   e << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

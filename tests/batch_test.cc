@@ -54,7 +54,10 @@ const char* kGood =
     "  - {time: 2, duration: 0.1, force: 4000}\n"
     "controller:\n"
     "  position_control: false\n"
-    "  dynamic_compensation: true\n";
+    "  dynamic_compensation: true\n"
+    "model_overrides:\n"
+    "  bulk_modulus: 1.5e9\n"
+    "  flex_damping: 2.5e4\n";
 
 std::string ErrorOf(const std::string& path) {
   try {
@@ -73,6 +76,8 @@ TEST(Scenario, GoodFileRoundTripsThroughItsResolvedForm) {
   ASSERT_TRUE(a.run.impulse.has_value());
   EXPECT_EQ(a.run.impulse->force, 4000.0);
   EXPECT_FALSE(a.run.controller.position_control);
+  EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("bulk_liquid"), "1500000000");
+  EXPECT_EQ(*a.run.overrides.flex_damping, 2.5e4);
   const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
 }
@@ -90,7 +95,8 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
     return s.replace(at, from.size(), to);
   };
   const Case cases[] = {
-      {good + "colour: red\n", ":11: colour: unknown key"},
+      {good + "colour: red\n", ":14: colour: unknown key"},
+      {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e12"), ":12: model_overrides.bulk_modulus: 1500000000000 is outside [10000000, 5000000000] Pa"},
       {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  kpp: 3\n"), ":11: controller.kpp: unknown key"},
       {with("payload: 581", "payload: heavy"), ":2: payload: expected a number, found 'heavy'"},
       {with("payload: 581", "payload: -5"), ":2: payload: -5 is outside [0, 5000] kg"},
