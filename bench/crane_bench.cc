@@ -9,7 +9,11 @@
 #include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
+#include "sim/batch.h"
 #include "sim/paper_experiments.h"
+
+#include <chrono>
+#include <filesystem>
 
 namespace {
 using namespace crane;
@@ -159,6 +163,29 @@ void BM_LabPathExperiment(benchmark::State& state) {
   state.counters["realtime_x"] = factor;
 }
 BENCHMARK(BM_LabPathExperiment)->Iterations(3)->Unit(benchmark::kSecond);
+
+
+// A 16-case sweep (sweeps/payload-and-gain.yaml: 16 x 40 s of the section 6
+// path) with 1 and 2 jobs: simulated seconds per wall second.
+void BM_BatchThroughput(benchmark::State& state) {
+  const auto sweep = sim::LoadSweep(std::string(CRANE_SOURCE_DIR) + "/sweeps/payload-and-gain.yaml");
+  double simulated = 0, wall = 0;
+  for (auto _ : state) {
+    const auto dir = std::filesystem::temp_directory_path() / ("crane_bench_batch_" + std::to_string(state.range(0)));
+    std::filesystem::remove_all(dir);
+    sim::BatchOptions o;
+    o.out_dir = dir.string();
+    o.jobs = static_cast<int>(state.range(0));
+    const auto start = std::chrono::steady_clock::now();
+    const auto r = sim::RunBatch(sweep, o);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const auto& row : r.rows) simulated += row["simulated_s"].get<double>();
+    std::filesystem::remove_all(dir);
+  }
+  state.counters["cases"] = static_cast<double>(sweep.cases.size());
+  state.counters["sim_s_per_wall_s"] = simulated / wall;
+}
+BENCHMARK(BM_BatchThroughput)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 
