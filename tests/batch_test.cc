@@ -275,5 +275,32 @@ TEST(Batch, ShardsMergeToTheLocalTable) {
   EXPECT_EQ(dup.duplicates.size(), 3u);
 }
 
+TEST(Batch, DivergingRunsAreRecordedAndTheBatchGoesOn) {
+  // A crane whose flexible joint pushes instead of springing back: it runs away.
+  const std::string d = Dir("batch_diverge");
+  const fs::path mjcf = fs::path(DefaultModelPath()).parent_path();
+  fs::copy_file(mjcf / "crane.xml", fs::path(d) / "crane.xml");
+  std::string structure = ReadAll((mjcf / "crane_structure.xml").string());
+  const auto at = structure.find("stiffness=\"1.604e6\"");
+  ASSERT_NE(at, std::string::npos);
+  structure.replace(at, 19, "stiffness=\"-5e8\"");
+  Write(d, "crane_structure.xml", structure);
+  Write(d, "bad.yaml", std::string(kGood) + "model: crane.xml\n");
+  Write(d, "good.yaml", kGood);
+  const auto sweep = LoadSweep(Write(d, "s.yaml", "base: bad.yaml\nproduct:\n  payload: [300, 581]\n"));
+  const auto r = RunBatch(sweep, BatchOptions{d + "/out", 2, {}, {}});
+  EXPECT_EQ(r.failed, 2);
+  ASSERT_EQ(r.rows.size(), 2u);
+  for (const auto& row : r.rows) {
+    EXPECT_FALSE(row["ok"].get<bool>());
+    const std::string why = row["failure"].get<std::string>();
+    EXPECT_TRUE(why.find("past its stop") != std::string::npos || why.find("MuJoCo warning") != std::string::npos) << why;
+    EXPECT_FALSE(fs::exists(d + "/out/" + row["case"].get<std::string>() + "/run.csv")) << "no CSV of a failed run";
+  }
+  // The good crane in the same folder structure still runs.
+  const auto ok = RunBatch(LoadSweep(Write(d, "g.yaml", "base: good.yaml\n")), BatchOptions{d + "/ok", 1, {}, {}});
+  EXPECT_EQ(ok.failed, 0);
+}
+
 }  // namespace
 }  // namespace crane::sim

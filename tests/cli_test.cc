@@ -169,4 +169,14 @@ TEST(Cli, RenderBadInputIsExitCode2) {
   EXPECT_NE(r.out.find("--width 641"), std::string::npos) << r.out;
 }
 
+TEST(Cli, BadSweepIsExitCode2AndWritesNothing) {
+  const std::string dir = ::testing::TempDir() + "/cli_bad_sweep";
+  ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+  std::ofstream(dir + "/s.yaml") << "base: " << CRANE_SOURCE_DIR << "/scenarios/lab-path/payload.yaml\nproduct:\n  payload: [300, -1]\n";
+  const auto r = RunCrane("batch " + dir + "/s.yaml --out " + dir + "/out");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(dir + "/s.yaml:3: payload: case-0001"), std::string::npos) << r.out;
+  EXPECT_NE(std::system(("test -e " + dir + "/out").c_str()), 0) << "nothing written";
+}
+
 }  // namespace
