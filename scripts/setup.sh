@@ -70,3 +70,13 @@ PY
   touch "$mujoco_dir/.complete"
   say "MuJoCo $version in $mujoco_dir"
 fi
+
+# ---- cantools (PyPI), which generates the CAN codec from the DBC -----------
+cantools_version=45.1.0
+cantools_dir="$deps/python"
+if [ ! -f "$cantools_dir/.cantools-$cantools_version" ]; then
+  say "installing cantools==$cantools_version from PyPI into $cantools_dir"
+  rm -rf "$cantools_dir"
+  python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --target "$cantools_dir" "cantools==$cantools_version"
+  touch "$cantools_dir/.cantools-$cantools_version"
+fi

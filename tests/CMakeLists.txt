@@ -38,3 +38,14 @@ gtest_discover_tests(plugin_library_test DISCOVERY_TIMEOUT 60)
 add_test(NAME Slurm.ArraySweepMergesToTheLocalTable
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Slurm.ArraySweepMergesToTheLocalTable PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The CAN codec, and its frames checked against cantools.
+add_executable(can_codec_test can_codec_test.cc)
+target_include_directories(can_codec_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(can_codec_test PRIVATE GTest::gtest crane::can crane_warnings)
+gtest_discover_tests(can_codec_test DISCOVERY_TIMEOUT 60)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME CanCodec.CantoolsReadsTheFrames
+         COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${CRANE_CANTOOLS_PATH}"
+                 ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/can_cantools_check.py
+                 ${PROJECT_SOURCE_DIR}/backends/can/crane.dbc $<TARGET_FILE:can_codec_test>)

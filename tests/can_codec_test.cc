@@ -1,0 +1,150 @@
+// The CAN codec: every signal round-trips at its range ends, and a receiver
+// rejects (and counts) what it must not trust. With --vectors, prints frames
+// for known values, which tests/can_cantools_check.py decodes with cantools.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "backends/can/codec.h"
+
+namespace crane::can {
+namespace {
+
+TEST(CanCodec, EverySignalRoundTripsAtItsRangeEnds) {
+  Encoder e;
+  Decoder d;
+  Signals s;
+  for (double u : {-1.0, -0.5, 0.0, 3.0518509475997192e-5, 0.999, 1.0}) {
+    for (int v = 0; v < 3; ++v) {
+      ASSERT_EQ(d.Decode(e.ValveCommand(v, u), s), Error::kNone);
+      EXPECT_NEAR(s.valve[v], u, 0.5 / 32767) << "valve " << v << " u " << u;
+    }
+  }
+  // Commands beyond [-1, 1] are clamped, never wrapped.
+  d.Decode(e.ValveCommand(0, 7.0), s);
+  EXPECT_NEAR(s.valve[0], 1.0, 1e-9);
+  d.Decode(e.ValveCommand(0, -7.0), s);
+  EXPECT_NEAR(s.valve[0], -1.0, 1e-9);
+  for (double x : {0.0, 0.06, 0.76, 1.3107}) {
+    ASSERT_EQ(d.Decode(e.Positions(x, x, 10 * x), s), Error::kNone);
+    EXPECT_NEAR(s.x_main, x, 1e-5);
+    EXPECT_NEAR(s.x_knuckle, x, 1e-5);
+    EXPECT_NEAR(s.x_telescope, 10 * x, 1e-4);
+  }
+  for (double bar : {-1.0, 0.0, 133.3, 250.0, 408.5}) {
+    ASSERT_EQ(d.Decode(e.PressuresMainKnuckle(bar * 1e5, bar * 1e5, bar * 1e5, bar * 1e5), s), Error::kNone);
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_NEAR(s.p_a[i], bar * 1e5, 0.05e5);
+      EXPECT_NEAR(s.p_b[i], bar * 1e5, 0.05e5);
+    }
+  }
+  for (double bar : {-1.0, 0.0, 245.6, 654.35}) {
+    ASSERT_EQ(d.Decode(e.PressuresTelescope(bar * 1e5, bar * 1e5), s), Error::kNone);
+    EXPECT_NEAR(s.p_a[2], bar * 1e5, 0.005e5);
+  }
+  for (auto st : {Controller::kInit, Controller::kRunning, Controller::kFault}) {
+    ASSERT_EQ(d.Decode(e.Heartbeat(st), s), Error::kNone);
+    EXPECT_EQ(s.controller, st);
+  }
+  for (auto st : {Ecu::kInit, Ecu::kReady, Ecu::kFault}) {
+    ASSERT_EQ(d.Decode(e.EcuStatus(st, 255), s), Error::kNone);
+    EXPECT_EQ(s.ecu, st);
+    EXPECT_EQ(s.fault_code, 255);
+  }
+  EXPECT_EQ(d.rejected(), 0);
+}
+
+TEST(CanCodec, MalformedFramesAreCountedNeverTrusted) {
+  Encoder e;
+  Decoder d;
+  Signals s;
+  ASSERT_EQ(d.Decode(e.ValveCommand(0, 0.25), s), Error::kNone);
+  // A flipped bit: checksum.
+  Frame f = e.ValveCommand(0, 0.5);
+  f.data[0] ^= 0x01;
+  EXPECT_EQ(d.Decode(f, s), Error::kChecksum);
+  EXPECT_NEAR(s.valve[0], 0.25, 1e-4) << "a rejected frame must not change the signals";
+  // A skipped frame: counter jump (the corrupted one above was never counted in).
+  e.ValveCommand(0, 0.1);
+  EXPECT_EQ(d.Decode(e.ValveCommand(0, 0.6), s), Error::kCounter);
+  EXPECT_EQ(d.Decode(e.ValveCommand(0, 0.6), s), Error::kNone);  // resynchronized
+  // A stuck sender repeats its counter.
+  Frame again = e.ValveCommand(0, 0.3);
+  EXPECT_EQ(d.Decode(again, s), Error::kNone);
+  EXPECT_EQ(d.Decode(again, s), Error::kCounter);
+  // Wrong length, unknown identifier.
+  Frame shortf = e.Positions(0.4, 0.6, 3.0);
+  shortf.len = 6;
+  EXPECT_EQ(d.Decode(shortf, s), Error::kLength);
+  Frame other = shortf;
+  other.id = 0x18FEF100;
+  EXPECT_EQ(d.Decode(other, s), Error::kUnknownId);
+  // A value outside the DBC's range, with a valid checksum: state 7.
+  Frame bad = e.Heartbeat(Controller::kRunning);
+  bad.data[0] = (bad.data[0] & 0xF0) | 7;
+  bad.data[7] = Checksum(bad.data.data(), 0x20);
+  EXPECT_EQ(d.Decode(bad, s), Error::kRange);
+  EXPECT_EQ(d.count(Error::kChecksum), 1);
+  EXPECT_EQ(d.count(Error::kCounter), 2);
+  EXPECT_EQ(d.count(Error::kLength), 1);
+  EXPECT_EQ(d.count(Error::kUnknownId), 1);
+  EXPECT_EQ(d.count(Error::kRange), 1);
+}
+
+TEST(CanCodec, ChecksumIsSaeJ1850AndCandumpLinesAreCandumps) {
+  // SAE J1850 CRC-8 of "123456789" is 0x4B (the standard check value); here
+  // the 8th byte is the data id, so feed "1234567" and '8'... with id '9'.
+  const uint8_t msg[7] = {'1', '2', '3', '4', '5', '6', '7'};
+  // CRC over "12345678" + '9' is the check value of the 9 bytes.
+  uint8_t buf[8] = {'1', '2', '3', '4', '5', '6', '7', '8'};
+  (void)msg;
+  // Rebuild: data[0..6] = "1234567", data_id = '8' covers "12345678"; the
+  // standard value needs 9 bytes, so compare with a direct computation.
+  auto crc = [](const uint8_t* p, int n) {
+    uint8_t c = 0xFF;
+    for (int i = 0; i < n; ++i) {
+      c ^= p[i];
+      for (int b = 0; b < 8; ++b) c = (c & 0x80) ? static_cast<uint8_t>((c << 1) ^ 0x1D) : static_cast<uint8_t>(c << 1);
+    }
+    return static_cast<uint8_t>(c ^ 0xFF);
+  };
+  const uint8_t nine[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+  EXPECT_EQ(crc(nine, 9), 0x4B);
+  EXPECT_EQ(Checksum(buf, '8'), crc(nine, 8));
+  Frame f;
+  f.id = kValveCommand[0];
+  f.len = 3;
+  f.data = {0x01, 0xAB, 0xFF};
+  EXPECT_EQ(CandumpLine(1700000000.5, "can0", f), "(1700000000.500000) can0 0CFE3027#01ABFF");
+}
+
+}  // namespace
+}  // namespace crane::can
+
+// Test vectors for the independent reader: "ID DATA name=value ...".
+int main(int argc, char** argv) {
+  if (argc > 1 && std::strcmp(argv[1], "--vectors") == 0) {
+    using namespace crane::can;
+    Encoder e;
+    auto print = [](const Frame& f, const std::string& values) {
+      std::printf("%08X ", f.id);
+      for (int i = 0; i < f.len; ++i) std::printf("%02X", f.data[i]);
+      std::printf(" %s\n", values.c_str());
+    };
+    for (double u : {-1.0, -0.37, 0.0, 0.5, 1.0}) {
+      print(e.ValveCommand(0, u), "FlowCommand=" + std::to_string(u));
+      print(e.ValveCommand(2, u), "FlowCommand=" + std::to_string(u));
+    }
+    print(e.Positions(0.395, 0.6151, 4.168), "XMain=0.395 XKnuckle=0.6151 XTelescope=4.168");
+    print(e.Positions(0.0, 1.3107, 13.107), "XMain=0 XKnuckle=1.3107 XTelescope=13.107");
+    print(e.PressuresMainKnuckle(133.3e5, 10e5, -1e5, 408.5e5), "PaMain=133.3 PbMain=10 PaKnuckle=-1 PbKnuckle=408.5");
+    print(e.PressuresTelescope(245.67e5, -1e5), "PaTelescope=245.67 PbTelescope=-1");
+    print(e.Heartbeat(Controller::kRunning), "State=1");
+    print(e.EcuStatus(Ecu::kFault, 42), "State=2 FaultCode=42");
+    return 0;
+  }
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
