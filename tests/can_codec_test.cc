@@ -94,14 +94,8 @@ TEST(CanCodec, MalformedFramesAreCountedNeverTrusted) {
 }
 
 TEST(CanCodec, ChecksumIsSaeJ1850AndCandumpLinesAreCandumps) {
-  // SAE J1850 CRC-8 of "123456789" is 0x4B (the standard check value); here
-  // the 8th byte is the data id, so feed "1234567" and '8'... with id '9'.
-  const uint8_t msg[7] = {'1', '2', '3', '4', '5', '6', '7'};
-  // CRC over "12345678" + '9' is the check value of the 9 bytes.
-  uint8_t buf[8] = {'1', '2', '3', '4', '5', '6', '7', '8'};
-  (void)msg;
-  // Rebuild: data[0..6] = "1234567", data_id = '8' covers "12345678"; the
-  // standard value needs 9 bytes, so compare with a direct computation.
+  // An independent CRC-8 SAE J1850, checked on the standard check value
+  // ("123456789" -> 0x4B); Checksum covers bytes 0-6 and the data id.
   auto crc = [](const uint8_t* p, int n) {
     uint8_t c = 0xFF;
     for (int i = 0; i < n; ++i) {
@@ -112,7 +106,8 @@ TEST(CanCodec, ChecksumIsSaeJ1850AndCandumpLinesAreCandumps) {
   };
   const uint8_t nine[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   EXPECT_EQ(crc(nine, 9), 0x4B);
-  EXPECT_EQ(Checksum(buf, '8'), crc(nine, 8));
+  const uint8_t data[8] = {'1', '2', '3', '4', '5', '6', '7', 0};
+  EXPECT_EQ(Checksum(data, '8'), crc(nine, 8));
   Frame f;
   f.id = kValveCommand[0];
   f.len = 3;
