@@ -90,8 +90,8 @@ sim::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
     if (!o->from.empty()) e.from = Point("--from", o->from);
     if (!o->to.empty()) e.to = Point("--to", o->to);
     if (!std::isnan(o->payload)) {
-      if (!(o->payload >= 0.0) || !std::isfinite(o->payload)) {
-        throw UsageError(fmt::format("--payload {}: must be >= 0 kg", o->payload));
+      if (!(o->payload >= 0.0 && o->payload <= 5000.0)) {
+        throw UsageError(fmt::format("--payload {}: must be in [0, 5000] kg", o->payload));
       }
       e.payload_kg = o->payload;
     }

@@ -45,7 +45,7 @@ Action AddRender(CLI::App& sub) {
     r.plots = !o->no_plots;
     if (!r.video.empty()) {
       const auto slash = r.video.rfind('/');
-      const std::string dir = slash == std::string::npos ? "." : r.video.substr(0, slash);
+      const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : r.video.substr(0, slash);
       if (access(dir.c_str(), W_OK) != 0) throw UsageError(fmt::format("--video {}: cannot write to '{}'", r.video, dir));
     }
     const bool tty = isatty(fileno(stderr));

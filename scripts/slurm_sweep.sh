@@ -11,6 +11,7 @@ if [ $# -lt 3 ]; then
 fi
 sweep="$(realpath "$1")"; out="$(realpath -m "$2")"; shards="$3"; shift 3
 case "$shards" in (''|*[!0-9]*) echo "$0: SHARDS '$shards' is not a positive integer" >&2; exit 2;; esac
+if [ "$shards" -lt 1 ]; then echo "$0: SHARDS '$shards' is not a positive integer" >&2; exit 2; fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 crane="$root/build/bin/crane"
 [ -x "$crane" ] || { echo "$0: $crane not built (bash scripts/build.sh)" >&2; exit 2; }

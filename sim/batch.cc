@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <set>
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
 [[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& what) {
-  throw ScenarioError(fmt::format("{}:{}: {}: {}", file, at.Mark().line + 1, key, what));
+  throw ScenarioError(fmt::format("{}:{}: {}: {}", file, LineOf(at), key, what), key);
 }
 
 // The values of one varied key: a list, or a range {from, to, step, end}.
@@ -39,6 +40,7 @@ std::vector<YAML::Node> Values(const std::string& file, const std::string& key, 
   }
   if (!v.IsMap()) Fail(file, v, key, "expected a list of values or a range {from, to, step, end}");
   for (const auto& kv : v) {
+    if (!kv.first.IsScalar()) Fail(file, kv.first, key, "a key must be a plain word");
     const auto k = kv.first.as<std::string>();
     if (k != "from" && k != "to" && k != "step" && k != "end") Fail(file, kv.first, key + "." + k, "unknown key (from, to, step, end)");
   }
@@ -50,28 +52,46 @@ std::vector<YAML::Node> Values(const std::string& file, const std::string& key, 
     return d;
   };
   const double from = num("from"), to = num("to"), step = num("step");
+  if (v["end"] && !v["end"].IsScalar()) Fail(file, v["end"], key + ".end", "expected inclusive or exclusive");
   const std::string end = v["end"] ? v["end"].as<std::string>() : "inclusive";
   if (end != "inclusive" && end != "exclusive") Fail(file, v["end"], key + ".end", "expected inclusive or exclusive");
   if (!(step > 0) || !(to >= from)) Fail(file, v, key, "a range needs step > 0 and to >= from");
-  const long n = static_cast<long>(std::floor((to - from) / step + 1e-9));
-  if (n > 100000) Fail(file, v, key, "more than 100000 values");
+  const double count = std::floor((to - from) / step + 1e-9);
+  if (!(count <= 100000)) Fail(file, v, key, "more than 100000 values");
+  const long n = static_cast<long>(count);
   for (long i = 0; i <= n; ++i) {
     const double x = from + i * step;
     const bool at_end = std::abs(x - to) <= 1e-9 * std::max(1.0, std::abs(step));
     if (at_end && end == "exclusive") break;
-    out.push_back(YAML::Node(fmt::format("{}", x)));  // shortest form: 0.03, not 0.0299999...
+    out.push_back(YAML::Node(fmt::format("{:.12g}", x)));  // 0.3, not 0.30000000000000004
   }
   if (out.empty()) Fail(file, v, key, "the range has no values");
   return out;
 }
 
-void SetPath(YAML::Node root, const std::string& key, const YAML::Node& value) {
+// The key path's parts ("controller.k_pl" -> controller, k_pl); empty if malformed.
+std::vector<std::string> Parts(const std::string& key) {
   std::vector<std::string> parts;
   std::stringstream s(key);
-  for (std::string p; std::getline(s, p, '.');) parts.push_back(p);
+  for (std::string p; std::getline(s, p, '.');) {
+    if (p.empty()) return {};
+    parts.push_back(p);
+  }
+  if (key.empty() || key.back() == '.') return {};
+  return parts;
+}
+
+// Sets key (a path of mappings) in root; false if a part on the way is not a mapping.
+bool SetPath(YAML::Node root, const std::vector<std::string>& parts, const YAML::Node& value) {
   std::vector<YAML::Node> chain{root};
-  for (size_t i = 0; i + 1 < parts.size(); ++i) chain.push_back(chain.back()[parts[i]]);
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    YAML::Node next = chain.back()[parts[i]];
+    if (next.IsDefined() && !next.IsNull() && !next.IsMap()) return false;
+    chain.push_back(next);
+  }
+  if (chain.back().IsDefined() && !chain.back().IsNull() && !chain.back().IsMap()) return false;
   chain.back()[parts.back()] = YAML::Clone(value);
+  return true;
 }
 
 std::string Text(const YAML::Node& v) {
@@ -128,45 +148,76 @@ void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys,
 
 }  // namespace
 
+namespace {
+Sweep LoadSweepUnchecked(const std::string& path);
+}
+
 Sweep LoadSweep(const std::string& path) {
+  try {
+    return LoadSweepUnchecked(path);
+  } catch (const YAML::Exception& e) {  // a shape the checks did not foresee
+    throw ScenarioError(fmt::format("{}:{}: {}", path, std::max(1, e.mark.line + 1), e.msg));
+  }
+}
+
+namespace {
+Sweep LoadSweepUnchecked(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
   YAML::Node n;
   try {
     n = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, e.mark.line + 1, e.msg));
+    throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
   if (!n.IsMap()) Fail(path, n, "(top level)", "expected a mapping with base, product, zip");
+  std::set<std::string> seen;
   for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) Fail(path, kv.first, "(top level)", "a key must be a plain word");
     const auto k = kv.first.as<std::string>();
     if (k != "base" && k != "name" && k != "product" && k != "zip") Fail(path, kv.first, k, "unknown key (base, name, product, zip)");
+    if (!seen.insert(k).second) Fail(path, kv.first, k, "given twice");
   }
-  if (!n["base"] || !n["base"].IsScalar()) Fail(path, n, "base", "missing (the base scenario file)");
+  if (!n["base"] || !n["base"].IsScalar()) Fail(path, n["base"] ? n["base"] : n, "base", "missing (the base scenario file)");
   const std::string dir = fs::path(path).parent_path().string();
   const std::string base_file = (fs::path(dir) / n["base"].Scalar()).lexically_normal().string();
+  std::string base_text;
+  if (fs::is_regular_file(base_file)) base_text = ReadAll(base_file);
   YAML::Node base;
   try {
-    base = YAML::LoadFile(base_file);
+    if (!fs::is_regular_file(base_file)) throw YAML::BadFile(base_file);
+    base = YAML::Load(base_text);
   } catch (const YAML::Exception&) {
     Fail(path, n["base"], "base", fmt::format("cannot read the scenario '{}'", base_file));
   }
   Sweep s;
   s.file = path;
-  s.name = n["name"] ? n["name"].as<std::string>() : fs::path(path).stem().string();
+  if (n["name"]) {
+    if (!n["name"].IsScalar()) Fail(path, n["name"], "name", "expected one word");
+    s.name = n["name"].Scalar();
+    if (s.name.empty() || s.name.find_first_of("/\\ .") != std::string::npos) {
+      Fail(path, n["name"], "name", fmt::format("'{}' must be one word (no spaces, dots or slashes)", s.name));
+    }
+  } else {
+    s.name = fs::path(path).stem().string();
+  }
   // Product keys, then zip keys (equal lengths), in the file's order.
   std::vector<std::pair<std::string, std::vector<YAML::Node>>> product, zip;
   std::vector<YAML::Node> marks;
+  std::vector<std::vector<std::string>> parts;
   for (const char* part : {"product", "zip"}) {
     if (!n[part]) continue;
     if (!n[part].IsMap()) Fail(path, n[part], part, "expected a mapping of key path -> values");
+    if (n[part].size() == 0) Fail(path, n[part], part, "is empty (leave it out to run the base alone)");
     for (const auto& kv : n[part]) {
+      if (!kv.first.IsScalar()) Fail(path, kv.first, part, "a key must be a scenario key path");
       const auto key = kv.first.as<std::string>();
+      if (Parts(key).empty()) Fail(path, kv.first, key, "not a key path (words joined by dots)");
       if (std::find(s.varied_keys.begin(), s.varied_keys.end(), key) != s.varied_keys.end()) {
         Fail(path, kv.first, key, "varied twice");
       }
       s.varied_keys.push_back(key);
       marks.push_back(kv.first);
+      parts.push_back(Parts(key));
       (std::string(part) == "product" ? product : zip).push_back({key, Values(path, std::string(part) + "." + key, kv.second)});
     }
   }
@@ -178,7 +229,7 @@ Sweep LoadSweep(const std::string& path) {
   for (const auto& p : product) total *= p.second.size();
   if (total > 100000) Fail(path, n, "(top level)", fmt::format("{} cases, more than 100000", total));
   for (size_t c = 0; c < total; ++c) {
-    YAML::Node node = YAML::Clone(base);
+    YAML::Node node = YAML::Load(base_text);  // a fresh parse keeps the base's line numbers
     SweepCase sc;
     sc.id = fmt::format("case-{:04d}", c);
     size_t rest = c / zip_n;
@@ -188,31 +239,34 @@ Sweep LoadSweep(const std::string& path) {
       pick[i] = rest % product[i].second.size();
       rest /= product[i].second.size();
     }
-    int mark = 0;
-    for (size_t i = 0; i < product.size(); ++i, ++mark) {
-      const auto& v = product[i].second[pick[i]];
-      SetPath(node, product[i].first, v);
-      sc.varied.push_back({product[i].first, Text(v)});
-    }
-    for (const auto& [key, values] : zip) {
-      SetPath(node, key, values[c % zip_n]);
-      sc.varied.push_back({key, Text(values[c % zip_n])});
-      ++mark;
-    }
+    size_t k = 0;
+    auto set = [&](const std::string& key, const YAML::Node& v) {
+      if (!SetPath(node, parts[k], v)) Fail(path, marks[k], key, "a part of this key path is not a mapping in the scenario");
+      sc.varied.push_back({key, Text(v)});
+      ++k;
+    };
+    for (size_t i = 0; i < product.size(); ++i) set(product[i].first, product[i].second[pick[i]]);
+    for (const auto& [key, values] : zip) set(key, values[c % zip_n]);
     try {
       sc.scenario = ParseScenario(node, base_file, fs::path(base_file).parent_path().string());
     } catch (const ScenarioError& e) {
-      std::string what = e.what();
+      // An error in a varied value points at the sweep's key; anything else at the base file.
       for (size_t i = 0; i < s.varied_keys.size(); ++i) {
-        if (what.find(s.varied_keys[i]) != std::string::npos) Fail(path, marks[i], s.varied_keys[i], fmt::format("{}: {}", sc.id, what));
+        const std::string& vk = s.varied_keys[i];
+        const std::string& ek = e.key();
+        if (ek == vk || ek.rfind(vk + ".", 0) == 0 || ek.rfind(vk + "[", 0) == 0 ||
+            (ek.size() < vk.size() && vk.rfind(ek + ".", 0) == 0)) {
+          Fail(path, marks[i], vk, fmt::format("{}: {}", sc.id, e.what()));
+        }
       }
-      throw ScenarioError(fmt::format("{}: {}: {}", path, sc.id, what));
+      throw ScenarioError(fmt::format("{}: {}: {}", path, sc.id, e.what()), e.key());
     }
     sc.scenario.run.name = sc.id;
     s.cases.push_back(std::move(sc));
   }
   return s;
 }
+}  // namespace
 
 Shard ParseShard(const std::string& text) {
   Shard s;
@@ -236,22 +290,11 @@ Shard ParseShard(const std::string& text) {
 }
 
 BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
-  std::error_code ec;
-  fs::create_directories(o.out_dir, ec);
-  if (ec) throw ModelError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
   BatchReport report;
   std::vector<int> mine;
   for (int i = 0; i < static_cast<int>(sweep.cases.size()); ++i)
     if (o.shard.Owns(i)) mine.push_back(i);
   report.total = static_cast<int>(mine.size());
-
-  // What this folder holds: the sweep, all its cases, this shard's.
-  ordered_json manifest = {{"sweep", sweep.name}, {"file", sweep.file}, {"cases", sweep.cases.size()},
-                           {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)}, {"varied", sweep.varied_keys}};
-  ordered_json ids = ordered_json::array();
-  for (int i : mine) ids.push_back(sweep.cases[i].id);
-  manifest["shard_cases"] = ids;
-  WriteAtomic(o.out_dir + "/manifest.json", manifest.dump(2) + "\n");
 
   // One compiled model and one estimator per distinct file, shared read-only.
   // (A case with other hydraulic parameters compiles its own: cached by file and overrides.)
@@ -273,10 +316,24 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     }
   }
 
+  // Everything is loaded: now the output folder, and what it holds.
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw ModelError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
+  ordered_json manifest = {{"sweep", sweep.name}, {"file", sweep.file}, {"cases", sweep.cases.size()},
+                           {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)}, {"varied", sweep.varied_keys}};
+  ordered_json ids = ordered_json::array();
+  for (int i : mine) ids.push_back(sweep.cases[i].id);
+  manifest["shard_cases"] = ids;
+  WriteAtomic(o.out_dir + "/manifest.json", manifest.dump(2) + "\n");
+
   std::vector<ordered_json> rows(mine.size());
   std::atomic<int> next{0}, done{0}, failed{0}, skipped{0};
   std::mutex progress_mutex;
+  std::exception_ptr error;
+  std::mutex error_mutex;
   auto worker = [&] {
+   try {
     for (int k = next++; k < static_cast<int>(mine.size()); k = next++) {
       const SweepCase& c = sweep.cases[mine[k]];
       const std::string dir = o.out_dir + "/" + c.id;
@@ -336,11 +393,23 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         o.progress(n, failed, report.total);
       }
     }
+   } catch (...) {  // a folder or file that cannot be written: stop the batch, keep what is complete
+    std::lock_guard<std::mutex> lock(error_mutex);
+    if (!error) error = std::current_exception();
+    next = static_cast<int>(mine.size());
+   }
   };
   const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<std::thread> threads;
   for (int j = 0; j < std::min<int>(jobs, std::max<size_t>(1, mine.size())); ++j) threads.emplace_back(worker);
   for (auto& t : threads) t.join();
+  if (error) {
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      throw ModelError(fmt::format("{}: the batch stopped: {}", o.out_dir, e.what()));
+    }
+  }
   report.skipped = skipped;
   report.failed = failed;
   report.ran = report.total - report.skipped;
@@ -362,7 +431,10 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   std::string sweep;
   for (const auto& d : dirs) {
     const auto manifest = ordered_json::parse(ReadAll(d + "/manifest.json"), nullptr, false);
-    if (manifest.is_discarded()) throw ModelError(fmt::format("{}: no manifest.json (not a batch folder)", d));
+    if (manifest.is_discarded() || !manifest.is_object() || !manifest.contains("sweep") || !manifest.contains("cases") ||
+        !manifest.contains("varied") || !manifest.contains("shard_cases")) {
+      throw ModelError(fmt::format("{}: no readable manifest.json (not a batch folder)", d));
+    }
     if (sweep.empty()) {
       sweep = manifest["sweep"].get<std::string>();
       total = manifest["cases"].get<size_t>();

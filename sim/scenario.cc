@@ -4,11 +4,15 @@
 
 #include <filesystem>
 #include <fmt/format.h>
+#include <algorithm>
 #include <set>
 
 #include "controller/kinematics/kinematics.h"
 
 namespace crane::sim {
+
+int LineOf(const YAML::Node& n) { return std::max(1, n.Mark().line + 1); }
+
 namespace {
 
 // Strict access to one mapping: every key must be known, every value of its
@@ -18,8 +22,12 @@ class Map {
   Map(const YAML::Node& n, std::string path, const std::string& where, std::set<std::string> keys)
       : n_(n), path_(std::move(path)), where_(where) {
     if (!n.IsMap()) Fail(n, path_.empty() ? "(top level)" : path_, "expected a mapping of keys");
+    std::set<std::string> seen;
     for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) Fail(kv.first, path_.empty() ? "(top level)" : path_, "a key must be a plain word");
       const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) Fail(kv.first, Path(key), "given twice");
+      if (kv.second.IsNull()) Fail(kv.first, Path(key), "has no value");
       if (!keys.count(key)) {
         std::string known;
         for (const auto& k : keys) known += (known.empty() ? "" : ", ") + k;
@@ -28,7 +36,7 @@ class Map {
     }
   }
   [[noreturn]] void Fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
-    throw ScenarioError(fmt::format("{}:{}: {}: {}", where_, at.Mark().line + 1, key, what));
+    throw ScenarioError(fmt::format("{}:{}: {}: {}", where_, LineOf(at), key, what), key);
   }
   std::string Path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   bool Has(const std::string& key) const { return n_[key].IsDefined() && !n_[key].IsNull(); }
@@ -97,7 +105,20 @@ std::string Resolve(const std::string& p, const std::string& base_dir) {
 
 }  // namespace
 
+namespace {
+Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where, const std::string& base_dir);
+}
+
 Scenario ParseScenario(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
+  try {
+    return ParseScenarioUnchecked(node, where, base_dir);
+  } catch (const YAML::Exception& e) {  // a shape the checks above did not foresee
+    throw ScenarioError(fmt::format("{}:{}: {}", where, std::max(1, e.mark.line + 1), e.msg));
+  }
+}
+
+namespace {
+Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
   const Map top(node, "", where,
                 {"name", "duration", "payload", "model", "weights", "path", "impulses", "controller", "model_overrides"});
   Scenario sc;
@@ -192,15 +213,17 @@ Scenario ParseScenario(const YAML::Node& node, const std::string& where, const s
   }
   return sc;
 }
+}  // namespace
 
 Scenario LoadScenario(const std::string& path) {
   YAML::Node n;
+  if (!std::filesystem::is_regular_file(path)) throw ScenarioError(fmt::format("{}: cannot open the scenario file", path));
   try {
     n = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ScenarioError(fmt::format("{}: cannot open the scenario file", path));
   } catch (const YAML::Exception& e) {
-    throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, e.mark.line + 1, e.msg));
+    throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
   return ParseScenario(n, path, std::filesystem::path(path).parent_path().string());
 }

@@ -18,8 +18,17 @@ namespace crane::sim {
 
 class ScenarioError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ScenarioError(const std::string& what, std::string key = "") : std::runtime_error(what), key_(std::move(key)) {}
+  // The key path at fault ("" when the file as a whole is).
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
 };
+
+// Line number for messages: yaml-cpp's 0-based mark, 1-based, and 1 for a
+// node that has none (an empty file).
+int LineOf(const YAML::Node& n);
 
 struct Scenario {
   RunSpec run;               // everything the lockstep run needs
