@@ -115,6 +115,8 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
       {with("path:\n", "path: [\n"), "not valid YAML"},
       {with("  - {time: 2, duration: 0.1, force: 4000}", "  - {time: 2, duration: 0.1, force: 4000, colour: 1}"),
        ":7: impulses[0].colour: unknown key"},
+      {with("payload: 581", "payload: 581\npayload: 300"), ":3: payload: given twice"},
+      {with("payload: 581", "payload: ~"), ":2: payload: has no value"},
   };
   int n = 0;
   for (const auto& k : cases) {
@@ -171,6 +173,18 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1, step: 0}\n").find("step > 0"), std::string::npos);
   EXPECT_NE(error("base: none.yaml\n").find("cannot read the scenario"), std::string::npos);
   EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [-1]\n").find("payload: -1 is outside"), std::string::npos);
+  // Found in review: each was a crash, a wrong line or a silent acceptance.
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  \"\": [1, 2]\n").find(":3: : not a key path"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct: {}\n").find(":2: product: is empty"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nname: ../x\n").find(":2: name: '../x' must be one word"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload.x: [1]\n").find(":3: payload.x: a part of this key path is not a mapping"),
+            std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [300]\n  p: [1]\n").find(":4: p: case-0000"), std::string::npos)
+      << "the error is the unknown key's, not payload's";
+  EXPECT_NE(error("base: base.yaml\nbase: base.yaml\n").find(":2: base: given twice"), std::string::npos);
+  EXPECT_NE(error("").find(":1: (top level)"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1e300, step: 1e-300}\n").find("more than 100000 values"),
+            std::string::npos);
 }
 
 TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
