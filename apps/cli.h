@@ -31,6 +31,8 @@ Action AddTrain(CLI::App& sub);
 Action AddRender(CLI::App& sub);
 Action AddBatch(CLI::App& sub);
 Action AddBatchMerge(CLI::App& sub);
+Action AddDeploy(CLI::App& sub);
+Action AddEcuSim(CLI::App& sub);
 
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {

@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
   add("render", "Run an experiment and render the comparison video and plots", AddRender);
   add("batch", "Run every case of a sweep file in parallel (resumable, sliced with --shard)", AddBatch);
   add("batch-merge", "Join the summaries of a sweep's shards", AddBatchMerge);
+  add("deploy", "Run the controller at 100 Hz against a crane on a CAN bus", AddDeploy);
+  add("ecu-sim", "The virtual crane ECU: the simulated crane answering on a CAN bus", AddEcuSim);
   add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
   add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
   try {

@@ -73,3 +73,9 @@ if(CRANE_CLANGXX AND CRANE_CLANG)
   add_test(NAME CanCodec.DecoderFuzzShortRun COMMAND "${fuzz_out}" -runs=200000 -seed=1 -max_len=256)
 endif()
 crane_test(can_crane_test crane::can fmt::fmt)
+
+# Deployment end to end: deploy and ecu-sim as two processes over UDP on
+# loopback (this kernel has no CAN), 8x real time.
+add_test(NAME Deploy.TwoProcessesOverUdpMatchLockstep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,111 @@
+// crane deploy / crane ecu-sim: the controller against a crane on a CAN bus,
+// and the virtual crane ECU that answers on it.
+#include <fmt/format.h>
+
+#include <atomic>
+#include <csignal>
+
+#include "apps/cli.h"
+#include "backends/can/transport.h"
+#include "backends/deploy/deploy.h"
+#include "sim/paper_experiments.h"
+
+namespace crane::apps {
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+struct Args {
+  std::string can, scenario, weights, csv, candump;
+  double time_scale = 1.0;
+};
+
+sim::Scenario ReadScenario(const std::string& path) {
+  try {
+    return sim::LoadScenario(path);
+  } catch (const sim::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void Common(CLI::App& sub, Args& a) {
+  sub.add_option("--can", a.can, "CAN interface (can0, vcan0) or udp:LOCAL_PORT:REMOTE_PORT on loopback")->required();
+  sub.add_option("--scenario", a.scenario, "Scenario file (default: scenarios/lab-path/compensated.yaml)");
+  sub.add_option("--time-scale", a.time_scale, "Cycles per wall second over 100 (tests: 4 runs 400 Hz)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 100.0));
+}
+}  // namespace
+
+Action AddDeploy(CLI::App& sub) {
+  auto o = std::make_shared<Args>();
+  Common(sub, *o);
+  sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
+  sub.add_option("--csv", o->csv, "CSV of the controller's signals");
+  sub.add_option("--candump", o->candump, "Every frame sent and received, in candump's log format");
+  return [o]() -> int {
+    const std::string path = o->scenario.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : o->scenario;
+    deploy::DeployOptions d;
+    d.can = o->can;
+    d.scenario = ReadScenario(path);
+    d.time_scale = o->time_scale;
+    d.csv = o->csv;
+    d.candump = o->candump;
+    std::optional<controller::DeflectionEstimator> est;
+    if (d.scenario.run.controller.static_compensation) {
+      const std::string w = !o->weights.empty() ? o->weights : d.scenario.weights_path.empty() ? sim::DefaultWeightsPath()
+                                                                                             : d.scenario.weights_path;
+      try {
+        est = controller::DeflectionEstimator::Load(w);
+      } catch (const controller::EstimatorFileError& e) {
+        throw UsageError(e.what());
+      }
+      d.estimator = &*est;
+    }
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    d.stop = &g_stop;
+    deploy::DeployResult r;
+    try {
+      r = deploy::RunDeploy(d);
+    } catch (const can::TransportError& e) {
+      throw UsageError(e.what());
+    }
+    if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
+    fmt::print("deploy: {} cycles at {}x; period p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms, jitter p99 {:.3f} ms, "
+               "{} overruns; {} frames rejected; {}\n",
+               r.cycles, o->time_scale, r.timing.p50 * 1e3, r.timing.p99 * 1e3, r.timing.max * 1e3,
+               r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames,
+               r.fault.empty() ? std::string("no fault") : "FAULT " + r.fault);
+    return r.fault.empty() ? 0 : 1;
+  };
+}
+
+Action AddEcuSim(CLI::App& sub) {
+  auto o = std::make_shared<Args>();
+  Common(sub, *o);
+  sub.add_option("--csv", o->csv, "CSV of the laser tracker's tip and the sensors");
+  return [o]() -> int {
+    const std::string path = o->scenario.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : o->scenario;
+    deploy::EcuSimOptions e;
+    e.can = o->can;
+    e.scenario = ReadScenario(path);
+    e.time_scale = o->time_scale;
+    e.csv = o->csv;
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    e.stop = &g_stop;
+    deploy::EcuSimResult r;
+    try {
+      r = deploy::RunEcuSim(e);
+    } catch (const can::TransportError& err) {
+      throw UsageError(err.what());
+    }
+    fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; {}\n", r.cycles,
+               r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.fault.empty() ? "no fault" : "FAULT " + r.fault);
+    return r.fault.empty() ? 0 : 1;
+  };
+}
+
+}  // namespace crane::apps

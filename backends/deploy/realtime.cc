@@ -1,0 +1,62 @@
+#include "backends/deploy/realtime.h"
+
+#include <sched.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fmt/format.h>
+
+namespace crane::deploy {
+namespace {
+double Seconds(const timespec& t) { return t.tv_sec + t.tv_nsec * 1e-9; }
+}  // namespace
+
+Pacer::Pacer(double period, double time_scale) : wall_period_(period / time_scale) {
+  clock_gettime(CLOCK_MONOTONIC, &start_);
+}
+
+double Pacer::WaitFor(long k) {
+  const double target = Seconds(start_) + k * wall_period_;
+  timespec t;
+  t.tv_sec = static_cast<time_t>(std::floor(target));
+  t.tv_nsec = static_cast<long>((target - std::floor(target)) * 1e9);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR) {
+  }
+  timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  const double late = Seconds(now) - target;
+  if (late > wall_period_) ++overruns_;
+  wakes_.push_back(Seconds(now));
+  return late;
+}
+
+Pacer::Stats Pacer::Statistics() const {
+  Stats s;
+  s.overruns = overruns_;
+  if (wakes_.size() < 3) return s;
+  std::vector<double> d, j;
+  for (size_t i = 1; i < wakes_.size(); ++i) {
+    d.push_back(wakes_[i] - wakes_[i - 1]);
+    j.push_back(std::abs(d.back() - wall_period_));
+  }
+  std::sort(d.begin(), d.end());
+  std::sort(j.begin(), j.end());
+  s.p50 = d[d.size() / 2];
+  s.p99 = d[std::min(d.size() - 1, d.size() * 99 / 100)];
+  s.max = d.back();
+  s.jitter_p99 = j[std::min(j.size() - 1, j.size() * 99 / 100)];
+  return s;
+}
+
+std::string TryRealtimePriority() {
+  sched_param p{};
+  p.sched_priority = 50;
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    return fmt::format("no real-time priority (SCHED_FIFO 50: {}); running with normal scheduling", std::strerror(errno));
+  }
+  return "";
+}
+
+}  // namespace crane::deploy

@@ -1,0 +1,36 @@
+// Pacing a 100 Hz loop against the wall clock (absolute-time sleeps on
+// CLOCK_MONOTONIC, so errors do not accumulate), with a time scale for
+// tests, and the loop's timing statistics.
+#pragma once
+
+#include <ctime>
+#include <string>
+#include <vector>
+
+namespace crane::deploy {
+
+class Pacer {
+ public:
+  // period [s] of controller time; time_scale > 1 runs faster than real time.
+  Pacer(double period, double time_scale);
+  // Sleeps until cycle k's start; returns how late it woke [s of wall time].
+  double WaitFor(long k);
+  // Cycle time statistics over the cycles so far [s of wall time].
+  struct Stats {
+    double p50 = 0, p99 = 0, max = 0;  // cycle-to-cycle period
+    double jitter_p99 = 0;             // |period - nominal|, 99th percentile
+    long overruns = 0;                 // cycles that woke more than one period late
+  };
+  Stats Statistics() const;
+
+ private:
+  timespec start_{};
+  double wall_period_;
+  std::vector<double> wakes_;
+  long overruns_ = 0;
+};
+
+// Asks for SCHED_FIFO; returns "" or a warning saying why not.
+std::string TryRealtimePriority();
+
+}  // namespace crane::deploy
