@@ -33,6 +33,7 @@ Action AddBatch(CLI::App& sub);
 Action AddBatchMerge(CLI::App& sub);
 Action AddDeploy(CLI::App& sub);
 Action AddEcuSim(CLI::App& sub);
+Action AddReplay(CLI::App& sub);
 
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {

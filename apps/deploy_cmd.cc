@@ -8,6 +8,7 @@
 #include "apps/cli.h"
 #include "backends/can/transport.h"
 #include "backends/deploy/deploy.h"
+#include "backends/deploy/replay.h"
 #include "sim/paper_experiments.h"
 
 namespace crane::apps {
@@ -105,6 +106,32 @@ Action AddEcuSim(CLI::App& sub) {
     fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; {}\n", r.cycles,
                r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.fault.empty() ? "no fault" : "FAULT " + r.fault);
     return r.fault.empty() ? 0 : 1;
+  };
+}
+
+Action AddReplay(CLI::App& sub) {
+  auto o = std::make_shared<Args>();
+  std::string* log = new std::string();  // owned by the action below
+  std::string* out = new std::string("replay.csv");
+  sub.add_option("log", *log, "A candump log (crane deploy --candump, or a real bus's)")->required();
+  sub.add_option("--scenario", o->scenario, "Scenario file of the controller (default: scenarios/lab-path/compensated.yaml)");
+  sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
+  sub.add_option("--out", *out, "CSV of what the controller would have commanded")->capture_default_str();
+  return [o, log, out]() -> int {
+    const std::string path = o->scenario.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : o->scenario;
+    const sim::Scenario sc = ReadScenario(path);
+    std::optional<controller::DeflectionEstimator> est;
+    if (sc.run.controller.static_compensation) {
+      const std::string w = !o->weights.empty() ? o->weights : sc.weights_path.empty() ? sim::DefaultWeightsPath() : sc.weights_path;
+      try {
+        est = controller::DeflectionEstimator::Load(w);
+      } catch (const controller::EstimatorFileError& e) {
+        throw UsageError(e.what());
+      }
+    }
+    const auto r = deploy::Replay(*log, sc, est ? &*est : nullptr, *out);
+    fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, *log, r.fault.empty() ? "no fault" : "FAULT " + r.fault, *out);
+    return 0;
   };
 }
 

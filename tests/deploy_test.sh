@@ -40,6 +40,12 @@ awk -v d="$deployed" -v l="$lockstep" 'BEGIN { x = d - l; if (x < 0) x = -x; exi
 head -c 200 "$t/compensated.log" | head -1 | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9]+ [0-9A-F]{8}#[0-9A-F]{16}$' \
   || { echo "FAIL: the frame log is not in candump's format"; exit 1; }
 
+# Replaying the compensated run's log gives the commands the deployment sent.
+"$crane" replay "$t/compensated.log" --scenario "$src/scenarios/lab-path/compensated.yaml" --out "$t/replay.csv" > /dev/null
+paste -d, <(cut -d, -f1,11-13 "$t/compensated.deploy.csv") <(cut -d, -f1,7-9 "$t/replay.csv") | awk -F, \
+  'NR > 1 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { print n " cycles replayed, " bad + 0 " differ"; exit bad > 0 }' \
+  || { echo "FAIL: the replay commands differ from the deployed ones"; exit 1; }
+
 # The ECU killed mid-run.
 a=$port; b=$((port + 1))
 "$crane" ecu-sim --can "udp:$b:$a" --scenario "$src/scenarios/lab-path/payload.yaml" --time-scale 8 > /dev/null 2>&1 &
@@ -57,4 +63,4 @@ grep -q "FAULT .*no sensor frame for more than 3 cycles" "$t/killed.out" || { ec
 awk -F, 'NR > 1 && $2 == 2 { f = 1 } f && ($11 != 0 || $12 != 0 || $13 != 0) { bad = 1 } END { exit !(f && !bad) }' "$t/killed.csv" \
   || { echo "FAIL: a command was not neutral after the fault"; exit 1; }
 echo "ECU killed: $(cat "$t/killed.out")"
-echo "2 passed, 0 failed"
+echo "3 passed, 0 failed"

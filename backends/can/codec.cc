@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 
 extern "C" {
@@ -238,6 +239,39 @@ std::string CandumpLine(double time, const std::string& iface, const Frame& f) {
   std::string data;
   for (int i = 0; i < f.len; ++i) data += fmt::format("{:02X}", f.data[i]);
   return fmt::format("({:.6f}) {} {:08X}#{}", time, iface, f.id, data);
+}
+
+}  // namespace crane::can
+
+namespace crane::can {
+
+bool ParseCandumpLine(const std::string& line, double& time, std::string& iface, Frame& f, std::string& why) {
+  // "(1700000000.123456) can0 0CFE3027#0102030405060708"
+  if (line.size() < 4 || line[0] != '(') return why = "expected '(' and a timestamp", false;
+  const size_t close = line.find(')');
+  if (close == std::string::npos) return why = "no ')' after the timestamp", false;
+  char* end = nullptr;
+  const std::string stamp = line.substr(1, close - 1);
+  time = std::strtod(stamp.c_str(), &end);
+  if (stamp.empty() || *end != '\0') return why = "'" + stamp + "' is not a timestamp", false;
+  const size_t sp1 = line.find(' ', close + 2);
+  if (close + 2 > line.size() || sp1 == std::string::npos) return why = "expected an interface and a frame", false;
+  iface = line.substr(close + 2, sp1 - close - 2);
+  const std::string frame = line.substr(sp1 + 1);
+  const size_t hash = frame.find('#');
+  if (hash == std::string::npos || hash == 0 || hash > 8) return why = "expected ID#DATA", false;
+  f.id = static_cast<uint32_t>(std::strtoul(frame.substr(0, hash).c_str(), &end, 16));
+  if (*end != '\0') return why = "'" + frame.substr(0, hash) + "' is not a hexadecimal identifier", false;
+  const std::string data = frame.substr(hash + 1);
+  if (data.size() % 2 || data.size() > 16) return why = "data must be 0-8 bytes in hexadecimal", false;
+  f.len = static_cast<uint8_t>(data.size() / 2);
+  f.data.fill(0);
+  for (int i = 0; i < f.len; ++i) {
+    const std::string byte = data.substr(2 * i, 2);
+    f.data[i] = static_cast<uint8_t>(std::strtoul(byte.c_str(), &end, 16));
+    if (*end != '\0') return why = "'" + byte + "' is not a hexadecimal byte", false;
+  }
+  return true;
 }
 
 }  // namespace crane::can

@@ -83,3 +83,8 @@ class Decoder {
 std::string CandumpLine(double time, const std::string& iface, const Frame& f);
 
 }  // namespace crane::can
+
+namespace crane::can {
+// Parses one candump log line; false (with `why`) if it is not one.
+bool ParseCandumpLine(const std::string& line, double& time, std::string& iface, Frame& f, std::string& why);
+}  // namespace crane::can

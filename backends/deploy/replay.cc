@@ -1,0 +1,93 @@
+#include "backends/deploy/replay.h"
+
+#include <deque>
+#include <fmt/format.h>
+#include <fstream>
+
+#include "backends/can/can_crane.h"
+#include "controller/deflection_controller.h"
+#include "sim/experiment.h"
+#include "sim/model.h"
+
+namespace crane::deploy {
+namespace {
+
+// Plays the crane's frames of a log: Receive hands out those stamped up to `now`.
+class LogTransport : public can::Transport {
+ public:
+  explicit LogTransport(std::deque<std::pair<double, can::Frame>> frames) : frames_(std::move(frames)) {}
+  void Send(const can::Frame&) override {}  // the controller's commands go to the CSV, not back into the log
+  bool Receive(can::Frame& f, double) override {
+    if (frames_.empty() || frames_.front().first > now_ + 1e-9) return false;
+    f = frames_.front().second;
+    frames_.pop_front();
+    return true;
+  }
+  const std::string& name() const override { return name_; }
+  double now_ = 0.0;
+
+ private:
+  std::deque<std::pair<double, can::Frame>> frames_;
+  std::string name_ = "replay";
+};
+
+}  // namespace
+
+ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
+                    const controller::DeflectionEstimator* estimator, const std::string& csv_path) {
+  std::ifstream in(log);
+  if (!in) throw sim::ModelError(fmt::format("{}: cannot open the log", log));
+  std::deque<std::pair<double, can::Frame>> frames;
+  std::string line, why, iface;
+  double t0 = NAN;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    double t = 0;
+    can::Frame f;
+    if (!can::ParseCandumpLine(line, t, iface, f, why)) throw sim::ModelError(fmt::format("{}:{}: {}", log, n, why));
+    if (std::isnan(t0)) t0 = t;
+    if (f.id == can::kValveCommand[0] || f.id == can::kValveCommand[1] || f.id == can::kValveCommand[2] ||
+        f.id == can::kHeartbeat) {
+      continue;  // the recorded controller's own frames
+    }
+    frames.push_back({t - t0, f});
+  }
+  if (frames.empty()) throw sim::ModelError(fmt::format("{}: no crane frames in the log", log));
+  const double end = frames.back().first;
+  LogTransport bus(std::move(frames));
+  can::CanCrane crane(bus);
+  const auto& spec = scenario.run;
+  controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), estimator);
+  const double duration = spec.path_duration > 0 ? spec.path_duration : sim::PathDuration(spec.from, spec.to);
+  ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t}, {spec.to.x_m, spec.to.x_k, spec.to.x_t},
+                                      spec.path_start, duration));
+  const std::string tmp = csv_path + ".tmp";
+  std::FILE* out = std::fopen(tmp.c_str(), "w");
+  if (!out) throw sim::ModelError(fmt::format("{}: cannot write", tmp));
+  std::fputs("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n", out);
+  ReplayResult r;
+  controller::CraneState state;
+  for (long k = 0; k * 0.01 <= end + 1e-9; ++k) {
+    const double t = k * 0.01;
+    bus.now_ = t;
+    const auto status = crane.Read(t, 0.01, state);
+    controller::ValveCommand cmd;
+    double u_comp = 0;
+    if (status == controller::IoStatus::kOk) {
+      const auto& o = ctrl.Step(state);
+      cmd = o.command;
+      u_comp = o.u_comp;
+    }
+    fmt::print(out, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t, static_cast<int>(status),
+               state.position[0], state.position[1], state.position[2], u_comp, cmd.u[0], cmd.u[1], cmd.u[2]);
+    ++r.cycles;
+  }
+  std::fclose(out);
+  std::rename(tmp.c_str(), csv_path.c_str());
+  r.fault = crane.fault();
+  return r;
+}
+
+}  // namespace crane::deploy
