@@ -63,4 +63,25 @@ grep -q "FAULT .*no sensor frame for more than 3 cycles" "$t/killed.out" || { ec
 awk -F, 'NR > 1 && $2 == 2 { f = 1 } f && ($11 != 0 || $12 != 0 || $13 != 0) { bad = 1 } END { exit !(f && !bad) }' "$t/killed.csv" \
   || { echo "FAIL: a command was not neutral after the fault"; exit 1; }
 echo "ECU killed: $(cat "$t/killed.out")"
-echo "3 passed, 0 failed"
+# SIGINT to the controller mid-motion: its last commands are neutral.
+a=$((port + 2)); b=$((port + 3))
+"$crane" ecu-sim --can "udp:$b:$a" --scenario "$src/scenarios/lab-path/compensated.yaml" --time-scale 8 \
+  --csv "$t/sigint.ecu.csv" > /dev/null 2>&1 &
+ecu=$!; pids+=("$ecu")
+sleep 0.3
+"$crane" deploy --can "udp:$a:$b" --scenario "$src/scenarios/lab-path/compensated.yaml" --time-scale 8 > "$t/sigint.out" 2> /dev/null &
+dep=$!; pids+=("$dep")
+sleep 1.2
+kill -INT "$dep"
+wait "$dep" || true
+wait "$ecu" || true
+awk -F, 'NR > 1 && $10 == 1 { last = $7 "," $8 "," $9; moved = moved || $7 != 0 } END { exit !(moved && last == "0,0,0") }' "$t/sigint.ecu.csv" \
+  || { echo "FAIL: the valves were not neutral after SIGINT"; tail -3 "$t/sigint.ecu.csv"; exit 1; }
+echo "SIGINT: $(cat "$t/sigint.out")"
+
+# Over a real CAN interface the same runs would use vcan0; this kernel may have none.
+if why=$("$crane" deploy --can vcan0 2>&1); then :; fi
+case "$why" in
+  *"this kernel has no CAN"*|*"no such CAN interface"*) echo "vcan variant skipped: ${why#crane: }";;
+esac
+echo "4 passed, 0 failed"
