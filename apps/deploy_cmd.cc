@@ -18,14 +18,30 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
 struct Args {
-  std::string can, scenario, weights, csv, candump;
+  std::string can, scenario, weights, csv, candump, log, out = "replay.csv";
   double time_scale = 1.0;
 };
 
-sim::Scenario ReadScenario(const std::string& path) {
+// The scenario given, or the laboratory path's compensated run.
+sim::Scenario ReadScenario(const std::string& given) {
+  const std::string path = given.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : given;
   try {
     return sim::LoadScenario(path);
   } catch (const sim::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+// The estimator the scenario's static compensator needs (--weights, else the
+// scenario's, else the project's); empty when it is off.
+std::optional<controller::DeflectionEstimator> EstimatorFor(const sim::Scenario& sc, const std::string& weights) {
+  if (!sc.run.controller.static_compensation) return std::nullopt;
+  const std::string w = !weights.empty()              ? weights
+                        : !sc.weights_path.empty() ? sc.weights_path
+                                                   : sim::DefaultWeightsPath();
+  try {
+    return controller::DeflectionEstimator::Load(w);
+  } catch (const controller::EstimatorFileError& e) {
     throw UsageError(e.what());
   }
 }
@@ -46,24 +62,14 @@ Action AddDeploy(CLI::App& sub) {
   sub.add_option("--csv", o->csv, "CSV of the controller's signals");
   sub.add_option("--candump", o->candump, "Every frame sent and received, in candump's log format");
   return [o]() -> int {
-    const std::string path = o->scenario.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : o->scenario;
     deploy::DeployOptions d;
     d.can = o->can;
-    d.scenario = ReadScenario(path);
+    d.scenario = ReadScenario(o->scenario);
     d.time_scale = o->time_scale;
     d.csv = o->csv;
     d.candump = o->candump;
-    std::optional<controller::DeflectionEstimator> est;
-    if (d.scenario.run.controller.static_compensation) {
-      const std::string w = !o->weights.empty() ? o->weights : d.scenario.weights_path.empty() ? sim::DefaultWeightsPath()
-                                                                                             : d.scenario.weights_path;
-      try {
-        est = controller::DeflectionEstimator::Load(w);
-      } catch (const controller::EstimatorFileError& e) {
-        throw UsageError(e.what());
-      }
-      d.estimator = &*est;
-    }
+    const auto est = EstimatorFor(d.scenario, o->weights);
+    if (est) d.estimator = &*est;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     d.stop = &g_stop;
@@ -88,10 +94,9 @@ Action AddEcuSim(CLI::App& sub) {
   Common(sub, *o);
   sub.add_option("--csv", o->csv, "CSV of the laser tracker's tip and the sensors");
   return [o]() -> int {
-    const std::string path = o->scenario.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : o->scenario;
     deploy::EcuSimOptions e;
     e.can = o->can;
-    e.scenario = ReadScenario(path);
+    e.scenario = ReadScenario(o->scenario);
     e.time_scale = o->time_scale;
     e.csv = o->csv;
     std::signal(SIGINT, OnSignal);
@@ -111,26 +116,16 @@ Action AddEcuSim(CLI::App& sub) {
 
 Action AddReplay(CLI::App& sub) {
   auto o = std::make_shared<Args>();
-  std::string* log = new std::string();  // owned by the action below
-  std::string* out = new std::string("replay.csv");
-  sub.add_option("log", *log, "A candump log (crane deploy --candump, or a real bus's)")->required();
+  sub.add_option("log", o->log, "A candump log (crane deploy --candump, or a real bus's)")->required();
   sub.add_option("--scenario", o->scenario, "Scenario file of the controller (default: scenarios/lab-path/compensated.yaml)");
   sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
-  sub.add_option("--out", *out, "CSV of what the controller would have commanded")->capture_default_str();
-  return [o, log, out]() -> int {
-    const std::string path = o->scenario.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : o->scenario;
-    const sim::Scenario sc = ReadScenario(path);
-    std::optional<controller::DeflectionEstimator> est;
-    if (sc.run.controller.static_compensation) {
-      const std::string w = !o->weights.empty() ? o->weights : sc.weights_path.empty() ? sim::DefaultWeightsPath() : sc.weights_path;
-      try {
-        est = controller::DeflectionEstimator::Load(w);
-      } catch (const controller::EstimatorFileError& e) {
-        throw UsageError(e.what());
-      }
-    }
-    const auto r = deploy::Replay(*log, sc, est ? &*est : nullptr, *out);
-    fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, *log, r.fault.empty() ? "no fault" : "FAULT " + r.fault, *out);
+  sub.add_option("--out", o->out, "CSV of what the controller would have commanded")->capture_default_str();
+  return [o]() -> int {
+    const sim::Scenario sc = ReadScenario(o->scenario);
+    const auto est = EstimatorFor(sc, o->weights);
+    const auto r = deploy::Replay(o->log, sc, est ? &*est : nullptr, o->out);
+    fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, o->log, r.fault.empty() ? "no fault" : "FAULT " + r.fault,
+               o->out);
     return 0;
   };
 }

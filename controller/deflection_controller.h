@@ -18,6 +18,7 @@
 #include "controller/filter/bandpass.h"
 #include "controller/io/crane_io.h"
 #include "controller/kinematics/kinematics.h"
+#include "controller/paper_parameters.h"
 #include "controller/path/deadband.h"
 #include "controller/path/trajectory.h"
 
@@ -26,23 +27,23 @@ namespace crane::controller {
 struct ControllerConfig {
   double sample_time = 0.01;                      // [s]
   // Table 7.
-  std::array<double, 3> kp{15.0, 20.0, 2.0};      // position feedback [1/m]
-  std::array<double, 3> kff_out{30.16, 26.51, 3.33};  // velocity feedforward, extending [s/m]
-  std::array<double, 3> kff_in{18.37, 14.72, 3.7};    // retracting [s/m]
-  double k_pl = 0.02;                             // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
+  std::array<double, 3> kp = kPositionGain;       // position feedback [1/m]
+  std::array<double, 3> kff_out = kFeedforwardOut;  // velocity feedforward, extending [s/m]
+  std::array<double, 3> kff_in = kFeedforwardIn;    // retracting [s/m]
+  double k_pl = kPressureGain;                    // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
   // Table 6 and eq. 66's transition region u~. The paper's u~ = 0.01 leaves
   // the position loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm
   // knuckle): the valve stays shut below it, and at this crane's levers
   // (15-18 mm of tip per mm of cylinder) the tip ends up to ~20 mm off
   // depending on the direction it came from. 0.001 (0.07 / 0.05 mm) is the
   // default; SetTransition(0.01) restores the paper's (docs/model.md).
-  std::array<Deadband, 3> deadband{Deadband{0.24, -0.22, 0.001}, Deadband{0.20, -0.31, 0.001},
-                                   Deadband{0.33, -0.33, 0.001}};
+  std::array<Deadband, 3> deadband{WithTransition(kMainDeadband, 0.001), WithTransition(kKnuckleDeadband, 0.001),
+                                   WithTransition(kTelescopeDeadband, 0.001)};
   void SetTransition(double u) {
     for (auto& d : deadband) d.transition = u;
   }
-  // Main cylinder's area ratio A_b / A_a for eq. 52 (160/100 mm, docs/model.md).
-  double main_area_ratio = 0.609375;
+  // Main cylinder's area ratio A_b / A_a for eq. 52.
+  double main_area_ratio = kMainAreaRatio;
   // Blocks.
   bool position_control = true;       // trajectory, feedback, feedforward
   bool static_compensation = false;   // Figure 14 (needs an estimator)

@@ -75,6 +75,16 @@ void CheckActdim(const Attributes& a, const mjModel* m, int actuator, int expect
   }
 }
 
+// The attributes both circuits have: fluid, supply, valve, counterbalance valve, sub-steps.
+template <class Circuit>
+void ReadSharedCircuit(const Attributes& a, Circuit& p) {
+  p.fluid = ReadFluid(a);
+  p.supply = ReadSupply(a);
+  p.valve = ReadValve(a, 10e5);
+  p.counterbalance = ReadCounterbalance(a);
+  p.substeps = ReadSubsteps(a);
+}
+
 //---------------------------------------------------------------------------- cylinder
 
 class CylinderPlugin {
@@ -91,11 +101,7 @@ class CylinderPlugin {
     const Attributes a(m, instance, kCylinderPlugin);
     const auto& g = kinematics::DefaultGeometry();
     hydraulics::CylinderCircuitParams p;
-    p.fluid = ReadFluid(a);
-    p.supply = ReadSupply(a);
-    p.valve = ReadValve(a, 10e5);
-    p.counterbalance = ReadCounterbalance(a);
-    p.substeps = ReadSubsteps(a);
+    ReadSharedCircuit(a, p);
     const std::string linkage = a.Choice("linkage", {"main", "knuckle"});
     const auto& lengths = linkage == "main" ? g.main.lengths : g.knuckle.lengths;
     const auto& range = linkage == "main" ? g.main_range : g.knuckle_range;
@@ -201,11 +207,7 @@ class TelescopePlugin {
   static std::unique_ptr<TelescopePlugin> Create(const mjModel* m, int instance) {
     const Attributes a(m, instance, kTelescopePlugin);
     hydraulics::TelescopeCircuitParams p;
-    p.fluid = ReadFluid(a);
-    p.supply = ReadSupply(a);
-    p.valve = ReadValve(a, 10e5);
-    p.counterbalance = ReadCounterbalance(a);
-    p.substeps = ReadSubsteps(a);
+    ReadSharedCircuit(a, p);
     const auto bore = a.Numbers<4>("bore", Positive("m", 2.0));
     const auto rod = a.Numbers<4>("rod", Positive("m", 2.0));
     const auto stroke = a.Numbers<4>("stroke", Positive("m", 50.0));
@@ -270,7 +272,7 @@ class TelescopePlugin {
     for (int i = 0; i < hydraulics::kCircuitStateSize; ++i) d->act_dot[act_ + i] = 0.0;
   }
 
-  void Hold(const mjModel* m, mjData* d, const std::array<double, 4>& forces, double p_b) const {
+  void Hold(mjData* d, const std::array<double, 4>& forces, double p_b) const {
     // p_a from the stages that are free to move (least squares, equal weights).
     double num = 0.0, den = 0.0;
     for (int pass = 0; pass < 2 && den == 0.0; ++pass) {
@@ -287,7 +289,6 @@ class TelescopePlugin {
     x.p_b = p_b;
     x.p_a = num / den;
     WriteState(d, act_, x);
-    (void)m;
   }
 
   int first_actuator() const { return acts_[0]; }
@@ -383,7 +384,7 @@ bool HoldCylinder(const mjModel* m, mjData* d, int actuator, double force, doubl
 bool HoldTelescope(const mjModel* m, mjData* d, int first_actuator, const std::array<double, 4>& forces, double p_b) {
   const auto* p = PluginOf<TelescopePlugin>(m, d, first_actuator, kTelescopePlugin);
   if (p == nullptr || p->first_actuator() != first_actuator) return false;
-  p->Hold(m, d, forces, p_b);
+  p->Hold(d, forces, p_b);
   return true;
 }
 

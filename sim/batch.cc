@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "controller/io/atomic_file.h"
 #include "sim/model.h"
 #include "sim/paper_experiments.h"
 
@@ -102,17 +103,7 @@ std::string Text(const YAML::Node& v) {
 }
 
 void WriteAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw ModelError(fmt::format("{}: cannot write", tmp));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw ModelError(fmt::format("{}: cannot write", path));
-  }
+  if (const std::string error = io::WriteFileAtomically(path, text); !error.empty()) throw ModelError(error);
 }
 
 std::string ReadAll(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fstream>
 
+#include "controller/io/atomic_file.h"
 #include "sim/analysis.h"
 #include "sim/sim_crane.h"
 
@@ -29,36 +30,6 @@ constexpr const char* kHeader =
     "x_main_m,x_knuckle_m,x_telescope_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa,p_a_knuckle_pa,p_b_knuckle_pa,"
     "p_a_telescope_pa,p_b_telescope_pa,u_ff_main,u_ff_knuckle,u_ff_telescope,u_fb_main,u_fb_knuckle,"
     "u_fb_telescope,u_comp,u_main,u_knuckle,u_telescope,payload_estimate_kg\n";
-
-// Writes to path.tmp and renames on Close, so a failed run leaves no CSV.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path) : path_(std::move(path)) {
-    if (path_.empty()) return;
-    f_ = std::fopen((path_ + ".tmp").c_str(), "w");
-    if (!f_) throw ModelError(fmt::format("{}: cannot write", path_ + ".tmp"));
-  }
-  ~AtomicFile() {
-    if (f_) {
-      std::fclose(f_);
-      std::remove((path_ + ".tmp").c_str());
-    }
-  }
-  std::FILE* get() { return f_; }
-  void Close() {
-    if (!f_) return;
-    const bool ok = std::fflush(f_) == 0 && std::fclose(f_) == 0;
-    f_ = nullptr;
-    if (!ok || std::rename((path_ + ".tmp").c_str(), path_.c_str()) != 0) {
-      std::remove((path_ + ".tmp").c_str());
-      throw ModelError(fmt::format("{}: cannot write", path_));
-    }
-  }
-
- private:
-  std::string path_;
-  std::FILE* f_ = nullptr;
-};
 
 }  // namespace
 
@@ -107,7 +78,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   r.name = spec.name;
   r.csv = csv_path;
   r.unloaded_tip_z = unloaded_tip_z;
-  AtomicFile csv(csv_path);
+  io::AtomicFile csv(csv_path);  // a failed run leaves no CSV
+  if (!csv.OpenError().empty()) throw ModelError(csv.OpenError());
   if (csv.get()) std::fputs(kHeader, csv.get());
   const double ts = spec.controller.sample_time;
   const long ticks = std::lround(spec.duration / ts);
@@ -147,7 +119,9 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     }
   }
   r.simulated_s = std::round(d->time * 1e6) / 1e6;  // the sum of 1 ms steps, to the microsecond
-  if (r.ok) csv.Close();  // a failed run leaves no CSV
+  if (r.ok && csv.get()) {
+    if (const std::string error = csv.Commit(); !error.empty()) throw ModelError(error);
+  }
   return r;
 }
 

@@ -5,13 +5,12 @@
 #include <numeric>
 
 #include "controller/kinematics/paper_paths.h"
+#include "controller/paper_parameters.h"
 #include "sim/analysis.h"
 
 namespace crane::sim {
 namespace {
 
-// Table 7: k_ff [s/m] out-stroke and in-stroke.
-constexpr double kFeedforward[3][2] = {{30.16, 18.37}, {26.51, 14.72}, {3.33, 3.7}};
 
 // At rest at x, held by the hydraulics.
 void Rest(const mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x) {
@@ -27,7 +26,7 @@ int StageQpos(const mjModel* m, const Crane& c, int stage) {
 }  // namespace
 
 PaperVelocity PaperFeedforwardVelocity(int circuit) {
-  return {1.0 / kFeedforward[circuit][0], 1.0 / kFeedforward[circuit][1]};
+  return {1.0 / controller::kFeedforwardOut[circuit], 1.0 / controller::kFeedforwardIn[circuit]};
 }
 
 double SteadyVelocity(const mjModel* m, mjData* d, const Crane& c, int circuit, double u,

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "controller/kinematics/paper_paths.h"
+#include "controller/io/atomic_file.h"
 #include "sim/model.h"
 #include "sim/scenario.h"
 
@@ -205,12 +206,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   s["ok"] = report.ok;
   if (!o.out_dir.empty()) {
     const std::string path = fmt::format("{}/{}_summary.json", o.out_dir, o.name);
-    {
-      std::ofstream f(path + ".tmp");
-      f << s.dump(2) << "\n";
-      if (!f) throw ModelError(fmt::format("{}: cannot write", path + ".tmp"));
-    }
-    if (std::rename((path + ".tmp").c_str(), path.c_str()) != 0) throw ModelError(fmt::format("{}: cannot write", path));
+    if (const std::string error = io::WriteFileAtomically(path, s.dump(2) + "\n"); !error.empty()) throw ModelError(error);
     s["summary_file"] = path;
   }
   return report;

@@ -17,24 +17,21 @@
 #include "sim/analysis.h"
 #include "sim/hydraulic_analysis.h"
 #include "sim/model.h"
+#include "tests/crane_fixture.h"
 
 namespace crane::sim {
 namespace {
 
 using kinematics::CylinderPositions;
-constexpr CylinderPositions kLabStart = kinematics::kLabPathStart;
-constexpr CylinderPositions kLabEnd = kinematics::kLabPathEnd;
+using testing::kLabEnd;
+using testing::kLabStart;
 
-class Hydraulic : public ::testing::Test {
+class Hydraulic : public testing::CraneFixture {
  protected:
   void SetUp() override {
-    model_ = LoadModel(DefaultModelPath());
-    data_ = MakeData(model_.get());
-    crane_ = std::make_unique<Crane>(model_.get());
+    CraneFixture::SetUp();
     ASSERT_TRUE(crane_->hydraulic());
   }
-  mjModel* m() { return model_.get(); }
-  mjData* d() { return data_.get(); }
   const std::array<int, 6>& acts() const { return crane_->actuators(); }
   void Rest(const CylinderPositions& x) {
     SolveStatic(m(), d(), *crane_, x);
@@ -51,9 +48,6 @@ class Hydraulic : public ::testing::Test {
     EXPECT_NE(p, nullptr);
     return *p;
   }
-  ModelPtr model_;
-  DataPtr data_;
-  std::unique_ptr<Crane> crane_;
 };
 
 // 1. Load-independent flow: 1/k_ff of Table 7 within 5% (main, knuckle) or

@@ -8,27 +8,16 @@
 #include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
+#include "tests/crane_fixture.h"
 
 namespace crane::sim {
 namespace {
 
 using kinematics::CylinderPositions;
-constexpr CylinderPositions kLabStart = kinematics::kLabPathStart;
-constexpr CylinderPositions kLabEnd = kinematics::kLabPathEnd;
+using testing::kLabEnd;
+using testing::kLabStart;
 
-class CraneModel : public ::testing::Test {
- protected:
-  void SetUp() override {
-    model_ = LoadModel(DefaultModelPath());
-    data_ = MakeData(model_.get());
-    crane_ = std::make_unique<Crane>(model_.get());
-  }
-  mjModel* m() { return model_.get(); }
-  mjData* d() { return data_.get(); }
-  ModelPtr model_;
-  DataPtr data_;
-  std::unique_ptr<Crane> crane_;
-};
+class CraneModel : public testing::CraneFixture {};
 
 TEST_F(CraneModel, TipMatchesAnalyticForwardKinematics) {
   const auto g = CheckGeometry(m(), d(), *crane_, 7);

@@ -7,6 +7,7 @@
 
 #include "backends/can/can_crane.h"
 #include "backends/can/transport.h"
+#include "controller/io/atomic_file.h"
 #include "controller/deflection_controller.h"
 #include "sim/analysis.h"
 #include "sim/experiment.h"
@@ -16,21 +17,12 @@
 namespace crane::deploy {
 namespace {
 
-struct File {
-  std::FILE* f = nullptr;
-  std::string path;
-  explicit File(const std::string& p) : path(p) {
-    if (!p.empty()) {
-      f = std::fopen((p + ".tmp").c_str(), "w");
-      if (!f) throw sim::ModelError(fmt::format("{}: cannot write", p + ".tmp"));
-    }
+// A log kept whatever ends the run (a fault, a signal, an exception).
+struct Log : io::AtomicFile {
+  explicit Log(const std::string& path) : io::AtomicFile(path, /*keep_partial=*/true) {
+    if (!OpenError().empty()) throw sim::ModelError(OpenError());
   }
-  ~File() {
-    if (f) {
-      std::fclose(f);
-      std::rename((path + ".tmp").c_str(), path.c_str());  // what was logged is kept, whatever ended the run
-    }
-  }
+  std::FILE* f = get();
 };
 
 }  // namespace
@@ -39,7 +31,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   DeployResult r;
   r.priority_warning = TryRealtimePriority();
   auto bus = can::OpenTransport(o.can);
-  File candump(o.candump), csv(o.csv);
+  Log candump(o.candump), csv(o.csv);
   can::CanCrane crane(*bus, 0.01, {}, candump.f);
   const auto& spec = o.scenario.run;
   controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), o.estimator);
@@ -95,7 +87,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   d->time = 0.0;
   sim::SimulatedCrane io(m, d, crane);
   if (spec.impulse) io.SetLoadImpulse(spec.impulse->time, spec.impulse->time + spec.impulse->duration, spec.impulse->force);
-  File csv(o.csv);
+  Log csv(o.csv);
   if (csv.f) std::fputs("time_s,tip_x_m,tip_z_m,x_main_m,x_knuckle_m,x_telescope_m,u_main,u_knuckle,u_telescope,heartbeat_ok\n", csv.f);
   can::Encoder enc;
   can::Decoder dec;

@@ -6,6 +6,7 @@
 
 #include "backends/can/can_crane.h"
 #include "controller/deflection_controller.h"
+#include "controller/io/atomic_file.h"
 #include "sim/experiment.h"
 #include "sim/model.h"
 
@@ -63,9 +64,9 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
   const double duration = spec.path_duration > 0 ? spec.path_duration : sim::PathDuration(spec.from, spec.to);
   ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t}, {spec.to.x_m, spec.to.x_k, spec.to.x_t},
                                       spec.path_start, duration));
-  const std::string tmp = csv_path + ".tmp";
-  std::FILE* out = std::fopen(tmp.c_str(), "w");
-  if (!out) throw sim::ModelError(fmt::format("{}: cannot write", tmp));
+  io::AtomicFile file(csv_path);
+  std::FILE* out = file.get();
+  if (!out) throw sim::ModelError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());
   std::fputs("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n", out);
   ReplayResult r;
   controller::CraneState state;
@@ -84,8 +85,7 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
                state.position[0], state.position[1], state.position[2], u_comp, cmd.u[0], cmd.u[1], cmd.u[2]);
     ++r.cycles;
   }
-  std::fclose(out);
-  std::rename(tmp.c_str(), csv_path.c_str());
+  if (const std::string error = file.Commit(); !error.empty()) throw sim::ModelError(error);
   r.fault = crane.fault();
   return r;
 }

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+
+#include "controller/io/atomic_file.h"
 #include <sstream>
 
 namespace crane::controller {
@@ -54,19 +56,15 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
 }
 
 void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw CampaignError(fmt::format("{}: cannot write", tmp));
+  io::AtomicFile out(path);
+  std::FILE* f = out.get();
+  if (!f) throw CampaignError(out.OpenError());
   fmt::print(f, "{}\n", kCampaignHeader);
   for (const auto& r : rows) {
     fmt::print(f, "{},{:g},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.1f},{:.1f}\n", r.point, r.payload_kg, r.x_m, r.x_k,
                r.x_t, r.tip_x, r.tip_z, r.p_a_main, r.p_b_main);
   }
-  const bool ok = std::fflush(f) == 0 && std::fclose(f) == 0;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw CampaignError(fmt::format("{}: cannot write", path));
-  }
+  if (const std::string error = out.Commit(); !error.empty()) throw CampaignError(error);
 }
 
 std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, double payload_kg,
@@ -101,7 +99,7 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
 void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train, std::vector<Sample>& held_out) {
   train.clear();
   held_out.clear();
-  for (size_t i = 0; i < all.size(); ++i) (every >= 2 && i % every == every - 1 ? held_out : train).push_back(all[i]);
+  for (size_t i = 0; i < all.size(); ++i) (every >= 2 && i % static_cast<size_t>(every) == static_cast<size_t>(every) - 1 ? held_out : train).push_back(all[i]);
 }
 
 }  // namespace crane::controller

@@ -38,7 +38,7 @@ void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows
 // positions, and both load pressures (eq. 52 with `area_ratio`). Every pose
 // needs exactly one unloaded row and one with `payload_kg`.
 std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, double payload_kg,
-                                      const std::string& where, double area_ratio = 0.609375);
+                                      const std::string& where, double area_ratio = kMainAreaRatio);
 
 // Every k-th sample (k >= 2) held out, the rest for training.
 void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train, std::vector<Sample>& held_out);

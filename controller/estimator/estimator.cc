@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "controller/io/atomic_file.h"
+
 namespace crane::controller {
 
 Forward Propagate(const Network& n, const Eigen::Vector3d& x) {
@@ -205,17 +207,7 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
 }
 
 void DeflectionEstimator::Save(const std::string& path) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << ToJson();
-    f.flush();
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", tmp));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: cannot write", path));
-  }
+  if (const std::string error = io::WriteFileAtomically(path, ToJson()); !error.empty()) throw std::runtime_error(error);
 }
 
 DeflectionEstimator DeflectionEstimator::Load(const std::string& path) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "controller/estimator/estimator.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::controller {
 
@@ -30,7 +31,7 @@ struct TrainingOptions {
   // > 0: also fit the payload model from the samples' pressures, for this
   // payload [kg] and main-cylinder area ratio (A_b / A_a; 160/100 mm).
   double payload_kg = 0.0;
-  double area_ratio = 0.609375;
+  double area_ratio = kMainAreaRatio;
 };
 
 struct FitError {

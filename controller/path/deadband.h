@@ -16,6 +16,12 @@ inline constexpr Deadband kMainDeadband{0.24, -0.22, 0.01};
 inline constexpr Deadband kKnuckleDeadband{0.20, -0.31, 0.01};
 inline constexpr Deadband kTelescopeDeadband{0.33, -0.33, 0.01};
 
+// The same deadband with another transition region.
+constexpr Deadband WithTransition(Deadband d, double transition) {
+  d.transition = transition;
+  return d;
+}
+
 // u -> u-hat, eq. 66 (continuous; 0 at 0).
 inline double CompensateDeadband(const Deadband& d, double u) {
   if (u > 0) return std::min(d.out + (1.0 - d.out) * u, d.out / d.transition * u);

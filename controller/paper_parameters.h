@@ -1,0 +1,18 @@
+// Table 7's controller parameters and the main cylinder's area ratio, in one
+// place for the controller, the measurements and the training.
+#pragma once
+
+#include <array>
+
+namespace crane::controller {
+
+// Table 7, per cylinder (main, knuckle, telescope).
+inline constexpr std::array<double, 3> kPositionGain{15.0, 20.0, 2.0};           // k_p [1/m]
+inline constexpr std::array<double, 3> kFeedforwardOut{30.16, 26.51, 3.33};      // k_ff+ [s/m]
+inline constexpr std::array<double, 3> kFeedforwardIn{18.37, 14.72, 3.7};        // k_ff- [s/m]
+inline constexpr double kPressureGain = 0.02;                                    // k_pL [1/bar]
+
+// A_b / A_a of the main cylinder for eq. 52: 160 mm bore, 100 mm rod (docs/model.md).
+inline constexpr double kMainAreaRatio = 1.0 - (0.100 * 0.100) / (0.160 * 0.160);
+
+}  // namespace crane::controller
