@@ -46,6 +46,19 @@ std::optional<controller::DeflectionEstimator> EstimatorFor(const sim::Scenario&
   }
 }
 
+// Runs a bus session that SIGINT/SIGTERM end cleanly; a bus that cannot be
+// opened is bad input (exit code 2).
+template <class Run>
+auto OnBus(Run run) {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  try {
+    return run(&g_stop);
+  } catch (const can::TransportError& e) {
+    throw UsageError(e.what());
+  }
+}
+
 void Common(CLI::App& sub, Args& a) {
   sub.add_option("--can", a.can, "CAN interface (can0, vcan0) or udp:LOCAL_PORT:REMOTE_PORT on loopback")->required();
   sub.add_option("--scenario", a.scenario, "Scenario file (default: scenarios/lab-path/compensated.yaml)");
@@ -70,15 +83,10 @@ Action AddDeploy(CLI::App& sub) {
     d.candump = o->candump;
     const auto est = EstimatorFor(d.scenario, o->weights);
     if (est) d.estimator = &*est;
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
-    d.stop = &g_stop;
-    deploy::DeployResult r;
-    try {
-      r = deploy::RunDeploy(d);
-    } catch (const can::TransportError& e) {
-      throw UsageError(e.what());
-    }
+    const auto r = OnBus([&](const std::atomic<bool>* stop) {
+      d.stop = stop;
+      return deploy::RunDeploy(d);
+    });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
     fmt::print("deploy: {} cycles at {}x; period p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms, jitter p99 {:.3f} ms, "
                "{} overruns; {} frames rejected; {}\n",
@@ -99,15 +107,10 @@ Action AddEcuSim(CLI::App& sub) {
     e.scenario = ReadScenario(o->scenario);
     e.time_scale = o->time_scale;
     e.csv = o->csv;
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
-    e.stop = &g_stop;
-    deploy::EcuSimResult r;
-    try {
-      r = deploy::RunEcuSim(e);
-    } catch (const can::TransportError& err) {
-      throw UsageError(err.what());
-    }
+    const auto r = OnBus([&](const std::atomic<bool>* stop) {
+      e.stop = stop;
+      return deploy::RunEcuSim(e);
+    });
     fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; {}\n", r.cycles,
                r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.fault.empty() ? "no fault" : "FAULT " + r.fault);
     return r.fault.empty() ? 0 : 1;

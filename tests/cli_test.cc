@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -21,12 +22,23 @@ struct Result {
 Result RunCrane(const std::string& args) {
   const std::string cmd = std::string(CRANE_BIN) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {-1, "popen failed: " + cmd};
   std::string out;
   std::array<char, 4096> buf;
   while (fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+// Bad input: exit code 2 and a message naming each of `needles`.
+::testing::AssertionResult IsUsageError(const Result& r, std::initializer_list<std::string> needles = {}) {
+  if (r.code != 2) return ::testing::AssertionFailure() << "exit code " << r.code << ", not 2:\n" << r.out;
+  for (const auto& n : needles)
+    if (r.out.find(n) == std::string::npos)
+      return ::testing::AssertionFailure() << "no '" << n << "' in:\n" << r.out;
+  return ::testing::AssertionSuccess();
+}
+::testing::AssertionResult IsUsageError(const Result& r, const std::string& needle) { return IsUsageError(r, {needle}); }
 
 TEST(Cli, KinematicsJsonMatchesTheLibrary) {
   const auto r = RunCrane("kinematics --xm 0.395 --xk 0.6151 --xt 4.168 --json");
@@ -51,22 +63,12 @@ TEST(Cli, KinematicsInverseReturnsToTheTip) {
 }
 
 TEST(Cli, BadInputIsExitCode2NamingTheValue) {
-  auto r = RunCrane("kinematics --xm 1.38 --xk 0.6 --xt 3");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("x_m = 1.38"), std::string::npos) << r.out;
-  r = RunCrane("kinematics --tip 40,1 --xt 3");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("--tip 40,1"), std::string::npos) << r.out;
-  r = RunCrane("kinematics --tip 4,x --xt 3");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("'x' is not a number"), std::string::npos) << r.out;
-  r = RunCrane("kinematics --xm abc --xk 0.6 --xt 3");
-  EXPECT_EQ(r.code, 2) << r.out;
-  r = RunCrane("no-such-command");
-  EXPECT_EQ(r.code, 2) << r.out;
-  r = RunCrane("model-check --model /nonexistent.xml");
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("/nonexistent.xml"), std::string::npos) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("kinematics --xm 1.38 --xk 0.6 --xt 3"), "x_m = 1.38"));
+  EXPECT_TRUE(IsUsageError(RunCrane("kinematics --tip 40,1 --xt 3"), "--tip 40,1"));
+  EXPECT_TRUE(IsUsageError(RunCrane("kinematics --tip 4,x --xt 3"), "'x' is not a number"));
+  EXPECT_TRUE(IsUsageError(RunCrane("kinematics --xm abc --xk 0.6 --xt 3")));
+  EXPECT_TRUE(IsUsageError(RunCrane("no-such-command")));
+  EXPECT_TRUE(IsUsageError(RunCrane("model-check --model /nonexistent.xml"), "/nonexistent.xml"));
 }
 
 TEST(Cli, HelpExitsZero) {
@@ -107,36 +109,23 @@ TEST(Cli, BadPluginAttributeIsExitCode2NamingIt) {
                          mjcf + "/crane.xml > " + dir + "/crane.xml")
                             .c_str()),
             0);
-  const auto r = RunCrane("model-check --model " + dir + "/crane.xml");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("attribute 'rod' = '1e-1x' is not a number"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(dir + "/crane.xml"), std::string::npos) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("model-check --model " + dir + "/crane.xml"),
+                           {"attribute 'rod' = '1e-1x' is not a number", dir + "/crane.xml"}));
 }
 
 TEST(Cli, ExperimentBadInputIsExitCode2NamingTheValue) {
-  auto r = RunCrane("experiment lab-path --from 1.38,0.6,3");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("x_m = 1.38"), std::string::npos) << r.out;
-  r = RunCrane("experiment lab-path --to 0.4,0.6");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--to '0.4,0.6'"), std::string::npos) << r.out;
-  r = RunCrane("experiment lab-path --payload -5");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--payload -5"), std::string::npos) << r.out;
-  r = RunCrane("experiment no-such-experiment");
-  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("experiment lab-path --from 1.38,0.6,3"), "x_m = 1.38"));
+  EXPECT_TRUE(IsUsageError(RunCrane("experiment lab-path --to 0.4,0.6"), "--to '0.4,0.6'"));
+  EXPECT_TRUE(IsUsageError(RunCrane("experiment lab-path --payload -5"), "--payload -5"));
+  EXPECT_TRUE(IsUsageError(RunCrane("experiment no-such-experiment")));
   const std::string out = ::testing::TempDir() + "/cli_experiment_bad";
   ASSERT_EQ(std::system(("rm -rf " + out).c_str()), 0);
-  r = RunCrane("experiment lab-path --weights /nonexistent/w.json --out " + out);
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("/nonexistent/w.json"), std::string::npos) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("experiment lab-path --weights /nonexistent/w.json --out " + out), "/nonexistent/w.json"));
   EXPECT_FALSE(std::ifstream(out + "/lab-path_summary.json").good()) << "no output after bad input";
   EXPECT_NE(std::system(("test -d " + out).c_str()), 0) << "not even the folder";
   const std::string bad = ::testing::TempDir() + "/bad_campaign.csv";
   std::ofstream(bad) << "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa\n0,0,0.4,x,3,7,1,1,1\n";
-  r = RunCrane("train " + bad + " --out " + ::testing::TempDir() + "/w.json");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find(bad + ":2: column 'x_k_m': 'x'"), std::string::npos) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("train " + bad + " --out " + ::testing::TempDir() + "/w.json"), bad + ":2: column 'x_k_m': 'x'"));
 }
 
 TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
@@ -156,26 +145,17 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
 }
 
 TEST(Cli, RenderBadInputIsExitCode2) {
-  auto r = RunCrane("render no-such-experiment");
-  EXPECT_EQ(r.code, 2) << r.out;
-  r = RunCrane("render impulse --video /proc/no/such/dir/clip.mp4");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("/proc/no/such/dir/clip.mp4"), std::string::npos) << r.out;
-  r = RunCrane("render impulse --out /proc/forbidden/out");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("/proc/forbidden/out"), std::string::npos) << r.out;
-  r = RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("--width 641"), std::string::npos) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("render no-such-experiment")));
+  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --video /proc/no/such/dir/clip.mp4"), "/proc/no/such/dir/clip.mp4"));
+  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --out /proc/forbidden/out"), "/proc/forbidden/out"));
+  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad"), "--width 641"));
 }
 
 TEST(Cli, BadSweepIsExitCode2AndWritesNothing) {
   const std::string dir = ::testing::TempDir() + "/cli_bad_sweep";
   ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
   std::ofstream(dir + "/s.yaml") << "base: " << CRANE_SOURCE_DIR << "/scenarios/lab-path/payload.yaml\nproduct:\n  payload: [300, -1]\n";
-  const auto r = RunCrane("batch " + dir + "/s.yaml --out " + dir + "/out");
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find(dir + "/s.yaml:3: payload: case-0001"), std::string::npos) << r.out;
+  EXPECT_TRUE(IsUsageError(RunCrane("batch " + dir + "/s.yaml --out " + dir + "/out"), dir + "/s.yaml:3: payload: case-0001"));
   EXPECT_NE(std::system(("test -e " + dir + "/out").c_str()), 0) << "nothing written";
 }
 
