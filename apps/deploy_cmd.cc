@@ -14,13 +14,19 @@
 namespace crane::apps {
 
 namespace {
-std::atomic<bool> g_stop{false};
-void OnSignal(int) { g_stop = true; }
+std::atomic<int> g_stop{0};
+void OnSignal(int s) { g_stop = s; }
 
 struct Args {
   std::string can, scenario, weights, csv, candump, log, out = "replay.csv";
-  double time_scale = 1.0;
+  double time_scale = 1.0, connect_timeout = 10.0;
+  bool sync = false;
 };
+
+void Say(const std::string& s) {
+  fmt::print(stderr, "{}\n", s);
+  std::fflush(stderr);
+}
 
 // The scenario given, or the laboratory path's compensated run.
 sim::Scenario ReadScenario(const std::string& given) {
@@ -53,7 +59,7 @@ auto OnBus(Run run) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
-    return run(&g_stop);
+    return run(static_cast<const std::atomic<int>*>(&g_stop));
   } catch (const can::TransportError& e) {
     throw UsageError(e.what());
   }
@@ -65,6 +71,9 @@ void Common(CLI::App& sub, Args& a) {
   sub.add_option("--time-scale", a.time_scale, "Cycles per wall second over 100 (tests: 4 runs 400 Hz)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 100.0));
+  sub.add_flag("--sync", a.sync,
+               "Synchronous mode: the ECU steps one 10 ms period per command set and the controller waits for each "
+               "sensor set (deterministic; no pacing). Both sides must use it");
 }
 }  // namespace
 
@@ -74,26 +83,40 @@ Action AddDeploy(CLI::App& sub) {
   sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
   sub.add_option("--csv", o->csv, "CSV of the controller's signals");
   sub.add_option("--candump", o->candump, "Every frame sent and received, in candump's log format");
+  sub.add_option("--connect-timeout", o->connect_timeout,
+                 "How long to wait for the crane ECU's status and sensor frames before the clock starts [s]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
   return [o]() -> int {
     deploy::DeployOptions d;
     d.can = o->can;
     d.scenario = ReadScenario(o->scenario);
     d.time_scale = o->time_scale;
+    d.sync = o->sync;
+    d.connect_timeout_s = o->connect_timeout;
     d.csv = o->csv;
     d.candump = o->candump;
+    d.say = Say;
     const auto est = EstimatorFor(d.scenario, o->weights);
     if (est) d.estimator = &*est;
-    const auto r = OnBus([&](const std::atomic<bool>* stop) {
+    const auto r = OnBus([&](const std::atomic<int>* stop) {
       d.stop = stop;
       return deploy::RunDeploy(d);
     });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
-    fmt::print("deploy: {} cycles at {}x; period p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms, jitter p99 {:.3f} ms, "
-               "{} overruns; {} frames rejected; {}\n",
-               r.cycles, o->time_scale, r.timing.p50 * 1e3, r.timing.p99 * 1e3, r.timing.max * 1e3,
-               r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames,
-               r.fault.empty() ? std::string("no fault") : "FAULT " + r.fault);
-    return r.fault.empty() ? 0 : 1;
+    if (!r.refused.empty()) throw UsageError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
+    const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
+                                : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
+                                                        : std::string("no fault");
+    if (o->sync) {
+      fmt::print("deploy: {} cycles, synchronous; {} frames rejected; {}\n", r.cycles, r.rejected_frames, outcome);
+    } else {
+      fmt::print("deploy: {} cycles at {}x; period p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms, jitter p99 {:.3f} ms, "
+                 "{} overruns; {} frames rejected; {}\n",
+                 r.cycles, o->time_scale, r.timing.p50 * 1e3, r.timing.p99 * 1e3, r.timing.max * 1e3,
+                 r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames, outcome);
+    }
+    return r.fault.empty() && r.stopped_by.empty() ? 0 : 1;
   };
 }
 
@@ -106,13 +129,15 @@ Action AddEcuSim(CLI::App& sub) {
     e.can = o->can;
     e.scenario = ReadScenario(o->scenario);
     e.time_scale = o->time_scale;
+    e.sync = o->sync;
     e.csv = o->csv;
-    const auto r = OnBus([&](const std::atomic<bool>* stop) {
+    const auto r = OnBus([&](const std::atomic<int>* stop) {
       e.stop = stop;
       return deploy::RunEcuSim(e);
     });
-    fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; {}\n", r.cycles,
-               r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.fault.empty() ? "no fault" : "FAULT " + r.fault);
+    fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; ended: {}; {}\n",
+               r.cycles, r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.ended,
+               r.fault.empty() ? "no fault" : "FAULT " + r.fault);
     return r.fault.empty() ? 0 : 1;
   };
 }

@@ -7,6 +7,12 @@ add_library(crane::kinematics ALIAS crane_kinematics)
 target_include_directories(crane_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane_kinematics PUBLIC Eigen3::Eigen PRIVATE fmt::fmt crane_warnings)
 
+# crane::io: the crane interface and its lifecycle (what every backend implements).
+add_library(crane_io STATIC io/crane_io.cc)
+add_library(crane::io ALIAS crane_io)
+target_include_directories(crane_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(crane_io PUBLIC fmt::fmt PRIVATE crane_warnings)
+
 # crane::controller: the deflection compensator of Figure 3 (no MuJoCo, no
 # allocation in the cyclic step), its estimator and training.
 add_library(crane_controller STATIC
@@ -19,5 +25,5 @@ add_library(crane_controller STATIC
   deflection_controller.cc)
 add_library(crane::controller ALIAS crane_controller)
 target_include_directories(crane_controller PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_controller PUBLIC crane::kinematics Eigen3::Eigen
-                      PRIVATE fmt::fmt nlohmann_json::nlohmann_json crane_warnings)
+target_link_libraries(crane_controller PUBLIC crane::io crane::kinematics Eigen3::Eigen fmt::fmt
+                      PRIVATE nlohmann_json::nlohmann_json crane_warnings)

@@ -24,6 +24,7 @@ void DeflectionController::Reset() {
   bandpass_.Reset();
   has_previous_ = false;
   p_load_primed_ = false;
+  first_time_ = NAN;
   out_ = ControllerOutput{};
 }
 
@@ -35,6 +36,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   out_.reference_velocity = ref.velocity;
   out_.modified_reference = ref.position;
   std::array<double, 3> velocity = ref.velocity;
+  if (std::isnan(first_time_)) first_time_ = s.time;
 
   // Load pressure (eq. 52) and, for payload adaptation, its low-passed value.
   out_.p_load_bar = (s.p_a[kMain] - c.main_area_ratio * s.p_b[kMain]) * 1e-5;
@@ -56,8 +58,10 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     out_.delta = r.delta;
     if (r.ok) {
       const double lim = c.reference_change_limit;
-      out_.modified_reference[0] = ref.position[0] + std::clamp(r.modified.x_m - ref.position[0], -lim, lim);
-      out_.modified_reference[1] = ref.position[1] + std::clamp(r.modified.x_k - ref.position[1], -lim, lim);
+      const double tau = c.static_fade_in_s > 0 ? std::clamp((s.time - first_time_) / c.static_fade_in_s, 0.0, 1.0) : 1.0;
+      const double fade = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));  // minimum jerk, 0 -> 1
+      out_.modified_reference[0] = ref.position[0] + fade * std::clamp(r.modified.x_m - ref.position[0], -lim, lim);
+      out_.modified_reference[1] = ref.position[1] + fade * std::clamp(r.modified.x_k - ref.position[1], -lim, lim);
     }
     // Feedforward of the modified reference's own rate.
     if (has_previous_) {

@@ -58,6 +58,11 @@ struct ControllerConfig {
   // on what the compensators may add).
   double u_comp_limit = 0.5;                 // [-]
   double reference_change_limit = 0.05;      // [m]
+  // Not in the paper: the static compensator's change of the references is
+  // faded in over this long after the first step (minimum-jerk), so that a
+  // loaded crane at rest does not see a step of its references, and no valve
+  // steps open, when the controller starts [s].
+  double static_fade_in_s = 2.0;
   InverseActuator inverse = InverseActuator::kTable;
 };
 
@@ -104,6 +109,7 @@ class DeflectionController {
   bool has_previous_ = false;
   double p_load_filtered_ = 0.0;  // [bar]
   bool p_load_primed_ = false;
+  double first_time_ = NAN;       // time of the first step since Reset [s]
 };
 
 }  // namespace crane::controller

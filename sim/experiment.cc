@@ -33,6 +33,25 @@ constexpr const char* kHeader =
 
 }  // namespace
 
+void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& ov) {
+  if (ov.flex_stiffness) m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]] = *ov.flex_stiffness;
+  if (ov.flex_damping) m->dof_damping[crane.flex_dof()] = *ov.flex_damping;
+  if (ov.telescope_friction) {
+    for (int i = 2; i < 6; ++i) m->dof_frictionloss[m->jnt_dofadr[m->actuator_trnid[2 * crane.actuators()[i]]]] = *ov.telescope_friction;
+  }
+}
+
+double PreparePlant(mjModel* m, mjData* d, const Crane& crane, const RunSpec& spec) {
+  ApplyModelOverrides(m, crane, spec.overrides);
+  crane.SetPayload(m, d, 0.0);
+  const double unloaded_tip_z = SolveStatic(m, d, crane, spec.to).tip.z;
+  crane.SetPayload(m, d, spec.payload_kg);
+  SolveStatic(m, d, crane, spec.from);
+  HoldWithActuators(m, d, crane);
+  d->time = 0.0;
+  return unloaded_tip_z;
+}
+
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const controller::DeflectionEstimator* estimator, const std::string& csv_path,
                       const std::function<void(const mjModel*, const mjData*)>& observer) {
@@ -49,30 +68,13 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   auto data = MakeData(m);
   mjData* d = data.get();
   const Crane crane(m);
-  const auto& ov = spec.overrides;
-  if (ov.flex_stiffness) m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]] = *ov.flex_stiffness;
-  if (ov.flex_damping) m->dof_damping[crane.flex_dof()] = *ov.flex_damping;
-  if (ov.telescope_friction) {
-    for (int i = 2; i < 6; ++i) m->dof_frictionloss[m->jnt_dofadr[m->actuator_trnid[2 * crane.actuators()[i]]]] = *ov.telescope_friction;
-  }
-  // The unloaded crane's static tip at the path's end: what a deflection is measured from.
-  crane.SetPayload(m, d, 0.0);
-  const double unloaded_tip_z = SolveStatic(m, d, crane, spec.to).tip.z;
-  crane.SetPayload(m, d, spec.payload_kg);
-  SolveStatic(m, d, crane, spec.from);
-  HoldWithActuators(m, d, crane);
-  d->time = 0.0;
+  const double unloaded_tip_z = PreparePlant(m, d, crane, spec);
 
   controller::DeflectionController ctrl(spec.controller, crane.geometry(), estimator);
   const double duration = spec.path_duration > 0 ? spec.path_duration : PathDuration(spec.from, spec.to);
-  ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t},
-                                      {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
   SimulatedCrane io(m, d, crane);
   if (observer) io.SetObserver(observer);
-  std::vector<Impulse> impulses;
-  if (spec.impulse) impulses.push_back(*spec.impulse);
-  impulses.insert(impulses.end(), spec.more_impulses.begin(), spec.more_impulses.end());
-  size_t next_impulse = 0;
+  io.SetLoadImpulses(spec.Impulses());
 
   RunResult r;
   r.name = spec.name;
@@ -84,18 +86,17 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   const double ts = spec.controller.sample_time;
   const long ticks = std::lround(spec.duration / ts);
   controller::CraneState state;
+  io.Configure(0.0);
+  io.Activate(0.0);
   for (long k = 0; k <= ticks; ++k) {
     const double t = k * ts;  // exact 100 Hz grid of simulated time
-    // Impulses in time order; each takes over once the previous one has ended.
-    while (next_impulse < impulses.size() && impulses[next_impulse].time <= t + 1e-9) {
-      const auto& i = impulses[next_impulse++];
-      io.SetLoadImpulse(i.time, i.time + i.duration, i.force);
-    }
     if (io.Read(t, ts, state) != controller::IoStatus::kOk) {
       r.ok = false;
       r.failure = io.fault();
       break;
     }
+    // The path begins where the crane is (as on the real crane, crane deploy).
+    if (k == 0) ctrl.SetPath(controller::Trajectory(state.position, {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
     const auto& o = ctrl.Step(state);
     if (io.Write(t, ts, o.command) != controller::IoStatus::kOk) {
       r.ok = false;

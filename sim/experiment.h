@@ -42,7 +42,22 @@ struct RunSpec {
   double duration = 30.0;        // simulated [s]
   std::optional<Impulse> impulse;
   std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
+  // Every impulse in time order: what a plant built from this spec gets.
+  std::vector<Impulse> Impulses() const {
+    std::vector<Impulse> all;
+    if (impulse) all.push_back(*impulse);
+    all.insert(all.end(), more_impulses.begin(), more_impulses.end());
+    return all;
+  }
 };
+
+// The spec's model overrides on a compiled model (m is the run's own copy).
+void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& overrides);
+// The plant of one run, as lockstep and the virtual ECU both build it: the
+// payload on, the unloaded static tip at the path's end measured first
+// (what a deflection is measured from, returned [m]), then the loaded crane
+// at rest at the path's start, held by its hydraulics, at time 0.
+double PreparePlant(mjModel* m, mjData* d, const Crane& crane, const RunSpec& spec);
 
 // Shortest path duration [s] with every cylinder's peak velocity within
 // `fraction` of its full-command velocity (1/k_ff of Table 7).

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <algorithm>
@@ -120,7 +121,8 @@ Scenario ParseScenario(const YAML::Node& node, const std::string& where, const s
 namespace {
 Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
   const Map top(node, "", where,
-                {"name", "duration", "payload", "model", "weights", "path", "impulses", "controller", "model_overrides"});
+                {"name", "duration", "payload", "model", "weights", "path", "impulses", "controller", "model_overrides",
+                 "deploy"});
   Scenario sc;
   RunSpec& r = sc.run;
   r.name = top.String("name", std::nullopt);
@@ -211,6 +213,17 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     if (mo.Has("flex_damping")) r.overrides.flex_damping = mo.Number("flex_damping", 0.0, 1e8, "N m s/rad", std::nullopt);
     if (mo.Has("telescope_friction")) r.overrides.telescope_friction = mo.Number("telescope_friction", 0.0, 1e6, "N", std::nullopt);
   }
+  if (top.Has("deploy")) {
+    const Map dep(top.Get("deploy"), "deploy", where, {"start_tolerance", "tracking_error_limit", "tracking_error_cycles"});
+    auto& ds = sc.deploy;
+    ds.start_tolerance = dep.Number("start_tolerance", 0.0, 1.0, "m", ds.start_tolerance);
+    ds.tracking_error_limit = dep.Number("tracking_error_limit", 0.0, 1.0, "m", ds.tracking_error_limit, true);
+    const double cycles = dep.Number("tracking_error_cycles", 1.0, 100000.0, "cycles", ds.tracking_error_cycles);
+    if (cycles != std::floor(cycles)) {
+      dep.Fail(dep.Get("tracking_error_cycles"), "deploy.tracking_error_cycles", fmt::format("{} is not a whole number", cycles));
+    }
+    ds.tracking_error_cycles = static_cast<int>(cycles);
+  }
   return sc;
 }
 }  // namespace
@@ -251,10 +264,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "duration" << YAML::Value << r.path_duration;
   e << YAML::EndMap;
   e << YAML::Key << "impulses" << YAML::Value << YAML::BeginSeq;
-  std::vector<Impulse> all;
-  if (r.impulse) all.push_back(*r.impulse);
-  all.insert(all.end(), r.more_impulses.begin(), r.more_impulses.end());
-  for (const auto& i : all) {
+  for (const auto& i : r.Impulses()) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << i.time << YAML::Key << "duration"
       << YAML::Value << i.duration << YAML::Key << "force" << YAML::Value << i.force << YAML::EndMap;
   }
@@ -290,6 +300,11 @@ std::string ScenarioYaml(const Scenario& s) {
     triple({std::stod(po.at("main").at("rated_flow")), std::stod(po.at("knuckle").at("rated_flow")),
             std::stod(po.at("telescope").at("rated_flow"))});
   }
+  e << YAML::EndMap;
+  e << YAML::Key << "deploy" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "start_tolerance" << YAML::Value << s.deploy.start_tolerance;
+  e << YAML::Key << "tracking_error_limit" << YAML::Value << s.deploy.tracking_error_limit;
+  e << YAML::Key << "tracking_error_cycles" << YAML::Value << s.deploy.tracking_error_cycles;
   e << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

@@ -30,8 +30,20 @@ class ScenarioError : public std::runtime_error {
 // node that has none (an empty file).
 int LineOf(const YAML::Node& n);
 
+// The deployment's own safety bounds (crane deploy; the lockstep run uses them too).
+struct DeploySafety {
+  // The path starts at the measured pose; farther than this from `path.from`
+  // on any cylinder, deploy refuses to start (exit 2) [m].
+  double start_tolerance = 0.01;
+  // Tracking-error watchdog: |modified reference - measured| above the limit
+  // on any cylinder for `tracking_error_cycles` cycles in a row is a fault.
+  double tracking_error_limit = 0.05;  // [m]
+  int tracking_error_cycles = 50;      // [cycles of 10 ms]
+};
+
 struct Scenario {
   RunSpec run;               // everything the lockstep run needs
+  DeploySafety deploy;
   std::string model_path;    // resolved ("" : the shipped crane)
   std::string weights_path;  // resolved ("" : data/estimator_581kg.json)
 };

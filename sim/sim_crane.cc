@@ -19,8 +19,16 @@ void SimulatedCrane::SetLoadImpulse(double from, double to, double force) {
   impulse_force_ = force;
 }
 
-IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state) {
-  if (!fault_.empty()) return IoStatus::kFault;
+void SimulatedCrane::SetLoadImpulses(std::vector<Impulse> impulses) {
+  impulses_ = std::move(impulses);
+  next_impulse_ = 0;
+}
+
+IoStatus SimulatedCrane::DoRead(double time, double, controller::CraneState& state) {
+  while (next_impulse_ < impulses_.size() && impulses_[next_impulse_].time <= time + 1e-9) {
+    const auto& i = impulses_[next_impulse_++];
+    SetLoadImpulse(i.time, i.time + i.duration, i.force);
+  }
   const double h = m_->opt.timestep;
   const int body = crane_.payload_body();
   while (d_->time < time - 0.5 * h) {
@@ -31,7 +39,7 @@ IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state
     if (observer_) observer_(m_, d_);
     for (int w = 0; w < mjNWARNING; ++w) {
       if (d_->warning[w].number > 0) {
-        fault_ = fmt::format("MuJoCo warning {} at t = {:.3f} s (the simulation diverged)", w, d_->time);
+        Fail(fmt::format("MuJoCo warning {} at t = {:.3f} s (the simulation diverged)", w, d_->time), time);
         return IoStatus::kFault;
       }
     }
@@ -44,13 +52,14 @@ IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state
   for (int i = 0; i < 3; ++i) {
     const auto r = crane_.Reading(m_, d_, i);
     if (!std::isfinite(r.position) || !std::isfinite(r.p_a) || !std::isfinite(r.p_b)) {
-      fault_ = fmt::format("{} sensor not finite at t = {:.3f} s", names[i], d_->time);
+      Fail(fmt::format("{} sensor not finite at t = {:.3f} s", names[i], d_->time), time);
       return IoStatus::kFault;
     }
     // A cylinder pressed 5 mm or more past its stop: the simulation is not to be trusted.
     if (r.position < lo[i] - 5e-3 || r.position > hi[i] + 5e-3) {
-      fault_ = fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], r.position,
-                           lo[i], hi[i], d_->time);
+      Fail(fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], r.position, lo[i],
+                       hi[i], d_->time),
+           time);
       return IoStatus::kFault;
     }
     state.position[i] = r.position;
@@ -60,8 +69,7 @@ IoStatus SimulatedCrane::Read(double time, double, controller::CraneState& state
   return IoStatus::kOk;
 }
 
-IoStatus SimulatedCrane::Write(double, double, const controller::ValveCommand& command) {
-  if (!fault_.empty()) return IoStatus::kFault;
+IoStatus SimulatedCrane::DoWrite(double, double, const controller::ValveCommand& command) {
   const auto& a = crane_.actuators();
   d_->ctrl[a[0]] = command.u[0];
   d_->ctrl[a[1]] = command.u[1];

@@ -7,9 +7,11 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "controller/io/crane_io.h"
 #include "sim/model.h"
+#include "sim/experiment.h"
 
 namespace crane::sim {
 
@@ -19,12 +21,12 @@ class SimulatedCrane : public controller::CraneInterface {
   // the hydraulic one.
   SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane);
 
-  controller::IoStatus Read(double time, double period, controller::CraneState& state) override;
-  controller::IoStatus Write(double time, double period, const controller::ValveCommand& command) override;
-
   // A vertical force [N] on the payload during [from, to) [s]: the
   // laboratory's "load rapidly lifted", an impulse of force * (to - from).
   void SetLoadImpulse(double from, double to, double force);
+  // Every impulse of a scenario, in time order; each takes over once the
+  // previous one has ended (checked at every Read).
+  void SetLoadImpulses(std::vector<Impulse> impulses);
 
   // Called after every physics step (and once at the start) with the state;
   // for recording, it must not change d.
@@ -36,15 +38,19 @@ class SimulatedCrane : public controller::CraneInterface {
 
   // Evaluation only: the laser tracker's tip [m] at the last read.
   kinematics::TipPosition TrackerTip() const { return crane_.Tip(d_); }
-  const std::string& fault() const { return fault_; }
   double time() const { return d_->time; }
+
+ protected:
+  controller::IoStatus DoRead(double time, double period, controller::CraneState& state) override;
+  controller::IoStatus DoWrite(double time, double period, const controller::ValveCommand& command) override;
 
  private:
   const mjModel* m_;
   mjData* d_;
   const Crane& crane_;
   double impulse_from_ = 0.0, impulse_to_ = 0.0, impulse_force_ = 0.0;
-  std::string fault_;
+  std::vector<Impulse> impulses_;
+  size_t next_impulse_ = 0;
   Observer observer_;
 };
 

@@ -44,14 +44,19 @@ TEST(CanCodec, EverySignalRoundTripsAtItsRangeEnds) {
     ASSERT_EQ(d.Decode(e.PressuresTelescope(bar * 1e5, bar * 1e5), s), Error::kNone);
     EXPECT_NEAR(s.p_a[2], bar * 1e5, 0.005e5);
   }
-  for (auto st : {Controller::kInit, Controller::kRunning, Controller::kFault}) {
-    ASSERT_EQ(d.Decode(e.Heartbeat(st), s), Error::kNone);
+  uint16_t cycle = 0;
+  for (auto st : {Controller::kInit, Controller::kRunning, Controller::kFault, Controller::kStopping}) {
+    cycle = static_cast<uint16_t>(cycle * 7 + 40961);
+    ASSERT_EQ(d.Decode(e.Heartbeat(st, cycle), s), Error::kNone);
     EXPECT_EQ(s.controller, st);
+    EXPECT_EQ(s.controller_cycle, cycle);
   }
   for (auto st : {Ecu::kInit, Ecu::kReady, Ecu::kFault}) {
-    ASSERT_EQ(d.Decode(e.EcuStatus(st, 255), s), Error::kNone);
+    cycle = static_cast<uint16_t>(cycle * 7 + 40961);
+    ASSERT_EQ(d.Decode(e.EcuStatus(st, 255, cycle), s), Error::kNone);
     EXPECT_EQ(s.ecu, st);
     EXPECT_EQ(s.fault_code, 255);
+    EXPECT_EQ(s.ecu_cycle, cycle);
   }
   EXPECT_EQ(d.rejected(), 0);
 }
@@ -136,8 +141,9 @@ int main(int argc, char** argv) {
     print(e.Positions(0.0, 1.3107, 13.107), "XMain=0 XKnuckle=1.3107 XTelescope=13.107");
     print(e.PressuresMainKnuckle(133.3e5, 10e5, -1e5, 408.5e5), "PaMain=133.3 PbMain=10 PaKnuckle=-1 PbKnuckle=408.5");
     print(e.PressuresTelescope(245.67e5, -1e5), "PaTelescope=245.67 PbTelescope=-1");
-    print(e.Heartbeat(Controller::kRunning), "State=1");
-    print(e.EcuStatus(Ecu::kFault, 42), "State=2 FaultCode=42");
+    print(e.Heartbeat(Controller::kRunning, 12345), "State=1 Cycle=12345");
+    print(e.Heartbeat(Controller::kStopping, 65535), "State=3 Cycle=65535");
+    print(e.EcuStatus(Ecu::kFault, 42, 54321), "State=2 FaultCode=42 Cycle=54321");
     return 0;
   }
   ::testing::InitGoogleTest(&argc, argv);

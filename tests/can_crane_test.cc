@@ -31,6 +31,17 @@ class Bus : public ::testing::Test {
     }
     ASSERT_TRUE(ecu_side_) << "no free loopback ports";
     crane_ = std::make_unique<CanCrane>(*controller_side_);
+    Arm();
+  }
+  // Configured and active (no handshake in these tests: the fake ECU speaks when told).
+  void Arm() {
+    ASSERT_EQ(crane_->Configure(0.0), IoStatus::kOk) << crane_->fault();
+    ASSERT_EQ(crane_->Activate(0.0), IoStatus::kOk) << crane_->fault();
+  }
+  // The operator's reset after a fault, then armed again.
+  void Rearm() {
+    crane_->Reset();
+    Arm();
   }
   // The ECU's frames for one cycle.
   void EcuSends(double xm = 0.4, double pa = 130e5) {
@@ -99,7 +110,7 @@ TEST_F(Bus, SilentCraneGoesNeutralWithinOneCycleAndStaysLatched) {
   EcuSends();
   EXPECT_EQ(Cycle(12), IoStatus::kFault);
   EXPECT_EQ(EcuReceives().valve[0], 0.0);
-  crane_->Reset();
+  Rearm();
   EcuSends();
   EXPECT_EQ(Cycle(13), IoStatus::kOk) << crane_->fault();
   EXPECT_NEAR(EcuReceives().valve[0], 0.5, 1e-4);
@@ -116,12 +127,12 @@ TEST_F(Bus, GarbageFaultsAndImplausibleSensorsFault) {
   EXPECT_NE(crane_->fault().find("checksum mismatch"), std::string::npos) << crane_->fault();
   EXPECT_EQ(EcuReceives().valve[0], 0.0);
 
-  crane_->Reset();
+  Rearm();
   EcuSends(1.2);  // the main cylinder reported 1.2 m: implausible
   EXPECT_EQ(Cycle(2), IoStatus::kFault);
   EXPECT_NE(crane_->fault().find("outside its plausible range"), std::string::npos) << crane_->fault();
 
-  crane_->Reset();
+  Rearm();
   EcuReceives();
   ecu_side_->Send(ecu_.EcuStatus(Ecu::kFault, 7));
   EcuSends();

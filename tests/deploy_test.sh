@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # The deployment path end to end: `crane deploy` and `crane ecu-sim` as two
-# processes exchanging CAN frames (struct can_frame) over UDP on loopback,
-# at 8x real time. (1) The lab-path's three runs reach a static deflection
-# reduction within 2 percentage points of the in-process lockstep result.
-# (2) The ECU process killed mid-run: the controller faults and commands
-# neutral from that cycle on. A vcan variant would need a kernel with CAN:
-# this one has none (socket(AF_CAN) fails), so it is not run.
+# processes exchanging CAN frames (struct can_frame) over UDP on loopback.
+# Nothing here depends on how fast the machine is or how loaded:
+#  - synchronous mode (--sync): the ECU steps one period per command set, the
+#    controller waits for each sensor set. The lab path's three runs give the
+#    bus reduction; a rerun with two CPU hogs beside it gives byte-identical
+#    logs; the replay of its log gives its commands exactly.
+#  - real-time mode: only checks that hold whatever the scheduling: the ECU
+#    killed -> fault and neutral; SIGINT -> "stopped by SIGINT", Stopping
+#    heartbeat, neutral last rows; no ECU -> exit 1 within the bound; the
+#    scenario's start 30 mm from the crane -> exit 2 naming both poses.
+# Processes are started in order and wait for each other by the handshake
+# (deploy waits for the ECU's frames; the tests wait for deploy's "ready"
+# line), never by a sleep.
 # Usage: deploy_test.sh CRANE_BIN SOURCE_DIR
 set -euo pipefail
 crane="$1"; src="$2"
@@ -13,75 +20,165 @@ t="$(mktemp -d "${TMPDIR:-/tmp}/crane-deploy.XXXXXX")"
 pids=()
 cleanup() { for p in "${pids[@]:-}"; do kill -9 "$p" 2> /dev/null || true; done; rm -rf "$t"; }
 trap cleanup EXIT
-port=$(( 20000 + 2 * (RANDOM % 10000) ))
+port=$(( 20000 + 4 * (RANDOM % 5000) ))
+fail() { echo "FAIL: $*"; exit 1; }
+passed=0
+ok() { passed=$((passed + 1)); echo "ok: $*"; }
+lab="$src/scenarios/lab-path"
 
-pair() {  # run scenario name -> prints the ECU's final tip z
-  local run="$1" a=$port b=$((port + 1))
-  port=$((port + 2))
-  "$crane" ecu-sim --can "udp:$b:$a" --scenario "$src/scenarios/lab-path/$run.yaml" --time-scale 8 \
-    --csv "$t/$run.ecu.csv" > "$t/$run.ecu.out" 2>&1 &
-  local ecu=$!
-  pids+=("$ecu")
-  sleep 0.3
-  "$crane" deploy --can "udp:$a:$b" --scenario "$src/scenarios/lab-path/$run.yaml" --time-scale 8 \
-    --csv "$t/$run.deploy.csv" --candump "$t/$run.log" > "$t/$run.deploy.out" 2> /dev/null
-  wait "$ecu"
-  grep -q "no fault" "$t/$run.deploy.out" || { echo "FAIL: $run deploy: $(cat "$t/$run.deploy.out")"; exit 1; }
-  sed -n 's/.*final tip z \([-0-9.]*\) m.*/\1/p' "$t/$run.ecu.out"
+# Waits (bounded) until FILE contains PATTERN.
+wait_for() {
+  local file="$1" pattern="$2" i
+  for i in $(seq 1 600); do grep -q "$pattern" "$file" 2> /dev/null && return 0; sleep 0.05; done
+  fail "waited 30 s for '$pattern' in $file: $(cat "$file" 2> /dev/null)"
 }
 
-z0=$(pair no-payload); z1=$(pair payload); z2=$(pair compensated)
-deployed=$(awk -v a="$z0" -v b="$z1" -v c="$z2" 'BEGIN { u = b - a; k = c - a; if (k < 0) k = -k; if (u < 0) u = -u; printf "%.2f", 100 * (1 - k / u) }')
+sync_pair() {  # scenario tag [ecu-sim and deploy extra args] -> leaves $t/TAG.*
+  local scenario="$1" tag="$2" a=$port b=$((port + 1)) status=0
+  port=$((port + 2))
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$scenario" --csv "$t/$tag.ecu.csv" > "$t/$tag.ecu.out" 2>&1 &
+  local ecu=$!
+  pids+=("$ecu")
+  "$crane" deploy --sync --can "udp:$a:$b" --scenario "$scenario" --csv "$t/$tag.deploy.csv" --candump "$t/$tag.log" \
+    > "$t/$tag.deploy.out" 2> "$t/$tag.deploy.err" || status=$?
+  wait "$ecu" || true
+  [ "$status" -eq 0 ] && grep -q "no fault" "$t/$tag.deploy.out" || fail "$tag deploy exited $status: $(cat "$t/$tag.deploy.out" "$t/$tag.deploy.err")"
+}
+final_z() { sed -n 's/.*final tip z \([-0-9.]*\) m.*/\1/p' "$t/$1.ecu.out"; }
+
+# 1. Synchronous mode: the reduction over the bus beside lockstep.
+for run in no-payload payload compensated; do sync_pair "$lab/$run.yaml" "$run"; done
+z0=$(final_z no-payload); z1=$(final_z payload); z2=$(final_z compensated)
+deployed=$(awk -v a="$z0" -v b="$z1" -v c="$z2" 'BEGIN { u = b - a; k = c - a; if (k < 0) k = -k; if (u < 0) u = -u; printf "%.3f", 100 * (1 - k / u) }')
 lockstep=$("$crane" experiment lab-path --json --out "$t/lockstep" | sed -n 's/^  "reduction_pct": \([-0-9.e]*\),*$/\1/p')
-echo "deployed over UDP: reduction ${deployed}% (tip z $z0, $z1, $z2 m); lockstep: ${lockstep}%"
-cat "$t/compensated.deploy.out"
-awk -v d="$deployed" -v l="$lockstep" 'BEGIN { x = d - l; if (x < 0) x = -x; exit !(x <= 2.0) }' \
-  || { echo "FAIL: deployed and lockstep reductions differ by more than 2 points"; exit 1; }
-head -c 200 "$t/compensated.log" | head -1 | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9]+ [0-9A-F]{8}#[0-9A-F]{16}$' \
-  || { echo "FAIL: the frame log is not in candump's format"; exit 1; }
+echo "sync over UDP: reduction ${deployed}% (tip z $z0, $z1, $z2 m); lockstep: ${lockstep}%"
+# The bus quantizes positions to 20 um (about 0.3 mm of tip): the residual
+# deflection differs from lockstep's by that much, 0.5 points of reduction.
+awk -v d="$deployed" -v l="$lockstep" 'BEGIN { x = d - l; if (x < 0) x = -x; exit !(x <= 1.0) }' \
+  || fail "sync-mode and lockstep reductions differ by more than 1 point"
+ok "sync mode: lab-path reduction $deployed% over the bus, $lockstep% in lockstep"
 
-# Replaying the compensated run's log gives the commands the deployment sent.
-"$crane" replay "$t/compensated.log" --scenario "$src/scenarios/lab-path/compensated.yaml" --out "$t/replay.csv" > /dev/null
-paste -d, <(cut -d, -f1,11-13 "$t/compensated.deploy.csv") <(cut -d, -f1,7-9 "$t/replay.csv") | awk -F, \
-  'NR > 1 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { print n " cycles replayed, " bad + 0 " differ"; exit bad > 0 }' \
-  || { echo "FAIL: the replay commands differ from the deployed ones"; exit 1; }
+# 2. Deterministic: the same run with two CPU hogs beside it gives the same bytes.
+hogs=()
+for i in 1 2; do (timeout 120 sh -c 'while :; do :; done') & hogs+=($!); pids+=($!); done
+sync_pair "$lab/compensated.yaml" loaded
+for h in "${hogs[@]}"; do kill "$h" 2> /dev/null || true; done
+cmp -s "$t/compensated.deploy.csv" "$t/loaded.deploy.csv" || fail "the controller's CSV differs under load"
+cmp -s "$t/compensated.ecu.csv" "$t/loaded.ecu.csv" || fail "the ECU's CSV differs under load"
+ok "sync mode under two CPU hogs: both CSVs byte-identical ($(wc -l < "$t/loaded.ecu.csv") rows)"
 
-# The ECU killed mid-run.
-a=$port; b=$((port + 1))
-"$crane" ecu-sim --can "udp:$b:$a" --scenario "$src/scenarios/lab-path/payload.yaml" --time-scale 8 > /dev/null 2>&1 &
+# 3. The log is candump's format, and replaying it gives the commands the deployment sent.
+head -1 "$t/compensated.log" | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9]+ [0-9A-F]{8}#[0-9A-F]{16}$' \
+  || fail "the frame log is not in candump's format: $(head -1 "$t/compensated.log")"
+tail -1 "$t/compensated.log" | grep -Eq ' 0CFF2027#03' || fail "the last frame is not a Stopping heartbeat: $(tail -1 "$t/compensated.log")"
+"$crane" replay "$t/compensated.log" --scenario "$lab/compensated.yaml" --out "$t/replay.csv" > /dev/null
+paste -d, <(cut -d, -f1,11-13 "$t/compensated.deploy.csv" | sed '$d') <(cut -d, -f1,7-9 "$t/replay.csv") | awk -F, \
+  'NR > 1 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { print n " cycles replayed, " bad + 0 " differ"; exit bad > 0 || n < 4000 }' \
+  || fail "the replay commands differ from the deployed ones"
+ok "replay of the sync log reproduces every command"
+
+# 4. Real time: the ECU killed mid-run -> fault at once, neutral from then on, exit 1.
+a=$port; b=$((port + 1)); port=$((port + 2))
+"$crane" ecu-sim --can "udp:$b:$a" --scenario "$lab/payload.yaml" > /dev/null 2>&1 &
 ecu=$!; pids+=("$ecu")
-sleep 0.3
-"$crane" deploy --can "udp:$a:$b" --scenario "$src/scenarios/lab-path/payload.yaml" --time-scale 8 \
-  --csv "$t/killed.csv" > "$t/killed.out" 2> /dev/null &
+"$crane" deploy --can "udp:$a:$b" --scenario "$lab/payload.yaml" --csv "$t/killed.csv" > "$t/killed.out" 2> "$t/killed.err" &
 dep=$!; pids+=("$dep")
-sleep 1.5
-kill -9 "$ecu"
+wait_for "$t/killed.err" "crane ECU ready"
+sleep 0.5
+kill -9 "$ecu" 2> /dev/null || true
 status=0; wait "$dep" || status=$?
-grep -q "FAULT .*no sensor frame for more than 3 cycles" "$t/killed.out" || { echo "FAIL: no fault after the ECU died: $(cat "$t/killed.out")"; exit 1; }
-[ "$status" -eq 1 ] || { echo "FAIL: deploy exited $status after the fault"; exit 1; }
-# From the first faulted cycle on, every command is neutral.
+grep -q "FAULT .*no sensor frame" "$t/killed.out" || fail "no fault after the ECU died: $(cat "$t/killed.out")"
+grep -q "^deploy: FAULT t = " "$t/killed.err" || fail "the fault was not said when it happened: $(cat "$t/killed.err")"
+[ "$status" -eq 1 ] || fail "deploy exited $status after the fault"
 awk -F, 'NR > 1 && $2 == 2 { f = 1 } f && ($11 != 0 || $12 != 0 || $13 != 0) { bad = 1 } END { exit !(f && !bad) }' "$t/killed.csv" \
-  || { echo "FAIL: a command was not neutral after the fault"; exit 1; }
-echo "ECU killed: $(cat "$t/killed.out")"
-# SIGINT to the controller mid-motion: its last commands are neutral.
-a=$((port + 2)); b=$((port + 3))
-"$crane" ecu-sim --can "udp:$b:$a" --scenario "$src/scenarios/lab-path/compensated.yaml" --time-scale 8 \
-  --csv "$t/sigint.ecu.csv" > /dev/null 2>&1 &
+  || fail "a command was not neutral after the fault"
+ok "ECU killed: $(cat "$t/killed.out")"
+
+# 5. SIGINT mid-motion -> "stopped by SIGINT", Stopping heartbeat at the stop time, neutral last rows. In the
+# synchronous mode (the signal path is the same code), on a scenario too long to end first, so that a stall of
+# the loaded machine cannot trip a real-time fault before the signal.
+sed 's/^name: compensated/name: compensated\nduration: 3600/' "$lab/compensated.yaml" > "$t/long.yaml"
+a=$port; b=$((port + 1)); port=$((port + 2))
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$t/long.yaml" --csv "$t/sigint.ecu.csv" > "$t/sigint.ecu.out" 2>&1 &
 ecu=$!; pids+=("$ecu")
-sleep 0.3
-"$crane" deploy --can "udp:$a:$b" --scenario "$src/scenarios/lab-path/compensated.yaml" --time-scale 8 > "$t/sigint.out" 2> /dev/null &
+"$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/long.yaml" --csv "$t/sigint.csv" --candump "$t/sigint.log" \
+  > "$t/sigint.out" 2> "$t/sigint.err" &
 dep=$!; pids+=("$dep")
-sleep 1.2
+wait_for "$t/sigint.err" "crane ECU ready"
+sleep 0.5
 kill -INT "$dep"
-wait "$dep" || true
+status=0; wait "$dep" || status=$?
 wait "$ecu" || true
-awk -F, 'NR > 1 && $10 == 1 { last = $7 "," $8 "," $9; moved = moved || $7 != 0 } END { exit !(moved && last == "0,0,0") }' "$t/sigint.ecu.csv" \
-  || { echo "FAIL: the valves were not neutral after SIGINT"; tail -3 "$t/sigint.ecu.csv"; exit 1; }
-echo "SIGINT: $(cat "$t/sigint.out")"
+[ "$status" -eq 1 ] || fail "deploy exited $status after SIGINT: $(cat "$t/sigint.out" "$t/sigint.err")"
+grep -q "stopped by SIGINT at t = " "$t/sigint.out" || fail "the summary does not say SIGINT: $(cat "$t/sigint.out")"
+stop=$(sed -n 's/.*stopped by SIGINT at t = \([0-9.]*\) s.*/\1/p' "$t/sigint.out")
+last=$(tail -1 "$t/sigint.log")
+echo "$last" | grep -Eq ' 0CFF2027#03' || fail "the last frame is not a Stopping heartbeat: $last"
+awk -v s="$stop" -v l="$last" 'BEGIN { split(l, p, /[()]/); d = p[2] - s; exit !(d < 0.006 && d > -0.006 && s > 0.1) }' \
+  || fail "the final frames are stamped $last, the stop was at $stop s"
+tail -1 "$t/sigint.csv" | awk -F, '{ exit !($11 == 0 && $12 == 0 && $13 == 0) }' || fail "the CSV's last row is not neutral"
+awk -F, 'NR > 1 && $10 == 1 { moved = moved || $7 != 0 } END { exit !moved }' "$t/sigint.ecu.csv" || fail "the crane never moved"
+grep -q "ended: the controller stopped" "$t/sigint.ecu.out" || fail "the ECU did not see the Stopping heartbeat: $(cat "$t/sigint.ecu.out")"
+ok "SIGINT: $(cat "$t/sigint.out")"
+
+# 5b. The tracking watchdog: a limit no real motion keeps (0.1 mm for 5 cycles) trips, neutral at once, exit 1.
+printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/payload.yaml" - > "$t/watchdog.yaml"
+a=$port; b=$((port + 1)); port=$((port + 2))
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > /dev/null 2>&1 &
+ecu=$!; pids+=("$ecu")
+status=0
+"$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/watchdog.yaml" --csv "$t/watchdog.csv" > "$t/watchdog.out" 2> /dev/null || status=$?
+wait "$ecu" || true
+[ "$status" -eq 1 ] || fail "the watchdog did not end the run: exit $status"
+grep -q "FAULT t = .*tracking error: the .* cylinder is .* mm from its reference for 5 cycles (limit 0.1 mm)" "$t/watchdog.out" \
+  || fail "no tracking fault: $(cat "$t/watchdog.out")"
+awk -F, 'NR > 1 && $2 == 2 { f = 1 } f && ($11 != 0 || $12 != 0 || $13 != 0) { bad = 1 } END { exit !(f && !bad) }' "$t/watchdog.csv" \
+  || fail "a command was not neutral after the watchdog tripped"
+ok "tracking watchdog: $(cat "$t/watchdog.out")"
+
+# 6. No ECU: exit 1 within the bound, naming the port and what it waited for.
+a=$port; b=$((port + 1)); port=$((port + 2))
+start=$(date +%s.%N); status=0
+"$crane" deploy --can "udp:$a:$b" --connect-timeout 1 > "$t/none.out" 2> "$t/none.err" || status=$?
+took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
+[ "$status" -eq 1 ] || fail "deploy with no ECU exited $status"
+grep -q "no crane ECU on udp:$a:$b: waited 1.0 s for its EcuStatus" "$t/none.out" || fail "unclear message: $(cat "$t/none.out")"
+awk -v x="$took" 'BEGIN { exit !(x < 10) }' || fail "deploy with no ECU took $took s"
+ok "no ECU: exit 1 after $took s: $(cat "$t/none.out")"
+
+# 7. The scenario's start 30 mm off the crane's pose: refused (exit 2) naming both poses; 5 mm off: starts there, gently.
+sed 's/from: \[0.395,/from: [0.425,/' "$lab/payload.yaml" > "$t/off30.yaml"
+sed 's/from: \[0.395,/from: [0.400,/' "$lab/payload.yaml" > "$t/off5.yaml"
+a=$port; b=$((port + 1)); port=$((port + 2))
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/off30.ecu.out" 2>&1 &
+ecu=$!; pids+=("$ecu")
+status=0
+"$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/off30.yaml" > "$t/off30.out" 2> "$t/off30.err" || status=$?
+wait "$ecu" || true
+[ "$status" -eq 2 ] || fail "deploy 30 mm off exited $status: $(cat "$t/off30.err")"
+grep -q "the crane is at \[0.3950, 0.6151, 4.1680\] m, the scenario's path.from is \[0.4250, 0.6151, 4.1680\] m" "$t/off30.err" \
+  || fail "the refusal does not name both poses: $(cat "$t/off30.err")"
+grep -q "ended: the controller stopped" "$t/off30.ecu.out" || fail "the ECU was not told: $(cat "$t/off30.ecu.out")"
+ok "30 mm off: exit 2: $(grep 'not started' "$t/off30.err")"
+a=$port; b=$((port + 1)); port=$((port + 2))
+sync_pair_mixed() {
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/off5.ecu.out" 2>&1 &
+  local ecu=$!; pids+=("$ecu")
+  "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/off5.yaml" --csv "$t/off5.csv" > "$t/off5.out" 2> "$t/off5.err" \
+    || fail "deploy 5 mm off: $(cat "$t/off5.err")"
+  wait "$ecu" || true
+}
+sync_pair_mixed
+# Before the path's start (0.5 s) the commands are those of the run that named the crane's pose exactly: no step.
+maxu() { awk -F, 'NR > 1 && $1 < 0.5 { for (i = 11; i <= 12; i++) { u = $i < 0 ? -$i : $i; if (u > m) m = u } } END { printf "%.4f", m }' "$1"; }
+m5=$(maxu "$t/off5.csv"); m0=$(maxu "$t/payload.deploy.csv")
+awk -v a="$m5" -v b="$m0" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }' \
+  || fail "5 mm off, max |u| before the path is $m5, with the exact start $m0: a valve stepped at start-up"
+ok "5 mm off: started from the measured pose; max |u| before the path $m5 (exact start: $m0)"
 
 # Over a real CAN interface the same runs would use vcan0; this kernel may have none.
-if why=$("$crane" deploy --can vcan0 2>&1); then :; fi
+if why=$("$crane" deploy --can vcan0 --connect-timeout 0.1 2>&1); then :; fi
 case "$why" in
   *"this kernel has no CAN"*|*"no such CAN interface"*) echo "vcan variant skipped: ${why#crane: }";;
 esac
-echo "4 passed, 0 failed"
+echo "$passed passed, 0 failed"

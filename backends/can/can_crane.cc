@@ -1,87 +1,179 @@
 #include "backends/can/can_crane.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <fmt/format.h>
 
 namespace crane::can {
 
 using controller::IoStatus;
+using controller::Lifecycle;
 
-CanCrane::CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE* candump)
-    : bus_(bus), period_(period), safety_(safety), candump_(candump) {}
+namespace {
+double WallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+CanCrane::CanCrane(Transport& bus, CanCraneOptions options) : bus_(bus), o_(std::move(options)) {}
+
+CanCrane::CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE* candump) : bus_(bus) {
+  o_.period = period;
+  o_.safety = safety;
+  o_.candump = candump;
+}
 
 void CanCrane::Log(double time, const Frame& f) {
-  if (candump_) fmt::print(candump_, "{}\n", CandumpLine(time, bus_.name(), f));
+  if (o_.candump) fmt::print(o_.candump, "{}\n", CandumpLine(time, bus_.name(), f));
 }
 
-void CanCrane::Latch(const std::string& why, double time) {
-  if (fault_.empty()) fault_ = fmt::format("t = {:.2f} s: {}", time, why);
+uint16_t CanCrane::CycleAt(double time) const {
+  return static_cast<uint16_t>(static_cast<uint64_t>(std::llround(std::max(0.0, time) / o_.period)) & 0xFFFF);
 }
 
-void CanCrane::Reset() {
-  fault_.clear();
+Controller CanCrane::HeartbeatState() const {
+  switch (lifecycle()) {
+    case Lifecycle::kActive: return Controller::kRunning;
+    case Lifecycle::kError: return Controller::kFault;
+    case Lifecycle::kFinalized: return Controller::kStopping;
+    default: return Controller::kInit;
+  }
+}
+
+void CanCrane::OnReset() {
   decoder_.Resync();
-  have_data_ = false;
+  have_data_ = have_set_ = ecu_ready_ = false;
+  got_positions_ = got_pressures_ = got_telescope_ = false;
   last_positions_ = last_pressures_ = last_telescope_ = -1e300;
 }
 
-IoStatus CanCrane::Read(double time, double, controller::CraneState& state) {
-  Frame f;
-  while (bus_.Receive(f, 0.0)) {
-    Log(time, f);
-    const Error e = decoder_.Decode(f, signals_);
-    if (e == Error::kUnknownId) continue;  // other traffic on the bus is not ours to judge
-    if (e != Error::kNone) {
-      Latch(fmt::format("frame {:08X} rejected: {}", f.id, ToString(e)), time);
-      continue;
-    }
-    if (f.id == kPositions) last_positions_ = time;
-    if (f.id == kPressuresMainKnuckle) last_pressures_ = time;
-    if (f.id == kPressuresTelescope) last_telescope_ = time;
-    if (f.id == kEcuStatus && signals_.ecu == Ecu::kFault) {
-      Latch(fmt::format("the crane ECU reports fault {}", signals_.fault_code), time);
-    }
+void CanCrane::Ingest(double time, const Frame& f) {
+  Log(time, f);
+  const Error e = decoder_.Decode(f, signals_);
+  if (e == Error::kUnknownId) return;  // other traffic on the bus is not ours to judge
+  if (e != Error::kNone) {
+    Fail(fmt::format("frame {:08X} rejected: {}", f.id, ToString(e)), time);
+    return;
   }
-  const double stale = (safety_.max_missed_cycles + 0.5) * period_;
-  const bool started = last_positions_ > -1e299 && last_pressures_ > -1e299 && last_telescope_ > -1e299;
-  if (started) have_data_ = true;
-  if (have_data_) {
-    if (time - last_positions_ > stale || time - last_pressures_ > stale || time - last_telescope_ > stale) {
-      Latch(fmt::format("no sensor frame for more than {} cycles", safety_.max_missed_cycles), time);
+  if (f.id == kPositions) last_positions_ = time, got_positions_ = true;
+  if (f.id == kPressuresMainKnuckle) last_pressures_ = time, got_pressures_ = true;
+  if (f.id == kPressuresTelescope) last_telescope_ = time, got_telescope_ = true;
+  if (f.id == kEcuStatus) {
+    if (signals_.ecu == Ecu::kFault) Fail(fmt::format("the crane ECU reports fault {}", signals_.fault_code), time);
+    ecu_ready_ = signals_.ecu == Ecu::kReady;
+    // A set is the three sensor messages and then the status that closes it.
+    if (got_positions_ && got_pressures_ && got_telescope_) {
+      have_set_ = true;
+      set_cycle_ = signals_.ecu_cycle;
     }
-  } else if (time > stale) {
-    Latch("no sensor frames from the crane", time);
+    got_positions_ = got_pressures_ = got_telescope_ = false;
+  }
+}
+
+IoStatus CanCrane::OnConfigure(double time) {
+  OnReset();
+  if (o_.handshake_timeout_s <= 0) return IoStatus::kOk;
+  const double start = WallSeconds();
+  double next_hello = 0.0, next_progress = 1.0;
+  for (;;) {
+    const double waited = WallSeconds() - start;
+    if (have_set_ && ecu_ready_ && (!o_.sync || set_cycle_ == CycleAt(time))) return IoStatus::kOk;
+    if (faulted()) return IoStatus::kFault;
+    if (waited >= o_.handshake_timeout_s) break;
+    if (waited >= next_hello) {  // "here, not driving": a synchronous ECU answers each with its sensor set
+      try {
+        const Frame hb = encoder_.Heartbeat(Controller::kInit, CycleAt(time));
+        bus_.Send(hb);
+        Log(time, hb);
+      } catch (const TransportError& e) {
+        Fail(e.what(), time);
+        return IoStatus::kFault;
+      }
+      next_hello = waited + 0.05;
+    }
+    if (o_.progress && waited >= next_progress) {
+      o_.progress(waited);
+      next_progress += 1.0;
+    }
+    Frame f;
+    const double wait = std::min({0.05, next_hello - waited, o_.handshake_timeout_s - waited});
+    if (bus_.Receive(f, std::max(wait, 0.0))) Ingest(time, f);
+  }
+  Fail(fmt::format("no crane ECU on {}: waited {:.1f} s for its EcuStatus (0x{:08X}, Ready) after a complete set of "
+                   "CylinderPositions (0x{:08X}), PressuresMainKnuckle (0x{:08X}) and PressuresTelescope (0x{:08X}){}; "
+                   "{} frames heard",
+                   bus_.name(), o_.handshake_timeout_s, kEcuStatus, kPositions, kPressuresMainKnuckle,
+                   kPressuresTelescope, o_.sync ? " for cycle 0" : "", decoder_.rejected() + decoder_.count(Error::kNone)),
+       time);
+  return IoStatus::kFault;
+}
+
+IoStatus CanCrane::DoRead(double time, double, controller::CraneState& state) {
+  Frame f;
+  if (o_.sync) {
+    // Wait for this cycle's set; older sets (answers to repeated hellos) pass through on the way.
+    const uint16_t want = CycleAt(time);
+    const double start = WallSeconds();
+    while (!(have_set_ && set_cycle_ == want) && !faulted()) {
+      const double left = o_.sync_timeout_s - (WallSeconds() - start);
+      if (left <= 0) {
+        Fail(fmt::format("sync: no sensor set for cycle {} within {:.1f} s on {}", want, o_.sync_timeout_s, bus_.name()),
+             time);
+        break;
+      }
+      if (bus_.Receive(f, left)) Ingest(time, f);
+    }
+    have_data_ = have_set_;
+  } else {
+    // Bounded: a flood of frames cannot hold the cycle (at most 64 per cycle are taken).
+    for (int n = 0; n < 64 && bus_.Receive(f, 0.0); ++n) Ingest(time, f);
+    const double stale = (o_.safety.max_missed_cycles + 0.5) * o_.period;
+    const bool started = last_positions_ > -1e299 && last_pressures_ > -1e299 && last_telescope_ > -1e299;
+    if (started) have_data_ = true;
+    if (have_data_) {
+      if (time - last_positions_ > stale || time - last_pressures_ > stale || time - last_telescope_ > stale) {
+        Fail(fmt::format("no sensor frame for more than {} cycles", o_.safety.max_missed_cycles), time);
+      }
+    } else if (time > stale) {
+      Fail("no sensor frames from the crane", time);
+    }
   }
   state.time = time;
   state.position = {signals_.x_main, signals_.x_knuckle, signals_.x_telescope};
-  for (int i = 0; i < 3; ++i) {
+  const auto& s = o_.safety;
+  for (int i = 0; i < 3 && have_data_; ++i) {
     state.p_a[i] = signals_.p_a[i];
     state.p_b[i] = signals_.p_b[i];
-    if (have_data_ && (state.position[i] < safety_.x_min[i] || state.position[i] > safety_.x_max[i])) {
-      Latch(fmt::format("cylinder {} at {:.4f} m is outside its plausible range", i, state.position[i]), time);
+    if (state.position[i] < s.x_min[i] || state.position[i] > s.x_max[i]) {
+      Fail(fmt::format("cylinder {} at {:.4f} m is outside its plausible range [{}, {}] m", i, state.position[i],
+                       s.x_min[i], s.x_max[i]),
+           time);
     }
-    if (have_data_ && (state.p_a[i] < safety_.p_min || state.p_a[i] > safety_.p_max || state.p_b[i] < safety_.p_min ||
-                       state.p_b[i] > safety_.p_max)) {
-      Latch(fmt::format("a pressure of cylinder {} is outside its plausible range", i), time);
+    if (state.p_a[i] < s.p_min || state.p_a[i] > s.p_max || state.p_b[i] < s.p_min || state.p_b[i] > s.p_max) {
+      Fail(fmt::format("a pressure of cylinder {} ({:.1f} / {:.1f} bar) is outside its plausible range", i,
+                       state.p_a[i] * 1e-5, state.p_b[i] * 1e-5),
+           time);
     }
   }
   return faulted() ? IoStatus::kFault : (have_data_ ? IoStatus::kOk : IoStatus::kNoData);
 }
 
-IoStatus CanCrane::Write(double time, double, const controller::ValveCommand& command) {
+IoStatus CanCrane::DoWrite(double time, double, const controller::ValveCommand& command) {
   try {
     for (int v = 0; v < 3; ++v) {
-      const Frame f = encoder_.ValveCommand(v, faulted() ? 0.0 : command.u[v]);  // neutral once faulted
+      const Frame f = encoder_.ValveCommand(v, command.u[v]);  // neutral unless active (the base's rule)
       bus_.Send(f);
       Log(time, f);
     }
-    const Frame hb = encoder_.Heartbeat(faulted() ? Controller::kFault : Controller::kRunning);
+    const Frame hb = encoder_.Heartbeat(HeartbeatState(), CycleAt(time));
     bus_.Send(hb);
     Log(time, hb);
   } catch (const TransportError& e) {
-    Latch(e.what(), time);
+    Fail(e.what(), time);
     return IoStatus::kFault;
   }
-  return faulted() ? IoStatus::kFault : IoStatus::kOk;
+  return IoStatus::kOk;
 }
 
 }  // namespace crane::can

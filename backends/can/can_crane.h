@@ -2,11 +2,32 @@
 // over a CAN transport, with the safety rules of the deployment: a sensor
 // message missing for more than `max_missed_cycles`, a sensor outside its
 // plausible range, a counter or checksum fault, an error frame or the ECU
-// reporting a fault latches a fault; from then on every valve command is
-// neutral and the heartbeat says Fault, until Reset().
+// reporting a fault latches a fault (the interface's error state); from
+// then on every valve command is neutral and the heartbeat says Fault,
+// until the operator's Reset().
+//
+// Lifecycle on the bus (controller/io/crane_io.h): the heartbeat says Init
+// while configured or inactive, Running only while active, Fault in error,
+// Stopping once shut down; it is sent after each cycle's three valve
+// commands and carries the cycle number, round(time / period) mod 65536.
+//
+// Configure is the start-up handshake: it sends Init heartbeats and waits,
+// up to `handshake_timeout_s` of wall time, for the ECU's status (Ready) and
+// one complete, fresh set of sensor frames.
+//
+// Two timing modes:
+// - real time (default): Read takes whatever arrived since the last cycle;
+//   staleness is judged in cycles of controller time.
+// - synchronous (`sync`): the ECU advances one control period per Running
+//   heartbeat and answers with the next cycle's sensor set, stamped with its
+//   cycle in EcuStatus; Read(t) waits (up to `sync_timeout_s` of wall time)
+//   for the set of cycle round(t / period). The outcome does not depend on
+//   scheduling, which is what makes the two-process tests deterministic.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "backends/can/codec.h"
@@ -22,33 +43,49 @@ struct SafetyConfig {
   double p_min = -1.0e5, p_max = 400e5;
 };
 
+struct CanCraneOptions {
+  double period = 0.01;             // control period [s]
+  SafetyConfig safety;
+  std::FILE* candump = nullptr;     // a candump-format line for every frame sent and received
+  bool sync = false;                // synchronous mode (above)
+  double handshake_timeout_s = 0;   // Configure's wait for the ECU [s of wall time]; 0: no handshake
+  double sync_timeout_s = 5.0;      // sync mode: a cycle's sensor set must arrive within this [s of wall time]
+  std::function<void(double waited_s)> progress;  // about once a second while Configure waits
+};
+
 class CanCrane : public controller::CraneInterface {
  public:
-  // `candump`, if given, gets a candump-format line for every frame sent and received.
-  CanCrane(Transport& bus, double period = 0.01, SafetyConfig safety = {}, std::FILE* candump = nullptr);
+  CanCrane(Transport& bus, CanCraneOptions options = {});
+  CanCrane(Transport& bus, double period, SafetyConfig safety = {}, std::FILE* candump = nullptr);
 
-  controller::IoStatus Read(double time, double period, controller::CraneState& state) override;
-  controller::IoStatus Write(double time, double period, const controller::ValveCommand& command) override;
-
-  bool faulted() const { return !fault_.empty(); }
-  const std::string& fault() const { return fault_; }
-  void Reset();
   const Decoder& decoder() const { return decoder_; }
+  // The last complete sensor set's cycle (sync mode) [-].
+  uint16_t last_set_cycle() const { return set_cycle_; }
+
+ protected:
+  controller::IoStatus OnConfigure(double time) override;
+  void OnReset() override;
+  controller::IoStatus DoRead(double time, double period, controller::CraneState& state) override;
+  controller::IoStatus DoWrite(double time, double period, const controller::ValveCommand& command) override;
 
  private:
-  void Latch(const std::string& why, double time);
+  // Logs, decodes and books one received frame at controller time `time`.
+  void Ingest(double time, const Frame& f);
+  uint16_t CycleAt(double time) const;
+  Controller HeartbeatState() const;
   void Log(double time, const Frame& f);
 
   Transport& bus_;
-  double period_;
-  SafetyConfig safety_;
-  std::FILE* candump_;
+  CanCraneOptions o_;
   Encoder encoder_;
   Decoder decoder_;
   Signals signals_;
   double last_positions_ = -1e300, last_pressures_ = -1e300, last_telescope_ = -1e300;
   bool have_data_ = false;
-  std::string fault_;
+  // Sensor messages seen since the last EcuStatus, and the last complete set.
+  bool got_positions_ = false, got_pressures_ = false, got_telescope_ = false;
+  bool have_set_ = false, ecu_ready_ = false;
+  uint16_t set_cycle_ = 0;
 };
 
 }  // namespace crane::can

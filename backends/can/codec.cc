@@ -89,9 +89,10 @@ Frame Encoder::ValveCommand(int valve, double u) {
   return Seal(kValveCommand[valve], buf);
 }
 
-Frame Encoder::Heartbeat(Controller state) {
+Frame Encoder::Heartbeat(Controller state, uint16_t cycle) {
   crane_can_controller_heartbeat_t m{};
   m.state = static_cast<uint8_t>(state);
+  m.cycle = cycle;
   uint8_t buf[8] = {};
   crane_can_controller_heartbeat_pack(buf, &m, sizeof buf);
   return Seal(kHeartbeat, buf);
@@ -129,10 +130,11 @@ Frame Encoder::PressuresTelescope(double pa, double pb) {
   return Seal(kPressuresTelescope, buf);
 }
 
-Frame Encoder::EcuStatus(Ecu state, uint8_t fault_code) {
+Frame Encoder::EcuStatus(Ecu state, uint8_t fault_code, uint16_t cycle) {
   crane_can_ecu_status_t m{};
   m.state = static_cast<uint8_t>(state);
   m.fault_code = fault_code;
+  m.cycle = cycle;
   uint8_t buf[8] = {};
   crane_can_ecu_status_pack(buf, &m, sizeof buf);
   return Seal(kEcuStatus, buf);
@@ -194,6 +196,7 @@ Error Decoder::Decode(const Frame& f, Signals& out) {
       crane_can_controller_heartbeat_unpack(&m, d, 8);
       if (!crane_can_controller_heartbeat_state_is_in_range(m.state)) return reject(Error::kRange);
       out.controller = static_cast<Controller>(m.state);
+      out.controller_cycle = m.cycle;
       break;
     }
     case 4: {
@@ -230,6 +233,7 @@ Error Decoder::Decode(const Frame& f, Signals& out) {
       if (!crane_can_ecu_status_state_is_in_range(m.state)) return reject(Error::kRange);
       out.ecu = static_cast<Ecu>(m.state);
       out.fault_code = m.fault_code;
+      out.ecu_cycle = m.cycle;
     }
   }
   return Error::kNone;

@@ -29,7 +29,9 @@ inline constexpr int kBitRate = 500000;  // [bit/s]
 // CRC-8 SAE J1850 (poly 0x1D, init 0xFF, final xor 0xFF) over data[0..6] then data_id.
 uint8_t Checksum(const uint8_t* data, uint8_t data_id);
 
-enum class Controller : uint8_t { kInit = 0, kRunning = 1, kFault = 2 };
+// Init: configured, not driving (valves neutral); Stopping: the controller is
+// ending (valves neutral, the ECU may end too).
+enum class Controller : uint8_t { kInit = 0, kRunning = 1, kFault = 2, kStopping = 3 };
 enum class Ecu : uint8_t { kInit = 0, kReady = 1, kFault = 2 };
 
 // Physical values of every message, SI except where the DBC (and the
@@ -41,17 +43,20 @@ struct Signals {
   double p_a[3] = {0, 0, 0}, p_b[3] = {0, 0, 0};      // [Pa]
   Ecu ecu = Ecu::kInit;
   uint8_t fault_code = 0;
+  // The control cycle (mod 65536) a heartbeat's commands and an EcuStatus's
+  // sensor set belong to: what lets the synchronous mode pair them up.
+  uint16_t controller_cycle = 0, ecu_cycle = 0;
 };
 
 // The sender's side: one rolling counter per message.
 class Encoder {
  public:
   Frame ValveCommand(int valve, double u);  // u clamped to [-1, 1]
-  Frame Heartbeat(Controller state);
+  Frame Heartbeat(Controller state, uint16_t cycle = 0);
   Frame Positions(double x_main, double x_knuckle, double x_telescope);
   Frame PressuresMainKnuckle(double pa_main, double pb_main, double pa_knuckle, double pb_knuckle);
   Frame PressuresTelescope(double pa, double pb);
-  Frame EcuStatus(Ecu state, uint8_t fault_code);
+  Frame EcuStatus(Ecu state, uint8_t fault_code, uint16_t cycle = 0);
 
  private:
   Frame Seal(uint32_t id, const uint8_t* packed);

@@ -1,5 +1,6 @@
 #include "backends/deploy/deploy.h"
 
+#include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
 #include <memory>
@@ -7,8 +8,9 @@
 
 #include "backends/can/can_crane.h"
 #include "backends/can/transport.h"
-#include "controller/io/atomic_file.h"
 #include "controller/deflection_controller.h"
+#include "controller/io/atomic_file.h"
+#include "controller/path/start_pose.h"
 #include "sim/analysis.h"
 #include "sim/experiment.h"
 #include "sim/model.h"
@@ -16,6 +18,8 @@
 
 namespace crane::deploy {
 namespace {
+
+constexpr double kPeriod = 0.01;  // [s]
 
 // A log kept whatever ends the run (a fault, a signal, an exception).
 struct Log : io::AtomicFile {
@@ -25,46 +29,105 @@ struct Log : io::AtomicFile {
   std::FILE* f = get();
 };
 
+std::string SignalName(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : fmt::format("signal {}", s); }
+
+constexpr const char* kDeployHeader =
+    "time_s,status,x_main_m,x_knuckle_m,x_telescope_m,p_a_main_pa,p_b_main_pa,u_ff_main,u_fb_main,u_comp,u_main,"
+    "u_knuckle,u_telescope\n";
+
 }  // namespace
 
 DeployResult RunDeploy(const DeployOptions& o) {
   DeployResult r;
+  auto say = [&](const std::string& s) {
+    if (o.say) o.say(s);
+  };
   r.priority_warning = TryRealtimePriority();
   auto bus = can::OpenTransport(o.can);
   Log candump(o.candump), csv(o.csv);
-  can::CanCrane crane(*bus, 0.01, {}, candump.f);
+  can::CanCraneOptions co;
+  co.period = kPeriod;
+  co.candump = candump.f;
+  co.sync = o.sync;
+  co.handshake_timeout_s = o.connect_timeout_s;
+  co.sync_timeout_s = o.sync_timeout_s;
+  co.progress = [&](double waited) {
+    say(fmt::format("deploy: waiting for the crane ECU on {}: {:.0f} s of {:.0f} s", o.can, waited, o.connect_timeout_s));
+  };
+  can::CanCrane crane(*bus, co);
   const auto& spec = o.scenario.run;
+  const auto& safety = o.scenario.deploy;
+  if (csv.f) std::fputs(kDeployHeader, csv.f);
+
+  // Start-up: the handshake, then where the crane really is.
+  say(fmt::format("deploy: waiting up to {:.0f} s for the crane ECU's status and sensor frames on {}{}",
+                  o.connect_timeout_s, o.can, o.sync ? " (synchronous mode)" : ""));
+  controller::CraneState state;
+  if (crane.Configure(0.0) != controller::IoStatus::kOk || crane.Read(0.0, kPeriod, state) != controller::IoStatus::kOk) {
+    r.fault = crane.fault().empty() ? "the crane sent no sensor data" : crane.fault();
+    say("deploy: FAULT " + r.fault);
+    crane.Shutdown(0.0);
+    r.rejected_frames = crane.decoder().rejected();
+    return r;
+  }
+  const controller::Vec3 from{spec.from.x_m, spec.from.x_k, spec.from.x_t};
+  r.refused = controller::StartPoseError(from, state.position, safety.start_tolerance);
+  if (!r.refused.empty()) {
+    crane.Shutdown(0.0);
+    return r;
+  }
+  say(fmt::format("deploy: crane ECU ready on {}; the path starts at the measured pose [{:.4f}, {:.4f}, {:.4f}] m",
+                  o.can, state.position[0], state.position[1], state.position[2]));
   controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), o.estimator);
   const double duration = spec.path_duration > 0 ? spec.path_duration : sim::PathDuration(spec.from, spec.to);
-  ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t}, {spec.to.x_m, spec.to.x_k, spec.to.x_t},
-                                      spec.path_start, duration));
-  if (csv.f) std::fputs("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,p_a_main_pa,p_b_main_pa,u_ff_main,u_fb_main,u_comp,u_main,u_knuckle,u_telescope\n", csv.f);
-  Pacer pacer(0.01, o.time_scale);
-  const long ticks = std::lround(spec.duration / 0.01);
-  controller::CraneState state;
-  for (long k = 0; k <= ticks; ++k) {
-    if (o.stop && o.stop->load()) break;
-    pacer.WaitFor(k);
-    const double t = k * 0.01;
-    const auto status = crane.Read(t, 0.01, state);
+  ctrl.SetPath(controller::Trajectory(state.position, {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
+  controller::TrackingWatchdog watchdog(safety.tracking_error_limit, safety.tracking_error_cycles);
+  crane.Activate(0.0);
+
+  const long ticks = std::lround(spec.duration / kPeriod);
+  Pacer pacer(kPeriod, o.time_scale, o.sync ? 0 : ticks + 1);  // its clock starts after the handshake
+  auto row = [&](double t, controller::IoStatus status, const controller::ControllerOutput* out,
+                 const controller::ValveCommand& sent) {
+    if (!csv.f) return;
+    fmt::print(csv.f, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t,
+               static_cast<int>(status), state.position[0], state.position[1], state.position[2], state.p_a[0],
+               state.p_b[0], out ? out->u_ff[0] : 0.0, out ? out->u_fb[0] : 0.0, out ? out->u_comp : 0.0, sent.u[0],
+               sent.u[1], sent.u[2]);
+  };
+  long k = 0;
+  for (; k <= ticks; ++k) {
+    if (o.stop && o.stop->load()) {
+      r.stopped_by = SignalName(o.stop->load());
+      break;
+    }
+    if (!o.sync) pacer.WaitFor(k);
+    const double t = k * kPeriod;
+    const auto status = crane.Read(t, kPeriod, state);
     controller::ValveCommand cmd;
     const controller::ControllerOutput* out = nullptr;
     if (status == controller::IoStatus::kOk) {
       out = &ctrl.Step(state);
       cmd = out->command;
+      std::string why;
+      if (watchdog.Update(out->modified_reference, state.position, why)) crane.Fail(why, t);
     }
-    crane.Write(t, 0.01, cmd);  // neutral unless the crane is healthy and sending
+    crane.Write(t, kPeriod, cmd);  // neutral unless the interface is active (a fault this cycle included)
     ++r.cycles;
-    if (csv.f) {
-      fmt::print(csv.f, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t,
-                 static_cast<int>(status), state.position[0], state.position[1], state.position[2], state.p_a[0],
-                 state.p_b[0], out ? out->u_ff[0] : 0.0, out ? out->u_fb[0] : 0.0, out ? out->u_comp : 0.0, cmd.u[0],
-                 cmd.u[1], cmd.u[2]);
+    row(t, status, out, crane.lifecycle() == controller::Lifecycle::kActive ? cmd : controller::ValveCommand{});
+    if (crane.faulted()) {
+      say("deploy: FAULT " + crane.fault());
+      ++k;
+      break;
     }
   }
-  // Whatever ended the loop, the last word on the bus is neutral.
-  controller::ValveCommand neutral;
-  for (int i = 0; i < 3; ++i) crane.Write(ticks * 0.01, 0.01, neutral);
+  // Whatever ended the loop, the last words on the bus are neutral, stamped
+  // with the time it ended, with a Stopping (or Fault) heartbeat.
+  r.stop_time = std::min(k, ticks) * kPeriod;
+  if (crane.lifecycle() == controller::Lifecycle::kActive) crane.Deactivate(r.stop_time);
+  crane.Shutdown(r.stop_time);
+  for (int i = 0; i < 2; ++i) crane.Write(r.stop_time, kPeriod, {});
+  row(r.stop_time, crane.faulted() ? controller::IoStatus::kFault : controller::IoStatus::kClosed, nullptr, {});
+  if (!r.stopped_by.empty()) say(fmt::format("deploy: stopped by {} at t = {:.2f} s; valves neutral", r.stopped_by, r.stop_time));
   r.fault = crane.fault();
   r.timing = pacer.Statistics();
   r.rejected_frames = crane.decoder().rejected();
@@ -81,52 +144,28 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   mjModel* m = model.get();
   mjData* d = data.get();
   const sim::Crane crane(m);
-  crane.SetPayload(m, d, spec.payload_kg);
-  sim::SolveStatic(m, d, crane, spec.from);
-  sim::HoldWithActuators(m, d, crane);
-  d->time = 0.0;
+  sim::PreparePlant(m, d, crane, spec);  // the very plant the lockstep run builds
   sim::SimulatedCrane io(m, d, crane);
-  if (spec.impulse) io.SetLoadImpulse(spec.impulse->time, spec.impulse->time + spec.impulse->duration, spec.impulse->force);
+  io.SetLoadImpulses(spec.Impulses());
+  io.Configure(0.0);
+  io.Activate(0.0);
   Log csv(o.csv);
   if (csv.f) std::fputs("time_s,tip_x_m,tip_z_m,x_main_m,x_knuckle_m,x_telescope_m,u_main,u_knuckle,u_telescope,heartbeat_ok\n", csv.f);
   can::Encoder enc;
   can::Decoder dec;
   can::Signals in;
-  Pacer pacer(0.01, o.time_scale);
-  const long ticks = std::lround((spec.duration + o.extra_s) / 0.01);
-  double last_heartbeat = -1e300, last_heard = -1e300;
-  bool neutral = true;
+  const long ticks = std::lround((spec.duration + o.extra_s) / kPeriod);
   std::vector<double> times, tips;
   controller::CraneState state;
-  for (long k = 0; k <= ticks; ++k) {
-    if (o.stop && o.stop->load()) break;
-    pacer.WaitFor(k);
-    const double t = k * 0.01;
-    if (io.Read(t, 0.01, state) != controller::IoStatus::kOk) {
-      r.fault = io.fault();
-      bus->Send(enc.EcuStatus(can::Ecu::kFault, 1));
-      break;
-    }
+  auto send_set = [&](long c) {
+    const auto cycle = static_cast<uint16_t>(c & 0xFFFF);
     bus->Send(enc.Positions(state.position[0], state.position[1], state.position[2]));
     bus->Send(enc.PressuresMainKnuckle(state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1]));
     bus->Send(enc.PressuresTelescope(state.p_a[2], state.p_b[2]));
-    bus->Send(enc.EcuStatus(can::Ecu::kReady, 0));
-    can::Frame f;
-    while (bus->Receive(f, 0.0)) {
-      if (dec.Decode(f, in) == can::Error::kNone && f.id == can::kHeartbeat) {
-        last_heard = t;
-        last_heartbeat = in.controller == can::Controller::kRunning ? t : -1e300;
-      }
-    }
-    // The controller has come and gone: the deployment is over.
-    if (last_heard > -1e299 && t - last_heard > o.linger_s) break;
-    // The valves act only while the controller's heartbeat says Running.
-    const bool alive = t - last_heartbeat <= 3.5 * 0.01;
-    if (!alive && !neutral) ++r.heartbeat_losses;
-    neutral = !alive;
-    controller::ValveCommand cmd;
-    if (alive) cmd.u = {in.valve[0], in.valve[1], in.valve[2]};
-    io.Write(t, 0.01, cmd);
+    bus->Send(enc.EcuStatus(can::Ecu::kReady, 0, cycle));
+  };
+  // One cycle's record: the tip the laser tracker sees at t and the valves applied from t.
+  auto record = [&](double t, const controller::ValveCommand& cmd, bool alive) {
     const auto tip = io.TrackerTip();
     times.push_back(t);
     tips.push_back(tip.z);
@@ -135,6 +174,100 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
                  state.position[0], state.position[1], state.position[2], cmd.u[0], cmd.u[1], cmd.u[2], alive ? 1 : 0);
     }
     ++r.cycles;
+  };
+  auto plant_fault = [&]() {
+    r.fault = io.fault();
+    bus->Send(enc.EcuStatus(can::Ecu::kFault, 1));
+  };
+
+  if (o.sync) {
+    // The controller's Running heartbeat of cycle c steps the plant from t_c to t_c+1; an Init heartbeat asks for
+    // cycle c's set again (the start-up handshake); anything of another cycle is a duplicate and ignored.
+    long c = 0;
+    if (io.Read(0.0, kPeriod, state) != controller::IoStatus::kOk) {
+      plant_fault();
+      return r;
+    }
+    bool heard = false;
+    while (r.ended.empty()) {
+      if (o.stop && o.stop->load()) {
+        r.ended = "stopped by a signal";
+        break;
+      }
+      can::Frame f;
+      if (!bus->Receive(f, o.wait_s)) {
+        r.ended = heard ? fmt::format("the controller fell silent at cycle {} ({:.0f} s)", c, o.wait_s)
+                        : fmt::format("no controller within {:.0f} s", o.wait_s);
+        break;
+      }
+      if (dec.Decode(f, in) != can::Error::kNone || f.id != can::kHeartbeat) continue;
+      heard = true;
+      const bool now = in.controller_cycle == static_cast<uint16_t>(c & 0xFFFF);
+      switch (in.controller) {
+        case can::Controller::kInit:
+          if (now) send_set(c);
+          break;
+        case can::Controller::kRunning:
+          if (!now) break;
+          {
+            const double t = c * kPeriod;
+            controller::ValveCommand cmd;
+            cmd.u = {in.valve[0], in.valve[1], in.valve[2]};
+            io.Write(t, kPeriod, cmd);
+            record(t, cmd, true);
+            ++c;
+            if (io.Read(c * kPeriod, kPeriod, state) != controller::IoStatus::kOk) {
+              plant_fault();
+              r.ended = "the plant faulted";
+              break;
+            }
+            if (c > ticks) {
+              r.ended = "the scenario's duration and the allowance are over";
+              break;
+            }
+            send_set(c);
+          }
+          break;
+        case can::Controller::kStopping: r.ended = "the controller stopped"; break;
+        case can::Controller::kFault: r.ended = "the controller faulted"; break;
+      }
+    }
+  } else {
+    Pacer pacer(kPeriod, o.time_scale, ticks + 1);
+    double last_heartbeat = -1e300, last_heard = -1e300;
+    bool neutral = true;
+    for (long k = 0; k <= ticks && r.ended.empty(); ++k) {
+      if (o.stop && o.stop->load()) {
+        r.ended = "stopped by a signal";
+        break;
+      }
+      pacer.WaitFor(k);
+      const double t = k * kPeriod;
+      if (io.Read(t, kPeriod, state) != controller::IoStatus::kOk) {
+        plant_fault();
+        break;
+      }
+      send_set(k);
+      can::Frame f;
+      for (int n = 0; n < 256 && bus->Receive(f, 0.0); ++n) {
+        if (dec.Decode(f, in) == can::Error::kNone && f.id == can::kHeartbeat) {
+          last_heard = t;
+          last_heartbeat = in.controller == can::Controller::kRunning ? t : -1e300;
+          if (in.controller == can::Controller::kStopping) r.ended = "the controller stopped";
+        }
+      }
+      // The controller has come and gone: the deployment is over.
+      if (last_heard > -1e299 && t - last_heard > o.linger_s) r.ended = "the controller's heartbeat stopped";
+      // The valves act only while the controller's heartbeat says Running.
+      const bool alive = t - last_heartbeat <= 3.5 * kPeriod;
+      if (!alive && !neutral) ++r.heartbeat_losses;
+      neutral = !alive;
+      controller::ValveCommand cmd;
+      if (alive) cmd.u = {in.valve[0], in.valve[1], in.valve[2]};
+      io.Write(t, kPeriod, cmd);
+      record(t, cmd, alive);
+    }
+    if (r.ended.empty() && r.fault.empty()) r.ended = "the scenario's duration and the allowance are over";
   }
   r.final_tip_z = sim::FinalValue(times, tips, 5.0);
   r.rejected_frames = dec.rejected();

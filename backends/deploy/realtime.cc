@@ -13,7 +13,8 @@ namespace {
 double Seconds(const timespec& t) { return t.tv_sec + t.tv_nsec * 1e-9; }
 }  // namespace
 
-Pacer::Pacer(double period, double time_scale) : wall_period_(period / time_scale) {
+Pacer::Pacer(double period, double time_scale, long cycles)
+    : wall_period_(period / time_scale), wakes_(static_cast<size_t>(std::max(0L, cycles))) {
   clock_gettime(CLOCK_MONOTONIC, &start_);
 }
 
@@ -28,16 +29,16 @@ double Pacer::WaitFor(long k) {
   clock_gettime(CLOCK_MONOTONIC, &now);
   const double late = Seconds(now) - target;
   if (late > wall_period_) ++overruns_;
-  wakes_.push_back(Seconds(now));
+  if (n_ < wakes_.size()) wakes_[n_++] = Seconds(now);
   return late;
 }
 
 Pacer::Stats Pacer::Statistics() const {
   Stats s;
   s.overruns = overruns_;
-  if (wakes_.size() < 3) return s;
+  if (n_ < 3) return s;
   std::vector<double> d, j;
-  for (size_t i = 1; i < wakes_.size(); ++i) {
+  for (size_t i = 1; i < n_; ++i) {
     d.push_back(wakes_[i] - wakes_[i - 1]);
     j.push_back(std::abs(d.back() - wall_period_));
   }

@@ -11,8 +11,9 @@ namespace crane::deploy {
 
 class Pacer {
  public:
-  // period [s] of controller time; time_scale > 1 runs faster than real time.
-  Pacer(double period, double time_scale);
+  // period [s] of controller time; time_scale > 1 runs faster than real time;
+  // statistics over the first `cycles` cycles (preallocated: WaitFor does not allocate).
+  Pacer(double period, double time_scale, long cycles);
   // Sleeps until cycle k's start; returns how late it woke [s of wall time].
   double WaitFor(long k);
   // Cycle time statistics over the cycles so far [s of wall time].
@@ -27,6 +28,7 @@ class Pacer {
   timespec start_{};
   double wall_period_;
   std::vector<double> wakes_;
+  size_t n_ = 0;
   long overruns_ = 0;
 };
 

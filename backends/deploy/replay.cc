@@ -62,14 +62,15 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
   const auto& spec = scenario.run;
   controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), estimator);
   const double duration = spec.path_duration > 0 ? spec.path_duration : sim::PathDuration(spec.from, spec.to);
-  ctrl.SetPath(controller::Trajectory({spec.from.x_m, spec.from.x_k, spec.from.x_t}, {spec.to.x_m, spec.to.x_k, spec.to.x_t},
-                                      spec.path_start, duration));
   io::AtomicFile file(csv_path);
   std::FILE* out = file.get();
   if (!out) throw sim::ModelError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());
   std::fputs("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n", out);
   ReplayResult r;
   controller::CraneState state;
+  bool path_set = false;
+  crane.Configure(0.0);  // no handshake: the log is what the crane said
+  crane.Activate(0.0);
   for (long k = 0; k * 0.01 <= end + 1e-9; ++k) {
     const double t = k * 0.01;
     bus.now_ = t;
@@ -77,6 +78,9 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
     controller::ValveCommand cmd;
     double u_comp = 0;
     if (status == controller::IoStatus::kOk) {
+      // As deploy: the path starts at the first measured pose.
+      if (!path_set) ctrl.SetPath(controller::Trajectory(state.position, {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
+      path_set = true;
       const auto& o = ctrl.Step(state);
       cmd = o.command;
       u_comp = o.u_comp;
