@@ -129,7 +129,7 @@ Action AddReplay(CLI::App& sub) {
     const auto r = deploy::Replay(o->log, sc, est ? &*est : nullptr, o->out);
     fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, o->log, r.fault.empty() ? "no fault" : "FAULT " + r.fault,
                o->out);
-    return 0;
+    return r.fault.empty() ? 0 : 1;  // the replayed run faulted: a check failed
   };
 }
 

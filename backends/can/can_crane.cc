@@ -9,8 +9,10 @@ using controller::IoStatus;
 CanCrane::CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE* candump)
     : bus_(bus), period_(period), safety_(safety), candump_(candump) {}
 
-void CanCrane::Log(double time, const Frame& f) {
-  if (candump_) fmt::print(candump_, "{}\n", CandumpLine(time, bus_.name(), f));
+void CanCrane::Log(double time, const Frame& f, const std::string& note) {
+  if (!candump_) return;
+  fmt::print(candump_, "{}\n", CandumpLine(time, bus_.name(), f));
+  if (!note.empty()) fmt::print(candump_, "# {}\n", note);  // a comment: candump tools and crane replay skip it
 }
 
 void CanCrane::Latch(const std::string& why, double time) {
@@ -26,20 +28,50 @@ void CanCrane::Reset() {
 
 IoStatus CanCrane::Read(double time, double, controller::CraneState& state) {
   Frame f;
-  while (bus_.Receive(f, 0.0)) {
-    Log(time, f);
-    const Error e = decoder_.Decode(f, signals_);
-    if (e == Error::kUnknownId) continue;  // other traffic on the bus is not ours to judge
-    if (e != Error::kNone) {
-      Latch(fmt::format("frame {:08X} rejected: {}", f.id, ToString(e)), time);
-      continue;
+  try {
+    for (int n = 0;; ++n) {
+      if (n == kMaxFramesPerRead) {  // more than the bus can carry in a cycle: never drain forever
+        Latch(fmt::format("more than {} frames in one cycle", kMaxFramesPerRead), time);
+        break;
+      }
+      if (!bus_.Receive(f, 0.0)) break;
+      const Error e = decoder_.Decode(f, signals_);
+      switch (e) {
+        case Error::kNone:
+          Log(time, f);
+          break;
+        case Error::kUnknownId:
+        case Error::kForeign:  // other traffic on the bus is not ours to judge
+          Log(time, f, fmt::format("ignored: {}", ToString(e)));
+          continue;
+        case Error::kErrorFrame:
+          if (f.id == kErrLostArbitration) {  // how a shared bus works, not an error (docs/can.md)
+            Log(time, f, "ignored: error frame: " + DescribeErrorFrame(f));
+            continue;
+          }
+          Log(time, f, "rejected: error frame: " + DescribeErrorFrame(f));
+          Latch("error frame: " + DescribeErrorFrame(f), time);
+          continue;
+        case Error::kMalformed:
+          Log(time, f);  // a comment line naming why
+          Latch(fmt::format("malformed frame on {}: {}", bus_.name(), DescribeMalformed(f)), time);
+          continue;
+        default: {
+          const std::string why = fmt::format("frame {:08X} rejected: {}", f.id, ToString(e));
+          Log(time, f, "rejected: " + std::string(ToString(e)));
+          Latch(why, time);
+          continue;
+        }
+      }
+      if (f.id == kPositions) last_positions_ = time;
+      if (f.id == kPressuresMainKnuckle) last_pressures_ = time;
+      if (f.id == kPressuresTelescope) last_telescope_ = time;
+      if (f.id == kEcuStatus && signals_.ecu == Ecu::kFault) {
+        Latch(fmt::format("the crane ECU reports fault {}", signals_.fault_code), time);
+      }
     }
-    if (f.id == kPositions) last_positions_ = time;
-    if (f.id == kPressuresMainKnuckle) last_pressures_ = time;
-    if (f.id == kPressuresTelescope) last_telescope_ = time;
-    if (f.id == kEcuStatus && signals_.ecu == Ecu::kFault) {
-      Latch(fmt::format("the crane ECU reports fault {}", signals_.fault_code), time);
-    }
+  } catch (const TransportError& e) {
+    Latch(e.what(), time);
   }
   const double stale = (safety_.max_missed_cycles + 0.5) * period_;
   const bool started = last_positions_ > -1e299 && last_pressures_ > -1e299 && last_telescope_ > -1e299;

@@ -1,8 +1,10 @@
 // The real crane (or the virtual ECU) behind the controller's interface,
 // over a CAN transport, with the safety rules of the deployment: a sensor
 // message missing for more than `max_missed_cycles`, a sensor outside its
-// plausible range, a counter or checksum fault, an error frame or the ECU
-// reporting a fault latches a fault; from then on every valve command is
+// plausible range, a counter or checksum fault, an error frame (bus-off,
+// controller or protocol problems, ...), a malformed frame or the ECU
+// reporting a fault latches a fault (remote and standard-identifier frames
+// and unknown identifiers are other traffic: counted, ignored); from then on every valve command is
 // neutral and the heartbeat says Fault, until Reset().
 #pragma once
 
@@ -24,7 +26,11 @@ struct SafetyConfig {
 
 class CanCrane : public controller::CraneInterface {
  public:
-  // `candump`, if given, gets a candump-format line for every frame sent and received.
+  // Read drains at most this many frames per cycle (500 kbit/s carries about
+  // 110 of the shortest frames in 10 ms); more latches a fault.
+  static constexpr int kMaxFramesPerRead = 1000;
+  // `candump`, if given, gets a candump-format line for every frame sent and
+  // received, and a '#' comment line naming why after each one rejected or ignored.
   CanCrane(Transport& bus, double period = 0.01, SafetyConfig safety = {}, std::FILE* candump = nullptr);
 
   controller::IoStatus Read(double time, double period, controller::CraneState& state) override;
@@ -37,7 +43,8 @@ class CanCrane : public controller::CraneInterface {
 
  private:
   void Latch(const std::string& why, double time);
-  void Log(double time, const Frame& f);
+  // The frame's candump line, and `note` (why it was rejected or ignored) as a comment line after it.
+  void Log(double time, const Frame& f, const std::string& note = "");
 
   Transport& bus_;
   double period_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <fmt/format.h>
 
@@ -146,6 +148,9 @@ const char* ToString(Error e) {
     case Error::kChecksum: return "checksum mismatch";
     case Error::kCounter: return "counter jump";
     case Error::kRange: return "value out of range";
+    case Error::kForeign: return "not an extended data frame (remote or standard identifier)";
+    case Error::kErrorFrame: return "error frame";
+    case Error::kMalformed: return "malformed";
   }
   return "?";
 }
@@ -158,7 +163,7 @@ int Decoder::Slot(uint32_t id) const {
 
 long Decoder::rejected() const {
   long n = 0;
-  for (int i = 1; i < 6; ++i) n += counts_[i];
+  for (std::size_t i = 1; i < counts_.size(); ++i) n += counts_[i];
   return n;
 }
 
@@ -167,6 +172,9 @@ Error Decoder::Decode(const Frame& f, Signals& out) {
     ++counts_[static_cast<int>(e)];
     return e;
   };
+  if (f.kind == Kind::kError) return reject(Error::kErrorFrame);
+  if (f.kind == Kind::kMalformed) return reject(Error::kMalformed);
+  if (f.kind != Kind::kData || !f.extended) return reject(Error::kForeign);
   const int slot = Slot(f.id);
   if (slot < 0) return reject(Error::kUnknownId);
   if (f.len != 8) return reject(Error::kLength);
@@ -235,42 +243,154 @@ Error Decoder::Decode(const Frame& f, Signals& out) {
   return Error::kNone;
 }
 
+std::string DescribeErrorFrame(const Frame& f) {
+  const uint32_t c = f.id;
+  const uint8_t* d = f.data.data();  // details, as far as the frame has them
+  auto detail = [&](int i) -> uint8_t { return i < f.len ? d[i] : 0; };
+  std::string out;
+  auto add = [&](const std::string& s) { out += (out.empty() ? "" : ", ") + s; };
+  if (c & kErrBusOff) add("bus-off");
+  if (c & kErrController) {
+    std::string what;
+    const uint8_t x = detail(1);
+    const std::pair<uint8_t, const char*> bits[] = {{0x01, "RX overflow"}, {0x02, "TX overflow"},
+                                                    {0x04, "RX error warning"}, {0x08, "TX error warning"},
+                                                    {0x10, "RX error passive"}, {0x20, "TX error passive"},
+                                                    {0x40, "back to error active"}};
+    for (const auto& [bit, name] : bits)
+      if (x & bit) what += (what.empty() ? "" : ", ") + std::string(name);
+    add("controller problem" + (what.empty() ? std::string() : " (" + what + ")"));
+  }
+  if (c & kErrProtocol) {
+    std::string what;
+    const uint8_t x = detail(2);
+    const std::pair<uint8_t, const char*> bits[] = {{0x01, "bit"},      {0x02, "form"},     {0x04, "stuff"},
+                                                    {0x08, "bit0"},     {0x10, "bit1"},     {0x20, "overload"},
+                                                    {0x40, "active error"}, {0x80, "on transmission"}};
+    for (const auto& [bit, name] : bits)
+      if (x & bit) what += (what.empty() ? "" : ", ") + std::string(name);
+    add("protocol violation" + (what.empty() ? std::string() : " (" + what + ")"));
+  }
+  if (c & kErrAck) add("ACK error (no node acknowledged)");
+  if (c & kErrBusError) add("bus error");
+  if (c & kErrTxTimeout) add("TX timeout");
+  if (c & kErrTransceiver) add(fmt::format("transceiver status {:02X}", detail(4)));
+  if (c & kErrLostArbitration) add(fmt::format("lost arbitration at bit {}", detail(0)));
+  if (c & kErrRestarted) add("controller restarted");
+  if (c & kErrCounters) add(fmt::format("error counters TX {} RX {}", detail(6), detail(7)));
+  if (c & ~0x3FFu) add(fmt::format("unknown error class {:08X}", c & ~0x3FFu));
+  if (out.empty()) out = "no error class";
+  return out;
+}
+
+std::string DescribeMalformed(const Frame& f) {
+  if (f.received > 16) return "a read longer than 16 bytes (struct can_frame)";
+  if (f.received < 16) return fmt::format("a {}-byte read, not 16 (struct can_frame)", f.received);
+  return fmt::format("length field {} exceeds 8", f.dlc);
+}
+
 std::string CandumpLine(double time, const std::string& iface, const Frame& f) {
+  const int n = std::min<int>(f.len, 8);  // never past the 8 data bytes
   std::string data;
-  for (int i = 0; i < f.len; ++i) data += fmt::format("{:02X}", f.data[i]);
-  return fmt::format("({:.6f}) {} {:08X}#{}", time, iface, f.id, data);
+  for (int i = 0; i < n; ++i) data += fmt::format("{:02X}", f.data[i]);
+  const std::string stamp = fmt::format("({:.6f}) {}", time, iface);
+  switch (f.kind) {
+    case Kind::kMalformed:
+      return fmt::format("# {} malformed: {}; id {:08X}, length field {}, data {}", stamp, DescribeMalformed(f), f.id,
+                         f.dlc, data.empty() ? "none" : data);
+    case Kind::kError:
+      return fmt::format("{} {:08X}#{}", stamp, kErrFlag | (f.id & 0x1FFFFFFF), data);
+    case Kind::kRemote: {
+      const std::string rtr = f.len > 0 && f.len <= 8 ? fmt::format("R{}", f.len) : "R";
+      return f.extended ? fmt::format("{} {:08X}#{}", stamp, f.id & 0x1FFFFFFF, rtr)
+                        : fmt::format("{} {:03X}#{}", stamp, f.id & 0x7FF, rtr);
+    }
+    case Kind::kData: break;
+  }
+  return f.extended ? fmt::format("{} {:08X}#{}", stamp, f.id & 0x1FFFFFFF, data)
+                    : fmt::format("{} {:03X}#{}", stamp, f.id & 0x7FF, data);
 }
 
 }  // namespace crane::can
 
 namespace crane::can {
 
+namespace {
+bool AllOf(const std::string& s, int (*pred)(int)) {
+  for (const char c : s)
+    if (!pred(static_cast<unsigned char>(c))) return false;
+  return true;
+}
+int Hex(char c) { return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10; }  // c already checked by isxdigit
+}  // namespace
+
+bool IsCandumpComment(const std::string& line) { return !line.empty() && line[0] == '#' && line.rfind("# (", 0) != 0; }
+
 bool ParseCandumpLine(const std::string& line, double& time, std::string& iface, Frame& f, std::string& why) {
   // "(1700000000.123456) can0 0CFE3027#0102030405060708"
-  if (line.size() < 4 || line[0] != '(') return why = "expected '(' and a timestamp", false;
-  const size_t close = line.find(')');
+  f = Frame{};
+  const bool malformed = line.rfind("# (", 0) == 0;  // "# (time) iface malformed: ..."
+  const std::string text = malformed ? line.substr(2) : line;
+  if (text.size() < 4 || text[0] != '(') return why = "expected '(' and a timestamp", false;
+  const size_t close = text.find(')');
   if (close == std::string::npos) return why = "no ')' after the timestamp", false;
-  char* end = nullptr;
-  const std::string stamp = line.substr(1, close - 1);
-  time = std::strtod(stamp.c_str(), &end);
-  if (stamp.empty() || *end != '\0') return why = "'" + stamp + "' is not a timestamp", false;
-  const size_t sp1 = line.find(' ', close + 2);
-  if (close + 2 > line.size() || sp1 == std::string::npos) return why = "expected an interface and a frame", false;
-  iface = line.substr(close + 2, sp1 - close - 2);
-  const std::string frame = line.substr(sp1 + 1);
-  const size_t hash = frame.find('#');
-  if (hash == std::string::npos || hash == 0 || hash > 8) return why = "expected ID#DATA", false;
-  f.id = static_cast<uint32_t>(std::strtoul(frame.substr(0, hash).c_str(), &end, 16));
-  if (*end != '\0') return why = "'" + frame.substr(0, hash) + "' is not a hexadecimal identifier", false;
-  const std::string data = frame.substr(hash + 1);
-  if (data.size() % 2 || data.size() > 16) return why = "data must be 0-8 bytes in hexadecimal", false;
-  f.len = static_cast<uint8_t>(data.size() / 2);
-  f.data.fill(0);
-  for (int i = 0; i < f.len; ++i) {
-    const std::string byte = data.substr(2 * i, 2);
-    f.data[i] = static_cast<uint8_t>(std::strtoul(byte.c_str(), &end, 16));
-    if (*end != '\0') return why = "'" + byte + "' is not a hexadecimal byte", false;
+  const std::string stamp = text.substr(1, close - 1);
+  const size_t dot = stamp.find('.');
+  if (dot == std::string::npos || dot == 0 || dot > 12 || stamp.size() - dot - 1 < 1 || stamp.size() - dot - 1 > 9 ||
+      !AllOf(stamp.substr(0, dot), isdigit) || !AllOf(stamp.substr(dot + 1), isdigit)) {
+    return why = "'" + stamp.substr(0, 40) + "' is not a timestamp (seconds.fraction, digits only)", false;
   }
+  time = std::strtod(stamp.c_str(), nullptr);  // at most 12 + 9 digits: always finite
+  if (close + 1 >= text.size() || text[close + 1] != ' ') return why = "expected ' ' after the timestamp", false;
+  const size_t sp1 = text.find(' ', close + 2);
+  if (sp1 == std::string::npos || sp1 == close + 2) return why = "expected an interface and a frame", false;
+  iface = text.substr(close + 2, sp1 - close - 2);
+  const std::string frame = text.substr(sp1 + 1);
+  if (malformed) {
+    if (frame.rfind("malformed:", 0) != 0) return why = "a '# (' comment that is not a malformed frame's", false;
+    // Read back the reason DescribeMalformed wrote, so a replay names the same fault.
+    unsigned n = 0;
+    f.kind = Kind::kMalformed;
+    if (std::sscanf(frame.c_str(), "malformed: a %3u-byte read", &n) == 1 && n < 16) {
+      f.received = static_cast<uint8_t>(n);
+    } else if (frame.rfind("malformed: a read longer than 16 bytes", 0) == 0) {
+      f.received = 17;
+    } else if (std::sscanf(frame.c_str(), "malformed: length field %3u exceeds 8", &n) == 1 && n > 8 && n <= 255) {
+      f.dlc = static_cast<uint8_t>(n);
+    } else {
+      return why = "a malformed frame's comment without its reason", false;
+    }
+    return true;
+  }
+  if (frame.find_first_of(" \t\r") != std::string::npos) return why = "unexpected text after the frame", false;
+  const size_t hash = frame.find('#');
+  if (hash == std::string::npos) return why = "expected ID#DATA", false;
+  const std::string id = frame.substr(0, hash);
+  if ((id.size() != 3 && id.size() != 8) || !AllOf(id, isxdigit)) {
+    return why = "'" + id.substr(0, 20) + "' is not an identifier (3 or 8 hexadecimal digits)", false;
+  }
+  uint32_t v = 0;
+  for (const char c : id) v = (v << 4) | static_cast<uint32_t>(Hex(c));
+  f.extended = id.size() == 8;
+  if (!f.extended && v > 0x7FF) return why = "standard identifier '" + id + "' exceeds 7FF", false;
+  if (f.extended && (v & kErrFlag)) {
+    f.kind = Kind::kError;
+    v &= ~kErrFlag;
+  }
+  if (v > 0x1FFFFFFF) return why = "identifier '" + id + "' exceeds 29 bits", false;
+  f.id = v;
+  const std::string data = frame.substr(hash + 1);
+  if (!data.empty() && data[0] == 'R' && f.kind == Kind::kData) {
+    f.kind = Kind::kRemote;
+    if (data.size() == 1) return true;
+    if (data.size() != 2 || data[1] < '0' || data[1] > '8') return why = "remote frame '" + data.substr(0, 20) + "': expected R or R0-R8", false;
+    f.len = static_cast<uint8_t>(data[1] - '0');
+    return true;
+  }
+  if (data.size() % 2 || data.size() > 16) return why = "data must be 0-8 bytes in hexadecimal", false;
+  if (!AllOf(data, isxdigit)) return why = "'" + data + "' is not hexadecimal data", false;
+  f.len = static_cast<uint8_t>(data.size() / 2);
+  for (int i = 0; i < f.len; ++i) f.data[i] = static_cast<uint8_t>(Hex(data[2 * i]) << 4 | Hex(data[2 * i + 1]));
   return true;
 }
 

@@ -11,11 +11,32 @@
 
 namespace crane::can {
 
+// What a transport received (docs/can.md, "Frames that are not ours"):
+// a data frame, a remote (RTR) frame, an error frame the CAN controller
+// generated (bus-off, controller and protocol problems ...), or something
+// that is no CAN frame at all (a short read, a length field above 8).
+enum class Kind : uint8_t { kData, kRemote, kError, kMalformed };
+
 struct Frame {
-  uint32_t id = 0;   // 29-bit identifier (no flag bits)
-  uint8_t len = 0;   // data length [bytes]
+  uint32_t id = 0;   // data, remote: the identifier (29-bit, or 11-bit if !extended; no flag bits);
+                     // error: the error classes (kErr* bits below)
+  uint8_t len = 0;   // data bytes in `data`: always 0-8; remote: the requested length
   std::array<uint8_t, 8> data{};
+  Kind kind = Kind::kData;
+  bool extended = true;   // 29-bit identifier
+  uint8_t dlc = 0;        // malformed: the length field as received (above 8 if that was the fault)
+  uint8_t received = 16;  // malformed: bytes received (a whole struct can_frame is 16; 17: more)
 };
+
+// Error classes of an error frame's identifier (the values of linux/can/error.h).
+inline constexpr uint32_t kErrTxTimeout = 0x001, kErrLostArbitration = 0x002, kErrController = 0x004,
+                          kErrProtocol = 0x008, kErrTransceiver = 0x010, kErrAck = 0x020, kErrBusOff = 0x040,
+                          kErrBusError = 0x080, kErrRestarted = 0x100, kErrCounters = 0x200;
+inline constexpr uint32_t kErrFlag = 0x20000000;  // candump's and SocketCAN's error-frame flag
+// "bus-off", "controller problem (RX error passive)", ... naming every class set and its details.
+std::string DescribeErrorFrame(const Frame& f);
+// Why a kMalformed frame is malformed: "length field 15 exceeds 8", "a 5-byte read, not 16".
+std::string DescribeMalformed(const Frame& f);
 
 // Identifiers (priority 3, PGN, source address).
 inline constexpr uint32_t kValveCommand[3] = {0x0CFE3027, 0x0CFE3127, 0x0CFE3227};  // main, knuckle, telescope
@@ -58,7 +79,9 @@ class Encoder {
   std::array<uint8_t, 8> counters_{};
 };
 
-enum class Error { kNone, kLength, kUnknownId, kChecksum, kCounter, kRange };
+// kForeign: a remote frame or a standard-identifier frame (ours are all
+// extended data frames); kErrorFrame: an error frame; kMalformed: no CAN frame.
+enum class Error { kNone, kLength, kUnknownId, kChecksum, kCounter, kRange, kForeign, kErrorFrame, kMalformed };
 const char* ToString(Error e);
 
 // The receiver's side: a frame is used only if its length, identifier,
@@ -76,15 +99,26 @@ class Decoder {
   int Slot(uint32_t id) const;
   std::array<uint8_t, 8> last_{};
   std::array<bool, 8> seen_{};
-  std::array<long, 6> counts_{};
+  std::array<long, 9> counts_{};
 };
 
-// candump's log line for a frame at `time` [s] on `iface`: "(1700000000.123456) can0 0CFE3027#0102...".
+// candump's log line for a frame at `time` [s] on `iface`: "(1700000000.123456) can0 0CFE3027#0102...";
+// a standard identifier in 3 digits ("123#..."), a remote frame "ID#R" (or "#R<len>"), an error
+// frame with the error flag in its identifier ("20000040#<8 bytes>"). Never more than 8 data bytes.
+// A malformed frame has no candump notation: it is a comment line,
+// "# (time) iface malformed: <why>; id ... length field ... data ...", which crane replay reads back.
 std::string CandumpLine(double time, const std::string& iface, const Frame& f);
 
 }  // namespace crane::can
 
 namespace crane::can {
-// Parses one candump log line; false (with `why`) if it is not one.
+// Parses one candump log line (as CandumpLine writes them, CR or LF already
+// stripped); false (with `why`) if it is not one. Strict on hostile text: the
+// timestamp is digits '.' digits (at most 12 and 9), the identifier 3 hex
+// digits (standard, <= 7FF) or 8 (extended, <= 1FFFFFFF, or an error frame
+// with the error flag), data 0-8 bytes in hex pairs (or "R" / "R<len>").
+// A "# (time) iface malformed: ..." comment gives a kMalformed frame; other
+// '#' lines are comments the caller skips (IsCandumpComment).
+bool IsCandumpComment(const std::string& line);
 bool ParseCandumpLine(const std::string& line, double& time, std::string& iface, Frame& f, std::string& why);
 }  // namespace crane::can

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <linux/can.h>
+#include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <poll.h>
@@ -9,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -19,24 +21,81 @@ namespace {
 
 static_assert(sizeof(can_frame) == 16, "struct can_frame is 16 bytes");
 
+static_assert(CAN_ERR_TX_TIMEOUT == kErrTxTimeout && CAN_ERR_LOSTARB == kErrLostArbitration &&
+                  CAN_ERR_CRTL == kErrController && CAN_ERR_PROT == kErrProtocol && CAN_ERR_TRX == kErrTransceiver &&
+                  CAN_ERR_ACK == kErrAck && CAN_ERR_BUSOFF == kErrBusOff && CAN_ERR_BUSERROR == kErrBusError &&
+                  CAN_ERR_RESTARTED == kErrRestarted && CAN_ERR_CNT == kErrCounters && CAN_ERR_FLAG == kErrFlag,
+              "codec.h's error classes are linux/can/error.h's");
+
+// A Frame as struct can_frame. A kMalformed frame goes out with its length
+// field as it is (tests inject lengths above 8 that way); the data are always
+// the 8 bytes of the struct.
 can_frame ToWire(const Frame& f) {
   can_frame w{};
-  w.can_id = (f.id & CAN_EFF_MASK) | CAN_EFF_FLAG;
-  w.can_dlc = f.len;
-  std::memcpy(w.data, f.data.data(), 8);
+  switch (f.kind) {
+    case Kind::kError:
+      w.can_id = (f.id & CAN_ERR_MASK) | CAN_ERR_FLAG;
+      w.can_dlc = std::min<uint8_t>(f.len, CAN_MAX_DLEN);
+      break;
+    case Kind::kRemote:
+      w.can_id = f.extended ? (f.id & CAN_EFF_MASK) | CAN_EFF_FLAG : f.id & CAN_SFF_MASK;
+      w.can_id |= CAN_RTR_FLAG;
+      w.can_dlc = std::min<uint8_t>(f.len, CAN_MAX_DLEN);
+      break;
+    case Kind::kMalformed:
+      w.can_id = (f.id & CAN_EFF_MASK) | CAN_EFF_FLAG;
+      w.can_dlc = f.dlc;
+      break;
+    case Kind::kData:
+      w.can_id = f.extended ? (f.id & CAN_EFF_MASK) | CAN_EFF_FLAG : f.id & CAN_SFF_MASK;
+      w.can_dlc = std::min<uint8_t>(f.len, CAN_MAX_DLEN);
+  }
+  if (f.kind != Kind::kRemote) std::memcpy(w.data, f.data.data(), CAN_MAX_DLEN);
   return w;
 }
 
-bool FromWire(const can_frame& w, Frame& f) {
-  if (!(w.can_id & CAN_EFF_FLAG) || (w.can_id & (CAN_RTR_FLAG | CAN_ERR_FLAG))) {
-    f.id = w.can_id & CAN_EFF_MASK;
-    f.len = 0xFF;  // not a data frame of ours: the decoder rejects it
-    return true;
+// `n` bytes read into `w` (a buffer of at least sizeof w + 1): what they are.
+// Never reads past the 8 data bytes, whatever the length field says.
+Frame FromWire(const can_frame& w, ssize_t n) {
+  Frame f;
+  if (n != static_cast<ssize_t>(sizeof w)) {
+    f.kind = Kind::kMalformed;
+    f.received = static_cast<uint8_t>(std::min<ssize_t>(n, sizeof w + 1));
+    uint8_t raw[sizeof w];
+    std::memcpy(raw, &w, sizeof w);
+    const int got = static_cast<int>(std::min<ssize_t>(n, sizeof w));
+    uint32_t id = 0;
+    std::memcpy(&id, raw, std::min(got, 4));  // what arrived of the identifier
+    f.id = id & CAN_EFF_MASK;
+    f.dlc = got > 4 ? raw[4] : 0;
+    f.len = static_cast<uint8_t>(std::clamp(got - 8, 0, 8));
+    std::memcpy(f.data.data(), raw + 8, f.len);
+    return f;
   }
-  f.id = w.can_id & CAN_EFF_MASK;
+  f.extended = (w.can_id & CAN_EFF_FLAG) != 0;
+  if (w.can_id & CAN_ERR_FLAG) {
+    f.kind = Kind::kError;
+    f.id = w.can_id & CAN_ERR_MASK;
+    f.extended = true;
+    f.len = std::min<uint8_t>(w.can_dlc, CAN_MAX_DLEN);
+    std::memcpy(f.data.data(), w.data, f.len);
+    return f;
+  }
+  f.id = w.can_id & (f.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
+  if (w.can_dlc > CAN_MAX_DLEN) {
+    f.kind = Kind::kMalformed;
+    f.dlc = w.can_dlc;
+    f.len = CAN_MAX_DLEN;  // the struct's 8 bytes, for the log
+    std::memcpy(f.data.data(), w.data, CAN_MAX_DLEN);
+    return f;
+  }
   f.len = w.can_dlc;
-  std::memcpy(f.data.data(), w.data, 8);
-  return true;
+  if (w.can_id & CAN_RTR_FLAG) {
+    f.kind = Kind::kRemote;  // no data: len is the length requested
+    return f;
+  }
+  std::memcpy(f.data.data(), w.data, f.len);
+  return f;
 }
 
 // Waits for the descriptor to be readable; false on timeout.
@@ -58,15 +117,18 @@ class Socket : public Transport {
   const std::string& name() const override { return name_; }
   bool Receive(Frame& f, double timeout_s) override {
     if (!Wait(fd_, timeout_s)) return false;
-    can_frame w{};
-    const ssize_t n = recv(fd_, &w, sizeof w, MSG_DONTWAIT);
-    if (n != static_cast<ssize_t>(sizeof w)) {
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return false;
-      f.id = 0;
-      f.len = 0xFF;  // a short datagram: malformed
-      return true;
+    // One byte more than a frame: a longer datagram is seen as one, not cut to size.
+    union {
+      can_frame w;
+      uint8_t bytes[sizeof(can_frame) + 1];
+    } buf{};
+    const ssize_t n = recv(fd_, buf.bytes, sizeof buf.bytes, MSG_DONTWAIT);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR || errno == ECONNREFUSED) return false;
+      throw TransportError(fmt::format("{}: receive failed: {}", name_, std::strerror(errno)));
     }
-    return FromWire(w, f);
+    f = FromWire(buf.w, n);
+    return true;
   }
 
  protected:
@@ -102,29 +164,14 @@ class Udp : public Socket {
   sockaddr_in peer_{};
 };
 
+// A SocketCAN raw socket, or any descriptor carrying struct can_frame per
+// message (the tests' socketpair): the same reading, writing and error-frame
+// code after the socket is opened.
 class SocketCan : public Socket {
  public:
-  explicit SocketCan(const std::string& iface) {
-    name_ = iface;
-    fd_ = socket(PF_CAN, SOCK_RAW, CAN_RAW);
-    if (fd_ < 0) {
-      throw TransportError(fmt::format("{}: cannot open a SocketCAN socket: {}{}", iface, std::strerror(errno),
-                                       errno == EAFNOSUPPORT ? " (this kernel has no CAN; use udp:LOCAL:REMOTE)" : ""));
-    }
-    ifreq ifr{};
-    std::snprintf(ifr.ifr_name, IFNAMSIZ, "%s", iface.c_str());
-    if (ioctl(fd_, SIOCGIFINDEX, &ifr) < 0) {
-      throw TransportError(fmt::format("{}: no such CAN interface: {}", iface, std::strerror(errno)));
-    }
-    // Bus errors and bus-off arrive as error frames: the decoder rejects them, the supervisor faults.
-    const can_err_mask_t errors = CAN_ERR_MASK;
-    setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors);
-    sockaddr_can a{};
-    a.can_family = AF_CAN;
-    a.can_ifindex = ifr.ifr_ifindex;
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      throw TransportError(fmt::format("{}: cannot bind: {}", iface, std::strerror(errno)));
-    }
+  SocketCan(int fd, const std::string& name) {
+    fd_ = fd;
+    name_ = name;
   }
   void Send(const Frame& f) override {
     const can_frame w = ToWire(f);
@@ -133,6 +180,34 @@ class SocketCan : public Socket {
     }
   }
 };
+
+std::unique_ptr<Transport> OpenSocketCan(const std::string& iface) {
+  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (fd < 0) {
+    throw TransportError(fmt::format("{}: cannot open a SocketCAN socket: {}{}", iface, std::strerror(errno),
+                                     errno == EAFNOSUPPORT ? " (this kernel has no CAN; use udp:LOCAL:REMOTE)" : ""));
+  }
+  auto t = AdoptSocketCanFd(fd, iface);  // closes fd on every exit from here
+  ifreq ifr{};
+  std::snprintf(ifr.ifr_name, IFNAMSIZ, "%s", iface.c_str());
+  if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
+    throw TransportError(fmt::format("{}: no such CAN interface: {}", iface, std::strerror(errno)));
+  }
+  // Bus errors, bus-off, controller and protocol problems arrive as error
+  // frames, and CanCrane faults on them; lost arbitration is not requested:
+  // it is how a shared bus works (the controller retries), not an error.
+  const can_err_mask_t errors = CAN_ERR_MASK & ~CAN_ERR_LOSTARB;
+  if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0) {
+    throw TransportError(fmt::format("{}: cannot enable error frames: {}", iface, std::strerror(errno)));
+  }
+  sockaddr_can a{};
+  a.can_family = AF_CAN;
+  a.can_ifindex = ifr.ifr_ifindex;
+  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    throw TransportError(fmt::format("{}: cannot bind: {}", iface, std::strerror(errno)));
+  }
+  return t;
+}
 
 }  // namespace
 
@@ -147,7 +222,11 @@ std::unique_ptr<Transport> OpenTransport(const std::string& spec) {
     return std::make_unique<Udp>(spec, local, remote);
   }
   if (spec.empty() || spec.size() >= IFNAMSIZ) throw TransportError(fmt::format("--can '{}': not an interface name", spec));
-  return std::make_unique<SocketCan>(spec);
+  return OpenSocketCan(spec);
+}
+
+std::unique_ptr<Transport> AdoptSocketCanFd(int fd, const std::string& name) {
+  return std::make_unique<SocketCan>(fd, name);
 }
 
 }  // namespace crane::can

@@ -22,12 +22,21 @@ class Transport {
  public:
   virtual ~Transport() = default;
   virtual void Send(const Frame& f) = 0;                      // throws TransportError
-  virtual bool Receive(Frame& f, double timeout_s) = 0;       // false: nothing within the timeout
+  // false: nothing within the timeout. Whatever arrives is a Frame: data,
+  // remote, error frame, or kMalformed (a short or long read, a length field
+  // above 8); `len` is never above 8. Throws TransportError if the socket fails.
+  virtual bool Receive(Frame& f, double timeout_s) = 0;
   virtual const std::string& name() const = 0;
 };
 
 // "udp:LOCAL_PORT:REMOTE_PORT" (127.0.0.1), or a CAN interface name ("can0",
 // "vcan0") for SocketCAN. Throws TransportError naming the spec and the reason.
 std::unique_ptr<Transport> OpenTransport(const std::string& spec);
+
+// The SocketCAN transport on a descriptor already opened (and bound): a CAN
+// raw socket (OpenTransport's, after socket/bind) or anything else carrying
+// one struct can_frame per message, e.g. a socketpair(AF_UNIX, SOCK_SEQPACKET)
+// in the tests. Takes ownership of `fd`.
+std::unique_ptr<Transport> AdoptSocketCanFd(int fd, const std::string& name);
 
 }  // namespace crane::can

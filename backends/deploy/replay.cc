@@ -1,6 +1,10 @@
 #include "backends/deploy/replay.h"
 
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <deque>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 
@@ -34,25 +38,62 @@ class LogTransport : public can::Transport {
 
 }  // namespace
 
+// Bounds on what a log may be (docs/can.md, "Replay").
+constexpr std::size_t kMaxLineLength = 512;  // [characters]; candump's lines here are under 100
+constexpr double kMaxJump = 5.0;             // [s] between consecutive lines
+constexpr double kMaxDuration = 3600.0;      // [s] of log time: at most 360000 replayed cycles
+constexpr std::size_t kMaxFrames = 5000000;  // crane frames kept (an hour at 100 Hz is 1.44 million)
+
 ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
                     const controller::DeflectionEstimator* estimator, const std::string& csv_path) {
-  std::ifstream in(log);
-  if (!in) throw sim::ModelError(fmt::format("{}: cannot open the log", log));
+  std::error_code ec;
+  if (std::filesystem::is_directory(log, ec)) throw sim::ModelError(fmt::format("{}: is a directory, not a candump log", log));
+  std::ifstream in(log, std::ios::binary);
+  if (!in) throw sim::ModelError(fmt::format("{}: cannot open the log: {}", log, std::strerror(errno)));
   std::deque<std::pair<double, can::Frame>> frames;
   std::string line, why, iface;
-  double t0 = NAN;
-  int n = 0;
-  while (std::getline(in, line)) {
+  double t0 = NAN, previous = NAN;
+  long n = 0;
+  auto bad = [&](const std::string& what) { return sim::ModelError(fmt::format("{}:{}: {}", log, n, what)); };
+  for (;;) {
+    // One line, bounded; CRLF read exactly like LF.
+    line.clear();
+    bool eol = false;
+    for (int c; (c = in.get()) != std::char_traits<char>::eof();) {
+      if (c == '\n') {
+        eol = true;
+        break;
+      }
+      if (line.size() == kMaxLineLength) {
+        ++n;
+        throw bad(fmt::format("line longer than {} characters", kMaxLineLength));
+      }
+      line.push_back(static_cast<char>(c));
+    }
+    if (in.bad()) throw sim::ModelError(fmt::format("{}: read error: {}", log, std::strerror(errno)));
+    if (!eol && line.empty()) break;  // the end
     ++n;
-    if (line.empty()) continue;
+    if (!eol) throw bad("no end of line: the log is truncated");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || can::IsCandumpComment(line)) continue;
     double t = 0;
     can::Frame f;
-    if (!can::ParseCandumpLine(line, t, iface, f, why)) throw sim::ModelError(fmt::format("{}:{}: {}", log, n, why));
-    if (std::isnan(t0)) t0 = t;
-    if (f.id == can::kValveCommand[0] || f.id == can::kValveCommand[1] || f.id == can::kValveCommand[2] ||
-        f.id == can::kHeartbeat) {
+    if (!can::ParseCandumpLine(line, t, iface, f, why)) throw bad(why);
+    if (!std::isfinite(t)) throw bad("the timestamp is not finite");
+    if (std::isnan(t0)) t0 = previous = t;
+    if (t < previous) throw bad(fmt::format("the timestamp goes backwards ({:.6f} after {:.6f})", t, previous));
+    if (t - previous > kMaxJump) {
+      throw bad(fmt::format("the timestamp jumps {:.3f} s ({:.6f} after {:.6f}; at most {} s between lines)", t - previous, t,
+                            previous, kMaxJump));
+    }
+    if (t - t0 > kMaxDuration) throw bad(fmt::format("the log is longer than {} s, replay's bound", kMaxDuration));
+    previous = t;
+    if (f.kind == can::Kind::kData && f.extended &&
+        (f.id == can::kValveCommand[0] || f.id == can::kValveCommand[1] || f.id == can::kValveCommand[2] ||
+         f.id == can::kHeartbeat)) {
       continue;  // the recorded controller's own frames
     }
+    if (frames.size() == kMaxFrames) throw bad(fmt::format("more than {} crane frames, replay's bound", kMaxFrames));
     frames.push_back({t - t0, f});
   }
   if (frames.empty()) throw sim::ModelError(fmt::format("{}: no crane frames in the log", log));
