@@ -73,6 +73,7 @@ if(CRANE_CLANGXX AND CRANE_CLANG)
   add_test(NAME CanCodec.DecoderFuzzShortRun COMMAND "${fuzz_out}" -runs=200000 -seed=1 -max_len=256)
 endif()
 crane_test(can_crane_test crane::can fmt::fmt)
+crane_test(can_transport_test crane::can)
 
 # Deployment end to end: deploy and ecu-sim as two processes over UDP on
 # loopback (this kernel has no CAN), 8x real time.
