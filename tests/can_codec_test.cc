@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "backends/can/codec.h"
 
@@ -113,6 +115,134 @@ TEST(CanCodec, ChecksumIsSaeJ1850AndCandumpLinesAreCandumps) {
   f.len = 3;
   f.data = {0x01, 0xAB, 0xFF};
   EXPECT_EQ(CandumpLine(1700000000.5, "can0", f), "(1700000000.500000) can0 0CFE3027#01ABFF");
+}
+
+// Every kind of frame reads back from its own candump line; no line has more
+// than 8 data bytes, whatever the frame's length field said.
+TEST(CanCodec, CandumpLinesOfEveryKindReadBack) {
+  Encoder e;
+  std::vector<Frame> frames;
+  frames.push_back(e.Positions(0.4, 0.6, 3.0));
+  Frame empty;
+  empty.id = kEcuStatus;
+  frames.push_back(empty);  // DLC 0: "0CFF1313#"
+  Frame sff;
+  sff.extended = false;
+  sff.id = 0x7FF;
+  sff.len = 2;
+  sff.data = {0xDE, 0xAD};
+  frames.push_back(sff);
+  Frame rtr;
+  rtr.kind = Kind::kRemote;
+  rtr.id = kPositions;
+  rtr.len = 8;
+  frames.push_back(rtr);
+  Frame rtr0 = rtr;
+  rtr0.len = 0;
+  frames.push_back(rtr0);
+  Frame err;
+  err.kind = Kind::kError;
+  err.id = kErrProtocol | kErrBusError;
+  err.len = 8;
+  err.data[2] = 0x04;
+  frames.push_back(err);
+  for (const Frame& f : frames) {
+    const std::string line = CandumpLine(12.5, "can0", f);
+    double t = 0;
+    std::string iface, why;
+    Frame g;
+    ASSERT_TRUE(ParseCandumpLine(line, t, iface, g, why)) << line << ": " << why;
+    EXPECT_EQ(t, 12.5);
+    EXPECT_EQ(iface, "can0");
+    EXPECT_EQ(g.kind, f.kind) << line;
+    EXPECT_EQ(g.extended, f.extended) << line;
+    EXPECT_EQ(g.id, f.id) << line;
+    EXPECT_EQ(g.len, f.len) << line;
+    if (f.kind != Kind::kRemote) {
+      EXPECT_EQ(g.data, f.data) << line;
+    }
+  }
+  EXPECT_EQ(CandumpLine(1, "can0", err), "(1.000000) can0 20000088#0000040000000000");
+  EXPECT_EQ(DescribeErrorFrame(err), "protocol violation (stuff), bus error");
+  // A length field the transport let through unchecked still prints 8 bytes at most.
+  Frame wild = e.Positions(0.4, 0.6, 3.0);
+  wild.len = 0xFF;
+  EXPECT_EQ(CandumpLine(1, "can0", wild).size(), std::string("(1.000000) can0 0CFF1013#").size() + 16);
+  // Malformed frames are a comment that reads back as one, with its reason.
+  Frame bad;
+  bad.kind = Kind::kMalformed;
+  bad.id = kPositions;
+  bad.dlc = 13;
+  bad.len = 8;
+  const std::string line = CandumpLine(2, "can0", bad);
+  EXPECT_EQ(line, "# (2.000000) can0 malformed: length field 13 exceeds 8; id 0CFF1013, length field 13, data 0000000000000000");
+  EXPECT_FALSE(IsCandumpComment(line));
+  EXPECT_TRUE(IsCandumpComment("# rejected: checksum mismatch"));
+  double t = 0;
+  std::string iface, why;
+  Frame g;
+  ASSERT_TRUE(ParseCandumpLine(line, t, iface, g, why)) << why;
+  EXPECT_EQ(g.kind, Kind::kMalformed);
+  EXPECT_EQ(DescribeMalformed(g), DescribeMalformed(bad));
+  Frame shortread;
+  shortread.kind = Kind::kMalformed;
+  shortread.received = 5;
+  ASSERT_TRUE(ParseCandumpLine(CandumpLine(2, "can0", shortread), t, iface, g, why)) << why;
+  EXPECT_EQ(DescribeMalformed(g), DescribeMalformed(shortread));
+}
+
+// Hostile text: each line is refused with its reason, never half-read.
+TEST(CanCodec, CandumpParserRefusesHostileText) {
+  struct Case {
+    const char* line;
+    const char* why;
+  };
+  for (const Case& c : {
+           Case{"(inf) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(nan) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(1e9) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(-1.000000) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(0x10.5) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(1234567890123.000000) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(1.0000000000) can0 0CFF1013#00", "is not a timestamp"},
+           Case{"(1.000000) can0", "expected an interface and a frame"},
+           Case{"(1.000000)can0 0CFF1013#00", "expected ' ' after the timestamp"},
+           Case{"(1.000000) can0 0CFF1013", "expected ID#DATA"},
+           Case{"(1.000000) can0 10CFF1013#00", "is not an identifier"},
+           Case{"(1.000000) can0 CFF1013#00", "is not an identifier"},
+           Case{"(1.000000) can0 -0000001#00", "is not an identifier"},
+           Case{"(1.000000) can0  0CFF1013#00", "unexpected text after the frame"},
+           Case{"(1.000000) can0 0x1#00", "is not an identifier"},
+           Case{"(1.000000) can0 800#00", "exceeds 7FF"},
+           Case{"(1.000000) can0 FFFFFFFF#00", "exceeds 29 bits"},
+           Case{"(1.000000) can0 4CFF1013#00", "exceeds 29 bits"},
+           Case{"(1.000000) can0 0CFF1013#0", "data must be 0-8 bytes"},
+           Case{"(1.000000) can0 0CFF1013#000000000000000000", "data must be 0-8 bytes"},
+           Case{"(1.000000) can0 0CFF1013#ZZ", "is not hexadecimal data"},
+           Case{"(1.000000) can0 0CFF1013#+1", "is not hexadecimal data"},
+           Case{"(1.000000) can0 0CFF1013#R9", "expected R or R0-R8"},
+           Case{"(1.000000) can0 0CFF1013#00 junk", "unexpected text after the frame"},
+           Case{"(1.000000) can0 0CFF1013#00\r", "unexpected text after the frame"},
+           Case{"# (1.000000) can0 0CFF1013#00", "not a malformed frame's"},
+           Case{"# (1.000000) can0 malformed: who knows", "without its reason"},
+           Case{"hello", "expected '('"},
+       }) {
+    double t = 0;
+    std::string iface, why;
+    Frame f;
+    EXPECT_FALSE(ParseCandumpLine(c.line, t, iface, f, why)) << c.line;
+    EXPECT_NE(why.find(c.why), std::string::npos) << c.line << ": " << why;
+    EXPECT_LE(f.len, 8);
+  }
+  // Empty data is a frame of length 0; the largest identifiers are fine.
+  double t = 0;
+  std::string iface, why;
+  Frame f;
+  ASSERT_TRUE(ParseCandumpLine("(1.5) can0 1FFFFFFF#", t, iface, f, why)) << why;
+  EXPECT_EQ(f.id, 0x1FFFFFFFu);
+  EXPECT_EQ(f.len, 0);
+  ASSERT_TRUE(ParseCandumpLine("(1.000000000) vcan0 7FF#0102", t, iface, f, why)) << why;
+  EXPECT_FALSE(f.extended);
 }
 
 }  // namespace

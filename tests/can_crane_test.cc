@@ -205,7 +205,7 @@ TEST_F(Bus, MalformedFramesFault) {
   EcuSends();
   ecu_side_->Send(f);
   EXPECT_EQ(Cycle(k++), IoStatus::kFault);
-  EXPECT_NE(crane_->fault().find("malformed frame on udp:"), std::string::npos) << crane_->fault();
+  EXPECT_NE(crane_->fault().find("malformed frame: "), std::string::npos) << crane_->fault();
   EXPECT_NE(crane_->fault().find("length field 15 exceeds 8"), std::string::npos) << crane_->fault();
   EXPECT_EQ(EcuReceives().valve[0], 0.0);
   crane_->Reset();

@@ -54,7 +54,7 @@ IoStatus CanCrane::Read(double time, double, controller::CraneState& state) {
           continue;
         case Error::kMalformed:
           Log(time, f);  // a comment line naming why
-          Latch(fmt::format("malformed frame on {}: {}", bus_.name(), DescribeMalformed(f)), time);
+          Latch("malformed frame: " + DescribeMalformed(f), time);
           continue;
         default: {
           const std::string why = fmt::format("frame {:08X} rejected: {}", f.id, ToString(e));
