@@ -19,7 +19,7 @@ crane_test(render_test crane::renders)
 crane_test(batch_test crane::sim fmt::fmt)
 target_compile_definitions(batch_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
 add_dependencies(batch_test crane)
-crane_test(cli_test crane::kinematics nlohmann_json::nlohmann_json)
+crane_test(cli_test crane::kinematics crane::can fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_MJCF_DIR="${CRANE_MJCF_DIR}" CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test crane)

@@ -23,7 +23,9 @@ class LogTransport : public can::Transport {
   explicit LogTransport(std::deque<std::pair<double, can::Frame>> frames) : frames_(std::move(frames)) {}
   void Send(const can::Frame&) override {}  // the controller's commands go to the CSV, not back into the log
   bool Receive(can::Frame& f, double) override {
-    if (frames_.empty() || frames_.front().first > now_ + 1e-9) return false;
+    // Half of candump's microsecond: an absolute stamp (1.7e9 s) minus the first keeps
+    // about 2e-7 s of rounding, which must not put a frame one cycle late.
+    if (frames_.empty() || frames_.front().first > now_ + 0.5e-6) return false;
     f = frames_.front().second;
     frames_.pop_front();
     return true;
