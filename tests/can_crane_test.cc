@@ -307,6 +307,10 @@ TEST_F(Bus, RejectedFramesAreLoggedAsReceivedWithTheReason) {
 
 TEST(Transport, BadSpecsAndMissingCanAreClearErrors) {
   EXPECT_THROW(OpenTransport("udp:1:x"), TransportError);
+  for (const char* bad : {"udp:99999999999999999999:1", "udp:1:2:3", "udp:+1:2", "udp: 1:2", "udp:1:-2", "udp:65536:1",
+                          "udp:0:1", "udp::1", "udp:1:", "udp:1"}) {
+    EXPECT_THROW(OpenTransport(bad), TransportError) << bad;
+  }
   EXPECT_THROW(OpenTransport(""), TransportError);
   try {
     OpenTransport("vcan0");

@@ -213,10 +213,20 @@ std::unique_ptr<Transport> OpenSocketCan(const std::string& iface) {
 
 std::unique_ptr<Transport> OpenTransport(const std::string& spec) {
   if (spec.rfind("udp:", 0) == 0) {
-    int local = 0, remote = 0;
-    char extra = 0;
-    if (std::sscanf(spec.c_str(), "udp:%d:%d%c", &local, &remote, &extra) != 2 || local < 1 || local > 65535 ||
-        remote < 1 || remote > 65535) {
+    // Two ports of 1-5 digits each, nothing else (no sign, spaces or overflow as sscanf("%d") allows).
+    auto port = [](const std::string& p) {
+      if (p.empty() || p.size() > 5) return 0;
+      int v = 0;
+      for (const char c : p) {
+        if (c < '0' || c > '9') return 0;
+        v = 10 * v + (c - '0');
+      }
+      return v <= 65535 ? v : 0;
+    };
+    const size_t colon = spec.find(':', 4);
+    const int local = colon == std::string::npos ? 0 : port(spec.substr(4, colon - 4));
+    const int remote = colon == std::string::npos ? 0 : port(spec.substr(colon + 1));
+    if (local < 1 || remote < 1) {
       throw TransportError(fmt::format("--can {}: expected udp:LOCAL_PORT:REMOTE_PORT", spec));
     }
     return std::make_unique<Udp>(spec, local, remote);
