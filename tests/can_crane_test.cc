@@ -305,6 +305,29 @@ TEST_F(Bus, RejectedFramesAreLoggedAsReceivedWithTheReason) {
   }
 }
 
+// A bus that never runs dry (a babbling node, a loop on the link): Read
+// stops after its bound and faults, instead of draining forever.
+TEST(CanCraneBound, EndlessTrafficIsBoundedAndFaults) {
+  struct Endless : Transport {
+    long given = 0;
+    std::string n = "endless";
+    void Send(const Frame&) override {}
+    bool Receive(Frame& f, double) override {
+      f = Frame{};
+      f.id = 0x18FEF100;  // not ours: no fault by itself
+      f.len = 8;
+      ++given;
+      return true;
+    }
+    const std::string& name() const override { return n; }
+  } bus;
+  CanCrane crane(bus);
+  controller::CraneState st;
+  EXPECT_EQ(crane.Read(0.0, 0.01, st), IoStatus::kFault);
+  EXPECT_EQ(bus.given, CanCrane::kMaxFramesPerRead + 1);
+  EXPECT_NE(crane.fault().find("more than 1000 frames in one cycle"), std::string::npos) << crane.fault();
+}
+
 TEST(Transport, BadSpecsAndMissingCanAreClearErrors) {
   EXPECT_THROW(OpenTransport("udp:1:x"), TransportError);
   for (const char* bad : {"udp:99999999999999999999:1", "udp:1:2:3", "udp:+1:2", "udp: 1:2", "udp:1:-2", "udp:65536:1",

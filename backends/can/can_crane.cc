@@ -30,11 +30,12 @@ IoStatus CanCrane::Read(double time, double, controller::CraneState& state) {
   Frame f;
   try {
     for (int n = 0;; ++n) {
+      if (!bus_.Receive(f, 0.0)) break;
       if (n == kMaxFramesPerRead) {  // more than the bus can carry in a cycle: never drain forever
+        Log(time, f, "not read: the cycle's bound");
         Latch(fmt::format("more than {} frames in one cycle", kMaxFramesPerRead), time);
         break;
       }
-      if (!bus_.Receive(f, 0.0)) break;
       const Error e = decoder_.Decode(f, signals_);
       switch (e) {
         case Error::kNone:
