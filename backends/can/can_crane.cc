@@ -24,8 +24,19 @@ CanCrane::CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE
   o_.candump = candump;
 }
 
-void CanCrane::Log(double time, const Frame& f) {
-  if (o_.candump) fmt::print(o_.candump, "{}\n", CandumpLine(time, bus_.name(), f));
+void CanCrane::Log(double time, const Frame& f, const std::string& note) {
+  if (!o_.candump) return;
+  fmt::print(o_.candump, "{}\n", CandumpLine(time, bus_.name(), f));
+  if (!note.empty()) fmt::print(o_.candump, "# {}\n", note);  // a comment: candump tools and crane replay skip it
+}
+
+bool CanCrane::Receive(double time, Frame& f, double timeout_s) {
+  try {
+    return bus_.Receive(f, timeout_s);
+  } catch (const TransportError& e) {
+    Fail(e.what(), time);
+    return false;
+  }
 }
 
 uint16_t CanCrane::CycleAt(double time) const {
@@ -49,12 +60,31 @@ void CanCrane::OnReset() {
 }
 
 void CanCrane::Ingest(double time, const Frame& f) {
-  Log(time, f);
   const Error e = decoder_.Decode(f, signals_);
-  if (e == Error::kUnknownId) return;  // other traffic on the bus is not ours to judge
-  if (e != Error::kNone) {
-    Fail(fmt::format("frame {:08X} rejected: {}", f.id, ToString(e)), time);
-    return;
+  switch (e) {
+    case Error::kNone:
+      Log(time, f);
+      break;
+    case Error::kUnknownId:
+    case Error::kForeign:  // other traffic on the bus is not ours to judge
+      Log(time, f, fmt::format("ignored: {}", ToString(e)));
+      return;
+    case Error::kErrorFrame:
+      if (f.id == kErrLostArbitration) {  // how a shared bus works, not an error (docs/can.md)
+        Log(time, f, "ignored: error frame: " + DescribeErrorFrame(f));
+        return;
+      }
+      Log(time, f, "rejected: error frame: " + DescribeErrorFrame(f));
+      Fail("error frame: " + DescribeErrorFrame(f), time);
+      return;
+    case Error::kMalformed:
+      Log(time, f);  // a comment line naming why
+      Fail("malformed frame: " + DescribeMalformed(f), time);
+      return;
+    default:
+      Log(time, f, "rejected: " + std::string(ToString(e)));
+      Fail(fmt::format("frame {:08X} rejected: {}", f.id, ToString(e)), time);
+      return;
   }
   if (f.id == kPositions) last_positions_ = time, got_positions_ = true;
   if (f.id == kPressuresMainKnuckle) last_pressures_ = time, got_pressures_ = true;
@@ -98,7 +128,7 @@ IoStatus CanCrane::OnConfigure(double time) {
     }
     Frame f;
     const double wait = std::min({0.05, next_hello - waited, o_.handshake_timeout_s - waited});
-    if (bus_.Receive(f, std::max(wait, 0.0))) Ingest(time, f);
+    if (Receive(time, f, std::max(wait, 0.0))) Ingest(time, f);
   }
   Fail(fmt::format("no crane ECU on {}: waited {:.1f} s for its EcuStatus (0x{:08X}, Ready) after a complete set of "
                    "CylinderPositions (0x{:08X}), PressuresMainKnuckle (0x{:08X}) and PressuresTelescope (0x{:08X}){}; "
@@ -122,12 +152,18 @@ IoStatus CanCrane::DoRead(double time, double, controller::CraneState& state) {
              time);
         break;
       }
-      if (bus_.Receive(f, left)) Ingest(time, f);
+      if (Receive(time, f, left)) Ingest(time, f);
     }
     have_data_ = have_set_;
   } else {
-    // Bounded: a flood of frames cannot hold the cycle (at most 64 per cycle are taken).
-    for (int n = 0; n < 64 && bus_.Receive(f, 0.0); ++n) Ingest(time, f);
+    for (int n = 0; Receive(time, f, 0.0); ++n) {  // after a fault too: every frame of the cycle is logged
+      if (n == kMaxFramesPerRead) {  // more than the bus can carry in a cycle: never drain forever
+        Log(time, f, "not read: the cycle's bound");
+        Fail(fmt::format("more than {} frames in one cycle", kMaxFramesPerRead), time);
+        break;
+      }
+      Ingest(time, f);
+    }
     const double stale = (o_.safety.max_missed_cycles + 0.5) * o_.period;
     const bool started = last_positions_ > -1e299 && last_pressures_ > -1e299 && last_telescope_ > -1e299;
     if (started) have_data_ = true;

@@ -1,8 +1,11 @@
 // The real crane (or the virtual ECU) behind the controller's interface,
 // over a CAN transport, with the safety rules of the deployment: a sensor
 // message missing for more than `max_missed_cycles`, a sensor outside its
-// plausible range, a counter or checksum fault, an error frame or the ECU
-// reporting a fault latches a fault (the interface's error state); from
+// plausible range, a counter or checksum fault, an error frame (bus-off,
+// controller or protocol problems, ...), a malformed frame or the ECU
+// reporting a fault latches a fault (the interface's error state; remote and
+// standard-identifier frames and unknown identifiers are other traffic:
+// counted, ignored); from
 // then on every valve command is neutral and the heartbeat says Fault,
 // until the operator's Reset().
 //
@@ -46,7 +49,9 @@ struct SafetyConfig {
 struct CanCraneOptions {
   double period = 0.01;             // control period [s]
   SafetyConfig safety;
-  std::FILE* candump = nullptr;     // a candump-format line for every frame sent and received
+  // A candump-format line for every frame sent and received, and a '#'
+  // comment line naming why after each one rejected or ignored.
+  std::FILE* candump = nullptr;
   bool sync = false;                // synchronous mode (above)
   double handshake_timeout_s = 0;   // Configure's wait for the ECU [s of wall time]; 0: no handshake
   double sync_timeout_s = 5.0;      // sync mode: a cycle's sensor set must arrive within this [s of wall time]
@@ -55,6 +60,9 @@ struct CanCraneOptions {
 
 class CanCrane : public controller::CraneInterface {
  public:
+  // Read drains at most this many frames per cycle (500 kbit/s carries about
+  // 110 of the shortest frames in 10 ms); more latches a fault.
+  static constexpr int kMaxFramesPerRead = 1000;
   CanCrane(Transport& bus, CanCraneOptions options = {});
   CanCrane(Transport& bus, double period, SafetyConfig safety = {}, std::FILE* candump = nullptr);
 
@@ -71,9 +79,12 @@ class CanCrane : public controller::CraneInterface {
  private:
   // Logs, decodes and books one received frame at controller time `time`.
   void Ingest(double time, const Frame& f);
+  // The transport's receive; a transport error latches a fault (false).
+  bool Receive(double time, Frame& f, double timeout_s);
   uint16_t CycleAt(double time) const;
   Controller HeartbeatState() const;
-  void Log(double time, const Frame& f);
+  // The frame's candump line, and `note` (why it was rejected or ignored) as a comment line after it.
+  void Log(double time, const Frame& f, const std::string& note = "");
 
   Transport& bus_;
   CanCraneOptions o_;

@@ -59,7 +59,6 @@ IoStatus CraneInterface::Shutdown(double time) {
 }
 
 void CraneInterface::Reset() {
-  if (!faulted()) return;
   fault_.clear();
   lifecycle_ = Lifecycle::kUnconfigured;
   was_active_ = false;

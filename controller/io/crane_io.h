@@ -61,7 +61,8 @@ class CraneInterface {
   IoStatus Deactivate(double time);
   // any -> finalized (error stays error): neutral goes out, the crane is told the controller ends.
   IoStatus Shutdown(double time);
-  // error -> unconfigured: the operator's explicit reset; Configure and Activate again to drive.
+  // any -> unconfigured, the fault cleared: the operator's explicit reset
+  // (nothing is sent); Configure and Activate again to drive.
   void Reset();
 
   // Fills `state` with the sensors at `time` [s]; `period` [s] since the last read.
