@@ -104,6 +104,7 @@ Action AddDeploy(CLI::App& sub) {
       return deploy::RunDeploy(d);
     });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
+    if (r.log_dropped > 0) fmt::print(stderr, "crane: deploy: warning: {} log records dropped (the disk did not keep up)\n", r.log_dropped);
     if (!r.refused.empty()) throw UsageError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
     const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
                                 : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)

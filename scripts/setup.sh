@@ -17,7 +17,7 @@ packages=(
   build-essential cmake pkg-config python3 python3-pip
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
-  libosmesa6-dev ffmpeg gnuplot-nox libyaml-cpp-dev slurm-wlm
+  libosmesa6-dev ffmpeg gnuplot-nox libyaml-cpp-dev slurm-wlm libreaderwriterqueue-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -80,3 +80,6 @@ crane_test(can_transport_test crane::can)
 add_test(NAME Deploy.TwoProcessesOverUdpMatchLockstep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
+crane_test(deploy_loop_test crane::deploy fmt::fmt)

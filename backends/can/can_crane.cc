@@ -24,10 +24,11 @@ CanCrane::CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE
   o_.candump = candump;
 }
 
-void CanCrane::Log(double time, const Frame& f, const std::string& note) {
-  if (!o_.candump) return;
-  fmt::print(o_.candump, "{}\n", CandumpLine(time, bus_.name(), f));
-  if (!note.empty()) fmt::print(o_.candump, "# {}\n", note);  // a comment: candump tools and crane replay skip it
+void CanCrane::Log(double time, const Frame& f, LogNote note, Error e) {
+  const FrameRecord r{time, f, note, e};
+  if (o_.frame_log) o_.frame_log(r);
+  // The note is a comment line: candump tools and crane replay skip it.
+  if (o_.candump) fmt::print(o_.candump, "{}\n", CandumpRecord(bus_.name(), r));
 }
 
 bool CanCrane::Receive(double time, Frame& f, double timeout_s) {
@@ -67,14 +68,14 @@ void CanCrane::Ingest(double time, const Frame& f) {
       break;
     case Error::kUnknownId:
     case Error::kForeign:  // other traffic on the bus is not ours to judge
-      Log(time, f, fmt::format("ignored: {}", ToString(e)));
+      Log(time, f, LogNote::kIgnored, e);
       return;
     case Error::kErrorFrame:
       if (f.id == kErrLostArbitration) {  // how a shared bus works, not an error (docs/can.md)
-        Log(time, f, "ignored: error frame: " + DescribeErrorFrame(f));
+        Log(time, f, LogNote::kIgnoredErrorFrame);
         return;
       }
-      Log(time, f, "rejected: error frame: " + DescribeErrorFrame(f));
+      Log(time, f, LogNote::kRejectedErrorFrame);
       Fail("error frame: " + DescribeErrorFrame(f), time);
       return;
     case Error::kMalformed:
@@ -82,7 +83,7 @@ void CanCrane::Ingest(double time, const Frame& f) {
       Fail("malformed frame: " + DescribeMalformed(f), time);
       return;
     default:
-      Log(time, f, "rejected: " + std::string(ToString(e)));
+      Log(time, f, LogNote::kRejected, e);
       Fail(fmt::format("frame {:08X} rejected: {}", f.id, ToString(e)), time);
       return;
   }
@@ -158,7 +159,7 @@ IoStatus CanCrane::DoRead(double time, double, controller::CraneState& state) {
   } else {
     for (int n = 0; Receive(time, f, 0.0); ++n) {  // after a fault too: every frame of the cycle is logged
       if (n == kMaxFramesPerRead) {  // more than the bus can carry in a cycle: never drain forever
-        Log(time, f, "not read: the cycle's bound");
+        Log(time, f, LogNote::kNotRead);
         Fail(fmt::format("more than {} frames in one cycle", kMaxFramesPerRead), time);
         break;
       }

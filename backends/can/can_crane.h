@@ -51,7 +51,10 @@ struct CanCraneOptions {
   SafetyConfig safety;
   // A candump-format line for every frame sent and received, and a '#'
   // comment line naming why after each one rejected or ignored.
+  // Written synchronously; a deployment passes `frame_log` instead, which
+  // gets each record to format later (an AsyncLog: the loop never formats).
   std::FILE* candump = nullptr;
+  std::function<void(const FrameRecord&)> frame_log;
   bool sync = false;                // synchronous mode (above)
   double handshake_timeout_s = 0;   // Configure's wait for the ECU [s of wall time]; 0: no handshake
   double sync_timeout_s = 5.0;      // sync mode: a cycle's sensor set must arrive within this [s of wall time]
@@ -84,7 +87,7 @@ class CanCrane : public controller::CraneInterface {
   uint16_t CycleAt(double time) const;
   Controller HeartbeatState() const;
   // The frame's candump line, and `note` (why it was rejected or ignored) as a comment line after it.
-  void Log(double time, const Frame& f, const std::string& note = "");
+  void Log(double time, const Frame& f, LogNote note = LogNote::kNone, Error e = Error::kNone);
 
   Transport& bus_;
   CanCraneOptions o_;

@@ -315,6 +315,19 @@ std::string CandumpLine(double time, const std::string& iface, const Frame& f) {
                     : fmt::format("{} {:03X}#{}", stamp, f.id & 0x7FF, data);
 }
 
+std::string CandumpRecord(const std::string& iface, const FrameRecord& r) {
+  std::string line = CandumpLine(r.time, iface, r.frame);
+  switch (r.note) {
+    case LogNote::kNone: break;
+    case LogNote::kIgnored: line += fmt::format("\n# ignored: {}", ToString(r.error)); break;
+    case LogNote::kIgnoredErrorFrame: line += "\n# ignored: error frame: " + DescribeErrorFrame(r.frame); break;
+    case LogNote::kRejectedErrorFrame: line += "\n# rejected: error frame: " + DescribeErrorFrame(r.frame); break;
+    case LogNote::kRejected: line += fmt::format("\n# rejected: {}", ToString(r.error)); break;
+    case LogNote::kNotRead: line += "\n# not read: the cycle's bound"; break;
+  }
+  return line;
+}
+
 }  // namespace crane::can
 
 namespace crane::can {

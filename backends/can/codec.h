@@ -114,6 +114,19 @@ class Decoder {
 // "# (time) iface malformed: <why>; id ... length field ... data ...", which crane replay reads back.
 std::string CandumpLine(double time, const std::string& iface, const Frame& f);
 
+// What a receiver made of a frame, for the log: the comment line after it.
+enum class LogNote : uint8_t { kNone, kIgnored, kIgnoredErrorFrame, kRejectedErrorFrame, kRejected, kNotRead };
+// One frame sent or received, as the 100 Hz loop hands it to a log: plain
+// data (no allocation), formatted later by CandumpRecord.
+struct FrameRecord {
+  double time = 0.0;  // controller time [s]
+  Frame frame;
+  LogNote note = LogNote::kNone;
+  Error error = Error::kNone;  // with kIgnored / kRejected
+};
+// The record's candump line, and its comment line ("# rejected: checksum mismatch") when it has a note.
+std::string CandumpRecord(const std::string& iface, const FrameRecord& r);
+
 }  // namespace crane::can
 
 namespace crane::can {

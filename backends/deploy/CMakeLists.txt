@@ -3,4 +3,4 @@
 add_library(crane_deploy STATIC realtime.cc deploy.cc replay.cc)
 add_library(crane::deploy ALIAS crane_deploy)
 target_include_directories(crane_deploy PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_deploy PUBLIC crane::can crane::controller crane::sim PRIVATE fmt::fmt crane_warnings)
+target_link_libraries(crane_deploy PUBLIC crane::can crane::controller crane::sim Threads::Threads PRIVATE fmt::fmt crane_warnings)

@@ -1,5 +1,6 @@
 #include "backends/deploy/deploy.h"
 
+#include <array>
 #include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "backends/deploy/async_log.h"
 #include "backends/can/transport.h"
 #include "controller/deflection_controller.h"
 #include "controller/io/atomic_file.h"
@@ -31,6 +33,23 @@ struct Log : io::AtomicFile {
 
 std::string SignalName(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : fmt::format("signal {}", s); }
 
+// One row of the controller's CSV, as the loop hands it to the writer thread.
+struct Row {
+  double t = 0;
+  int status = 0;
+  std::array<double, 3> x{}, sent{};
+  double p_a = 0, p_b = 0, u_ff = 0, u_fb = 0, u_comp = 0;
+};
+
+void WriteRow(std::FILE* f, const Row& r) {
+  fmt::print(f, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.t, r.status,
+             r.x[0], r.x[1], r.x[2], r.p_a, r.p_b, r.u_ff, r.u_fb, r.u_comp, r.sent[0], r.sent[1], r.sent[2]);
+}
+
+// Records kept in the rings: 60 s of the loop at 100 Hz (CSV) and of 16 frames a cycle (candump),
+// so a disk that stalls for a minute loses nothing.
+constexpr size_t kRowRing = 6000, kFrameRing = 96000;
+
 constexpr const char* kDeployHeader =
     "time_s,status,x_main_m,x_knuckle_m,x_telescope_m,p_a_main_pa,p_b_main_pa,u_ff_main,u_fb_main,u_comp,u_main,"
     "u_knuckle,u_telescope\n";
@@ -45,9 +64,15 @@ DeployResult RunDeploy(const DeployOptions& o) {
   r.priority_warning = TryRealtimePriority();
   auto bus = can::OpenTransport(o.can);
   Log candump(o.candump), csv(o.csv);
+  if (csv.f) std::fputs(kDeployHeader, csv.f);
+  const std::string iface = o.can;
+  AsyncLog<can::FrameRecord> frames(candump.f, kFrameRing, [iface](std::FILE* f, const can::FrameRecord& r) {
+    fmt::print(f, "{}\n", can::CandumpRecord(iface, r));
+  });
+  AsyncLog<Row> rows(csv.f, kRowRing, WriteRow);
   can::CanCraneOptions co;
   co.period = kPeriod;
-  co.candump = candump.f;
+  if (frames.enabled()) co.frame_log = [&frames](const can::FrameRecord& r) { frames.Push(r); };
   co.sync = o.sync;
   co.handshake_timeout_s = o.connect_timeout_s;
   co.sync_timeout_s = o.sync_timeout_s;
@@ -57,7 +82,6 @@ DeployResult RunDeploy(const DeployOptions& o) {
   can::CanCrane crane(*bus, co);
   const auto& spec = o.scenario.run;
   const auto& safety = o.scenario.deploy;
-  if (csv.f) std::fputs(kDeployHeader, csv.f);
 
   // Start-up: the handshake, then where the crane really is.
   say(fmt::format("deploy: waiting up to {:.0f} s for the crane ECU's status and sensor frames on {}{}",
@@ -88,12 +112,17 @@ DeployResult RunDeploy(const DeployOptions& o) {
   Pacer pacer(kPeriod, o.time_scale, o.sync ? 0 : ticks + 1);  // its clock starts after the handshake
   auto row = [&](double t, controller::IoStatus status, const controller::ControllerOutput* out,
                  const controller::ValveCommand& sent) {
-    if (!csv.f) return;
-    fmt::print(csv.f, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t,
-               static_cast<int>(status), state.position[0], state.position[1], state.position[2], state.p_a[0],
-               state.p_b[0], out ? out->u_ff[0] : 0.0, out ? out->u_fb[0] : 0.0, out ? out->u_comp : 0.0, sent.u[0],
-               sent.u[1], sent.u[2]);
+    Row w;
+    w.t = t;
+    w.status = static_cast<int>(status);
+    w.x = state.position;
+    w.p_a = state.p_a[0];
+    w.p_b = state.p_b[0];
+    if (out) w.u_ff = out->u_ff[0], w.u_fb = out->u_fb[0], w.u_comp = out->u_comp;
+    w.sent = sent.u;
+    rows.Push(w);
   };
+  if (o.loop_hook) o.loop_hook(true);
   long k = 0;
   for (; k <= ticks; ++k) {
     if (o.stop && o.stop->load()) {
@@ -120,6 +149,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
       break;
     }
   }
+  if (o.loop_hook) o.loop_hook(false);
   // Whatever ended the loop, the last words on the bus are neutral, stamped
   // with the time it ended, with a Stopping (or Fault) heartbeat.
   r.stop_time = std::min(k, ticks) * kPeriod;
@@ -131,6 +161,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   r.fault = crane.fault();
   r.timing = pacer.Statistics();
   r.rejected_frames = crane.decoder().rejected();
+  r.log_dropped = frames.dropped() + rows.dropped();
   return r;
 }
 

@@ -26,6 +26,7 @@ struct DeployOptions {
   std::string csv, candump;          // logs ("" : none)
   const std::atomic<int>* stop = nullptr;  // the signal that asks to stop (0: none)
   std::function<void(const std::string&)> say;  // progress and faults, the moment they happen
+  std::function<void(bool entering)> loop_hook;  // tests: called as the cyclic loop starts and ends
 };
 
 struct DeployResult {
@@ -37,6 +38,7 @@ struct DeployResult {
   std::string priority_warning;
   Pacer::Stats timing;
   long rejected_frames = 0;
+  long log_dropped = 0;              // log records the rings had no room for (a stalled disk)
 };
 
 DeployResult RunDeploy(const DeployOptions& o);
