@@ -34,6 +34,7 @@ Action AddBatchMerge(CLI::App& sub);
 Action AddDeploy(CLI::App& sub);
 Action AddEcuSim(CLI::App& sub);
 Action AddReplay(CLI::App& sub);
+Action AddCanProxy(CLI::App& sub);
 
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {

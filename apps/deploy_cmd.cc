@@ -6,6 +6,7 @@
 #include <csignal>
 
 #include "apps/cli.h"
+#include "backends/can/fault_proxy.h"
 #include "backends/can/transport.h"
 #include "backends/deploy/deploy.h"
 #include "backends/deploy/replay.h"
@@ -19,8 +20,9 @@ void OnSignal(int s) { g_stop = s; }
 
 struct Args {
   std::string can, scenario, weights, csv, candump, log, out = "replay.csv";
-  double time_scale = 1.0, connect_timeout = 10.0;
-  bool sync = false;
+  double time_scale = 1.0, connect_timeout = 10.0, sync_timeout = 5.0;
+  bool sync = false, mlock = false;
+  int cpu = -1;
 };
 
 void Say(const std::string& s) {
@@ -87,8 +89,16 @@ Action AddDeploy(CLI::App& sub) {
                  "How long to wait for the crane ECU's status and sensor frames before the clock starts [s]")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 3600.0));
+  sub.add_option("--sync-timeout", o->sync_timeout, "Synchronous mode: the longest wait for a cycle's sensor set [s]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 3600.0));
+  sub.add_flag("--mlockall", o->mlock, "Lock the process's memory (no page faults in the loop)");
+  sub.add_option("--cpu", o->cpu, "Pin the control loop to this CPU")->check(CLI::Range(0, 1023));
   return [o]() -> int {
     deploy::DeployOptions d;
+    d.sync_timeout_s = o->sync_timeout;
+    d.lock_memory = o->mlock;
+    d.cpu = o->cpu;
     d.can = o->can;
     d.scenario = ReadScenario(o->scenario);
     d.time_scale = o->time_scale;
@@ -156,6 +166,48 @@ Action AddReplay(CLI::App& sub) {
     fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, o->log, r.fault.empty() ? "no fault" : "FAULT " + r.fault,
                o->out);
     return r.fault.empty() ? 0 : 1;  // the replayed run faulted: a check failed
+  };
+}
+
+Action AddCanProxy(CLI::App& sub) {
+  struct ProxyArgs {
+    std::string controller, ecu;
+    std::vector<std::string> inject;
+    double rate[4] = {0, 0, 0, 0};
+    double delay_ms = 50.0, idle = 30.0;
+    uint64_t seed = 1;
+  };
+  auto o = std::make_shared<ProxyArgs>();
+  sub.add_option("--controller", o->controller, "Transport facing the controller: udp:LOCAL:CONTROLLER_PORT")->required();
+  sub.add_option("--ecu", o->ecu, "Transport facing the crane ECU: udp:LOCAL:ECU_PORT")->required();
+  sub.add_option("--inject", o->inject,
+                 "KIND@N (the N-th frame toward the controller) or KIND@ecu:N (toward the ECU); KIND is drop, delay, "
+                 "duplicate or corrupt. Repeatable");
+  const char* kinds[4] = {"--drop", "--delay", "--duplicate", "--corrupt"};
+  for (int i = 0; i < 4; ++i) {
+    sub.add_option(kinds[i], o->rate[i], "Random: probability per frame, both directions")->check(CLI::Range(0.0, 1.0));
+  }
+  sub.add_option("--seed", o->seed, "Seed of the random schedule")->capture_default_str();
+  sub.add_option("--delay-ms", o->delay_ms, "How long a delayed frame is held [ms]")->capture_default_str()->check(CLI::Range(0.0, 10000.0));
+  sub.add_option("--idle", o->idle, "End after this long without a frame [s]")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  return [o]() -> int {
+    can::ProxyOptions p;
+    p.controller_side = o->controller;
+    p.ecu_side = o->ecu;
+    for (int i = 0; i < 4; ++i) p.rate[i] = o->rate[i];
+    p.seed = o->seed;
+    p.delay_s = o->delay_ms * 1e-3;
+    p.idle_s = o->idle;
+    p.say = Say;
+    const auto r = OnBus([&](const std::atomic<int>* stop) {
+      for (const auto& text : o->inject) p.exact.push_back(can::ParseInjection(text));
+      p.stop = stop;
+      return can::RunProxy(p);
+    });
+    fmt::print("can-proxy: {} frames to the ECU, {} to the controller; injected {} drop, {} delay, {} duplicate, {} corrupt; "
+               "ended: {}\n",
+               r.to_ecu, r.to_controller, r.injected[0], r.injected[1], r.injected[2], r.injected[3], r.ended);
+    return 0;
   };
 }
 

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   add("deploy", "Run the controller at 100 Hz against a crane on a CAN bus", AddDeploy);
   add("ecu-sim", "The virtual crane ECU: the simulated crane answering on a CAN bus", AddEcuSim);
   add("replay", "Run the controller offline on a recorded candump log", AddReplay);
+  add("can-proxy", "Test equipment: relay CAN frames between deploy and ecu-sim, injecting faults", AddCanProxy);
   add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
   add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
   try {

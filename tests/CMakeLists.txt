@@ -83,3 +83,8 @@ set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 
 
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
 crane_test(deploy_loop_test crane::deploy fmt::fmt)
+
+# Faults injected between deploy and ecu-sim by crane can-proxy (sync mode: exact cycles).
+add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
+set_tests_properties(FaultInjection.EveryFaultNeutralWithinOneCycle PROPERTIES TIMEOUT 300)

@@ -111,6 +111,7 @@ bool Wait(int fd, double timeout_s) {
 
 class Socket : public Transport {
  public:
+  int fd() const override { return fd_; }
   ~Socket() override {
     if (fd_ >= 0) close(fd_);
   }

@@ -27,6 +27,8 @@ class Transport {
   // above 8); `len` is never above 8. Throws TransportError if the socket fails.
   virtual bool Receive(Frame& f, double timeout_s) = 0;
   virtual const std::string& name() const = 0;
+  // The descriptor to poll for readability (-1: none; Receive's timeout is the only wait).
+  virtual int fd() const { return -1; }
 };
 
 // "udp:LOCAL_PORT:REMOTE_PORT" (127.0.0.1), or a CAN interface name ("can0",

@@ -62,6 +62,11 @@ DeployResult RunDeploy(const DeployOptions& o) {
     if (o.say) o.say(s);
   };
   r.priority_warning = TryRealtimePriority();
+  auto warn = [&](const std::string& w) {
+    if (!w.empty()) r.priority_warning += (r.priority_warning.empty() ? "" : "; ") + w;
+  };
+  if (o.cpu >= 0) warn(TryPinToCpu(o.cpu));
+  if (o.lock_memory) warn(TryLockMemory());  // before the clock starts: locking takes a while
   auto bus = can::OpenTransport(o.can);
   Log candump(o.candump), csv(o.csv);
   if (csv.f) std::fputs(kDeployHeader, csv.f);
@@ -188,12 +193,36 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   const long ticks = std::lround((spec.duration + o.extra_s) / kPeriod);
   std::vector<double> times, tips;
   controller::CraneState state;
+  uint8_t fault_code = 0;
+  bool got_valve[3] = {false, false, false};
   auto send_set = [&](long c) {
     const auto cycle = static_cast<uint16_t>(c & 0xFFFF);
     bus->Send(enc.Positions(state.position[0], state.position[1], state.position[2]));
     bus->Send(enc.PressuresMainKnuckle(state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1]));
     bus->Send(enc.PressuresTelescope(state.p_a[2], state.p_b[2]));
-    bus->Send(enc.EcuStatus(can::Ecu::kReady, 0, cycle));
+    bus->Send(fault_code ? enc.EcuStatus(can::Ecu::kFault, fault_code, cycle) : enc.EcuStatus(can::Ecu::kReady, 0, cycle));
+  };
+  // A controller frame that fails its checks (checksum, counter, length, range) is an ECU fault:
+  // code 2, reported in every EcuStatus from then on, valves neutral.
+  auto decode = [&](const can::Frame& f) {
+    const can::Error e = dec.Decode(f, in);
+    const bool ours = f.id == can::kHeartbeat || f.id == can::kValveCommand[0] || f.id == can::kValveCommand[1] ||
+                      f.id == can::kValveCommand[2];
+    if (e != can::Error::kNone && ours && !fault_code) {
+      fault_code = 2;
+      r.fault = fmt::format("a command frame {:08X} was rejected: {}", f.id, can::ToString(e));
+    }
+    for (int v = 0; v < 3; ++v)
+      if (e == can::Error::kNone && f.id == can::kValveCommand[v]) got_valve[v] = true;
+    // A Running heartbeat closes the cycle's command set: all three valves must have come with it.
+    if (e == can::Error::kNone && f.id == can::kHeartbeat) {
+      if (in.controller == can::Controller::kRunning && !(got_valve[0] && got_valve[1] && got_valve[2]) && !fault_code) {
+        fault_code = 2;
+        r.fault = "a Running heartbeat without its three valve commands";
+      }
+      got_valve[0] = got_valve[1] = got_valve[2] = false;
+    }
+    return e == can::Error::kNone;
   };
   // One cycle's record: the tip the laser tracker sees at t and the valves applied from t.
   auto record = [&](double t, const controller::ValveCommand& cmd, bool alive) {
@@ -231,7 +260,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
                         : fmt::format("no controller within {:.0f} s", o.wait_s);
         break;
       }
-      if (dec.Decode(f, in) != can::Error::kNone || f.id != can::kHeartbeat) continue;
+      if (!decode(f) || f.id != can::kHeartbeat) continue;
       heard = true;
       const bool now = in.controller_cycle == static_cast<uint16_t>(c & 0xFFFF);
       switch (in.controller) {
@@ -243,9 +272,9 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
           {
             const double t = c * kPeriod;
             controller::ValveCommand cmd;
-            cmd.u = {in.valve[0], in.valve[1], in.valve[2]};
+            if (!fault_code) cmd.u = {in.valve[0], in.valve[1], in.valve[2]};
             io.Write(t, kPeriod, cmd);
-            record(t, cmd, true);
+            record(t, cmd, !fault_code);
             ++c;
             if (io.Read(c * kPeriod, kPeriod, state) != controller::IoStatus::kOk) {
               plant_fault();
@@ -281,7 +310,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       send_set(k);
       can::Frame f;
       for (int n = 0; n < 256 && bus->Receive(f, 0.0); ++n) {
-        if (dec.Decode(f, in) == can::Error::kNone && f.id == can::kHeartbeat) {
+        if (decode(f) && f.id == can::kHeartbeat) {
           last_heard = t;
           last_heartbeat = in.controller == can::Controller::kRunning ? t : -1e300;
           if (in.controller == can::Controller::kStopping) r.ended = "the controller stopped";
@@ -290,7 +319,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       // The controller has come and gone: the deployment is over.
       if (last_heard > -1e299 && t - last_heard > o.linger_s) r.ended = "the controller's heartbeat stopped";
       // The valves act only while the controller's heartbeat says Running.
-      const bool alive = t - last_heartbeat <= 3.5 * kPeriod;
+      const bool alive = t - last_heartbeat <= 3.5 * kPeriod && !fault_code;
       if (!alive && !neutral) ++r.heartbeat_losses;
       neutral = !alive;
       controller::ValveCommand cmd;

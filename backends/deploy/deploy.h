@@ -21,6 +21,8 @@ struct DeployOptions {
   const controller::DeflectionEstimator* estimator = nullptr;
   double time_scale = 1.0;           // real-time mode: cycles per wall second over 100
   bool sync = false;                 // synchronous mode (can_crane.h): no pacing, one ECU step per cycle
+  bool lock_memory = false;          // mlockall before the loop
+  int cpu = -1;                      // pin the loop's thread to this CPU (-1: no)
   double connect_timeout_s = 10.0;   // start-up handshake bound [s of wall time]
   double sync_timeout_s = 5.0;       // sync mode: a cycle's sensor set must come within this [s of wall time]
   std::string csv, candump;          // logs ("" : none)

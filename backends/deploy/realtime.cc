@@ -1,6 +1,7 @@
 #include "backends/deploy/realtime.h"
 
 #include <sched.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -57,6 +58,19 @@ std::string TryRealtimePriority() {
   if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
     return fmt::format("no real-time priority (SCHED_FIFO 50: {}); running with normal scheduling", std::strerror(errno));
   }
+  return "";
+}
+
+std::string TryLockMemory() {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return fmt::format("mlockall: {}; pages may fault in the loop", std::strerror(errno));
+  return "";
+}
+
+std::string TryPinToCpu(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (sched_setaffinity(0, sizeof set, &set) != 0) return fmt::format("CPU affinity {}: {}", cpu, std::strerror(errno));
   return "";
 }
 

@@ -34,5 +34,10 @@ class Pacer {
 
 // Asks for SCHED_FIFO; returns "" or a warning saying why not.
 std::string TryRealtimePriority();
+// Locks every page of the process in memory (mlockall), so the loop never
+// waits for a page fault; returns "" or a warning saying why not.
+std::string TryLockMemory();
+// Pins the calling thread to one CPU; returns "" or a warning.
+std::string TryPinToCpu(int cpu);
 
 }  // namespace crane::deploy

@@ -1,0 +1,131 @@
+#include "backends/can/fault_proxy.h"
+
+#include <poll.h>
+
+#include <algorithm>
+#include <chrono>
+#include <deque>
+#include <fmt/format.h>
+#include <random>
+
+#include "backends/can/codec.h"
+
+namespace crane::can {
+namespace {
+
+double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+constexpr const char* kNames[4] = {"drop", "delay", "duplicate", "corrupt"};
+
+}  // namespace
+
+const char* ToString(Injection i) { return kNames[static_cast<int>(i)]; }
+
+ScheduledInjection ParseInjection(const std::string& text) {
+  ScheduledInjection s;
+  const size_t at = text.find('@');
+  const std::string kind = text.substr(0, at);
+  int k = -1;
+  for (int i = 0; i < 4; ++i)
+    if (kind == kNames[i]) k = i;
+  std::string where = at == std::string::npos ? "" : text.substr(at + 1);
+  if (where.rfind("ecu:", 0) == 0) {
+    s.to_ecu = true;
+    where = where.substr(4);
+  }
+  long n = 0;
+  bool digits = !where.empty() && where.size() <= 9;
+  for (char c : where) digits = digits && c >= '0' && c <= '9';
+  if (digits) n = std::stol(where);
+  if (k < 0 || !digits || n < 1) {
+    throw TransportError(fmt::format("--inject '{}': expected KIND@N or KIND@ecu:N with KIND drop, delay, duplicate or "
+                                     "corrupt and N a frame number from 1",
+                                     text));
+  }
+  s.kind = static_cast<Injection>(k);
+  s.frame = n;
+  return s;
+}
+
+ProxyResult RunProxy(const ProxyOptions& o) {
+  ProxyResult r;
+  auto ctl = OpenTransport(o.controller_side);
+  auto ecu = OpenTransport(o.ecu_side);
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  struct Held {
+    double due;
+    Frame f;
+    bool to_ecu;
+  };
+  std::deque<Held> held;
+  uint16_t ecu_cycle = 0;
+  double last_frame = Now(), ending_at = -1;
+  auto say = [&](const std::string& s) {
+    if (o.say) o.say(s);
+  };
+  auto forward = [&](const Frame& in, bool to_ecu) {
+    Transport& out = to_ecu ? *ecu : *ctl;
+    const long n = to_ecu ? ++r.to_ecu : ++r.to_controller;
+    if (!to_ecu && in.kind == Kind::kData && in.id == kEcuStatus && in.len == 8) {
+      ecu_cycle = static_cast<uint16_t>(in.data[2] | (in.data[3] << 8));  // Cycle: bits 16-31, little endian
+    }
+    if (to_ecu && in.kind == Kind::kData && in.id == kHeartbeat && in.len == 8) {
+      const int state = in.data[0] & 0x0F;
+      if ((state == 2 || state == 3) && ending_at < 0) ending_at = Now() + 0.5;  // Fault or Stopping
+    }
+    int pick = -1;
+    for (const auto& s : o.exact)
+      if (s.to_ecu == to_ecu && s.frame == n) pick = static_cast<int>(s.kind);
+    if (pick < 0) {
+      const double u = uni(rng);
+      double acc = 0;
+      for (int i = 0; i < 4 && pick < 0; ++i)
+        if (u < (acc += o.rate[i])) pick = i;
+    }
+    Frame f = in;
+    if (pick >= 0) {
+      ++r.injected[pick];
+      say(fmt::format("proxy: {} frame {} toward the {} ({:08X}); the ECU's last cycle {}", kNames[pick], n,
+                      to_ecu ? "ECU" : "controller", in.id, ecu_cycle));
+    }
+    switch (pick) {
+      case 0: return;  // dropped
+      case 1: held.push_back({Now() + o.delay_s, f, to_ecu}); return;
+      case 2: out.Send(f); break;  // and once more below
+      case 3: f.data[rng() % 7] ^= 0x04; break;  // a data bit (bytes 0-6; 7 is the checksum)
+      default: break;
+    }
+    out.Send(f);
+  };
+  pollfd fds[2] = {{ctl->fd(), POLLIN, 0}, {ecu->fd(), POLLIN, 0}};
+  while (r.ended.empty()) {
+    if (o.stop && o.stop->load()) {
+      r.ended = "stopped by a signal";
+      break;
+    }
+    const double now = Now();
+    while (!held.empty() && held.front().due <= now) {  // delayed frames, in order
+      (held.front().to_ecu ? *ecu : *ctl).Send(held.front().f);
+      held.pop_front();
+    }
+    if (ending_at > 0 && now >= ending_at && held.empty()) {
+      r.ended = "the controller stopped";
+      break;
+    }
+    if (now - last_frame > o.idle_s) {
+      r.ended = fmt::format("no frame for {:.0f} s", o.idle_s);
+      break;
+    }
+    double wait = 0.05;
+    if (!held.empty()) wait = std::min(wait, std::max(0.0, held.front().due - now));
+    fds[0].revents = fds[1].revents = 0;
+    if (poll(fds, 2, static_cast<int>(wait * 1000.0 + 0.999)) <= 0) continue;
+    Frame f;
+    for (int n = 0; n < 64 && ctl->Receive(f, 0.0); ++n) forward(f, true), last_frame = Now();
+    for (int n = 0; n < 64 && ecu->Receive(f, 0.0); ++n) forward(f, false), last_frame = Now();
+  }
+  return r;
+}
+
+}  // namespace crane::can

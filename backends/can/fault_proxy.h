@@ -1,0 +1,55 @@
+// A fault-injecting relay between the controller and the crane ECU: every
+// frame one side sends reaches the other, except those the schedule picks,
+// which are dropped, delayed, duplicated or corrupted (one data bit
+// flipped). The schedule is exact (`KIND@N`: the N-th frame toward one side,
+// counted from 1) or random (a seeded rate per kind), so a run is
+// reproducible. Each injection is reported with the ECU's last cycle number
+// seen (EcuStatus), so that a test can tell in which control cycle the
+// controller reacted. Test equipment: it never runs on the crane.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "backends/can/transport.h"
+
+namespace crane::can {
+
+enum class Injection { kDrop, kDelay, kDuplicate, kCorrupt };
+const char* ToString(Injection i);
+
+struct ScheduledInjection {
+  Injection kind = Injection::kDrop;
+  long frame = 0;        // the N-th frame in its direction (from 1)
+  bool to_ecu = false;   // direction: toward the ECU, else toward the controller
+};
+
+struct ProxyOptions {
+  std::string controller_side;   // transport spec facing the controller ("udp:LOCAL:CONTROLLER_PORT")
+  std::string ecu_side;          // transport spec facing the ECU
+  std::vector<ScheduledInjection> exact;
+  double rate[4] = {0, 0, 0, 0}; // random: probability per frame of each Injection kind (both directions)
+  uint64_t seed = 1;
+  double delay_s = 0.05;         // how long a delayed frame is held [s of wall time]
+  double idle_s = 30.0;          // ends after this long without a frame [s of wall time]
+  const std::atomic<int>* stop = nullptr;
+  std::function<void(const std::string&)> say;  // one line per injection
+};
+
+struct ProxyResult {
+  long to_ecu = 0, to_controller = 0;  // frames relayed
+  long injected[4] = {0, 0, 0, 0};
+  std::string ended;
+};
+
+// "drop@400", "corrupt@ecu:12", ...; throws TransportError naming the text when malformed.
+ScheduledInjection ParseInjection(const std::string& text);
+
+// Relays until the controller's Stopping or Fault heartbeat has passed and 0.5 s more, the idle
+// bound, or a signal.
+ProxyResult RunProxy(const ProxyOptions& o);
+
+}  // namespace crane::can
