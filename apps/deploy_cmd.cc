@@ -10,6 +10,7 @@
 #include "backends/can/transport.h"
 #include "backends/deploy/deploy.h"
 #include "backends/deploy/replay.h"
+#include "ecu/ecu_sim.h"
 #include "sim/paper_experiments.h"
 
 namespace crane::apps {
@@ -136,7 +137,7 @@ Action AddEcuSim(CLI::App& sub) {
   Common(sub, *o);
   sub.add_option("--csv", o->csv, "CSV of the laser tracker's tip and the sensors");
   return [o]() -> int {
-    deploy::EcuSimOptions e;
+    ecu::EcuSimOptions e;
     e.can = o->can;
     e.scenario = ReadScenario(o->scenario);
     e.time_scale = o->time_scale;
@@ -144,7 +145,7 @@ Action AddEcuSim(CLI::App& sub) {
     e.csv = o->csv;
     const auto r = OnBus([&](const std::atomic<int>* stop) {
       e.stop = stop;
-      return deploy::RunEcuSim(e);
+      return ecu::RunEcuSim(e);
     });
     fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; ended: {}; {}\n",
                r.cycles, r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.ended,

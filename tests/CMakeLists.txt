@@ -82,7 +82,7 @@ add_test(NAME Deploy.TwoProcessesOverUdpMatchLockstep
 set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
-crane_test(deploy_loop_test crane::deploy fmt::fmt)
+crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
 
 # Faults injected between deploy and ecu-sim by crane can-proxy (sync mode: exact cycles).
 add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "backends/deploy/deploy.h"
+#include "ecu/ecu_sim.h"
 #include "controller/estimator/estimator.h"
 #include "sim/paper_experiments.h"
 
@@ -51,13 +52,13 @@ TEST(DeployLoop, SyncModeAllocatesNothingInTheCycleAndLogsEveryCycle) {
   sc.run.duration = 6.0;  // the path's first seconds: every block of the controller at work
   const auto estimator = controller::DeflectionEstimator::Load(sim::DefaultWeightsPath());
 
-  EcuSimOptions e;
+  ecu::EcuSimOptions e;
   e.can = fmt::format("udp:{}:{}", port + 1, port);
   e.scenario = sc;
   e.sync = true;
   e.wait_s = 30.0;
-  EcuSimResult ecu;
-  std::thread ecu_thread([&] { ecu = RunEcuSim(e); });
+  ecu::EcuSimResult ecu;
+  std::thread ecu_thread([&] { ecu = ecu::RunEcuSim(e); });
 
   DeployOptions d;
   d.can = fmt::format("udp:{}:{}", port, port + 1);
