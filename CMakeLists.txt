@@ -32,6 +32,7 @@ set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")
 set(CRANE_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
 add_subdirectory(controller)
+add_subdirectory(scenario)
 add_subdirectory(hydraulics)
 add_subdirectory(plugins)
 add_subdirectory(sim)

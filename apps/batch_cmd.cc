@@ -34,7 +34,7 @@ Action AddBatch(CLI::App& sub) {
     sim::Sweep sweep;
     try {
       sweep = sim::LoadSweep(o->sweep);
-    } catch (const sim::ScenarioError& e) {
+    } catch (const scenario::ScenarioError& e) {
       throw UsageError(e.what());
     }
     sim::BatchOptions b;

@@ -1,30 +1,30 @@
-// crane deploy / crane ecu-sim: the controller against a crane on a CAN bus,
-// and the virtual crane ECU that answers on it.
+// crane deploy, crane replay, crane can-proxy: the controller against a crane
+// on a CAN bus, offline on a log, and the test relay between them. No MuJoCo:
+// the target's crane-deploy has these too.
 #include <fmt/format.h>
 
 #include <atomic>
 #include <csignal>
 
-#include "apps/cli.h"
+#include "apps/bus_cli.h"
 #include "backends/can/fault_proxy.h"
 #include "backends/can/transport.h"
 #include "backends/deploy/deploy.h"
 #include "backends/deploy/replay.h"
-#include "ecu/ecu_sim.h"
-#include "sim/paper_experiments.h"
+#include "scenario/scenario.h"
 
 namespace crane::apps {
 
 namespace {
 std::atomic<int> g_stop{0};
 void OnSignal(int s) { g_stop = s; }
+}  // namespace
 
-struct Args {
-  std::string can, scenario, weights, csv, candump, log, out = "replay.csv";
-  double time_scale = 1.0, connect_timeout = 10.0, sync_timeout = 5.0;
-  bool sync = false, mlock = false;
-  int cpu = -1;
-};
+const std::atomic<int>* StopOnSignals() {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  return &g_stop;
+}
 
 void Say(const std::string& s) {
   fmt::print(stderr, "{}\n", s);
@@ -32,38 +32,25 @@ void Say(const std::string& s) {
 }
 
 // The scenario given, or the laboratory path's compensated run.
-sim::Scenario ReadScenario(const std::string& given) {
-  const std::string path = given.empty() ? sim::ScenarioDir() + "/lab-path/compensated.yaml" : given;
+scenario::Scenario ReadScenario(const std::string& given) {
+  const std::string path = given.empty() ? scenario::ScenarioDir() + "/lab-path/compensated.yaml" : given;
   try {
-    return sim::LoadScenario(path);
-  } catch (const sim::ScenarioError& e) {
+    return scenario::LoadScenario(path);
+  } catch (const scenario::ScenarioError& e) {
     throw UsageError(e.what());
   }
 }
 
 // The estimator the scenario's static compensator needs (--weights, else the
 // scenario's, else the project's); empty when it is off.
-std::optional<controller::DeflectionEstimator> EstimatorFor(const sim::Scenario& sc, const std::string& weights) {
+std::optional<controller::DeflectionEstimator> EstimatorFor(const scenario::Scenario& sc, const std::string& weights) {
   if (!sc.run.controller.static_compensation) return std::nullopt;
   const std::string w = !weights.empty()              ? weights
                         : !sc.weights_path.empty() ? sc.weights_path
-                                                   : sim::DefaultWeightsPath();
+                                                   : scenario::DefaultWeightsPath();
   try {
     return controller::DeflectionEstimator::Load(w);
   } catch (const controller::EstimatorFileError& e) {
-    throw UsageError(e.what());
-  }
-}
-
-// Runs a bus session that SIGINT/SIGTERM end cleanly; a bus that cannot be
-// opened is bad input (exit code 2).
-template <class Run>
-auto OnBus(Run run) {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  try {
-    return run(static_cast<const std::atomic<int>*>(&g_stop));
-  } catch (const can::TransportError& e) {
     throw UsageError(e.what());
   }
 }
@@ -78,7 +65,6 @@ void Common(CLI::App& sub, Args& a) {
                "Synchronous mode: the ECU steps one 10 ms period per command set and the controller waits for each "
                "sensor set (deterministic; no pacing). Both sides must use it");
 }
-}  // namespace
 
 Action AddDeploy(CLI::App& sub) {
   auto o = std::make_shared<Args>();
@@ -120,7 +106,9 @@ Action AddDeploy(CLI::App& sub) {
     const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
                                 : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
                                                         : std::string("no fault");
-    if (o->sync) {
+    if (r.cycles == 0) {
+      fmt::print("deploy: not started; {}\n", outcome);
+    } else if (o->sync) {
       fmt::print("deploy: {} cycles, synchronous; {} frames rejected; {}\n", r.cycles, r.rejected_frames, outcome);
     } else {
       fmt::print("deploy: {} cycles at {}x; period p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms, jitter p99 {:.3f} ms, "
@@ -132,28 +120,6 @@ Action AddDeploy(CLI::App& sub) {
   };
 }
 
-Action AddEcuSim(CLI::App& sub) {
-  auto o = std::make_shared<Args>();
-  Common(sub, *o);
-  sub.add_option("--csv", o->csv, "CSV of the laser tracker's tip and the sensors");
-  return [o]() -> int {
-    ecu::EcuSimOptions e;
-    e.can = o->can;
-    e.scenario = ReadScenario(o->scenario);
-    e.time_scale = o->time_scale;
-    e.sync = o->sync;
-    e.csv = o->csv;
-    const auto r = OnBus([&](const std::atomic<int>* stop) {
-      e.stop = stop;
-      return ecu::RunEcuSim(e);
-    });
-    fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; ended: {}; {}\n",
-               r.cycles, r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.ended,
-               r.fault.empty() ? "no fault" : "FAULT " + r.fault);
-    return r.fault.empty() ? 0 : 1;
-  };
-}
-
 Action AddReplay(CLI::App& sub) {
   auto o = std::make_shared<Args>();
   sub.add_option("log", o->log, "A candump log (crane deploy --candump, or a real bus's)")->required();
@@ -161,7 +127,7 @@ Action AddReplay(CLI::App& sub) {
   sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
   sub.add_option("--out", o->out, "CSV of what the controller would have commanded")->capture_default_str();
   return [o]() -> int {
-    const sim::Scenario sc = ReadScenario(o->scenario);
+    const scenario::Scenario sc = ReadScenario(o->scenario);
     const auto est = EstimatorFor(sc, o->weights);
     const auto r = deploy::Replay(o->log, sc, est ? &*est : nullptr, o->out);
     fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, o->log, r.fault.empty() ? "no fault" : "FAULT " + r.fault,

@@ -6,34 +6,8 @@
 #include <map>
 
 #include "apps/cli.h"
-#include "sim/model.h"
 
 namespace crane::apps {
-
-std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n) {
-  std::vector<double> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t end = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, end - start);
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !std::isfinite(v)) {
-      throw UsageError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
-    }
-    out.push_back(v);
-    start = end + 1;
-  }
-  if (out.size() != n) {
-    throw UsageError(fmt::format("{} '{}': expected {} comma-separated numbers, got {}", option, text, n, out.size()));
-  }
-  return out;
-}
 
 }  // namespace crane::apps
 
@@ -60,28 +34,5 @@ int main(int argc, char** argv) {
   add("can-proxy", "Test equipment: relay CAN frames between deploy and ecu-sim, injecting faults", AddCanProxy);
   add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
   add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
-  try {
-    for (auto& [sub, action] : actions)
-      if (sub->parsed()) return action();
-  } catch (const UsageError& e) {
-    fmt::print(stderr, "crane: {}\n", e.what());
-    return 2;
-  } catch (const crane::sim::ModelError& e) {
-    fmt::print(stderr, "crane: {}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "crane: error: {}\n", e.what());
-    return 1;
-  }
-  return 2;
+  return RunCli(app, actions, argc, argv, "crane");
 }

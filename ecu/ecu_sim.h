@@ -8,13 +8,13 @@
 #include <atomic>
 #include <string>
 
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 namespace crane::ecu {
 
 struct EcuSimOptions {
   std::string can;
-  sim::Scenario scenario;            // payload, start pose, duration, impulses, model overrides
+  scenario::Scenario scenario;            // payload, start pose, duration, impulses, model overrides
   double time_scale = 1.0;
   bool sync = false;                 // one 10 ms step per Running heartbeat of the matching cycle
   double extra_s = 30.0;             // at most this much simulated beyond the scenario's duration [s]

@@ -10,9 +10,16 @@
 #include <string>
 #include <vector>
 
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 namespace crane::sim {
+
+using scenario::LineOf;
+using scenario::LoadScenario;
+using scenario::ParseScenario;
+using scenario::Scenario;
+using scenario::ScenarioError;
+using scenario::ScenarioYaml;
 
 struct SweepCase {
   std::string id;                                            // "case-0007"

@@ -13,15 +13,6 @@
 
 namespace crane::sim {
 
-double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
-                    double fraction) {
-  const controller::ControllerConfig c;
-  controller::Vec3 v_max{};
-  const controller::Vec3 a{from.x_m, from.x_k, from.x_t}, b{to.x_m, to.x_k, to.x_t};
-  for (int i = 0; i < 3; ++i) v_max[i] = 1.0 / (b[i] >= a[i] ? c.kff_out[i] : c.kff_in[i]);
-  return controller::Trajectory::Duration(a, b, v_max, fraction);
-}
-
 namespace {
 
 // The CSV's columns, one row per controller step. Units in the names.

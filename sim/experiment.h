@@ -13,43 +13,15 @@
 
 #include "controller/deflection_controller.h"
 #include "controller/estimator/estimator.h"
+#include "scenario/run_spec.h"
 #include "sim/model.h"
 
 namespace crane::sim {
 
-struct Impulse {
-  double time = 20.0;      // start [s]
-  double duration = 0.1;   // [s]
-  double force = 4000.0;   // upward on the payload [N]: 400 N s
-};
-
-// Changes to the compiled model for one run (a scenario's model_overrides).
-struct ModelOverrides {
-  std::optional<double> flex_stiffness;      // [N m/rad]
-  std::optional<double> flex_damping;        // [N m s/rad]
-  std::optional<double> telescope_friction;  // Coulomb friction of each stage (frictionloss) [N]
-};
-
-struct RunSpec {
-  std::string name;
-  ModelOverrides overrides;
-  PluginOverrides plugin_overrides;  // hydraulic parameters, applied when the model is compiled
-  double payload_kg = 581.0;
-  controller::ControllerConfig controller;
-  kinematics::CylinderPositions from{}, to{};
-  double path_start = 1.0;       // [s]
-  double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
-  double duration = 30.0;        // simulated [s]
-  std::optional<Impulse> impulse;
-  std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
-  // Every impulse in time order: what a plant built from this spec gets.
-  std::vector<Impulse> Impulses() const {
-    std::vector<Impulse> all;
-    if (impulse) all.push_back(*impulse);
-    all.insert(all.end(), more_impulses.begin(), more_impulses.end());
-    return all;
-  }
-};
+using scenario::Impulse;
+using scenario::ModelOverrides;
+using scenario::PathDuration;
+using scenario::RunSpec;
 
 // The spec's model overrides on a compiled model (m is the run's own copy).
 void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& overrides);
@@ -59,10 +31,7 @@ void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& o
 // at rest at the path's start, held by its hydraulics, at time 0.
 double PreparePlant(mjModel* m, mjData* d, const Crane& crane, const RunSpec& spec);
 
-// Shortest path duration [s] with every cylinder's peak velocity within
-// `fraction` of its full-command velocity (1/k_ff of Table 7).
-double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
-                    double fraction = 0.7);
+
 
 struct RunResult {
   std::string name;

@@ -11,14 +11,16 @@
 #include <string>
 
 #include "controller/kinematics/kinematics.h"
+#include "core/errors.h"
+#include "scenario/run_spec.h"
 
 namespace crane::sim {
 
 // Bad input (missing or malformed MJCF, a model without the crane's parts):
 // the CLI turns it into exit code 2.
-class ModelError : public std::runtime_error {
+class ModelError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 struct ModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
@@ -34,9 +36,8 @@ std::string ServoModelPath();
 // Compiles an MJCF file; throws ModelError with the file name and MuJoCo's message.
 ModelPtr LoadModel(const std::string& path);
 
-// Plugin attributes to set before compiling: instance name -> key -> value
-// (replacing the file's value, or added). The file itself is not changed.
-using PluginOverrides = std::map<std::string, std::map<std::string, std::string>>;
+// Plugin attributes to set before compiling (scenario/run_spec.h).
+using scenario::PluginOverrides;
 ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides);
 
 DataPtr MakeData(const mjModel* m);

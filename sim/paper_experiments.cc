@@ -1,5 +1,7 @@
 #include "sim/paper_experiments.h"
 
+#include "scenario/scenario.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -15,7 +17,7 @@
 #include "controller/kinematics/paper_paths.h"
 #include "controller/io/atomic_file.h"
 #include "sim/model.h"
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -24,6 +26,9 @@
 #endif
 
 namespace crane::sim {
+
+using scenario::ParseScenario;
+using scenario::ScenarioError;
 namespace {
 
 using nlohmann::ordered_json;
@@ -40,8 +45,6 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o);
 
 }  // namespace
 
-std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
-std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
 
 const std::vector<std::string>& ExperimentNames() {
   static const std::vector<std::string> names{"lab-path", "sim-path", "impulse"};

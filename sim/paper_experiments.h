@@ -12,10 +12,8 @@
 
 namespace crane::sim {
 
-// data/estimator_581kg.json in the source tree.
-std::string DefaultWeightsPath();
-// scenarios/ in the source tree: the paper's experiments as scenario files.
-std::string ScenarioDir();
+using scenario::DefaultWeightsPath;
+using scenario::ScenarioDir;
 
 struct ExperimentOptions {
   std::string name;  // lab-path | sim-path | impulse

@@ -78,7 +78,8 @@ crane_test(can_transport_test crane::can)
 # Deployment end to end: deploy and ecu-sim as two processes over UDP on
 # loopback (this kernel has no CAN), 8x real time.
 add_test(NAME Deploy.TwoProcessesOverUdpMatchLockstep
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:crane-deploy>)
 set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.

@@ -14,7 +14,7 @@
 
 #include "sim/batch.h"
 #include "sim/paper_experiments.h"
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 #include <fmt/format.h>
 #include <sys/wait.h>

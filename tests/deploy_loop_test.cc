@@ -48,7 +48,7 @@ TEST(DeployLoop, SyncModeAllocatesNothingInTheCycleAndLogsEveryCycle) {
   std::mt19937 rng(static_cast<unsigned>(getpid()));
   const int port = 40000 + 2 * static_cast<int>(rng() % 10000);
 
-  sim::Scenario sc = sim::LoadScenario(sim::ScenarioDir() + "/lab-path/compensated.yaml");
+  scenario::Scenario sc = scenario::LoadScenario(sim::ScenarioDir() + "/lab-path/compensated.yaml");
   sc.run.duration = 6.0;  // the path's first seconds: every block of the controller at work
   const auto estimator = controller::DeflectionEstimator::Load(sim::DefaultWeightsPath());
 

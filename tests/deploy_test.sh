@@ -13,9 +13,9 @@
 # Processes are started in order and wait for each other by the handshake
 # (deploy waits for the ECU's frames; the tests wait for deploy's "ready"
 # line), never by a sleep.
-# Usage: deploy_test.sh CRANE_BIN SOURCE_DIR
+# Usage: deploy_test.sh CRANE_BIN SOURCE_DIR CRANE_DEPLOY_BIN
 set -euo pipefail
-crane="$1"; src="$2"
+crane="$1"; src="$2"; target="$3"
 t="$(mktemp -d "${TMPDIR:-/tmp}/crane-deploy.XXXXXX")"
 pids=()
 cleanup() { for p in "${pids[@]:-}"; do kill -9 "$p" 2> /dev/null || true; done; rm -rf "$t"; }
@@ -33,13 +33,13 @@ wait_for() {
   fail "waited 30 s for '$pattern' in $file: $(cat "$file" 2> /dev/null)"
 }
 
-sync_pair() {  # scenario tag [ecu-sim and deploy extra args] -> leaves $t/TAG.*
-  local scenario="$1" tag="$2" a=$port b=$((port + 1)) status=0
+sync_pair() {  # scenario tag [deploy program] -> leaves $t/TAG.*
+  local scenario="$1" tag="$2" program="${3:-$crane}" a=$port b=$((port + 1)) status=0
   port=$((port + 2))
   "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$scenario" --csv "$t/$tag.ecu.csv" > "$t/$tag.ecu.out" 2>&1 &
   local ecu=$!
   pids+=("$ecu")
-  "$crane" deploy --sync --can "udp:$a:$b" --scenario "$scenario" --csv "$t/$tag.deploy.csv" --candump "$t/$tag.log" \
+  "$program" deploy --sync --can "udp:$a:$b" --scenario "$scenario" --csv "$t/$tag.deploy.csv" --candump "$t/$tag.log" \
     > "$t/$tag.deploy.out" 2> "$t/$tag.deploy.err" || status=$?
   wait "$ecu" || true
   [ "$status" -eq 0 ] && grep -q "no fault" "$t/$tag.deploy.out" || fail "$tag deploy exited $status: $(cat "$t/$tag.deploy.out" "$t/$tag.deploy.err")"
@@ -66,6 +66,12 @@ for h in "${hogs[@]}"; do kill "$h" 2> /dev/null || true; done
 cmp -s "$t/compensated.deploy.csv" "$t/loaded.deploy.csv" || fail "the controller's CSV differs under load"
 cmp -s "$t/compensated.ecu.csv" "$t/loaded.ecu.csv" || fail "the ECU's CSV differs under load"
 ok "sync mode under two CPU hogs: both CSVs byte-identical ($(wc -l < "$t/loaded.ecu.csv") rows)"
+
+# 2b. The target's program (crane-deploy, no MuJoCo) is the same controller: the same bytes.
+ldd "$target" | grep -iE 'mujoco|osmesa|libGL|avcodec' && fail "crane-deploy links $(ldd "$target" | grep -iE 'mujoco|osmesa|libGL|avcodec')"
+sync_pair "$lab/compensated.yaml" target "$target"
+cmp -s "$t/compensated.deploy.csv" "$t/target.deploy.csv" || fail "crane-deploy's CSV differs from crane deploy's"
+ok "crane-deploy (links $(ldd "$target" | wc -l) libraries, none of MuJoCo, GL or ffmpeg): byte-identical CSV"
 
 # 3. The log is candump's format, and replaying it gives the commands the deployment sent.
 head -1 "$t/compensated.log" | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9]+ [0-9A-F]{8}#[0-9A-F]{16}$' \

@@ -8,5 +8,5 @@ target_link_libraries(crane_realtime PRIVATE fmt::fmt crane_warnings)
 add_library(crane_deploy STATIC deploy.cc replay.cc)
 add_library(crane::deploy ALIAS crane_deploy)
 target_include_directories(crane_deploy PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_deploy PUBLIC crane::can crane::controller crane::realtime crane::sim Threads::Threads
+target_link_libraries(crane_deploy PUBLIC crane::can crane::controller crane::realtime crane::scenario Threads::Threads
                       PRIVATE fmt::fmt crane_warnings)

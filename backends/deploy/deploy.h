@@ -9,13 +9,13 @@
 
 #include "backends/deploy/realtime.h"
 #include "controller/estimator/estimator.h"
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 namespace crane::deploy {
 
 struct DeployOptions {
   std::string can;                   // transport spec (backends/can/transport.h)
-  sim::Scenario scenario;            // controller blocks, gains, path, duration, deploy safety bounds
+  scenario::Scenario scenario;            // controller blocks, gains, path, duration, deploy safety bounds
   const controller::DeflectionEstimator* estimator = nullptr;
   double time_scale = 1.0;           // real-time mode: cycles per wall second over 100
   bool sync = false;                 // synchronous mode (can_crane.h): no pacing, one ECU step per cycle

@@ -11,8 +11,7 @@
 #include "backends/can/can_crane.h"
 #include "controller/deflection_controller.h"
 #include "controller/io/atomic_file.h"
-#include "sim/experiment.h"
-#include "sim/model.h"
+#include "core/errors.h"
 
 namespace crane::deploy {
 namespace {
@@ -46,17 +45,17 @@ constexpr double kMaxJump = 5.0;             // [s] between consecutive lines
 constexpr double kMaxDuration = 3600.0;      // [s] of log time: at most 360000 replayed cycles
 constexpr std::size_t kMaxFrames = 5000000;  // crane frames kept (an hour at 100 Hz is 1.44 million)
 
-ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
+ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
                     const controller::DeflectionEstimator* estimator, const std::string& csv_path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(log, ec)) throw sim::ModelError(fmt::format("{}: is a directory, not a candump log", log));
+  if (std::filesystem::is_directory(log, ec)) throw InputError(fmt::format("{}: is a directory, not a candump log", log));
   std::ifstream in(log, std::ios::binary);
-  if (!in) throw sim::ModelError(fmt::format("{}: cannot open the log: {}", log, std::strerror(errno)));
+  if (!in) throw InputError(fmt::format("{}: cannot open the log: {}", log, std::strerror(errno)));
   std::deque<std::pair<double, can::Frame>> frames;
   std::string line, why, iface;
   double t0 = NAN, previous = NAN;
   long n = 0;
-  auto bad = [&](const std::string& what) { return sim::ModelError(fmt::format("{}:{}: {}", log, n, what)); };
+  auto bad = [&](const std::string& what) { return InputError(fmt::format("{}:{}: {}", log, n, what)); };
   for (;;) {
     // One line, bounded; CRLF read exactly like LF.
     line.clear();
@@ -72,7 +71,7 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
       }
       line.push_back(static_cast<char>(c));
     }
-    if (in.bad()) throw sim::ModelError(fmt::format("{}: read error: {}", log, std::strerror(errno)));
+    if (in.bad()) throw InputError(fmt::format("{}: read error: {}", log, std::strerror(errno)));
     if (!eol && line.empty()) break;  // the end
     ++n;
     if (!eol) throw bad("no end of line: the log is truncated");
@@ -98,16 +97,16 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
     if (frames.size() == kMaxFrames) throw bad(fmt::format("more than {} crane frames, replay's bound", kMaxFrames));
     frames.push_back({t - t0, f});
   }
-  if (frames.empty()) throw sim::ModelError(fmt::format("{}: no crane frames in the log", log));
+  if (frames.empty()) throw InputError(fmt::format("{}: no crane frames in the log", log));
   const double end = frames.back().first;
   LogTransport bus(std::move(frames));
   can::CanCrane crane(bus);
   const auto& spec = scenario.run;
   controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), estimator);
-  const double duration = spec.path_duration > 0 ? spec.path_duration : sim::PathDuration(spec.from, spec.to);
+  const double duration = spec.path_duration > 0 ? spec.path_duration : scenario::PathDuration(spec.from, spec.to);
   io::AtomicFile file(csv_path);
   std::FILE* out = file.get();
-  if (!out) throw sim::ModelError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());
+  if (!out) throw InputError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());
   std::fputs("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n", out);
   ReplayResult r;
   controller::CraneState state;
@@ -132,7 +131,7 @@ ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
                state.position[0], state.position[1], state.position[2], u_comp, cmd.u[0], cmd.u[1], cmd.u[2]);
     ++r.cycles;
   }
-  if (const std::string error = file.Commit(); !error.empty()) throw sim::ModelError(error);
+  if (const std::string error = file.Commit(); !error.empty()) throw InputError(error);
   r.fault = crane.fault();
   return r;
 }

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "controller/estimator/estimator.h"
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 namespace crane::deploy {
 
@@ -17,13 +17,13 @@ struct ReplayResult {
   std::string fault;
 };
 
-// Throws sim::ModelError naming the log's file and line for a malformed log:
+// Throws InputError (exit code 2) naming the log's file and line for a malformed log:
 // a line that is not candump's format (timestamps digits only; identifiers
 // at most 29 bits; 0-8 data bytes in hex), a timestamp going backwards or
 // jumping more than 5 s, a log longer than 3600 s, a line without its end
 // (truncated); a directory is named as one. CRLF reads like LF. Nothing is
 // written then.
-ReplayResult Replay(const std::string& log, const sim::Scenario& scenario,
+ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
                     const controller::DeflectionEstimator* estimator, const std::string& csv);
 
 }  // namespace crane::deploy

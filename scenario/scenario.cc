@@ -1,4 +1,4 @@
-#include "sim/scenario.h"
+#include "scenario/scenario.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,7 +10,7 @@
 
 #include "controller/kinematics/kinematics.h"
 
-namespace crane::sim {
+namespace crane::scenario {
 
 int LineOf(const YAML::Node& n) { return std::max(1, n.Mark().line + 1); }
 
@@ -310,4 +310,4 @@ std::string ScenarioYaml(const Scenario& s) {
   return std::string(e.c_str()) + "\n";
 }
 
-}  // namespace crane::sim
+}  // namespace crane::scenario

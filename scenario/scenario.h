@@ -8,17 +8,18 @@
 #include <stdexcept>
 #include <string>
 
-#include "sim/experiment.h"
+#include "core/errors.h"
+#include "scenario/run_spec.h"
 
 namespace YAML {
 class Node;
 }
 
-namespace crane::sim {
+namespace crane::scenario {
 
-class ScenarioError : public std::runtime_error {
+class ScenarioError : public InputError {
  public:
-  explicit ScenarioError(const std::string& what, std::string key = "") : std::runtime_error(what), key_(std::move(key)) {}
+  explicit ScenarioError(const std::string& what, std::string key = "") : InputError(what), key_(std::move(key)) {}
   // The key path at fault ("" when the file as a whole is).
   const std::string& key() const { return key_; }
 
@@ -57,4 +58,4 @@ Scenario ParseScenario(const YAML::Node& node, const std::string& where, const s
 // LoadScenario reads back to the same run.
 std::string ScenarioYaml(const Scenario& s);
 
-}  // namespace crane::sim
+}  // namespace crane::scenario

@@ -1,0 +1,40 @@
+// The CLI's common ground, for the workstation's `crane` and the target's
+// `crane-deploy` alike: the error that is bad usage, the subcommand registry,
+// and the one place where errors become exit codes (RunCli). No MuJoCo.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/errors.h"
+
+namespace crane::apps {
+
+// Bad usage or bad input: exit code 2 with the message (core/errors.h).
+class UsageError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// A subcommand registers its options on `sub` and returns the action to run
+// after parsing; the action returns the process exit code.
+using Action = std::function<int()>;
+
+// Parses the command line and runs the chosen subcommand. Exit codes: the
+// action's (0 success, 1 a check or run failed); 2 for bad usage or any
+// InputError (the message names the file, option or value); 1 for any other
+// error.
+int RunCli(CLI::App& app, const std::map<CLI::App*, Action>& actions, int argc, char** argv, const char* program);
+
+// Parses "a,b,c" into exactly n numbers; throws UsageError naming the option.
+std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n);
+
+// The bus subcommands (apps/deploy_cmd.cc), in both programs.
+Action AddDeploy(CLI::App& sub);
+Action AddReplay(CLI::App& sub);
+Action AddCanProxy(CLI::App& sub);
+
+}  // namespace crane::apps

@@ -1,0 +1,19 @@
+#include "scenario/run_spec.h"
+
+#include "controller/path/trajectory.h"
+
+namespace crane::scenario {
+
+double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
+                    double fraction) {
+  const controller::ControllerConfig c;
+  controller::Vec3 v_max{};
+  const controller::Vec3 a{from.x_m, from.x_k, from.x_t}, b{to.x_m, to.x_k, to.x_t};
+  for (int i = 0; i < 3; ++i) v_max[i] = 1.0 / (b[i] >= a[i] ? c.kff_out[i] : c.kff_in[i]);
+  return controller::Trajectory::Duration(a, b, v_max, fraction);
+}
+
+std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
+std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
+
+}  // namespace crane::scenario

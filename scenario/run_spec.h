@@ -1,0 +1,66 @@
+// One run of the crane as a scenario describes it: path, payload, load
+// impulses, the controller's blocks and gains, the plant's overrides. Plain
+// data, no MuJoCo: the deploy runtime reads scenarios too. The plant built
+// from it is sim::PreparePlant; the schema and its defaults are
+// scenario/scenario.h (docs/scenario.md).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "controller/deflection_controller.h"
+#include "controller/kinematics/kinematics.h"
+
+namespace crane::scenario {
+
+// Plugin attributes to set before compiling: instance name -> key -> value
+// (replacing the file's value, or added). The file itself is not changed.
+using PluginOverrides = std::map<std::string, std::map<std::string, std::string>>;
+
+struct Impulse {
+  double time = 20.0;      // start [s]
+  double duration = 0.1;   // [s]
+  double force = 4000.0;   // upward on the payload [N]: 400 N s
+};
+
+// Changes to the compiled model for one run (a scenario's model_overrides).
+struct ModelOverrides {
+  std::optional<double> flex_stiffness;      // [N m/rad]
+  std::optional<double> flex_damping;        // [N m s/rad]
+  std::optional<double> telescope_friction;  // Coulomb friction of each stage (frictionloss) [N]
+};
+
+struct RunSpec {
+  std::string name;
+  ModelOverrides overrides;
+  PluginOverrides plugin_overrides;  // hydraulic parameters, applied when the model is compiled
+  double payload_kg = 581.0;
+  controller::ControllerConfig controller;
+  kinematics::CylinderPositions from{}, to{};
+  double path_start = 1.0;       // [s]
+  double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
+  double duration = 30.0;        // simulated [s]
+  std::optional<Impulse> impulse;
+  std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
+  // Every impulse in time order: what a plant built from this spec gets.
+  std::vector<Impulse> Impulses() const {
+    std::vector<Impulse> all;
+    if (impulse) all.push_back(*impulse);
+    all.insert(all.end(), more_impulses.begin(), more_impulses.end());
+    return all;
+  }
+};
+
+// Shortest path duration [s] with every cylinder's peak velocity within
+// `fraction` of its full-command velocity (1/k_ff of Table 7).
+double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
+                    double fraction = 0.7);
+
+// data/estimator_581kg.json in the source tree.
+std::string DefaultWeightsPath();
+// scenarios/ in the source tree: the paper's experiments as scenario files.
+std::string ScenarioDir();
+
+}  // namespace crane::scenario
