@@ -89,3 +89,6 @@ crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
 add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
 set_tests_properties(FaultInjection.EveryFaultNeutralWithinOneCycle PROPERTIES TIMEOUT 300)
+
+# The layers' include rules (README, "Layout").
+add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.py ${PROJECT_SOURCE_DIR})

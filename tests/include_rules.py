@@ -1,0 +1,88 @@
+"""The layers' include rules (README.md, "Layout"): each folder may include
+only the project folders listed for it, and the code that runs on the crane's
+computer no MuJoCo, OpenGL or Linux CAN headers. Fails naming the file, the
+line and the include that breaks a rule.
+Usage: include_rules.py SOURCE_DIR"""
+import pathlib
+import re
+import sys
+
+# folder -> the project folders it may include (itself always).
+ALLOWED = {
+    "core": set(),
+    "controller": {"core"},
+    "hydraulics": set(),
+    "plugins": {"hydraulics", "core"},
+    "scenario": {"controller", "core"},
+    "sim": {"plugins", "hydraulics", "scenario", "controller", "core"},
+    "backends/can": {"controller", "core"},
+    "backends/deploy": {"backends/can", "controller", "scenario", "core"},
+    "ecu": {"sim", "backends/can", "backends/deploy", "scenario", "controller", "core"},
+    "renders": {"sim", "scenario", "controller", "core"},
+}
+# folder -> system headers it must not include (prefixes).
+FORBIDDEN = {
+    "core": ["mujoco/", "GL/", "linux/can"],
+    "controller": ["mujoco/", "GL/", "linux/can"],
+    "hydraulics": ["mujoco/", "GL/", "linux/can"],
+    "scenario": ["mujoco/", "GL/", "linux/can"],
+    "backends/can": ["mujoco/", "GL/"],
+    "backends/deploy": ["mujoco/", "GL/", "linux/can"],
+}
+# Known violations, each with the issue that removes it. An entry that no
+# longer matches anything is itself an error (so the list cannot go stale).
+KNOWN = {
+    ("plugins", "controller"): "the plugins take the linkage geometry from controller/kinematics "
+                               "(the layering issue, part 2: the plant's numbers into the MJCF)",
+}
+PROJECT = ["backends/can", "backends/deploy"] + [d for d in ALLOWED if "/" not in d] + ["apps", "tests", "bench", "fuzz", "examples"]
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
+
+
+def folder_of(path):
+    for d in sorted(ALLOWED, key=len, reverse=True):
+        if path == d or path.startswith(d + "/"):
+            return d
+    return None
+
+
+def main():
+    root = pathlib.Path(sys.argv[1])
+    errors, seen_known, files = [], set(), 0
+    for d in ALLOWED:
+        for f in sorted((root / d).rglob("*")):
+            if f.suffix not in (".h", ".cc", ".c", ".hpp", ".cpp"):
+                continue
+            files += 1
+            rel = f.relative_to(root).as_posix()
+            for n, line in enumerate(f.read_text(errors="replace").splitlines(), 1):
+                m = INCLUDE.match(line)
+                if not m:
+                    continue
+                inc = m.group(2)
+                for bad in FORBIDDEN.get(d, []):
+                    if inc.startswith(bad):
+                        errors.append(f"{rel}:{n}: {d}/ must not include <{inc}>")
+                target = folder_of(inc)
+                if target is None or target == d:
+                    continue
+                if target not in ALLOWED[d]:
+                    if (d, target) in KNOWN:
+                        seen_known.add((d, target))
+                        continue
+                    errors.append(f"{rel}:{n}: {d}/ may not include {target}/ (\"{inc}\"); allowed: "
+                                  f"{', '.join(sorted(ALLOWED[d])) or 'nothing'}")
+    for k, why in KNOWN.items():
+        if k in seen_known:
+            print(f"known: {k[0]}/ includes {k[1]}/: {why}")
+        else:
+            errors.append(f"the known violation {k[0]}/ -> {k[1]}/ is gone: remove it from KNOWN")
+    for e in errors:
+        print("FAIL:", e)
+    print(f"{files} files checked against the include rules")
+    print(f"{1 if not errors else 0} passed, {1 if errors else 0} failed")
+    return 1 if errors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
