@@ -21,15 +21,7 @@
 #include "controller/path/deadband.h"
 #include "controller/path/trajectory.h"
 
-// Counts heap allocations, to check that the cyclic step makes none.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/alloc_counter.h"
 
 namespace crane::controller {
 namespace {

@@ -20,16 +20,7 @@
 #include "controller/estimator/estimator.h"
 #include "sim/paper_experiments.h"
 
-// Counts heap allocations made on threads that ask for it.
-static thread_local bool t_counting = false;
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  if (t_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/alloc_counter.h"
 
 namespace crane::deploy {
 namespace {
@@ -69,12 +60,13 @@ TEST(DeployLoop, SyncModeAllocatesNothingInTheCycleAndLogsEveryCycle) {
   d.csv = (dir / "deploy.csv").string();
   d.candump = (dir / "deploy.log").string();
   long in_loop = -1;
+  g_count_all_threads = false;  // only the loop's thread
   d.loop_hook = [&](bool entering) {
     if (entering) {
       g_allocations = 0;
-      t_counting = true;
+      t_count_allocations = true;
     } else {
-      t_counting = false;
+      t_count_allocations = false;
       in_loop = g_allocations.load();
     }
   };

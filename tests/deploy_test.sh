@@ -16,14 +16,7 @@
 # Usage: deploy_test.sh CRANE_BIN SOURCE_DIR CRANE_DEPLOY_BIN
 set -euo pipefail
 crane="$1"; src="$2"; target="$3"
-t="$(mktemp -d "${TMPDIR:-/tmp}/crane-deploy.XXXXXX")"
-pids=()
-cleanup() { for p in "${pids[@]:-}"; do kill -9 "$p" 2> /dev/null || true; done; rm -rf "$t"; }
-trap cleanup EXIT
-port=$(( 20000 + 4 * (RANDOM % 5000) ))
-fail() { echo "FAIL: $*"; exit 1; }
-passed=0
-ok() { passed=$((passed + 1)); echo "ok: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" deploy 4
 lab="$src/scenarios/lab-path"
 
 # Waits (bounded) until FILE contains PATTERN.

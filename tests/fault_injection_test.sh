@@ -10,13 +10,7 @@
 # Usage: fault_injection_test.sh CRANE_BIN SOURCE_DIR
 set -euo pipefail
 crane="$1"; src="$2"
-t="$(mktemp -d "${TMPDIR:-/tmp}/crane-inject.XXXXXX")"
-pids=()
-cleanup() { for p in "${pids[@]:-}"; do kill -9 "$p" 2> /dev/null || true; done; rm -rf "$t"; }
-trap cleanup EXIT
-port=$(( 20000 + 6 * (RANDOM % 5000) ))
-fail() { echo "FAIL: $*"; exit 1; }
-passed=0
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" inject 6
 scenario="$src/scenarios/lab-path/compensated.yaml"
 
 trio() {  # tag proxy-args... -> $t/TAG.{deploy,proxy,ecu}.*; sets $status (deploy's exit)
