@@ -51,6 +51,19 @@ awk -v d="$deployed" -v l="$lockstep" 'BEGIN { x = d - l; if (x < 0) x = -x; exi
   || fail "sync-mode and lockstep reductions differ by more than 1 point"
 ok "sync mode: lab-path reduction $deployed% over the bus, $lockstep% in lockstep"
 
+# 1b. The plant over the bus is the lockstep's plant: a soft crane (model override) with two impulses
+# ends where the lockstep run of the same scenario ends (crane batch, one case).
+{ cat "$lab/payload.yaml"; printf 'impulses:\n  - {time: 22, duration: 0.1, force: 4000}\n  - {time: 30, duration: 0.1, force: -3000}\n'
+  printf 'model_overrides:\n  flex_stiffness: 1.3e6\n'; } > "$t/soft.yaml"
+printf 'base: soft.yaml\nname: soft\n' > "$t/soft-sweep.yaml"
+"$crane" batch "$t/soft-sweep.yaml" --out "$t/soft-batch" > /dev/null
+zl=$(awk -F, 'NR == 2 { print $4 }' "$t/soft-batch/summary.csv")
+sync_pair "$t/soft.yaml" soft
+zb=$(final_z soft)
+awk -v a="$zl" -v b="$zb" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 5e-4) }' \
+  || fail "the soft crane with two impulses ends at $zb m over the bus and $zl m in lockstep"
+ok "soft crane, two impulses: tip z $zb m over the bus, $zl m in lockstep"
+
 # 2. Deterministic: the same run with two CPU hogs beside it gives the same bytes.
 hogs=()
 for i in 1 2; do (timeout 120 sh -c 'while :; do :; done') & hogs+=($!); pids+=($!); done
