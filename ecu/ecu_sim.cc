@@ -107,12 +107,17 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       return r;
     }
     bool heard = false;
+    long since_step = 0;
     while (r.ended.empty()) {
       if (o.stop && o.stop->load()) {
         r.ended = "stopped by a signal";
         break;
       }
       can::Frame f;
+      if (++since_step > 100000) {  // a flood without the controller's heartbeat: not a deployment
+        r.ended = fmt::format("100000 frames at cycle {} without a Running heartbeat", c);
+        break;
+      }
       if (!bus->Receive(f, o.wait_s)) {
         r.ended = heard ? fmt::format("the controller fell silent at cycle {} ({:.0f} s)", c, o.wait_s)
                         : fmt::format("no controller within {:.0f} s", o.wait_s);
@@ -134,6 +139,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
             io.Write(t, kPeriod, cmd);
             record(t, cmd, !fault_code);
             ++c;
+            since_step = 0;
             if (io.Read(c * kPeriod, kPeriod, state) != controller::IoStatus::kOk) {
               plant_fault();
               r.ended = "the plant faulted";
