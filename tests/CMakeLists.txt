@@ -92,3 +92,6 @@ set_tests_properties(FaultInjection.EveryFaultNeutralWithinOneCycle PROPERTIES T
 
 # The layers' include rules (README, "Layout").
 add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.py ${PROJECT_SOURCE_DIR})
+
+# The plugins' contract with MuJoCo on tiny inline models.
+crane_test(plugin_contract_test crane::plugins mujoco::mujoco)
