@@ -1,0 +1,10 @@
+# Numbered minimal programs on the public headers; each runs as a test.
+add_executable(01_lockstep 01_lockstep.cc)
+target_link_libraries(01_lockstep PRIVATE crane::sim crane::scenario crane::controller)
+set_target_properties(01_lockstep PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+add_executable(02_custom_backend 02_custom_backend.cc)
+target_link_libraries(02_custom_backend PRIVATE crane::controller)
+if(CRANE_BUILD_TESTS)
+  add_test(NAME Examples.01_lockstep COMMAND 01_lockstep)
+  add_test(NAME Examples.02_custom_backend COMMAND 02_custom_backend)
+endif()
