@@ -39,6 +39,77 @@ std::optional<double> ParseNumber(std::string_view text) {
   return v;
 }
 
+namespace attribute {
+namespace {
+[[noreturn]] void Fail(const std::string& where, const std::string& message) { throw ConfigError(where + ": " + message); }
+}  // namespace
+
+std::optional<std::string_view> AttributeText(const char* value) {
+  if (value == nullptr || Trim(value).empty()) return std::nullopt;
+  return std::string_view(value);
+}
+
+double Number(const std::string& where, const char* key, std::optional<std::string_view> raw, const Range& range,
+              std::optional<double> fallback) {
+  if (!raw) {
+    if (fallback) return *fallback;
+    Fail(where, fmt::format("missing required attribute '{}' (a number in {})", key, Describe(range)));
+  }
+  const auto v = ParseNumber(*raw);
+  if (!v) Fail(where, fmt::format("attribute '{}' = '{}' is not a number", key, *raw));
+  if (!Inside(range, *v)) Fail(where, fmt::format("attribute '{}' = '{}' is outside {}", key, *raw, Describe(range)));
+  return *v;
+}
+
+std::vector<double> List(const std::string& where, const char* key, std::optional<std::string_view> raw, size_t n,
+                         const Range& range, std::optional<std::vector<double>> fallback) {
+  if (!raw) {
+    if (fallback) return *fallback;
+    Fail(where, fmt::format("missing required attribute '{}' ({} numbers in {})", key, n, Describe(range)));
+  }
+  std::vector<double> out;
+  std::string_view rest = Trim(*raw);
+  while (!rest.empty()) {
+    const size_t cut = rest.find_first_of(" \t\n\r");
+    const std::string_view item = rest.substr(0, cut);
+    const auto v = ParseNumber(item);
+    if (!v) Fail(where, fmt::format("attribute '{}' = '{}': '{}' is not a number", key, *raw, item));
+    if (!Inside(range, *v)) {
+      Fail(where, fmt::format("attribute '{}' = '{}': {} is outside {}", key, *raw, item, Describe(range)));
+    }
+    out.push_back(*v);
+    rest = cut == std::string_view::npos ? std::string_view() : Trim(rest.substr(cut));
+  }
+  if (out.size() != n) Fail(where, fmt::format("attribute '{}' = '{}' needs {} numbers, has {}", key, *raw, n, out.size()));
+  return out;
+}
+
+int Integer(const std::string& where, const char* key, std::optional<std::string_view> raw, int lo, int hi,
+            std::optional<int> fallback) {
+  if (!raw) {
+    if (fallback) return *fallback;
+    Fail(where, fmt::format("missing required attribute '{}' (an integer in [{}, {}])", key, lo, hi));
+  }
+  const std::string_view t = Trim(*raw);
+  int v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size()) Fail(where, fmt::format("attribute '{}' = '{}' is not an integer", key, *raw));
+  if (v < lo || v > hi) Fail(where, fmt::format("attribute '{}' = '{}' is outside [{}, {}]", key, *raw, lo, hi));
+  return v;
+}
+
+std::string Choice(const std::string& where, const char* key, std::optional<std::string_view> raw,
+                   const std::vector<std::string>& options) {
+  const std::string list = fmt::format("'{}'", fmt::join(options, "', '"));
+  if (!raw) Fail(where, fmt::format("missing required attribute '{}' (one of {})", key, list));
+  const std::string v(Trim(*raw));
+  for (const auto& o : options)
+    if (v == o) return v;
+  Fail(where, fmt::format("attribute '{}' = '{}' is not one of {}", key, *raw, list));
+}
+
+}  // namespace attribute
+
 Attributes::Attributes(const mjModel* m, int instance, std::string plugin) : m_(m), instance_(instance) {
   const char* name = m->name_pluginadr[instance] >= 0 ? m->names + m->name_pluginadr[instance] : "";
   where_ = *name ? fmt::format("plugin '{}' instance '{}'", plugin, name)
@@ -48,69 +119,24 @@ Attributes::Attributes(const mjModel* m, int instance, std::string plugin) : m_(
 void Attributes::Fail(const std::string& message) const { throw ConfigError(where_ + ": " + message); }
 
 std::optional<std::string_view> Attributes::Raw(const char* key) const {
-  const char* v = mj_getPluginConfig(m_, instance_, key);
-  if (v == nullptr || Trim(v).empty()) return std::nullopt;
-  return std::string_view(v);
+  return attribute::AttributeText(mj_getPluginConfig(m_, instance_, key));
 }
 
 double Attributes::Number(const char* key, const Range& range, std::optional<double> fallback) const {
-  const auto raw = Raw(key);
-  if (!raw) {
-    if (fallback) return *fallback;
-    Fail(fmt::format("missing required attribute '{}' (a number in {})", key, Describe(range)));
-  }
-  const auto v = ParseNumber(*raw);
-  if (!v) Fail(fmt::format("attribute '{}' = '{}' is not a number", key, *raw));
-  if (!Inside(range, *v)) Fail(fmt::format("attribute '{}' = '{}' is outside {}", key, *raw, Describe(range)));
-  return *v;
+  return attribute::Number(where_, key, Raw(key), range, fallback);
 }
 
 std::vector<double> Attributes::List(const char* key, size_t n, const Range& range,
                                      std::optional<std::vector<double>> fallback) const {
-  const auto raw = Raw(key);
-  if (!raw) {
-    if (fallback) return *fallback;
-    Fail(fmt::format("missing required attribute '{}' ({} numbers in {})", key, n, Describe(range)));
-  }
-  std::vector<double> out;
-  std::string_view rest = Trim(*raw);
-  while (!rest.empty()) {
-    const size_t cut = rest.find_first_of(" \t\n\r");
-    const std::string_view item = rest.substr(0, cut);
-    const auto v = ParseNumber(item);
-    if (!v) Fail(fmt::format("attribute '{}' = '{}': '{}' is not a number", key, *raw, item));
-    if (!Inside(range, *v)) {
-      Fail(fmt::format("attribute '{}' = '{}': {} is outside {}", key, *raw, item, Describe(range)));
-    }
-    out.push_back(*v);
-    rest = cut == std::string_view::npos ? std::string_view() : Trim(rest.substr(cut));
-  }
-  if (out.size() != n) Fail(fmt::format("attribute '{}' = '{}' needs {} numbers, has {}", key, *raw, n, out.size()));
-  return out;
+  return attribute::List(where_, key, Raw(key), n, range, std::move(fallback));
 }
 
 int Attributes::Integer(const char* key, int lo, int hi, std::optional<int> fallback) const {
-  const auto raw = Raw(key);
-  if (!raw) {
-    if (fallback) return *fallback;
-    Fail(fmt::format("missing required attribute '{}' (an integer in [{}, {}])", key, lo, hi));
-  }
-  const std::string_view t = Trim(*raw);
-  int v = 0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size()) Fail(fmt::format("attribute '{}' = '{}' is not an integer", key, *raw));
-  if (v < lo || v > hi) Fail(fmt::format("attribute '{}' = '{}' is outside [{}, {}]", key, *raw, lo, hi));
-  return v;
+  return attribute::Integer(where_, key, Raw(key), lo, hi, fallback);
 }
 
 std::string Attributes::Choice(const char* key, const std::vector<std::string>& options) const {
-  const auto raw = Raw(key);
-  const std::string list = fmt::format("'{}'", fmt::join(options, "', '"));
-  if (!raw) Fail(fmt::format("missing required attribute '{}' (one of {})", key, list));
-  const std::string v(Trim(*raw));
-  for (const auto& o : options)
-    if (v == o) return v;
-  Fail(fmt::format("attribute '{}' = '{}' is not one of {}", key, *raw, list));
+  return attribute::Choice(where_, key, Raw(key), options);
 }
 
 }  // namespace crane::plugins

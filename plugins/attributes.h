@@ -66,4 +66,20 @@ class Attributes {
 // or the number is not finite.
 std::optional<double> ParseNumber(std::string_view text);
 
+// What Attributes does with one attribute's text, without a model (tests and
+// the fuzz target fuzz/attributes_fuzz.cc call these directly). `raw` is the
+// attribute's value, nullopt when absent or blank (AttributeText); errors are
+// ConfigError "<where>: <message>", exactly the messages of Attributes.
+namespace attribute {
+std::optional<std::string_view> AttributeText(const char* value);  // nullptr or blank: nullopt
+double Number(const std::string& where, const char* key, std::optional<std::string_view> raw, const Range& range,
+              std::optional<double> fallback);
+std::vector<double> List(const std::string& where, const char* key, std::optional<std::string_view> raw, size_t n,
+                         const Range& range, std::optional<std::vector<double>> fallback);
+int Integer(const std::string& where, const char* key, std::optional<std::string_view> raw, int lo, int hi,
+            std::optional<int> fallback);
+std::string Choice(const std::string& where, const char* key, std::optional<std::string_view> raw,
+                   const std::vector<std::string>& options);
+}  // namespace attribute
+
 }  // namespace crane::plugins

@@ -18,6 +18,7 @@ packages=(
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libosmesa6-dev ffmpeg gnuplot-nox libyaml-cpp-dev slurm-wlm
+  clang libclang-rt-14-dev  # clang and its libFuzzer runtime, for the fuzz targets (fuzz/)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -140,23 +140,31 @@ void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys,
 }  // namespace
 
 namespace {
-Sweep LoadSweepUnchecked(const std::string& path);
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path);
 }
 
 Sweep LoadSweep(const std::string& path) {
+  std::ifstream f;
+  if (fs::is_regular_file(path)) f.open(path);
+  if (!f) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
+  std::stringstream text;
+  text << f.rdbuf();
+  return ParseSweep(text.str(), path);
+}
+
+Sweep ParseSweep(const std::string& text, const std::string& path) {
   try {
-    return LoadSweepUnchecked(path);
+    return ParseSweepUnchecked(text, path);
   } catch (const YAML::Exception& e) {  // a shape the checks did not foresee
     throw ScenarioError(fmt::format("{}:{}: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
 }
 
 namespace {
-Sweep LoadSweepUnchecked(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path) {
   YAML::Node n;
   try {
-    n = YAML::LoadFile(path);
+    n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }

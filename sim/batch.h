@@ -29,6 +29,9 @@ struct Sweep {
 // Reads, expands and validates every case before anything runs; throws
 // ScenarioError naming the file, line and key.
 Sweep LoadSweep(const std::string& path);
+// The same from the sweep file's text; `path` names the file in messages and
+// its folder is where the base scenario is looked up.
+Sweep ParseSweep(const std::string& text, const std::string& path);
 
 struct Shard {
   int index = 1, count = 1;  // 1-based: case i belongs to shard (i % count) + 1

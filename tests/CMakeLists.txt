@@ -50,28 +50,7 @@ add_test(NAME CanCodec.CantoolsReadsTheFrames
                  ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/can_cantools_check.py
                  ${PROJECT_SOURCE_DIR}/backends/can/crane.dbc $<TARGET_FILE:can_codec_test>)
 
-# The frame decoder under libFuzzer with AddressSanitizer and
-# UndefinedBehaviorSanitizer (clang only); a short run is a test, and
-# `build/bin/can_decoder_fuzz -runs=1000000` the long one.
-find_program(CRANE_CLANGXX clang++)
-find_program(CRANE_CLANG clang)
-if(CRANE_CLANGXX AND CRANE_CLANG)
-  set(fuzz_out "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/can_decoder_fuzz")
-  set(fuzz_flags -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
-  add_custom_command(
-    OUTPUT "${fuzz_out}"
-    COMMAND ${CRANE_CLANG} ${fuzz_flags} -fsanitize=fuzzer-no-link -c "${CMAKE_BINARY_DIR}/backends/can/generated/crane_can.c"
-            -o "${CMAKE_CURRENT_BINARY_DIR}/crane_can_fuzz.o"
-    COMMAND ${CRANE_CLANGXX} -std=c++20 ${fuzz_flags} -I${PROJECT_SOURCE_DIR} -I${CMAKE_BINARY_DIR}/backends/can/generated
-            ${PROJECT_SOURCE_DIR}/backends/can/fuzz/decoder_fuzz.cc ${PROJECT_SOURCE_DIR}/backends/can/codec.cc
-            "${CMAKE_CURRENT_BINARY_DIR}/crane_can_fuzz.o" -lfmt -o "${fuzz_out}"
-    DEPENDS ${PROJECT_SOURCE_DIR}/backends/can/fuzz/decoder_fuzz.cc ${PROJECT_SOURCE_DIR}/backends/can/codec.cc
-            "${CMAKE_BINARY_DIR}/backends/can/generated/crane_can.c"
-    COMMENT "clang: the CAN decoder fuzz target (ASan, UBSan)")
-  add_custom_target(can_decoder_fuzz ALL DEPENDS "${fuzz_out}")
-  add_dependencies(can_decoder_fuzz crane_can)
-  add_test(NAME CanCodec.DecoderFuzzShortRun COMMAND "${fuzz_out}" -runs=200000 -seed=1 -max_len=256)
-endif()
+# The frame decoder under libFuzzer: fuzz/CMakeLists.txt, with the other fuzz targets.
 crane_test(can_crane_test crane::can fmt::fmt)
 
 # Deployment end to end: deploy and ecu-sim as two processes over UDP on

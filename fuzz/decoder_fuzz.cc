@@ -1,7 +1,7 @@
 // libFuzzer target: arbitrary bytes as a stream of CAN frames into one
 // Decoder (identifier, length and data from the input), so counters and
 // every message's unpacking see hostile input. Built with clang
-// -fsanitize=fuzzer,address,undefined (tests/CMakeLists.txt, target
+// -fsanitize=fuzzer,address,undefined (fuzz/CMakeLists.txt, target
 // can_decoder_fuzz).
 #include <cstddef>
 #include <cstdint>

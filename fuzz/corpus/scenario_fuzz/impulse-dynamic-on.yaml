@@ -1,0 +1,13 @@
+# Figure 29: position control off, only the dynamic compensator (dynamic-on), at
+# Figure 15's pose (x_t 3.288 m); the load lifted at t = 2 s.
+name: dynamic-on
+payload: 581
+duration: 20
+path:
+  from: [0.395, 0.6151, 3.288]
+impulses:
+  - {time: 2, duration: 0.1, force: 4000}
+controller:
+  position_control: false
+  static_compensation: false
+  dynamic_compensation: true

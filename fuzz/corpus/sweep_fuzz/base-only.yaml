@@ -1,0 +1,1 @@
+base: ../scenarios/impulse/dynamic-on.yaml

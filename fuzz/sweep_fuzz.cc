@@ -1,0 +1,23 @@
+// libFuzzer target: a sweep file's text into sim::ParseSweep, as if the file
+// were in the repository's sweeps/ folder (so `base: ../scenarios/...` finds
+// the shipped scenarios). Bad input must throw ScenarioError; anything else
+// escaping is a finding. Every case of a sweep that parses has its id and
+// one value per varied key.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "sim/batch.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace crane::sim;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const Sweep s = ParseSweep(text, CRANE_FUZZ_SWEEP_DIR "/fuzz.yaml");
+    if (s.cases.empty()) __builtin_trap();
+    for (const auto& c : s.cases)
+      if (c.varied.size() != s.varied_keys.size() || c.id.empty() || c.scenario.run.name != c.id) __builtin_trap();
+  } catch (const ScenarioError&) {
+  }
+  return 0;
+}
