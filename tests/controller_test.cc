@@ -297,6 +297,40 @@ TEST_F(Files, BadWeightsNameWhatIsWrong) {
   EXPECT_NE(ErrorOf(p6).find("key 'b_h"), std::string::npos) << ErrorOf(p6);
 }
 
+// Found by fuzz/estimator_fuzz.cc: each of these escaped FromJson as a json
+// exception (or, for the count, was undefined behaviour) instead of an
+// EstimatorFileError; version 4294967297 was read as version 1.
+TEST_F(Files, FuzzFindingsAreEstimatorFileErrors) {
+  const std::string good = DeflectionEstimator(SmallNetwork(), {"lm", "c.csv", 581, 300, 60, 0.9, 2.1, 0.5, 40}).ToJson();
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  auto error = [](const std::string& text) {
+    try {
+      DeflectionEstimator::FromJson(text, "w.json");
+    } catch (const EstimatorFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(with("\"payload_kg\": 581", "\"payload_kg\": 5e400")).find("w.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(error(with("\"method\": \"lm\"", "\"method\": 7")).find("training: key 'method': expected a string"),
+            std::string::npos);
+  EXPECT_NE(error(with("\"payload_kg\": 581.0", "\"payload_kg\": \"heavy\"")).find("training: key 'payload_kg'"),
+            std::string::npos);
+  EXPECT_NE(error(with("\"training_points\": 300", "\"training_points\": 1e300")).find("key 'training_points'"),
+            std::string::npos);
+  EXPECT_NE(error(with("\"version\": 1", "\"version\": 4294967297")).find("key 'version'"), std::string::npos);
+  EXPECT_NE(error(with("\"hidden\": 10", "\"hidden\": 4294967306")).find("key 'hidden'"), std::string::npos);
+  // What loaded before still loads the same.
+  EXPECT_EQ(DeflectionEstimator::FromJson(good, "w.json").info().training_points, 300);
+  EXPECT_EQ(DeflectionEstimator::FromJson(with("\"training_points\": 300", "\"training_points\": 300.0"), "w.json")
+                .info().training_points, 300);
+}
+
 TEST_F(Files, CampaignRoundTripAndBadRowsNamed) {
   std::vector<Measurement> rows{{0, 0, 0.4, 0.6, 3.0, 7.0, 1.0, 100e5, 10e5}, {0, 581, 0.4, 0.6, 3.0, 6.99, 0.95, 150e5, 10e5},
                                 {1, 0, 0.5, 0.6, 2.0, 6.0, 2.0, 90e5, 5e5}, {1, 581, 0.5, 0.6, 2.0, 5.995, 1.96, 130e5, 5e5}};

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -148,17 +149,17 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
     throw EstimatorFileError(fmt::format("{}: not valid JSON: {}", where, e.what()));
   }
   const Reader r(j, where);
   if (r.At("format") != "crane-deflection-estimator") r.Fail("format", "expected \"crane-deflection-estimator\"");
   const json& version = r.At("version");
-  if (!version.is_number_integer() || version.get<int>() != kFormatVersion) {
+  if (!version.is_number_integer() || version != kFormatVersion) {  // compared as JSON: 4294967297 is not 1
     r.Fail("version", fmt::format("this build reads version {}, the file has {}", kFormatVersion, version.dump()));
   }
   const json& hidden = r.At("hidden");
-  if (!hidden.is_number_integer() || hidden.get<int>() != kHidden) {
+  if (!hidden.is_number_integer() || hidden != kHidden) {
     r.Fail("hidden", fmt::format("expected {} hidden units, the file has {}", kHidden, hidden.dump()));
   }
   Network n;
@@ -192,16 +193,33 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
   }
   TrainingInfo info;
   if (j.contains("training") && j["training"].is_object()) {
+    // Informational, each key optional, but of its type when present (a
+    // string where a number belongs is an error naming it, not json's
+    // type_error; a count must fit an int before it is converted).
     const json& t = j["training"];
-    info.method = t.value("method", "");
-    info.data = t.value("data", "");
-    info.payload_kg = t.value("payload_kg", 0.0);
-    info.training_points = t.value("training_points", 0);
-    info.held_out_points = t.value("held_out_points", 0);
-    info.training_rms_mm = t.value("training_rms_mm", 0.0);
-    info.held_out_rms_mm = t.value("held_out_rms_mm", 0.0);
-    info.held_out_max_mm = t.value("held_out_max_mm", 0.0);
-    info.iterations = t.value("iterations", 0);
+    const Reader tr(t, where + ": training");
+    auto text_of = [&](const char* key) {
+      if (!t.contains(key)) return std::string();
+      if (!t[key].is_string()) tr.Fail(key, fmt::format("expected a string, found {}", t[key].dump()));
+      return t[key].get<std::string>();
+    };
+    auto number_of = [&](const char* key) { return t.contains(key) ? tr.Number(t[key], key) : 0.0; };
+    auto count_of = [&](const char* key) {
+      const double d = number_of(key);
+      if (!(d >= std::numeric_limits<int>::min() && d <= std::numeric_limits<int>::max())) {
+        tr.Fail(key, fmt::format("{} is not a count", t[key].dump()));
+      }
+      return static_cast<int>(d);
+    };
+    info.method = text_of("method");
+    info.data = text_of("data");
+    info.payload_kg = number_of("payload_kg");
+    info.training_points = count_of("training_points");
+    info.held_out_points = count_of("held_out_points");
+    info.training_rms_mm = number_of("training_rms_mm");
+    info.held_out_rms_mm = number_of("held_out_rms_mm");
+    info.held_out_max_mm = number_of("held_out_max_mm");
+    info.iterations = count_of("iterations");
   }
   return DeflectionEstimator(n, info, payload);
 }
