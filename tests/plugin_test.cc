@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 #include "controller/kinematics/kinematics.h"
 #include "controller/kinematics/paper_paths.h"
 #include "hydraulics/circuit.h"
+#include "plugins/attributes.h"
 #include "plugins/hydraulic_plugins.h"
 #include "sim/analysis.h"
 #include "sim/hydraulic_analysis.h"
@@ -356,6 +358,58 @@ TEST_F(BadConfig, EachKindOfBadAttributeIsNamed) {
   }
   const std::string actdim = LoadError(R"(instance="main" actdim="4")", R"(instance="main" actdim="3")");
   EXPECT_NE(actdim.find("needs actdim=\"4\" (has 3)"), std::string::npos) << actdim;
+}
+
+// The attribute rules on the text alone (what Attributes applies to
+// mj_getPluginConfig's value; fuzz/attributes_fuzz.cc fuzzes them).
+std::string AttributeError(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const plugins::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(AttributeText, NumbersListsIntegersAndChoices) {
+  namespace a = plugins::attribute;
+  const std::string w = "plugin 'p' instance 'i'";
+  const plugins::Range any{-1e300, 1e300};
+  EXPECT_FALSE(a::AttributeText(nullptr));
+  EXPECT_FALSE(a::AttributeText(" \t "));
+  EXPECT_EQ(*a::AttributeText(" 1 "), " 1 ");
+  EXPECT_EQ(a::Number(w, "k", " +0.25 ", any, std::nullopt), 0.25);
+  EXPECT_EQ(a::Number(w, "k", std::nullopt, any, 7.0), 7.0);
+  EXPECT_EQ(AttributeError([&] { a::Number(w, "k", std::nullopt, plugins::Positive("m", 2), std::nullopt); }),
+            "plugin 'p' instance 'i': missing required attribute 'k' (a number in (0, 2] m)");
+  EXPECT_EQ(AttributeError([&] { a::Number(w, "k", "4.0abc", any, std::nullopt); }),
+            "plugin 'p' instance 'i': attribute 'k' = '4.0abc' is not a number");
+  EXPECT_EQ(AttributeError([&] { a::Number(w, "k", "-0.16", plugins::Positive("m", 2), std::nullopt); }),
+            "plugin 'p' instance 'i': attribute 'k' = '-0.16' is outside (0, 2] m");
+  EXPECT_NE(AttributeError([&] { a::Number(w, "k", "1e999", any, std::nullopt); }).find("is not a number"), std::string::npos);
+  EXPECT_EQ(a::List(w, "k", " 1\t2\n 3 ", 3, any, std::nullopt), (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(AttributeError([&] { a::List(w, "k", "1 2", 3, any, std::nullopt); }),
+            "plugin 'p' instance 'i': attribute 'k' = '1 2' needs 3 numbers, has 2");
+  EXPECT_EQ(a::Integer(w, "k", " -12 ", -100, 100, std::nullopt), -12);
+  EXPECT_NE(AttributeError([&] { a::Integer(w, "k", "4.5", 0, 10, std::nullopt); }).find("is not an integer"), std::string::npos);
+  EXPECT_NE(AttributeError([&] { a::Integer(w, "k", "11", 0, 10, std::nullopt); }).find("is outside [0, 10]"), std::string::npos);
+  EXPECT_EQ(a::Choice(w, "k", " main ", {"main", "knuckle"}), "main");
+  EXPECT_EQ(AttributeError([&] { a::Choice(w, "k", "mian", {"main", "knuckle"}); }),
+            "plugin 'p' instance 'i': attribute 'k' = 'mian' is not one of 'main', 'knuckle'");
+}
+
+// Found by fuzz/attributes_fuzz.cc's check against strtod: "+-5" was read as
+// -5 (the '+' dropped, then from_chars took "-5").
+TEST(AttributeText, PlusMinusIsNotANumber) {
+  namespace a = plugins::attribute;
+  EXPECT_FALSE(plugins::ParseNumber("+-5"));
+  EXPECT_FALSE(plugins::ParseNumber(" +-0.5e3"));
+  EXPECT_EQ(plugins::ParseNumber("+5"), 5.0);
+  EXPECT_EQ(plugins::ParseNumber("-5"), -5.0);
+  EXPECT_NE(AttributeError([] { a::Number("w", "k", "+-5", {-10, 10}, std::nullopt); }).find("is not a number"),
+            std::string::npos);
+  EXPECT_NE(AttributeError([] { a::List("w", "k", "1 +-2", 2, {-10, 10}, std::nullopt); }).find("'+-2' is not a number"),
+            std::string::npos);
 }
 
 }  // namespace
