@@ -224,9 +224,11 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path) {
   for (const auto& [key, values] : zip) {
     if (values.size() != zip_n) Fail(path, n["zip"], "zip." + key, fmt::format("has {} values, the first zip key {}", values.size(), zip_n));
   }
-  size_t total = zip_n;
-  for (const auto& p : product) total *= p.second.size();
-  if (total > 100000) Fail(path, n, "(top level)", fmt::format("{} cases, more than 100000", total));
+  // Counted in double: in size_t four keys of 65536 values made 2^64 = 0 cases.
+  double count = static_cast<double>(zip_n);
+  for (const auto& p : product) count *= static_cast<double>(p.second.size());
+  if (count > 100000) Fail(path, n, "(top level)", fmt::format("{} cases, more than 100000", count));
+  const size_t total = static_cast<size_t>(count);
   for (size_t c = 0; c < total; ++c) {
     YAML::Node node = YAML::Load(base_text);  // a fresh parse keeps the base's line numbers
     SweepCase sc;

@@ -185,6 +185,14 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   EXPECT_NE(error("").find(":1: (top level)"), std::string::npos);
   EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1e300, step: 1e-300}\n").find("more than 100000 values"),
             std::string::npos);
+  // Found in review while fuzzing (fuzz/sweep_fuzz.cc checks it): the case count overflowed size_t, and four keys of
+  // 65536 values each were a sweep of 2^64 = 0 cases, accepted.
+  const std::string big = "{from: 0, to: 65535, step: 1}";
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: " + big + "\n  duration: " + big + "\n  path.start: " + big +
+                  "\n  controller.k_pl: " + big + "\n").find("1.8446744073709552e+19 cases, more than 100000"),
+            std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [1, 2, 3]\n  duration: " + big + "\n").find(":1: (top level): 196608 cases"),
+            std::string::npos);
 }
 
 TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
