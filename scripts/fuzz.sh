@@ -4,7 +4,7 @@
 # used: the machine is shared), seeded from the committed corpus.
 #
 #   scripts/fuzz.sh            each target its default number of inputs below
-#                              (about 10.6 million in all, the recorded run)
+#                              (13.3 million in all, the recorded run)
 #   scripts/fuzz.sh RUNS       every target RUNS inputs
 #   FUZZ_TARGETS="candump_fuzz sweep_fuzz" scripts/fuzz.sh ...   only these
 #
@@ -21,7 +21,7 @@ runs_all="${1:-}"
 
 declare -A default_runs=(
   [can_decoder_fuzz]=3000000 [candump_fuzz]=3000000 [attributes_fuzz]=3000000
-  [estimator_fuzz]=1000000 [scenario_fuzz]=400000 [sweep_fuzz]=200000
+  [estimator_fuzz]=2000000 [scenario_fuzz]=1500000 [sweep_fuzz]=800000
 )
 declare -A max_len=(
   [can_decoder_fuzz]=256 [candump_fuzz]=128 [attributes_fuzz]=128
@@ -51,7 +51,7 @@ for t in "${targets[@]}"; do
     echo "fuzz: candump_fuzz with detect_stack_use_after_scope=0 (the known finding in ParseCandumpLine)" >&2
     asan="${asan:+$asan:}detect_stack_use_after_scope=0"
   fi
-  ASAN_OPTIONS="$asan" nice "$build/bin/$t" -runs="$runs" -seed=1 -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=2048 \
+  ASAN_OPTIONS="$asan" nice "$build/bin/$t" -runs="$runs" -seed=1 -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "$root/fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
   end=$(date +%s.%N)
   executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
