@@ -145,8 +145,9 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path);
 
 Sweep LoadSweep(const std::string& path) {
   std::ifstream f;
-  if (fs::is_regular_file(path)) f.open(path);
-  if (!f) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
+  std::error_code ec;  // the non-throwing overload: a name too long for the OS is "cannot open", not filesystem_error
+  if (fs::is_regular_file(path, ec)) f.open(path);
+  if (!f.is_open()) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
   std::stringstream text;
   text << f.rdbuf();
   return ParseSweep(text.str(), path);
@@ -180,10 +181,12 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path) {
   const std::string dir = fs::path(path).parent_path().string();
   const std::string base_file = (fs::path(dir) / n["base"].Scalar()).lexically_normal().string();
   std::string base_text;
-  if (fs::is_regular_file(base_file)) base_text = ReadAll(base_file);
+  std::error_code ec;  // not the throwing overload: `base` is the file's text (a name too long, say)
+  const bool base_found = fs::is_regular_file(base_file, ec);
+  if (base_found) base_text = ReadAll(base_file);
   YAML::Node base;
   try {
-    if (!fs::is_regular_file(base_file)) throw YAML::BadFile(base_file);
+    if (!base_found) throw YAML::BadFile(base_file);
     base = YAML::Load(base_text);
   } catch (const YAML::Exception&) {
     Fail(path, n["base"], "base", fmt::format("cannot read the scenario '{}'", base_file));

@@ -217,7 +217,8 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
 
 Scenario LoadScenario(const std::string& path) {
   YAML::Node n;
-  if (!std::filesystem::is_regular_file(path)) throw ScenarioError(fmt::format("{}: cannot open the scenario file", path));
+  std::error_code ec;  // the non-throwing overload: a name too long for the OS is "cannot open", not filesystem_error
+  if (!std::filesystem::is_regular_file(path, ec)) throw ScenarioError(fmt::format("{}: cannot open the scenario file", path));
   try {
     n = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {

@@ -185,6 +185,28 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   EXPECT_NE(error("").find(":1: (top level)"), std::string::npos);
   EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1e300, step: 1e-300}\n").find("more than 100000 values"),
             std::string::npos);
+  // Found by fuzz/sweep_fuzz.cc: a base whose name is too long for the OS escaped as std::filesystem_error.
+  const std::string long_name(300, 'x');
+  EXPECT_NE(error("base: " + long_name + "\n").find(":1: base: cannot read the scenario"), std::string::npos);
+  EXPECT_NE(error("base: ../" + long_name + "/s.yaml\n").find(":1: base: cannot read the scenario"), std::string::npos);
+  try {
+    LoadSweep(d + "/none.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("none.yaml: cannot open the sweep file"), std::string::npos) << e.what();
+  }
+  try {
+    LoadSweep(d + "/" + long_name + ".yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open the sweep file"), std::string::npos) << e.what();
+  }
+  try {
+    LoadScenario(d + "/" + long_name + ".yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open the scenario file"), std::string::npos) << e.what();
+  }
   // Found in review while fuzzing (fuzz/sweep_fuzz.cc checks it): the case count overflowed size_t, and four keys of
   // 65536 values each were a sweep of 2^64 = 0 cases, accepted.
   const std::string big = "{from: 0, to: 65535, step: 1}";
