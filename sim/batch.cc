@@ -140,7 +140,7 @@ void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys,
 }  // namespace
 
 namespace {
-Sweep ParseSweepUnchecked(const std::string& text, const std::string& path);
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size_t max_cases);
 }
 
 Sweep LoadSweep(const std::string& path) {
@@ -153,16 +153,16 @@ Sweep LoadSweep(const std::string& path) {
   return ParseSweep(text.str(), path);
 }
 
-Sweep ParseSweep(const std::string& text, const std::string& path) {
+Sweep ParseSweep(const std::string& text, const std::string& path, size_t max_cases) {
   try {
-    return ParseSweepUnchecked(text, path);
+    return ParseSweepUnchecked(text, path, max_cases);
   } catch (const YAML::Exception& e) {  // a shape the checks did not foresee
     throw ScenarioError(fmt::format("{}:{}: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
 }
 
 namespace {
-Sweep ParseSweepUnchecked(const std::string& text, const std::string& path) {
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size_t max_cases) {
   YAML::Node n;
   try {
     n = YAML::Load(text);
@@ -230,7 +230,7 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path) {
   // Counted in double: in size_t four keys of 65536 values made 2^64 = 0 cases.
   double count = static_cast<double>(zip_n);
   for (const auto& p : product) count *= static_cast<double>(p.second.size());
-  if (count > 100000) Fail(path, n, "(top level)", fmt::format("{} cases, more than 100000", count));
+  if (count > static_cast<double>(max_cases)) Fail(path, n, "(top level)", fmt::format("{} cases, more than {}", count, max_cases));
   const size_t total = static_cast<size_t>(count);
   for (size_t c = 0; c < total; ++c) {
     YAML::Node node = YAML::Load(base_text);  // a fresh parse keeps the base's line numbers

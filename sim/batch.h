@@ -30,8 +30,10 @@ struct Sweep {
 // ScenarioError naming the file, line and key.
 Sweep LoadSweep(const std::string& path);
 // The same from the sweep file's text; `path` names the file in messages and
-// its folder is where the base scenario is looked up.
-Sweep ParseSweep(const std::string& text, const std::string& path);
+// its folder is where the base scenario is looked up. `max_cases` is the
+// limit (fuzz/sweep_fuzz.cc lowers it: under the sanitizers a case costs
+// about 1 ms to expand, so a 40-byte range of 100000 cases stalls the fuzzer).
+Sweep ParseSweep(const std::string& text, const std::string& path, size_t max_cases = 100000);
 
 struct Shard {
   int index = 1, count = 1;  // 1-based: case i belongs to shard (i % count) + 1
