@@ -45,11 +45,13 @@ file(GLOB_RECURSE CRANE_FUZZ_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/ba
      "${PROJECT_SOURCE_DIR}/sim/*.h" "${PROJECT_SOURCE_DIR}/plugins/*.h" "${PROJECT_SOURCE_DIR}/hydraulics/*.h")
 
 # crane_fuzz(NAME SOURCES a.cc... [C_SOURCES b.c...] [LIBS target|-lflag...]
-#            [DEFINES X=Y...] [DEPENDS target...] RUNS n [MAX_LEN n] [TEST name])
+#            [DEFINES X=Y...] [FLAGS flag...] [DEPENDS target...] RUNS n
+#            [MAX_LEN n] [TEST name])
 # SOURCES/C_SOURCES are instrumented; LIBS (CMake targets or linker flags) are
-# linked in a group as they are. The short test runs RUNS inputs.
+# linked in a group as they are. The short test (TEST, default
+# Fuzz.<NAME>ShortRun) runs RUNS inputs of at most MAX_LEN bytes.
 function(crane_fuzz name)
-  cmake_parse_arguments(F "" "RUNS;MAX_LEN;TEST" "SOURCES;C_SOURCES;LIBS;DEFINES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(F "" "RUNS;MAX_LEN;TEST" "SOURCES;C_SOURCES;LIBS;DEFINES;DEPENDS;FLAGS" ${ARGN})
   set(out "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${name}")
   set(includes -I${PROJECT_SOURCE_DIR} -I${MUJOCO_INCLUDE_DIR} -I${EIGEN3_INCLUDE_DIR} -I${CRANE_CAN_GENERATED})
   set(defines)
@@ -80,7 +82,7 @@ function(crane_fuzz name)
   add_custom_command(
     OUTPUT "${out}"
     ${commands}
-    COMMAND ${CRANE_CLANGXX} -std=c++20 ${CRANE_FUZZ_FLAGS} ${includes} ${defines} ${F_SOURCES} ${objects}
+    COMMAND ${CRANE_CLANGXX} -std=c++20 ${CRANE_FUZZ_FLAGS} ${F_FLAGS} ${includes} ${defines} ${F_SOURCES} ${objects}
             -Wl,--start-group ${libs} -Wl,--end-group -Wl,-rpath,${MUJOCO_LIBRARY_DIR} -o "${out}"
     DEPENDS ${F_SOURCES} ${F_C_SOURCES} ${F_DEPENDS} ${lib_targets} ${CRANE_FUZZ_HEADERS}
     COMMENT "clang: fuzz target ${name} (libFuzzer, ASan, UBSan)"
@@ -111,12 +113,28 @@ set(can_c "${CRANE_CAN_GENERATED}/crane_can.c")
 set(sim_libs crane_sim crane_plugins_static crane_controller crane_hydraulics crane_kinematics mujoco::mujoco
              -lyaml-cpp -lfmt -lpthread)
 
+# Known finding, not fixed on this branch (backends/can/codec.cc belongs to the
+# CAN work in progress): ParseCandumpLine checks strtoul's end pointer into a
+# destroyed temporary (`frame.substr(0, hash).c_str()`), a stack use after
+# scope that AddressSanitizer reports on the first valid line. The short run
+# is disabled while that line is there and comes back by itself once it is
+# gone; meanwhile candump_fuzz is built with -fno-sanitize-address-use-after-scope
+# so that the long run (scripts/fuzz.sh) can look past it for other findings.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${src}/backends/can/codec.cc")
+file(READ "${src}/backends/can/codec.cc" _codec)
+string(FIND "${_codec}" "strtoul(frame.substr(0, hash).c_str(), &end, 16)" _use_after_scope)
+if(NOT _use_after_scope EQUAL -1)
+  message(STATUS "fuzz: Fuzz.CandumpLineShortRun disabled: ParseCandumpLine's stack use after scope (fuzz/CMakeLists.txt)")
+  set(CRANE_FUZZ_CANDUMP_DISABLED TRUE)
+  set(CRANE_FUZZ_CANDUMP_FLAGS -fno-sanitize-address-use-after-scope)
+endif()
+
 crane_fuzz(can_decoder_fuzz TEST CanCodec.DecoderFuzzShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/decoder_fuzz.cc ${src}/backends/can/codec.cc
            C_SOURCES ${can_c} LIBS -lfmt DEPENDS crane_can RUNS 200000 MAX_LEN 256)
 crane_fuzz(candump_fuzz TEST Fuzz.CandumpLineShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/candump_fuzz.cc ${src}/backends/can/codec.cc
-           C_SOURCES ${can_c} LIBS -lfmt DEPENDS crane_can RUNS 200000 MAX_LEN 128)
+           C_SOURCES ${can_c} LIBS -lfmt DEPENDS crane_can RUNS 200000 MAX_LEN 128 FLAGS ${CRANE_FUZZ_CANDUMP_FLAGS})
 crane_fuzz(scenario_fuzz TEST Fuzz.ScenarioShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scenario_fuzz.cc ${src}/sim/scenario.cc
            LIBS ${sim_libs} RUNS 20000 MAX_LEN 2048)
@@ -130,18 +148,6 @@ crane_fuzz(estimator_fuzz TEST Fuzz.EstimatorWeightsShortRun
 crane_fuzz(attributes_fuzz TEST Fuzz.PluginAttributesShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/attributes_fuzz.cc ${src}/plugins/attributes.cc
            LIBS mujoco::mujoco -lfmt RUNS 200000 MAX_LEN 128)
-
-# Known finding, not fixed on this branch (backends/can/codec.cc belongs to the
-# CAN work in progress): ParseCandumpLine checks strtoul's end pointer into a
-# destroyed temporary (`frame.substr(0, hash).c_str()`), a stack use after
-# scope that AddressSanitizer reports on the first valid line. The short run
-# is disabled while that line is there and comes back by itself once it is
-# gone; scripts/fuzz.sh runs candump_fuzz with detect_stack_use_after_scope=0
-# meanwhile, to look past it.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${src}/backends/can/codec.cc")
-file(READ "${src}/backends/can/codec.cc" _codec)
-string(FIND "${_codec}" "strtoul(frame.substr(0, hash).c_str(), &end, 16)" _use_after_scope)
-if(NOT _use_after_scope EQUAL -1)
-  message(STATUS "fuzz: Fuzz.CandumpLineShortRun disabled: ParseCandumpLine's stack use after scope (fuzz/CMakeLists.txt)")
+if(CRANE_FUZZ_CANDUMP_DISABLED)
   set_tests_properties(Fuzz.CandumpLineShortRun PROPERTIES DISABLED TRUE)
 endif()

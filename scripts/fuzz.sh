@@ -8,9 +8,9 @@
 #   scripts/fuzz.sh RUNS       every target RUNS inputs
 #   FUZZ_TARGETS="candump_fuzz sweep_fuzz" scripts/fuzz.sh ...   only these
 #
-# Inputs libFuzzer finds interesting go to build/fuzz/corpus/<target> (not
+# Inputs libFuzzer finds interesting go to build/fuzz-run/corpus/<target> (not
 # the repository; copy the useful ones into fuzz/corpus/ by hand), crashes to
-# build/fuzz/artifacts/<target>-*, the log to build/fuzz/<target>.log. At the
+# build/fuzz-run/artifacts/<target>-*, the log to build/fuzz-run/<target>.log. At the
 # end one line per target: inputs executed, wall time, findings. Exit code 1
 # if any target found something.
 set -euo pipefail
@@ -34,7 +34,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
 fi
 cmake --build "$build" -j2 --target "${targets[@]}"
 
-out="$build/fuzz"
+out="$build/fuzz-run"
 mkdir -p "$out/artifacts"
 summary=()
 found=0
@@ -44,14 +44,7 @@ for t in "${targets[@]}"; do
   log="$out/$t.log"
   start=$(date +%s.%N)
   rc=0
-  asan="${ASAN_OPTIONS:-}"
-  # The known stack use after scope in ParseCandumpLine (fuzz/CMakeLists.txt)
-  # would stop candump_fuzz on its first input; look past it while it is there.
-  if [ "$t" = candump_fuzz ] && grep -qF 'strtoul(frame.substr(0, hash).c_str(), &end, 16)' "$root/backends/can/codec.cc"; then
-    echo "fuzz: candump_fuzz with detect_stack_use_after_scope=0 (the known finding in ParseCandumpLine)" >&2
-    asan="${asan:+$asan:}detect_stack_use_after_scope=0"
-  fi
-  ASAN_OPTIONS="$asan" nice "$build/bin/$t" -runs="$runs" -seed=1 -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096 \
+  nice "$build/bin/$t" -runs="$runs" -seed=1 -max_len="${max_len[$t]}" -timeout=60 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$out/artifacts/$t-" "$out/corpus/$t" "$root/fuzz/corpus/$t" >"$log" 2>&1 || rc=$?
   end=$(date +%s.%N)
   executed=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
