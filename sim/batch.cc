@@ -140,23 +140,32 @@ void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys,
 }  // namespace
 
 namespace {
-Sweep LoadSweepUnchecked(const std::string& path);
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size_t max_cases);
 }
 
 Sweep LoadSweep(const std::string& path) {
+  std::ifstream f;
+  std::error_code ec;  // the non-throwing overload: a name too long for the OS is "cannot open", not filesystem_error
+  if (fs::is_regular_file(path, ec)) f.open(path);
+  if (!f.is_open()) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
+  std::stringstream text;
+  text << f.rdbuf();
+  return ParseSweep(text.str(), path);
+}
+
+Sweep ParseSweep(const std::string& text, const std::string& path, size_t max_cases) {
   try {
-    return LoadSweepUnchecked(path);
+    return ParseSweepUnchecked(text, path, max_cases);
   } catch (const YAML::Exception& e) {  // a shape the checks did not foresee
     throw ScenarioError(fmt::format("{}:{}: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
 }
 
 namespace {
-Sweep LoadSweepUnchecked(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw ScenarioError(fmt::format("{}: cannot open the sweep file", path));
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size_t max_cases) {
   YAML::Node n;
   try {
-    n = YAML::LoadFile(path);
+    n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
@@ -172,10 +181,12 @@ Sweep LoadSweepUnchecked(const std::string& path) {
   const std::string dir = fs::path(path).parent_path().string();
   const std::string base_file = (fs::path(dir) / n["base"].Scalar()).lexically_normal().string();
   std::string base_text;
-  if (fs::is_regular_file(base_file)) base_text = ReadAll(base_file);
+  std::error_code ec;  // not the throwing overload: `base` is the file's text (a name too long, say)
+  const bool base_found = fs::is_regular_file(base_file, ec);
+  if (base_found) base_text = ReadAll(base_file);
   YAML::Node base;
   try {
-    if (!fs::is_regular_file(base_file)) throw YAML::BadFile(base_file);
+    if (!base_found) throw YAML::BadFile(base_file);
     base = YAML::Load(base_text);
   } catch (const YAML::Exception&) {
     Fail(path, n["base"], "base", fmt::format("cannot read the scenario '{}'", base_file));
@@ -216,9 +227,11 @@ Sweep LoadSweepUnchecked(const std::string& path) {
   for (const auto& [key, values] : zip) {
     if (values.size() != zip_n) Fail(path, n["zip"], "zip." + key, fmt::format("has {} values, the first zip key {}", values.size(), zip_n));
   }
-  size_t total = zip_n;
-  for (const auto& p : product) total *= p.second.size();
-  if (total > 100000) Fail(path, n, "(top level)", fmt::format("{} cases, more than 100000", total));
+  // Counted in double: in size_t four keys of 65536 values made 2^64 = 0 cases.
+  double count = static_cast<double>(zip_n);
+  for (const auto& p : product) count *= static_cast<double>(p.second.size());
+  if (count > static_cast<double>(max_cases)) Fail(path, n, "(top level)", fmt::format("{} cases, more than {}", count, max_cases));
+  const size_t total = static_cast<size_t>(count);
   for (size_t c = 0; c < total; ++c) {
     YAML::Node node = YAML::Load(base_text);  // a fresh parse keeps the base's line numbers
     SweepCase sc;
