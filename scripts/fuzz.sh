@@ -4,7 +4,7 @@
 # used: the machine is shared), seeded from the committed corpus.
 #
 #   scripts/fuzz.sh            each target its default number of inputs below
-#                              (13.3 million in all, the recorded run)
+#                              (13.3 million in all, the recorded run of docs/fuzzing.md, 47 min)
 #   scripts/fuzz.sh RUNS       every target RUNS inputs
 #   FUZZ_TARGETS="candump_fuzz sweep_fuzz" scripts/fuzz.sh ...   only these
 #
