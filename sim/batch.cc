@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <future>
 #include <exception>
 #include <map>
 #include <mutex>
@@ -116,7 +117,7 @@ std::string ReadAll(const std::string& path) {
 // The batch table: the varied keys, then the metrics.
 void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys, const std::string& dir,
                  std::string& csv_path, std::string& json_path) {
-  static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "static_deflection_mm", "damping_ratio",
+  static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "static_deflection_mm", "reduction_pct", "damping_ratio",
                                   "settling_time_s", "simulated_s"};
   std::string csv = "case";
   for (const auto& k : keys) csv += "," + k;
@@ -336,6 +337,36 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   std::mutex progress_mutex;
   std::exception_ptr error;
   std::mutex error_mutex;
+  // Reference runs (no payload, no compensator) by their resolved spec: each is run once, by the
+  // first worker that needs it; the others wait for its final tip z.
+  std::mutex reference_mutex;
+  std::map<std::string, std::shared_future<double>> references;
+  auto reference = [&](const mjModel* m, const RunSpec& spec) {
+    Scenario key_scenario;
+    key_scenario.run = spec;
+    const std::string key = fmt::format("{}\n{}", static_cast<const void*>(m), ScenarioYaml(key_scenario));
+    std::promise<double> mine;
+    std::shared_future<double> f;
+    bool run_it = false;
+    {
+      std::lock_guard<std::mutex> lock(reference_mutex);
+      auto it = references.find(key);
+      if (it == references.end()) {
+        f = references.emplace(key, mine.get_future().share()).first->second;
+        run_it = true;
+      } else {
+        f = it->second;
+      }
+    }
+    if (run_it) {
+      try {
+        mine.set_value(FinalTipZ(RunLockstep(m, spec, nullptr, "")));
+      } catch (const std::exception&) {
+        mine.set_value(NAN);  // a reference that cannot run: the metrics are null
+      }
+    }
+    return f.get();
+  };
   auto worker = [&] {
    try {
     for (int k = next++; k < static_cast<int>(mine.size()); k = next++) {
@@ -372,9 +403,17 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         row["varied"] = varied;
         row["ok"] = r.ok;
         row["failure"] = r.ok ? ordered_json(nullptr) : ordered_json(r.failure);
-        const double zf = r.ok ? FinalValue(r.time, r.tip_z, 5.0) : NAN;
-        row["final_tip_z_m"] = std::isfinite(zf) ? ordered_json(zf) : ordered_json(nullptr);
-        row["static_deflection_mm"] = std::isfinite(zf) ? ordered_json(-(zf - r.unloaded_tip_z) * 1000.0) : ordered_json(nullptr);
+        const double zf = FinalTipZ(r);
+        auto number = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
+        row["final_tip_z_m"] = number(zf);
+        // The paper's metrics (sim/experiment.h): against the same plant and path unloaded, and,
+        // for a compensated case, against it uncompensated; reference runs shared between cases.
+        const double defl = StaticDeflectionMm(zf, reference(m, UnloadedReference(sc.run)));
+        row["static_deflection_mm"] = number(defl);
+        row["reduction_pct"] = Compensated(sc.run)
+                                   ? number(ReductionPct(defl, StaticDeflectionMm(reference(m, UncompensatedReference(sc.run)),
+                                                                                  reference(m, UnloadedReference(sc.run)))))
+                                   : ordered_json(nullptr);
         if (r.ok && sc.run.impulse) {
           const auto f = FitDecay(r.time, r.tip_z, sc.run.impulse->time + sc.run.impulse->duration, zf);
           row["damping_ratio"] = std::isfinite(f.damping_ratio) ? ordered_json(f.damping_ratio) : ordered_json(nullptr);

@@ -127,6 +127,40 @@ double FinalValue(const std::vector<double>& t, const std::vector<double>& z, do
   return sum / n;
 }
 
+double FinalTipZ(const RunResult& r) { return r.ok ? FinalValue(r.time, r.tip_z, kSettleWindow) : NAN; }
+
+double StaticDeflectionMm(double z_run, double z_unloaded) { return (z_unloaded - z_run) * 1000.0; }
+
+double ReductionPct(double deflection_mm, double uncompensated_mm) {
+  return 100.0 * (1.0 - std::abs(deflection_mm) / std::abs(uncompensated_mm));
+}
+
+bool Compensated(const RunSpec& run) { return run.controller.static_compensation || run.controller.dynamic_compensation; }
+
+RunSpec UncompensatedReference(const RunSpec& run) {
+  RunSpec r = run;
+  r.name = run.name + "-uncompensated";
+  auto& c = r.controller;
+  c.static_compensation = c.dynamic_compensation = c.payload_adaptation = false;
+  // What only the compensators read takes its default, so that cases differing only there share
+  // their references.
+  const controller::ControllerConfig defaults;
+  c.k_pl = defaults.k_pl;
+  c.u_comp_limit = defaults.u_comp_limit;
+  c.reference_change_limit = defaults.reference_change_limit;
+  c.payload_filter_s = defaults.payload_filter_s;
+  c.static_fade_in_s = defaults.static_fade_in_s;
+  c.inverse = defaults.inverse;
+  return r;
+}
+
+RunSpec UnloadedReference(const RunSpec& run) {
+  RunSpec r = UncompensatedReference(run);
+  r.name = run.name + "-unloaded";
+  r.payload_kg = 0.0;
+  return r;
+}
+
 DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
                   double band, double floor) {
   DecayFit f;

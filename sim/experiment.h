@@ -59,6 +59,21 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
 // Mean of z over the last `window` [s] of a run [m].
 double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window);
 
+// The one set of static metrics (the paper's section 7), for experiments and batches alike.
+// A run's final tip z: the mean over the last 5 s [m].
+inline constexpr double kSettleWindow = 5.0;  // [s]
+double FinalTipZ(const RunResult& r);
+// The static deflection [mm]: the unloaded run's final tip z minus this run's, on the same
+// plant and path (positive: below the unloaded crane).
+double StaticDeflectionMm(double z_run, double z_unloaded);
+// The reduction [%] of a compensated run's static deflection against the uncompensated one's.
+double ReductionPct(double deflection_mm, double uncompensated_mm);
+// The reference runs a run's metrics need: the same plant, path and gains with no payload and no
+// compensator (the paper's "no payload" run), and with the payload but no compensator.
+RunSpec UnloadedReference(const RunSpec& run);
+RunSpec UncompensatedReference(const RunSpec& run);
+bool Compensated(const RunSpec& run);
+
 struct DecayFit {
   double damping_ratio = 0.0;   // from the decay of the extrema of z - z_final
   double omega_d = 0.0;         // damped frequency [rad/s]

@@ -32,7 +32,6 @@ using scenario::ScenarioError;
 namespace {
 
 using nlohmann::ordered_json;
-constexpr double kSettleWindow = 5.0;     // final value: mean over the last 5 s [s]
 
 double Round(double v, int digits) {
   const double s = std::pow(10.0, digits);
@@ -180,11 +179,11 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   s["deadband_transition"] = specs[0].controller.deadband[0].transition;
   s["payload_adaptation"] = specs.back().controller.payload_adaptation;
 
-  auto final_z = [&](int i) { return FinalValue(report.runs[i].time, report.runs[i].tip_z, kSettleWindow); };
+  auto final_z = [&](int i) { return FinalTipZ(report.runs[i]); };
   if (o.name == "lab-path" || o.name == "sim-path") {
-    const double unc = (final_z(1) - final_z(0)) * 1000.0, comp = (final_z(2) - final_z(0)) * 1000.0;
-    s["static_deflection_mm"] = {{"uncompensated", Number(-unc)}, {"compensated", Number(-comp)}};
-    s["reduction_pct"] = Number(100.0 * (1.0 - std::abs(comp) / std::abs(unc)));
+    const double unc = StaticDeflectionMm(final_z(1), final_z(0)), comp = StaticDeflectionMm(final_z(2), final_z(0));
+    s["static_deflection_mm"] = {{"uncompensated", Number(unc)}, {"compensated", Number(comp)}};
+    s["reduction_pct"] = Number(ReductionPct(comp, unc));
     if (o.name == "lab-path") {
       s["paper"] = {{"static_deflection_mm", {{"uncompensated", 56.8}, {"compensated", 5.7}}}, {"reduction_pct", 90.0}};
     } else {

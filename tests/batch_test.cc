@@ -259,6 +259,25 @@ TEST(Batch, SameOutputsForOneAndTwoJobs) {
   EXPECT_EQ(ReadAll(a.out_dir + "/summary.csv"), ReadAll(b.out_dir + "/summary.csv"));
 }
 
+// One set of metrics: a batch case's static deflection and reduction are the
+// paper's (against the same plant and path unloaded, and uncompensated), as
+// the experiment reports them.
+TEST(Batch, MetricsAreTheExperimentsForTheStockCompensatedLabPath) {
+  const std::string d = Dir("batch_metrics");
+  const auto sweep = LoadSweep(Write(d, "s.yaml", "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n"));
+  const auto r = RunBatch(sweep, BatchOptions{d + "/out", 2, {}, {}});
+  ASSERT_EQ(r.failed, 0);
+  const auto row = nlohmann::json::parse(ReadAll(d + "/out/case-0000/summary.json"));
+  ExperimentOptions o;
+  o.name = "lab-path";
+  const auto e = RunExperiment(o).summary;
+  const double batch_mm = row["static_deflection_mm"], exp_mm = e["static_deflection_mm"]["compensated"];
+  EXPECT_NEAR(batch_mm, exp_mm, 0.05);
+  EXPECT_NEAR(row["reduction_pct"].get<double>(), e["reduction_pct"].get<double>(), 0.1);
+  std::printf("[ figures  ] batch %.4f mm, %.3f%%; experiment %.4f mm, %.3f%%\n", batch_mm,
+              row["reduction_pct"].get<double>(), exp_mm, e["reduction_pct"].get<double>());
+}
+
 TEST(Batch, KilledBatchResumesAndLosesNothing) {
   const std::string d = Dir("batch_kill");
   const std::string sweep = SmallSweep(d, 10);
