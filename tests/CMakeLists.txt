@@ -1,12 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+set(CRANE_TEST_TMPDIR "${CMAKE_BINARY_DIR}/test-tmp/")
+file(MAKE_DIRECTORY "${CRANE_TEST_TMPDIR}")
+
 function(crane_test name)
   add_executable(${name} ${name}.cc)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE GTest::gtest_main crane_warnings ${ARGN})
   set_target_properties(${name} PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # Each build tree its own temporary folder: two checkouts testing at once do not share files.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CRANE_TEST_TMPDIR}")
 endfunction()
 
 crane_test(kinematics_test crane::kinematics)
@@ -31,7 +35,7 @@ target_compile_definitions(plugin_library_test PRIVATE CRANE_PLUGIN_LIBRARY="$<T
                            CRANE_MJCF="${CRANE_MJCF_DIR}/crane.xml")
 set_target_properties(plugin_library_test PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
 add_dependencies(plugin_library_test crane_plugins)
-gtest_discover_tests(plugin_library_test DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(plugin_library_test DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CRANE_TEST_TMPDIR}")
 
 # A single-node Slurm cluster in a temporary folder (skipped, exit 77, only
 # when slurm-wlm cannot be installed).

@@ -51,7 +51,9 @@ ProxyResult RunProxy(const ProxyOptions& o) {
   ProxyResult r;
   auto ctl = OpenTransport(o.controller_side);
   auto ecu = OpenTransport(o.ecu_side);
-  std::mt19937_64 rng(o.seed);
+  // One random stream per direction: the n-th frame of a direction gets the same draw whatever the
+  // two directions' interleaving on this machine (so a seed gives the same run on any load).
+  std::mt19937_64 rng_to_ecu(o.seed), rng_to_controller(o.seed ^ 0x9E3779B97F4A7C15ull);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   struct Held {
     double due;
@@ -77,8 +79,10 @@ ProxyResult RunProxy(const ProxyOptions& o) {
     int pick = -1;
     for (const auto& s : o.exact)
       if (s.to_ecu == to_ecu && s.frame == n) pick = static_cast<int>(s.kind);
+    std::mt19937_64& rng = to_ecu ? rng_to_ecu : rng_to_controller;
+    const double u = uni(rng);
+    const uint64_t byte = rng();  // drawn for every frame, used if it is corrupted
     if (pick < 0) {
-      const double u = uni(rng);
       double acc = 0;
       for (int i = 0; i < 4 && pick < 0; ++i)
         if (u < (acc += o.rate[i])) pick = i;
@@ -93,7 +97,7 @@ ProxyResult RunProxy(const ProxyOptions& o) {
       case 0: return;  // dropped
       case 1: held.push_back({Now() + o.delay_s, f, to_ecu}); return;
       case 2: out.Send(f); break;  // and once more below
-      case 3: f.data[rng() % 7] ^= 0x04; break;  // a data bit (bytes 0-6; 7 is the checksum)
+      case 3: f.data[byte % 7] ^= 0x04; break;  // a data bit (bytes 0-6; 7 is the checksum)
       default: break;
     }
     out.Send(f);
