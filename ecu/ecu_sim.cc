@@ -107,7 +107,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       return r;
     }
     bool heard = false;
-    long since_step = 0;
+    long since_step = 0, answered = -1;
     while (r.ended.empty()) {
       if (o.stop && o.stop->load()) {
         r.ended = "stopped by a signal";
@@ -128,7 +128,9 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       const bool now = in.controller_cycle == static_cast<uint16_t>(c & 0xFFFF);
       switch (in.controller) {
         case can::Controller::kInit:
-          if (now) send_set(c);
+          // Answered once per cycle: how many hellos the controller sent before the ECU was up
+          // must not change what follows.
+          if (now && answered != c) send_set(c), answered = c;
           break;
         case can::Controller::kRunning:
           if (!now) break;

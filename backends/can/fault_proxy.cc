@@ -66,8 +66,18 @@ ProxyResult RunProxy(const ProxyOptions& o) {
   auto say = [&](const std::string& s) {
     if (o.say) o.say(s);
   };
+  // Frames are counted, and faults injected, from the controller's first Running heartbeat on:
+  // the start-up handshake's length depends on when each side came up, what follows does not.
+  bool running = false;
   auto forward = [&](const Frame& in, bool to_ecu) {
     Transport& out = to_ecu ? *ecu : *ctl;
+    if (!running) {
+      running = to_ecu && in.kind == Kind::kData && in.id == kHeartbeat && in.len == 8 && (in.data[0] & 0x0F) == 1;
+      if (!running) {
+        out.Send(in);
+        return;
+      }
+    }
     const long n = to_ecu ? ++r.to_ecu : ++r.to_controller;
     if (!to_ecu && in.kind == Kind::kData && in.id == kEcuStatus && in.len == 8) {
       ecu_cycle = static_cast<uint16_t>(in.data[2] | (in.data[3] << 8));  // Cycle: bits 16-31, little endian

@@ -1,8 +1,10 @@
 // A fault-injecting relay between the controller and the crane ECU: every
 // frame one side sends reaches the other, except those the schedule picks,
 // which are dropped, delayed, duplicated or corrupted (one data bit
-// flipped). The schedule is exact (`KIND@N`: the N-th frame toward one side,
-// counted from 1) or random (a seeded rate per kind), so a run is
+// flipped). Frames are counted from the controller's first Running
+// heartbeat (which is frame 1 toward the ECU; the handshake before it is
+// relayed untouched). The schedule is exact (`KIND@N`: the N-th frame toward
+// one side, counted from 1) or random (a seeded rate per kind), so a run is
 // reproducible. Each injection is reported with the ECU's last cycle number
 // seen (EcuStatus), so that a test can tell in which control cycle the
 // controller reacted. Test equipment: it never runs on the crane.
