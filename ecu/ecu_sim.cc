@@ -18,13 +18,7 @@ namespace {
 
 constexpr double kPeriod = 0.01;  // [s]
 
-// A log kept whatever ends the run.
-struct Log : io::AtomicFile {
-  explicit Log(const std::string& path) : io::AtomicFile(path, /*keep_partial=*/true) {
-    if (!OpenError().empty()) throw sim::ModelError(OpenError());
-  }
-  std::FILE* f = get();
-};
+using Log = io::KeptLog;
 
 }  // namespace
 

@@ -29,7 +29,7 @@ int main() {
   for (long k = 0; k * ts <= sc.run.duration + 1e-9; ++k) {
     const double t = k * ts;
     if (io.Read(t, ts, state) != controller::IoStatus::kOk) return std::printf("fault: %s\n", io.fault().c_str()), 1;
-    if (k == 0) ctrl.SetPath({state.position, {sc.run.to.x_m, sc.run.to.x_k, sc.run.to.x_t}, sc.run.path_start, sc.run.path_duration});
+    if (k == 0) ctrl.SetPath(scenario::PathFromMeasured(sc.run, state.position));  // from where the crane is
     io.Write(t, ts, ctrl.Step(state).command);
   }
   io.Shutdown(sc.run.duration);

@@ -13,6 +13,11 @@ double PathDuration(const kinematics::CylinderPositions& from, const kinematics:
   return controller::Trajectory::Duration(a, b, v_max, fraction);
 }
 
+controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Vec3& measured) {
+  const double duration = run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to);
+  return controller::Trajectory(measured, {run.to.x_m, run.to.x_k, run.to.x_t}, run.path_start, duration);
+}
+
 std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
 std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
 

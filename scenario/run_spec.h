@@ -58,6 +58,11 @@ struct RunSpec {
 double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
                     double fraction = 0.7);
 
+// The path a run drives, beginning where the crane is (`measured` [m], the first read) and
+// ending at the spec's `to`, starting at path_start over path_duration (or PathDuration when 0).
+// Lockstep, deploy and replay all plan it here.
+controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Vec3& measured);
+
 // data/estimator_581kg.json in the source tree.
 std::string DefaultWeightsPath();
 // scenarios/ in the source tree: the paper's experiments as scenario files.

@@ -62,7 +62,6 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   const double unloaded_tip_z = PreparePlant(m, d, crane, spec);
 
   controller::DeflectionController ctrl(spec.controller, crane.geometry(), estimator);
-  const double duration = spec.path_duration > 0 ? spec.path_duration : PathDuration(spec.from, spec.to);
   SimulatedCrane io(m, d, crane);
   if (observer) io.SetObserver(observer);
   io.SetLoadImpulses(spec.Impulses());
@@ -87,7 +86,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
       break;
     }
     // The path begins where the crane is (as on the real crane, crane deploy).
-    if (k == 0) ctrl.SetPath(controller::Trajectory(state.position, {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
+    if (k == 0) ctrl.SetPath(scenario::PathFromMeasured(spec, state.position));
     const auto& o = ctrl.Step(state);
     if (io.Write(t, ts, o.command) != controller::IoStatus::kOk) {
       r.ok = false;

@@ -20,13 +20,7 @@ namespace {
 
 constexpr double kPeriod = 0.01;  // [s]
 
-// A log kept whatever ends the run (a fault, a signal, an exception).
-struct Log : io::AtomicFile {
-  explicit Log(const std::string& path) : io::AtomicFile(path, /*keep_partial=*/true) {
-    if (!OpenError().empty()) throw InputError(OpenError());
-  }
-  std::FILE* f = get();
-};
+using Log = io::KeptLog;
 
 std::string SignalName(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : fmt::format("signal {}", s); }
 
@@ -105,8 +99,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   say(fmt::format("deploy: crane ECU ready on {}; the path starts at the measured pose [{:.4f}, {:.4f}, {:.4f}] m",
                   o.can, state.position[0], state.position[1], state.position[2]));
   controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), o.estimator);
-  const double duration = spec.path_duration > 0 ? spec.path_duration : scenario::PathDuration(spec.from, spec.to);
-  ctrl.SetPath(controller::Trajectory(state.position, {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
+  ctrl.SetPath(scenario::PathFromMeasured(spec, state.position));
   controller::TrackingWatchdog watchdog(safety.tracking_error_limit, safety.tracking_error_cycles);
   crane.Activate(0.0);
 

@@ -103,7 +103,6 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   can::CanCrane crane(bus);
   const auto& spec = scenario.run;
   controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), estimator);
-  const double duration = spec.path_duration > 0 ? spec.path_duration : scenario::PathDuration(spec.from, spec.to);
   io::AtomicFile file(csv_path);
   std::FILE* out = file.get();
   if (!out) throw InputError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());
@@ -121,7 +120,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
     double u_comp = 0;
     if (status == controller::IoStatus::kOk) {
       // As deploy: the path starts at the first measured pose.
-      if (!path_set) ctrl.SetPath(controller::Trajectory(state.position, {spec.to.x_m, spec.to.x_k, spec.to.x_t}, spec.path_start, duration));
+      if (!path_set) ctrl.SetPath(scenario::PathFromMeasured(spec, state.position));
       path_set = true;
       const auto& o = ctrl.Step(state);
       cmd = o.command;

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <string>
 
+#include "core/errors.h"
+
 namespace crane::io {
 
 class AtomicFile {
@@ -64,5 +66,14 @@ inline std::string WriteFileAtomically(const std::string& path, const std::strin
   if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size()) return path + ".tmp: cannot write";
   return f.Commit();
 }
+
+// A log kept whatever ends the run (a fault, a signal, an exception); a path
+// that cannot be written is bad input (InputError, exit code 2).
+struct KeptLog : AtomicFile {
+  explicit KeptLog(const std::string& path) : AtomicFile(path, /*keep_partial=*/true) {
+    if (!OpenError().empty()) throw InputError(OpenError());
+  }
+  std::FILE* f = get();
+};
 
 }  // namespace crane::io
