@@ -32,6 +32,7 @@ set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")
 # The project's data: the campaign and the estimator weights trained from it.
 set(CRANE_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
 
+add_subdirectory(kinematics)
 add_subdirectory(controller)
 add_subdirectory(scenario)
 add_subdirectory(hydraulics)

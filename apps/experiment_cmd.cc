@@ -15,7 +15,7 @@ namespace {
 kinematics::CylinderPositions Point(const std::string& option, const std::string& text) {
   const auto v = ParseList(option, text, 3);
   const kinematics::CylinderPositions x{v[0], v[1], v[2]};
-  const std::string bad = kinematics::CheckStroke(kinematics::DefaultGeometry(), x);
+  const std::string bad = kinematics::CheckStroke(kinematics::NominalGeometry(), x);
   if (!bad.empty()) throw UsageError(fmt::format("{} {}: {}", option, text, bad));
   return x;
 }

@@ -52,8 +52,8 @@ Action AddModelCheck(CLI::App& sub) {
       freq.push_back({{"x_t", xt}, {"model_rad_s", mode.omega}, {"paper_rad_s", paper}, {"error_pct", err},
                       {"damping_ratio", mode.damping_ratio}, {"tip_mass_kg", mode.tip_mass}});
     }
-    const auto geo = sim::CheckGeometry(m, d, crane, 6);
-    const double inverse_err = kinematics::PolynomialInverseMaxError(crane.geometry(), 200);
+    const auto geo = sim::CheckGeometry(m, d, crane, kinematics::NominalGeometry(), 6);
+    const double inverse_err = kinematics::PolynomialInverseMaxError(kinematics::NominalGeometry(), 200);
 
     // Hydraulics: 1/k_ff within 5% (main, knuckle) and 15% (telescope, each
     // pair of stages); the sequence the circuit gives.

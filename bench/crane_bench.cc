@@ -5,7 +5,7 @@
 #include "controller/deflection_controller.h"
 #include "controller/estimator/campaign.h"
 #include "controller/estimator/training.h"
-#include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/nominal.h"
 #include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
@@ -64,7 +64,7 @@ void BM_MjStepCraneMoving(benchmark::State& state) {
 BENCHMARK(BM_MjStepCraneMoving);
 
 void BM_ForwardKinematics(benchmark::State& state) {
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   double tm = 0.3;
   for (auto _ : state) {
     benchmark::DoNotOptimize(kinematics::ForwardKinematics(g.dh, tm, -0.4, 3.0));
@@ -74,7 +74,7 @@ void BM_ForwardKinematics(benchmark::State& state) {
 BENCHMARK(BM_ForwardKinematics);
 
 void BM_InverseKinematics(benchmark::State& state) {
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   const auto tip = kinematics::ForwardKinematics(g.dh, 0.3, -0.4, 3.0);
   double x = tip.x;
   for (auto _ : state) {
@@ -85,7 +85,7 @@ void BM_InverseKinematics(benchmark::State& state) {
 BENCHMARK(BM_InverseKinematics);
 
 void BM_ActuatorKinematics(benchmark::State& state) {
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   double xm = 0.4;
   for (auto _ : state) {
     benchmark::DoNotOptimize(kinematics::CylindersToJoints(g, {xm, 0.6, 3.0}));
@@ -96,7 +96,7 @@ BENCHMARK(BM_ActuatorKinematics);
 
 // Arg 0: Table 4's polynomials (eq. 29); arg 1: the exact inverse of eq. 28.
 void BM_InverseActuatorKinematics(benchmark::State& state) {
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   const auto method = state.range(0) == 0 ? kinematics::InverseMethod::kPolynomial : kinematics::InverseMethod::kExact;
   state.SetLabel(state.range(0) == 0 ? "polynomial" : "exact");
   double t = 0.3;
@@ -115,7 +115,7 @@ void BM_ControllerStep(benchmark::State& state) {
   const auto est = controller::DeflectionEstimator::Load(sim::DefaultWeightsPath());
   controller::ControllerConfig c;
   c.static_compensation = c.dynamic_compensation = c.payload_adaptation = true;
-  controller::DeflectionController ctrl(c, kinematics::DefaultGeometry(), &est);
+  controller::DeflectionController ctrl(c, kinematics::NominalGeometry(), &est);
   ctrl.SetPath(controller::Trajectory({0.395, 0.6151, 4.168}, {0.4869, 0.6161, 2.015}, 0.5, 20.0));
   controller::CraneState s;
   s.position = {0.42, 0.615, 3.5};

@@ -1,12 +1,3 @@
-# crane::kinematics: plain C++ and Eigen, no MuJoCo (docs/model.md).
-add_library(crane_kinematics STATIC
-  kinematics/linkage.cc
-  kinematics/kinematics.cc
-  kinematics/linkage_table.cc)
-add_library(crane::kinematics ALIAS crane_kinematics)
-target_include_directories(crane_kinematics PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_kinematics PUBLIC Eigen3::Eigen PRIVATE fmt::fmt crane_warnings)
-
 # crane::io: the crane interface and its lifecycle (what every backend implements).
 add_library(crane_io STATIC io/crane_io.cc)
 add_library(crane::io ALIAS crane_io)
@@ -14,8 +5,9 @@ target_include_directories(crane_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane_io PUBLIC fmt::fmt PRIVATE crane_warnings)
 
 # crane::controller: the deflection compensator of Figure 3 (no MuJoCo, no
-# allocation in the cyclic step), its estimator and training.
+# allocation in the cyclic step) on its nominal crane, its estimator and training.
 add_library(crane_controller STATIC
+  kinematics/nominal.cc
   path/trajectory.cc
   filter/bandpass.cc
   estimator/estimator.cc

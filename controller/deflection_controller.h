@@ -17,7 +17,7 @@
 #include "controller/estimator/estimator.h"
 #include "controller/filter/bandpass.h"
 #include "controller/io/crane_io.h"
-#include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/nominal.h"
 #include "controller/paper_parameters.h"
 #include "controller/path/deadband.h"
 #include "controller/path/trajectory.h"
@@ -83,7 +83,12 @@ struct ControllerOutput {
 
 class DeflectionController {
  public:
-  // `estimator` must outlive the controller; required if static compensation is on.
+  // The controller on its own nominal crane (controller/kinematics/nominal.h),
+  // whatever the plant is: how every run builds it. `estimator` must outlive
+  // the controller; required if static compensation is on.
+  DeflectionController(const ControllerConfig& config, const DeflectionEstimator* estimator)
+      : DeflectionController(config, kinematics::NominalGeometry(), estimator) {}
+  // The same on another belief about the crane (studies of a mis-modelled controller).
   DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                        const DeflectionEstimator* estimator);
 

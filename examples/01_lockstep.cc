@@ -21,7 +21,7 @@ int main() {
   const double unloaded_z = sim::PreparePlant(model.get(), data.get(), crane, sc.run);
   sim::SimulatedCrane io(model.get(), data.get(), crane);
   // 3. The controller with its own nominal crane, behind the crane interface.
-  controller::DeflectionController ctrl(sc.run.controller, kinematics::DefaultGeometry(), &estimator);
+  controller::DeflectionController ctrl(sc.run.controller, &estimator);
   io.Configure(0.0);
   io.Activate(0.0);
   controller::CraneState state;

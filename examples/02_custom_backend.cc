@@ -45,7 +45,7 @@ int main() {
   const Vec3 from{0.395, 0.6151, 4.168}, to{0.4869, 0.6161, 2.015};  // section 7's path [m]
   ControllerConfig config;
   config.deadband_compensation = false;  // the ideal crane's valves have no deadband
-  DeflectionController ctrl(config, crane::kinematics::DefaultGeometry(), nullptr);
+  DeflectionController ctrl(config, nullptr);
   ctrl.SetPath(Trajectory(from, to, 0.5, 25.0));
   IdealCrane crane(from);
   crane.Configure(0.0);

@@ -8,6 +8,7 @@
   <extension>
     <plugin plugin="crane.cylinder">
       <instance name="main">
+        <!-- The linkage's numbers: the numerics main_* of crane_structure.xml. -->
         <config key="linkage" value="main"/>
         <config key="bore" value="0.160"/>
         <config key="rod" value="0.100"/>
@@ -36,6 +37,8 @@
       <instance name="telescope">
         <!-- Table 5: D_i,o (bore), D_o,m (rod), h; section 5: viscous friction. -->
         <config key="bore" value="0.070 0.070 0.070 0.070"/>
+        <!-- The position sensor's x_t (eq. 1) with every stage retracted [m]. -->
+        <config key="retracted_length" value="1.0"/>
         <config key="rod" value="0.055 0.055 0.050 0.050"/>
         <config key="stroke" value="1.885 1.950 2.000 2.100"/>
         <config key="viscous" value="2000 2100 2200 2300"/>

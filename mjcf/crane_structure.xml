@@ -1,8 +1,9 @@
 <!-- The crane structure shared by crane.xml (hydraulic) and crane_servo.xml. -->
 <mujoco model="hmf2020k4-structure">
   <!-- HMF 2020K4 loader crane, planar (xz) with a fixed column. Every number is
-       explained in docs/model.md; the geometry must agree with
-       controller/kinematics (tests/sim_model_test.cc checks it). -->
+       explained in docs/model.md. These are the plant's numbers: the controller
+       carries its own nominal crane (controller/kinematics/nominal.h), and
+       tests/sim_model_test.cc checks that the shipped plant agrees with it. -->
   <compiler angle="radian" autolimits="true" />
   <option timestep="0.001" integrator="Euler">
     <flag contact="disable" />
@@ -12,6 +13,20 @@
     <global offwidth="1920" offheight="1080" />
     <quality shadowsize="4096" />
   </visual>
+  <custom>
+    <!-- The cylinder linkages of Figure 8 (eq. 22-28), read by the cylinder plugin
+         and sim::Crane (plugins/plant_linkage.h; docs/model.md, "Linkages"):
+         NAME_linkage: la lb lc ld lf lg [m], offset theta~ of eq. 28 [rad] (Table 3);
+         NAME_linkage_base: direction of Q->P (the cylinder's base pin) in the parent's plane frame [rad];
+         NAME_cylinder: pin-to-pin length at position-sensor zero, retracted stop, extended stop
+         (sensor coordinates) [m]. The joint Q is the joint's body position. -->
+    <numeric name="main_linkage" data="1.473 1.514 0.143 0.490 0.170 0.340 1.29973" />
+    <numeric name="main_linkage_base" data="-1.4835298641951802" />  <!-- -85 deg -->
+    <numeric name="main_cylinder" data="0.985 0.060 0.760" />
+    <numeric name="knuckle_linkage" data="1.625 1.649 0.168 0.490 0.218 0.280 3.10395" />
+    <numeric name="knuckle_linkage_base" data="3.3161255787892263" />  <!-- 190 deg -->
+    <numeric name="knuckle_cylinder" data="1.185 0.090 0.800" />
+  </custom>
   <asset>
     <texture name="grid" type="2d" builtin="checker" width="512" height="512" rgb1="0.55 0.58 0.6" rgb2="0.5 0.53 0.55" />
     <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.1" />

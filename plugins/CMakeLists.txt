@@ -1,11 +1,11 @@
 # Hydraulic actuator plugins: a static library for the CLI and tests (which
 # call RegisterHydraulicPlugins) and a shared library for mj_loadPluginLibrary.
-set(CRANE_PLUGIN_SOURCES attributes.cc hydraulic_config.cc hydraulic_plugins.cc)
+set(CRANE_PLUGIN_SOURCES attributes.cc hydraulic_config.cc plant_linkage.cc hydraulic_plugins.cc)
 
 add_library(crane_plugins_static STATIC ${CRANE_PLUGIN_SOURCES})
 add_library(crane::plugins ALIAS crane_plugins_static)
 target_include_directories(crane_plugins_static PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_plugins_static PUBLIC mujoco::mujoco crane::hydraulics PRIVATE crane::kinematics
+target_link_libraries(crane_plugins_static PUBLIC mujoco::mujoco crane::hydraulics crane::kinematics PRIVATE
                       fmt::fmt crane_warnings)
 
 add_library(crane_plugins SHARED register_library.cc ${CRANE_PLUGIN_SOURCES})

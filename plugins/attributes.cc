@@ -111,6 +111,17 @@ std::string Choice(const std::string& where, const char* key, std::optional<std:
   Fail(where, fmt::format("attribute '{}' = '{}' is not one of {}", key, *raw, list));
 }
 
+std::string Name(const std::string& where, const char* key, std::optional<std::string_view> raw) {
+  if (!raw) Fail(where, fmt::format("missing required attribute '{}' (a name)", key));
+  const std::string v(Trim(*raw));
+  for (char c : v) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) {
+      Fail(where, fmt::format("attribute '{}' = '{}' is not a name (letters, digits, '_')", key, *raw));
+    }
+  }
+  return v;
+}
+
 }  // namespace attribute
 
 Attributes::Attributes(const mjModel* m, int instance, std::string plugin) : m_(m), instance_(instance) {
@@ -141,5 +152,7 @@ int Attributes::Integer(const char* key, int lo, int hi, std::optional<int> fall
 std::string Attributes::Choice(const char* key, const std::vector<std::string>& options) const {
   return attribute::Choice(where_, key, Raw(key), options);
 }
+
+std::string Attributes::Name(const char* key) const { return attribute::Name(where_, key, Raw(key)); }
 
 }  // namespace crane::plugins

@@ -47,6 +47,8 @@ class Attributes {
   }
   int Integer(const char* key, int lo, int hi, std::optional<int> fallback = std::nullopt) const;
   std::string Choice(const char* key, const std::vector<std::string>& options) const;
+  // A required name: letters, digits and '_' only.
+  std::string Name(const char* key) const;
 
   // "plugin 'crane.cylinder' instance 'main'": the prefix of every message.
   const std::string& where() const { return where_; }
@@ -80,6 +82,7 @@ int Integer(const std::string& where, const char* key, std::optional<std::string
             std::optional<int> fallback);
 std::string Choice(const std::string& where, const char* key, std::optional<std::string_view> raw,
                    const std::vector<std::string>& options);
+std::string Name(const std::string& where, const char* key, std::optional<std::string_view> raw);
 }  // namespace attribute
 
 }  // namespace crane::plugins

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "controller/kinematics/kinematics.h"
-#include "controller/kinematics/linkage_table.h"
 #include "hydraulics/circuit.h"
+#include "kinematics/linkage_table.h"
 #include "plugins/attributes.h"
 #include "plugins/hydraulic_config.h"
+#include "plugins/plant_linkage.h"
 
 namespace crane::plugins {
 namespace {
@@ -99,17 +99,21 @@ class CylinderPlugin {
 
   static std::unique_ptr<CylinderPlugin> Create(const mjModel* m, int instance) {
     const Attributes a(m, instance, kCylinderPlugin);
-    const auto& g = kinematics::DefaultGeometry();
     hydraulics::CylinderCircuitParams p;
     ReadSharedCircuit(a, p);
-    const std::string linkage = a.Choice("linkage", {"main", "knuckle"});
-    const auto& lengths = linkage == "main" ? g.main.lengths : g.knuckle.lengths;
-    const auto& range = linkage == "main" ? g.main_range : g.knuckle_range;
+    // The linkage's numbers are the MJCF's (plugins/plant_linkage.h).
+    const std::string name = a.Name("linkage");
+    PlantLinkage linkage;
+    try {
+      linkage = ReadPlantLinkage(m, name);
+    } catch (const ConfigError& e) {
+      a.Fail(fmt::format("linkage '{}': {}", name, e.what()));
+    }
     auto& c = p.cylinder;
     c.bore = a.Number("bore", Positive("m", 2.0));
     c.rod = a.Number("rod", Positive("m", 2.0));
     if (!(c.rod < c.bore)) a.Fail(fmt::format("rod diameter {} m must be smaller than the bore {} m", c.rod, c.bore));
-    c.stroke = range.max_position - range.min_position;
+    c.stroke = linkage.range.max_position - linkage.range.min_position;
     c.dead_volume_a = a.Number("dead_volume_a", Positive("m^3", 1.0), 1.5e-3);
     c.dead_volume_b = a.Number("dead_volume_b", Positive("m^3", 1.0), 1.5e-3);
     c.coulomb = a.Number("coulomb", NonNegative("N", 1e7), 2000.0);
@@ -123,13 +127,21 @@ class CylinderPlugin {
     const int act = users.actuators[0];
     const int joint = DrivenJoint(a, m, act, mjJNT_HINGE);
     CheckActdim(a, m, act, hydraulics::kCircuitStateSize);
+    if (joint != mj_name2id(m, mjOBJ_JOINT, name.c_str())) {
+      a.Fail(fmt::format("actuator {} drives joint '{}', not the linkage's joint '{}'", ActuatorName(m, act),
+                         m->names + m->name_jntadr[joint], name));
+    }
     // Tabulate the linkage slightly past the stroke so that a joint leaning
     // on its stop still has a lever arm.
     const double margin = 0.01;
+    std::optional<kinematics::LinkageTable> table;
+    try {
+      table.emplace(linkage.layout.lengths, linkage.pin_min() - margin, linkage.pin_max() + margin);
+    } catch (const std::invalid_argument& e) {
+      a.Fail(fmt::format("linkage '{}' cannot close {} m past its stops: {}", name, margin, e.what()));
+    }
     return std::unique_ptr<CylinderPlugin>(new CylinderPlugin(
-        p, kinematics::LinkageTable(lengths, range.reference_length + range.min_position - margin,
-                                    range.reference_length + range.max_position + margin),
-        range.reference_length + range.min_position, range.reference_length, act, m->jnt_qposadr[joint],
+        p, std::move(*table), linkage.pin_min(), linkage.range.reference_length, act, m->jnt_qposadr[joint],
         m->jnt_dofadr[joint], m->actuator_actadr[act], users.sensors));
   }
 
@@ -222,7 +234,8 @@ class TelescopePlugin {
     p.line_volume_b = a.Number("line_volume_b", Positive("m^3", 1.0), 1.0e-3);
     p.recirculation_flow = a.Number("recirculation_flow", Positive("m^3/s", 1.0), p.recirculation_flow);
     p.recirculation_dp = a.Number("recirculation_dp", Positive("Pa", 1e8), p.recirculation_dp);
-    const double retracted = a.Number("retracted_length", NonNegative("m", 100.0), kinematics::kTelescopeRetracted);
+    // The position sensor reads x_t = retracted_length + the four stages (eq. 1).
+    const double retracted = a.Number("retracted_length", NonNegative("m", 100.0));
 
     const Users users = FindUsers(m, instance);
     if (users.actuators.size() != 4) {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "controller/deflection_controller.h"
-#include "controller/kinematics/kinematics.h"
+#include "kinematics/kinematics.h"
 
 namespace crane::scenario {
 

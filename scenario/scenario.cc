@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <set>
 
-#include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/nominal.h"
 
 namespace crane::scenario {
 
@@ -135,7 +135,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
 
   if (!top.Has("path")) top.Fail(node, "path", "missing (required)");
   const Map path(top.Get("path"), "path", where, {"from", "to", "start", "duration", "speed_fraction"});
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   auto point = [&](const std::string& key, std::optional<std::array<double, 3>> fallback) {
     const auto v = path.Triple(key, -100.0, 100.0, "m", fallback);
     const kinematics::CylinderPositions x{v[0], v[1], v[2]};

@@ -201,7 +201,8 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
   return best;
 }
 
-GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, int n) {
+GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, const kinematics::CraneGeometry& against,
+                            int n) {
   const auto& g = c.geometry();
   GeometryCheck out{0, 0, 0};
   auto at = [n](double lo, double hi, int i) { return lo + (hi - lo) * i / std::max(1, n - 1); };
@@ -214,7 +215,7 @@ GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, int n) 
             at(g.telescope_retracted, g.TelescopeMax(), k)};
         c.SetPose(m, d, x, 0.0);
         const auto tip = c.Tip(d);
-        const auto fk = kinematics::TipOf(g, x);
+        const auto fk = kinematics::TipOf(against, x);
         if (!fk) throw ModelError("kinematics has no tip inside the strokes");
         out.fk_max_error = std::max(out.fk_max_error, std::hypot(tip.x - fk->x, tip.z - fk->z));
         out.pin_max_mismatch = std::max(out.pin_max_mismatch, c.PinMismatch(m, d));

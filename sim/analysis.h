@@ -43,12 +43,16 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
 double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c);
 
 struct GeometryCheck {
-  double fk_max_error;      // |MuJoCo tip - eq. 3-4 tip| [m], rigid and unloaded
+  double fk_max_error;      // |MuJoCo tip - eq. 1-4, 22-28 tip on `against`| [m], rigid and unloaded
   double pin_max_mismatch;  // largest gap in a linkage pin [m]
   int poses;
 };
 
-// n x n x n grid over the three strokes.
-GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, int n);
+// n x n x n grid over the plant's three strokes: the simulated tip against the
+// kinematics on the geometry `against` (the controller's nominal crane: how far
+// its belief is from this plant; the plant's own: whether the MJCF is the
+// crane the equations describe).
+GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, const kinematics::CraneGeometry& against,
+                            int n);
 
 }  // namespace crane::sim

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "controller/estimator/campaign.h"
-#include "controller/kinematics/kinematics.h"
+#include "kinematics/kinematics.h"
 
 namespace crane::sim {
 

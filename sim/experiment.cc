@@ -61,7 +61,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   const Crane crane(m);
   const double unloaded_tip_z = PreparePlant(m, d, crane, spec);
 
-  controller::DeflectionController ctrl(spec.controller, crane.geometry(), estimator);
+  controller::DeflectionController ctrl(spec.controller, estimator);  // on its nominal crane, not the plant's
   SimulatedCrane io(m, d, crane);
   if (observer) io.SetObserver(observer);
   io.SetLoadImpulses(spec.Impulses());

@@ -84,7 +84,57 @@ DataPtr MakeData(const mjModel* m) {
   return DataPtr(d);
 }
 
-Crane::Crane(const mjModel* m, const kinematics::CraneGeometry& g) : geometry_(g) {
+kinematics::CraneGeometry PlantGeometry(const mjModel* m) {
+  kinematics::CraneGeometry g{};
+  Require(m, mjOBJ_BODY, "column");  // the main linkage's parent
+  // Figure 7: the bodies sit at (-l1, l2), (l3, l4) and (l5, -l6) of their
+  // parents, unrotated at zero joint angles.
+  auto pos = [&](const char* body) {
+    const int b = Require(m, mjOBJ_BODY, body);
+    const mjtNum* q = m->body_quat + 4 * b;
+    if (q[0] != 1.0 || q[1] != 0.0 || q[2] != 0.0 || q[3] != 0.0) {
+      throw ModelError(fmt::format("body '{}' must not be rotated in its parent (Figure 7's frames)", body));
+    }
+    return Eigen::Vector2d(m->body_pos[3 * b], m->body_pos[3 * b + 2]);
+  };
+  const Eigen::Vector2d mb = pos("main_boom"), kb = pos("knuckle_boom"), tb = pos("telescope_carrier") + pos("tele1");
+  g.dh = {-mb.x(), mb.y(), kb.x(), kb.y(), tb.x(), -tb.y()};
+  auto linkage = [&](const char* name) {
+    try {
+      return plugins::ReadPlantLinkage(m, name);
+    } catch (const plugins::ConfigError& e) {
+      throw ModelError(e.what());
+    }
+  };
+  const auto main = linkage("main"), knuckle = linkage("knuckle");
+  g.main = main.layout;
+  g.main_range = main.range;
+  g.knuckle = knuckle.layout;
+  g.knuckle_range = knuckle.range;
+  for (int i = 0; i < 4; ++i) {
+    const std::string name = fmt::format("tele{}", i + 1);
+    const int j = Require(m, mjOBJ_JOINT, name.c_str());
+    if (!m->jnt_limited[j] || m->jnt_range[2 * j] != 0.0 || !(m->jnt_range[2 * j + 1] > 0.0)) {
+      throw ModelError(fmt::format("joint '{}' needs range=\"0 stroke\" (the stage's stroke)", name));
+    }
+    g.telescope_strokes[i] = m->jnt_range[2 * j + 1];
+  }
+  // x_t retracted: the tip site from tele1's origin, every joint at qpos0.
+  DataPtr d = MakeData(m);
+  mj_kinematics(m, d.get());
+  const int tele1 = Require(m, mjOBJ_BODY, "tele1"), tip = Require(m, mjOBJ_SITE, "tip");
+  mjtNum rel[3], local[3];
+  mju_sub3(rel, d->site_xpos + 3 * tip, d->xpos + 3 * tele1);
+  mju_mulMatTVec3(local, d->xmat + 9 * tele1, rel);
+  if (std::abs(local[1]) > 1e-9 || std::abs(local[2]) > 1e-9) {
+    throw ModelError("the tip site must lie on the telescope's axis (x of body 'tele1'), eq. 1");
+  }
+  g.telescope_retracted = local[0];
+  return g;
+}
+
+Crane::Crane(const mjModel* m) : geometry_(PlantGeometry(m)) {
+  const auto& g = geometry_;
   auto joint = [&](const char* n) { return Require(m, mjOBJ_JOINT, n); };
   main_ = MakeParts(m, "main", g.main, g.main_range, "column");
   knuckle_ = MakeParts(m, "knuckle", g.knuckle, g.knuckle_range, "main_boom");

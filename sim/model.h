@@ -10,7 +10,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "controller/kinematics/kinematics.h"
+#include "kinematics/kinematics.h"
+#include "plugins/plant_linkage.h"
 #include "core/errors.h"
 #include "scenario/run_spec.h"
 
@@ -42,13 +43,23 @@ ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides);
 
 DataPtr MakeData(const mjModel* m);
 
+// The plant's geometry as the MJCF gives it: Figure 7's lengths from the
+// bodies (main_boom, knuckle_boom, telescope_carrier, tele1), the linkages from
+// the custom numerics (plugins/plant_linkage.h), the strokes from the stage
+// joints' ranges, x_t retracted from the tip site. Eq. 29's polynomials are the
+// controller's approximation and stay zero here. Throws ModelError.
+kinematics::CraneGeometry PlantGeometry(const mjModel* m);
+
 // Names and indices of the crane's parts in a compiled model, the pose
-// assembly from cylinder positions, and the drawing of the linkages.
+// assembly from cylinder positions, and the drawing of the linkages: all on
+// the plant's own geometry, never the controller's nominal one.
 class Crane {
  public:
-  // Throws ModelError naming the first missing joint, body, site or actuator.
-  Crane(const mjModel* m, const kinematics::CraneGeometry& g = kinematics::DefaultGeometry());
+  // Throws ModelError naming the first missing joint, body, site, actuator or
+  // numeric.
+  explicit Crane(const mjModel* m);
 
+  // The plant's geometry (PlantGeometry of the model).
   const kinematics::CraneGeometry& geometry() const { return geometry_; }
 
   // Sets qpos for the cylinder positions (sensor coordinates), flexible joint

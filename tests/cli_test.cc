@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
-#include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/nominal.h"
 
 namespace {
 
@@ -51,7 +51,7 @@ TEST(Cli, KinematicsJsonMatchesTheLibrary) {
   const auto r = RunCrane("kinematics --xm 0.395 --xk 0.6151 --xt 4.168 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  const auto& g = crane::kinematics::DefaultGeometry();
+  const auto& g = crane::kinematics::NominalGeometry();
   const auto tip = crane::kinematics::TipOf(g, {0.395, 0.6151, 4.168});
   EXPECT_DOUBLE_EQ(j["tip_x_m"].get<double>(), tip->x);
   EXPECT_DOUBLE_EQ(j["tip_z_m"].get<double>(), tip->z);

@@ -376,7 +376,7 @@ TEST(StaticCompensator, MovesTheUnloadedTipByMinusTheEstimate) {
   n.y_min << -1e-9, -0.05 - 1e-9;
   n.y_max << 1e-9, -0.05 + 1e-9;
   const DeflectionEstimator e(n, {});
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   const StaticCompensator c(g, e);
   const kinematics::CylinderPositions ref = kinematics::kLabPathEnd;
   const auto r = c.Modify(ref);
@@ -391,7 +391,7 @@ TEST(StaticCompensator, MovesTheUnloadedTipByMinusTheEstimate) {
 }
 
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
-  const auto& g = kinematics::DefaultGeometry();
+  const auto& g = kinematics::NominalGeometry();
   const DeflectionEstimator e(SmallNetwork(), {});
   ControllerConfig cfg;
   cfg.static_compensation = cfg.dynamic_compensation = true;

@@ -10,19 +10,21 @@ import sys
 # folder -> the project folders it may include (itself always).
 ALLOWED = {
     "core": set(),
-    "controller": {"core"},
+    "kinematics": set(),
+    "controller": {"kinematics", "core"},
     "hydraulics": set(),
-    "plugins": {"hydraulics", "core"},
-    "scenario": {"controller", "core"},
-    "sim": {"plugins", "hydraulics", "scenario", "controller", "core"},
+    "plugins": {"hydraulics", "kinematics", "core"},
+    "scenario": {"controller", "kinematics", "core"},
+    "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller", "core"},
     "backends/can": {"controller", "core"},
-    "backends/deploy": {"backends/can", "controller", "scenario", "core"},
-    "ecu": {"sim", "backends/can", "backends/deploy", "scenario", "controller", "core"},
-    "renders": {"sim", "scenario", "controller", "core"},
+    "backends/deploy": {"backends/can", "controller", "kinematics", "scenario", "core"},
+    "ecu": {"sim", "backends/can", "backends/deploy", "scenario", "controller", "kinematics", "core"},
+    "renders": {"sim", "scenario", "controller", "kinematics", "core"},
 }
 # folder -> system headers it must not include (prefixes).
 FORBIDDEN = {
     "core": ["mujoco/", "GL/", "linux/can"],
+    "kinematics": ["mujoco/", "GL/", "linux/can"],
     "controller": ["mujoco/", "GL/", "linux/can"],
     "hydraulics": ["mujoco/", "GL/", "linux/can"],
     "scenario": ["mujoco/", "GL/", "linux/can"],
@@ -31,10 +33,7 @@ FORBIDDEN = {
 }
 # Known violations, each with the issue that removes it. An entry that no
 # longer matches anything is itself an error (so the list cannot go stale).
-KNOWN = {
-    ("plugins", "controller"): "the plugins take the linkage geometry from controller/kinematics "
-                               "(the layering issue, part 2: the plant's numbers into the MJCF)",
-}
+KNOWN = {}
 PROJECT = ["backends/can", "backends/deploy"] + [d for d in ALLOWED if "/" not in d] + ["apps", "tests", "bench", "fuzz", "examples"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 

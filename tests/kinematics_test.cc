@@ -1,4 +1,4 @@
-#include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/nominal.h"
 #include "controller/kinematics/paper_paths.h"
 
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 namespace crane::kinematics {
 namespace {
 
-const CraneGeometry& G() { return DefaultGeometry(); }
+const CraneGeometry& G() { return NominalGeometry(); }
 
 // Joint-angle ranges the strokes reach.
 struct Ranges { double m_lo, m_hi, k_lo, k_hi; };
@@ -20,7 +20,7 @@ Ranges StrokeAngles() {
 
 TEST(ForwardKinematics, HorizontalBoomsByHand) {
   // Both booms horizontal (Figure 7): x = -l1 + l3 + l5 + x_t, z = l2 + l4 - l6.
-  const DhLengths d;
+  const DhLengths d = kTable1;
   const auto t = ForwardKinematics(d, 0.0, 0.0, 2.0);
   EXPECT_NEAR(t.x, -0.25 + 2.4 + 2.429 + 2.0, 1e-12);
   EXPECT_NEAR(t.z, 1.569 + 0.07 - 0.093, 1e-12);

@@ -19,6 +19,11 @@ const char* kCylinder = R"(
 <mujoco>
   <compiler angle="radian"/>
   <option timestep="0.001"/>
+  <custom>  <!-- the linkage of joint 'main' (plugins/plant_linkage.h) -->
+    <numeric name="main_linkage" data="1.473 1.514 0.143 0.490 0.170 0.340 1.29973"/>
+    <numeric name="main_linkage_base" data="-1.48353"/>
+    <numeric name="main_cylinder" data="0.985 0.060 0.760"/>
+  </custom>
   <extension>
     <plugin plugin="crane.cylinder">
       <instance name="c">
@@ -194,6 +199,11 @@ TEST(InlineCylinder, BadConfigIsNamed) {
       {R"(<config key="rod" value="0.100"/>)", "", "missing required attribute 'rod'"},
       {R"(actdim="4")", R"(actdim="3")", "needs actdim=\"4\" (has 3)"},
       {R"(type="hinge")", R"(type="slide")", "hinge"},
+      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060")", "<numeric name=\"main_cylinder\"> has 2 values, needs 3"},
+      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.760 0.060")", "the retracted stop below the extended one"},
+      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060 2.5")", "the main linkage cannot close at pin length 3.485 m"},
+      {R"(data="1.473 1.514 0.143 0.490)", R"(data="1.473 1.514 0 0.490)", "length 3 = 0 m is not > 0"},
+      {R"(<numeric name="main_linkage_base" data="-1.48353"/>)", "", "no <numeric name=\"main_linkage_base\">"},
   };
   for (const auto& k : cases) {
     std::string error;

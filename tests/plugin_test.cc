@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/kinematics/kinematics.h"
+#include "kinematics/kinematics.h"
 #include "controller/kinematics/paper_paths.h"
 #include "hydraulics/circuit.h"
 #include "plugins/attributes.h"
@@ -349,7 +349,8 @@ TEST_F(BadConfig, EachKindOfBadAttributeIsNamed) {
       {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="-0.16"/>)", "'bore' = '-0.16' is outside (0, 2] m"},
       {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="0.09"/>)", "rod diameter 0.1 m must be smaller than the bore 0.09 m"},
       {R"(<config key="deadband_out" value="0.24"/>)", R"(<config key="deadband_out" value="1.2"/>)", "'deadband_out' = '1.2' is outside [0, 1)"},
-      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="mian"/>)", "'linkage' = 'mian' is not one of 'main', 'knuckle'"},
+      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="mian"/>)", "linkage 'mian': the model has no joint named 'mian'"},
+      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="ma in"/>)", "'linkage' = 'ma in' is not a name"},
       {R"(<config key="rod" value="0.055 0.055 0.050 0.050"/>)", R"(<config key="rod" value="0.055 0.055 0.050"/>)", "'rod' = '0.055 0.055 0.050' needs 4 numbers, has 3"},
   };
   for (const auto& k : cases) {

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 #include "controller/filter/tip_frequency.h"
@@ -20,7 +22,7 @@ using testing::kLabStart;
 class CraneModel : public testing::CraneFixture {};
 
 TEST_F(CraneModel, TipMatchesAnalyticForwardKinematics) {
-  const auto g = CheckGeometry(m(), d(), *crane_, 7);
+  const auto g = CheckGeometry(m(), d(), *crane_, kinematics::NominalGeometry(), 7);
   EXPECT_EQ(g.poses, 343);
   EXPECT_LT(g.fk_max_error, 1e-4);  // 0.1 mm
   // With the linkage bodies placed by the kinematics, the MJCF's pins meet.
@@ -134,6 +136,85 @@ TEST(ModelLoading, NotACraneNamesTheMissingPart) {
 
 TEST_F(CraneModel, NegativePayloadIsRejected) {
   EXPECT_THROW(crane_->SetPayload(m(), d(), -1.0), ModelError);
+}
+
+// The plant is the MJCF's, the controller's crane its own: a copy of the
+// model with the main linkage's rocker (l_d, O to R in Figure 8) 1% longer
+// moves the simulated tip for the same cylinder position, the plugin's
+// position sensor agrees with sim::Crane on the edited linkage, and the
+// controller's kinematics stay as they were.
+TEST(PlantApartFromController, LongerRockerMovesThePlantNotTheController) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "longer_rocker";
+  fs::create_directories(dir);
+  const fs::path mjcf = fs::path(DefaultModelPath()).parent_path();
+  fs::copy_file(mjcf / "crane.xml", dir / "crane.xml", fs::copy_options::overwrite_existing);
+  std::ifstream in(mjcf / "crane_structure.xml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const std::string stock = R"(<numeric name="main_linkage" data="1.473 1.514 0.143 0.490 )";
+  const auto at = xml.find(stock);
+  ASSERT_NE(at, std::string::npos);
+  xml.replace(at, stock.size(), R"(<numeric name="main_linkage" data="1.473 1.514 0.143 0.4949 )");
+  std::ofstream(dir / "crane_structure.xml") << xml;
+
+  const auto nominal = kinematics::NominalGeometry();
+  const auto x = kLabStart;
+  auto tip_of = [&](const std::string& path, double* sensor, double* ld) {
+    auto m = LoadModel(path);
+    auto d = MakeData(m.get());
+    const Crane c(m.get());
+    *ld = c.geometry().main.lengths.ld;
+    c.SetPose(m.get(), d.get(), x, 0.0);
+    mj_forward(m.get(), d.get());
+    *sensor = c.Reading(m.get(), d.get(), 0).position;
+    return c.Tip(d.get());
+  };
+  double sensor_stock, sensor_long, ld_stock, ld_long;
+  const auto a = tip_of(DefaultModelPath(), &sensor_stock, &ld_stock);
+  const auto b = tip_of((dir / "crane.xml").string(), &sensor_long, &ld_long);
+  EXPECT_DOUBLE_EQ(ld_stock, 0.490);
+  EXPECT_DOUBLE_EQ(ld_long, 0.4949);
+  // The plugin reads the same linkage as sim::Crane: the pose set for x_m reads back as x_m.
+  EXPECT_NEAR(sensor_stock, x.x_m, 1e-9);
+  EXPECT_NEAR(sensor_long, x.x_m, 1e-9);
+  // The same cylinder position puts the tip elsewhere (31.5 mm at the lab path's start).
+  EXPECT_GT(std::hypot(b.x - a.x, b.z - a.z), 5e-3) << "moved " << std::hypot(b.x - a.x, b.z - a.z) << " m";
+  // The controller's belief is untouched: same numbers, same tip for x.
+  EXPECT_DOUBLE_EQ(kinematics::NominalGeometry().main.lengths.ld, 0.490);
+  const auto t0 = kinematics::TipOf(nominal, x), t1 = kinematics::TipOf(kinematics::NominalGeometry(), x);
+  ASSERT_TRUE(t0 && t1);
+  EXPECT_EQ(t0->x, t1->x);
+  EXPECT_EQ(t0->z, t1->z);
+  // And the stock plant is the controller's nominal crane, to the tracker's precision.
+  EXPECT_LT(std::hypot(a.x - t0->x, a.z - t0->z), 1e-4);
+}
+
+// The shipped plant is the crane the controller believes in: every number
+// the MJCF gives equals the controller's nominal one.
+TEST(PlantApartFromController, ShippedPlantIsTheNominalCrane) {
+  auto m = LoadModel(DefaultModelPath());
+  const auto p = PlantGeometry(m.get());
+  const auto& n = kinematics::NominalGeometry();
+  const double dh_p[] = {p.dh.l1, p.dh.l2, p.dh.l3, p.dh.l4, p.dh.l5, p.dh.l6};
+  const double dh_n[] = {n.dh.l1, n.dh.l2, n.dh.l3, n.dh.l4, n.dh.l5, n.dh.l6};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(dh_p[i], dh_n[i], 1e-12) << "l" << i + 1;
+  for (const auto& [a, b] : {std::pair{p.main, n.main}, std::pair{p.knuckle, n.knuckle}}) {
+    const double la[] = {a.lengths.la, a.lengths.lb, a.lengths.lc, a.lengths.ld, a.lengths.lf, a.lengths.lg, a.lengths.offset};
+    const double lb[] = {b.lengths.la, b.lengths.lb, b.lengths.lc, b.lengths.ld, b.lengths.lf, b.lengths.lg, b.lengths.offset};
+    for (int i = 0; i < 7; ++i) EXPECT_EQ(la[i], lb[i]) << i;
+    EXPECT_NEAR(a.joint.x(), b.joint.x(), 1e-12);
+    EXPECT_NEAR(a.joint.y(), b.joint.y(), 1e-12);
+    EXPECT_NEAR(a.base_direction, b.base_direction, 1e-12);
+  }
+  for (const auto& [a, b] : {std::pair{p.main_range, n.main_range}, std::pair{p.knuckle_range, n.knuckle_range}}) {
+    EXPECT_EQ(a.reference_length, b.reference_length);
+    EXPECT_EQ(a.min_position, b.min_position);
+    EXPECT_EQ(a.max_position, b.max_position);
+  }
+  EXPECT_NEAR(p.telescope_retracted, n.telescope_retracted, 1e-12);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(p.telescope_strokes[i], n.telescope_strokes[i]) << "stage " << i + 1;
 }
 
 }  // namespace

@@ -98,7 +98,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   }
   say(fmt::format("deploy: crane ECU ready on {}; the path starts at the measured pose [{:.4f}, {:.4f}, {:.4f}] m",
                   o.can, state.position[0], state.position[1], state.position[2]));
-  controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), o.estimator);
+  controller::DeflectionController ctrl(spec.controller, o.estimator);
   ctrl.SetPath(scenario::PathFromMeasured(spec, state.position));
   controller::TrackingWatchdog watchdog(safety.tracking_error_limit, safety.tracking_error_cycles);
   crane.Activate(0.0);

@@ -102,7 +102,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   LogTransport bus(std::move(frames));
   can::CanCrane crane(bus);
   const auto& spec = scenario.run;
-  controller::DeflectionController ctrl(spec.controller, kinematics::DefaultGeometry(), estimator);
+  controller::DeflectionController ctrl(spec.controller, estimator);
   io::AtomicFile file(csv_path);
   std::FILE* out = file.get();
   if (!out) throw InputError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());

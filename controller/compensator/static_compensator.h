@@ -9,8 +9,8 @@
 #include <memory>
 
 #include "controller/estimator/estimator.h"
-#include "controller/kinematics/kinematics.h"
-#include "controller/kinematics/linkage_table.h"
+#include "kinematics/kinematics.h"
+#include "kinematics/linkage_table.h"
 
 namespace crane::controller {
 

@@ -1,8 +1,7 @@
 // The paper's two paths in the controller's (sensor) coordinates.
 #pragma once
 
-#include "controller/kinematics/geometry.h"
-#include "controller/kinematics/kinematics.h"
+#include "controller/kinematics/nominal.h"
 
 namespace crane::kinematics {
 

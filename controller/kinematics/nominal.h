@@ -1,24 +1,17 @@
-// Geometry of the HMF 2020K4 loader crane: the paper's tables where it gives
-// them, and the choices documented in docs/model.md where it does not.
-// Units: metres and radians. Plane: x forward, z up, origin on the slewing
-// axis at the column base (the frame of eq. 1-4).
+// The controller's nominal HMF 2020K4: the paper's tables where it gives
+// them, and the choices documented in docs/model.md where it does not. This
+// is what the controller believes; the plant's own numbers are in mjcf/ and
+// may differ (a study asks what that does).
 #pragma once
 
 #include <array>
 
+#include "kinematics/kinematics.h"
+
 namespace crane::kinematics {
 
 // Table 1: dimensions of Figure 7 [m].
-struct DhLengths {
-  double l1 = 0.250, l2 = 1.569, l3 = 2.400, l4 = 0.070, l5 = 2.429, l6 = 0.093;
-};
-
-// Lengths of a rocker-and-coupler cylinder linkage (Figure 8, eq. 22-28) [m],
-// and the offset angle of eq. 28 [rad].
-struct LinkageLengths {
-  double la, lb, lc, ld, lf, lg;
-  double offset;  // theta~ of eq. 28
-};
+inline constexpr DhLengths kTable1{0.250, 1.569, 2.400, 0.070, 2.429, 0.093};
 
 // Table 3, with the offset fitted to Table 4 (minimax over the stroke, docs/model.md).
 inline constexpr LinkageLengths kMainLinkage{1.473, 1.514, 0.143, 0.490, 0.170, 0.340, 1.29973};
@@ -34,14 +27,6 @@ inline constexpr std::array<double, 10> kKnucklePolynomial{
     -2.044e-5, -2.996e-4, -1.571e-3, -4.609e-3, -1.045e-2,
     -1.135e-2, 3.451e-3, 1.153e-2, 3.042e-1, 1.923};
 
-// One cylinder's coordinate and its end stops. The controller's coordinate is
-// the position sensor's: pin-to-pin length minus reference_length.
-struct CylinderRange {
-  double reference_length;  // pin-to-pin length at sensor zero [m]
-  double min_position;      // retracted end stop, sensor coordinate [m]
-  double max_position;      // extended end stop, sensor coordinate [m]
-};
-
 // Reference lengths put the laboratory path's start (section 7) on the
 // simulation path's start (section 6); end stops keep each linkage in its
 // valid range (docs/model.md).
@@ -53,5 +38,9 @@ inline constexpr CylinderRange kKnuckleCylinder{1.185, 0.090, 0.800};
 // the four stages add the strokes h of Table 5.
 inline constexpr double kTelescopeRetracted = 1.0;
 inline constexpr std::array<double, 4> kTelescopeStrokes{1.885, 1.950, 2.000, 2.100};
+
+// All of the above in one value: the crane the controller plans and
+// compensates for.
+const CraneGeometry& NominalGeometry();
 
 }  // namespace crane::kinematics

@@ -1,4 +1,4 @@
-#include "controller/kinematics/kinematics.h"
+#include "kinematics/kinematics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,33 +6,10 @@
 #include <numbers>
 
 namespace crane::kinematics {
-namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-}
-
 double CraneGeometry::TelescopeMax() const {
   double x = telescope_retracted;
   for (double h : telescope_strokes) x += h;
   return x;
-}
-
-const CraneGeometry& DefaultGeometry() {
-  static const CraneGeometry g = [] {
-    CraneGeometry c;
-    // Main cylinder base pin 85 deg below the main joint's horizontal, on the
-    // column; knuckle cylinder base under the main boom, 10 deg below its axis
-    // looking back (docs/model.md, "Linkage placement").
-    c.main = {kMainLinkage, {-c.dh.l1, c.dh.l2}, -85.0 * kDeg};
-    c.knuckle = {kKnuckleLinkage, {c.dh.l3, c.dh.l4}, 190.0 * kDeg};
-    c.main_polynomial = kMainPolynomial;
-    c.knuckle_polynomial = kKnucklePolynomial;
-    c.main_range = kMainCylinder;
-    c.knuckle_range = kKnuckleCylinder;
-    c.telescope_retracted = kTelescopeRetracted;
-    c.telescope_strokes = kTelescopeStrokes;
-    return c;
-  }();
-  return g;
 }
 
 TipPosition ForwardKinematics(const DhLengths& d, double tm, double tk, double xt) {

@@ -1,4 +1,4 @@
-#include "controller/kinematics/linkage_table.h"
+#include "kinematics/linkage_table.h"
 
 #include <cmath>
 #include <stdexcept>

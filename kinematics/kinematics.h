@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "controller/kinematics/geometry.h"
-#include "controller/kinematics/linkage.h"
+#include "kinematics/geometry.h"
+#include "kinematics/linkage.h"
 
 namespace crane::kinematics {
 
@@ -29,7 +29,8 @@ struct CylinderPositions {
   double x_t;
 };
 
-// Everything the kinematics needs, in one value.
+// Everything the kinematics needs, in one value. The polynomials of eq. 29
+// are the controller's approximation: a plant's geometry leaves them zero.
 struct CraneGeometry {
   DhLengths dh;
   LinkageLayout main;     // in the column's frame
@@ -43,9 +44,6 @@ struct CraneGeometry {
 
   double TelescopeMax() const;
 };
-
-// The HMF 2020K4 as documented in docs/model.md.
-const CraneGeometry& DefaultGeometry();
 
 // Eq. 3-4.
 TipPosition ForwardKinematics(const DhLengths& dh, double theta_m, double theta_k, double x_t);

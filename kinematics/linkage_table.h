@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "controller/kinematics/linkage.h"
+#include "kinematics/linkage.h"
 
 namespace crane::kinematics {
 

@@ -8,7 +8,7 @@
 #include <array>
 #include <optional>
 
-#include "controller/kinematics/geometry.h"
+#include "kinematics/geometry.h"
 
 namespace crane::kinematics {
 

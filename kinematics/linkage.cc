@@ -1,4 +1,4 @@
-#include "controller/kinematics/linkage.h"
+#include "kinematics/linkage.h"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -1,0 +1,70 @@
+#include "plugins/plant_linkage.h"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <vector>
+
+#include "plugins/attributes.h"
+
+namespace crane::plugins {
+namespace {
+
+// The numeric's values, checked for size and range; `what` names each value.
+std::vector<double> Numeric(const mjModel* m, const std::string& name, const std::vector<const char*>& what,
+                            double lo, double hi) {
+  const int id = mj_name2id(m, mjOBJ_NUMERIC, name.c_str());
+  if (id < 0) {
+    throw ConfigError(fmt::format("the model has no <numeric name=\"{}\"> (custom, the plant's linkage; "
+                                  "see mjcf/crane_structure.xml)", name));
+  }
+  const int n = m->numeric_size[id];
+  if (n != static_cast<int>(what.size())) {
+    throw ConfigError(fmt::format("<numeric name=\"{}\"> has {} values, needs {} ({})", name, n, what.size(),
+                                  fmt::join(what, ", ")));
+  }
+  std::vector<double> v(m->numeric_data + m->numeric_adr[id], m->numeric_data + m->numeric_adr[id] + n);
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(v[i]) || v[i] < lo || v[i] > hi) {
+      throw ConfigError(fmt::format("<numeric name=\"{}\">: {} = {} is outside [{}, {}]", name, what[i], v[i], lo, hi));
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+PlantLinkage ReadPlantLinkage(const mjModel* m, const std::string& name) {
+  const int joint = mj_name2id(m, mjOBJ_JOINT, name.c_str());
+  if (joint < 0) throw ConfigError(fmt::format("the model has no joint named '{}' (the linkage's boom joint)", name));
+  const int body = m->jnt_bodyid[joint];
+  const double* jpos = m->jnt_pos + 3 * joint;
+  if (jpos[0] != 0.0 || jpos[1] != 0.0 || jpos[2] != 0.0) {
+    throw ConfigError(fmt::format("joint '{}' must sit at its body's origin (the linkage's boom joint Q)", name));
+  }
+  const auto l = Numeric(m, name + "_linkage", {"la", "lb", "lc", "ld", "lf", "lg", "offset"}, -10.0, 10.0);
+  for (int i = 0; i < 6; ++i) {
+    if (!(l[i] > 0.0)) throw ConfigError(fmt::format("<numeric name=\"{}_linkage\">: length {} = {} m is not > 0",
+                                                     name, i + 1, l[i]));
+  }
+  const auto base = Numeric(m, name + "_linkage_base", {"base direction [rad]"}, -10.0, 10.0);
+  const auto c = Numeric(m, name + "_cylinder",
+                         {"reference length [m]", "retracted stop [m]", "extended stop [m]"}, -10.0, 10.0);
+  if (!(c[0] > 0.0) || !(c[1] < c[2]) || !(c[0] + c[1] > 0.0)) {
+    throw ConfigError(fmt::format("<numeric name=\"{}_cylinder\"> = {} {} {}: needs a reference length > 0 and "
+                                  "the retracted stop below the extended one", name, c[0], c[1], c[2]));
+  }
+  PlantLinkage p;
+  p.layout.lengths = {l[0], l[1], l[2], l[3], l[4], l[5], l[6]};
+  p.layout.joint = {m->body_pos[3 * body], m->body_pos[3 * body + 2]};
+  p.layout.base_direction = base[0];
+  p.range = {c[0], c[1], c[2]};
+  for (double pin : {p.pin_min(), p.pin_max()}) {
+    if (!kinematics::JointAngle(p.layout.lengths, pin)) {
+      throw ConfigError(fmt::format("the {} linkage cannot close at pin length {} m (its stroke's end)", name, pin));
+    }
+  }
+  return p;
+}
+
+}  // namespace crane::plugins
