@@ -54,12 +54,7 @@ Action AddBatch(CLI::App& sub) {
         fmt::print(stderr, "batch: {}/{} done, {} failed\n", done, total, failed);
       }
     };
-    sim::BatchReport r;
-    try {
-      r = sim::RunBatch(sweep, b);
-    } catch (const controller::EstimatorFileError& e) {
-      throw UsageError(e.what());
-    }
+    const sim::BatchReport r = sim::RunBatch(sweep, b);
     fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} failed\nwrote {}\nwrote {}\n",
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/number.h"
+
 namespace crane::apps {
 
 std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n) {
@@ -13,17 +15,9 @@ std::vector<double> ParseList(const std::string& option, const std::string& text
   while (start <= text.size()) {
     const std::size_t end = std::min(text.find(',', start), text.size());
     const std::string item = text.substr(start, end - start);
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !std::isfinite(v)) {
-      throw UsageError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
-    }
-    out.push_back(v);
+    const auto v = ParseNumber(item);
+    if (!v) throw UsageError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
+    out.push_back(*v);
     start = end + 1;
   }
   if (out.size() != n) {
@@ -46,9 +40,12 @@ int RunCli(CLI::App& app, const std::map<CLI::App*, Action>& actions, int argc, 
   try {
     for (const auto& [sub, action] : actions)
       if (sub->parsed()) return action();
-  } catch (const crane::InputError& e) {  // usage, scenario, model, log: the one mapping to exit code 2
+  } catch (const crane::InputError& e) {  // usage, scenario, model, weights, campaign, attributes: exit code 2
     fmt::print(stderr, "{}: {}\n", program, e.what());
     return 2;
+  } catch (const crane::IoError& e) {  // a file the system would not write: exit code 1, path and reason
+    fmt::print(stderr, "{}: {}\n", program, e.what());
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "{}: error: {}\n", program, e.what());
     return 1;

@@ -48,11 +48,7 @@ std::optional<controller::DeflectionEstimator> EstimatorFor(const scenario::Scen
   const std::string w = !weights.empty()              ? weights
                         : !sc.weights_path.empty() ? sc.weights_path
                                                    : scenario::DefaultWeightsPath();
-  try {
-    return controller::DeflectionEstimator::Load(w);
-  } catch (const controller::EstimatorFileError& e) {
-    throw UsageError(e.what());
-  }
+  return controller::DeflectionEstimator::Load(w);
 }
 
 void Common(CLI::App& sub, Args& a) {
@@ -102,6 +98,7 @@ Action AddDeploy(CLI::App& sub) {
     });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
     if (r.log_dropped > 0) fmt::print(stderr, "crane: deploy: warning: {} log records dropped (the disk did not keep up)\n", r.log_dropped);
+    if (!r.log_error.empty()) fmt::print(stderr, "crane: deploy: log incomplete: {}\n", r.log_error);
     if (!r.refused.empty()) throw UsageError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
     const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
                                 : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
@@ -116,7 +113,7 @@ Action AddDeploy(CLI::App& sub) {
                  r.cycles, o->time_scale, r.timing.p50 * 1e3, r.timing.p99 * 1e3, r.timing.max * 1e3,
                  r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames, outcome);
     }
-    return r.fault.empty() && r.stopped_by.empty() ? 0 : 1;
+    return r.fault.empty() && r.stopped_by.empty() && r.log_error.empty() ? 0 : 1;
   };
 }
 

@@ -46,7 +46,7 @@ Action AddRender(CLI::App& sub) {
     if (!r.video.empty()) {
       const auto slash = r.video.rfind('/');
       const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : r.video.substr(0, slash);
-      if (access(dir.c_str(), W_OK) != 0) throw UsageError(fmt::format("--video {}: cannot write to '{}'", r.video, dir));
+      if (access(dir.c_str(), W_OK) != 0) throw IoError(fmt::format("--video {}: {}", r.video, IoMessage(dir, "write into")));
     }
     const bool tty = isatty(fileno(stderr));
     const auto start = std::chrono::steady_clock::now();

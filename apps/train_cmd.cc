@@ -35,12 +35,8 @@ Action AddTrain(CLI::App& sub) {
   sub.add_option("--restarts", o->restarts, "Initial weights tried (lm)")->capture_default_str()->check(CLI::Range(1, 100));
   sub.add_option("--seed", o->seed, "Seed of the initial weights")->capture_default_str();
   return [o]() -> int {
-    std::vector<controller::Sample> all, train, held_out;
-    try {
-      all = controller::DeflectionSamples(controller::ReadCampaign(o->campaign), o->payload, o->campaign);
-    } catch (const controller::CampaignError& e) {
-      throw UsageError(e.what());
-    }
+    std::vector<controller::Sample> train, held_out;
+    const auto all = controller::DeflectionSamples(controller::ReadCampaign(o->campaign), o->payload, o->campaign);
     controller::SplitHeldOut(all, o->held_out_every, train, held_out);
     if (train.size() < 10) throw UsageError(fmt::format("{}: {} training poses are too few", o->campaign, train.size()));
     controller::TrainingOptions t;

@@ -8,7 +8,7 @@
 #include "backends/can/codec.h"
 #include "backends/can/transport.h"
 #include "backends/deploy/realtime.h"
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "sim/experiment.h"
 #include "sim/model.h"
 #include "sim/sim_crane.h"
@@ -38,7 +38,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   io.Configure(0.0);
   io.Activate(0.0);
   Log csv(o.csv);
-  if (csv.f) std::fputs("time_s,tip_x_m,tip_z_m,x_main_m,x_knuckle_m,x_telescope_m,u_main,u_knuckle,u_telescope,heartbeat_ok\n", csv.f);
+  csv.Write("time_s,tip_x_m,tip_z_m,x_main_m,x_knuckle_m,x_telescope_m,u_main,u_knuckle,u_telescope,heartbeat_ok\n");
   can::Encoder enc;
   can::Decoder dec;
   can::Signals in;
@@ -81,10 +81,8 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
     const auto tip = io.TrackerTip();
     times.push_back(t);
     tips.push_back(tip.z);
-    if (csv.f) {
-      fmt::print(csv.f, "{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{}\n", t, tip.x, tip.z,
-                 state.position[0], state.position[1], state.position[2], cmd.u[0], cmd.u[1], cmd.u[2], alive ? 1 : 0);
-    }
+    csv.Print("{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{}\n", t, tip.x, tip.z, state.position[0],
+              state.position[1], state.position[2], cmd.u[0], cmd.u[1], cmd.u[2], alive ? 1 : 0);
     ++r.cycles;
   };
   auto plant_fault = [&]() {
@@ -191,6 +189,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   }
   r.final_tip_z = sim::FinalValue(times, tips, 5.0);
   r.rejected_frames = dec.rejected();
+  r.log_error = csv.WriteError();
   return r;
 }
 

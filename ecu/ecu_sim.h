@@ -31,6 +31,7 @@ struct EcuSimResult {
   long heartbeat_losses = 0;         // times the valves were neutralized for a missing heartbeat
   std::string ended;                 // why it ended
   std::string fault;
+  std::string log_error;             // the CSV the system would not write (path and reason; exit 1)
 };
 
 EcuSimResult RunEcuSim(const EcuSimOptions& o);

@@ -29,18 +29,6 @@ std::string Describe(const Range& r) {
 
 }  // namespace
 
-std::optional<double> ParseNumber(std::string_view text) {
-  text = Trim(text);
-  if (text.empty()) return std::nullopt;
-  if (text.front() == '+') {
-    text.remove_prefix(1);
-    if (!text.empty() && text.front() == '-') return std::nullopt;  // "+-5" is not a number (from_chars takes "-5")
-  }
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
 
 namespace attribute {
 namespace {

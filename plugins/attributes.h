@@ -12,11 +12,15 @@
 #include <string_view>
 #include <vector>
 
+#include "core/errors.h"
+#include "core/number.h"
+
 namespace crane::plugins {
 
-class ConfigError : public std::runtime_error {
+// A bad attribute or plugin configuration: bad input (exit code 2).
+class ConfigError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // A closed or open interval a value must lie in, with its unit for messages.
@@ -64,9 +68,8 @@ class Attributes {
   std::string where_;
 };
 
-// Parses all of `text` as one number; empty if any character is left over
-// or the number is not finite.
-std::optional<double> ParseNumber(std::string_view text);
+// The project's strict number reader (core/number.h).
+using crane::ParseNumber;
 
 // What Attributes does with one attribute's text, without a model (tests and
 // the fuzz target fuzz/attributes_fuzz.cc call these directly). `raw` is the

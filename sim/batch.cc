@@ -18,7 +18,8 @@
 #include <sstream>
 #include <thread>
 
-#include "controller/io/atomic_file.h"
+#include "core/parallel.h"
+#include "core/atomic_file.h"
 #include "sim/model.h"
 #include "sim/paper_experiments.h"
 
@@ -104,7 +105,7 @@ std::string Text(const YAML::Node& v) {
 }
 
 void WriteAtomic(const std::string& path, const std::string& text) {
-  if (const std::string error = io::WriteFileAtomically(path, text); !error.empty()) throw ModelError(error);
+  io::WriteFileAtomically(path, text);
 }
 
 std::string ReadAll(const std::string& path) {
@@ -324,7 +325,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   // Everything is loaded: now the output folder, and what it holds.
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
-  if (ec) throw ModelError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
+  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
   ordered_json manifest = {{"sweep", sweep.name}, {"file", sweep.file}, {"cases", sweep.cases.size()},
                            {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)}, {"varied", sweep.varied_keys}};
   ordered_json ids = ordered_json::array();
@@ -333,10 +334,8 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   WriteAtomic(o.out_dir + "/manifest.json", manifest.dump(2) + "\n");
 
   std::vector<ordered_json> rows(mine.size());
-  std::atomic<int> next{0}, done{0}, failed{0}, skipped{0};
+  std::atomic<int> done{0}, failed{0}, skipped{0};
   std::mutex progress_mutex;
-  std::exception_ptr error;
-  std::mutex error_mutex;
   // Reference runs (no payload, no compensator) by their resolved spec: each is run once, by the
   // first worker that needs it; the others wait for its final tip z.
   std::mutex reference_mutex;
@@ -367,9 +366,10 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     }
     return f.get();
   };
-  auto worker = [&] {
-   try {
-    for (int k = next++; k < static_cast<int>(mine.size()); k = next++) {
+  // A case's own failure is its row's; a folder or file that cannot be written stops the batch
+  // and keeps what is complete.
+  try {
+    ParallelFor(static_cast<int>(mine.size()), o.jobs, [&](int k, int) {
       const SweepCase& c = sweep.cases[mine[k]];
       const std::string dir = o.out_dir + "/" + c.id;
       const std::string yaml = ScenarioYaml(c.scenario);
@@ -435,23 +435,9 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         o.progress(n, failed, report.total);
       }
-    }
-   } catch (...) {  // a folder or file that cannot be written: stop the batch, keep what is complete
-    std::lock_guard<std::mutex> lock(error_mutex);
-    if (!error) error = std::current_exception();
-    next = static_cast<int>(mine.size());
-   }
-  };
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(jobs, std::max<size_t>(1, mine.size())); ++j) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) {
-    try {
-      std::rethrow_exception(error);
-    } catch (const std::exception& e) {
-      throw ModelError(fmt::format("{}: the batch stopped: {}", o.out_dir, e.what()));
-    }
+    });
+  } catch (const IoError& e) {
+    throw IoError(fmt::format("{}: the batch stopped: {}", o.out_dir, e.what()));
   }
   report.skipped = skipped;
   report.failed = failed;
@@ -506,7 +492,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
-  if (ec) throw ModelError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
+  if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
   WriteTables(m.rows, keys, out_dir, m.summary_csv, m.summary_json);
   return m;
 }

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <fstream>
 
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "sim/analysis.h"
 #include "sim/sim_crane.h"
 
@@ -71,8 +71,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   r.csv = csv_path;
   r.unloaded_tip_z = unloaded_tip_z;
   io::AtomicFile csv(csv_path);  // a failed run leaves no CSV
-  if (!csv.OpenError().empty()) throw ModelError(csv.OpenError());
-  if (csv.get()) std::fputs(kHeader, csv.get());
+  csv.OpenOrThrow();
+  csv.Write(kHeader);
   const double ts = spec.controller.sample_time;
   const long ticks = std::lround(spec.duration / ts);
   controller::CraneState state;
@@ -99,19 +99,19 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     r.tip_z.push_back(tip.z);
     r.u_comp.push_back(o.u_comp);
     if (csv.get()) {
-      fmt::print(csv.get(), "{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-                 "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-                 "{:.9g},{:.9g},{:.9g},{:.6g}\n",
-                 t, o.reference[0], o.reference[1], o.reference[2], o.modified_reference[0], o.modified_reference[1],
-                 o.modified_reference[2], state.position[0], state.position[1], state.position[2], tip.x, tip.z,
-                 state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1], state.p_a[2], state.p_b[2], o.u_ff[0],
-                 o.u_ff[1], o.u_ff[2], o.u_fb[0], o.u_fb[1], o.u_fb[2], o.u_comp, o.command.u[0], o.command.u[1],
-                 o.command.u[2], o.payload_kg);
+      csv.Print("{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+                "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
+                "{:.9g},{:.9g},{:.9g},{:.6g}\n",
+                t, o.reference[0], o.reference[1], o.reference[2], o.modified_reference[0], o.modified_reference[1],
+                o.modified_reference[2], state.position[0], state.position[1], state.position[2], tip.x, tip.z,
+                state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1], state.p_a[2], state.p_b[2], o.u_ff[0],
+                o.u_ff[1], o.u_ff[2], o.u_fb[0], o.u_fb[1], o.u_fb[2], o.u_comp, o.command.u[0], o.command.u[1],
+                o.command.u[2], o.payload_kg);
     }
   }
   r.simulated_s = std::round(d->time * 1e6) / 1e6;  // the sum of 1 ms steps, to the microsecond
   if (r.ok && csv.get()) {
-    if (const std::string error = csv.Commit(); !error.empty()) throw ModelError(error);
+    csv.CommitOrThrow();
   }
   return r;
 }

@@ -14,8 +14,9 @@
 #include <mutex>
 #include <thread>
 
+#include "core/parallel.h"
 #include "controller/kinematics/paper_paths.h"
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "sim/model.h"
 #include "scenario/scenario.h"
 
@@ -125,30 +126,15 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   if (!o.out_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);
-    if (ec) throw ModelError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
+    if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
   }
   ExperimentReport report;
   report.runs.resize(specs.size());
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&] {
-    for (int i = next++; i < static_cast<int>(specs.size()); i = next++) {
-      try {
-        const std::string csv = o.out_dir.empty() ? "" : fmt::format("{}/{}_{}.csv", o.out_dir, o.name, specs[i].name);
-        report.runs[i] = RunLockstep(model, specs[i], estimator ? &*estimator : nullptr, csv,
-                                     i < static_cast<int>(observers.size()) ? observers[i] : StepObserver{});
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(jobs, specs.size()); ++j) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+  ParallelFor(static_cast<int>(specs.size()), o.jobs, [&](int i, int) {
+    const std::string csv = o.out_dir.empty() ? "" : fmt::format("{}/{}_{}.csv", o.out_dir, o.name, specs[i].name);
+    report.runs[i] = RunLockstep(model, specs[i], estimator ? &*estimator : nullptr, csv,
+                                 i < static_cast<int>(observers.size()) ? observers[i] : StepObserver{});
+  });
 
   ordered_json& s = report.summary;
   s["experiment"] = o.name;
@@ -208,7 +194,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   s["ok"] = report.ok;
   if (!o.out_dir.empty()) {
     const std::string path = fmt::format("{}/{}_summary.json", o.out_dir, o.name);
-    if (const std::string error = io::WriteFileAtomically(path, s.dump(2) + "\n"); !error.empty()) throw ModelError(error);
+    io::WriteFileAtomically(path, s.dump(2) + "\n");
     s["summary_file"] = path;
   }
   return report;

@@ -26,8 +26,7 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result RunCrane(const std::string& args) {
-  const std::string cmd = std::string(CRANE_BIN) + " " + args + " 2>&1";
+Result RunShell(const std::string& cmd) {
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return {-1, "popen failed: " + cmd};
   std::string out;
@@ -36,6 +35,7 @@ Result RunCrane(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+Result RunCrane(const std::string& args) { return RunShell(std::string(CRANE_BIN) + " " + args + " 2>&1"); }
 
 // Bad input: exit code 2 and a message naming each of `needles`.
 ::testing::AssertionResult IsUsageError(const Result& r, std::initializer_list<std::string> needles = {}) {
@@ -153,9 +153,37 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
 
 TEST(Cli, RenderBadInputIsExitCode2) {
   EXPECT_TRUE(IsUsageError(RunCrane("render no-such-experiment")));
-  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --video /proc/no/such/dir/clip.mp4"), "/proc/no/such/dir/clip.mp4"));
-  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --out /proc/forbidden/out"), "/proc/forbidden/out"));
   EXPECT_TRUE(IsUsageError(RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad"), "--width 641"));
+}
+
+// An I/O failure: exit code 1, a message naming the path and the system's reason.
+::testing::AssertionResult IsIoError(const Result& r, const std::string& path, const std::string& reason) {
+  if (r.code != 1) return ::testing::AssertionFailure() << "exit code " << r.code << ", not 1:\n" << r.out;
+  for (const auto& n : {path, reason})
+    if (r.out.find(n) == std::string::npos) return ::testing::AssertionFailure() << "no '" << n << "' in:\n" << r.out;
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Cli, OutputTheSystemWillNotWriteIsExitCode1NamingPathAndReason) {
+  EXPECT_TRUE(IsIoError(RunCrane("render impulse --video /proc/no/such/dir/clip.mp4"), "/proc/no/such/dir",
+                        "No such file or directory"));
+  EXPECT_TRUE(IsIoError(RunCrane("render impulse --out /proc/forbidden/out"), "/proc/forbidden/out", "No such file or directory"));
+  EXPECT_TRUE(IsIoError(RunCrane(std::string("batch ") + CRANE_SOURCE_DIR + "/sweeps/payload-and-gain.yaml --out /proc/forbidden/b"),
+                        "/proc/forbidden/b", "No such file or directory"));
+}
+
+// A disk that fills up while a CSV is written (here a file-size limit, with
+// SIGXFSZ ignored so that write() fails with EFBIG as on a full disk):
+// exit code 1 naming the file and the reason, no partial output left.
+TEST(Cli, DiskFullWhileWritingIsExitCode1AndLeavesNothing) {
+  const std::string out = ::testing::TempDir() + "/cli_disk_full";
+  ASSERT_EQ(std::system(("rm -rf " + out).c_str()), 0);
+  const Result full = RunShell("bash -c \"trap '' XFSZ; ulimit -f 8; exec " + std::string(CRANE_BIN) +
+                               " experiment lab-path --jobs 1 --out " + out + "\" 2>&1");
+  EXPECT_TRUE(IsIoError(full, out + "/lab-path_", "File too large"));
+  EXPECT_NE(full.out.find(".csv.tmp: cannot write"), std::string::npos) << full.out;
+  // Neither a CSV, its temporary, nor a summary stays behind.
+  EXPECT_NE(std::system(("ls " + out + " | grep -q .").c_str()), 0) << "files left in " << out;
 }
 
 TEST(Cli, BadSweepIsExitCode2AndWritesNothing) {

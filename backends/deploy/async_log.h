@@ -10,33 +10,38 @@
 #include <readerwriterqueue/readerwritercircularbuffer.h>
 
 #include <atomic>
-#include <cstdio>
 #include <functional>
 #include <thread>
+
+#include "core/atomic_file.h"
 
 namespace crane::deploy {
 
 template <class Record>
 class AsyncLog {
  public:
-  using Format = std::function<void(std::FILE*, const Record&)>;
-  // `file` may be null (nothing is logged); `capacity` records are allocated here, once.
-  AsyncLog(std::FILE* file, size_t capacity, Format format)
-      : file_(file), format_(std::move(format)), ring_(file ? capacity : 1) {
+  // Writes through AtomicFile's Print/Write, which never throw: a failed
+  // write is kept in the file (WriteError) for the caller to report.
+  using Format = std::function<void(io::AtomicFile&, const Record&)>;
+  // `file` may be null or have no file open (nothing is logged); `capacity`
+  // records are allocated here, once.
+  AsyncLog(io::AtomicFile* file, size_t capacity, Format format)
+      : file_(file && file->get() ? file : nullptr), format_(std::move(format)), ring_(file_ ? capacity : 1) {
     if (file_) writer_ = std::thread([this] { Drain(); });
   }
-  ~AsyncLog() {
-    if (!file_) return;
+  ~AsyncLog() { Close(); }
+  // Drains every record pushed so far and ends the writer; Push after it drops.
+  void Close() {
+    if (!file_ || !writer_.joinable()) return;
     done_ = true;  // the writer sees it within its 20 ms wait, drains the rest and ends
     writer_.join();
-    std::fflush(file_);
   }
   AsyncLog(const AsyncLog&) = delete;
   AsyncLog& operator=(const AsyncLog&) = delete;
 
   // From the loop: never blocks, never allocates.
   void Push(const Record& r) {
-    if (!file_) return;
+    if (!file_ || done_.load(std::memory_order_relaxed)) return;
     if (!ring_.try_enqueue(r)) dropped_.fetch_add(1, std::memory_order_relaxed);
   }
   long dropped() const { return dropped_.load(); }
@@ -46,12 +51,12 @@ class AsyncLog {
   void Drain() {
     Record r;
     while (!done_.load()) {
-      if (ring_.wait_dequeue_timed(r, 20000)) format_(file_, r);  // [us]
+      if (ring_.wait_dequeue_timed(r, 20000)) format_(*file_, r);  // [us]
     }
-    while (ring_.try_dequeue(r)) format_(file_, r);  // what the loop pushed before it ended
+    while (ring_.try_dequeue(r)) format_(*file_, r);  // what the loop pushed before it ended
   }
 
-  std::FILE* file_;
+  io::AtomicFile* file_;
   Format format_;
   moodycamel::BlockingReaderWriterCircularBuffer<Record> ring_;
   std::thread writer_;

@@ -11,7 +11,7 @@
 #include "backends/deploy/async_log.h"
 #include "backends/can/transport.h"
 #include "controller/deflection_controller.h"
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "controller/path/start_pose.h"
 #include "core/errors.h"
 
@@ -32,8 +32,8 @@ struct Row {
   double p_a = 0, p_b = 0, u_ff = 0, u_fb = 0, u_comp = 0;
 };
 
-void WriteRow(std::FILE* f, const Row& r) {
-  fmt::print(f, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.t, r.status,
+void WriteRow(io::AtomicFile& f, const Row& r) {
+  f.Print("{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.t, r.status,
              r.x[0], r.x[1], r.x[2], r.p_a, r.p_b, r.u_ff, r.u_fb, r.u_comp, r.sent[0], r.sent[1], r.sent[2]);
 }
 
@@ -60,12 +60,12 @@ DeployResult RunDeploy(const DeployOptions& o) {
   if (o.lock_memory) warn(TryLockMemory());  // before the clock starts: locking takes a while
   auto bus = can::OpenTransport(o.can);
   Log candump(o.candump), csv(o.csv);
-  if (csv.f) std::fputs(kDeployHeader, csv.f);
+  csv.Write(kDeployHeader);
   const std::string iface = o.can;
-  AsyncLog<can::FrameRecord> frames(candump.f, kFrameRing, [iface](std::FILE* f, const can::FrameRecord& r) {
-    fmt::print(f, "{}\n", can::CandumpRecord(iface, r));
+  AsyncLog<can::FrameRecord> frames(&candump, kFrameRing, [iface](io::AtomicFile& f, const can::FrameRecord& r) {
+    f.Print("{}\n", can::CandumpRecord(iface, r));
   });
-  AsyncLog<Row> rows(csv.f, kRowRing, WriteRow);
+  AsyncLog<Row> rows(&csv, kRowRing, WriteRow);
   can::CanCraneOptions co;
   co.period = kPeriod;
   if (frames.enabled()) co.frame_log = [&frames](const can::FrameRecord& r) { frames.Push(r); };
@@ -157,6 +157,13 @@ DeployResult RunDeploy(const DeployOptions& o) {
   r.timing = pacer.Statistics();
   r.rejected_frames = crane.decoder().rejected();
   r.log_dropped = frames.dropped() + rows.dropped();
+  // A log that failed does not stop the crane; it is reported once the loop has ended.
+  frames.Close();
+  rows.Close();
+  for (const auto* f : {&csv, &candump}) {
+    const std::string e = f->WriteError();
+    if (!e.empty()) r.log_error += (r.log_error.empty() ? "" : "; ") + e;
+  }
   return r;
 }
 

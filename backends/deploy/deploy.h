@@ -39,6 +39,7 @@ struct DeployResult {
   Pacer::Stats timing;
   long rejected_frames = 0;
   long log_dropped = 0;              // log records the rings had no room for (a stalled disk)
+  std::string log_error;             // a log the system would not write (path and reason; exit 1)
 };
 
 DeployResult RunDeploy(const DeployOptions& o);

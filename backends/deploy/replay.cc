@@ -10,7 +10,7 @@
 
 #include "backends/can/can_crane.h"
 #include "controller/deflection_controller.h"
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
 #include "core/errors.h"
 
 namespace crane::deploy {
@@ -103,10 +103,10 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   can::CanCrane crane(bus);
   const auto& spec = scenario.run;
   controller::DeflectionController ctrl(spec.controller, estimator);
+  if (csv_path.empty()) throw InputError("replay: no output CSV path");
   io::AtomicFile file(csv_path);
-  std::FILE* out = file.get();
-  if (!out) throw InputError(file.OpenError().empty() ? csv_path + ": cannot write" : file.OpenError());
-  std::fputs("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n", out);
+  file.OpenOrThrow();
+  file.Write("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n");
   ReplayResult r;
   controller::CraneState state;
   bool path_set = false;
@@ -126,11 +126,11 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
       cmd = o.command;
       u_comp = o.u_comp;
     }
-    fmt::print(out, "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t, static_cast<int>(status),
+    file.Print("{:.2f},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t, static_cast<int>(status),
                state.position[0], state.position[1], state.position[2], u_comp, cmd.u[0], cmd.u[1], cmd.u[2]);
     ++r.cycles;
   }
-  if (const std::string error = file.Commit(); !error.empty()) throw InputError(error);
+  file.CommitOrThrow();
   r.fault = crane.fault();
   return r;
 }

@@ -6,7 +6,8 @@
 #include <fstream>
 #include <map>
 
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
+#include "core/number.h"
 #include <sstream>
 
 namespace crane::controller {
@@ -34,12 +35,9 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
     int col = 0;
     while (std::getline(s, item, ',')) {
       if (col >= static_cast<int>(kColumns)) throw CampaignError(fmt::format("{}:{}: more than {} columns", path, n, kColumns));
-      char* end = nullptr;
-      const double d = std::strtod(item.c_str(), &end);
-      if (item.empty() || *end != '\0' || !std::isfinite(d)) {
-        throw CampaignError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item));
-      }
-      v.push_back(d);
+      const auto d = ParseNumber(item);
+      if (!d) throw CampaignError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item));
+      v.push_back(*d);
       ++col;
     }
     if (v.size() != kColumns) {
@@ -57,14 +55,13 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
 
 void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows) {
   io::AtomicFile out(path);
-  std::FILE* f = out.get();
-  if (!f) throw CampaignError(out.OpenError());
-  fmt::print(f, "{}\n", kCampaignHeader);
+  out.OpenOrThrow();
+  out.Print("{}\n", kCampaignHeader);
   for (const auto& r : rows) {
-    fmt::print(f, "{},{:g},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.1f},{:.1f}\n", r.point, r.payload_kg, r.x_m, r.x_k,
+    out.Print("{},{:g},{:.9f},{:.9f},{:.9f},{:.9f},{:.9f},{:.1f},{:.1f}\n", r.point, r.payload_kg, r.x_m, r.x_k,
                r.x_t, r.tip_x, r.tip_z, r.p_a_main, r.p_b_main);
   }
-  if (const std::string error = out.Commit(); !error.empty()) throw CampaignError(error);
+  out.CommitOrThrow();
 }
 
 std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, double payload_kg,

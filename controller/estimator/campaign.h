@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "controller/estimator/training.h"
+#include "core/errors.h"
 
 namespace crane::controller {
 
@@ -24,9 +25,10 @@ struct Measurement {
 extern const char* const kCampaignHeader;
 
 // Bad campaign file: the message names the file, the line and the column.
-class CampaignError : public std::runtime_error {
+// Bad input: exit code 2.
+class CampaignError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 std::vector<Measurement> ReadCampaign(const std::string& path);

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "controller/io/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace crane::controller {
 
@@ -225,7 +225,7 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
 }
 
 void DeflectionEstimator::Save(const std::string& path) const {
-  if (const std::string error = io::WriteFileAtomically(path, ToJson()); !error.empty()) throw std::runtime_error(error);
+  io::WriteFileAtomically(path, ToJson());
 }
 
 DeflectionEstimator DeflectionEstimator::Load(const std::string& path) {

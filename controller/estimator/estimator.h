@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/errors.h"
+
 namespace crane::controller {
 
 inline constexpr int kInputs = 3, kHidden = 10, kOutputs = 2;
@@ -59,10 +61,10 @@ struct PayloadModel {
 };
 
 // Bad weights file (malformed, wrong version or sizes, not finite): the
-// message names the file and the key.
-class EstimatorFileError : public std::runtime_error {
+// message names the file and the key. Bad input: exit code 2.
+class EstimatorFileError : public InputError {
  public:
-  using std::runtime_error::runtime_error;
+  using InputError::InputError;
 };
 
 // What the file records about how the network was made.

@@ -1,0 +1,30 @@
+// The project's one strict number reader: CLI options, plugin attributes,
+// campaign CSVs and scenario strings all read numbers through it.
+#pragma once
+
+#include <charconv>
+#include <cmath>
+#include <optional>
+#include <string_view>
+
+namespace crane {
+
+// All of `text` (surrounding white space aside) as one finite decimal
+// number, else empty: no "4.0abc", no "inf" or "nan", no hex, no "+-5".
+inline std::optional<double> ParseNumber(std::string_view text) {
+  constexpr std::string_view space = " \t\r\n\v\f";
+  const auto first = text.find_first_not_of(space);
+  if (first == std::string_view::npos) return std::nullopt;
+  text = text.substr(first, text.find_last_not_of(space) - first + 1);
+  if (text.empty()) return std::nullopt;
+  if (text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text.front() == '-') return std::nullopt;  // from_chars alone would take "-5" of "+-5"
+  }
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v, std::chars_format::general);
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace crane
