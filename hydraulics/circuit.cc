@@ -2,77 +2,110 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "hydraulics/orifice.h"
 
 namespace crane::hydraulics {
 namespace {
 
-// One linearly implicit (Rosenbrock-Euler) step of the two chamber pressures
-//   dp/dt = beta(p) / V * (Q(p) - dV/dt)
-// with the flow Jacobian by finite differences: stable for the stiff orifice
-// and counterbalance terms at any step, exact in the limit of small steps.
-template <class FlowFn>
-void PressureSubsteps(const Fluid& fluid, CircuitState& x, double volume_a, double volume_b, double displaced_a,
-                      double displaced_b, double dt, int substeps, FlowFn&& flows) {
+// dp/dt = beta(p) / V (Q(p) - D) for both chambers, and its Jacobian:
+// beta / V dQ/dp from the valves plus beta'(p) / V (Q - D) on the diagonal.
+PressureRates Rates(const Fluid& fluid, double volume_a, double volume_b, double displaced_a, double displaced_b,
+                    double p_a, double p_b, const Flows& q, const FlowJacobian& dq) {
+  double dba = 0.0, dbb = 0.0;
+  const double ga = fluid.BulkModulus(p_a, &dba) / volume_a;
+  const double gb = fluid.BulkModulus(p_b, &dbb) / volume_b;
+  PressureRates r;
+  r.a = ga * (q.a - displaced_a);
+  r.b = gb * (q.b - displaced_b);
+  r.a_a = ga * dq.a_a;
+  r.a_b = ga * dq.a_b;
+  r.b_a = gb * dq.b_a;
+  r.b_b = gb * dq.b_b;
+  r.a_a += dba / volume_a * (q.a - displaced_a);
+  r.b_b += dbb / volume_b * (q.b - displaced_b);
+  return r;
+}
+
+// Linearly implicit (Rosenbrock-Euler) sub-steps of the two chamber
+// pressures, (I - h J) dp = h f with the analytic Jacobian J of Rates:
+// stable for the stiff orifice and counterbalance terms at any step, exact
+// in the limit of small steps.
+template <class RatesFn>
+void PressureSubsteps(const Fluid& fluid, CircuitState& x, double dt, int substeps, RatesFn&& rates) {
   const int n = std::max(1, substeps);
   const double h = dt / n;
   for (int i = 0; i < n; ++i) {
-    const Flows q = flows(x.p_a, x.p_b);
-    const double ga = fluid.BulkModulus(x.p_a) / volume_a;
-    const double gb = fluid.BulkModulus(x.p_b) / volume_b;
-    const double fa = ga * (q.a - displaced_a);
-    const double fb = gb * (q.b - displaced_b);
-    // Jacobian of the flows; the step scales with the pressures' magnitude.
-    const double da = 1e-4 * std::max(std::abs(x.p_a), 1e5);
-    const double db = 1e-4 * std::max(std::abs(x.p_b), 1e5);
-    const Flows qa = flows(x.p_a + da, x.p_b);
-    const Flows qb = flows(x.p_a, x.p_b + db);
-    const double j11 = ga * (qa.a - q.a) / da, j12 = ga * (qb.a - q.a) / db;
-    const double j21 = gb * (qa.b - q.b) / da, j22 = gb * (qb.b - q.b) / db;
-    // (I - h J) dp = h f
-    const double m11 = 1.0 - h * j11, m12 = -h * j12, m21 = -h * j21, m22 = 1.0 - h * j22;
+    const PressureRates r = rates(x.p_a, x.p_b);
+    const double m11 = 1.0 - h * r.a_a, m12 = -h * r.a_b, m21 = -h * r.b_a, m22 = 1.0 - h * r.b_b;
     const double det = m11 * m22 - m12 * m21;
-    const double dpa = h * (m22 * fa - m12 * fb) / det;
-    const double dpb = h * (m11 * fb - m21 * fa) / det;
+    const double dpa = h * (m22 * r.a - m12 * r.b) / det;
+    const double dpb = h * (m11 * r.b - m21 * r.a) / det;
     x.p_a = std::max(x.p_a + dpa, fluid.p_min);
     x.p_b = std::max(x.p_b + dpb, fluid.p_min);
   }
 }
 
 // Outflow from the a-side through the counterbalance valve and the
-// directional valve's meter-out edge to tank [m^3/s], opening >= 0.
+// directional valve's meter-out edge to tank [m^3/s], opening >= 0, and its
+// derivatives with respect to p_a and p_b (the pilot).
 double CounterbalancedOutflow(const CounterbalanceParams& cbv, const DirectionalValveParams& valve, double opening,
-                              double p_a, double p_b, double p_tank) {
-  const double k = SeriesCoefficient(CounterbalanceCoefficient(cbv, CounterbalanceOpening(cbv, p_a, p_b)),
-                                     MeterOutCoefficient(valve, opening));
-  return OrificeFlow(k, p_a - p_tank, valve.dp_transition);
+                              double p_a, double p_b, double p_tank, double& d_a, double& d_b) {
+  double o_a = 0.0, o_b = 0.0;
+  const double k1 = CounterbalanceCoefficient(cbv, CounterbalanceOpening(cbv, p_a, p_b, o_a, o_b));
+  const double k2 = MeterOutCoefficient(valve, opening);
+  const double k = SeriesCoefficient(k1, k2);
+  const OrificeEval q = OrificeFlowAndSlopes(k, p_a - p_tank, valve.dp_transition);
+  // dk/dp = dk/dk1 * dk1/dopening * dopening/dp; dk1/dopening = k1 / opening = the valve's rated coefficient.
+  const double dk_dopening = SeriesCoefficientSlope(k1, k2) * CounterbalanceCoefficient(cbv, 1.0);
+  d_a = q.d_dp + q.d_k * dk_dopening * o_a;
+  d_b = q.d_k * dk_dopening * o_b;
+  return q.flow;
 }
 
 }  // namespace
 
-Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, double p_b) {
+Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, double p_b, FlowJacobian* jac) {
+  FlowJacobian j;
+  Flows q;
   const double o = SpoolOpening(c.valve, spool);
   if (o > 0.0) {
     // Out-stroke: pump to a through the counterbalance valve's check; b to tank.
-    return {MeterInFlow(c.valve, c.supply, o, p_a),
-            -OrificeFlow(MeterOutCoefficient(c.valve, o), p_b - c.tank_pressure, c.valve.dp_transition)};
-  }
-  if (o < 0.0) {
+    const OrificeEval out = OrificeFlowAndSlopes(MeterOutCoefficient(c.valve, o), p_b - c.tank_pressure,
+                                                 c.valve.dp_transition);
+    q = {MeterInFlow(c.valve, c.supply, o, p_a, &j.a_a), -out.flow};
+    j.b_b = -out.d_dp;
+  } else if (o < 0.0) {
     // In-stroke: pump to b; a to tank once the b-pressure pilots the counterbalance valve open.
-    return {-CounterbalancedOutflow(c.counterbalance, c.valve, -o, p_a, p_b, c.tank_pressure),
-            MeterInFlow(c.valve, c.supply, -o, p_b)};
+    double d_a = 0.0, d_b = 0.0;
+    q = {-CounterbalancedOutflow(c.counterbalance, c.valve, -o, p_a, p_b, c.tank_pressure, d_a, d_b),
+         MeterInFlow(c.valve, c.supply, -o, p_b, &j.b_b)};
+    j.a_a = -d_a;
+    j.a_b = -d_b;
   }
-  return {0.0, 0.0};  // ports blocked by the spool's overlap
+  // else: ports blocked by the spool's overlap, no flow
+  if (jac != nullptr) *jac = j;
+  return q;
 }
 
 void StepCylinder(const CylinderCircuitParams& c, CircuitState& x, double u, double s, double v, double dt) {
   SpoolStep(c.valve, u, dt, x.spool, x.spool_rate);
   const auto& cyl = c.cylinder;
   const double spool = x.spool;
-  PressureSubsteps(c.fluid, x, cyl.VolumeA(s), cyl.VolumeB(s), cyl.AreaA() * v, -cyl.AreaB() * v, dt, c.substeps,
-                   [&](double pa, double pb) { return CylinderFlows(c, spool, pa, pb); });
+  const double va = cyl.VolumeA(s), vb = cyl.VolumeB(s), da = cyl.AreaA() * v, db = -cyl.AreaB() * v;
+  PressureSubsteps(c.fluid, x, dt, c.substeps, [&](double pa, double pb) {
+    FlowJacobian dq;
+    const Flows q = CylinderFlows(c, spool, pa, pb, &dq);
+    return Rates(c.fluid, va, vb, da, db, pa, pb, q, dq);
+  });
+}
+
+PressureRates CylinderPressureRates(const CylinderCircuitParams& c, double spool, double p_a, double p_b, double s,
+                                    double v) {
+  const auto& cyl = c.cylinder;
+  FlowJacobian dq;
+  const Flows q = CylinderFlows(c, spool, p_a, p_b, &dq);
+  return Rates(c.fluid, cyl.VolumeA(s), cyl.VolumeB(s), cyl.AreaA() * v, -cyl.AreaB() * v, p_a, p_b, q, dq);
 }
 
 double CylinderForce(const CylinderCircuitParams& c, const CircuitState& x, double v) {
@@ -86,42 +119,43 @@ CircuitState CylinderRestState(const CylinderCircuitParams& c, double force, dou
   return x;
 }
 
-double TelescopicCylinder::AreaA() const { return std::numbers::pi / 4.0 * outer_tube_inner * outer_tube_inner; }
-double TelescopicCylinder::AreaB() const {
-  return std::numbers::pi / 4.0 * (outer_tube_inner * outer_tube_inner - middle_tube_outer * middle_tube_outer);
-}
-
-Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, double p_b) {
+Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, double p_b, FlowJacobian* jac) {
+  FlowJacobian j;
+  Flows q;
   const double o = SpoolOpening(c.valve, spool);
   if (o > 0.0) {
     // Out-stroke (Figure 20a): pump to the a-line; the recirculating valve
     // returns the b-side oil into the a-line through its check valve, so the
     // net flow needed is the rods' area times the velocity.
     const double k_rec = FlowCoefficient(c.recirculation_flow, c.recirculation_dp) * SmoothStep(o / 0.05);
-    const double q_rec = OrificeFlow(k_rec, std::max(p_b - p_a, 0.0), c.valve.dp_transition);
-    return {MeterInFlow(c.valve, c.supply, o, p_a) + q_rec, -q_rec};
-  }
-  if (o < 0.0) {
+    const double dp_rec = p_b - p_a;
+    const OrificeEval rec = OrificeFlowAndSlopes(k_rec, std::max(dp_rec, 0.0), c.valve.dp_transition);
+    const double s_rec = dp_rec > 0.0 ? rec.d_dp : 0.0;  // the check valve closes below zero drop
+    double d_in = 0.0;
+    q = {MeterInFlow(c.valve, c.supply, o, p_a, &d_in) + rec.flow, -rec.flow};
+    j = {d_in - s_rec, s_rec, s_rec, -s_rec};
+  } else if (o < 0.0) {
     // In-stroke (Figure 20b): pump to the b-line; the a-side returns through
     // the counterbalance valve, piloted by the b-line.
-    return {-CounterbalancedOutflow(c.counterbalance, c.valve, -o, p_a, p_b, c.tank_pressure),
-            MeterInFlow(c.valve, c.supply, -o, p_b)};
+    double d_a = 0.0, d_b = 0.0;
+    q = {-CounterbalancedOutflow(c.counterbalance, c.valve, -o, p_a, p_b, c.tank_pressure, d_a, d_b),
+         MeterInFlow(c.valve, c.supply, -o, p_b, &j.b_b)};
+    j.a_a = -d_a;
+    j.a_b = -d_b;
   }
-  return {0.0, 0.0};
+  if (jac != nullptr) *jac = j;
+  return q;
 }
 
 double TelescopeVolumeA(const TelescopeCircuitParams& c, const std::array<double, 4>& s) {
   double v = c.line_volume_a;
-  for (int i = 0; i < 4; ++i) v += c.cylinders[i].AreaA() * std::clamp(s[i], 0.0, c.cylinders[i].stroke);
+  for (int i = 0; i < 4; ++i) v += c.cylinders[i].VolumeA(s[i]);
   return v;
 }
 
 double TelescopeVolumeB(const TelescopeCircuitParams& c, const std::array<double, 4>& s) {
   double v = c.line_volume_b;
-  for (int i = 0; i < 4; ++i) {
-    const auto& cyl = c.cylinders[i];
-    v += cyl.AreaB() * (cyl.stroke - std::clamp(s[i], 0.0, cyl.stroke));
-  }
+  for (int i = 0; i < 4; ++i) v += c.cylinders[i].VolumeB(s[i]);
   return v;
 }
 
@@ -134,13 +168,29 @@ void StepTelescope(const TelescopeCircuitParams& c, CircuitState& x, double u, c
     displaced_b -= c.cylinders[i].AreaB() * v[i];
   }
   const double spool = x.spool;
-  PressureSubsteps(c.fluid, x, TelescopeVolumeA(c, s), TelescopeVolumeB(c, s), displaced_a, displaced_b, dt,
-                   c.substeps, [&](double pa, double pb) { return TelescopeFlows(c, spool, pa, pb); });
+  const double va = TelescopeVolumeA(c, s), vb = TelescopeVolumeB(c, s);
+  PressureSubsteps(c.fluid, x, dt, c.substeps, [&](double pa, double pb) {
+    FlowJacobian dq;
+    const Flows q = TelescopeFlows(c, spool, pa, pb, &dq);
+    return Rates(c.fluid, va, vb, displaced_a, displaced_b, pa, pb, q, dq);
+  });
+}
+
+PressureRates TelescopePressureRates(const TelescopeCircuitParams& c, double spool, double p_a, double p_b,
+                                     const std::array<double, 4>& s, const std::array<double, 4>& v) {
+  double displaced_a = 0.0, displaced_b = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    displaced_a += c.cylinders[i].AreaA() * v[i];
+    displaced_b -= c.cylinders[i].AreaB() * v[i];
+  }
+  FlowJacobian dq;
+  const Flows q = TelescopeFlows(c, spool, p_a, p_b, &dq);
+  return Rates(c.fluid, TelescopeVolumeA(c, s), TelescopeVolumeB(c, s), displaced_a, displaced_b, p_a, p_b, q, dq);
 }
 
 double TelescopeForce(const TelescopeCircuitParams& c, const CircuitState& x, int i, double v) {
   const auto& cyl = c.cylinders[i];
-  return x.p_a * cyl.AreaA() - x.p_b * cyl.AreaB() - cyl.viscous * v;
+  return x.p_a * cyl.AreaA() - x.p_b * cyl.AreaB() - cyl.Friction(v);
 }
 
 CircuitState TelescopeRestState(const TelescopeCircuitParams& c, int stage, double force, double p_b) {

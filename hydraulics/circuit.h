@@ -6,6 +6,49 @@
 //    b-sides each in parallel, one directional valve and the recirculating
 //    counterbalance valve of Figures 19-20.
 // Sign convention: positive command, opening and velocity extend.
+//
+// Schematic (one function; the telescope has four cylinders on the two lines
+// and a recirculation path b -> a through a check valve in out-stroke):
+//
+//                  piston      rod
+//                   side       side
+//                 _____________________
+//                |    a     |     b    |
+//   cylinder     |  (p_a)   |----(p_b)-------- rod
+//                |_____^____|_____^____|
+//                      |          |
+//   counterbalance    [CBV] <--- pilot: the b-line (opens on p_a + ratio p_b > crack)
+//                      |          |
+//                     _|__________|_
+//   directional      |  P->A B->T   |   pressure compensated, deadband (overlap)
+//   valve            |  P->B A->T   |
+//                    |___|______|___|
+//                        |      |
+//                   LS pump    tank     (supply = load + margin, cut-off)
+//
+// Components: load-sensing supply, pressure compensator and metering edge,
+// meter-out edge, counterbalance valve (check in, piloted out), cylinder(s)
+// (CylinderParams), oil with entrained air (Fluid).
+// States (CircuitState, in mjData.act in this order):
+//   - x[0]: spool -- directional valve spool position [-1, 1]
+//   - x[1]: spool_rate -- its rate [1/s]
+//   - x[2]: p_a -- a-side (piston side) gauge pressure [Pa]
+//   - x[3]: p_b -- b-side (rod side) gauge pressure [Pa]
+// Equations:
+//   spool'' = w^2 (u - spool) - 2 z w spool'                 (SpoolStep)
+//   p_a' = beta(p_a) / V_a(s) (Q_a(spool, p_a, p_b) - A_a v)
+//   p_b' = beta(p_b) / V_b(s) (Q_b(spool, p_a, p_b) + A_b v)
+//   F = p_a A_a - p_b A_b - friction(v)
+// Integration: the spool semi-implicitly (sub-steps of w h <= 0.01), then `substeps`
+// linearly implicit (Rosenbrock-Euler) steps of (p_a, p_b): (I - h J) dp = h f,
+// with the analytic Jacobian J = d(p_a', p_b')/d(p_a, p_b) (PressureRates):
+// the valves' flow derivatives (FlowJacobian: metering edge with supply and
+// compensator, meter-out edge, counterbalance valve and its pilot,
+// recirculation path) scaled by beta / V, plus beta'(p) / V (Q - dV/dt) on
+// the diagonal. tests/hydraulics_test.cc checks J against central differences.
+// References: the lumped-volume pressure equation (Watton, "Fluid Power
+// Systems", 1989), as in Chrono's ChHydraulicActuator; docs/model.md,
+// "Hydraulics", for every value.
 #pragma once
 
 #include <array>
@@ -31,6 +74,22 @@ struct Flows {
   double b = 0.0;
 };
 
+// Their Jacobian [m^3/(s Pa)]: a_a = d(Flows::a)/d(p_a), a_b = d(Flows::a)/d(p_b), ...
+struct FlowJacobian {
+  double a_a = 0.0, a_b = 0.0;
+  double b_a = 0.0, b_b = 0.0;
+};
+
+// Right-hand side of the chamber pressures, dp/dt = beta(p) / V (Q(p) - dV/dt)
+// [Pa/s], and its Jacobian [1/s]: the valves' (FlowJacobian scaled by
+// beta / V) plus the bulk modulus' pressure dependence, beta'(p) / V (Q - dV/dt),
+// on the diagonal. The pressure sub-steps solve (I - h J) dp = h f with it.
+struct PressureRates {
+  double a = 0.0, b = 0.0;  // dp_a/dt, dp_b/dt [Pa/s]
+  double a_a = 0.0, a_b = 0.0;  // d(dp_a/dt)/dp_a, d(dp_a/dt)/dp_b [1/s]
+  double b_a = 0.0, b_b = 0.0;  // d(dp_b/dt)/dp_a, d(dp_b/dt)/dp_b [1/s]
+};
+
 struct CylinderCircuitParams {
   Fluid fluid;
   LoadSensingSupply supply;
@@ -42,7 +101,14 @@ struct CylinderCircuitParams {
 };
 
 // Valve flows at pressures p_a, p_b for the state's spool.
-Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, double p_b);
+// With jac, also their analytic Jacobian (valve metering with supply and
+// compensator, meter-out edge, counterbalance valve with its pilot).
+Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, double p_b,
+                    FlowJacobian* jac = nullptr);
+
+// The pressure rates and their Jacobian the sub-steps use, the piston at s [m] moving at v [m/s].
+PressureRates CylinderPressureRates(const CylinderCircuitParams& c, double spool, double p_a, double p_b, double s,
+                                    double v);
 
 // Advances the state over dt [s] with command u [-1, 1], the piston at s [m]
 // from the retracted stop moving at v [m/s] (both at the end of the step).
@@ -55,16 +121,6 @@ double CylinderForce(const CylinderCircuitParams& c, const CircuitState& x, doub
 // b-side at p_b [Pa].
 CircuitState CylinderRestState(const CylinderCircuitParams& c, double force, double p_b);
 
-// Table 5 row: diameters [m] and stroke h [m] of one telescopic cylinder.
-struct TelescopicCylinder {
-  double outer_tube_inner = 0.0;   // D_i,o: the bore, a-side area eq. 63
-  double middle_tube_outer = 0.0;  // D_o,m: the rod, b-side area eq. 64
-  double stroke = 0.0;             // h
-  double viscous = 0.0;            // [N s/m]
-  double AreaA() const;
-  double AreaB() const;
-};
-
 struct TelescopeCircuitParams {
   Fluid fluid;
   LoadSensingSupply supply;
@@ -72,14 +128,23 @@ struct TelescopeCircuitParams {
   CounterbalanceParams counterbalance;  // on the a-side, piloted by the b-line
   double recirculation_flow = 70.0 / 60000.0;  // b-side to a-side path in out-stroke, at recirculation_dp [m^3/s]
   double recirculation_dp = 10e5;              // [Pa]
-  std::array<TelescopicCylinder, 4> cylinders;
+  // Table 5, stages 1-4 (bore D_i,o, rod D_o,m, stroke h; viscous friction
+  // of section 5). Their dead volumes add to the lines' (zero in the crane:
+  // the line volumes below include them); Coulomb friction zero (the joints').
+  std::array<CylinderParams, 4> cylinders;
   double line_volume_a = 0.0;  // a-line and the cylinders' a-side dead volumes [m^3]
   double line_volume_b = 0.0;  // b-line and b-side dead volumes [m^3]
   double tank_pressure = 0.0;
   int substeps = 4;
 };
 
-Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, double p_b);
+// With jac, also their analytic Jacobian (as CylinderFlows, plus the recirculation path).
+Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, double p_b,
+                     FlowJacobian* jac = nullptr);
+
+// The same for the telescope, stage extensions s [m] and velocities v [m/s].
+PressureRates TelescopePressureRates(const TelescopeCircuitParams& c, double spool, double p_a, double p_b,
+                                     const std::array<double, 4>& s, const std::array<double, 4>& v);
 
 // s, v: each stage's extension [m] and velocity [m/s] at the end of the step.
 void StepTelescope(const TelescopeCircuitParams& c, CircuitState& x, double u, const std::array<double, 4>& s,

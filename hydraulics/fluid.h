@@ -17,6 +17,8 @@ struct Fluid {
   // 1/beta = (1 - e)/beta_liquid + e/(n p_abs), with e the air's volume
   // fraction at p by the polytropic law.
   double BulkModulus(double p) const;
+  // The same, and its derivative dbeta/dp [-] in *slope (zero on the floor p_min).
+  double BulkModulus(double p, double* slope) const;
 };
 
 }  // namespace crane::hydraulics

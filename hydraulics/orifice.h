@@ -19,6 +19,17 @@ inline double OrificeFlowSlope(double k, double dp, double dp_t) {
   return k * (0.5 * dp * dp + dp_t * dp_t) / (s * std::sqrt(std::sqrt(s)));
 }
 
+// Flow of OrificeFlow and its partial derivatives: d_dp = dQ/ddp
+// [m^3/(s Pa)] (OrificeFlowSlope) and d_k = dQ/dk = Q/k [sqrt(Pa)].
+struct OrificeEval {
+  double flow = 0.0, d_dp = 0.0, d_k = 0.0;
+};
+inline OrificeEval OrificeFlowAndSlopes(double k, double dp, double dp_t) {
+  const double s = dp * dp + dp_t * dp_t;
+  const double root = std::sqrt(std::sqrt(s));  // s^(1/4)
+  return {k * dp / root, k * (0.5 * dp * dp + dp_t * dp_t) / (s * root), dp / root};
+}
+
 // Flow coefficient of an orifice that passes `flow` [m^3/s] at `dp` [Pa].
 inline double FlowCoefficient(double flow, double dp) { return flow / std::sqrt(dp); }
 
@@ -28,6 +39,9 @@ inline double SmoothStep(double t) {
   return t * t * (3.0 - 2.0 * t);
 }
 
+// d SmoothStep / dt.
+inline double SmoothStepSlope(double t) { return t <= 0.0 || t >= 1.0 ? 0.0 : 6.0 * t * (1.0 - t); }
+
 // min(x, cap) with the corner rounded over +/- w (C1), for x, cap [any unit].
 inline double SmoothMin(double x, double cap, double w) {
   const double d = x - cap;
@@ -36,10 +50,25 @@ inline double SmoothMin(double x, double cap, double w) {
   return x - (d + w) * (d + w) / (4.0 * w);
 }
 
+// d SmoothMin / dx.
+inline double SmoothMinSlope(double x, double cap, double w) {
+  const double d = x - cap;
+  if (d <= -w) return 1.0;
+  if (d >= w) return 0.0;
+  return 1.0 - (d + w) / (2.0 * w);
+}
+
 // Two orifices in series act as one with 1/k^2 = 1/k1^2 + 1/k2^2 (turbulent law).
 inline double SeriesCoefficient(double k1, double k2) {
   if (k1 <= 0.0 || k2 <= 0.0) return 0.0;
   return k1 * k2 / std::sqrt(k1 * k1 + k2 * k2);
+}
+
+// d SeriesCoefficient / dk1 = k2^3 / (k1^2 + k2^2)^(3/2) (1 at k1 = 0).
+inline double SeriesCoefficientSlope(double k1, double k2) {
+  if (k1 < 0.0 || k2 <= 0.0) return 0.0;
+  const double s = k1 * k1 + k2 * k2;
+  return k2 * k2 * k2 / (s * std::sqrt(s));
 }
 
 }  // namespace crane::hydraulics

@@ -7,9 +7,13 @@
 
 namespace crane::hydraulics {
 
-double LoadSensingSupply::Pressure(double p_load) const {
+double LoadSensingSupply::Pressure(double p_load) const { return Pressure(p_load, nullptr); }
+
+double LoadSensingSupply::Pressure(double p_load, double* slope) const {
   // The cut-off is approached over 2 bar so that the flow stays smooth.
-  return SmoothMin(std::max(p_load, 0.0) + margin, max_pressure, 2e5);
+  const double demand = std::max(p_load, 0.0) + margin;
+  if (slope != nullptr) *slope = p_load > 0.0 ? SmoothMinSlope(demand, max_pressure, 2e5) : 0.0;
+  return SmoothMin(demand, max_pressure, 2e5);
 }
 
 double SpoolOpening(const DirectionalValveParams& v, double spool) {
@@ -19,10 +23,13 @@ double SpoolOpening(const DirectionalValveParams& v, double spool) {
   return 0.0;
 }
 
-double MeterInFlow(const DirectionalValveParams& v, const LoadSensingSupply& s, double opening, double p_load) {
+double MeterInFlow(const DirectionalValveParams& v, const LoadSensingSupply& s, double opening, double p_load,
+                   double* slope) {
+  if (slope != nullptr) *slope = 0.0;
   opening = std::clamp(std::abs(opening), 0.0, 1.0);
   if (opening <= 0.0) return 0.0;
-  const double available = s.Pressure(p_load) - p_load;
+  double supply_slope = 0.0;
+  const double available = s.Pressure(p_load, slope != nullptr ? &supply_slope : nullptr) - p_load;
   // The compensator throttles whatever exceeds metering_dp (corner rounded
   // over 2 bar); below it the metering edge sees all that is left.
   const double w = std::min(2e5, 0.5 * v.metering_dp);
@@ -32,6 +39,13 @@ double MeterInFlow(const DirectionalValveParams& v, const LoadSensingSupply& s, 
   // Scaled so that exactly rated_flow passes at metering_dp despite the laminar rounding.
   const double scale = std::sqrt(v.metering_dp) / (v.metering_dp / std::sqrt(std::sqrt(
                            v.metering_dp * v.metering_dp + v.dp_transition * v.dp_transition)));
+  if (slope != nullptr) {
+    // d(available)/dp_load = supply_slope - 1, through the compensator's corner.
+    const double corner = SmoothMinSlope(available, v.metering_dp, w);
+    if (corner != 0.0) {
+      *slope = opening * scale * OrificeFlowSlope(k, dp, v.dp_transition) * corner * (supply_slope - 1.0);
+    }
+  }
   return opening * scale * OrificeFlow(k, dp, v.dp_transition);
 }
 
@@ -55,6 +69,15 @@ void SpoolStep(const DirectionalValveParams& v, double u, double dt, double& spo
 double CounterbalanceOpening(const CounterbalanceParams& c, double p_load, double p_pilot) {
   const double drive = p_load + c.pilot_ratio * std::max(p_pilot, 0.0) - c.crack_pressure;
   return SmoothStep(drive / c.opening_band);
+}
+
+double CounterbalanceOpening(const CounterbalanceParams& c, double p_load, double p_pilot, double& d_load,
+                             double& d_pilot) {
+  const double drive = p_load + c.pilot_ratio * std::max(p_pilot, 0.0) - c.crack_pressure;
+  const double t = drive / c.opening_band;
+  d_load = SmoothStepSlope(t) / c.opening_band;
+  d_pilot = p_pilot > 0.0 ? c.pilot_ratio * d_load : 0.0;
+  return SmoothStep(t);
 }
 
 double CounterbalanceCoefficient(const CounterbalanceParams& c, double opening) {

@@ -14,6 +14,8 @@ struct LoadSensingSupply {
 
   // Supply pressure [Pa] for a load pressure [Pa].
   double Pressure(double p_load) const;
+  // The same, and d(supply)/d(p_load) [-] in *slope.
+  double Pressure(double p_load, double* slope) const;
 };
 
 struct DirectionalValveParams {
@@ -36,7 +38,10 @@ double SpoolOpening(const DirectionalValveParams& v, double spool);
 // compensator holds metering_dp and the flow is opening * rated_flow whatever
 // the load; past it the flow falls with the square root of the remaining drop,
 // and the load-holding check valve stops reverse flow.
-double MeterInFlow(const DirectionalValveParams& v, const LoadSensingSupply& s, double opening, double p_load);
+// With slope, also dQ/dp_load [m^3/(s Pa)] in *slope (supply, compensator
+// corner and metering orifice; zero while the compensator holds metering_dp).
+double MeterInFlow(const DirectionalValveParams& v, const LoadSensingSupply& s, double opening, double p_load,
+                   double* slope = nullptr);
 
 // Flow coefficient [m^3/(s sqrt(Pa))] of the meter-out edge at |opening|.
 double MeterOutCoefficient(const DirectionalValveParams& v, double opening);
@@ -57,6 +62,9 @@ struct CounterbalanceParams {
 
 // Opening [0, 1] for load-side and pilot pressures [Pa].
 double CounterbalanceOpening(const CounterbalanceParams& c, double p_load, double p_pilot);
+// The same, and its derivatives [1/Pa] with respect to p_load and p_pilot.
+double CounterbalanceOpening(const CounterbalanceParams& c, double p_load, double p_pilot, double& d_load,
+                             double& d_pilot);
 
 // Flow coefficient of the counterbalance valve at that opening.
 double CounterbalanceCoefficient(const CounterbalanceParams& c, double opening);

@@ -216,7 +216,11 @@ class TelescopePlugin {
       if (!(rod[i] < bore[i])) {
         a.Fail(fmt::format("cylinder {}: rod diameter {} m must be smaller than the bore {} m", i + 1, rod[i], bore[i]));
       }
-      p.cylinders[i] = {bore[i], rod[i], stroke[i], viscous[i]};
+      auto& c = p.cylinders[i];
+      c.bore = bore[i];
+      c.rod = rod[i];
+      c.stroke = stroke[i];
+      c.viscous = viscous[i];
     }
     p.line_volume_a = a.Number("line_volume_a", Positive("m^3", 1.0), 1.0e-3);
     p.line_volume_b = a.Number("line_volume_b", Positive("m^3", 1.0), 1.0e-3);
