@@ -7,13 +7,17 @@
 #include "controller/estimator/training.h"
 #include "controller/kinematics/kinematics.h"
 #include "controller/kinematics/paper_paths.h"
+#include "hydraulics/circuit.h"
+#include "plugins/hydraulic_plugins.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
 #include "sim/batch.h"
 #include "sim/paper_experiments.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <limits>
 
 namespace {
 using namespace crane;
@@ -37,6 +41,91 @@ void BM_MjStepCrane(benchmark::State& state) {
       state.iterations() * m->opt.timestep, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_MjStepCrane)->Arg(1)->Arg(0);
+
+// The two figures in one run: mj_step of the hydraulic crane and of
+// the servo structure [us] (both at rest at the laboratory start, as
+// BM_MjStepCrane), their ratio, the hydraulic crane's real-time factor at its
+// 1 ms step, and the share of the hydraulic step spent in the hydraulics
+// library (the three circuits' Step* and forces on the same states, timed
+// alone; the plugins' MuJoCo callbacks, LinkageTable::Eval and MuJoCo's act
+// integration are the rest of the difference). Blocks of 200 steps
+// alternate between the two models and the fastest block of each counts:
+// on a loaded machine that is the least disturbed one, and both models see
+// the same conditions.
+void BM_MjStepBreakdown(benchmark::State& state) {
+  auto mh = sim::LoadModel(sim::DefaultModelPath());
+  auto ms = sim::LoadModel(sim::ServoModelPath());
+  auto dh = sim::MakeData(mh.get());
+  auto ds = sim::MakeData(ms.get());
+  const sim::Crane ch(mh.get()), cs(ms.get());
+  sim::SolveStatic(mh.get(), dh.get(), ch, kinematics::kLabPathStart);
+  sim::HoldWithActuators(mh.get(), dh.get(), ch);
+  sim::SolveStatic(ms.get(), ds.get(), cs, kinematics::kLabPathStart);
+  sim::HoldWithActuators(ms.get(), ds.get(), cs);
+  const auto& acts = ch.actuators();
+  const auto* main = plugins::CylinderCircuitOf(mh.get(), dh.get(), acts[0]);
+  const auto* knuckle = plugins::CylinderCircuitOf(mh.get(), dh.get(), acts[1]);
+  const auto* tele = plugins::TelescopeCircuitOf(mh.get(), dh.get(), acts[2]);
+  if (main == nullptr || knuckle == nullptr || tele == nullptr) {
+    state.SkipWithError("the hydraulic model's plugins were not found");
+    return;
+  }
+  auto read = [&](int a) {
+    const mjtNum* x = dh->act + mh->actuator_actadr[acts[a]];
+    return hydraulics::CircuitState{x[0], x[1], x[2], x[3]};
+  };
+  const hydraulics::CircuitState xm = read(0), xk = read(1), xt = read(2);
+  std::array<double, 4> s{}, v{};
+  for (int i = 0; i < 4; ++i) s[i] = dh->qpos[mh->jnt_qposadr[mh->actuator_trnid[2 * acts[2 + i]]]];
+  const double dt = mh->opt.timestep;
+  constexpr int kBlock = 200;
+  using clock = std::chrono::steady_clock;
+  auto steps = [&](const mjModel* m, mjData* d) {
+    const auto t0 = clock::now();
+    for (int i = 0; i < kBlock; ++i) mj_step(m, d);
+    return std::chrono::duration<double, std::micro>(clock::now() - t0).count() / kBlock;
+  };
+  double sink = 0.0;
+  auto library = [&] {
+    const auto t0 = clock::now();
+    for (int i = 0; i < kBlock; ++i) {
+      hydraulics::CircuitState a = xm, b = xk, c = xt;
+      hydraulics::StepCylinder(*main, a, 0.0, 0.3, 0.0, dt);
+      hydraulics::StepCylinder(*knuckle, b, 0.0, 0.3, 0.0, dt);
+      hydraulics::StepTelescope(*tele, c, 0.0, s, v, dt);
+      sink += hydraulics::CylinderForce(*main, a, 0.0) + hydraulics::CylinderForce(*knuckle, b, 0.0);
+      for (int k = 0; k < 4; ++k) sink += hydraulics::TelescopeForce(*tele, c, k, 0.0);
+      benchmark::DoNotOptimize(sink);
+    }
+    return std::chrono::duration<double, std::micro>(clock::now() - t0).count() / kBlock;
+  };
+  // The constraint solver's work differs with the state the two models hold: rows and iterations per step.
+  auto solver = [](const mjData* d, double& rows, double& iterations) {
+    rows += d->nefc;
+    for (int i = 0; i < std::max(1, std::min(d->nisland, mjNISLAND)); ++i) iterations += d->solver_niter[i];
+  };
+  double hyd = std::numeric_limits<double>::infinity(), servo = hyd, lib = hyd;
+  double rows_h = 0, rows_s = 0, iter_h = 0, iter_s = 0;
+  for (auto _ : state) {
+    hyd = std::min(hyd, steps(mh.get(), dh.get()));
+    servo = std::min(servo, steps(ms.get(), ds.get()));
+    lib = std::min(lib, library());
+    solver(dh.get(), rows_h, iter_h);
+    solver(ds.get(), rows_s, iter_s);
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["hydraulic_nefc"] = rows_h / n;
+  state.counters["servo_nefc"] = rows_s / n;
+  state.counters["hydraulic_solver_iter"] = iter_h / n;
+  state.counters["servo_solver_iter"] = iter_s / n;
+  state.counters["hydraulic_us"] = hyd;
+  state.counters["servo_us"] = servo;
+  state.counters["ratio"] = hyd / servo;
+  state.counters["realtime_x"] = dt / (hyd * 1e-6);
+  state.counters["library_us"] = lib;
+  state.counters["library_share"] = lib / hyd;
+}
+BENCHMARK(BM_MjStepBreakdown)->Iterations(500)->Unit(benchmark::kMillisecond);
 
 // The hydraulic crane moving: every valve at 60 % out-stroke, restarted from
 // the laboratory start every 5 s of simulated time (restarts excluded).

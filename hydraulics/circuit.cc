@@ -10,20 +10,18 @@ namespace {
 
 // dp/dt = beta(p) / V (Q(p) - D) for both chambers, and its Jacobian:
 // beta / V dQ/dp from the valves plus beta'(p) / V (Q - D) on the diagonal.
-PressureRates Rates(const Fluid& fluid, double volume_a, double volume_b, double displaced_a, double displaced_b,
-                    double p_a, double p_b, const Flows& q, const FlowJacobian& dq) {
+PressureRates Rates(const BulkModulusLaw& beta, double volume_a, double volume_b, double displaced_a,
+                    double displaced_b, double p_a, double p_b, const Flows& q, const FlowJacobian& dq) {
   double dba = 0.0, dbb = 0.0;
-  const double ga = fluid.BulkModulus(p_a, &dba) / volume_a;
-  const double gb = fluid.BulkModulus(p_b, &dbb) / volume_b;
+  const double ga = beta(p_a, &dba) / volume_a;
+  const double gb = beta(p_b, &dbb) / volume_b;
   PressureRates r;
   r.a = ga * (q.a - displaced_a);
   r.b = gb * (q.b - displaced_b);
-  r.a_a = ga * dq.a_a;
+  r.a_a = ga * dq.a_a + dba / volume_a * (q.a - displaced_a);
   r.a_b = ga * dq.a_b;
   r.b_a = gb * dq.b_a;
-  r.b_b = gb * dq.b_b;
-  r.a_a += dba / volume_a * (q.a - displaced_a);
-  r.b_b += dbb / volume_b * (q.b - displaced_b);
+  r.b_b = gb * dq.b_b + dbb / volume_b * (q.b - displaced_b);
   return r;
 }
 
@@ -31,12 +29,29 @@ PressureRates Rates(const Fluid& fluid, double volume_a, double volume_b, double
 // pressures, (I - h J) dp = h f with the analytic Jacobian J of Rates:
 // stable for the stiff orifice and counterbalance terms at any step, exact
 // in the limit of small steps.
+//
+// The sub-steps resolve the valves' stiff flows. With the ports blocked by
+// the spool's overlap there are none: each chamber follows the piston alone,
+// dp/dt = g(p) = -beta(p) / V dV/dt, and one step of dt differs from n
+// sub-steps by (1/2 - 1/(2n)) dt^2 g g' (the methods' leading error terms).
+// When that estimate is within blocked_tolerance [Pa] for both chambers the
+// step is taken whole; otherwise the n sub-steps, the first reusing the rates
+// already evaluated.
 template <class RatesFn>
-void PressureSubsteps(const Fluid& fluid, CircuitState& x, double dt, int substeps, RatesFn&& rates) {
-  const int n = std::max(1, substeps);
+void PressureSubsteps(const Fluid& fluid, CircuitState& x, double dt, int substeps, bool blocked,
+                      double blocked_tolerance, RatesFn&& rates) {
+  int n = std::max(1, substeps);
+  PressureRates r = rates(x.p_a, x.p_b);
+  if (blocked && n > 1 && blocked_tolerance > 0.0) {
+    const double k = 0.5 - 0.5 / n;
+    if (k * std::abs(dt * r.a * dt * r.a_a) <= blocked_tolerance &&
+        k * std::abs(dt * r.b * dt * r.b_b) <= blocked_tolerance) {
+      n = 1;
+    }
+  }
   const double h = dt / n;
   for (int i = 0; i < n; ++i) {
-    const PressureRates r = rates(x.p_a, x.p_b);
+    if (i > 0) r = rates(x.p_a, x.p_b);
     const double m11 = 1.0 - h * r.a_a, m12 = -h * r.a_b, m21 = -h * r.b_a, m22 = 1.0 - h * r.b_b;
     const double det = m11 * m22 - m12 * m21;
     const double dpa = h * (m22 * r.a - m12 * r.b) / det;
@@ -63,12 +78,10 @@ double CounterbalancedOutflow(const CounterbalanceParams& cbv, const Directional
   return q.flow;
 }
 
-}  // namespace
-
-Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, double p_b, FlowJacobian* jac) {
+// CylinderFlows at the metering edges' opening o = SpoolOpening(spool).
+Flows CylinderFlowsAt(const CylinderCircuitParams& c, double o, double p_a, double p_b, FlowJacobian* jac) {
   FlowJacobian j;
   Flows q;
-  const double o = SpoolOpening(c.valve, spool);
   if (o > 0.0) {
     // Out-stroke: pump to a through the counterbalance valve's check; b to tank.
     const OrificeEval out = OrificeFlowAndSlopes(MeterOutCoefficient(c.valve, o), p_b - c.tank_pressure,
@@ -88,41 +101,10 @@ Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, do
   return q;
 }
 
-void StepCylinder(const CylinderCircuitParams& c, CircuitState& x, double u, double s, double v, double dt) {
-  SpoolStep(c.valve, u, dt, x.spool, x.spool_rate);
-  const auto& cyl = c.cylinder;
-  const double spool = x.spool;
-  const double va = cyl.VolumeA(s), vb = cyl.VolumeB(s), da = cyl.AreaA() * v, db = -cyl.AreaB() * v;
-  PressureSubsteps(c.fluid, x, dt, c.substeps, [&](double pa, double pb) {
-    FlowJacobian dq;
-    const Flows q = CylinderFlows(c, spool, pa, pb, &dq);
-    return Rates(c.fluid, va, vb, da, db, pa, pb, q, dq);
-  });
-}
-
-PressureRates CylinderPressureRates(const CylinderCircuitParams& c, double spool, double p_a, double p_b, double s,
-                                    double v) {
-  const auto& cyl = c.cylinder;
-  FlowJacobian dq;
-  const Flows q = CylinderFlows(c, spool, p_a, p_b, &dq);
-  return Rates(c.fluid, cyl.VolumeA(s), cyl.VolumeB(s), cyl.AreaA() * v, -cyl.AreaB() * v, p_a, p_b, q, dq);
-}
-
-double CylinderForce(const CylinderCircuitParams& c, const CircuitState& x, double v) {
-  return x.p_a * c.cylinder.AreaA() - x.p_b * c.cylinder.AreaB() - c.cylinder.Friction(v);
-}
-
-CircuitState CylinderRestState(const CylinderCircuitParams& c, double force, double p_b) {
-  CircuitState x;
-  x.p_b = p_b;
-  x.p_a = (force + p_b * c.cylinder.AreaB()) / c.cylinder.AreaA();
-  return x;
-}
-
-Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, double p_b, FlowJacobian* jac) {
+// TelescopeFlows at the opening o.
+Flows TelescopeFlowsAt(const TelescopeCircuitParams& c, double o, double p_a, double p_b, FlowJacobian* jac) {
   FlowJacobian j;
   Flows q;
-  const double o = SpoolOpening(c.valve, spool);
   if (o > 0.0) {
     // Out-stroke (Figure 20a): pump to the a-line; the recirculating valve
     // returns the b-side oil into the a-line through its check valve, so the
@@ -147,6 +129,50 @@ Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, 
   return q;
 }
 
+}  // namespace
+
+Flows CylinderFlows(const CylinderCircuitParams& c, double spool, double p_a, double p_b, FlowJacobian* jac) {
+  return CylinderFlowsAt(c, SpoolOpening(c.valve, spool), p_a, p_b, jac);
+}
+
+void StepCylinder(const CylinderCircuitParams& c, CircuitState& x, double u, double s, double v, double dt) {
+  SpoolStep(c.valve, u, dt, x.spool, x.spool_rate);
+  const auto& cyl = c.cylinder;
+  // Constant over the sub-steps: the opening, the volumes and displacements, the fluid law's constants.
+  const double o = SpoolOpening(c.valve, x.spool);
+  const double va = cyl.VolumeA(s), vb = cyl.VolumeB(s), da = cyl.AreaA() * v, db = -cyl.AreaB() * v;
+  const BulkModulusLaw beta(c.fluid);
+  PressureSubsteps(c.fluid, x, dt, c.substeps, o == 0.0, c.blocked_tolerance, [&](double pa, double pb) {
+    FlowJacobian dq;
+    const Flows q = CylinderFlowsAt(c, o, pa, pb, &dq);
+    return Rates(beta, va, vb, da, db, pa, pb, q, dq);
+  });
+}
+
+PressureRates CylinderPressureRates(const CylinderCircuitParams& c, double spool, double p_a, double p_b, double s,
+                                    double v) {
+  const auto& cyl = c.cylinder;
+  FlowJacobian dq;
+  const Flows q = CylinderFlows(c, spool, p_a, p_b, &dq);
+  return Rates(BulkModulusLaw(c.fluid), cyl.VolumeA(s), cyl.VolumeB(s), cyl.AreaA() * v, -cyl.AreaB() * v, p_a, p_b,
+               q, dq);
+}
+
+double CylinderForce(const CylinderCircuitParams& c, const CircuitState& x, double v) {
+  return x.p_a * c.cylinder.AreaA() - x.p_b * c.cylinder.AreaB() - c.cylinder.Friction(v);
+}
+
+CircuitState CylinderRestState(const CylinderCircuitParams& c, double force, double p_b) {
+  CircuitState x;
+  x.p_b = p_b;
+  x.p_a = (force + p_b * c.cylinder.AreaB()) / c.cylinder.AreaA();
+  return x;
+}
+
+Flows TelescopeFlows(const TelescopeCircuitParams& c, double spool, double p_a, double p_b, FlowJacobian* jac) {
+  return TelescopeFlowsAt(c, SpoolOpening(c.valve, spool), p_a, p_b, jac);
+}
+
 double TelescopeVolumeA(const TelescopeCircuitParams& c, const std::array<double, 4>& s) {
   double v = c.line_volume_a;
   for (int i = 0; i < 4; ++i) v += c.cylinders[i].VolumeA(s[i]);
@@ -167,12 +193,13 @@ void StepTelescope(const TelescopeCircuitParams& c, CircuitState& x, double u, c
     displaced_a += c.cylinders[i].AreaA() * v[i];
     displaced_b -= c.cylinders[i].AreaB() * v[i];
   }
-  const double spool = x.spool;
+  const double o = SpoolOpening(c.valve, x.spool);
   const double va = TelescopeVolumeA(c, s), vb = TelescopeVolumeB(c, s);
-  PressureSubsteps(c.fluid, x, dt, c.substeps, [&](double pa, double pb) {
+  const BulkModulusLaw beta(c.fluid);
+  PressureSubsteps(c.fluid, x, dt, c.substeps, o == 0.0, c.blocked_tolerance, [&](double pa, double pb) {
     FlowJacobian dq;
-    const Flows q = TelescopeFlows(c, spool, pa, pb, &dq);
-    return Rates(c.fluid, va, vb, displaced_a, displaced_b, pa, pb, q, dq);
+    const Flows q = TelescopeFlowsAt(c, o, pa, pb, &dq);
+    return Rates(beta, va, vb, displaced_a, displaced_b, pa, pb, q, dq);
   });
 }
 
@@ -185,7 +212,8 @@ PressureRates TelescopePressureRates(const TelescopeCircuitParams& c, double spo
   }
   FlowJacobian dq;
   const Flows q = TelescopeFlows(c, spool, p_a, p_b, &dq);
-  return Rates(c.fluid, TelescopeVolumeA(c, s), TelescopeVolumeB(c, s), displaced_a, displaced_b, p_a, p_b, q, dq);
+  return Rates(BulkModulusLaw(c.fluid), TelescopeVolumeA(c, s), TelescopeVolumeB(c, s), displaced_a, displaced_b, p_a,
+               p_b, q, dq);
 }
 
 double TelescopeForce(const TelescopeCircuitParams& c, const CircuitState& x, int i, double v) {

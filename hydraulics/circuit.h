@@ -40,7 +40,8 @@
 //   p_b' = beta(p_b) / V_b(s) (Q_b(spool, p_a, p_b) + A_b v)
 //   F = p_a A_a - p_b A_b - friction(v)
 // Integration: the spool semi-implicitly (sub-steps of w h <= 0.01), then `substeps`
-// linearly implicit (Rosenbrock-Euler) steps of (p_a, p_b): (I - h J) dp = h f,
+// linearly implicit (Rosenbrock-Euler) steps of (p_a, p_b): (I - h J) dp = h f
+// (one step with the ports blocked when that is within blocked_tolerance),
 // with the analytic Jacobian J = d(p_a', p_b')/d(p_a, p_b) (PressureRates):
 // the valves' flow derivatives (FlowJacobian: metering edge with supply and
 // compensator, meter-out edge, counterbalance valve and its pilot,
@@ -98,6 +99,10 @@ struct CylinderCircuitParams {
   CylinderParams cylinder;
   double tank_pressure = 0.0;  // [Pa]
   int substeps = 4;            // pressure sub-steps per step
+  // With the ports blocked (spool in its overlap), one step instead of
+  // `substeps` when the estimated difference is within this [Pa]; 0: always
+  // sub-step (circuit.cc, PressureSubsteps).
+  double blocked_tolerance = 1e-3;
 };
 
 // Valve flows at pressures p_a, p_b for the state's spool.
@@ -136,6 +141,7 @@ struct TelescopeCircuitParams {
   double line_volume_b = 0.0;  // b-line and b-side dead volumes [m^3]
   double tank_pressure = 0.0;
   int substeps = 4;
+  double blocked_tolerance = 1e-3;  // as CylinderCircuitParams' [Pa]
 };
 
 // With jac, also their analytic Jacobian (as CylinderFlows, plus the recirculation path).

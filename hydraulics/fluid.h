@@ -21,4 +21,16 @@ struct Fluid {
   double BulkModulus(double p, double* slope) const;
 };
 
+// Fluid::BulkModulus with its constants folded once, for the integrators'
+// inner loops; the same arithmetic, so the same values bit for bit.
+class BulkModulusLaw {
+ public:
+  explicit BulkModulusLaw(const Fluid& f);
+  // beta(p) [Pa] and, if slope is not null, dbeta/dp [-].
+  double operator()(double p, double* slope) const;
+
+ private:
+  double bulk_liquid_, inv_bulk_liquid_, polytropic_, inv_polytropic_, p_atm_, p_abs_min_, air_ratio_;
+};
+
 }  // namespace crane::hydraulics

@@ -56,10 +56,11 @@ double MeterOutCoefficient(const DirectionalValveParams& v, double opening) {
 void SpoolStep(const DirectionalValveParams& v, double u, double dt, double& spool, double& spool_rate) {
   // x'' = w^2 (u - x) - 2 z w x', sub-stepped semi-implicitly at w h <= 0.01
   // (damping ratio within 0.5% of z; 5 sub-steps at 50 rad/s and 1 ms).
+  u = std::clamp(u, -1.0, 1.0);
+  if (spool == u && spool_rate == 0.0) return;  // at rest at the command: the steps below would leave it there
   const double w = v.spool_omega, z = v.spool_zeta;
   const int n = std::max(1, static_cast<int>(std::ceil(dt * w / 0.01 - 1e-9)));
   const double h = dt / n;
-  u = std::clamp(u, -1.0, 1.0);
   for (int i = 0; i < n; ++i) {
     spool_rate = (spool_rate + h * w * w * (u - spool)) / (1.0 + 2.0 * z * w * h);
     spool += h * spool_rate;

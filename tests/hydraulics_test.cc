@@ -313,6 +313,51 @@ TEST(PressureJacobian, AnalyticMatchesCentralDifferences) {
   EXPECT_GT(stt.pilot, 50);
 }
 
+// With the spool in its overlap the ports are blocked and the chambers only
+// follow the piston: StepCylinder/StepTelescope take one step instead of
+// `substeps` when the estimated difference is within blocked_tolerance
+// (1e-3 Pa). Against the always sub-stepped scheme (tolerance 0), at held
+// loads from near tank to the cut-off and piston speeds 1e-6 to 0.1 m/s: the
+// difference stays within the tolerance, and the one step is taken where the
+// oil is stiff and the piston slow (at rest, as a held crane is).
+TEST(CylinderCircuit, BlockedPortsTakeOneStepWithinTheTolerance) {
+  const CylinderCircuitParams c = MainCircuit();
+  CylinderCircuitParams always = c;
+  always.blocked_tolerance = 0.0;
+  int whole = 0, states = 0;
+  double worst = 0.0;
+  for (double p_a : {2e5, 10e5, 133e5, 240e5}) {
+    for (double p_b : {-0.5e5, 10e5, 50e5}) {
+      for (double v : {-0.1, -0.01, -1e-3, -1e-4, -1e-6, 1e-6, 1e-5, 1e-4, 1e-3, 0.01, 0.1}) {
+        CircuitState x;
+        x.p_a = p_a;
+        x.p_b = p_b;
+        CircuitState ref = x;
+        StepCylinder(c, x, 0.0, 0.3, v, 1e-3);
+        StepCylinder(always, ref, 0.0, 0.3, v, 1e-3);
+        ASSERT_EQ(x.spool, 0.0);
+        const double d = std::max(std::abs(x.p_a - ref.p_a), std::abs(x.p_b - ref.p_b));
+        worst = std::max(worst, d);
+        EXPECT_LE(d, 1.5 * c.blocked_tolerance) << p_a << " " << p_b << " " << v;
+        ++states;
+        if (d != 0.0) ++whole;  // bit-identical when sub-stepped (the same arithmetic)
+      }
+    }
+  }
+  std::printf("[ figures  ] blocked ports: one step at %d of %d states, largest difference %.2e Pa\n", whole, states,
+              worst);
+  EXPECT_GT(whole, states / 4);
+  // A held crane: the a-side at its holding pressure, the b-side at 10 bar, the piston still.
+  CircuitState held;
+  held.p_a = 133e5;
+  held.p_b = 10e5;
+  CircuitState ref = held;
+  StepCylinder(c, held, 0.0, 0.3, 1e-6, 1e-3);
+  StepCylinder(always, ref, 0.0, 0.3, 1e-6, 1e-3);
+  EXPECT_NE(held.p_a, ref.p_a);  // took the one step
+  EXPECT_NEAR(held.p_a, ref.p_a, 1e-6);
+}
+
 TEST(CylinderCircuit, HeldLoadDoesNotMoveTheOil) {
   CylinderCircuitParams c;
   c.cylinder = MainCircuit().cylinder;
