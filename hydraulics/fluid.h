@@ -17,6 +17,20 @@ struct Fluid {
   // 1/beta = (1 - e)/beta_liquid + e/(n p_abs), with e the air's volume
   // fraction at p by the polytropic law.
   double BulkModulus(double p) const;
+  // The same, and its derivative dbeta/dp [-] in *slope (zero on the floor p_min).
+  double BulkModulus(double p, double* slope) const;
+};
+
+// Fluid::BulkModulus with its constants folded once, for the integrators'
+// inner loops; the same arithmetic, so the same values bit for bit.
+class BulkModulusLaw {
+ public:
+  explicit BulkModulusLaw(const Fluid& f);
+  // beta(p) [Pa] and, if slope is not null, dbeta/dp [-].
+  double operator()(double p, double* slope) const;
+
+ private:
+  double bulk_liquid_, inv_bulk_liquid_, polytropic_, inv_polytropic_, p_atm_, p_abs_min_, air_ratio_;
 };
 
 }  // namespace crane::hydraulics
