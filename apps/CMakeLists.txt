@@ -4,6 +4,19 @@ add_library(crane_cli_base STATIC cli_base.cc deploy_cmd.cc)
 target_include_directories(crane_cli_base PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane_cli_base PUBLIC CLI11::CLI11 crane::deploy crane::scenario PRIVATE fmt::fmt crane_warnings)
 
+# crane-deploy: the crane computer's program; links no MuJoCo, OpenGL or ffmpeg.
+add_executable(crane-deploy crane_deploy_main.cc)
+target_include_directories(crane-deploy PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(crane-deploy PRIVATE crane_cli_base crane_warnings)
+if(CRANE_RUNTIME_ONLY)
+  # A target's build: crane-deploy, and the estimator weights and the scenarios at the paths compiled into it
+  # (absolute: choose CMAKE_INSTALL_PREFIX when configuring, stage with DESTDIR; docs/can.md, "Building for a target").
+  install(TARGETS crane-deploy RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(FILES "${PROJECT_SOURCE_DIR}/data/estimator_581kg.json" DESTINATION "${CRANE_DATA_DIR}")
+  install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenarios/" DESTINATION "${CRANE_SCENARIO_DIR}")
+  return()  # not the workstation's CLI
+endif()
+
 # crane: the workstation's CLI (simulation, rendering, batches, and the bus).
 add_executable(crane main.cc kinematics_cmd.cc model_check_cmd.cc experiment_cmd.cc calibrate_cmd.cc train_cmd.cc
                render_cmd.cc batch_cmd.cc ecu_cmd.cc)
@@ -11,8 +24,3 @@ target_include_directories(crane PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane PRIVATE crane_cli_base crane::kinematics crane::controller crane::sim crane::renders
                       crane::deploy crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt crane_warnings)
 set_target_properties(crane PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
-
-# crane-deploy: the crane computer's program; links no MuJoCo, OpenGL or ffmpeg.
-add_executable(crane-deploy crane_deploy_main.cc)
-target_include_directories(crane-deploy PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane-deploy PRIVATE crane_cli_base crane_warnings)

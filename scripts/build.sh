@@ -7,3 +7,4 @@ if [ ! -f "$root/build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi
 cmake --build "$root/build" -j"$(nproc)" >/dev/null
+bash "$root/scripts/build_arm64.sh"  # crane-deploy for arm64 into build-arm64/ (its test is in build/'s ctest)

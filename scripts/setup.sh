@@ -38,6 +38,43 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
+# ---- The arm64 target (scripts/build_arm64.sh): optional ---------------------
+# The cross compiler, qemu to try its programs here, and the target's libraries
+# crane-deploy links, from Debian multiarch. yaml-cpp's development package is
+# not Multi-Arch: same (installing it for arm64 removes the host's), so it is
+# unpacked into .deps/aarch64-linux-gnu instead. When apt cannot provide them,
+# only the arm64 build and its test are skipped, and say why.
+arm64_packages=(g++-aarch64-linux-gnu qemu-user-static libfmt-dev:arm64 libyaml-cpp0.7:arm64)
+arm64_dir="$deps/aarch64-linux-gnu"
+arm64_missing=()
+for p in "${arm64_packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then arm64_missing+=("$p"); fi
+done
+if [ ${#arm64_missing[@]} -gt 0 ] || [ ! -f "$arm64_dir/.complete" ]; then
+  if [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null; then sudo_cmd=(sudo); else sudo_cmd=(); fi
+  export DEBIAN_FRONTEND=noninteractive
+  if [ ${#arm64_missing[@]} -gt 0 ]; then
+    say "installing the arm64 cross build's packages: ${arm64_missing[*]}"
+    { dpkg --print-foreign-architectures | grep -qx arm64 || "${sudo_cmd[@]}" dpkg --add-architecture arm64; } &&
+      "${sudo_cmd[@]}" apt-get update -qq &&
+      "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${arm64_missing[@]}" >/dev/null ||
+      say "could not install ${arm64_missing[*]}: the arm64 build and its test are skipped"
+  fi
+  if dpkg-query -W -f='${Status}' libyaml-cpp0.7:arm64 2>/dev/null | grep -q "install ok installed"; then
+    yaml_version="$(dpkg-query -W -f='${Version}' libyaml-cpp0.7:arm64)"
+    tmp_arm64="$(mktemp -d)"
+    if (cd "$tmp_arm64" && apt-get download -qq "libyaml-cpp-dev:arm64=$yaml_version" "libyaml-cpp0.7:arm64=$yaml_version" 2>/dev/null); then
+      rm -rf "$arm64_dir"
+      for d in "$tmp_arm64"/*.deb; do dpkg-deb -x "$d" "$arm64_dir"; done
+      touch "$arm64_dir/.complete"
+      say "yaml-cpp $yaml_version for arm64 in $arm64_dir"
+    else
+      say "could not download libyaml-cpp-dev:arm64=$yaml_version: the arm64 build and its test are skipped"
+    fi
+    rm -rf "$tmp_arm64"
+  fi
+fi
+
 # ---- MuJoCo from the official wheel ---------------------------------------
 if [ ! -f "$mujoco_dir/.complete" ]; then
   case "$(uname -m)" in

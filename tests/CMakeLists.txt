@@ -78,3 +78,10 @@ add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_
 
 # The plugins' contract with MuJoCo on tiny inline models.
 crane_test(plugin_contract_test crane::plugins mujoco::mujoco)
+
+# crane-deploy cross-built for arm64 (scripts/build_arm64.sh) under qemu against the x86 ecu-sim, sync mode:
+# the native run's reduction (skipped, exit 77, only when setup could not install the cross build's packages).
+add_test(NAME Deploy.Arm64UnderQemuMatchesNative
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arm64_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:crane-deploy> ${PROJECT_SOURCE_DIR}/build-arm64)
+set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

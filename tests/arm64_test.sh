@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# The arm64 build of crane-deploy (scripts/build_arm64.sh: CRANE_RUNTIME_ONLY,
+# cross-compiled) is the same controller as the native one: run under
+# qemu-aarch64-static against the x86 `crane ecu-sim` over UDP in synchronous
+# mode (deterministic whatever the load: each side waits for the other's
+# frames), the lab path's three runs give the native runs' tip positions and
+# reduction, and the controller's signals agree to the CSV's printed digits.
+# Its staged install (build-arm64/stage) holds the program, the weights and the
+# scenarios, and the program's default paths are the install's.
+# Skipped (exit 77) only when scripts/setup.sh could not install the cross
+# build's packages (it said so); then there is nothing to run.
+# Usage: arm64_test.sh CRANE_BIN SOURCE_DIR CRANE_DEPLOY_BIN ARM64_BUILD_DIR
+set -euo pipefail
+crane="$1"; src="$2"; native="$3"; tree="$4"
+missing=()
+command -v aarch64-linux-gnu-g++ > /dev/null || missing+=(g++-aarch64-linux-gnu)
+command -v qemu-aarch64-static > /dev/null || missing+=(qemu-user-static)
+for p in libfmt-dev:arm64 libyaml-cpp0.7:arm64; do
+  dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ -f "$src/.deps/aarch64-linux-gnu/.complete" ] || missing+=("libyaml-cpp-dev:arm64 (unpacked into .deps/aarch64-linux-gnu)")
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "SKIP: scripts/setup.sh could not install the arm64 cross build's packages: ${missing[*]}"
+  exit 77
+fi
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" arm64 4
+lab="$src/scenarios/lab-path"
+
+# 1. The cross tree: an aarch64 program, and its staged install (what goes onto the target).
+prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$tree/CMakeCache.txt" 2> /dev/null)
+stage="$tree/stage"
+share="$stage$prefix/share/crane"
+[ -n "$prefix" ] || fail "no $tree/CMakeCache.txt: the packages are installed, so scripts/build_arm64.sh should have configured it"
+for f in "$stage$prefix/bin/crane-deploy" "$share/data/estimator_581kg.json" "$share/scenarios/lab-path/compensated.yaml"; do
+  [ -f "$f" ] || fail "the staged install has no $f (scripts/build_arm64.sh stages it)"
+done
+what=$(file -b "$stage$prefix/bin/crane-deploy")
+case "$what" in *"ARM aarch64"*) ;; *) fail "the staged crane-deploy is not an aarch64 program: $what";; esac
+ok "crane-deploy for arm64: $what; installed under $prefix (staged in $stage)"
+
+# qemu with the target's loader and libraries from Debian multiarch (libc6:arm64 and the rest in
+# /lib/aarch64-linux-gnu), not the cross toolchain's (/usr/aarch64-linux-gnu/lib): with that libc, a
+# program that starts a thread hangs under Debian 12's qemu 7.2 (the deploy log's writer does).
+# `-L DIR` makes qemu look up every absolute path in DIR first: the staged install as the target's root.
+on_arm() { qemu-aarch64-static "$stage$prefix/bin/crane-deploy" "$@"; }
+on_target() { qemu-aarch64-static -L "$stage" "$stage$prefix/bin/crane-deploy" "$@"; }
+
+# 2. The default scenario and weights are the install's: without the stage as its root, the program
+# refuses (exit 2), naming the installed scenario's path, which this host does not have.
+status=0
+on_arm deploy --sync --can "udp:$port:$((port + 1))" --connect-timeout 0.1 > "$t/default.out" 2> "$t/default.err" || status=$?
+port=$((port + 2))
+[ "$status" -eq 2 ] || fail "the default scenario run exited $status: $(cat "$t/default.out" "$t/default.err")"
+grep -q "$prefix/share/crane/scenarios/lab-path/compensated.yaml" "$t/default.err" \
+  || fail "the default scenario is not the installed one: $(cat "$t/default.err")"
+ok "default scenario, no install: exit 2: $(head -1 "$t/default.err")"
+
+# 3. The lab path's three runs, native and arm64, each against a fresh x86 ECU (synchronous mode).
+# The arm64 runs: no-payload and payload with the staged scenarios and weights named by flags; the
+# compensated one on the stage as its root, with neither flag (the installed defaults).
+sync_pair() {  # ecu-scenario tag program deploy-args... -> leaves $t/TAG.*
+  local scenario="$1" tag="$2" program="$3" a=$port b=$((port + 1)) status=0
+  shift 3
+  port=$((port + 2))
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$scenario" --csv "$t/$tag.ecu.csv" > "$t/$tag.ecu.out" 2>&1 &
+  local ecu=$!
+  pids+=("$ecu")
+  "$program" deploy --sync --can "udp:$a:$b" --csv "$t/$tag.deploy.csv" "$@" > "$t/$tag.deploy.out" 2> "$t/$tag.deploy.err" || status=$?
+  wait "$ecu" || true
+  [ "$status" -eq 0 ] && grep -q "no fault" "$t/$tag.deploy.out" || fail "$tag deploy exited $status: $(cat "$t/$tag.deploy.out" "$t/$tag.deploy.err")"
+}
+final_z() { sed -n 's/.*final tip z \([-0-9.]*\) m.*/\1/p' "$t/$1.ecu.out"; }
+reduction() {
+  awk -v a="$(final_z "$1-no-payload")" -v b="$(final_z "$1-payload")" -v c="$(final_z "$1-compensated")" \
+    'BEGIN { u = b - a; k = c - a; if (k < 0) k = -k; if (u < 0) u = -u; printf "%.3f", 100 * (1 - k / u) }'
+}
+start=$SECONDS
+for run in no-payload payload compensated; do
+  if [ "$run" = compensated ]; then
+    sync_pair "$lab/$run.yaml" "arm-$run" on_target
+  else
+    sync_pair "$lab/$run.yaml" "arm-$run" on_arm --scenario "$share/scenarios/lab-path/$run.yaml" --weights "$share/data/estimator_581kg.json"
+  fi
+  sync_pair "$lab/$run.yaml" "x86-$run" "$native" --scenario "$lab/$run.yaml"
+done
+r_arm=$(reduction arm); r_x86=$(reduction x86)
+echo "lab path, synchronous: arm64 under qemu ${r_arm}% (tip z $(final_z arm-no-payload), $(final_z arm-payload), $(final_z arm-compensated) m);" \
+  "x86 ${r_x86}% (tip z $(final_z x86-no-payload), $(final_z x86-payload), $(final_z x86-compensated) m); $((SECONDS - start)) s"
+
+# The bus carries the valve commands quantized to 1/32767; the two builds' commands differ by far
+# less (below), so the frames, and with them the plant's every row, are the same.
+for run in no-payload payload compensated; do
+  cmp -s "$t/arm-$run.ecu.csv" "$t/x86-$run.ecu.csv" || fail "$run: the ECU's CSV differs between arm64 and x86"
+done
+[ "$r_arm" = "$r_x86" ] || fail "the reduction is $r_arm% with arm64, $r_x86% with x86"
+ok "lab path reduction $r_arm% with arm64 and with x86; the ECU's CSVs byte-identical"
+
+# The controller's own signals: the same rows; a number may differ by one unit in the last of the six
+# significant digits the CSV prints or, where that is finer (values near zero, such as the feedforward
+# at rest), by 1e-9: the commands are within [-1, 1] and quantized on the bus to 3.05e-5, so 1e-9 is
+# rounding noise that reaches a frame only at a quantum's edge (the frames' equality is checked above),
+# while a controller computing something else on aarch64 (a branch, char's signedness) differs by far
+# more. Measured: at most 2e-12 beyond the printed digit (the main feedforward at t = 21 s). Why they
+# differ at all: GCC contracts a*b+c into one fused multiply-add on aarch64 (FMA is in its base
+# instruction set; C++'s default is -ffp-contract=fast even with -std=c++20) and x86-64 without -mfma
+# has none; and glibc's libm on x86-64 picks FMA variants of exp, sin and the rest at run time
+# (docs/can.md, "Building for a target").
+for run in no-payload payload compensated; do
+  [ "$(wc -l < "$t/arm-$run.deploy.csv")" -eq "$(wc -l < "$t/x86-$run.deploy.csv")" ] || fail "$run: row counts differ"
+  paste -d, "$t/arm-$run.deploy.csv" "$t/x86-$run.deploy.csv" | awk -F, -v run="$run" '
+    NR == 1 { n = NF / 2; next }
+    NF != 2 * n { bad = "row " NR ": " NF " fields"; exit }
+    { for (i = 1; i <= n; i++) {
+        a = $i; b = $(i + n); d = a - b; if (d < 0) d = -d; ma = a < 0 ? -a : a; mb = b < 0 ? -b : b; m = ma > mb ? ma : mb
+        if (d == 0) continue
+        diff++
+        if (d > 1.000001e-5 * m) { beyond++; if (d > worst) worst = d
+          if (d > 1e-9) { bad = "row " NR " column " i ": " a " (arm64) vs " b " (x86)"; exit } } } }
+    END { if (bad != "") { print run ": " bad; exit 1 }
+          printf "%s: %d rows, %d numbers differ, %d of them by more than the last printed digit, at most by %.2g\n",
+                 run, NR - 1, diff, beyond, worst }' \
+    || fail "the controller's signals differ beyond the CSV's last digit and 1e-9"
+done
+ok "the controller's signals: equal to the CSV's sixth significant digit or to 1e-9"
+echo "$passed passed, 0 failed"
