@@ -39,12 +39,14 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # ---- The arm64 target (scripts/build_arm64.sh): optional ---------------------
-# The cross compiler, qemu to try its programs here, and the target's libraries
-# crane-deploy links, from Debian multiarch. yaml-cpp's development package is
-# not Multi-Arch: same (installing it for arm64 removes the host's), so it is
-# unpacked into .deps/aarch64-linux-gnu instead. When apt cannot provide them,
-# only the arm64 build and its test are skipped, and say why.
-arm64_packages=(g++-aarch64-linux-gnu qemu-user-static libfmt-dev:arm64 libyaml-cpp0.7:arm64)
+# The cross compiler, qemu to try its programs here (and `file`, which the test
+# asks), and the target's libraries crane-deploy links, from Debian multiarch;
+# with them come libc6:arm64 and libstdc++6:arm64, which qemu runs it with.
+# yaml-cpp's development package is not Multi-Arch: same (installing it for
+# arm64 removes the host's), so it is unpacked into .deps/aarch64-linux-gnu
+# instead. When apt cannot provide them, only the arm64 build and its test are
+# skipped, and say why.
+arm64_packages=(g++-aarch64-linux-gnu qemu-user-static file libfmt-dev:arm64 libyaml-cpp0.7:arm64)
 arm64_dir="$deps/aarch64-linux-gnu"
 arm64_missing=()
 for p in "${arm64_packages[@]}"; do

@@ -84,4 +84,4 @@ crane_test(plugin_contract_test crane::plugins mujoco::mujoco)
 add_test(NAME Deploy.Arm64UnderQemuMatchesNative
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arm64_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:crane-deploy> ${PROJECT_SOURCE_DIR}/build-arm64)
-set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -15,6 +15,7 @@ crane="$1"; src="$2"; native="$3"; tree="$4"
 missing=()
 command -v aarch64-linux-gnu-g++ > /dev/null || missing+=(g++-aarch64-linux-gnu)
 command -v qemu-aarch64-static > /dev/null || missing+=(qemu-user-static)
+command -v file > /dev/null || missing+=(file)
 for p in libfmt-dev:arm64 libyaml-cpp0.7:arm64; do
   dpkg-query -W -f='${Status}' "$p" 2> /dev/null | grep -q "install ok installed" || missing+=("$p")
 done
@@ -27,15 +28,18 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" arm64 4
 lab="$src/scenarios/lab-path"
 
 # 1. The cross tree: an aarch64 program, and its staged install (what goes onto the target).
-prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$tree/CMakeCache.txt" 2> /dev/null)
+prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$tree/CMakeCache.txt" 2> /dev/null || true)
 stage="$tree/stage"
 share="$stage$prefix/share/crane"
 [ -n "$prefix" ] || fail "no $tree/CMakeCache.txt: the packages are installed, so scripts/build_arm64.sh should have configured it"
 for f in "$stage$prefix/bin/crane-deploy" "$share/data/estimator_581kg.json" "$share/scenarios/lab-path/compensated.yaml"; do
   [ -f "$f" ] || fail "the staged install has no $f (scripts/build_arm64.sh stages it)"
 done
-what=$(file -b "$stage$prefix/bin/crane-deploy")
-case "$what" in *"ARM aarch64"*) ;; *) fail "the staged crane-deploy is not an aarch64 program: $what";; esac
+for f in "$tree/bin/crane-deploy" "$stage$prefix/bin/crane-deploy"; do
+  [ -f "$f" ] || fail "no $f (scripts/build_arm64.sh builds and stages it)"
+  what=$(file -b "$f")
+  case "$what" in *"ARM aarch64"*) ;; *) fail "$f is not an aarch64 program: $what";; esac
+done
 ok "crane-deploy for arm64: $what; installed under $prefix (staged in $stage)"
 
 # qemu with the target's loader and libraries from Debian multiarch (libc6:arm64 and the rest in
