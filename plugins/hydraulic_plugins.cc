@@ -150,9 +150,15 @@ class CylinderPlugin {
     double s, v, arm, pin;
   };
   Motion MotionOf(const mjData* d) const {
-    double pin = 0.0, arm = 0.0;
-    table_.Eval(d->qpos[qpos_], pin, arm);
-    return {pin - pin_retracted_, arm * d->qvel[dof_], arm, pin};
+    // The sensor and the actuator callbacks of one mj_forward see the same
+    // qpos: the table is evaluated once for both (the instance is this
+    // mjData's own, so the cache is too).
+    const double q = d->qpos[qpos_];
+    if (q != cached_q_) {
+      table_.Eval(q, cached_pin_, cached_arm_);
+      cached_q_ = q;
+    }
+    return {cached_pin_ - pin_retracted_, cached_arm_ * d->qvel[dof_], cached_arm_, cached_pin_};
   }
 
   void Compute(const mjModel* m, mjData* d, int capability) const {
@@ -199,6 +205,7 @@ class CylinderPlugin {
 
   hydraulics::CylinderCircuitParams params_;
   kinematics::LinkageTable table_;
+  mutable double cached_q_ = NAN, cached_pin_ = 0.0, cached_arm_ = 0.0;  // [rad], [m], [m/rad]
   double pin_retracted_, reference_length_;
   int actuator_, qpos_, dof_, act_;
   std::vector<int> sensors_;
