@@ -32,6 +32,13 @@ struct ModelOverrides {
   std::optional<double> telescope_friction;  // Coulomb friction of each stage (frictionloss) [N]
 };
 
+// A run's defaults live here, once: the members' initializers below are what
+// a scenario file that leaves a key out gets (scenario.cc falls back to a
+// default RunSpec), and what code that builds a RunSpec gets.
+// Peak cylinder velocity over its full-command velocity that sets a path's
+// duration when none is given (PathDuration).
+inline constexpr double kDefaultSpeedFraction = 0.75;
+
 struct RunSpec {
   std::string name;
   ModelOverrides overrides;
@@ -39,7 +46,7 @@ struct RunSpec {
   double payload_kg = 581.0;
   controller::ControllerConfig controller;
   kinematics::CylinderPositions from{}, to{};
-  double path_start = 1.0;       // [s]
+  double path_start = 0.5;       // [s]
   double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
   double duration = 30.0;        // simulated [s]
   std::optional<Impulse> impulse;
@@ -56,7 +63,7 @@ struct RunSpec {
 // Shortest path duration [s] with every cylinder's peak velocity within
 // `fraction` of its full-command velocity (1/k_ff of Table 7).
 double PathDuration(const kinematics::CylinderPositions& from, const kinematics::CylinderPositions& to,
-                    double fraction = 0.7);
+                    double fraction = kDefaultSpeedFraction);
 
 // The path a run drives, beginning where the crane is (`measured` [m], the first read) and
 // ending at the spec's `to`, starting at path_start over path_duration (or PathDuration when 0).

@@ -129,7 +129,8 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   if (r.name.empty() || r.name.find_first_of("/\\ ") != std::string::npos) {
     top.Fail(top.Get("name"), "name", fmt::format("'{}' must be a non-empty word (no spaces or slashes)", r.name));
   }
-  r.payload_kg = top.Number("payload", 0.0, 5000.0, "kg", 581.0);
+  const RunSpec defaults;  // the one set of defaults (run_spec.h)
+  r.payload_kg = top.Number("payload", 0.0, 5000.0, "kg", defaults.payload_kg);
   sc.model_path = Resolve(top.String("model", "default"), base_dir);
   sc.weights_path = Resolve(top.String("weights", "default"), base_dir);
 
@@ -145,8 +146,8 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   };
   r.from = point("from", std::nullopt);
   r.to = point("to", std::array<double, 3>{r.from.x_m, r.from.x_k, r.from.x_t});
-  r.path_start = path.Number("start", 0.0, 36000.0, "s", 0.5);
-  const double fraction = path.Number("speed_fraction", 0.0, 1.0, "(of 1/k_ff)", 0.75, true);
+  r.path_start = path.Number("start", 0.0, 36000.0, "s", defaults.path_start);
+  const double fraction = path.Number("speed_fraction", 0.0, 1.0, "(of 1/k_ff)", kDefaultSpeedFraction, true);
   r.path_duration = path.Has("duration") ? path.Number("duration", 0.0, 36000.0, "s", std::nullopt, true)
                                          : PathDuration(r.from, r.to, fraction);
   r.duration = top.Number("duration", 0.0, 36000.0, "s", r.path_start + r.path_duration + 20.0, true);
@@ -158,7 +159,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
       const Map imp(list[i], fmt::format("impulses[{}]", i), where, {"time", "duration", "force"});
       Impulse p;
       p.time = imp.Number("time", 0.0, 36000.0, "s", std::nullopt);
-      p.duration = imp.Number("duration", 0.0, 10.0, "s", 0.1, true);
+      p.duration = imp.Number("duration", 0.0, 10.0, "s", Impulse{}.duration, true);
       p.force = imp.Number("force", -1e5, 1e5, "N", std::nullopt);
       if (i == 0) r.impulse = p; else r.more_impulses.push_back(p);
     }
@@ -177,11 +178,11 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
                   {"position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
                    "deadband_compensation", "kp", "kff_out", "kff_in", "k_pl", "transition", "u_comp_limit",
                    "reference_change_limit", "payload_filter"});
-    c.position_control = ctl.Bool("position_control", true);
-    c.static_compensation = ctl.Bool("static_compensation", false);
-    c.dynamic_compensation = ctl.Bool("dynamic_compensation", false);
+    c.position_control = ctl.Bool("position_control", c.position_control);
+    c.static_compensation = ctl.Bool("static_compensation", c.static_compensation);
+    c.dynamic_compensation = ctl.Bool("dynamic_compensation", c.dynamic_compensation);
     c.payload_adaptation = ctl.Bool("payload_adaptation", c.static_compensation);
-    c.deadband_compensation = ctl.Bool("deadband_compensation", true);
+    c.deadband_compensation = ctl.Bool("deadband_compensation", c.deadband_compensation);
     c.kp = ctl.Triple("kp", 0.0, 1000.0, "1/m", c.kp);
     c.kff_out = ctl.Triple("kff_out", 0.0, 1000.0, "s/m", c.kff_out);
     c.kff_in = ctl.Triple("kff_in", 0.0, 1000.0, "s/m", c.kff_in);
