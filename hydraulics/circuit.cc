@@ -78,6 +78,18 @@ double CounterbalancedOutflow(const CounterbalanceParams& cbv, const Directional
   return q.flow;
 }
 
+// Both circuits' in-stroke at the opening o > 0: the pump meters into b; a
+// returns to tank through the counterbalance valve that b's pressure pilots.
+template <class Circuit>
+Flows InStrokeFlows(const Circuit& c, double o, double p_a, double p_b, FlowJacobian& j) {
+  double d_a = 0.0, d_b = 0.0;
+  const Flows q{-CounterbalancedOutflow(c.counterbalance, c.valve, o, p_a, p_b, c.tank_pressure, d_a, d_b),
+                MeterInFlow(c.valve, c.supply, o, p_b, &j.b_b)};
+  j.a_a = -d_a;
+  j.a_b = -d_b;
+  return q;
+}
+
 // CylinderFlows at the metering edges' opening o = SpoolOpening(spool).
 Flows CylinderFlowsAt(const CylinderCircuitParams& c, double o, double p_a, double p_b, FlowJacobian* jac) {
   FlowJacobian j;
@@ -90,11 +102,7 @@ Flows CylinderFlowsAt(const CylinderCircuitParams& c, double o, double p_a, doub
     j.b_b = -out.d_dp;
   } else if (o < 0.0) {
     // In-stroke: pump to b; a to tank once the b-pressure pilots the counterbalance valve open.
-    double d_a = 0.0, d_b = 0.0;
-    q = {-CounterbalancedOutflow(c.counterbalance, c.valve, -o, p_a, p_b, c.tank_pressure, d_a, d_b),
-         MeterInFlow(c.valve, c.supply, -o, p_b, &j.b_b)};
-    j.a_a = -d_a;
-    j.a_b = -d_b;
+    q = InStrokeFlows(c, -o, p_a, p_b, j);
   }
   // else: ports blocked by the spool's overlap, no flow
   if (jac != nullptr) *jac = j;
@@ -119,11 +127,7 @@ Flows TelescopeFlowsAt(const TelescopeCircuitParams& c, double o, double p_a, do
   } else if (o < 0.0) {
     // In-stroke (Figure 20b): pump to the b-line; the a-side returns through
     // the counterbalance valve, piloted by the b-line.
-    double d_a = 0.0, d_b = 0.0;
-    q = {-CounterbalancedOutflow(c.counterbalance, c.valve, -o, p_a, p_b, c.tank_pressure, d_a, d_b),
-         MeterInFlow(c.valve, c.supply, -o, p_b, &j.b_b)};
-    j.a_a = -d_a;
-    j.a_b = -d_b;
+    q = InStrokeFlows(c, -o, p_a, p_b, j);
   }
   if (jac != nullptr) *jac = j;
   return q;
