@@ -25,11 +25,10 @@ struct Args {
 void Common(CLI::App& sub, Args& a);
 // Progress and faults on stderr, the moment they happen.
 void Say(const std::string& s);
-// The scenario given, or the laboratory path's compensated run; UsageError if bad.
+// The scenario given, or the laboratory path's compensated run; ScenarioError if bad.
 scenario::Scenario ReadScenario(const std::string& given);
-// The estimator the scenario's static compensator needs (--weights, else the
-// scenario's, else the project's); empty when it is off.
-std::optional<controller::DeflectionEstimator> EstimatorFor(const scenario::Scenario& sc, const std::string& weights);
+// The estimator: scenario::EstimatorFor (--weights, else the scenario's, else the project's).
+using scenario::EstimatorFor;
 // SIGINT and SIGTERM set the returned flag (to the signal's number).
 const std::atomic<int>* StopOnSignals();
 

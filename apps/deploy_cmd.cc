@@ -34,21 +34,7 @@ void Say(const std::string& s) {
 // The scenario given, or the laboratory path's compensated run.
 scenario::Scenario ReadScenario(const std::string& given) {
   const std::string path = given.empty() ? scenario::ScenarioDir() + "/lab-path/compensated.yaml" : given;
-  try {
-    return scenario::LoadScenario(path);
-  } catch (const scenario::ScenarioError& e) {
-    throw UsageError(e.what());
-  }
-}
-
-// The estimator the scenario's static compensator needs (--weights, else the
-// scenario's, else the project's); empty when it is off.
-std::optional<controller::DeflectionEstimator> EstimatorFor(const scenario::Scenario& sc, const std::string& weights) {
-  if (!sc.run.controller.static_compensation) return std::nullopt;
-  const std::string w = !weights.empty()              ? weights
-                        : !sc.weights_path.empty() ? sc.weights_path
-                                                   : scenario::DefaultWeightsPath();
-  return controller::DeflectionEstimator::Load(w);
+  return scenario::LoadScenario(path);  // a bad one: ScenarioError, bad input (exit 2)
 }
 
 void Common(CLI::App& sub, Args& a) {

@@ -229,6 +229,13 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
 }
 }  // namespace
 
+std::string Scenario::Weights() const { return weights_path.empty() ? DefaultWeightsPath() : weights_path; }
+
+std::optional<controller::DeflectionEstimator> EstimatorFor(const Scenario& s, const std::string& weights) {
+  if (!s.run.controller.static_compensation) return std::nullopt;
+  return controller::DeflectionEstimator::Load(weights.empty() ? s.Weights() : weights);
+}
+
 Scenario LoadScenario(const std::string& path) {
   YAML::Node n;
   std::error_code ec;  // the non-throwing overload: a name too long for the OS is "cannot open", not filesystem_error

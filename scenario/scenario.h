@@ -47,7 +47,14 @@ struct Scenario {
   DeploySafety deploy;
   std::string model_path;    // resolved ("" : the shipped crane)
   std::string weights_path;  // resolved ("" : data/estimator_581kg.json)
+  // The estimator weights this scenario's controller uses (weights_path or the project's).
+  std::string Weights() const;
 };
+
+// The estimator a scenario's static compensator needs: from `weights` when
+// given (a --weights option), else from the scenario's; empty when static
+// compensation is off. Throws EstimatorFileError (bad input) naming the file.
+std::optional<controller::DeflectionEstimator> EstimatorFor(const Scenario& s, const std::string& weights = "");
 
 // Reads and validates `path`; relative model and weights paths are relative to it.
 Scenario LoadScenario(const std::string& path);

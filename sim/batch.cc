@@ -317,7 +317,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     const std::string m = sc.model_path.empty() ? DefaultModelPath() : sc.model_path;
     if (!models.count(model_key(sc))) models[model_key(sc)] = LoadModel(m, sc.run.plugin_overrides);
     if (sc.run.controller.static_compensation) {
-      const std::string w = sc.weights_path.empty() ? DefaultWeightsPath() : sc.weights_path;
+      const std::string w = sc.Weights();
       if (!estimators.count(w)) estimators[w] = std::make_unique<controller::DeflectionEstimator>(controller::DeflectionEstimator::Load(w));
     }
   }
@@ -389,7 +389,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         const auto& sc = c.scenario;
         const mjModel* m = models.at(model_key(sc)).get();
         const controller::DeflectionEstimator* e = nullptr;
-        if (sc.run.controller.static_compensation) e = estimators.at(sc.weights_path.empty() ? DefaultWeightsPath() : sc.weights_path).get();
+        if (sc.run.controller.static_compensation) e = estimators.at(sc.Weights()).get();
         RunResult r;
         try {
           r = RunLockstep(m, sc.run, e, dir + "/run.csv");
