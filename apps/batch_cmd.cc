@@ -7,7 +7,7 @@
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
-#include "sim/batch.h"
+#include "studies/batch.h"
 
 namespace crane::apps {
 
@@ -31,14 +31,14 @@ Action AddBatch(CLI::App& sub) {
   sub.footer("Cases already complete in the output folder are skipped: rerun the same command after an interruption.\n"
              "Exit codes: 0 every case ran, 1 some case failed (recorded in the summary), 2 bad input.");
   return [o]() -> int {
-    sim::Sweep sweep;
+    studies::Sweep sweep;
     try {
-      sweep = sim::LoadSweep(o->sweep);
+      sweep = studies::LoadSweep(o->sweep);
     } catch (const scenario::ScenarioError& e) {
       throw UsageError(e.what());
     }
-    sim::BatchOptions b;
-    b.shard = sim::ParseShard(o->shard);
+    studies::BatchOptions b;
+    b.shard = studies::ParseShard(o->shard);
     b.jobs = o->jobs;
     b.out_dir = o->out.empty() ? "out/batch/" + sweep.name : o->out;
     const bool tty = isatty(fileno(stderr));
@@ -54,7 +54,7 @@ Action AddBatch(CLI::App& sub) {
         fmt::print(stderr, "batch: {}/{} done, {} failed\n", done, total, failed);
       }
     };
-    const sim::BatchReport r = sim::RunBatch(sweep, b);
+    const studies::BatchReport r = studies::RunBatch(sweep, b);
     fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} failed\nwrote {}\nwrote {}\n",
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);
@@ -67,7 +67,7 @@ Action AddBatchMerge(CLI::App& sub) {
   sub.add_option("dirs", o->dirs, "Batch output folders (shards of one sweep)")->required();
   sub.add_option("--out", o->out, "Folder for the merged summary")->required();
   return [o]() -> int {
-    const auto m = sim::MergeBatches(o->dirs, o->out);
+    const auto m = studies::MergeBatches(o->dirs, o->out);
     fmt::print("merged {} cases from {} folders\n", m.rows.size(), o->dirs.size());
     for (const auto& c : m.missing) fmt::print("missing: {}\n", c);
     for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);

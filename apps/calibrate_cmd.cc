@@ -6,7 +6,7 @@
 #include <chrono>
 
 #include "apps/cli.h"
-#include "sim/campaign.h"
+#include "studies/campaign.h"
 #include "sim/model.h"
 
 namespace crane::apps {
@@ -28,7 +28,7 @@ Action AddCalibrate(CLI::App& sub) {
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--jobs", o->jobs, "Worker threads (default: one per core)")->check(CLI::NonNegativeNumber);
   return [o]() -> int {
-    sim::CampaignOptions c;
+    studies::CampaignOptions c;
     c.points = o->points;
     c.payload_kg = o->payload;
     c.settle_s = o->settle;
@@ -41,7 +41,7 @@ Action AddCalibrate(CLI::App& sub) {
       fmt::print(stderr, "\rcalibrate: {}/{} poses, {:.0f} s left   ", done, total, s / done * (total - done));
       if (done == total) fmt::print(stderr, "\n");
     };
-    const auto rows = sim::RunCampaign(o->model.empty() ? sim::DefaultModelPath() : o->model, c, progress);
+    const auto rows = studies::RunCampaign(o->model.empty() ? sim::DefaultModelPath() : o->model, c, progress);
     controller::WriteCampaign(o->out, rows);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     fmt::print("wrote {}: {} poses, each without and with {} kg, in {:.1f} s\n", o->out, o->points, o->payload, s);

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "apps/cli_base.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 namespace crane::apps {
 
@@ -34,7 +34,7 @@ struct ExperimentArgs {
 };
 void AddExperimentArgs(CLI::App& sub, ExperimentArgs& args);
 // Validated (UsageError naming the value); out defaults to out/NAME.
-sim::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& args);
+studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& args);
 void PrintExperimentTable(const nlohmann::ordered_json& summary);
 
 }  // namespace crane::apps

@@ -6,7 +6,7 @@
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 namespace crane::apps {
 
@@ -67,7 +67,7 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
   auto* o = &a;
   sub.add_option("name", o->name, "lab-path (section 7), sim-path (section 6), impulse (Figure 29)")
       ->required()
-      ->check(CLI::IsMember(sim::ExperimentNames()));
+      ->check(CLI::IsMember(studies::ExperimentNames()));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
   sub.add_option("--payload", o->payload, "Payload [kg] (default 581)");
@@ -78,14 +78,14 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
                  "the paper's compensator")
       ->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
-  sub.add_option("--weights", o->weights, "Estimator weights (default: " + sim::DefaultWeightsPath() + ")");
+  sub.add_option("--weights", o->weights, "Estimator weights (default: " + scenario::DefaultWeightsPath() + ")");
   sub.add_option("--out", o->out, "Output folder for the CSVs, summary (and video, plots) (default: out/NAME)");
   sub.add_option("--jobs", o->jobs, "Runs in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
 }
 
-sim::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
+studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
     const auto* o = &a;
-    sim::ExperimentOptions e;
+    studies::ExperimentOptions e;
     e.name = o->name;
     if (!o->from.empty()) e.from = Point("--from", o->from);
     if (!o->to.empty()) e.to = Point("--to", o->to);
@@ -121,10 +121,10 @@ Action AddExperiment(CLI::App& sub) {
   auto json = std::make_shared<bool>(false);
   sub.add_flag("--json", *json, "Print the summary as JSON");
   return [o, json]() -> int {
-    const sim::ExperimentOptions e = ExperimentOptionsFrom(*o);
-    sim::ExperimentReport r;
+    const studies::ExperimentOptions e = ExperimentOptionsFrom(*o);
+    studies::ExperimentReport r;
     try {
-      r = sim::RunExperiment(e);
+      r = studies::RunExperiment(e);
     } catch (const controller::EstimatorFileError& err) {
       throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
     }

@@ -11,7 +11,7 @@
 #include "controller/filter/tip_frequency.h"
 #include "controller/kinematics/paper_paths.h"
 #include "sim/analysis.h"
-#include "sim/hydraulic_analysis.h"
+#include "studies/hydraulic_analysis.h"
 
 namespace crane::apps {
 
@@ -60,7 +60,7 @@ Action AddModelCheck(CLI::App& sub) {
     nlohmann::ordered_json feedforward, sequence;
     bool ok_ff = true;
     if (crane.hydraulic()) {
-      for (const auto& f : sim::MeasureFeedforward(m, d, crane)) {
+      for (const auto& f : studies::MeasureFeedforward(m, d, crane)) {
         const std::string name = f.name;
         const std::string circuit = f.circuit == 0 ? "main" : f.circuit == 1 ? "knuckle" : "telescope";
         const char* dir = f.command > 0 ? "out" : "in";
@@ -79,7 +79,7 @@ Action AddModelCheck(CLI::App& sub) {
         e["tolerance_pct"] = tol;
       }
       for (double u : {1.0, -1.0}) {
-        const auto t = sim::MeasureTelescopeSequence(m, d, crane, u);
+        const auto t = studies::MeasureTelescopeSequence(m, d, crane, u);
         sequence[u > 0 ? "out" : "in"] = {{"order", t.order}, {"start_s", t.start_s}, {"end_s", t.end_s}};
       }
     }

@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 add_executable(crane_bench crane_bench.cc)
 target_include_directories(crane_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_bench PRIVATE crane::sim crane::controller crane::kinematics crane::hydraulics benchmark::benchmark crane_warnings)
+target_link_libraries(crane_bench PRIVATE crane::studies crane::sim crane::controller crane::kinematics crane::hydraulics benchmark::benchmark crane_warnings)
 set_target_properties(crane_bench PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
 target_compile_definitions(crane_bench PRIVATE CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

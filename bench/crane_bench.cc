@@ -11,8 +11,8 @@
 #include "plugins/hydraulic_plugins.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
-#include "sim/batch.h"
-#include "sim/paper_experiments.h"
+#include "studies/batch.h"
+#include "studies/paper_experiments.h"
 
 #include <algorithm>
 #include <chrono>
@@ -201,7 +201,7 @@ BENCHMARK(BM_InverseActuatorKinematics)->Arg(0)->Arg(1);
 // compensator with payload adaptation, dynamic compensator), the project's
 // estimator. Goal: at most 5 us.
 void BM_ControllerStep(benchmark::State& state) {
-  const auto est = controller::DeflectionEstimator::Load(sim::DefaultWeightsPath());
+  const auto est = controller::DeflectionEstimator::Load(scenario::DefaultWeightsPath());
   controller::ControllerConfig c;
   c.static_compensation = c.dynamic_compensation = c.payload_adaptation = true;
   controller::DeflectionController ctrl(c, kinematics::NominalGeometry(), &est);
@@ -224,7 +224,7 @@ BENCHMARK(BM_ControllerStep);
 // pose held out): Levenberg-Marquardt (arg 0, the default) against the
 // paper's backpropagation, 3e5 iterations (arg 1).
 void BM_TrainEstimator(benchmark::State& state) {
-  const std::string path = std::string(sim::DefaultWeightsPath()).replace(sim::DefaultWeightsPath().rfind('/'),
+  const std::string path = std::string(scenario::DefaultWeightsPath()).replace(scenario::DefaultWeightsPath().rfind('/'),
                                                                          std::string::npos, "/campaign_581kg.csv");
   const auto all = controller::DeflectionSamples(controller::ReadCampaign(path), 581.0, path);
   std::vector<controller::Sample> train, held;
@@ -240,11 +240,11 @@ BENCHMARK(BM_TrainEstimator)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSe
 
 // The whole lab-path experiment (three runs, in parallel on this machine's cores).
 void BM_LabPathExperiment(benchmark::State& state) {
-  sim::ExperimentOptions o;
+  studies::ExperimentOptions o;
   o.name = "lab-path";
   double factor = 0, simulated = 0;
   for (auto _ : state) {
-    const auto r = sim::RunExperiment(o);
+    const auto r = studies::RunExperiment(o);
     factor = r.summary["realtime_factor"].get<double>();
     simulated = r.summary["simulated_s"].get<double>();
   }
@@ -257,16 +257,16 @@ BENCHMARK(BM_LabPathExperiment)->Iterations(3)->Unit(benchmark::kSecond);
 // A 16-case sweep (sweeps/payload-and-gain.yaml: 16 x 40 s of the section 6
 // path) with 1 and 2 jobs: simulated seconds per wall second.
 void BM_BatchThroughput(benchmark::State& state) {
-  const auto sweep = sim::LoadSweep(std::string(CRANE_SOURCE_DIR) + "/sweeps/payload-and-gain.yaml");
+  const auto sweep = studies::LoadSweep(std::string(CRANE_SOURCE_DIR) + "/sweeps/payload-and-gain.yaml");
   double simulated = 0, wall = 0;
   for (auto _ : state) {
     const auto dir = std::filesystem::temp_directory_path() / ("crane_bench_batch_" + std::to_string(state.range(0)));
     std::filesystem::remove_all(dir);
-    sim::BatchOptions o;
+    studies::BatchOptions o;
     o.out_dir = dir.string();
     o.jobs = static_cast<int>(state.range(0));
     const auto start = std::chrono::steady_clock::now();
-    const auto r = sim::RunBatch(sweep, o);
+    const auto r = studies::RunBatch(sweep, o);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const auto& row : r.rows) simulated += row["simulated_s"].get<double>();
     std::filesystem::remove_all(dir);

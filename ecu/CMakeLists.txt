@@ -2,4 +2,4 @@
 add_library(crane_ecu STATIC ecu_sim.cc)
 add_library(crane::ecu ALIAS crane_ecu)
 target_include_directories(crane_ecu PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_ecu PUBLIC crane::sim crane::can crane::realtime PRIVATE fmt::fmt crane_warnings)
+target_link_libraries(crane_ecu PUBLIC crane::sim crane::studies crane::can crane::realtime PRIVATE fmt::fmt crane_warnings)

@@ -9,7 +9,9 @@
 #include "backends/can/transport.h"
 #include "backends/deploy/realtime.h"
 #include "core/atomic_file.h"
-#include "sim/experiment.h"
+#include "sim/plant.h"
+#include "sim/sim_crane.h"
+#include "studies/experiment.h"  // FinalValue: the metric lockstep reports
 #include "sim/model.h"
 #include "sim/sim_crane.h"
 
@@ -187,7 +189,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
     }
     if (r.ended.empty() && r.fault.empty()) r.ended = "the scenario's duration and the allowance are over";
   }
-  r.final_tip_z = sim::FinalValue(times, tips, 5.0);
+  r.final_tip_z = studies::FinalValue(times, tips, 5.0);
   r.rejected_frames = dec.rejected();
   r.log_error = csv.WriteError();
   return r;

@@ -6,7 +6,7 @@
 
 #include "controller/deflection_controller.h"
 #include "scenario/scenario.h"
-#include "sim/experiment.h"
+#include "sim/plant.h"
 #include "sim/sim_crane.h"
 
 int main() {

@@ -3,7 +3,7 @@
 #   can_decoder_fuzz   CAN frames into backends/can Decoder (decoder_fuzz.cc)
 #   candump_fuzz       candump log lines, can::ParseCandumpLine (crane replay)
 #   scenario_fuzz      scenario YAML, scenario::ParseScenario after YAML::Load
-#   sweep_fuzz         sweep YAML, sim::ParseSweep (base scenarios from sweeps/)
+#   sweep_fuzz         sweep YAML, studies::ParseSweep (base scenarios from sweeps/)
 #   estimator_fuzz     estimator weights JSON, DeflectionEstimator::FromJson
 #   attributes_fuzz    MJCF plugin attribute text, plugins::attribute::*
 #
@@ -111,7 +111,7 @@ endfunction()
 
 set(src "${PROJECT_SOURCE_DIR}")
 set(can_c "${CRANE_CAN_GENERATED}/crane_can.c")
-set(sim_libs crane_sim crane_scenario crane_plugins_static crane_controller crane_io crane_hydraulics crane_kinematics mujoco::mujoco
+set(sim_libs crane_studies crane_sim crane_scenario crane_plugins_static crane_controller crane_io crane_hydraulics crane_kinematics mujoco::mujoco
              -lyaml-cpp -lfmt -lpthread)
 
 # candump_fuzz's first finding, a stack use after scope in the old
@@ -127,7 +127,7 @@ crane_fuzz(scenario_fuzz TEST Fuzz.ScenarioShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scenario_fuzz.cc ${src}/scenario/scenario.cc
            LIBS ${sim_libs} RUNS 20000 MAX_LEN 2048)
 crane_fuzz(sweep_fuzz TEST Fuzz.SweepShortRun
-           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sweep_fuzz.cc ${src}/sim/batch.cc ${src}/scenario/scenario.cc
+           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sweep_fuzz.cc ${src}/studies/batch.cc ${src}/scenario/scenario.cc
            DEFINES CRANE_FUZZ_SWEEP_DIR="${src}/sweeps"
            LIBS ${sim_libs} RUNS 10000 MAX_LEN 1024)
 crane_fuzz(estimator_fuzz TEST Fuzz.EstimatorWeightsShortRun

@@ -9,10 +9,11 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/batch.h"
+#include "studies/batch.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  using namespace crane::sim;
+  using namespace crane::studies;
+  using crane::scenario::ScenarioError;
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const Sweep s = ParseSweep(text, CRANE_FUZZ_SWEEP_DIR "/fuzz.yaml", 1000);

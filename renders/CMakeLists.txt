@@ -6,4 +6,4 @@ add_library(crane_renders STATIC gl_context.cc frame_recorder.cc ffmpeg_encoder.
             render_experiment.cc)
 add_library(crane::renders ALIAS crane_renders)
 target_include_directories(crane_renders PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_renders PUBLIC crane::sim mujoco::mujoco PRIVATE PkgConfig::OSMESA fmt::fmt crane_warnings)
+target_link_libraries(crane_renders PUBLIC crane::studies crane::sim mujoco::mujoco PRIVATE PkgConfig::OSMESA fmt::fmt crane_warnings)

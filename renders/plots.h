@@ -10,7 +10,7 @@
 namespace crane::renders {
 
 struct PlotRun {
-  std::string name, csv;  // a run of sim::RunLockstep's CSV format
+  std::string name, csv;  // a run of studies::RunLockstep's CSV format
 };
 
 // Writes <out_dir>/<experiment>_<plot>.png (each atomically) and returns

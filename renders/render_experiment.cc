@@ -31,12 +31,12 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   if (o.experiment.out_dir.empty()) throw sim::ModelError("rendering needs an output folder");
 
   // Record every run at the frame times while the experiment runs.
-  const auto specs = sim::ExperimentRuns(o.experiment);
+  const auto specs = studies::ExperimentRuns(o.experiment);
   std::vector<FrameRecorder> recorders(specs.size(), FrameRecorder(s.fps));
-  std::vector<sim::StepObserver> observers;
+  std::vector<studies::StepObserver> observers;
   for (auto& r : recorders) observers.push_back([&r](const mjModel* m, const mjData* d) { r(m, d); });
   RenderResult out;
-  out.report = sim::RunExperiment(o.experiment, observers);
+  out.report = studies::RunExperiment(o.experiment, observers);
   if (!out.report.ok) throw RenderError("a run failed; nothing rendered (see the summary)");
 
   // Solid: the last run (compensated); ghost: the one before; reference: the

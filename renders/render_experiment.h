@@ -7,12 +7,12 @@
 #include <vector>
 
 #include "renders/comparison_renderer.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 namespace crane::renders {
 
 struct RenderOptions {
-  sim::ExperimentOptions experiment;  // out_dir: where CSVs, summary and plots go
+  studies::ExperimentOptions experiment;  // out_dir: where CSVs, summary and plots go
   std::string video;                  // "" : <out_dir>/<experiment>.mp4
   RenderSettings settings;
   bool plots = true;
@@ -20,7 +20,7 @@ struct RenderOptions {
 };
 
 struct RenderResult {
-  sim::ExperimentReport report;
+  studies::ExperimentReport report;
   std::string video;
   std::vector<std::string> plots;
   int frames = 0;

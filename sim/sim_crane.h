@@ -11,9 +11,11 @@
 
 #include "controller/io/crane_io.h"
 #include "sim/model.h"
-#include "sim/experiment.h"
+#include "scenario/run_spec.h"
 
 namespace crane::sim {
+
+using scenario::Impulse;
 
 class SimulatedCrane : public controller::CraneInterface {
  public:

@@ -12,14 +12,15 @@
 #include <sstream>
 #include <thread>
 
-#include "sim/batch.h"
-#include "sim/paper_experiments.h"
+#include "studies/batch.h"
+#include "studies/paper_experiments.h"
 #include "scenario/scenario.h"
 
 #include <fmt/format.h>
 #include <sys/wait.h>
 
 namespace crane::sim {
+using namespace crane::studies;  // the runs and measurements on the plant
 namespace {
 
 namespace fs = std::filesystem;

@@ -18,7 +18,7 @@
 #include "backends/deploy/deploy.h"
 #include "ecu/ecu_sim.h"
 #include "controller/estimator/estimator.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 #include "tests/alloc_counter.h"
 
@@ -39,9 +39,9 @@ TEST(DeployLoop, SyncModeAllocatesNothingInTheCycleAndLogsEveryCycle) {
   std::mt19937 rng(static_cast<unsigned>(getpid()));
   const int port = 40000 + 2 * static_cast<int>(rng() % 10000);
 
-  scenario::Scenario sc = scenario::LoadScenario(sim::ScenarioDir() + "/lab-path/compensated.yaml");
+  scenario::Scenario sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/compensated.yaml");
   sc.run.duration = 6.0;  // the path's first seconds: every block of the controller at work
-  const auto estimator = controller::DeflectionEstimator::Load(sim::DefaultWeightsPath());
+  const auto estimator = controller::DeflectionEstimator::Load(scenario::DefaultWeightsPath());
 
   ecu::EcuSimOptions e;
   e.can = fmt::format("udp:{}:{}", port + 1, port);

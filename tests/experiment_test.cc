@@ -13,11 +13,12 @@
 #include "controller/estimator/campaign.h"
 #include "controller/estimator/training.h"
 #include "controller/kinematics/paper_paths.h"
-#include "sim/campaign.h"
+#include "studies/campaign.h"
 #include "sim/model.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 namespace crane::sim {
+using namespace crane::studies;  // the runs and measurements on the plant
 namespace {
 
 ExperimentReport RunNamed(const std::string& name, std::function<void(ExperimentOptions&)> edit = {}) {

@@ -11,21 +11,25 @@ import sys
 ALLOWED = {
     "core": set(),
     "kinematics": set(),
-    "controller": {"kinematics", "core"},
+    "controller/io": {"core"},  # the crane interface: what the plant implements, without the controller
+    "controller": {"controller/io", "kinematics", "core"},
     "hydraulics": set(),
     "plugins": {"hydraulics", "kinematics", "core"},
-    "scenario": {"controller", "kinematics", "core"},
-    "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller", "core"},
-    "backends/can": {"controller", "core"},
-    "backends/deploy": {"backends/can", "controller", "kinematics", "scenario", "core"},
-    "ecu": {"sim", "backends/can", "backends/deploy", "scenario", "controller", "kinematics", "core"},
-    "renders": {"sim", "scenario", "controller", "kinematics", "core"},
+    "scenario": {"controller", "controller/io", "kinematics", "core"},
+    "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller/io", "core"},
+    "studies": {"sim", "plugins", "kinematics", "scenario", "controller", "controller/io", "core"},
+    "backends/can": {"controller/io", "core"},
+    "backends/deploy": {"backends/can", "controller", "controller/io", "kinematics", "scenario", "core"},
+    "ecu": {"sim", "studies", "backends/can", "backends/deploy", "scenario", "controller", "controller/io", "kinematics",
+            "core"},
+    "renders": {"sim", "studies", "scenario", "controller", "controller/io", "kinematics", "core"},
 }
 # folder -> system headers it must not include (prefixes).
 FORBIDDEN = {
     "core": ["mujoco/", "GL/", "linux/can"],
     "kinematics": ["mujoco/", "GL/", "linux/can"],
     "controller": ["mujoco/", "GL/", "linux/can"],
+    "controller/io": ["mujoco/", "GL/", "linux/can"],
     "hydraulics": ["mujoco/", "GL/", "linux/can"],
     "scenario": ["mujoco/", "GL/", "linux/can"],
     "backends/can": ["mujoco/", "GL/"],
@@ -34,7 +38,7 @@ FORBIDDEN = {
 # Known violations, each with the issue that removes it. An entry that no
 # longer matches anything is itself an error (so the list cannot go stale).
 KNOWN = {}
-PROJECT = ["backends/can", "backends/deploy"] + [d for d in ALLOWED if "/" not in d] + ["apps", "tests", "bench", "fuzz", "examples"]
+PROJECT = ["backends/can", "backends/deploy", "controller/io"] + [d for d in ALLOWED if "/" not in d] + ["apps", "tests", "bench", "fuzz", "examples"]
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 
 
@@ -52,8 +56,10 @@ def main():
         for f in sorted((root / d).rglob("*")):
             if f.suffix not in (".h", ".cc", ".c", ".hpp", ".cpp"):
                 continue
-            files += 1
             rel = f.relative_to(root).as_posix()
+            if folder_of(rel) != d:
+                continue  # a sub-folder with rules of its own (controller/io)
+            files += 1
             for n, line in enumerate(f.read_text(errors="replace").splitlines(), 1):
                 m = INCLUDE.match(line)
                 if not m:

@@ -17,11 +17,12 @@
 #include "plugins/attributes.h"
 #include "plugins/hydraulic_plugins.h"
 #include "sim/analysis.h"
-#include "sim/hydraulic_analysis.h"
+#include "studies/hydraulic_analysis.h"
 #include "sim/model.h"
 #include "tests/crane_fixture.h"
 
 namespace crane::sim {
+using namespace crane::studies;  // the runs and measurements on the plant
 namespace {
 
 using kinematics::CylinderPositions;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "renders/render_experiment.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 namespace crane::renders {
 namespace {
@@ -129,9 +129,9 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   }
 
   // Rendering does not change the simulation: the same CSVs as without it.
-  sim::ExperimentOptions plain = o.experiment;
+  studies::ExperimentOptions plain = o.experiment;
   plain.out_dir = Dir("render_plain");
-  sim::RunExperiment(plain);
+  studies::RunExperiment(plain);
   for (const char* run : {"no-payload", "payload", "compensated"}) {
     const std::string name = std::string("/lab-path_") + run + ".csv";
     EXPECT_TRUE(ReadAll(o.experiment.out_dir + name) == ReadAll(plain.out_dir + name)) << name;

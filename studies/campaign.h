@@ -11,7 +11,7 @@
 #include "controller/estimator/campaign.h"
 #include "kinematics/kinematics.h"
 
-namespace crane::sim {
+namespace crane::studies {
 
 struct CampaignOptions {
   int points = 400;                    // poses
@@ -31,4 +31,4 @@ std::vector<kinematics::CylinderPositions> CampaignPoses(const CampaignOptions& 
 std::vector<controller::Measurement> RunCampaign(const std::string& model_path, const CampaignOptions& o,
                                                  const std::function<void(int, int)>& progress = {});
 
-}  // namespace crane::sim
+}  // namespace crane::studies

@@ -12,7 +12,7 @@
 
 #include "scenario/scenario.h"
 
-namespace crane::sim {
+namespace crane::studies {
 
 using scenario::LineOf;
 using scenario::LoadScenario;
@@ -73,4 +73,4 @@ struct MergeReport {
 // Joins shard folders' case summaries into one table in out_dir.
 MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string& out_dir);
 
-}  // namespace crane::sim
+}  // namespace crane::studies

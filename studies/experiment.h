@@ -16,20 +16,14 @@
 #include "scenario/run_spec.h"
 #include "sim/model.h"
 
-namespace crane::sim {
+namespace crane::studies {
 
 using scenario::Impulse;
 using scenario::ModelOverrides;
 using scenario::PathDuration;
 using scenario::RunSpec;
 
-// The spec's model overrides on a compiled model (m is the run's own copy).
-void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& overrides);
-// The plant of one run, as lockstep and the virtual ECU both build it: the
-// payload on, the unloaded static tip at the path's end measured first
-// (what a deflection is measured from, returned [m]), then the loaded crane
-// at rest at the path's start, held by its hydraulics, at time 0.
-double PreparePlant(mjModel* m, mjData* d, const Crane& crane, const RunSpec& spec);
+
 
 
 
@@ -45,7 +39,7 @@ struct RunResult {
 };
 
 // Runs one spec on its own copy of the model at `model_path`, writing the
-// CSV to `csv_path` ("" to skip). Throws ModelError for a bad model.
+// CSV to `csv_path` ("" to skip). Throws sim::ModelError for a bad model.
 // `observer`, if given, sees the state after every physics step (recording
 // for rendering; it must not change the state).
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
@@ -87,4 +81,4 @@ struct DecayFit {
 DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
                   double band = 2e-3, double floor = 1e-3);
 
-}  // namespace crane::sim
+}  // namespace crane::studies

@@ -1,4 +1,4 @@
-#include "sim/experiment.h"
+#include "studies/experiment.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -9,9 +9,12 @@
 
 #include "core/atomic_file.h"
 #include "sim/analysis.h"
+#include "sim/plant.h"
 #include "sim/sim_crane.h"
 
-namespace crane::sim {
+namespace crane::studies {
+
+using namespace crane::sim;  // the plant
 
 namespace {
 
@@ -23,25 +26,6 @@ constexpr const char* kHeader =
     "u_fb_telescope,u_comp,u_main,u_knuckle,u_telescope,payload_estimate_kg\n";
 
 }  // namespace
-
-void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& ov) {
-  if (ov.flex_stiffness) m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]] = *ov.flex_stiffness;
-  if (ov.flex_damping) m->dof_damping[crane.flex_dof()] = *ov.flex_damping;
-  if (ov.telescope_friction) {
-    for (int i = 2; i < 6; ++i) m->dof_frictionloss[m->jnt_dofadr[m->actuator_trnid[2 * crane.actuators()[i]]]] = *ov.telescope_friction;
-  }
-}
-
-double PreparePlant(mjModel* m, mjData* d, const Crane& crane, const RunSpec& spec) {
-  ApplyModelOverrides(m, crane, spec.overrides);
-  crane.SetPayload(m, d, 0.0);
-  const double unloaded_tip_z = SolveStatic(m, d, crane, spec.to).tip.z;
-  crane.SetPayload(m, d, spec.payload_kg);
-  SolveStatic(m, d, crane, spec.from);
-  HoldWithActuators(m, d, crane);
-  d->time = 0.0;
-  return unloaded_tip_z;
-}
 
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const controller::DeflectionEstimator* estimator, const std::string& csv_path,
@@ -196,4 +180,4 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
   return f;
 }
 
-}  // namespace crane::sim
+}  // namespace crane::studies

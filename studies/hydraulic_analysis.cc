@@ -1,4 +1,4 @@
-#include "sim/hydraulic_analysis.h"
+#include "studies/hydraulic_analysis.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,9 @@
 #include "controller/paper_parameters.h"
 #include "sim/analysis.h"
 
-namespace crane::sim {
+namespace crane::studies {
+
+using namespace crane::sim;  // the plant
 namespace {
 
 
@@ -111,4 +113,4 @@ TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const Cran
   return r;
 }
 
-}  // namespace crane::sim
+}  // namespace crane::studies

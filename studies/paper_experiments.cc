@@ -1,4 +1,4 @@
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
 #include "scenario/scenario.h"
 
@@ -22,11 +22,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#ifndef CRANE_DATA_DIR
-#error "CRANE_DATA_DIR must name the folder of the project's data"
-#endif
+namespace crane::studies {
 
-namespace crane::sim {
+using namespace crane::sim;  // the plant
 
 using scenario::ParseScenario;
 using scenario::ScenarioError;
@@ -200,4 +198,4 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   return report;
 }
 
-}  // namespace crane::sim
+}  // namespace crane::studies

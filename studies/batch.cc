@@ -1,4 +1,4 @@
-#include "sim/batch.h"
+#include "studies/batch.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -21,9 +21,11 @@
 #include "core/parallel.h"
 #include "core/atomic_file.h"
 #include "sim/model.h"
-#include "sim/paper_experiments.h"
+#include "studies/paper_experiments.h"
 
-namespace crane::sim {
+namespace crane::studies {
+
+using namespace crane::sim;  // the plant
 namespace {
 
 namespace fs = std::filesystem;
@@ -497,4 +499,4 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   return m;
 }
 
-}  // namespace crane::sim
+}  // namespace crane::studies

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "sim/experiment.h"
+#include "studies/experiment.h"
 
-namespace crane::sim {
+namespace crane::studies {
 
 using scenario::DefaultWeightsPath;
 using scenario::ScenarioDir;
@@ -38,9 +38,9 @@ struct ExperimentReport {
   bool ok = true;  // every run finished
 };
 
-// Runs and measures; throws ModelError / EstimatorFileError for bad input.
+// Runs and measures; throws sim::ModelError / EstimatorFileError for bad input.
 // observers[i], if given, sees run i's every physics step.
 using StepObserver = std::function<void(const mjModel*, const mjData*)>;
 ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<StepObserver>& observers = {});
 
-}  // namespace crane::sim
+}  // namespace crane::studies

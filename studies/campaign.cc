@@ -1,4 +1,4 @@
-#include "sim/campaign.h"
+#include "studies/campaign.h"
 
 #include <algorithm>
 #include <atomic>
@@ -10,7 +10,9 @@
 #include "sim/analysis.h"
 #include "sim/model.h"
 
-namespace crane::sim {
+namespace crane::studies {
+
+using namespace crane::sim;  // the plant
 namespace {
 
 double Halton(int index, int base) {
@@ -87,4 +89,4 @@ std::vector<controller::Measurement> RunCampaign(const std::string& model_path, 
   return rows;
 }
 
-}  // namespace crane::sim
+}  // namespace crane::studies
