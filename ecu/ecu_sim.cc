@@ -35,8 +35,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   mjData* d = data.get();
   const sim::Crane crane(m);
   sim::PreparePlant(m, d, crane, spec);  // the very plant the lockstep run builds
-  sim::SimulatedCrane io(m, d, crane);
-  io.SetLoadImpulses(spec.Impulses());
+  sim::SimulatedCrane io(m, d, crane, spec);  // impulses and sensors as lockstep's
   io.Configure(0.0);
   io.Activate(0.0);
   Log csv(o.csv);

@@ -19,7 +19,7 @@ int main() {
   auto data = sim::MakeData(model.get());
   const sim::Crane crane(model.get());
   const double unloaded_z = sim::PreparePlant(model.get(), data.get(), crane, sc.run);
-  sim::SimulatedCrane io(model.get(), data.get(), crane);
+  sim::SimulatedCrane io(model.get(), data.get(), crane, sc.run);
   // 3. The controller with its own nominal crane, behind the crane interface.
   controller::DeflectionController ctrl(sc.run.controller, &estimator);
   io.Configure(0.0);

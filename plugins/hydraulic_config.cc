@@ -6,7 +6,7 @@ namespace crane::plugins {
 
 std::vector<const char*> SharedHydraulicAttributes() {
   return {"bulk_liquid",  "air_fraction", "supply_margin", "supply_max",     "rated_flow",  "metering_dp",
-          "return_dp",    "deadband_out", "deadband_in",   "spool_omega",    "spool_zeta",  "crack_pressure",
+          "return_dp",    "deadband_out", "deadband_in",   "deadband_scale",   "spool_omega",    "spool_zeta",  "crack_pressure",
           "pilot_ratio",  "cbv_flow",     "cbv_dp",        "cbv_band",       "substeps"};
 }
 
@@ -31,6 +31,15 @@ hydraulics::DirectionalValveParams ReadValve(const Attributes& a, double default
   v.return_dp = a.Number("return_dp", Positive("Pa", 1e8), default_return_dp);
   v.deadband_out = a.Number("deadband_out", {0.0, 1.0, false, true, ""});
   v.deadband_in = a.Number("deadband_in", {-1.0, 0.0, true, false, ""});
+  // A crane whose valves are not the datasheet's: both deadbands scaled (a
+  // study's imperfection; the controller keeps inverting Table 6's).
+  const double scale = a.Number("deadband_scale", NonNegative("", 2.5), 1.0);
+  v.deadband_out *= scale;
+  v.deadband_in *= scale;
+  if (!(v.deadband_out < 1.0) || !(v.deadband_in > -1.0)) {
+    a.Fail(fmt::format("'deadband_scale' = {} makes a deadband of {} or {}: outside (-1, 1)", scale, v.deadband_in,
+                       v.deadband_out));
+  }
   v.spool_omega = a.Number("spool_omega", Positive("rad/s", 1e4), v.spool_omega);
   v.spool_zeta = a.Number("spool_zeta", Positive("", 10.0), v.spool_zeta);
   return v;

@@ -5,6 +5,9 @@
 // scenario/scenario.h (docs/scenario.md).
 #pragma once
 
+#include <array>
+#include <cstdint>
+
 #include <map>
 #include <optional>
 #include <string>
@@ -39,6 +42,23 @@ struct ModelOverrides {
 // duration when none is given (PathDuration).
 inline constexpr double kDefaultSpeedFraction = 0.75;
 
+// The crane's transducers as the plant reports them (sim::Sensors applies
+// it; the controller sees only the result). Zero everywhere: ideal sensors.
+struct SensorSpec {
+  double position_noise = 0.0;             // standard deviation of each position reading [m]
+  double position_resolution = 0.0;        // quantization step [m]; 0: none
+  std::array<double, 3> position_bias{};   // x_m, x_k, x_t offsets [m]
+  double pressure_noise = 0.0;             // standard deviation of each pressure reading [Pa]
+  double pressure_resolution = 0.0;        // quantization step [Pa]; 0: none
+  double pressure_bias = 0.0;              // offset of every pressure reading [Pa]
+  double delay = 0.0;                      // transport delay [s], in whole physics steps
+  std::uint64_t seed = 1;                  // the noise's; the same seed, the same readings
+  bool Ideal() const {
+    return position_noise == 0 && position_resolution == 0 && position_bias == std::array<double, 3>{} &&
+           pressure_noise == 0 && pressure_resolution == 0 && pressure_bias == 0 && delay == 0;
+  }
+};
+
 struct RunSpec {
   std::string name;
   ModelOverrides overrides;
@@ -49,6 +69,7 @@ struct RunSpec {
   double path_start = 0.5;       // [s]
   double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
   double duration = 30.0;        // simulated [s]
+  SensorSpec sensors;
   std::optional<Impulse> impulse;
   std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
   // Every impulse in time order: what a plant built from this spec gets.

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "controller/kinematics/nominal.h"
+#include "core/number.h"
 
 namespace crane::scenario {
 
@@ -122,7 +123,7 @@ namespace {
 Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
   const Map top(node, "", where,
                 {"name", "duration", "payload", "model", "weights", "path", "impulses", "controller", "model_overrides",
-                 "deploy"});
+                 "sensors", "deploy"});
   Scenario sc;
   RunSpec& r = sc.run;
   r.name = top.String("name", std::nullopt);
@@ -200,7 +201,16 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   }
   if (top.Has("model_overrides")) {
     const Map mo(top.Get("model_overrides"), "model_overrides", where,
-                 {"flex_stiffness", "flex_damping", "telescope_friction", "bulk_modulus", "valve_flow"});
+                 {"flex_stiffness", "flex_damping", "telescope_friction", "bulk_modulus", "valve_flow", "deadband_scale",
+                  "cylinder_friction"});
+    if (mo.Has("deadband_scale")) {  // the plant's deadbands over the MJCF's (Table 6); the controller keeps Table 6
+      const double k = mo.Number("deadband_scale", 0.0, 2.5, "", std::nullopt);
+      for (const char* i : {"main", "knuckle", "telescope"}) r.plugin_overrides[i]["deadband_scale"] = fmt::format("{}", k);
+    }
+    if (mo.Has("cylinder_friction")) {  // Coulomb friction of the main and knuckle cylinders
+      const double f = mo.Number("cylinder_friction", 0.0, 1e5, "N", std::nullopt);
+      for (const char* i : {"main", "knuckle"}) r.plugin_overrides[i]["coulomb"] = fmt::format("{}", f);
+    }
     if (mo.Has("bulk_modulus")) {
       const double b = mo.Number("bulk_modulus", 1e7, 5e9, "Pa", std::nullopt);
       for (const char* i : {"main", "knuckle", "telescope"}) r.plugin_overrides[i]["bulk_liquid"] = fmt::format("{}", b);
@@ -213,6 +223,22 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     if (mo.Has("flex_stiffness")) r.overrides.flex_stiffness = mo.Number("flex_stiffness", 0.0, 1e9, "N m/rad", std::nullopt, true);
     if (mo.Has("flex_damping")) r.overrides.flex_damping = mo.Number("flex_damping", 0.0, 1e8, "N m s/rad", std::nullopt);
     if (mo.Has("telescope_friction")) r.overrides.telescope_friction = mo.Number("telescope_friction", 0.0, 1e6, "N", std::nullopt);
+  }
+  if (top.Has("sensors")) {
+    const Map sn(top.Get("sensors"), "sensors", where,
+                 {"position_noise", "position_resolution", "position_bias", "pressure_noise", "pressure_resolution",
+                  "pressure_bias", "delay", "seed"});
+    auto& s = r.sensors;
+    s.position_noise = sn.Number("position_noise", 0.0, 0.01, "m", s.position_noise);
+    s.position_resolution = sn.Number("position_resolution", 0.0, 0.01, "m", s.position_resolution);
+    s.position_bias = sn.Triple("position_bias", -0.05, 0.05, "m", s.position_bias);
+    s.pressure_noise = sn.Number("pressure_noise", 0.0, 50e5, "Pa", s.pressure_noise);
+    s.pressure_resolution = sn.Number("pressure_resolution", 0.0, 10e5, "Pa", s.pressure_resolution);
+    s.pressure_bias = sn.Number("pressure_bias", -50e5, 50e5, "Pa", s.pressure_bias);
+    s.delay = sn.Number("delay", 0.0, 0.2, "s", s.delay);
+    const double seed = sn.Number("seed", 0.0, 9007199254740992.0, "", static_cast<double>(s.seed));
+    if (seed != std::floor(seed)) sn.Fail(sn.Get("seed"), "sensors.seed", fmt::format("{} is not a whole number", seed));
+    s.seed = static_cast<std::uint64_t>(seed);
   }
   if (top.Has("deploy")) {
     const Map dep(top.Get("deploy"), "deploy", where, {"start_tolerance", "tracking_error_limit", "tracking_error_cycles"});
@@ -301,14 +327,28 @@ std::string ScenarioYaml(const Scenario& s) {
   if (r.overrides.flex_damping) e << YAML::Key << "flex_damping" << YAML::Value << *r.overrides.flex_damping;
   if (r.overrides.telescope_friction) e << YAML::Key << "telescope_friction" << YAML::Value << *r.overrides.telescope_friction;
   const auto& po = r.plugin_overrides;
-  if (po.count("main") && po.at("main").count("bulk_liquid")) {
-    e << YAML::Key << "bulk_modulus" << YAML::Value << std::stod(po.at("main").at("bulk_liquid"));
-  }
-  if (po.count("main") && po.at("main").count("rated_flow")) {
+  // The overrides were written by the reader above as numbers: they read back.
+  auto number = [&](const char* instance, const char* key) { return ParseNumber(po.at(instance).at(key)).value(); };
+  auto has = [&](const char* instance, const char* key) { return po.count(instance) && po.at(instance).count(key); };
+  if (has("main", "bulk_liquid")) e << YAML::Key << "bulk_modulus" << YAML::Value << number("main", "bulk_liquid");
+  if (has("main", "rated_flow")) {
     e << YAML::Key << "valve_flow" << YAML::Value;
-    triple({std::stod(po.at("main").at("rated_flow")), std::stod(po.at("knuckle").at("rated_flow")),
-            std::stod(po.at("telescope").at("rated_flow"))});
+    triple({number("main", "rated_flow"), number("knuckle", "rated_flow"), number("telescope", "rated_flow")});
   }
+  if (has("main", "deadband_scale")) e << YAML::Key << "deadband_scale" << YAML::Value << number("main", "deadband_scale");
+  if (has("main", "coulomb")) e << YAML::Key << "cylinder_friction" << YAML::Value << number("main", "coulomb");
+  e << YAML::EndMap;
+  const auto& sn = r.sensors;
+  e << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "position_noise" << YAML::Value << sn.position_noise;
+  e << YAML::Key << "position_resolution" << YAML::Value << sn.position_resolution;
+  e << YAML::Key << "position_bias" << YAML::Value;
+  triple({sn.position_bias[0], sn.position_bias[1], sn.position_bias[2]});
+  e << YAML::Key << "pressure_noise" << YAML::Value << sn.pressure_noise;
+  e << YAML::Key << "pressure_resolution" << YAML::Value << sn.pressure_resolution;
+  e << YAML::Key << "pressure_bias" << YAML::Value << sn.pressure_bias;
+  e << YAML::Key << "delay" << YAML::Value << sn.delay;
+  e << YAML::Key << "seed" << YAML::Value << sn.seed;
   e << YAML::EndMap;
   e << YAML::Key << "deploy" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "start_tolerance" << YAML::Value << s.deploy.start_tolerance;

@@ -13,6 +13,26 @@ SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane) 
   mj_step1(m_, d_);
 }
 
+SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane, const scenario::RunSpec& spec)
+    : SimulatedCrane(m, d, crane) {
+  SetLoadImpulses(spec.Impulses());
+  SetSensors(spec.sensors);
+}
+
+void SimulatedCrane::SetSensors(const scenario::SensorSpec& spec) {
+  sensors_.reset();
+  if (spec.Ideal()) return;
+  sensors_.emplace(spec, m_->opt.timestep);
+  controller::CraneState now;
+  for (int i = 0; i < 3; ++i) {  // the crane as it stands: the readings before any delay has passed
+    const auto r = crane_.Reading(m_, d_, i);
+    now.position[i] = r.position;
+    now.p_a[i] = r.p_a;
+    now.p_b[i] = r.p_b;
+  }
+  sensors_->Record(now);
+}
+
 void SimulatedCrane::SetLoadImpulse(double from, double to, double force) {
   impulse_from_ = from;
   impulse_to_ = to;
@@ -37,6 +57,11 @@ IoStatus SimulatedCrane::DoRead(double time, double, controller::CraneState& sta
     mj_step2(m_, d_);
     mj_step1(m_, d_);
     if (observer_) observer_(m_, d_);
+    if (sensors_ && sensors_->delay_steps() > 0) {
+      controller::CraneState e;
+      if (!Exact(time, e)) return IoStatus::kFault;
+      sensors_->Record(e);
+    }
     for (int w = 0; w < mjNWARNING; ++w) {
       if (d_->warning[w].number > 0) {
         Fail(fmt::format("MuJoCo warning {} at t = {:.3f} s (the simulation diverged)", w, d_->time), time);
@@ -45,6 +70,15 @@ IoStatus SimulatedCrane::DoRead(double time, double, controller::CraneState& sta
     }
   }
   state.time = d_->time;
+  if (!Exact(time, state)) return IoStatus::kFault;
+  if (sensors_) {
+    if (sensors_->delay_steps() == 0) sensors_->Record(state);
+    sensors_->Measure(state);  // what the controller sees
+  }
+  return IoStatus::kOk;
+}
+
+bool SimulatedCrane::Exact(double time, controller::CraneState& state) {
   const auto& g = crane_.geometry();
   const double lo[3] = {g.main_range.min_position, g.knuckle_range.min_position, g.telescope_retracted};
   const double hi[3] = {g.main_range.max_position, g.knuckle_range.max_position, g.TelescopeMax()};
@@ -53,20 +87,20 @@ IoStatus SimulatedCrane::DoRead(double time, double, controller::CraneState& sta
     const auto r = crane_.Reading(m_, d_, i);
     if (!std::isfinite(r.position) || !std::isfinite(r.p_a) || !std::isfinite(r.p_b)) {
       Fail(fmt::format("{} sensor not finite at t = {:.3f} s", names[i], d_->time), time);
-      return IoStatus::kFault;
+      return false;
     }
     // A cylinder pressed 5 mm or more past its stop: the simulation is not to be trusted.
     if (r.position < lo[i] - 5e-3 || r.position > hi[i] + 5e-3) {
       Fail(fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], r.position, lo[i],
                        hi[i], d_->time),
            time);
-      return IoStatus::kFault;
+      return false;
     }
     state.position[i] = r.position;
     state.p_a[i] = r.p_a;
     state.p_b[i] = r.p_b;
   }
-  return IoStatus::kOk;
+  return true;
 }
 
 IoStatus SimulatedCrane::DoWrite(double, double, const controller::ValveCommand& command) {

@@ -6,11 +6,13 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "controller/io/crane_io.h"
 #include "sim/model.h"
+#include "sim/sensors.h"
 #include "scenario/run_spec.h"
 
 namespace crane::sim {
@@ -22,6 +24,13 @@ class SimulatedCrane : public controller::CraneInterface {
   // Drives m and d (not owned) from their present state; the crane must be
   // the hydraulic one.
   SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane);
+  // The same with what a run's spec asks of the simulated crane: every load
+  // impulse and the sensor model (how lockstep and the virtual ECU build it).
+  SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane, const scenario::RunSpec& spec);
+
+  // The transducers between the plant and the controller (sim/sensors.h);
+  // ideal ones (the default) report the exact state.
+  void SetSensors(const scenario::SensorSpec& spec);
 
   // A vertical force [N] on the payload during [from, to) [s]: the
   // laboratory's "load rapidly lifted", an impulse of force * (to - from).
@@ -53,6 +62,9 @@ class SimulatedCrane : public controller::CraneInterface {
   double impulse_from_ = 0.0, impulse_to_ = 0.0, impulse_force_ = 0.0;
   std::vector<Impulse> impulses_;
   size_t next_impulse_ = 0;
+  std::optional<Sensors> sensors_;
+  // The exact readings of every circuit; false (and a fault) if not finite or past a stop.
+  bool Exact(double time, controller::CraneState& state);
   Observer observer_;
 };
 

@@ -46,9 +46,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   const double unloaded_tip_z = PreparePlant(m, d, crane, spec);
 
   controller::DeflectionController ctrl(spec.controller, estimator);  // on its nominal crane, not the plant's
-  SimulatedCrane io(m, d, crane);
+  SimulatedCrane io(m, d, crane, spec);  // impulses and sensors as the spec asks
   if (observer) io.SetObserver(observer);
-  io.SetLoadImpulses(spec.Impulses());
 
   RunResult r;
   r.name = spec.name;

@@ -83,6 +83,52 @@ TEST(Scenario, GoodFileRoundTripsThroughItsResolvedForm) {
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
 }
 
+TEST(Scenario, SensorsAndPlantImperfectionsRoundTrip) {
+  const std::string d = Dir("scenario_sensors");
+  const std::string text = std::string(kGood) +
+                           "  deadband_scale: 1.2\n"
+                           "  cylinder_friction: 3000\n"
+                           "sensors:\n"
+                           "  position_noise: 2.5e-6\n"
+                           "  position_bias: [4e-5, -4e-5, 0]\n"
+                           "  pressure_noise: 4e4\n"
+                           "  pressure_resolution: 1e4\n"
+                           "  delay: 0.002\n"
+                           "  seed: 17\n";
+  const Scenario a = LoadScenario(Write(d, "a.yaml", text));
+  EXPECT_EQ(a.run.sensors.position_noise, 2.5e-6);
+  EXPECT_EQ(a.run.sensors.position_bias[1], -4e-5);
+  EXPECT_EQ(a.run.sensors.pressure_resolution, 1e4);
+  EXPECT_EQ(a.run.sensors.position_resolution, 0.0) << "left out: the default";
+  EXPECT_EQ(a.run.sensors.delay, 0.002);
+  EXPECT_EQ(a.run.sensors.seed, 17u);
+  EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("deadband_scale"), "1.2");
+  EXPECT_EQ(a.run.plugin_overrides.at("knuckle").at("coulomb"), "3000");
+  EXPECT_EQ(a.run.plugin_overrides.at("telescope").count("coulomb"), 0u) << "the stages' friction is telescope_friction";
+  const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
+  EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
+  EXPECT_EQ(b.run.sensors.seed, 17u);
+  EXPECT_EQ(b.run.plugin_overrides.at("main").at("deadband_scale"), "1.2");
+  // Bad values name the file, the line and the key.
+  struct Case {
+    std::string from, to, expect;
+  };
+  const Case cases[] = {
+      {"  delay: 0.002", "  delay: 1", ":21: sensors.delay: 1 is outside [0, 0.2] s"},
+      {"  seed: 17", "  seed: 1.5", ":22: sensors.seed: 1.5 is not a whole number"},
+      {"  position_bias: [4e-5, -4e-5, 0]", "  position_bias: 4e-5", ":18: sensors.position_bias: expected a list of 3"},
+      {"  deadband_scale: 1.2", "  deadband_scale: 3", ":14: model_overrides.deadband_scale: 3 is outside [0, 2.5]"},
+      {"  seed: 17", "  seed: 17\n  drift: 1", ":23: sensors.drift: unknown key"},
+  };
+  int n = 0;
+  for (const auto& k : cases) {
+    std::string t = text;
+    t.replace(t.find(k.from), k.from.size(), k.to);
+    const std::string e = ErrorOf(Write(d, fmt::format("bad{}.yaml", n++), t));
+    EXPECT_NE(e.find(k.expect), std::string::npos) << "expected '" << k.expect << "' in: " << e;
+  }
+}
+
 TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
   const std::string d = Dir("scenario_bad");
   const std::string good = kGood;
