@@ -25,6 +25,7 @@ void DeflectionController::Reset() {
   has_previous_ = false;
   p_load_primed_ = false;
   first_time_ = NAN;
+  integral_ = {};
   out_ = ControllerOutput{};
 }
 
@@ -71,11 +72,17 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   previous_modified_ = out_.modified_reference;
   has_previous_ = true;
 
-  // Path control: feedback plus direction-dependent feedforward.
+  // Path control: feedback (with the optional integral) plus direction-dependent feedforward.
   std::array<double, 3> u{};
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
-      out_.u_fb[i] = c.kp[i] * (out_.modified_reference[i] - s.position[i]);
+      const double e = out_.modified_reference[i] - s.position[i];
+      if (c.ki[i] > 0.0 && std::abs(velocity[i]) < 1e-3 && std::abs(e) < c.integral_band) {
+        integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * c.sample_time, -c.integral_limit, c.integral_limit);
+      } else if (std::abs(velocity[i]) >= 1e-3) {
+        integral_[i] = 0.0;  // a moving reference: the proportional loop and the feedforward track it
+      }
+      out_.u_fb[i] = c.kp[i] * e + integral_[i];
       out_.u_ff[i] = (velocity[i] >= 0.0 ? c.kff_out[i] : c.kff_in[i]) * velocity[i];
     } else {
       out_.u_fb[i] = out_.u_ff[i] = 0.0;

@@ -30,6 +30,15 @@ struct ControllerConfig {
   std::array<double, 3> kp = kPositionGain;       // position feedback [1/m]
   std::array<double, 3> kff_out = kFeedforwardOut;  // velocity feedforward, extending [s/m]
   std::array<double, 3> kff_in = kFeedforwardIn;    // retracting [s/m]
+  // Not in the paper: integral action on each cylinder loop [1/(m s)], 0 =
+  // the paper's proportional loops. It integrates only while the reference
+  // rests (its velocity below 1 mm/s) and the error is within
+  // integral_band, and its share of the command is bounded by
+  // integral_limit: what it is for is the last millimetre a valve whose
+  // deadband is wider than Table 6's leaves (docs/controller.md).
+  std::array<double, 3> ki{0.0, 0.0, 0.0};
+  double integral_band = 0.02;   // [m]
+  double integral_limit = 0.3;   // [-], of the valve command
   double k_pl = kPressureGain;                    // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
   // Table 6 and eq. 66's transition region u~. The paper's u~ = 0.01 leaves
   // the position loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm
@@ -111,6 +120,7 @@ class DeflectionController {
   ControllerOutput out_;
   const DeflectionEstimator* estimator_;
   std::array<double, 3> previous_modified_{};
+  std::array<double, 3> integral_{};  // ki times the integrated error [-]
   bool has_previous_ = false;
   double p_load_filtered_ = 0.0;  // [bar]
   bool p_load_primed_ = false;

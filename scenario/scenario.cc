@@ -177,7 +177,8 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   if (top.Has("controller")) {
     const Map ctl(top.Get("controller"), "controller", where,
                   {"position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
-                   "deadband_compensation", "kp", "kff_out", "kff_in", "k_pl", "transition", "u_comp_limit",
+                   "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "kff_out", "kff_in", "k_pl",
+                   "transition", "u_comp_limit",
                    "reference_change_limit", "payload_filter"});
     c.position_control = ctl.Bool("position_control", c.position_control);
     c.static_compensation = ctl.Bool("static_compensation", c.static_compensation);
@@ -185,6 +186,9 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.payload_adaptation = ctl.Bool("payload_adaptation", c.static_compensation);
     c.deadband_compensation = ctl.Bool("deadband_compensation", c.deadband_compensation);
     c.kp = ctl.Triple("kp", 0.0, 1000.0, "1/m", c.kp);
+    c.ki = ctl.Triple("ki", 0.0, 1000.0, "1/(m s)", c.ki);
+    c.integral_band = ctl.Number("integral_band", 0.0, 1.0, "m", c.integral_band, true);
+    c.integral_limit = ctl.Number("integral_limit", 0.0, 1.0, "", c.integral_limit);
     c.kff_out = ctl.Triple("kff_out", 0.0, 1000.0, "s/m", c.kff_out);
     c.kff_in = ctl.Triple("kff_in", 0.0, 1000.0, "s/m", c.kff_in);
     c.k_pl = ctl.Number("k_pl", 0.0, 1.0, "1/bar", c.k_pl);
@@ -312,6 +316,10 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "deadband_compensation" << YAML::Value << c.deadband_compensation;
   e << YAML::Key << "kp" << YAML::Value;
   triple(c.kp);
+  e << YAML::Key << "ki" << YAML::Value;
+  triple(c.ki);
+  e << YAML::Key << "integral_band" << YAML::Value << c.integral_band;
+  e << YAML::Key << "integral_limit" << YAML::Value << c.integral_limit;
   e << YAML::Key << "kff_out" << YAML::Value;
   triple(c.kff_out);
   e << YAML::Key << "kff_in" << YAML::Value;

@@ -390,6 +390,43 @@ TEST(StaticCompensator, MovesTheUnloadedTipByMinusTheEstimate) {
   EXPECT_NEAR(p.Modify(ref).modified.x_m, r.modified.x_m, 1e-3);
 }
 
+// A cylinder behind a valve whose deadband is wider than the Table 6 value
+// eq. 66 inverts: velocity = v_max * (the opening beyond the plant's
+// deadband). The proportional loop stops short of its reference, by at most
+// the error whose eq. 66 command just reaches the plant's deadband,
+// (1.1 - 1) 0.24 / (1 - 0.24) / k_p = 2.1 mm; the integral action (not in
+// the paper) closes the gap.
+double SettledError(const std::array<double, 3>& ki, double plant_scale) {
+  ControllerConfig cfg;
+  cfg.ki = ki;
+  DeflectionController c(cfg, nullptr);
+  const double target = 0.45, v_max = 1.0 / 30.16;  // main cylinder, 1/k_ff of Table 7 [m/s]
+  c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
+  const Deadband plant{cfg.deadband[0].out * plant_scale, cfg.deadband[0].in * plant_scale, 0.0};
+  CraneState s;
+  s.position = {0.40, 0.6151, 3.0};
+  for (int k = 0; k < 2500; ++k) {  // 3 s of path, 22 s of rest
+    s.time = k * 0.01;
+    const double u = c.Step(s).command.u[0];
+    const double open = u > plant.out ? (u - plant.out) / (1 - plant.out) : u < plant.in ? (u - plant.in) / (1 + plant.in) : 0.0;
+    s.position[0] += v_max * open * 0.01;
+  }
+  return target - s.position[0];
+}
+
+TEST(Controller, IntegralActionClosesTheGapAWiderDeadbandLeaves) {
+  const double p_only = SettledError({0, 0, 0}, 1.1);
+  const double with_i = SettledError({7.5, 10, 1}, 1.1);
+  EXPECT_GT(p_only, 0.3e-3) << "a gap the proportional loop cannot close";
+  EXPECT_LT(p_only, 0.1 * 0.24 / 0.76 / 15.0 + 1e-6);
+  // The integral creeps (its rate is k_i times the error): after 22 s of rest
+  // it has closed most of the gap, here 0.73 -> 0.11 mm.
+  EXPECT_LT(std::abs(with_i), 0.2 * p_only) << "p only " << p_only;
+  // With the deadband the controller assumes, both settle on the reference.
+  EXPECT_LT(std::abs(SettledError({0, 0, 0}, 1.0)), 0.1e-3);
+  EXPECT_LT(std::abs(SettledError({7.5, 10, 1}, 1.0)), 0.1e-3);
+}
+
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
   const auto& g = kinematics::NominalGeometry();
   const DeflectionEstimator e(SmallNetwork(), {});
