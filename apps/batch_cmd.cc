@@ -7,7 +7,10 @@
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
+#include "renders/gl_context.h"
+#include "renders/plots.h"
 #include "studies/batch.h"
+#include "studies/statistics.h"
 
 namespace crane::apps {
 
@@ -20,6 +23,29 @@ struct MergeArgs {
   std::vector<std::string> dirs;
   std::string out;
 };
+
+// summary.json's statistics as a table, and a histogram per metric into the output folder
+// (gnuplot; without it, said and skipped: the batch's results are its tables).
+void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& rows, const nlohmann::ordered_json& stats,
+                      const std::string& dir) {
+  fmt::print("statistics ({} rows; p5, p95: percentiles by linear interpolation, type 7):\n", rows.size());
+  fmt::print("{:<22} {:>6} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13}\n", "metric", "count", "mean", "min", "p5", "median",
+             "p95", "max");
+  for (const auto& [metric, s] : stats.items()) {
+    fmt::print("{:<22} {:>6}", metric, s["count"].get<size_t>());
+    for (const char* k : {"mean", "min", "p5", "median", "p95", "max"}) fmt::print(" {:>13.6g}", s[k].get<double>());
+    fmt::print("\n");
+  }
+  if (!renders::GnuplotAvailable()) {
+    fmt::print("gnuplot is not installed: no distribution plots (apt-get install gnuplot-nox)\n");
+    return;
+  }
+  try {
+    for (const auto& png : renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir)) fmt::print("wrote {}\n", png);
+  } catch (const renders::RenderError& e) {  // the tables are written: a plot that fails is reported, not fatal
+    fmt::print(stderr, "crane batch: no distribution plots: {}\n", e.what());
+  }
+}
 }  // namespace
 
 Action AddBatch(CLI::App& sub) {
@@ -58,6 +84,7 @@ Action AddBatch(CLI::App& sub) {
     fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} failed\nwrote {}\nwrote {}\n",
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);
+    ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir);
     return r.failed ? 1 : 0;
   };
 }
@@ -72,6 +99,7 @@ Action AddBatchMerge(CLI::App& sub) {
     for (const auto& c : m.missing) fmt::print("missing: {}\n", c);
     for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);
     fmt::print("wrote {}\nwrote {}\n", m.summary_csv, m.summary_json);
+    ReportStatistics(m.sweep, m.rows, m.statistics, o->out);
     return m.missing.empty() && m.duplicates.empty() ? 0 : 1;
   };
 }

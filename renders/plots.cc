@@ -5,7 +5,11 @@
 #include <fmt/format.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "renders/gl_context.h"
+#include "studies/statistics.h"
 
 namespace crane::renders {
 namespace {
@@ -17,6 +21,12 @@ std::string Lines(const std::vector<PlotRun>& runs, const std::string& using_exp
   for (size_t i = 0; i < runs.size(); ++i) {
     s += fmt::format("{}'{}' using {} with lines lw 2 title '{}'", i ? ", " : "", runs[i].csv, using_expr, runs[i].name);
   }
+  return s;
+}
+
+// A gnuplot single-quoted string's text: a quote is doubled.
+std::string Quoted(std::string s) {
+  for (size_t i = s.find('\''); i != std::string::npos; i = s.find('\'', i + 2)) s.insert(i, 1, '\'');
   return s;
 }
 
@@ -73,6 +83,40 @@ std::vector<std::string> WritePlots(const std::string& experiment, const std::ve
                      "unset multiplot\n",
                      experiment, c.name, c.csv, c.csv, c.csv, c.csv),
           out.back());
+  return out;
+}
+
+std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
+                                                const std::vector<std::pair<std::string, std::vector<double>>>& metrics,
+                                                const std::string& out_dir, int width, int height) {
+  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  std::vector<std::string> out;
+  for (const auto& [metric, values] : metrics) {
+    if (values.empty()) continue;
+    const studies::Distribution d = studies::Describe(values);
+    // Sturges' rule: ceil(log2 n) + 1 bins over [min, max] (a width of 1% of |min|, or 1, if all are equal).
+    const int bins = static_cast<int>(std::ceil(std::log2(static_cast<double>(values.size())))) + 1;
+    const double span = d.max > d.min ? d.max - d.min : (d.min != 0 ? 0.01 * std::abs(d.min) : 1.0);
+    const double lo = d.max > d.min ? d.min : d.min - span / 2, w = span / bins;
+    std::vector<int> counts(bins, 0);
+    for (double v : values) ++counts[std::clamp(static_cast<int>(std::floor((v - lo) / w)), 0, bins - 1)];
+    std::string data = "$counts << EOD\n";
+    for (int i = 0; i < bins; ++i) data += fmt::format("{:.17g} {}\n", lo + (i + 0.5) * w, counts[i]);
+    data += "EOD\n";
+    auto mark = [&](double x, const char* colour) {
+      return fmt::format("set arrow from {:.17g}, graph 0 to {:.17g}, graph 1 nohead front lw 2 lc rgb '{}'\n", x, x, colour);
+    };
+    out.push_back(fmt::format("{}/distribution_{}.png", out_dir, metric));
+    Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\n{}"
+                        "set title '{}: {} ({} values; mean {:.6g})'\nset xlabel '{}'\nset ylabel 'cases'\n"
+                        "set yrange [0:{}]\nset style fill solid 0.5\nset boxwidth {:.17g}\n{}{}{}"
+                        "plot $counts using 1:2 with boxes lc rgb '#4477aa' title 'cases per bin', "
+                        "NaN with lines lw 2 lc rgb '#cc6677' title 'p5, p95 ({:.6g}, {:.6g})', "
+                        "NaN with lines lw 2 lc rgb '#222222' title 'median ({:.6g})'\n",
+                        width, height, data, Quoted(sweep), metric, d.count, d.mean, metric, 1.35 * *std::max_element(counts.begin(), counts.end()), w * 0.95, mark(d.p5, "#cc6677"),
+                        mark(d.median, "#222222"), mark(d.p95, "#cc6677"), d.p5, d.p95, d.median),
+            out.back());
+  }
   return out;
 }
 

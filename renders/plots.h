@@ -1,10 +1,12 @@
 // PNG plots of an experiment in the manner of the paper's figures, drawn by
 // gnuplot from the runs' CSVs: tip z against time (Figures 23, 27, 29), the
 // tip's path in the xz-plane (Figure 26), and what the compensators did
-// (Figures 24, 28: change of the cylinder references, u_comp beside u_ff + u_fb).
+// (Figures 24, 28: change of the cylinder references, u_comp beside u_ff + u_fb);
+// and a batch's metrics as histograms.
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace crane::renders {
@@ -17,6 +19,14 @@ struct PlotRun {
 // their paths. Throws RenderError if gnuplot is missing or fails.
 std::vector<std::string> WritePlots(const std::string& experiment, const std::vector<PlotRun>& runs,
                                     const std::string& out_dir, int width = 1000, int height = 600);
+
+// A batch's distributions: per metric (a name and its values, studies::MetricValues)
+// <out_dir>/distribution_<metric>.png, a histogram (Sturges' bins) with the 5th
+// percentile, the median and the 95th percentile (studies::Describe) marked;
+// each written atomically. Returns their paths. Throws RenderError as WritePlots.
+std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
+                                                const std::vector<std::pair<std::string, std::vector<double>>>& metrics,
+                                                const std::string& out_dir, int width = 800, int height = 500);
 
 bool GnuplotAvailable();
 

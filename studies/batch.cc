@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -22,6 +24,7 @@
 #include "core/atomic_file.h"
 #include "sim/model.h"
 #include "studies/paper_experiments.h"
+#include "studies/statistics.h"
 
 namespace crane::studies {
 
@@ -106,6 +109,116 @@ std::string Text(const YAML::Node& v) {
   return e.c_str();
 }
 
+// The random block's generator: counter-based, so that draw r of key K is a function of
+// (seed, K, r) alone, whatever the order in which cases are expanded, run or sharded. Each
+// 64-bit word is SplitMix64's finalizer applied to a mix of the seed, the key's FNV-1a hash, the
+// draw and the word's number; integer arithmetic only, the same on every platform.
+uint64_t Mix(uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+uint64_t Fnv1a(const std::string& s) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+uint64_t Word(uint64_t seed, const std::string& key, uint64_t draw, uint64_t j) {
+  return Mix(Mix(Mix(seed) ^ Fnv1a(key)) ^ Mix(draw * 2 + j));
+}
+// [0, 1) from the word's top 53 bits (exact in a double).
+double Unit(uint64_t w) { return static_cast<double>(w >> 11) * 0x1.0p-53; }
+
+struct RandomKey {
+  std::string key, kind;  // kind: uniform or normal
+  double a = 0, b = 0;    // [a, b], or mean and standard deviation
+};
+
+// Draw r of a random key, as written into the case's scenario: 12 significant digits, like a
+// range's values. Uniform: a + (b - a) u with u = Unit(word 0), in [a, b]. Normal: Box-Muller,
+// mean + sd sqrt(-2 ln u1) cos(2 pi u2) with u1 = 1 - Unit(word 0) in (0, 1] and u2 = Unit(word 1);
+// std::log, std::cos and std::sqrt are the only library functions (not the standard library's
+// distributions, whose algorithms differ between implementations).
+std::string Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
+  double x;
+  if (k.kind == "uniform") {
+    x = std::clamp(k.a + (k.b - k.a) * Unit(Word(seed, k.key, r, 0)), k.a, k.b);
+  } else {
+    const double u1 = 1.0 - Unit(Word(seed, k.key, r, 0)), u2 = Unit(Word(seed, k.key, r, 1));
+    x = k.a + k.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+  return fmt::format("{:.12g}", x);
+}
+
+// The random block: {count: N, seed: S, keys: {KEY: {uniform: [a, b]} | {normal: [mean, sd]}}}.
+struct RandomBlock {
+  size_t count = 1;
+  uint64_t seed = 0;
+  std::vector<RandomKey> keys;
+  std::vector<YAML::Node> marks;
+};
+
+RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max_cases) {
+  RandomBlock b;
+  if (!n.IsMap()) Fail(file, n, "random", "expected a mapping {count, seed, keys}");
+  for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) Fail(file, kv.first, "random", "a key must be a plain word");
+    const auto k = kv.first.as<std::string>();
+    if (k != "count" && k != "seed" && k != "keys") Fail(file, kv.first, "random." + k, "unknown key (count, seed, keys)");
+  }
+  // Whole numbers as digits only: "1e3", "-1", "0x10" and "3.0" are errors, not conversions.
+  auto whole = [&](const char* k, const char* what) {
+    const YAML::Node v = n[k];
+    if (!v) Fail(file, n, std::string("random.") + k, fmt::format("missing ({})", what));
+    const std::string t = v.IsScalar() ? v.Scalar() : "";
+    errno = 0;
+    char* end = nullptr;
+    const unsigned long long x = t.empty() ? 0 : std::strtoull(t.c_str(), &end, 10);
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE || *end) {
+      Fail(file, v, std::string("random.") + k, fmt::format("expected {}, found '{}'", what, v.IsScalar() ? t : Text(v)));
+    }
+    return static_cast<uint64_t>(x);
+  };
+  const uint64_t count = whole("count", "a whole number of draws");
+  if (count < 1 || count > max_cases) {
+    Fail(file, n["count"], "random.count", fmt::format("{} is outside [1, {}]", count, max_cases));
+  }
+  b.count = static_cast<size_t>(count);
+  b.seed = whole("seed", "a whole number in [0, 2^64 - 1]");
+  const YAML::Node keys = n["keys"];
+  if (!keys) Fail(file, n, "random.keys", "missing (the keys to draw and their distributions)");
+  if (!keys.IsMap() || keys.size() == 0) Fail(file, keys, "random.keys", "expected a mapping of key path -> {uniform: [a, b]} or {normal: [mean, sd]}");
+  for (const auto& kv : keys) {
+    if (!kv.first.IsScalar()) Fail(file, kv.first, "random.keys", "a key must be a scenario key path");
+    RandomKey rk;
+    rk.key = kv.first.as<std::string>();
+    const std::string at = "random.keys." + rk.key;
+    const YAML::Node& d = kv.second;
+    if (!d.IsMap() || d.size() != 1 || !d.begin()->first.IsScalar()) {
+      Fail(file, d.IsDefined() ? d : kv.first, at, "expected {uniform: [a, b]} or {normal: [mean, sd]}");
+    }
+    rk.kind = d.begin()->first.Scalar();
+    const YAML::Node& v = d.begin()->second;
+    if (rk.kind != "uniform" && rk.kind != "normal") Fail(file, d.begin()->first, at + "." + rk.kind, "unknown distribution (uniform, normal)");
+    const std::string what = rk.kind == "uniform" ? "[a, b]" : "[mean, sd]";
+    double x[2];
+    if (!v.IsSequence() || v.size() != 2) Fail(file, v, at + "." + rk.kind, "expected a list of 2 numbers " + what);
+    for (int i = 0; i < 2; ++i) {
+      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], x[i]) || !std::isfinite(x[i])) {
+        Fail(file, v[i], at + "." + rk.kind, fmt::format("expected a number, found '{}'", Text(v[i])));
+      }
+    }
+    rk.a = x[0];
+    rk.b = x[1];
+    if (rk.kind == "uniform" && !(rk.a < rk.b)) Fail(file, v, at + ".uniform", fmt::format("needs a < b, found [{}, {}]", rk.a, rk.b));
+    if (rk.kind == "normal" && !(rk.b >= 0)) Fail(file, v, at + ".normal", fmt::format("needs sd >= 0, found {}", rk.b));
+    b.keys.push_back(rk);
+    b.marks.push_back(kv.first);
+  }
+  return b;
+}
+
 void WriteAtomic(const std::string& path, const std::string& text) {
   io::WriteFileAtomically(path, text);
 }
@@ -118,8 +231,9 @@ std::string ReadAll(const std::string& path) {
 }
 
 // The batch table: the varied keys, then the metrics.
-void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys, const std::string& dir,
-                 std::string& csv_path, std::string& json_path) {
+// summary.json: {sweep, rows, statistics}; the statistics from studies/statistics.h.
+ordered_json WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
+                         const std::string& dir, std::string& csv_path, std::string& json_path) {
   static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "static_deflection_mm", "reduction_pct", "damping_ratio",
                                   "settling_time_s", "simulated_s"};
   std::string csv = "case";
@@ -131,14 +245,18 @@ void WriteTables(const ordered_json& rows, const std::vector<std::string>& keys,
     for (const auto& k : keys) csv += ",\"" + r["varied"].value(k, std::string()) + "\"";
     for (const char* m : metrics) {
       const auto& v = r.contains(m) ? r[m] : ordered_json(nullptr);
-      csv += "," + (v.is_null() ? std::string() : v.is_string() ? "\"" + v.get<std::string>() + "\"" : v.dump());
+      csv += ',';  // appended piecewise: "\"" + string + "\"" here set off GCC 12's false -Wrestrict
+      if (v.is_string()) csv += '"' + v.get<std::string>() + '"';
+      else if (!v.is_null()) csv += v.dump();
     }
     csv += "\n";
   }
   csv_path = dir + "/summary.csv";
   json_path = dir + "/summary.json";
   WriteAtomic(csv_path, csv);
-  WriteAtomic(json_path, rows.dump(2) + "\n");
+  ordered_json summary = {{"sweep", sweep}, {"rows", rows}, {"statistics", Statistics(rows)}};
+  WriteAtomic(json_path, summary.dump(2) + "\n");
+  return summary["statistics"];
 }
 
 }  // namespace
@@ -173,12 +291,14 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   } catch (const YAML::Exception& e) {
     throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
-  if (!n.IsMap()) Fail(path, n, "(top level)", "expected a mapping with base, product, zip");
+  if (!n.IsMap()) Fail(path, n, "(top level)", "expected a mapping with base, product, zip, random");
   std::set<std::string> seen;
   for (const auto& kv : n) {
     if (!kv.first.IsScalar()) Fail(path, kv.first, "(top level)", "a key must be a plain word");
     const auto k = kv.first.as<std::string>();
-    if (k != "base" && k != "name" && k != "product" && k != "zip") Fail(path, kv.first, k, "unknown key (base, name, product, zip)");
+    if (k != "base" && k != "name" && k != "product" && k != "zip" && k != "random") {
+      Fail(path, kv.first, k, "unknown key (base, name, product, zip, random)");
+    }
     if (!seen.insert(k).second) Fail(path, kv.first, k, "given twice");
   }
   if (!n["base"] || !n["base"].IsScalar()) Fail(path, n["base"] ? n["base"] : n, "base", "missing (the base scenario file)");
@@ -231,8 +351,25 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   for (const auto& [key, values] : zip) {
     if (values.size() != zip_n) Fail(path, n["zip"], "zip." + key, fmt::format("has {} values, the first zip key {}", values.size(), zip_n));
   }
+  // Random keys, then: count draws, each crossed with every product x zip case.
+  RandomBlock random;
+  if (n["random"]) {
+    random = ParseRandom(path, n["random"], max_cases);
+    for (size_t i = 0; i < random.keys.size(); ++i) {
+      const std::string& key = random.keys[i].key;
+      if (Parts(key).empty()) Fail(path, random.marks[i], key, "not a key path (words joined by dots)");
+      if (std::find(s.varied_keys.begin(), s.varied_keys.end(), key) != s.varied_keys.end()) {
+        Fail(path, random.marks[i], key, "varied twice");
+      }
+      s.varied_keys.push_back(key);
+      marks.push_back(random.marks[i]);
+      parts.push_back(Parts(key));
+    }
+    s.seed = random.seed;
+  }
+  const size_t random_n = random.count;
   // Counted in double: in size_t four keys of 65536 values made 2^64 = 0 cases.
-  double count = static_cast<double>(zip_n);
+  double count = static_cast<double>(zip_n) * static_cast<double>(random_n);
   for (const auto& p : product) count *= static_cast<double>(p.second.size());
   if (count > static_cast<double>(max_cases)) Fail(path, n, "(top level)", fmt::format("{} cases, more than {}", count, max_cases));
   const size_t total = static_cast<size_t>(count);
@@ -240,7 +377,9 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
     YAML::Node node = YAML::Load(base_text);  // a fresh parse keeps the base's line numbers
     SweepCase sc;
     sc.id = fmt::format("case-{:04d}", c);
-    size_t rest = c / zip_n;
+    // The random draw fastest, then the zip's row, then the product keys.
+    const size_t draw = c % random_n, row = (c / random_n) % zip_n;
+    size_t rest = c / random_n / zip_n;
     // The last product key varies fastest.
     std::vector<size_t> pick(product.size());
     for (size_t i = product.size(); i-- > 0;) {
@@ -254,7 +393,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
       ++k;
     };
     for (size_t i = 0; i < product.size(); ++i) set(product[i].first, product[i].second[pick[i]]);
-    for (const auto& [key, values] : zip) set(key, values[c % zip_n]);
+    for (const auto& [key, values] : zip) set(key, values[row]);
+    for (const auto& rk : random.keys) set(rk.key, YAML::Node(Draw(rk, random.seed, draw)));
     try {
       sc.scenario = ParseScenario(node, base_file, fs::path(base_file).parent_path().string());
     } catch (const ScenarioError& e) {
@@ -332,6 +472,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
                            {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)}, {"varied", sweep.varied_keys}};
   ordered_json ids = ordered_json::array();
   for (int i : mine) ids.push_back(sweep.cases[i].id);
+  if (sweep.seed) manifest["seed"] = *sweep.seed;
   manifest["shard_cases"] = ids;
   WriteAtomic(o.out_dir + "/manifest.json", manifest.dump(2) + "\n");
 
@@ -449,7 +590,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     shown.erase("scenario_yaml");
     report.rows.push_back(shown);
   }
-  WriteTables(report.rows, sweep.varied_keys, o.out_dir, report.summary_csv, report.summary_json);
+  report.statistics = WriteTables(sweep.name, report.rows, sweep.varied_keys, o.out_dir, report.summary_csv, report.summary_json);
   return report;
 }
 
@@ -460,6 +601,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   std::vector<std::string> keys;
   size_t total = 0;
   std::string sweep;
+  ordered_json seed;  // the random block's seed, null without one: shards of other draws do not merge
   for (const auto& d : dirs) {
     const auto manifest = ordered_json::parse(ReadAll(d + "/manifest.json"), nullptr, false);
     if (manifest.is_discarded() || !manifest.is_object() || !manifest.contains("sweep") || !manifest.contains("cases") ||
@@ -470,9 +612,13 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
       sweep = manifest["sweep"].get<std::string>();
       total = manifest["cases"].get<size_t>();
       keys = manifest["varied"].get<std::vector<std::string>>();
+      seed = manifest.value("seed", ordered_json(nullptr));
     } else if (manifest["sweep"] != sweep || manifest["cases"].get<size_t>() != total) {
       throw ModelError(fmt::format("{}: holds sweep '{}' ({} cases), not '{}' ({} cases)", d,
                                    manifest["sweep"].get<std::string>(), manifest["cases"].get<size_t>(), sweep, total));
+    } else if (manifest.value("seed", ordered_json(nullptr)) != seed) {
+      throw ModelError(fmt::format("{}: holds sweep '{}' drawn with seed {}, not {}", d, sweep,
+                                   manifest.value("seed", ordered_json(nullptr)).dump(), seed.dump()));
     }
     for (const auto& id : manifest["shard_cases"]) {
       const std::string c = id.get<std::string>();
@@ -495,7 +641,8 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
-  WriteTables(m.rows, keys, out_dir, m.summary_csv, m.summary_json);
+  m.sweep = sweep;
+  m.statistics = WriteTables(sweep, m.rows, keys, out_dir, m.summary_csv, m.summary_json);
   return m;
 }
 

@@ -1,12 +1,14 @@
 // Headless batches: a sweep file names a base scenario and the keys to vary
-// (lists, ranges, cartesian product, zip); every case runs in parallel on
+// (lists, ranges, cartesian product, zip, random draws); every case runs in parallel on
 // one compiled model (each worker its own copy and state), each output is
 // written atomically, a case already complete in the output folder is
 // skipped, and --shard slices a sweep deterministically for Slurm arrays.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,8 +31,9 @@ struct SweepCase {
 
 struct Sweep {
   std::string name, file;
-  std::vector<std::string> varied_keys;
+  std::vector<std::string> varied_keys;  // the product's, the zip's, then the random block's
   std::vector<SweepCase> cases;
+  std::optional<uint64_t> seed;  // the random block's, if it has one
 };
 
 // Reads, expands and validates every case before anything runs; throws
@@ -60,13 +63,16 @@ struct BatchOptions {
 struct BatchReport {
   int total = 0, ran = 0, skipped = 0, failed = 0;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
+  nlohmann::ordered_json statistics;  // studies::Statistics(rows), as in summary.json
   std::string summary_csv, summary_json;
 };
 
 BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o);
 
 struct MergeReport {
+  std::string sweep;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  nlohmann::ordered_json statistics;
   std::vector<std::string> missing, duplicates;
   std::string summary_csv, summary_json;
 };

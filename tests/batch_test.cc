@@ -14,6 +14,7 @@
 
 #include "studies/batch.h"
 #include "studies/paper_experiments.h"
+#include "studies/statistics.h"
 #include "scenario/scenario.h"
 
 #include <fmt/format.h>
@@ -218,6 +219,254 @@ TEST(Sweep, BadSweepsNameTheirKey) {
             std::string::npos);
 }
 
+// The random block: each draw crossed with every product x zip case, the same draws for each.
+TEST(Sweep, RandomDrawsAreCrossedWithProductAndZip) {
+  const std::string d = Dir("sweep_random");
+  Write(d, "base.yaml", kGood);
+  const auto s = LoadSweep(Write(d, "s.yaml",
+                                 "base: base.yaml\n"
+                                 "product:\n"
+                                 "  payload: [300, 581]\n"
+                                 "zip:\n"
+                                 "  duration: [10, 11]\n"
+                                 "random:\n"
+                                 "  count: 3\n"
+                                 "  seed: 42\n"
+                                 "  keys:\n"
+                                 "    model_overrides.flex_damping: {normal: [2.5e4, 2e3]}\n"
+                                 "    controller.k_pl: {uniform: [0.01, 0.03]}\n"));
+  ASSERT_EQ(s.cases.size(), 2u * 2u * 3u);
+  EXPECT_EQ(s.varied_keys, (std::vector<std::string>{"payload", "duration", "model_overrides.flex_damping", "controller.k_pl"}));
+  ASSERT_TRUE(s.seed.has_value());
+  EXPECT_EQ(*s.seed, 42u);
+  for (size_t c = 0; c < s.cases.size(); ++c) {
+    const auto& sc = s.cases[c];
+    const auto& run = sc.scenario.run;
+    // The draw fastest, then the zip's row, then the product.
+    EXPECT_EQ(run.payload_kg, c < 6 ? 300.0 : 581.0) << sc.id;
+    EXPECT_EQ(run.duration, (c / 3) % 2 ? 11.0 : 10.0) << sc.id;
+    // The draws of case c are draw c % 3's, whatever the product and zip.
+    EXPECT_EQ(sc.varied[2], s.cases[c % 3].varied[2]) << sc.id;
+    EXPECT_EQ(sc.varied[3], s.cases[c % 3].varied[3]) << sc.id;
+    // What the case records is what it runs.
+    EXPECT_EQ(*run.overrides.flex_damping, std::stod(sc.varied[2].second)) << sc.id;
+    EXPECT_EQ(run.controller.k_pl, std::stod(sc.varied[3].second)) << sc.id;
+    EXPECT_GE(run.controller.k_pl, 0.01);
+    EXPECT_LE(run.controller.k_pl, 0.03);
+  }
+  EXPECT_NE(s.cases[0].varied[2], s.cases[1].varied[2]);
+  EXPECT_NE(s.cases[1].varied[3], s.cases[2].varied[3]);
+  // Without a random block nothing changes: no seed, the zip fastest.
+  EXPECT_FALSE(LoadSweep(Write(d, "p.yaml", "base: base.yaml\nproduct:\n  payload: [300, 581]\n")).seed.has_value());
+}
+
+// Draw r of key K is a function of (seed, K, r): the first draws against tests' own
+// reimplementation of docs/scenario.md's generator (SplitMix64 words, 53-bit uniforms,
+// Box-Muller), and independent of the other keys, the product and the zip.
+TEST(Sweep, RandomDrawsDependOnSeedKeyAndDrawOnly) {
+  const std::string d = Dir("sweep_random_seed");
+  Write(d, "base.yaml", kGood);
+  auto sweep = [&](const std::string& seed, const std::string& extra) {
+    return LoadSweep(Write(d, "s.yaml", "base: base.yaml\n" + extra + "random:\n  count: 3\n  seed: " + seed +
+                                            "\n  keys:\n    payload: {uniform: [300, 700]}\n"
+                                            "    model_overrides.flex_damping: {normal: [2.5e4, 2e3]}\n"));
+  };
+  const auto a = sweep("42", "");
+  ASSERT_EQ(a.cases.size(), 3u);
+  // Python: the same words, '%.12g' of the values.
+  const char* payload[] = {"420.102609948", "397.408483175", "310.227256268"};
+  const char* damping[] = {"22297.2028632", "24049.0833985", "24416.5738657"};
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(a.cases[r].varied[0].second, payload[r]) << r;
+    EXPECT_EQ(a.cases[r].varied[1].second, damping[r]) << r;
+  }
+  const auto same = sweep("42", "");
+  const auto crossed = sweep("42", "product:\n  duration: [10, 11]\n");
+  ASSERT_EQ(crossed.cases.size(), 6u);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(same.cases[c].varied, a.cases[c].varied);
+    EXPECT_EQ(ScenarioYaml(same.cases[c].scenario), ScenarioYaml(a.cases[c].scenario));
+    EXPECT_EQ(crossed.cases[3 + c].varied[1], a.cases[c].varied[0]);
+  }
+  const auto other = sweep("43", "");
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NE(other.cases[c].varied[0].second, a.cases[c].varied[0].second) << c;
+    EXPECT_NE(other.cases[c].varied[1].second, a.cases[c].varied[1].second) << c;
+  }
+  // One key fewer: the other's draws are unchanged.
+  const auto alone = LoadSweep(Write(d, "alone.yaml", "base: base.yaml\nrandom:\n  count: 3\n  seed: 42\n  keys:\n"
+                                                      "    payload: {uniform: [300, 700]}\n"));
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(alone.cases[c].varied[0], a.cases[c].varied[0]);
+  // The largest seed is a seed.
+  EXPECT_NO_THROW(sweep("18446744073709551615", ""));
+}
+
+// 2000 draws of each: the uniform's within [a, b] and their moments within four standard errors
+// (fixed seed: the same values every run).
+TEST(Sweep, RandomUniformAndNormalDrawsHaveTheirMoments) {
+  const std::string d = Dir("sweep_random_moments");
+  Write(d, "base.yaml", kGood);
+  const int n = 2000;
+  const auto s = LoadSweep(Write(d, "s.yaml", fmt::format("base: base.yaml\nrandom:\n  count: {}\n  seed: 7\n  keys:\n"
+                                                          "    payload: {{uniform: [300, 700]}}\n"
+                                                          "    controller.k_pl: {{normal: [0.5, 0.1]}}\n",
+                                                          n)));
+  ASSERT_EQ(s.cases.size(), static_cast<size_t>(n));
+  std::vector<double> u, g;
+  for (const auto& c : s.cases) {
+    u.push_back(c.scenario.run.payload_kg);
+    g.push_back(c.scenario.run.controller.k_pl);
+  }
+  auto mean = [](const std::vector<double>& x) {
+    double m = 0;
+    for (double v : x) m += v;
+    return m / x.size();
+  };
+  auto sd = [&](const std::vector<double>& x) {
+    const double m = mean(x);
+    double s2 = 0;
+    for (double v : x) s2 += (v - m) * (v - m);
+    return std::sqrt(s2 / (x.size() - 1));
+  };
+  for (double v : u) {
+    EXPECT_GE(v, 300.0);
+    EXPECT_LE(v, 700.0);
+  }
+  // Uniform on [300, 700]: mean 500, sd 400 / sqrt(12) = 115.47.
+  const double usd = 400 / std::sqrt(12.0);
+  EXPECT_NEAR(mean(u), 500, 4 * usd / std::sqrt(n));
+  EXPECT_NEAR(sd(u), usd, 4 * usd * std::sqrt(0.2 / n));  // a uniform's sample sd has sd sqrt((mu4 - sd^4) / (4 sd^2 n))
+  // Each tenth of [300, 700] holds 200 +- 4 sqrt(200 * 0.9).
+  std::vector<int> tenth(10, 0);
+  for (double v : u) ++tenth[std::min(9, static_cast<int>((v - 300) / 40))];
+  for (int k = 0; k < 10; ++k) EXPECT_NEAR(tenth[k], 200, 4 * std::sqrt(200 * 0.9)) << "tenth " << k;
+  // Normal(0.5, 0.1): mean, sd, and the share within one sd (0.6827).
+  EXPECT_NEAR(mean(g), 0.5, 4 * 0.1 / std::sqrt(n));
+  EXPECT_NEAR(sd(g), 0.1, 4 * 0.1 / std::sqrt(2.0 * n));
+  int within = 0;
+  for (double v : g) within += std::abs(v - 0.5) <= 0.1;
+  EXPECT_NEAR(within / double(n), 0.6827, 4 * std::sqrt(0.6827 * 0.3173 / n));
+  const auto st = Describe(g);
+  std::printf("[ figures  ] %d draws: uniform [300, 700] mean %.2f sd %.2f; normal (0.5, 0.1) mean %.5f sd %.5f, "
+              "p5 %.4f median %.4f p95 %.4f (expected 0.3355, 0.5, 0.6645)\n",
+              n, mean(u), sd(u), mean(g), sd(g), st.p5, st.median, st.p95);
+}
+
+TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
+  const std::string d = Dir("sweep_random_bad");
+  Write(d, "base.yaml", kGood);
+  const std::string path = d + "/s.yaml";
+  auto error = [&](const std::string& random) {
+    try {
+      LoadSweep(Write(d, "s.yaml", "base: base.yaml\nrandom:\n" + random));
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string keys = "  keys:\n    payload: {uniform: [300, 700]}\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"  count: 0\n  seed: 1\n" + keys, ":3: random.count: 0 is outside [1, 100000]"},
+      {"  count: 100001\n  seed: 1\n" + keys, ":3: random.count: 100001 is outside [1, 100000]"},
+      {"  count: 2.5\n  seed: 1\n" + keys, ":3: random.count: expected a whole number of draws, found '2.5'"},
+      {"  count: -3\n  seed: 1\n" + keys, ":3: random.count: expected a whole number of draws, found '-3'"},
+      {"  seed: 1\n" + keys, ":3: random.count: missing"},
+      {"  count: 2\n" + keys, ":3: random.seed: missing"},
+      {"  count: 2\n  seed: -1\n" + keys, ":4: random.seed: expected a whole number in [0, 2^64 - 1], found '-1'"},
+      {"  count: 2\n  seed: 18446744073709551616\n" + keys, ":4: random.seed: expected a whole number"},
+      {"  count: 2\n  seed: [1]\n" + keys, ":4: random.seed: expected a whole number"},
+      {"  count: 2\n  seed: 1\n  colour: 3\n" + keys, ":5: random.colour: unknown key (count, seed, keys)"},
+      {"  count: 2\n  seed: 1\n", ":3: random.keys: missing"},
+      {"  count: 2\n  seed: 1\n  keys: {}\n", ":5: random.keys: expected a mapping"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [5, 5]}\n", ":6: random.keys.payload.uniform: needs a < b, found [5, 5]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [7, 5]}\n", ":6: random.keys.payload.uniform: needs a < b"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: [500, -1]}\n", ":6: random.keys.payload.normal: needs sd >= 0, found -1"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [300]}\n", ":6: random.keys.payload.uniform: expected a list of 2 numbers [a, b]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: 5}\n", ":6: random.keys.payload.normal: expected a list of 2 numbers [mean, sd]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [x, 5]}\n", ":6: random.keys.payload.uniform: expected a number, found 'x'"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [.nan, 5]}\n", ":6: random.keys.payload.uniform: expected a number"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {beta: [1, 2]}\n", ":6: random.keys.payload.beta: unknown distribution (uniform, normal)"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [1, 2], normal: [1, 2]}\n", ":6: random.keys.payload: expected {uniform: [a, b]} or {normal: [mean, sd]}"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: [1, 2]\n", ":6: random.keys.payload: expected {uniform"},
+      // Keys go the way of product's and zip's: the scenario's own checks, pointed at the sweep's line.
+      {"  count: 2\n  seed: 1\n  keys:\n    controller.kpp: {uniform: [1, 2]}\n", ":6: controller.kpp: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [-10, -5]}\n", ":6: payload: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    controller.kp: {uniform: [1, 2]}\n", ":6: controller.kp: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    controller.position_control: {uniform: [0, 1]}\n", ":6: controller.position_control: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    deploy.tracking_error_cycles: {uniform: [10, 20]}\n", ":6: deploy.tracking_error_cycles: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload.x: {uniform: [1, 2]}\n", ":6: payload.x: a part of this key path is not a mapping"},
+      {"  count: 2\n  seed: 1\n  keys:\n    a..b: {uniform: [1, 2]}\n", ":6: a..b: not a key path"},
+      {"  [1, 2]\n", ":3: random: expected a mapping {count, seed, keys}"},
+  };
+  for (const auto& [random, expect] : cases) {
+    const std::string e = error(random);
+    EXPECT_EQ(e.rfind(path, 0), 0u) << e;
+    EXPECT_NE(e.find(expect), std::string::npos) << "expected '" << expect << "' in: " << e;
+  }
+  // The scenario's reasons come through: the value kind and the range.
+  EXPECT_NE(error(cases[23].first).find("is outside [0, 5000] kg"), std::string::npos) << error(cases[23].first);
+  EXPECT_NE(error(cases[24].first).find("expected a list of 3 numbers"), std::string::npos) << error(cases[24].first);
+  // Varied twice, and more cases than the limit counting the draws.
+  EXPECT_NE(error("  count: 2\n  seed: 1\n" + keys).find("no error"), std::string::npos);
+  try {
+    LoadSweep(Write(d, "s.yaml", "base: base.yaml\nproduct:\n  payload: [1, 2]\nrandom:\n  count: 2\n  seed: 1\n" + keys));
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(":8: payload: varied twice"), std::string::npos) << e.what();
+  }
+  try {
+    LoadSweep(Write(d, "s.yaml", "base: base.yaml\nproduct:\n  duration: {from: 1, to: 1000, step: 1}\nrandom:\n  count: 101\n"
+                                 "  seed: 1\n" + keys));
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(":1: (top level): 101000 cases, more than 100000"), std::string::npos) << e.what();
+  }
+}
+
+// Type 7 percentiles (R's default, numpy's linear), by hand: for n sorted values h = (n - 1) p,
+// x[floor h] + frac(h) (x[floor h + 1] - x[floor h]).
+TEST(Statistics, PercentilesAreType7AndTheSummaryIsOfKnownData) {
+  const std::vector<double> ten = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  EXPECT_DOUBLE_EQ(Percentile(ten, 0.05), 1.45);   // h = 0.45
+  EXPECT_DOUBLE_EQ(Percentile(ten, 0.5), 5.5);     // h = 4.5
+  EXPECT_DOUBLE_EQ(Percentile(ten, 0.95), 9.55);   // h = 8.55
+  EXPECT_DOUBLE_EQ(Percentile(ten, 0.0), 1);
+  EXPECT_DOUBLE_EQ(Percentile(ten, 1.0), 10);
+  EXPECT_DOUBLE_EQ(Percentile({4}, 0.95), 4);
+  EXPECT_THROW(Percentile({}, 0.5), std::invalid_argument);
+  EXPECT_THROW(Percentile(ten, 1.5), std::invalid_argument);
+  // Unsorted: 3, 1, 2, 10 sorts to 1, 2, 3, 10; p5 h = 0.15: 1.15; median h = 1.5: 2.5; p95 h = 2.85: 3 + 0.85 * 7.
+  const Distribution d = Describe({3, 1, 2, 10});
+  EXPECT_EQ(d.count, 4u);
+  EXPECT_DOUBLE_EQ(d.mean, 4);
+  EXPECT_DOUBLE_EQ(d.min, 1);
+  EXPECT_DOUBLE_EQ(d.p5, 1.15);
+  EXPECT_DOUBLE_EQ(d.median, 2.5);
+  EXPECT_DOUBLE_EQ(d.p95, 8.95);
+  EXPECT_DOUBLE_EQ(d.max, 10);
+  // Rows: numbers are metrics, nulls skipped and counted out; bools, strings, the case and its varied values are not.
+  const auto rows = nlohmann::ordered_json::parse(R"([
+    {"case": "case-0000", "varied": {"payload": "300"}, "ok": true, "failure": null, "x": 3, "y": null, "z": -1.5},
+    {"case": "case-0001", "varied": {"payload": "400"}, "ok": false, "failure": "diverged", "x": 1, "y": null, "z": null},
+    {"case": "case-0002", "varied": {"payload": "500"}, "ok": true, "failure": null, "x": 2, "y": null, "z": 0.5}])");
+  const auto st = Statistics(rows);
+  ASSERT_EQ(st.size(), 2u) << st.dump();
+  EXPECT_EQ(st.begin().key(), "x");  // in the rows' order
+  EXPECT_EQ(st["x"]["count"], 3);
+  EXPECT_DOUBLE_EQ(st["x"]["mean"].get<double>(), 2);
+  EXPECT_DOUBLE_EQ(st["x"]["p5"].get<double>(), 1.1);    // 1, 2, 3: h = 0.1
+  EXPECT_DOUBLE_EQ(st["x"]["p95"].get<double>(), 2.9);   // h = 1.9
+  EXPECT_DOUBLE_EQ(st["x"]["median"].get<double>(), 2);
+  EXPECT_EQ(st["z"]["count"], 2);
+  EXPECT_DOUBLE_EQ(st["z"]["mean"].get<double>(), -0.5);
+  EXPECT_DOUBLE_EQ(st["z"]["p95"].get<double>(), 0.4);   // -1.5, 0.5: h = 0.95
+  EXPECT_DOUBLE_EQ(st["z"]["min"].get<double>(), -1.5);
+  EXPECT_DOUBLE_EQ(st["z"]["max"].get<double>(), 0.5);
+  EXPECT_EQ(std::vector<std::string>({"mean", "min", "p5", "median", "p95", "max", "count"}),
+            [&] { std::vector<std::string> k; for (const auto& [key, v] : st["x"].items()) k.push_back(key); return k; }());
+  EXPECT_TRUE(Statistics(nlohmann::ordered_json::array()).empty());
+}
+
 TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
   for (int n = 1; n <= 7; ++n) {
     std::vector<int> owners(50, 0);
@@ -335,8 +584,92 @@ TEST(Batch, ShardsMergeToTheLocalTable) {
   EXPECT_TRUE(m.missing.empty());
   EXPECT_TRUE(m.duplicates.empty());
   EXPECT_EQ(ReadAll(d + "/merged/summary.csv"), ReadAll(d + "/all/summary.csv"));
+  EXPECT_EQ(ReadAll(d + "/merged/summary.json"), ReadAll(d + "/all/summary.json"));  // the statistics too
   const auto dup = MergeBatches({d + "/s1", d + "/all"}, d + "/dup");
   EXPECT_EQ(dup.duplicates.size(), 3u);
+}
+
+// A sweep with random draws: the same cases, rows and statistics unsharded on two workers as in
+// two shards of one worker each, merged; the statistics are those of the rows.
+TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
+  const std::string d = Dir("batch_random");
+  std::string base = kGood;
+  base.replace(base.find("duration: 12"), 12, "duration: 5");
+  Write(d, "base.yaml", base);
+  const std::string file = Write(d, "s.yaml",
+                                 "base: base.yaml\nrandom:\n  count: 4\n  seed: 2026\n  keys:\n"
+                                 "    payload: {uniform: [300, 700]}\n"
+                                 "    model_overrides.flex_damping: {normal: [2.5e4, 2e3]}\n");
+  const auto sweep = LoadSweep(file);
+  const auto all = RunBatch(sweep, BatchOptions{d + "/all", 2, {}, {}});
+  ASSERT_EQ(all.failed, 0);
+  RunBatch(LoadSweep(file), BatchOptions{d + "/s1", 1, {1, 2}, {}});
+  RunBatch(LoadSweep(file), BatchOptions{d + "/s2", 1, {2, 2}, {}});
+  const auto m = MergeBatches({d + "/s2", d + "/s1"}, d + "/merged");
+  EXPECT_TRUE(m.missing.empty());
+  EXPECT_EQ(ReadAll(d + "/merged/summary.csv"), ReadAll(d + "/all/summary.csv"));
+  EXPECT_EQ(ReadAll(d + "/merged/summary.json"), ReadAll(d + "/all/summary.json"));
+  EXPECT_EQ(m.statistics, all.statistics);
+  for (int i = 0; i < 4; ++i) {
+    const std::string c = fmt::format("/case-{:04d}/run.csv", i);
+    EXPECT_TRUE(ReadAll(d + "/all" + c) == ReadAll(d + (i % 2 ? "/s2" : "/s1") + c)) << c;
+  }
+  // The rows record the draws; the statistics are the rows'.
+  const auto summary = nlohmann::ordered_json::parse(ReadAll(d + "/all/summary.json"));
+  ASSERT_EQ(summary["rows"].size(), 4u);
+  std::vector<double> z;
+  for (int i = 0; i < 4; ++i) {
+    const auto& row = summary["rows"][i];
+    EXPECT_EQ(row["varied"]["payload"], sweep.cases[i].varied[0].second);
+    z.push_back(row["final_tip_z_m"].get<double>());
+  }
+  const auto& st = summary["statistics"];
+  EXPECT_EQ(summary["sweep"], "s");
+  EXPECT_EQ(st["final_tip_z_m"]["count"], 4);
+  EXPECT_DOUBLE_EQ(st["final_tip_z_m"]["mean"].get<double>(), (z[0] + z[1] + z[2] + z[3]) / 4);
+  EXPECT_DOUBLE_EQ(st["final_tip_z_m"]["min"].get<double>(), *std::min_element(z.begin(), z.end()));
+  EXPECT_EQ(st["static_deflection_mm"]["count"], 4);
+  EXPECT_EQ(st["damping_ratio"]["count"], 4);
+  EXPECT_EQ(st["reduction_pct"]["count"], 4);  // kGood's dynamic compensator is on
+  EXPECT_EQ(st.size(), 6u) << st.dump();       // final_tip_z_m, static_deflection_mm, reduction_pct, damping, settling, simulated_s
+  const double lo = st["static_deflection_mm"]["min"], hi = st["static_deflection_mm"]["max"];
+  std::printf("[ figures  ] 4 random cases: static deflection %.2f to %.2f mm, damping ratio median %.4f\n", lo, hi,
+              st["damping_ratio"]["median"].get<double>());
+  EXPECT_GT(hi, lo) << "payloads from 300 to 700 kg deflect differently";
+  // Shards drawn with another seed do not merge with these.
+  fs::copy(d + "/s2", d + "/other");
+  std::string manifest = ReadAll(d + "/other/manifest.json");
+  manifest.replace(manifest.find("\"seed\": 2026"), 12, "\"seed\": 2027");
+  Write(d + "/other", "manifest.json", manifest);
+  try {
+    MergeBatches({d + "/s1", d + "/other"}, d + "/mixed");
+    ADD_FAILURE() << "merged shards of two seeds";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("drawn with seed 2027, not 2026"), std::string::npos) << e.what();
+  }
+  // `crane batch-merge` prints the table and draws one histogram per metric (gnuplot permitting).
+  FILE* p = popen((std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d + "/cli 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  EXPECT_EQ(pclose(p), 0) << text;
+  EXPECT_NE(text.find("statistics (4 rows"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nstatic_deflection_mm        4 "), std::string::npos) << text;
+  EXPECT_EQ(ReadAll(d + "/cli/summary.json"), ReadAll(d + "/all/summary.json"));
+  std::printf("[ figures  ] crane batch-merge:\n%s", text.c_str());
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    for (const auto& [metric, v] : st.items()) {
+      const std::string png = ReadAll(d + "/cli/distribution_" + metric + ".png");
+      EXPECT_EQ(png.substr(0, 4), "\x89PNG") << metric;
+      EXPECT_NE(text.find("distribution_" + metric + ".png"), std::string::npos) << text;
+    }
+    int pngs = 0;
+    for (const auto& f : fs::directory_iterator(d + "/cli")) pngs += f.path().extension() == ".png";
+    EXPECT_EQ(pngs, static_cast<int>(st.size()));
+  } else {
+    EXPECT_NE(text.find("gnuplot is not installed: no distribution plots"), std::string::npos) << text;
+  }
 }
 
 TEST(Batch, DivergingRunsAreRecordedAndTheBatchGoesOn) {
