@@ -199,7 +199,7 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
       Fail(file, d.IsDefined() ? d : kv.first, at, "expected {uniform: [a, b]} or {normal: [mean, sd]}");
     }
     rk.kind = d.begin()->first.Scalar();
-    const YAML::Node& v = d.begin()->second;
+    const YAML::Node v = d.begin()->second;  // a copy: the iterator holding the pair is a temporary
     if (rk.kind != "uniform" && rk.kind != "normal") Fail(file, d.begin()->first, at + "." + rk.kind, "unknown distribution (uniform, normal)");
     const std::string what = rk.kind == "uniform" ? "[a, b]" : "[mean, sd]";
     double x[2];

@@ -564,6 +564,8 @@ TEST(Batch, KilledBatchResumesAndLosesNothing) {
   while (std::fgets(buf, sizeof buf, p)) text += buf;
   EXPECT_EQ(pclose(p), 0) << text;
   EXPECT_NE(text.find(fmt::format("{} already complete", before)), std::string::npos) << text;
+  EXPECT_NE(text.find("statistics (10 rows"), std::string::npos) << text;  // crane batch prints the table
+  EXPECT_NE(text.find("\nfinal_tip_z_m              10 "), std::string::npos) << text;
   std::printf("[ figures  ] killed after %d of 10 cases; resumed: %s", before, text.substr(0, text.find('\n') + 1).c_str());
   for (int i = 0; i < 10; ++i) {
     const std::string c = fmt::format("/case-{:04d}/run.csv", i);
