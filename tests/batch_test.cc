@@ -672,6 +672,17 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   } else {
     EXPECT_NE(text.find("gnuplot is not installed: no distribution plots"), std::string::npos) << text;
   }
+  // Without gnuplot on the PATH: said, no plots, the tables written and exit code 0.
+  p = popen(("env PATH=/nonexistent " + std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d +
+             "/noplot 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  text.clear();
+  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  EXPECT_EQ(pclose(p), 0) << text;
+  EXPECT_NE(text.find("gnuplot is not installed: no distribution plots"), std::string::npos) << text;
+  EXPECT_NE(text.find("statistics (4 rows"), std::string::npos) << text;
+  EXPECT_EQ(ReadAll(d + "/noplot/summary.json"), ReadAll(d + "/all/summary.json"));
+  for (const auto& f : fs::directory_iterator(d + "/noplot")) EXPECT_NE(f.path().extension(), ".png") << f.path();
 }
 
 TEST(Batch, DivergingRunsAreRecordedAndTheBatchGoesOn) {
