@@ -28,9 +28,9 @@ Action AddEcuSim(CLI::App& sub);
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {
   std::string name, from, to, model, weights, out;
-  double payload = NAN, duration = NAN, transition = NAN;
+  double payload = NAN, duration = NAN, transition = NAN, flex_scale = NAN;
   int jobs = 0;
-  std::string payload_adaptation;
+  std::string payload_adaptation, identify;
 };
 void AddExperimentArgs(CLI::App& sub, ExperimentArgs& args);
 // Validated (UsageError naming the value); out defaults to out/NAME.

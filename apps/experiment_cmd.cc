@@ -56,6 +56,22 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
     fmt::print("    settling time to 2 mm [s]         {}  {}\n", Mm(s["settling_time_s"]["off"]),
                Mm(s["settling_time_s"]["on"]));
   }
+  if (s.contains("first_mode")) {
+    const auto& f = s["first_mode"];
+    auto w = [](const nlohmann::ordered_json& v) {
+      return v.is_number() ? fmt::format("{:8.3f}", v.get<double>()) : std::string("       -");
+    };
+    fmt::print("\n  first vertical mode [rad/s] (flex stiffness {:.4g} N m/rad)\n",
+               f["flex_stiffness_n_m_per_rad"].get<double>());
+    fmt::print("    plant (linearized)                {}\n", w(f["plant_rad_s"]));
+    fmt::print("    eq. 54                            {}  ({:+.1f}%)\n", w(f["eq54_rad_s"]),
+               f["eq54_error_pct"].get<double>());
+    if (f.contains("identified_rad_s")) {
+      fmt::print("    identified, run off / on          {}  {}  ({:+.1f}% / {:+.1f}%)\n", w(f["identified_rad_s"]["off"]),
+                 w(f["identified_rad_s"]["on"]), f["identified_error_pct"]["off"].get<double>(),
+                 f["identified_error_pct"]["on"].get<double>());
+    }
+  }
   fmt::print("\n  {:.0f} s simulated in {:.2f} s of wall time ({:.0f}x real time)\n", s["simulated_s"].get<double>(),
              s["wall_s"].get<double>(), s["realtime_factor"].get<double>());
   for (const auto& r : s["runs"])
@@ -76,6 +92,13 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
   sub.add_option("--payload-adaptation", o->payload_adaptation,
                  "on (default): scale the static compensation by the payload estimated from the load pressure; off: "
                  "the paper's compensator")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub.add_option("--flex-scale", o->flex_scale,
+                 "Scale the flexible joint's stiffness (the scenario's, else the MJCF's) by this factor: a plant "
+                 "eq. 54 does not describe");
+  sub.add_option("--identify", o->identify,
+                 "on: the bandpass centre identified online from the load pressure (not in the paper); off "
+                 "(default): eq. 54")
       ->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--weights", o->weights, "Estimator weights (default: " + scenario::DefaultWeightsPath() + ")");
@@ -108,6 +131,13 @@ studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
       e.transition = o->transition;
     }
     if (!o->payload_adaptation.empty()) e.payload_adaptation = o->payload_adaptation == "on";
+    if (!std::isnan(o->flex_scale)) {
+      if (!(o->flex_scale > 0.0 && o->flex_scale <= 10.0)) {
+        throw UsageError(fmt::format("--flex-scale {}: must be in (0, 10]", o->flex_scale));
+      }
+      e.flex_scale = o->flex_scale;
+    }
+    if (!o->identify.empty()) e.frequency_identification = o->identify == "on";
     e.model_path = o->model;
     e.weights_path = o->weights;
     e.out_dir = o->out.empty() ? "out/" + o->name : o->out;

@@ -10,6 +10,7 @@ add_library(crane_controller STATIC
   kinematics/nominal.cc
   path/trajectory.cc
   filter/bandpass.cc
+  filter/frequency_identifier.cc
   estimator/estimator.cc
   estimator/training.cc
   estimator/campaign.cc

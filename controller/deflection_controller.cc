@@ -10,7 +10,9 @@ namespace crane::controller {
 
 DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                                            const DeflectionEstimator* estimator)
-    : config_(config), geometry_(geometry), bandpass_(config.sample_time), estimator_(estimator) {
+    : config_(config), geometry_(geometry), bandpass_(config.sample_time),
+      identifier_(config.sample_time, config.identification),
+      estimator_(estimator) {
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
   if (config_.static_compensation && !compensator_) {
     throw std::invalid_argument("static compensation needs a deflection estimator");
@@ -22,6 +24,7 @@ DeflectionController::DeflectionController(const ControllerConfig& config, const
 
 void DeflectionController::Reset() {
   bandpass_.Reset();
+  identifier_.Reset();
   has_previous_ = false;
   p_load_primed_ = false;
   first_time_ = NAN;
@@ -84,7 +87,10 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   }
 
   // Dynamic compensator on the main valve.
-  out_.omega_f = EstimatedTipFrequency(s.position[kTelescope]);                 // eq. 54, 58
+  out_.omega_eq54 = EstimatedTipFrequency(s.position[kTelescope]);              // eq. 54
+  out_.omega_f = c.frequency_identification ? identifier_.Step(out_.p_load_bar, out_.omega_eq54)  // not in the paper
+                                            : out_.omega_eq54;                  // eq. 58
+  out_.frequency_updates = identifier_.updates();
   const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
   // Eq. 57 with the sign that damps: a rising load pressure (the load pulling
   // harder) lowers the boom (docs/model.md, "Dynamic compensator").

@@ -16,6 +16,7 @@
 #include "controller/compensator/static_compensator.h"
 #include "controller/estimator/estimator.h"
 #include "controller/filter/bandpass.h"
+#include "controller/filter/frequency_identifier.h"
 #include "controller/io/crane_io.h"
 #include "controller/kinematics/nominal.h"
 #include "controller/paper_parameters.h"
@@ -49,6 +50,11 @@ struct ControllerConfig {
   bool static_compensation = false;   // Figure 14 (needs an estimator)
   bool dynamic_compensation = false;  // section 4
   bool deadband_compensation = true;  // eq. 66 on every valve command
+  // Not in the paper (its future work): the bandpass centre identified online
+  // from the load pressure (controller/filter/frequency_identifier.h), as a
+  // ratio to eq. 54 that starts at 1 and holds without excitation. Off: eq. 54.
+  bool frequency_identification = false;
+  FrequencyIdentifierConfig identification;
   // Not in the paper: scale the static compensator's estimate by the payload
   // estimated from the main cylinder's static load pressure (the estimator's
   // payload model), so that one estimator serves other payloads.
@@ -76,6 +82,8 @@ struct ControllerOutput {
   double u_comp = 0.0;                         // [-], main valve
   double p_load_bar = 0.0;                     // eq. 52 [bar]
   double omega_f = 0.0;                        // bandpass centre [rad/s]
+  double omega_eq54 = 0.0;                     // eq. 54 at the measured x_t [rad/s]
+  int frequency_updates = 0;                   // accepted periods of the identification since Reset
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // estimated deflection [m], as used
   double payload_kg = NAN;                     // estimated payload (payload adaptation) [kg]
   ValveCommand command;                        // after deadband compensation, in [-1, 1]
@@ -108,6 +116,7 @@ class DeflectionController {
   std::optional<StaticCompensator> compensator_;
   Trajectory path_;
   AdaptiveBandpass bandpass_;
+  FrequencyIdentifier identifier_;
   ControllerOutput out_;
   const DeflectionEstimator* estimator_;
   std::array<double, 3> previous_modified_{};

@@ -177,7 +177,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     const Map ctl(top.Get("controller"), "controller", where,
                   {"position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
                    "deadband_compensation", "kp", "kff_out", "kff_in", "k_pl", "transition", "u_comp_limit",
-                   "reference_change_limit", "payload_filter"});
+                   "reference_change_limit", "payload_filter", "frequency_identification"});
     c.position_control = ctl.Bool("position_control", c.position_control);
     c.static_compensation = ctl.Bool("static_compensation", c.static_compensation);
     c.dynamic_compensation = ctl.Bool("dynamic_compensation", c.dynamic_compensation);
@@ -191,6 +191,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.u_comp_limit = ctl.Number("u_comp_limit", 0.0, 1.0, "", c.u_comp_limit);
     c.reference_change_limit = ctl.Number("reference_change_limit", 0.0, 0.5, "m", c.reference_change_limit);
     c.payload_filter_s = ctl.Number("payload_filter", 0.0, 100.0, "s", c.payload_filter_s, true);
+    c.frequency_identification = ctl.Bool("frequency_identification", c.frequency_identification);
   } else {
     c.position_control = true;
     c.static_compensation = c.dynamic_compensation = c.payload_adaptation = false;
@@ -295,6 +296,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "u_comp_limit" << YAML::Value << c.u_comp_limit;
   e << YAML::Key << "reference_change_limit" << YAML::Value << c.reference_change_limit;
   e << YAML::Key << "payload_filter" << YAML::Value << c.payload_filter_s;
+  e << YAML::Key << "frequency_identification" << YAML::Value << c.frequency_identification;
   e << YAML::EndMap;
   e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
   if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;

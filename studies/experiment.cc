@@ -82,6 +82,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     r.tip_x.push_back(tip.x);
     r.tip_z.push_back(tip.z);
     r.u_comp.push_back(o.u_comp);
+    r.omega_f.push_back(o.omega_f);
+    r.frequency_updates = o.frequency_updates;
     if (csv.get()) {
       csv.Print("{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
                 "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
@@ -132,6 +134,8 @@ RunSpec UncompensatedReference(const RunSpec& run) {
   c.u_comp_limit = defaults.u_comp_limit;
   c.reference_change_limit = defaults.reference_change_limit;
   c.payload_filter_s = defaults.payload_filter_s;
+  c.frequency_identification = defaults.frequency_identification;
+  c.identification = defaults.identification;
   c.static_fade_in_s = defaults.static_fade_in_s;
   c.inverse = defaults.inverse;
   return r;

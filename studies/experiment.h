@@ -33,6 +33,8 @@ struct RunResult {
   std::string csv;                    // path written
   std::vector<double> time, tip_x, tip_z;  // 100 Hz [s, m]
   std::vector<double> u_comp;
+  std::vector<double> omega_f;        // the bandpass centre [rad/s]
+  int frequency_updates = 0;          // accepted periods of the frequency identification, at the end
   double simulated_s = 0.0;
   bool ok = true;
   std::string failure;                // why not ok (divergence, fault)

@@ -15,9 +15,12 @@
 #include <thread>
 
 #include "core/parallel.h"
+#include "controller/filter/tip_frequency.h"
 #include "controller/kinematics/paper_paths.h"
 #include "core/atomic_file.h"
+#include "sim/analysis.h"
 #include "sim/model.h"
+#include "sim/plant.h"
 #include "scenario/scenario.h"
 
 #include <yaml-cpp/yaml.h>
@@ -41,6 +44,45 @@ ordered_json Number(double v) { return std::isfinite(v) ? ordered_json(v) : orde
 
 std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o);
 
+// The impulse experiment's first vertical mode: the plant's (linearized with the oil columns, at
+// the pose, with the payload and the run's overrides), eq. 54's at the pose's x_t, and, with
+// frequency identification on, the bandpass centre each run ended with. Errors against the plant's.
+ordered_json FirstModeSummary(const std::string& model_path, const std::vector<RunSpec>& specs,
+                              const std::vector<RunResult>& runs) {
+  const RunSpec& spec = specs[0];
+  auto model = LoadModel(model_path, spec.plugin_overrides);
+  mjModel* m = model.get();
+  auto data = MakeData(m);
+  const Crane crane(m);
+  ApplyModelOverrides(m, crane, spec.overrides);
+  crane.SetPayload(m, data.get(), spec.payload_kg);
+  const Mode mode = FirstVerticalMode(m, data.get(), crane, spec.from);
+  const double eq54 = controller::EstimatedTipFrequency(spec.from.x_t);
+  auto error_pct = [&](double w) { return Number(Round(100.0 * (w - mode.omega) / mode.omega, 2)); };
+  ordered_json f = {{"flex_stiffness_n_m_per_rad", m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]]},
+                    {"plant_rad_s", Round(mode.omega, 4)},
+                    {"plant_damping_ratio", Round(mode.damping_ratio, 4)},
+                    {"eq54_rad_s", Round(eq54, 4)},
+                    {"eq54_error_pct", error_pct(eq54)}};
+  const bool identifying =
+      std::any_of(specs.begin(), specs.end(), [](const RunSpec& r) { return r.controller.frequency_identification; });
+  f["identification"] = identifying;
+  if (identifying) {
+    ordered_json w, e, n;
+    const char* names[] = {"off", "on"};
+    for (size_t i = 0; i < runs.size() && i < 2; ++i) {
+      const double last = runs[i].omega_f.empty() ? NAN : runs[i].omega_f.back();
+      w[names[i]] = Number(Round(last, 4));
+      e[names[i]] = error_pct(last);
+      n[names[i]] = runs[i].frequency_updates;
+    }
+    f["identified_rad_s"] = w;
+    f["identified_error_pct"] = e;
+    f["identified_updates"] = n;
+  }
+  return f;
+}
+
 }  // namespace
 
 
@@ -54,6 +96,7 @@ std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
   for (auto& r : runs) {
     if (o.transition) r.controller.SetTransition(*o.transition);
     if (o.payload_adaptation) r.controller.payload_adaptation = r.controller.static_compensation && *o.payload_adaptation;
+    if (o.frequency_identification) r.controller.frequency_identification = *o.frequency_identification;
   }
   return runs;
 }
@@ -73,6 +116,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
     throw ModelError(fmt::format("unknown experiment '{}' (one of lab-path, sim-path, impulse)", o.name));
   }
   std::vector<RunSpec> specs;
+  std::optional<double> mjcf_flex;  // the model's flexible joint stiffness [N m/rad], read once if needed
   for (const auto& run : runs) {
     const std::string file = fmt::format("{}/{}/{}.yaml", ScenarioDir(), o.name, run);
     YAML::Node n;
@@ -92,6 +136,24 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
     if (o.to) n["path"]["to"] = triple(*o.to);
     if (o.payload_kg && n["payload"].as<double>() > 0.0) n["payload"] = *o.payload_kg;
     if (o.duration_s) n["duration"] = *o.duration_s;
+    if (o.flex_scale) {
+      const YAML::Node& given = n;  // const: looking does not add keys
+      double base = NAN;
+      if (given["model_overrides"] && given["model_overrides"]["flex_stiffness"]) {
+        try {
+          base = given["model_overrides"]["flex_stiffness"].as<double>();
+        } catch (const YAML::Exception&) {
+          throw ModelError(fmt::format("{}: model_overrides.flex_stiffness is not a number", file));
+        }
+      } else {
+        if (!mjcf_flex) {
+          const auto m = LoadModel(o.model_path.empty() ? DefaultModelPath() : o.model_path);
+          mjcf_flex = m->jnt_stiffness[m->dof_jntid[Crane(m.get()).flex_dof()]];
+        }
+        base = *mjcf_flex;
+      }
+      n["model_overrides"]["flex_stiffness"] = *o.flex_scale * base;
+    }
     try {
       specs.push_back(ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run);
     } catch (const ScenarioError& e) {
@@ -185,6 +247,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
                             {"band_mm", 2.0}};
     s["oscillation_rad_s"] = {{"off", Number(f_off.omega_d)}, {"on", Number(f_on.omega_d)}};
   }
+  if (o.name == "impulse") s["first_mode"] = FirstModeSummary(model, specs, report.runs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s["simulated_s"] = simulated;
   s["wall_s"] = wall;

@@ -21,6 +21,10 @@ struct ExperimentOptions {
   std::optional<double> payload_kg, duration_s;
   std::optional<double> transition;  // eq. 66's u~ (default ControllerConfig's)
   std::optional<bool> payload_adaptation;  // default on where the static compensator is
+  // The flexible joint's stiffness over the scenario's (else the MJCF's): a plant eq. 54 does not describe.
+  std::optional<double> flex_scale;
+  // controller.frequency_identification for every run (default: the scenario's, off).
+  std::optional<bool> frequency_identification;
   std::string model_path;    // "" : the shipped crane
   std::string weights_path;  // "" : DefaultWeightsPath()
   std::string out_dir;       // "" : no files

@@ -85,6 +85,36 @@ TEST(Experiment, DynamicCompensatorTriplesDampingAndHalvesSettling) {
   }
 }
 
+// Frequency identification (not in the paper) on a plant eq. 54 does not describe: the flexible
+// joint 20% softer. One short impulse case (14 s: the impulse at 2 s, 12 s of ringing).
+TEST(Experiment, IdentifiesTheFirstModeOfASofterCraneAndHoldsWhenDamped) {
+  const auto r = RunNamed("impulse", [](ExperimentOptions& o) {
+    o.flex_scale = 0.8;
+    o.frequency_identification = true;
+    o.duration_s = 14.0;
+  });
+  ASSERT_TRUE(r.ok);
+  const auto& f = r.summary["first_mode"];
+  std::printf("[ figures  ] impulse, flex x0.8: plant %.3f rad/s, eq. 54 %.3f (%+.1f%%), identified %.3f (%+.2f%%, %d "
+              "periods)\n",
+              f["plant_rad_s"].get<double>(), f["eq54_rad_s"].get<double>(), f["eq54_error_pct"].get<double>(),
+              f["identified_rad_s"]["off"].get<double>(), f["identified_error_pct"]["off"].get<double>(),
+              f["identified_updates"]["off"].get<int>());
+  EXPECT_NEAR(f["flex_stiffness_n_m_per_rad"].get<double>(), 0.8 * 1.604e6, 1.0);
+  ASSERT_GT(f["eq54_error_pct"].get<double>(), 5.0) << "eq. 54 must be off for the case to mean anything";
+  // The uncompensated ringing: identified within 1% of the plant's linearized mode.
+  EXPECT_GE(f["identified_updates"]["off"].get<int>(), 4);
+  EXPECT_NEAR(f["identified_error_pct"]["off"].get<double>(), 0.0, 1.0);
+  // The compensated run leaves no steady ringing to identify: it holds eq. 54, and damps as much as with it.
+  EXPECT_EQ(f["identified_rad_s"]["on"].get<double>(), f["eq54_rad_s"].get<double>());
+  const auto eq54 = RunNamed("impulse", [](ExperimentOptions& o) {
+    o.flex_scale = 0.8;
+    o.duration_s = 14.0;
+  });
+  ASSERT_TRUE(eq54.ok);
+  EXPECT_EQ(r.summary["damping_ratio"]["on"].get<double>(), eq54.summary["damping_ratio"]["on"].get<double>());
+}
+
 // 3. No growing oscillation over 120 s with compensation.
 TEST(Experiment, CompensatedRunsDoNotOscillateOver120s) {
   for (const char* name : {"lab-path", "sim-path"}) {
