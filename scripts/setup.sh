@@ -67,9 +67,15 @@ if [ ${#arm64_missing[@]} -gt 0 ] || [ ! -f "$arm64_dir/.complete" ]; then
     tmp_arm64="$(mktemp -d)"
     if (cd "$tmp_arm64" && apt-get download -qq "libyaml-cpp-dev:arm64=$yaml_version" "libyaml-cpp0.7:arm64=$yaml_version" 2>/dev/null); then
       rm -rf "$arm64_dir"
-      for d in "$tmp_arm64"/*.deb; do dpkg-deb -x "$d" "$arm64_dir"; done
-      touch "$arm64_dir/.complete"
-      say "yaml-cpp $yaml_version for arm64 in $arm64_dir"
+      mkdir -p "$arm64_dir"  # .deps itself may not exist yet (a fresh clone)
+      unpacked=1
+      for d in "$tmp_arm64"/*.deb; do dpkg-deb -x "$d" "$arm64_dir" || unpacked=0; done
+      if [ "$unpacked" = 1 ]; then
+        touch "$arm64_dir/.complete"
+        say "yaml-cpp $yaml_version for arm64 in $arm64_dir"
+      else
+        say "could not unpack libyaml-cpp-dev:arm64 into $arm64_dir: the arm64 build and its test are skipped"
+      fi
     else
       say "could not download libyaml-cpp-dev:arm64=$yaml_version: the arm64 build and its test are skipped"
     fi
