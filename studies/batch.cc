@@ -234,8 +234,8 @@ std::string ReadAll(const std::string& path) {
 // summary.json: {sweep, rows, statistics}; the statistics from studies/statistics.h.
 ordered_json WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
                          const std::string& dir, std::string& csv_path, std::string& json_path) {
-  static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "static_deflection_mm", "reduction_pct", "damping_ratio",
-                                  "settling_time_s", "simulated_s"};
+  static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "final_tip_range_mm", "static_deflection_mm",
+                                  "reduction_pct", "damping_ratio", "settling_time_s", "simulated_s"};
   std::string csv = "case";
   for (const auto& k : keys) csv += "," + k;
   for (const char* m : metrics) csv += std::string(",") + m;
@@ -549,6 +549,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         const double zf = FinalTipZ(r);
         auto number = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
         row["final_tip_z_m"] = number(zf);
+        row["final_tip_range_mm"] = number(FinalTipRangeMm(r));
         // The paper's metrics (sim/experiment.h): against the same plant and path unloaded, and,
         // for a compensated case, against it uncompensated; reference runs shared between cases.
         const double defl = StaticDeflectionMm(zf, reference(m, UnloadedReference(sc.run)));

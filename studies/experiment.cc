@@ -113,6 +113,16 @@ double FinalValue(const std::vector<double>& t, const std::vector<double>& z, do
 
 double FinalTipZ(const RunResult& r) { return r.ok ? FinalValue(r.time, r.tip_z, kSettleWindow) : NAN; }
 
+double FinalTipRangeMm(const RunResult& r) {
+  if (!r.ok || r.time.empty()) return NAN;
+  const double from = r.time.back() - kSettleWindow;
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < r.time.size(); ++i) {
+    if (r.time[i] >= from - 1e-9) lo = std::min(lo, r.tip_z[i]), hi = std::max(hi, r.tip_z[i]);
+  }
+  return (hi - lo) * 1000.0;
+}
+
 double StaticDeflectionMm(double z_run, double z_unloaded) { return (z_unloaded - z_run) * 1000.0; }
 
 double ReductionPct(double deflection_mm, double uncompensated_mm) {

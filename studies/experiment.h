@@ -59,6 +59,9 @@ double FinalValue(const std::vector<double>& t, const std::vector<double>& z, do
 // A run's final tip z: the mean over the last 5 s [m].
 inline constexpr double kSettleWindow = 5.0;  // [s]
 double FinalTipZ(const RunResult& r);
+// How much the tip still moves once settled: its range (max - min) over the
+// same last 5 s [mm]. A mean hides a crane that hunts about its reference.
+double FinalTipRangeMm(const RunResult& r);
 // The static deflection [mm]: the unloaded run's final tip z minus this run's, on the same
 // plant and path (positive: below the unloaded crane).
 double StaticDeflectionMm(double z_run, double z_unloaded);

@@ -213,6 +213,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
                       {"dynamic_compensation", specs[i].controller.dynamic_compensation},
                       {"ok", r.ok},
                       {"final_tip_z_m", Number(FinalValue(r.time, r.tip_z, kSettleWindow))},
+                      {"final_tip_range_mm", Number(FinalTipRangeMm(r))},
                       {"simulated_s", r.simulated_s}};
     if (!r.ok) j["failure"] = r.failure;
     if (!r.csv.empty()) j["csv"] = r.csv;

@@ -679,7 +679,8 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   EXPECT_EQ(st["static_deflection_mm"]["count"], 4);
   EXPECT_EQ(st["damping_ratio"]["count"], 4);
   EXPECT_EQ(st["reduction_pct"]["count"], 4);  // kGood's dynamic compensator is on
-  EXPECT_EQ(st.size(), 6u) << st.dump();       // final_tip_z_m, static_deflection_mm, reduction_pct, damping, settling, simulated_s
+  EXPECT_EQ(st["final_tip_range_mm"]["count"], 4);
+  EXPECT_EQ(st.size(), 7u) << st.dump();  // final_tip_z_m, its range, static_deflection_mm, reduction_pct, damping, settling, simulated_s
   const double lo = st["static_deflection_mm"]["min"], hi = st["static_deflection_mm"]["max"];
   std::printf("[ figures  ] 4 random cases: static deflection %.2f to %.2f mm, damping ratio median %.4f\n", lo, hi,
               st["damping_ratio"]["median"].get<double>());

@@ -31,6 +31,20 @@ ExperimentReport RunNamed(const std::string& name, std::function<void(Experiment
 double Reduction(const ExperimentReport& r) { return r.summary["reduction_pct"].get<double>(); }
 
 // 1. Section 7: the static deflection at the laboratory path's end.
+// The settled tip's range: max - min over the last 5 s, in mm; NaN for a failed run.
+TEST(Metrics, FinalTipRangeIsTheSettledWindowsSpread) {
+  RunResult r;
+  r.ok = true;
+  for (int k = 0; k <= 1000; ++k) {  // 10 s at 100 Hz
+    r.time.push_back(k * 0.01);
+    r.tip_z.push_back(k < 400 ? 1.0 : 3.0 + 0.002 * std::sin(k * 0.3));  // a large step before the window
+  }
+  EXPECT_NEAR(FinalTipRangeMm(r), 4.0, 0.01);  // +-2 mm about 3 m, sampled densely
+  EXPECT_NEAR(FinalTipZ(r), 3.0, 2e-4);
+  r.ok = false;
+  EXPECT_TRUE(std::isnan(FinalTipRangeMm(r)));
+}
+
 TEST(Experiment, LabPathDeflectionReducedByAtLeast97Percent) {
   const auto r = RunNamed("lab-path");
   ASSERT_TRUE(r.ok);
