@@ -134,7 +134,9 @@ TEST(FrequencyIdentifier, FindsADampedRingingsFrequencyThroughNoiseAndOffset) {
       const double t = k * 0.01, r = t - 1.0;
       const double ring = r > 0 ? 20.0 * std::exp(-zeta * omega * r) * std::sin(omega_d * r) : 0.0;
       w = id.Step(120.0 + ring + noise(rng), kPrior);
-      if (t < 1.0) ASSERT_EQ(w, kPrior) << t;  // before the impulse: eq. 54 exactly
+      if (t < 1.0) {
+        ASSERT_EQ(w, kPrior) << t;  // before the impulse: eq. 54 exactly
+      }
     }
     EXPECT_GE(id.updates(), 4) << omega;
     EXPECT_NEAR(w, omega_d, 0.015 * omega_d) << omega;
