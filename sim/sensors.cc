@@ -3,16 +3,16 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/random.h"
+
 namespace crane::sim {
 namespace {
 
-// SplitMix64: a 64-bit generator whose output is fixed by its definition
-// (unlike std::normal_distribution's, which differs between libraries).
+// The SplitMix64 stream (core/random.h): the word at s, then s advanced.
 std::uint64_t Next(std::uint64_t& s) {
-  std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
+  const std::uint64_t w = SplitMix64(s);
+  s += kSplitMixIncrement;
+  return w;
 }
 
 double Quantize(double v, double step) { return step > 0.0 ? step * std::round(v / step) : v; }
@@ -36,8 +36,8 @@ double Sensors::Normal() {
     has_spare_ = false;
     return spare_;
   }
-  const double u1 = (static_cast<double>(Next(rng_) >> 11) + 1.0) * 0x1.0p-53;
-  const double u2 = static_cast<double>(Next(rng_) >> 11) * 0x1.0p-53;
+  const double u1 = Unit53(Next(rng_)) + 0x1.0p-53;  // (0, 1]: the log stays finite
+  const double u2 = Unit53(Next(rng_));
   const double r = std::sqrt(-2.0 * std::log(u1));
   spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
   has_spare_ = true;

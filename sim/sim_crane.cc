@@ -24,12 +24,7 @@ void SimulatedCrane::SetSensors(const scenario::SensorSpec& spec) {
   if (spec.Ideal()) return;
   sensors_.emplace(spec, m_->opt.timestep);
   controller::CraneState now;
-  for (int i = 0; i < 3; ++i) {  // the crane as it stands: the readings before any delay has passed
-    const auto r = crane_.Reading(m_, d_, i);
-    now.position[i] = r.position;
-    now.p_a[i] = r.p_a;
-    now.p_b[i] = r.p_b;
-  }
+  Readings(now);  // the crane as it stands: the readings before any delay has passed
   sensors_->Record(now);
 }
 
@@ -78,27 +73,33 @@ IoStatus SimulatedCrane::DoRead(double time, double, controller::CraneState& sta
   return IoStatus::kOk;
 }
 
+void SimulatedCrane::Readings(controller::CraneState& state) const {
+  for (int i = 0; i < 3; ++i) {
+    const auto r = crane_.Reading(m_, d_, i);
+    state.position[i] = r.position;
+    state.p_a[i] = r.p_a;
+    state.p_b[i] = r.p_b;
+  }
+}
+
 bool SimulatedCrane::Exact(double time, controller::CraneState& state) {
+  Readings(state);
   const auto& g = crane_.geometry();
   const double lo[3] = {g.main_range.min_position, g.knuckle_range.min_position, g.telescope_retracted};
   const double hi[3] = {g.main_range.max_position, g.knuckle_range.max_position, g.TelescopeMax()};
   static const char* names[3] = {"main", "knuckle", "telescope"};
   for (int i = 0; i < 3; ++i) {
-    const auto r = crane_.Reading(m_, d_, i);
-    if (!std::isfinite(r.position) || !std::isfinite(r.p_a) || !std::isfinite(r.p_b)) {
+    if (!std::isfinite(state.position[i]) || !std::isfinite(state.p_a[i]) || !std::isfinite(state.p_b[i])) {
       Fail(fmt::format("{} sensor not finite at t = {:.3f} s", names[i], d_->time), time);
       return false;
     }
     // A cylinder pressed 5 mm or more past its stop: the simulation is not to be trusted.
-    if (r.position < lo[i] - 5e-3 || r.position > hi[i] + 5e-3) {
-      Fail(fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], r.position, lo[i],
+    if (state.position[i] < lo[i] - 5e-3 || state.position[i] > hi[i] + 5e-3) {
+      Fail(fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], state.position[i], lo[i],
                        hi[i], d_->time),
            time);
       return false;
     }
-    state.position[i] = r.position;
-    state.p_a[i] = r.p_a;
-    state.p_b[i] = r.p_b;
   }
   return true;
 }

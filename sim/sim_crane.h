@@ -63,7 +63,9 @@ class SimulatedCrane : public controller::CraneInterface {
   std::vector<Impulse> impulses_;
   size_t next_impulse_ = 0;
   std::optional<Sensors> sensors_;
-  // The exact readings of every circuit; false (and a fault) if not finite or past a stop.
+  // The transducers' exact values, every circuit.
+  void Readings(controller::CraneState& state) const;
+  // The same, checked: false (and a fault) if not finite or past a stop.
   bool Exact(double time, controller::CraneState& state);
   Observer observer_;
 };

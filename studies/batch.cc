@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "core/parallel.h"
+#include "core/random.h"
 #include "core/atomic_file.h"
 #include "sim/model.h"
 #include "studies/paper_experiments.h"
@@ -112,23 +113,15 @@ std::string Text(const YAML::Node& v) {
 // The random block's generator: counter-based, so that draw r of key K is a function of
 // (seed, K, r) alone, whatever the order in which cases are expanded, run or sharded. Each
 // 64-bit word is SplitMix64's finalizer applied to a mix of the seed, the key's FNV-1a hash, the
-// draw and the word's number; integer arithmetic only, the same on every platform.
-uint64_t Mix(uint64_t z) {
-  z += 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
+// draw and the word's number; integer arithmetic only, the same on every platform (core/random.h).
 uint64_t Fnv1a(const std::string& s) {
   uint64_t h = 0xcbf29ce484222325ull;
   for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
   return h;
 }
 uint64_t Word(uint64_t seed, const std::string& key, uint64_t draw, uint64_t j) {
-  return Mix(Mix(Mix(seed) ^ Fnv1a(key)) ^ Mix(draw * 2 + j));
+  return SplitMix64(SplitMix64(SplitMix64(seed) ^ Fnv1a(key)) ^ SplitMix64(draw * 2 + j));
 }
-// [0, 1) from the word's top 53 bits (exact in a double).
-double Unit(uint64_t w) { return static_cast<double>(w >> 11) * 0x1.0p-53; }
 
 struct RandomKey {
   std::string key, kind;  // kind: uniform or normal
@@ -136,16 +129,16 @@ struct RandomKey {
 };
 
 // Draw r of a random key, as written into the case's scenario: 12 significant digits, like a
-// range's values. Uniform: a + (b - a) u with u = Unit(word 0), in [a, b]. Normal: Box-Muller,
-// mean + sd sqrt(-2 ln u1) cos(2 pi u2) with u1 = 1 - Unit(word 0) in (0, 1] and u2 = Unit(word 1);
+// range's values. Uniform: a + (b - a) u with u = Unit53(word 0), in [a, b]. Normal: Box-Muller,
+// mean + sd sqrt(-2 ln u1) cos(2 pi u2) with u1 = 1 - Unit53(word 0) in (0, 1] and u2 = Unit53(word 1);
 // std::log, std::cos and std::sqrt are the only library functions (not the standard library's
 // distributions, whose algorithms differ between implementations).
 std::string Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
   double x;
   if (k.kind == "uniform") {
-    x = std::clamp(k.a + (k.b - k.a) * Unit(Word(seed, k.key, r, 0)), k.a, k.b);
+    x = std::clamp(k.a + (k.b - k.a) * Unit53(Word(seed, k.key, r, 0)), k.a, k.b);
   } else {
-    const double u1 = 1.0 - Unit(Word(seed, k.key, r, 0)), u2 = Unit(Word(seed, k.key, r, 1));
+    const double u1 = 1.0 - Unit53(Word(seed, k.key, r, 0)), u2 = Unit53(Word(seed, k.key, r, 1));
     x = k.a + k.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
   }
   return fmt::format("{:.12g}", x);
