@@ -81,7 +81,13 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
       if (c.ki[i] > 0.0 && std::abs(velocity[i]) < 1e-3 && std::abs(e) < c.integral_band) {
-        integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * c.sample_time, -c.integral_limit, c.integral_limit);
+        if (e * integral_[i] < 0.0) {
+          // The cylinder crossed its reference: what the integral holds pushes it further on (a
+          // valve opens sharply past its deadband, the integral winds up while it creeps).
+          integral_[i] = 0.0;
+        } else if (std::abs(e) > c.integral_deadzone) {
+          integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * c.sample_time, -c.integral_limit, c.integral_limit);
+        }
       } else if (std::abs(velocity[i]) >= 1e-3) {
         integral_[i] = 0.0;  // a moving reference: the proportional loop and the feedforward track it
       }
@@ -106,7 +112,10 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);
-    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(c.deadband[i], v) : v, -1.0, 1.0);
+    Deadband d = c.deadband[i];
+    d.out *= c.deadband_scale;
+    d.in *= c.deadband_scale;
+    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(d, v) : v, -1.0, 1.0);
   }
   return out_;
 }

@@ -36,10 +36,14 @@ struct ControllerConfig {
   // rests (its velocity below 1 mm/s) and the error is within
   // integral_band, and its share of the command is bounded by
   // integral_limit: what it is for is the last millimetre a valve whose
-  // deadband is wider than Table 6's leaves (docs/controller.md).
+  // deadband is wider than Table 6's leaves (docs/controller.md). It is
+  // reset when the cylinder crosses its reference, and holds within
+  // integral_deadzone of it (a few sensor noise levels), so that it does not
+  // hunt.
   std::array<double, 3> ki{0.0, 0.0, 0.0};
-  double integral_band = 0.02;   // [m]
-  double integral_limit = 0.3;   // [-], of the valve command
+  double integral_band = 0.02;      // [m]
+  double integral_limit = 0.3;      // [-], of the valve command
+  double integral_deadzone = 1e-5;  // [m]
   double k_pl = kPressureGain;                    // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
   // Table 6 and eq. 66's transition region u~. The paper's u~ = 0.01 leaves
   // the position loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm
@@ -52,6 +56,11 @@ struct ControllerConfig {
   void SetTransition(double u) {
     for (auto& d : deadband) d.transition = u;
   }
+  // Not in the paper: the deadbands eq. 66 inverts, as a fraction of the
+  // above (Table 6). Below 1 the inverse under-opens a valve whose deadband is
+  // Table 6's, which the integral action (ki) then closes; above the plant's
+  // it over-opens, and the loop hunts (docs/controller.md). 1 = the paper's.
+  double deadband_scale = 1.0;  // [-]
   // Main cylinder's area ratio A_b / A_a for eq. 52.
   double main_area_ratio = kMainAreaRatio;
   // Blocks.

@@ -177,8 +177,8 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   if (top.Has("controller")) {
     const Map ctl(top.Get("controller"), "controller", where,
                   {"position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
-                   "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "kff_out", "kff_in", "k_pl",
-                   "transition", "u_comp_limit", "reference_change_limit", "payload_filter",
+                   "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "integral_deadzone", "kff_out", "kff_in", "k_pl",
+                   "transition", "deadband_scale", "u_comp_limit", "reference_change_limit", "payload_filter",
                    "frequency_identification"});
     c.position_control = ctl.Bool("position_control", c.position_control);
     c.static_compensation = ctl.Bool("static_compensation", c.static_compensation);
@@ -189,10 +189,12 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.ki = ctl.Triple("ki", 0.0, 1000.0, "1/(m s)", c.ki);
     c.integral_band = ctl.Number("integral_band", 0.0, 1.0, "m", c.integral_band, true);
     c.integral_limit = ctl.Number("integral_limit", 0.0, 1.0, "", c.integral_limit);
+    c.integral_deadzone = ctl.Number("integral_deadzone", 0.0, 0.01, "m", c.integral_deadzone);
     c.kff_out = ctl.Triple("kff_out", 0.0, 1000.0, "s/m", c.kff_out);
     c.kff_in = ctl.Triple("kff_in", 0.0, 1000.0, "s/m", c.kff_in);
     c.k_pl = ctl.Number("k_pl", 0.0, 1.0, "1/bar", c.k_pl);
     c.SetTransition(ctl.Number("transition", 0.0, 0.1, "", c.deadband[0].transition, true));
+    c.deadband_scale = ctl.Number("deadband_scale", 0.5, 1.5, "", c.deadband_scale);
     c.u_comp_limit = ctl.Number("u_comp_limit", 0.0, 1.0, "", c.u_comp_limit);
     c.reference_change_limit = ctl.Number("reference_change_limit", 0.0, 0.5, "m", c.reference_change_limit);
     c.payload_filter_s = ctl.Number("payload_filter", 0.0, 100.0, "s", c.payload_filter_s, true);
@@ -321,12 +323,14 @@ std::string ScenarioYaml(const Scenario& s) {
   triple(c.ki);
   e << YAML::Key << "integral_band" << YAML::Value << c.integral_band;
   e << YAML::Key << "integral_limit" << YAML::Value << c.integral_limit;
+  e << YAML::Key << "integral_deadzone" << YAML::Value << c.integral_deadzone;
   e << YAML::Key << "kff_out" << YAML::Value;
   triple(c.kff_out);
   e << YAML::Key << "kff_in" << YAML::Value;
   triple(c.kff_in);
   e << YAML::Key << "k_pl" << YAML::Value << c.k_pl;
   e << YAML::Key << "transition" << YAML::Value << c.deadband[0].transition;
+  e << YAML::Key << "deadband_scale" << YAML::Value << c.deadband_scale;
   e << YAML::Key << "u_comp_limit" << YAML::Value << c.u_comp_limit;
   e << YAML::Key << "reference_change_limit" << YAML::Value << c.reference_change_limit;
   e << YAML::Key << "payload_filter" << YAML::Value << c.payload_filter_s;

@@ -124,7 +124,7 @@ uint64_t Word(uint64_t seed, const std::string& key, uint64_t draw, uint64_t j) 
 }
 
 struct RandomKey {
-  std::string key, kind;  // kind: uniform or normal
+  std::string key, kind;  // kind: uniform, normal or integer
   double a = 0, b = 0;    // [a, b], or mean and standard deviation
 };
 
@@ -135,6 +135,10 @@ struct RandomKey {
 // distributions, whose algorithms differ between implementations).
 std::string Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
   double x;
+  if (k.kind == "integer") {  // a + floor((b - a + 1) u): each whole number of [a, b] alike (a seed, say)
+    const double n = k.b - k.a + 1.0;
+    return fmt::format("{:.0f}", std::min(k.b, k.a + std::floor(n * Unit53(Word(seed, k.key, r, 0)))));
+  }
   if (k.kind == "uniform") {
     x = std::clamp(k.a + (k.b - k.a) * Unit53(Word(seed, k.key, r, 0)), k.a, k.b);
   } else {
@@ -144,7 +148,7 @@ std::string Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
   return fmt::format("{:.12g}", x);
 }
 
-// The random block: {count: N, seed: S, keys: {KEY: {uniform: [a, b]} | {normal: [mean, sd]}}}.
+// The random block: {count: N, seed: S, keys: {KEY: {uniform: [a, b]} | {normal: [mean, sd]} | {integer: [a, b]}}}.
 struct RandomBlock {
   size_t count = 1;
   uint64_t seed = 0;
@@ -181,7 +185,7 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
   b.seed = whole("seed", "a whole number in [0, 2^64 - 1]");
   const YAML::Node keys = n["keys"];
   if (!keys) Fail(file, n, "random.keys", "missing (the keys to draw and their distributions)");
-  if (!keys.IsMap() || keys.size() == 0) Fail(file, keys, "random.keys", "expected a mapping of key path -> {uniform: [a, b]} or {normal: [mean, sd]}");
+  if (!keys.IsMap() || keys.size() == 0) Fail(file, keys, "random.keys", "expected a mapping of key path -> {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}");
   for (const auto& kv : keys) {
     if (!kv.first.IsScalar()) Fail(file, kv.first, "random.keys", "a key must be a scenario key path");
     RandomKey rk;
@@ -189,12 +193,14 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     const std::string at = "random.keys." + rk.key;
     const YAML::Node& d = kv.second;
     if (!d.IsMap() || d.size() != 1 || !d.begin()->first.IsScalar()) {
-      Fail(file, d.IsDefined() ? d : kv.first, at, "expected {uniform: [a, b]} or {normal: [mean, sd]}");
+      Fail(file, d.IsDefined() ? d : kv.first, at, "expected {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}");
     }
     rk.kind = d.begin()->first.Scalar();
     const YAML::Node v = d.begin()->second;  // a copy: the iterator holding the pair is a temporary
-    if (rk.kind != "uniform" && rk.kind != "normal") Fail(file, d.begin()->first, at + "." + rk.kind, "unknown distribution (uniform, normal)");
-    const std::string what = rk.kind == "uniform" ? "[a, b]" : "[mean, sd]";
+    if (rk.kind != "uniform" && rk.kind != "normal" && rk.kind != "integer") {
+      Fail(file, d.begin()->first, at + "." + rk.kind, "unknown distribution (uniform, normal, integer)");
+    }
+    const std::string what = rk.kind == "normal" ? "[mean, sd]" : "[a, b]";
     double x[2];
     if (!v.IsSequence() || v.size() != 2) Fail(file, v, at + "." + rk.kind, "expected a list of 2 numbers " + what);
     for (int i = 0; i < 2; ++i) {
@@ -206,6 +212,10 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     rk.b = x[1];
     if (rk.kind == "uniform" && !(rk.a < rk.b)) Fail(file, v, at + ".uniform", fmt::format("needs a < b, found [{}, {}]", rk.a, rk.b));
     if (rk.kind == "normal" && !(rk.b >= 0)) Fail(file, v, at + ".normal", fmt::format("needs sd >= 0, found {}", rk.b));
+    if (rk.kind == "integer" && !(rk.a == std::floor(rk.a) && rk.b == std::floor(rk.b) && rk.a <= rk.b &&
+                                  rk.a >= 0 && rk.b <= 9007199254740992.0)) {
+      Fail(file, v, at + ".integer", fmt::format("needs whole numbers 0 <= a <= b <= 2^53, found [{}, {}]", rk.a, rk.b));
+    }
     b.keys.push_back(rk);
     b.marks.push_back(kv.first);
   }
@@ -228,7 +238,9 @@ std::string ReadAll(const std::string& path) {
 ordered_json WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
                          const std::string& dir, std::string& csv_path, std::string& json_path) {
   static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "final_tip_range_mm", "static_deflection_mm",
-                                  "reduction_pct", "damping_ratio", "settling_time_s", "simulated_s"};
+                                  "reduction_pct", "damping_ratio", "uncompensated_damping_ratio", "damping_gain",
+                                  "settling_time_s", "ringing_omega_rad_s", "bandpass_omega_rad_s",
+                                  "simulated_s"};
   std::string csv = "case";
   for (const auto& k : keys) csv += "," + k;
   for (const char* m : metrics) csv += std::string(",") + m;
@@ -473,15 +485,20 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   std::atomic<int> done{0}, failed{0}, skipped{0};
   std::mutex progress_mutex;
   // Reference runs (no payload, no compensator) by their resolved spec: each is run once, by the
-  // first worker that needs it; the others wait for its final tip z.
+  // first worker that needs it; the others wait for its final tip z (and, after an impulse, the
+  // damping ratio of its decay).
+  struct Reference {
+    double final_z = NAN;       // [m]
+    double damping_ratio = NAN;  // [-]
+  };
   std::mutex reference_mutex;
-  std::map<std::string, std::shared_future<double>> references;
+  std::map<std::string, std::shared_future<Reference>> references;
   auto reference = [&](const mjModel* m, const RunSpec& spec) {
     Scenario key_scenario;
     key_scenario.run = spec;
     const std::string key = fmt::format("{}\n{}", static_cast<const void*>(m), ScenarioYaml(key_scenario));
-    std::promise<double> mine;
-    std::shared_future<double> f;
+    std::promise<Reference> mine;
+    std::shared_future<Reference> f;
     bool run_it = false;
     {
       std::lock_guard<std::mutex> lock(reference_mutex);
@@ -495,9 +512,13 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     }
     if (run_it) {
       try {
-        mine.set_value(FinalTipZ(RunLockstep(m, spec, nullptr, "")));
+        const RunResult r = RunLockstep(m, spec, nullptr, "");
+        Reference ref;
+        ref.final_z = FinalTipZ(r);
+        if (r.ok && spec.impulse) ref.damping_ratio = ImpulseDecay(r, spec).damping_ratio;
+        mine.set_value(ref);
       } catch (const std::exception&) {
-        mine.set_value(NAN);  // a reference that cannot run: the metrics are null
+        mine.set_value(Reference{});  // a reference that cannot run: the metrics are null
       }
     }
     return f.get();
@@ -545,20 +566,24 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         row["final_tip_range_mm"] = number(FinalTipRangeMm(r));
         // The paper's metrics (sim/experiment.h): against the same plant and path unloaded, and,
         // for a compensated case, against it uncompensated; reference runs shared between cases.
-        const double defl = StaticDeflectionMm(zf, reference(m, UnloadedReference(sc.run)));
+        const double unloaded_z = reference(m, UnloadedReference(sc.run)).final_z;
+        const double defl = StaticDeflectionMm(zf, unloaded_z);
         row["static_deflection_mm"] = number(defl);
-        row["reduction_pct"] = Compensated(sc.run)
-                                   ? number(ReductionPct(defl, StaticDeflectionMm(reference(m, UncompensatedReference(sc.run)),
-                                                                                  reference(m, UnloadedReference(sc.run)))))
-                                   : ordered_json(nullptr);
-        if (r.ok && sc.run.impulse) {
-          const auto f = FitDecay(r.time, r.tip_z, sc.run.impulse->time + sc.run.impulse->duration, zf);
-          row["damping_ratio"] = std::isfinite(f.damping_ratio) ? ordered_json(f.damping_ratio) : ordered_json(nullptr);
-          row["settling_time_s"] = f.settling_time_s;
-        } else {
-          row["damping_ratio"] = nullptr;
-          row["settling_time_s"] = nullptr;
-        }
+        const bool compensated = Compensated(sc.run);
+        const Reference uncompensated = compensated ? reference(m, UncompensatedReference(sc.run)) : Reference{};
+        row["reduction_pct"] = compensated ? number(ReductionPct(defl, StaticDeflectionMm(uncompensated.final_z, unloaded_z)))
+                                           : ordered_json(nullptr);
+        // After an impulse: the decay's damping ratio, and, compensated, over the same plant's
+        // uncompensated (the dynamic compensator's gain in damping).
+        const double zeta = r.ok && sc.run.impulse ? ImpulseDecay(r, sc.run).damping_ratio : NAN;
+        row["damping_ratio"] = number(zeta);
+        row["uncompensated_damping_ratio"] = number(uncompensated.damping_ratio);
+        row["damping_gain"] = number(zeta / uncompensated.damping_ratio);
+        row["settling_time_s"] = r.ok && sc.run.impulse ? number(ImpulseDecay(r, sc.run).settling_time_s) : ordered_json(nullptr);
+        // The tip's damped frequency after the impulse, and the bandpass centre the controller
+        // ended with (eq. 54, or identified online): how well the identification found the mode.
+        row["ringing_omega_rad_s"] = r.ok && sc.run.impulse ? number(ImpulseDecay(r, sc.run).omega_d) : ordered_json(nullptr);
+        row["bandpass_omega_rad_s"] = r.omega_f.empty() ? ordered_json(nullptr) : number(r.omega_f.back());
         row["simulated_s"] = r.simulated_s;
         row["scenario_yaml"] = yaml;
         WriteAtomic(summary_path, row.dump(2) + "\n");  // last: marks the case complete

@@ -193,4 +193,9 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
   return f;
 }
 
+DecayFit ImpulseDecay(const RunResult& r, const RunSpec& spec) {
+  if (!spec.impulse) return DecayFit{NAN, NAN, NAN, 0};
+  return FitDecay(r.time, r.tip_z, spec.impulse->time + spec.impulse->duration, FinalTipZ(r));
+}
+
 }  // namespace crane::studies

@@ -85,5 +85,7 @@ struct DecayFit {
 // the extrema's spacing; NaN with fewer than two extrema.
 DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
                   double band = 2e-3, double floor = 1e-3);
+// The decay of a run's tip z after its (first) impulse, about the run's final tip z (FinalTipZ).
+DecayFit ImpulseDecay(const RunResult& r, const RunSpec& spec);
 
 }  // namespace crane::studies

@@ -84,6 +84,32 @@ TEST(Scenario, GoodFileRoundTripsThroughItsResolvedForm) {
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
 }
 
+// The robust loops' keys (docs/controller.md, "Robustness") are read, written back and checked.
+TEST(Scenario, RobustLoopKeysRoundTripAndAreChecked) {
+  const std::string d = Dir("scenario_robust");
+  std::string text = kGood;
+  const std::string at = "  dynamic_compensation: true\n";
+  text.replace(text.find(at), at.size(), at + "  ki: [15, 20, 2]\n  integral_deadzone: 2e-5\n  deadband_scale: 0.9\n");
+  const Scenario a = LoadScenario(Write(d, "a.yaml", text));
+  EXPECT_EQ(a.run.controller.ki[1], 20.0);
+  EXPECT_EQ(a.run.controller.integral_deadzone, 2e-5);
+  EXPECT_EQ(a.run.controller.deadband_scale, 0.9);
+  const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
+  EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
+  EXPECT_EQ(b.run.controller.deadband_scale, 0.9);
+  const std::pair<std::string, std::string> bad[] = {
+      {"  deadband_scale: 0.9", ":13: controller.deadband_scale: 2 is outside [0.5, 1.5]"},
+      {"  integral_deadzone: 2e-5", ":12: controller.integral_deadzone: -1 is outside [0, 0.01] m"},
+  };
+  for (const auto& [line, expect] : bad) {
+    std::string t = text;
+    const std::string key = line.substr(0, line.find(':') + 1);
+    t.replace(t.find(line), line.size(), key + (key.find("deadband") != std::string::npos ? " 2" : " -1"));
+    const std::string e = ErrorOf(Write(d, "bad.yaml", t));
+    EXPECT_NE(e.find(expect), std::string::npos) << "expected '" << expect << "' in: " << e;
+  }
+}
+
 TEST(Scenario, SensorsAndPlantImperfectionsRoundTrip) {
   const std::string d = Dir("scenario_sensors");
   const std::string text = std::string(kGood) +
@@ -398,6 +424,27 @@ TEST(Sweep, RandomUniformAndNormalDrawsHaveTheirMoments) {
               n, mean(u), sd(u), mean(g), sd(g), st.p5, st.median, st.p95);
 }
 
+// A whole-number key (a sensor seed) takes integer draws: every value of [a, b] about equally often,
+// none outside, each written as digits that the scenario's whole-number check accepts.
+TEST(Sweep, RandomIntegerDrawsCoverTheirRangeEvenly) {
+  const std::string d = Dir("sweep_random_integer");
+  Write(d, "base.yaml", kGood);
+  const int n = 1000;
+  const auto s = LoadSweep(Write(d, "s.yaml", fmt::format("base: base.yaml\nrandom:\n  count: {}\n  seed: 3\n  keys:\n"
+                                                          "    sensors.seed: {{integer: [5, 14]}}\n",
+                                                          n)));
+  ASSERT_EQ(s.cases.size(), static_cast<size_t>(n));
+  std::vector<int> seen(10, 0);
+  for (const auto& c : s.cases) {
+    const auto v = c.scenario.run.sensors.seed;
+    ASSERT_GE(v, 5u);
+    ASSERT_LE(v, 14u);
+    ++seen[v - 5];
+    EXPECT_EQ(c.varied[0].second, std::to_string(v));
+  }
+  for (int k = 0; k < 10; ++k) EXPECT_NEAR(seen[k], 100, 4 * std::sqrt(100 * 0.9)) << "value " << k + 5;
+}
+
 TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
   const std::string d = Dir("sweep_random_bad");
   Write(d, "base.yaml", kGood);
@@ -427,12 +474,15 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [5, 5]}\n", ":6: random.keys.payload.uniform: needs a < b, found [5, 5]"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [7, 5]}\n", ":6: random.keys.payload.uniform: needs a < b"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: [500, -1]}\n", ":6: random.keys.payload.normal: needs sd >= 0, found -1"},
+      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {integer: [1.5, 9]}\n", ":6: random.keys.sensors.seed.integer: needs whole numbers 0 <= a <= b <= 2^53, found [1.5, 9]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {integer: [9, 3]}\n", ":6: random.keys.sensors.seed.integer: needs whole numbers"},
+      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {uniform: [1, 9]}\n", ":6: sensors.seed: case-0000: "},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [300]}\n", ":6: random.keys.payload.uniform: expected a list of 2 numbers [a, b]"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: 5}\n", ":6: random.keys.payload.normal: expected a list of 2 numbers [mean, sd]"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [x, 5]}\n", ":6: random.keys.payload.uniform: expected a number, found 'x'"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [.nan, 5]}\n", ":6: random.keys.payload.uniform: expected a number"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {beta: [1, 2]}\n", ":6: random.keys.payload.beta: unknown distribution (uniform, normal)"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [1, 2], normal: [1, 2]}\n", ":6: random.keys.payload: expected {uniform: [a, b]} or {normal: [mean, sd]}"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {beta: [1, 2]}\n", ":6: random.keys.payload.beta: unknown distribution (uniform, normal, integer)"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [1, 2], normal: [1, 2]}\n", ":6: random.keys.payload: expected {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: [1, 2]\n", ":6: random.keys.payload: expected {uniform"},
       // Keys go the way of product's and zip's: the scenario's own checks, pointed at the sweep's line.
       {"  count: 2\n  seed: 1\n  keys:\n    controller.kpp: {uniform: [1, 2]}\n", ":6: controller.kpp: case-0000: "},
@@ -450,8 +500,10 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
     EXPECT_NE(e.find(expect), std::string::npos) << "expected '" << expect << "' in: " << e;
   }
   // The scenario's reasons come through: the value kind and the range.
-  EXPECT_NE(error(cases[23].first).find("is outside [0, 5000] kg"), std::string::npos) << error(cases[23].first);
-  EXPECT_NE(error(cases[24].first).find("expected a list of 3 numbers"), std::string::npos) << error(cases[24].first);
+  const std::string negative = "  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [-10, -5]}\n";
+  const std::string listed = "  count: 2\n  seed: 1\n  keys:\n    controller.kp: {uniform: [1, 2]}\n";
+  EXPECT_NE(error(negative).find("is outside [0, 5000] kg"), std::string::npos) << error(negative);
+  EXPECT_NE(error(listed).find("expected a list of 3 numbers"), std::string::npos) << error(listed);
   // Varied twice, and more cases than the limit counting the draws.
   EXPECT_NE(error("  count: 2\n  seed: 1\n" + keys).find("no error"), std::string::npos);
   try {
@@ -680,7 +732,16 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   EXPECT_EQ(st["damping_ratio"]["count"], 4);
   EXPECT_EQ(st["reduction_pct"]["count"], 4);  // kGood's dynamic compensator is on
   EXPECT_EQ(st["final_tip_range_mm"]["count"], 4);
-  EXPECT_EQ(st.size(), 7u) << st.dump();  // final_tip_z_m, its range, static_deflection_mm, reduction_pct, damping, settling, simulated_s
+  // final_tip_z_m, its range, static_deflection_mm, reduction_pct, damping, the uncompensated damping
+  // and the gain, settling, the ringing's and the bandpass's frequencies, simulated_s.
+  EXPECT_EQ(st.size(), 11u) << st.dump();
+  for (const auto& row : summary["rows"]) {
+    const double zeta = row["damping_ratio"], zeta0 = row["uncompensated_damping_ratio"];
+    EXPECT_GT(zeta0, 0.0);
+    EXPECT_GT(zeta, zeta0) << "the dynamic compensator damps";
+    EXPECT_DOUBLE_EQ(row["damping_gain"].get<double>(), zeta / zeta0);
+    EXPECT_NEAR(row["bandpass_omega_rad_s"].get<double>(), 7.177, 0.01) << "eq. 54 at x_t 3.288 m";
+  }
   const double lo = st["static_deflection_mm"]["min"], hi = st["static_deflection_mm"]["max"];
   std::printf("[ figures  ] 4 random cases: static deflection %.2f to %.2f mm, damping ratio median %.4f\n", lo, hi,
               st["damping_ratio"]["median"].get<double>());

@@ -557,6 +557,42 @@ TEST(Controller, IntegralActionClosesTheGapAWiderDeadbandLeaves) {
   EXPECT_LT(std::abs(SettledError({7.5, 10, 1}, 1.0)), 0.1e-3);
 }
 
+// The integral holds within its dead zone, and is reset when the cylinder
+// crosses its reference: a valve opens sharply past its deadband, and an
+// integral wound up while the cylinder crept would carry it on past.
+TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
+  ControllerConfig cfg;
+  cfg.ki = {15, 20, 2};
+  cfg.integral_deadzone = 1e-5;
+  DeflectionController c(cfg, nullptr);
+  const std::array<double, 3> at{0.45, 0.6151, 3.0};
+  c.SetPath(Trajectory(at, at, 0.0, 1.0));  // resting reference
+  CraneState s;
+  s.position = at;
+  s.position[0] = at[0] - 1e-3;  // 1 mm short
+  double u_fb = 0;
+  for (int k = 0; k < 100; ++k) {
+    s.time = k * 0.01;
+    u_fb = c.Step(s).u_fb[0];
+  }
+  // 1 s of a 1 mm error: k_p e + k_i e t = 15e-3 + 15e-3 (the first step integrates too).
+  EXPECT_NEAR(u_fb, 15.0 * 1e-3 + 15.0 * 1e-3 * 1.0, 1e-9);
+  // Within the dead zone the integral holds what it has.
+  s.position[0] = at[0] - 5e-6;
+  s.time = 1.00;
+  const double held = c.Step(s).u_fb[0] - 15.0 * 5e-6;
+  s.time = 1.01;
+  EXPECT_NEAR(c.Step(s).u_fb[0] - 15.0 * 5e-6, held, 1e-12);
+  EXPECT_NEAR(held, 15e-3, 1e-9);
+  // Past the reference: the integral is gone, only the proportional term is left.
+  s.position[0] = at[0] + 0.5e-3;
+  s.time = 1.02;
+  EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3, 1e-12);
+  // And it integrates again from zero, the other way.
+  s.time = 1.03;
+  EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3 - 15.0 * 0.5e-3 * 0.01, 1e-12);
+}
+
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
   const auto& g = kinematics::NominalGeometry();
   const DeflectionEstimator e(SmallNetwork(), {});

@@ -1,0 +1,33 @@
+# The laboratory path, compensated, in the project's recommended configuration, with real
+# transducers: the base of sweeps/robustness.yaml. Beyond the paper: integral action on the
+# cylinder loops (`ki`, reset when a cylinder crosses its reference) and the payload adaptation;
+# eq. 66 as the paper's (transition 0.01, Table 6's deadbands), whose soft start keeps a valve
+# whose deadband is narrower than Table 6's from hunting while the integral closes the gap that
+# its transition and a wider deadband leave (docs/controller.md, "Robustness").
+name: robustness-recommended
+payload: 581  # kg
+weights: ../../data/estimator_581kg.json
+path:
+  from: [0.395, 0.6151, 4.168]   # x_m, x_k, x_t [m], sensor coordinates
+  to: [0.4869, 0.6161, 2.015]
+  start: 0.5                     # s
+  speed_fraction: 0.75
+controller:
+  position_control: true
+  static_compensation: true
+  dynamic_compensation: true
+  payload_adaptation: true
+  transition: 0.01
+  ki: [15, 20, 2]                # 1/(m s)
+  deadband_scale: 1.0
+# The transducers of scenarios/realistic/lab-path.yaml (docs/model.md, "Sensors"); the sweep
+# draws each case's noise seed and pressure offset.
+sensors:
+  position_resolution: 2.0e-6    # m
+  position_noise: 2.5e-6         # m
+  position_bias: [4.0e-5, -4.0e-5, 4.0e-5]  # m
+  pressure_bias: 2.0e5           # Pa
+  pressure_noise: 4.0e4          # Pa
+  pressure_resolution: 1.0e4     # Pa
+  delay: 0.002                   # s
+  seed: 1
