@@ -22,7 +22,7 @@ crane_test(experiment_test crane::studies crane::sim crane::controller)
 crane_test(sensors_test crane::studies crane::sim crane::plugins)
 crane_test(render_test crane::renders)
 crane_test(batch_test crane::studies crane::sim fmt::fmt)
-target_compile_definitions(batch_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
+target_compile_definitions(batch_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(batch_test crane)
 crane_test(cli_test crane::controller crane::can fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"

@@ -424,6 +424,37 @@ TEST(Sweep, RandomUniformAndNormalDrawsHaveTheirMoments) {
               n, mean(u), sd(u), mean(g), sd(g), st.p5, st.median, st.p95);
 }
 
+// Every shipped sweep loads; the three robustness studies are 200 cranes each, the same cranes
+// case by case, and the two static ones differ only in the controller (docs/controller.md).
+TEST(Sweep, ShippedSweepsLoadAndTheRobustnessStudiesShareTheirCranes) {
+  int n = 0;
+  for (const auto& f : fs::directory_iterator(fs::path(CRANE_SOURCE_DIR) / "sweeps")) {
+    if (f.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(LoadSweep(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 5);
+  const std::string dir = std::string(CRANE_SOURCE_DIR) + "/sweeps/";
+  const auto rec = LoadSweep(dir + "robustness.yaml"), paper = LoadSweep(dir + "robustness-paper.yaml"),
+             dyn = LoadSweep(dir + "robustness-dynamic.yaml");
+  ASSERT_EQ(rec.cases.size(), 200u);
+  ASSERT_EQ(paper.cases.size(), 200u);
+  ASSERT_EQ(dyn.cases.size(), 200u);
+  for (size_t i = 0; i < rec.cases.size(); ++i) {
+    EXPECT_EQ(rec.cases[i].varied, paper.cases[i].varied) << i;
+    EXPECT_EQ(rec.cases[i].varied, dyn.cases[i].varied) << i;
+    EXPECT_EQ(rec.cases[i].scenario.run.plugin_overrides, paper.cases[i].scenario.run.plugin_overrides) << i;
+  }
+  const auto& r = rec.cases[0].scenario.run.controller;
+  const auto& p = paper.cases[0].scenario.run.controller;
+  EXPECT_EQ(p.ki, (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(p.deadband[0].transition, 0.01);
+  EXPECT_FALSE(p.payload_adaptation);
+  EXPECT_EQ(r.ki, (std::array<double, 3>{15, 20, 2}));
+  EXPECT_EQ(r.deadband[0].transition, 0.01);
+  EXPECT_TRUE(r.payload_adaptation);
+}
+
 // A whole-number key (a sensor seed) takes integer draws: every value of [a, b] about equally often,
 // none outside, each written as digits that the scenario's whole-number check accepts.
 TEST(Sweep, RandomIntegerDrawsCoverTheirRangeEvenly) {
