@@ -24,6 +24,7 @@ Action AddRender(CLI::App& sub);
 Action AddBatch(CLI::App& sub);
 Action AddBatchMerge(CLI::App& sub);
 Action AddEcuSim(CLI::App& sub);
+Action AddStability(CLI::App& sub);
 
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
       AddModelCheck);
   add("experiment", "Run one of the paper's experiments with the compensator in lockstep", AddExperiment);
   add("render", "Run an experiment and render the comparison video and plots", AddRender);
+  add("stability", "The dynamic compensator's stability margin in k_pL across x_t (linearized, checked in time)",
+      AddStability);
   add("batch", "Run every case of a sweep file in parallel (resumable, sliced with --shard)", AddBatch);
   add("batch-merge", "Join the summaries of a sweep's shards", AddBatchMerge);
   add("deploy", "Run the controller at 100 Hz against a crane on a CAN bus", AddDeploy);

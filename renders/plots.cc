@@ -120,4 +120,33 @@ std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
   return out;
 }
 
+std::string WriteStabilityPlot(const std::string& csv, double shipped_k_pl, double below, double above,
+                               const std::string& png, int width, int height) {
+  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  // CSV columns (apps/stability_cmd.cc): 1 x_t, 3 margin, 10 k below, 11 its verdict, 12 k above, 13 its verdict.
+  std::string runs;
+  const struct {
+    const char* verdict;
+    const char* colour;
+  } kinds[] = {{"decays", "#228833"}, {"persists", "#ee7733"}, {"grows", "#cc3311"}};
+  for (int side = 0; side < 2; ++side) {
+    for (const auto& k : kinds) {
+      runs += fmt::format(", '{}' using 1:(strcol({}) eq '{}' ? ${} : NaN) with points pt {} ps 1.5 lc rgb '{}' "
+                          "title '{:.2f} x: {}'",
+                          Quoted(csv), side == 0 ? 11 : 13, k.verdict, side == 0 ? 10 : 12, side == 0 ? 7 : 9, k.colour,
+                          side == 0 ? below : above, k.verdict);
+    }
+  }
+  Gnuplot(fmt::format("set terminal pngcairo size {},{} font 'sans,12'\nset datafile separator ','\nset grid\n"
+                      "set key below maxrows 3\nset logscale y\nset yrange [0.005:1]\nset offsets 0.1, 0.1, 0, 0\n"
+                      "set title 'Stability of the dynamic compensator; nonlinear runs beside the margin'\n"
+                      "set xlabel 'telescope length x_t [m]'\nset ylabel 'k_{{pL}} [1/bar]'\n"
+                      "plot '{}' using 1:3 with linespoints lw 2 pt 5 lc rgb '#4477aa' title 'largest stable k_{{pL}} "
+                      "(linearized)', {:.17g} with lines lw 2 dt 2 lc rgb '#222222' title 'shipped k_{{pL}} = {:.3g}'"
+                      "{}\n",
+                      width, height, Quoted(csv), shipped_k_pl, shipped_k_pl, runs),
+          png);
+  return png;
+}
+
 }  // namespace crane::renders

@@ -28,6 +28,13 @@ std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
                                                 const std::vector<std::pair<std::string, std::vector<double>>>& metrics,
                                                 const std::string& out_dir, int width = 800, int height = 500);
 
+// crane stability's plot from its CSV (apps/stability_cmd.cc): the largest
+// stable k_pL against x_t, the shipped k_pL as a line, and the nonlinear runs
+// at below x and above x the margin marked by whether they decayed or grew.
+// Written atomically to `png`, which it returns. Throws RenderError as WritePlots.
+std::string WriteStabilityPlot(const std::string& csv, double shipped_k_pl, double below, double above,
+                               const std::string& png, int width = 900, int height = 650);
+
 bool GnuplotAvailable();
 
 }  // namespace crane::renders

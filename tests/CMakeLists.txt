@@ -86,3 +86,8 @@ add_test(NAME Deploy.Arm64UnderQemuMatchesNative
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arm64_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:crane-deploy> ${PROJECT_SOURCE_DIR}/build-arm64)
 set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The dynamic compensator's stability margin (studies/stability.h) and `crane stability`.
+crane_test(stability_test crane::studies crane::sim crane::controller fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(stability_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
+add_dependencies(stability_test crane)

@@ -1,0 +1,478 @@
+#include "studies/stability.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "controller/filter/tip_frequency.h"
+#include "core/parallel.h"
+#include "sim/model.h"
+#include "sim/plant.h"
+#include "studies/paper_experiments.h"
+
+namespace crane::studies {
+
+using namespace crane::sim;  // the plant
+
+namespace {
+
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// mjd_transitionFD perturbs every coordinate by one eps. The chamber
+// pressures are ~1e7 Pa, where a double resolves 2e-9 Pa: a step of 1e-6
+// would leave their columns with errors of 1e-3 (the difference of two
+// rounded 1e7s over 2e-6), so they get their own call with 1 Pa (the valves'
+// and the oil's nonlinearities are on the scale of 1e5 Pa; the columns agree
+// within 1e-7 from 0.01 to 100 Pa). Everything else (angles, velocities,
+// spools, the command, all near zero) gets 1e-6: the three stages the oil
+// presses onto their stops sit 4-26 um deep in their soft limits, and a step
+// of 1e-5 m lifts one off (its column then changes by 45%); from 1e-7 to
+// 1e-6 the stages' columns agree within 2e-6 (every column within 2.5e-4,
+// the spool rate's, which rounding limits).
+constexpr double kEpsMechanical = 1e-6;
+constexpr double kEpsPressure = 1.0;  // [Pa]
+
+// Balancing (Parlett and Reinsch, as LAPACK's dgebal without permutations):
+// a diagonal d of powers of 2 such that d^-1 m d has rows and columns of
+// like norms. The state mixes Pa (1e7) with rad: unbalanced, the QR
+// algorithm's rounding (1e-16 of the largest entry, ~1e9 Pa/rad) swamps the
+// small couplings (1e-9 rad/s per Pa) and moves the lightly damped modes by
+// several percent of their damping.
+Eigen::VectorXd BalanceScaling(Eigen::MatrixXd a) {
+  const int n = static_cast<int>(a.rows());
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  constexpr double kRadix = 2.0;
+  for (bool done = false; !done;) {
+    done = true;
+    for (int i = 0; i < n; ++i) {
+      double c = 0.0, r = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        c += std::abs(a(j, i));
+        r += std::abs(a(i, j));
+      }
+      if (c == 0.0 || r == 0.0) continue;
+      const double s = c + r;
+      double f = 1.0;
+      while (c < r / kRadix) f *= kRadix, c *= kRadix * kRadix;
+      while (c > r * kRadix) f /= kRadix, c /= kRadix * kRadix;
+      if ((c + r) / f < 0.95 * s) {
+        done = false;
+        d(i) *= f;
+        a.row(i) /= f;
+        a.col(i) *= f;
+      }
+    }
+  }
+  return d;
+}
+
+// Eigenvalues (and, if asked, eigenvectors in the original coordinates) of a balanced m.
+struct Eigen_ {
+  Eigen::VectorXcd values;
+  Eigen::MatrixXcd vectors;
+};
+Eigen_ Eigenvalues(const Eigen::MatrixXd& m, bool vectors) {
+  const Eigen::VectorXd d = BalanceScaling(m);
+  const Eigen::MatrixXd b = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();
+  Eigen::EigenSolver<Eigen::MatrixXd> es(b, vectors);
+  Eigen_ out{es.eigenvalues(), {}};
+  if (vectors) out.vectors = d.cast<std::complex<double>>().asDiagonal() * es.eigenvectors();
+  return out;
+}
+
+int SensorAdr(const mjModel* m, const char* name) {
+  const int id = mj_name2id(m, mjOBJ_SENSOR, name);
+  if (id < 0) throw ModelError(fmt::format("the model has no sensor '{}' (the stability analysis reads it)", name));
+  return m->sensor_adr[id];
+}
+
+std::complex<double> ToS(std::complex<double> z, double ts) { return std::log(z) / ts; }
+
+}  // namespace
+
+LinearPlant LinearizePlant(const std::string& model_path, const kinematics::CylinderPositions& pose,
+                           double payload_kg, double sample_time, double settle_s) {
+  // The main valve without its overlap: eq. 66 inverts it (u~ = 0.001), so
+  // valve and compensation together are the identity from the command to
+  // the opening beyond 0.001; with the overlap in place the plant's Jacobian
+  // in the spool would be zero at rest and the product 240 x 0.
+  const scenario::PluginOverrides linear_valve{{"main", {{"deadband_scale", "0"}}}};
+  auto model = LoadModel(model_path, linear_valve);
+  mjModel* m = model.get();
+  auto data = MakeData(m);
+  mjData* d = data.get();
+  const Crane crane(m);
+  if (!crane.hydraulic()) throw ModelError("the stability analysis needs the hydraulic crane (mjcf/crane.xml)");
+
+  RunSpec spec;
+  spec.payload_kg = payload_kg;
+  spec.from = spec.to = pose;
+  PreparePlant(m, d, crane, spec);
+  // As the impulse experiment's first seconds: the stages settle into their
+  // stops' soft constraints, so that a perturbation of either sign keeps a
+  // pressed stop active (an end stop touched exactly is one-sided).
+  for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 0.0;
+  const double h = m->opt.timestep;
+  const long settle = std::lround(settle_s / h);
+  for (long i = 0; i < settle; ++i) mj_step(m, d);
+  for (int w = 0; w < mjNWARNING; ++w) {
+    if (d->warning[w].number > 0) throw ModelError(fmt::format("the crane diverged settling at x_t = {} m", pose.x_t));
+  }
+  mj_forward(m, d);
+
+  const int nv = m->nv, na = m->na, nu = m->nu, ns = 2 * nv + na, nsd = m->nsensordata;
+  RowMajor A1(ns, ns), B1(ns, nu), C1(nsd, ns), D1(nsd, nu);
+  RowMajor A2(ns, ns);
+  mjd_transitionFD(m, d, kEpsMechanical, 1, A1.data(), B1.data(), C1.data(), D1.data());
+  mjd_transitionFD(m, d, kEpsPressure, 1, A2.data(), nullptr, nullptr, nullptr);
+  Eigen::MatrixXd A = A1, C = C1;
+  std::vector<bool> pressure(na, false);
+  for (int act : crane.actuators()) {
+    if (m->actuator_actnum[act] != 4) continue;  // the telescope's stages 2-4 share stage 1's states
+    for (int k : {2, 3}) pressure[m->actuator_actadr[act] + k] = true;  // CircuitState: spool, rate, p_a, p_b
+  }
+  for (int j = 0; j < na; ++j)
+    if (pressure[j]) A.col(2 * nv + j) = A2.col(2 * nv + j);
+  // The sensors' act columns by central differences through mj_forward:
+  // mjd_transitionFD skips the position stage when it perturbs act, and the
+  // plugins' sensors (position stage) read the chamber pressures from act,
+  // so its C has zeros there.
+  {
+    DataPtr work = MakeData(m);
+    for (int j = 0; j < na; ++j) {
+      const double eps = pressure[j] ? kEpsPressure : kEpsMechanical;
+      Eigen::VectorXd y[2];
+      for (int side = 0; side < 2; ++side) {
+        mj_copyData(work.get(), m, d);
+        work->act[j] += side == 0 ? eps : -eps;
+        mj_forward(m, work.get());
+        y[side] = Eigen::Map<const Eigen::VectorXd>(work->sensordata, nsd);
+      }
+      C.col(2 * nv + j) = (y[0] - y[1]) / (2.0 * eps);
+    }
+  }
+
+  LinearPlant p;
+  p.pose = pose;
+  p.sample_time = sample_time;
+  p.steps = static_cast<int>(std::lround(sample_time / h));
+  if (p.steps < 1 || std::abs(p.steps * h - sample_time) > 1e-9) {
+    throw ModelError(fmt::format("the control period {} s is not a whole number of physics steps ({} s)", sample_time, h));
+  }
+  p.nv = nv;
+  p.na = na;
+  p.a_step = A;
+  p.b_step = B1.col(crane.actuators()[0]);
+  // The period map: the command held over `steps` steps (zero-order hold,
+  // as lockstep writes once per period), the Jacobians of each step the same
+  // at rest: phi = A^N, gamma = (A^(N-1) + ... + A + I) B.
+  p.phi = Eigen::MatrixXd::Identity(ns, ns);
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(ns, ns);
+  for (int i = 0; i < p.steps; ++i) {
+    sum += p.phi;
+    p.phi = A * p.phi;
+  }
+  p.gamma = sum * p.b_step;
+  // Sensors of the state before each step: y_k = C x_k (lockstep reads at
+  // t, computes, and writes for the steps from t on: no delay of a cycle).
+  const int main_adr = SensorAdr(m, "main_cylinder"), tip_adr = SensorAdr(m, "tip");
+  const double ratio = controller::ControllerConfig{}.main_area_ratio;  // the controller's eq. 52
+  p.c_pl = (C.row(main_adr + 1) - ratio * C.row(main_adr + 2)) * 1e-5;
+  p.c_tip = C.row(tip_adr + 2);
+  p.p_load_bar = (d->sensordata[main_adr + 1] - ratio * d->sensordata[main_adr + 2]) * 1e-5;
+  p.mass.resize(nv, nv);
+  mj_fullM(m, d, p.mass.data());  // symmetric: the storage order does not matter
+  return p;
+}
+
+LinearCompensator LinearizeCompensator(double omega_f, double ts) {
+  // AdaptiveBandpass::Step with omega_f held (x_t does not move; at rest the
+  // states are [p0, 0, 0] and a change of omega_f multiplies zeros):
+  //   y_hp' = a y_hp + a (p - x_prev),  y_lp' = a y_lp + (1 - a) y_hp',  x_prev' = p,
+  //   u = -k_pL 2 y_lp'  (eq. 57 with the damping sign; the clamps inactive at rest).
+  const double a = 1.0 / (1.0 + omega_f * ts);
+  LinearCompensator c;
+  c.omega_f = omega_f;
+  c.a << 0.0, 0.0, 0.0,
+         -a, a, 0.0,
+         -(1.0 - a) * a, (1.0 - a) * a, a;
+  c.b << 1.0, a, (1.0 - a) * a;
+  c.c << 2.0 * (1.0 - a) * a, -2.0 * (1.0 - a) * a, -2.0 * a;
+  c.d = -2.0 * (1.0 - a) * a;
+  return c;
+}
+
+Eigen::MatrixXd ClosedLoop(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
+  const int ns = static_cast<int>(p.phi.rows());
+  Eigen::MatrixXd m(ns + 3, ns + 3);
+  m.topLeftCorner(ns, ns) = p.phi + p.gamma * (k_pl * c.d) * p.c_pl;
+  m.topRightCorner(ns, 3) = p.gamma * (k_pl * c.c);
+  m.bottomLeftCorner(3, ns) = c.b * p.c_pl;
+  m.bottomRightCorner(3, 3) = c.a;
+  return m;
+}
+
+Eigen::VectorXcd ClosedLoopEigenvalues(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
+  return Eigenvalues(ClosedLoop(p, c, k_pl), false).values;
+}
+
+SpectralRadius ClosedLoopRadius(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
+  const Eigen_ es = Eigenvalues(ClosedLoop(p, c, k_pl), false);
+  SpectralRadius r;
+  for (int i = 0; i < es.values.size(); ++i) {
+    const std::complex<double> z = es.values(i);
+    const std::complex<double> s = std::abs(z) > 0.0 ? ToS(z, p.sample_time) : std::complex<double>(-INFINITY);
+    if (std::abs(s) < kDriftRate) {
+      ++r.drift_modes;
+      r.drift_growth = std::max(r.drift_growth, s.real());
+      continue;
+    }
+    if (std::abs(z) > r.rho) r.rho = std::abs(z), r.dominant = z;
+  }
+  return r;
+}
+
+ModeEstimate ClosedLoopVerticalMode(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
+  const double ts = p.sample_time;
+  const int nv = p.nv;
+  // The open loop's: share = |tip z of the mode's displacement|^2 over its kinetic energy.
+  const Eigen_ es = Eigenvalues(p.phi, true);
+  const Eigen::RowVectorXcd jz = p.c_tip.head(nv).cast<std::complex<double>>();
+  const Eigen::MatrixXcd mass = p.mass.cast<std::complex<double>>();
+  std::complex<double> z0;
+  double best = -1.0;
+  for (int i = 0; i < es.values.size(); ++i) {
+    const std::complex<double> z = es.values(i);
+    if (std::abs(z) < 1e-12) continue;
+    const std::complex<double> s = ToS(z, ts);
+    // One of each pair, oscillatory, structural; not the drift cluster at z = 1.
+    if (s.imag() <= 1e-6 || std::abs(s) > 100.0 || std::abs(s) < 1.0) continue;
+    const Eigen::VectorXcd vq = es.vectors.col(i).head(nv);
+    const double energy = (vq.adjoint() * mass * vq)(0).real();
+    const double share = std::norm((jz * vq)(0)) / energy;
+    if (share > best) best = share, z0 = z;
+  }
+  ModeEstimate out;
+  if (best < 0) return out;
+  // Continuation: the closed-loop eigenvalue nearest the last, in small steps of k_pL.
+  std::complex<double> z = z0;
+  const int n = k_pl == 0.0 ? 0 : 200;
+  for (int i = 1; i <= n; ++i) {
+    const Eigen_ cl = Eigenvalues(ClosedLoop(p, c, k_pl * i / n), false);
+    std::complex<double> next = z;
+    double dist = INFINITY;
+    for (int j = 0; j < cl.values.size(); ++j) {
+      const std::complex<double> e = cl.values(j);
+      if (std::abs(e - z) < dist) dist = std::abs(e - z), next = e;
+    }
+    z = next;
+  }
+  const std::complex<double> s = ToS(z, ts);
+  out.z = z;
+  out.omega = std::abs(s);
+  out.damping_ratio = -s.real() / std::abs(s);
+  return out;
+}
+
+Margin FindMargin(const LinearPlant& p, const LinearCompensator& c, double k_start, double k_cap, double tolerance) {
+  Margin m;
+  const SpectralRadius open = ClosedLoopRadius(p, c, 0.0);
+  m.rho_open = open.rho;
+  m.drift_modes = open.drift_modes;
+  if (!(open.rho < 1.0)) {
+    m.k_pl = 0.0;  // unstable without the compensator: no margin
+    return m;
+  }
+  double lo = 0.0, hi = k_start;
+  while (ClosedLoopRadius(p, c, hi).rho < 1.0) {
+    lo = hi;
+    hi *= 1.25;
+    if (hi > k_cap) return m;  // stable up to the cap
+  }
+  while (hi - lo > tolerance * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (ClosedLoopRadius(p, c, mid).rho < 1.0 ? lo : hi) = mid;
+  }
+  m.k_pl = lo;
+  m.drift_modes_at_margin = ClosedLoopRadius(p, c, lo).drift_modes;
+  const SpectralRadius r = ClosedLoopRadius(p, c, hi);
+  const std::complex<double> s = ToS(r.dominant, p.sample_time);
+  m.crossing_omega = std::abs(s);
+  m.crossing_frequency = std::abs(s.imag());
+  return m;
+}
+
+EnvelopeFit FitEnvelope(const std::vector<double>& t, const std::vector<double>& p, double from, bool saturated) {
+  EnvelopeFit f;
+  f.saturated = saturated;
+  constexpr double kWindow = 1.0;   // [s]: longer than the first mode's period (0.7-1.1 s)
+  constexpr double kFloor = 0.01;   // [bar]: below, the valves' residue
+  const double end = t.empty() ? from : t.back();
+  std::vector<double> tw, lw;
+  double omega_sum = 0.0;
+  int omega_n = 0;
+  size_t i = 0;
+  for (double w0 = from; w0 + kWindow <= end + 1e-9; w0 += kWindow) {
+    while (i < t.size() && t[i] < w0) ++i;
+    size_t j = i;
+    while (j < t.size() && t[j] < w0 + kWindow) ++j;
+    if (j - i < 10) continue;
+    // Detrend by least squares over the window.
+    Eigen::MatrixXd a(j - i, 2);
+    Eigen::VectorXd y(j - i);
+    for (size_t k = i; k < j; ++k) a(k - i, 0) = 1.0, a(k - i, 1) = t[k] - w0, y(k - i) = p[k];
+    const Eigen::Vector2d c = a.colPivHouseholderQr().solve(y);
+    const Eigen::VectorXd r = y - a * c;
+    const double amp = r.maxCoeff() - r.minCoeff();
+    if (std::isnan(f.first_bar)) f.first_bar = amp;
+    f.last_bar = amp;
+    if (amp >= kFloor) tw.push_back(w0 + 0.5 * kWindow), lw.push_back(std::log(amp));
+    if (w0 + kWindow > end - 5.0) {
+      // Crossings of the residual, through a hysteresis of a tenth of the amplitude.
+      int crossings = 0, sign = 0;
+      double first = NAN, last = NAN;
+      for (int k = 0; k < r.size(); ++k) {
+        const int s = r(k) > 0.05 * amp ? 1 : r(k) < -0.05 * amp ? -1 : 0;
+        if (s != 0 && s != sign) {
+          if (sign != 0) {
+            ++crossings;
+            if (std::isnan(first)) first = t[i + k];
+            last = t[i + k];
+          }
+          sign = s;
+        }
+      }
+      if (crossings >= 3 && amp >= kFloor) omega_sum += M_PI * (crossings - 1) / (last - first), ++omega_n;
+    }
+  }
+  f.windows = static_cast<int>(tw.size());
+  if (omega_n > 0) f.omega = omega_sum / omega_n;
+  if (tw.size() < 3) {
+    f.verdict = std::string(1, '-');  // not `= "-"`: GCC 12's -Wrestrict false positive on that assignment
+    return f;
+  }
+  Eigen::MatrixXd a(tw.size(), 2);
+  Eigen::VectorXd y(tw.size());
+  for (size_t k = 0; k < tw.size(); ++k) a(k, 0) = 1.0, a(k, 1) = tw[k], y(k) = lw[k];
+  f.growth_rate = a.colPivHouseholderQr().solve(y)(1);
+  f.verdict = f.last_bar < 0.1 * f.first_bar ? "decays" : f.last_bar > f.first_bar ? "grows" : "persists";
+  return f;
+}
+
+std::vector<double> StabilityGrid(const StabilityOptions& o) {
+  if (!(o.xt_step > 0.0)) throw InputError(fmt::format("x_t step {} m: must be positive", o.xt_step));
+  if (!(o.xt_to >= o.xt_from)) throw InputError(fmt::format("x_t from {} m to {} m: an empty range", o.xt_from, o.xt_to));
+  std::vector<double> xs;
+  for (int i = 0;; ++i) {
+    const double x = o.xt_from + i * o.xt_step;
+    if (x > o.xt_to + 1e-9) break;
+    xs.push_back(std::round(x * 1e9) / 1e9);
+    if (xs.size() > 200) throw InputError(fmt::format("x_t from {} to {} by {} m: more than 200 poses", o.xt_from, o.xt_to, o.xt_step));
+  }
+  if (xs.back() < o.xt_to - 1e-9) xs.push_back(o.xt_to);  // the range's end, off the step's grid
+  return xs;
+}
+
+StabilityReport RunStability(const StabilityOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  StabilityReport report;
+  report.model = o.model_path.empty() ? DefaultModelPath() : o.model_path;
+  const auto grid = StabilityGrid(o);
+  const double ts = controller::ControllerConfig{}.sample_time;
+  const double shipped = controller::ControllerConfig{}.k_pl;
+  report.rows.resize(grid.size());
+  ParallelFor(static_cast<int>(grid.size()), o.jobs, [&](int i, int) {
+    StabilityRow& r = report.rows[i];
+    r.x_t = grid[i];
+    const kinematics::CylinderPositions pose{o.x_m, o.x_k, r.x_t};
+    const LinearPlant plant = LinearizePlant(report.model, pose, o.payload_kg, ts);
+    r.omega_f = controller::EstimatedTipFrequency(r.x_t);  // eq. 54 of the measured x_t
+    const LinearCompensator comp = LinearizeCompensator(r.omega_f, ts);
+    r.p_load_bar = plant.p_load_bar;
+    r.margin = FindMargin(plant, comp);
+    r.shipped_k_pl = shipped;
+    const SpectralRadius at_shipped = ClosedLoopRadius(plant, comp, shipped);
+    r.rho_shipped = at_shipped.rho;
+    r.drift_growth_shipped = at_shipped.drift_growth;
+    r.open_mode = ClosedLoopVerticalMode(plant, comp, 0.0);
+    r.shipped_mode = ClosedLoopVerticalMode(plant, comp, shipped);
+  });
+
+  if (o.time_domain) {
+    // Figure 29's run (scenarios/impulse/dynamic-on.yaml) at each pose: the
+    // shipped k_pL with its impulse, and `below`, `above` times the margin
+    // with the smaller check impulse.
+    const auto base = LoadModel(report.model);
+    const auto linear_base = o.linear_valve ? LoadModel(report.model, {{"main", {{"deadband_scale", "0"}}}}) : nullptr;
+    const int main_act = base->actuator_actadr[Crane(base.get()).actuators()[0]];
+    const double ratio = controller::ControllerConfig{}.main_area_ratio;
+    struct Job {
+      int row;
+      int which;  // 0 shipped, 1 below, 2 above
+      RunSpec spec;
+    };
+    std::vector<Job> jobs;
+    for (int i = 0; i < static_cast<int>(report.rows.size()); ++i) {
+      const StabilityRow& r = report.rows[i];
+      ExperimentOptions e;
+      e.name = "impulse";
+      e.from = kinematics::CylinderPositions{o.x_m, o.x_k, r.x_t};
+      e.payload_kg = o.payload_kg;
+      e.duration_s = o.duration_s;
+      e.model_path = o.model_path;
+      const RunSpec on = ExperimentRuns(e)[1];
+      const double ks[3] = {shipped, o.below * r.margin.k_pl, o.above * r.margin.k_pl};
+      for (int w = 0; w < 3; ++w) {
+        if (!std::isfinite(ks[w])) continue;
+        Job j{i, w, on};
+        j.spec.controller.k_pl = ks[w];
+        if (w > 0) j.spec.impulse->force = o.check_force;
+        if (w > 0 && o.linear_valve) j.spec.controller.deadband_compensation = false;
+        j.spec.name = fmt::format("stability-xt{}-{}", r.x_t, w);
+        jobs.push_back(std::move(j));
+      }
+    }
+    struct Trace {
+      std::vector<double> t, p_load_bar;
+    };
+    std::vector<RunResult> results(jobs.size());
+    std::vector<Trace> traces(jobs.size());
+    ParallelFor(static_cast<int>(jobs.size()), o.jobs, [&](int j, int) {
+      Trace& tr = traces[j];
+      tr.t.reserve(static_cast<size_t>(o.duration_s / base->opt.timestep) + 2);
+      tr.p_load_bar.reserve(tr.t.capacity());
+      const bool linear = o.linear_valve && jobs[j].which > 0;
+      results[j] = RunLockstep(linear ? linear_base.get() : base.get(), jobs[j].spec, nullptr, "", [&](const mjModel*, const mjData* d) {
+        tr.t.push_back(d->time);
+        tr.p_load_bar.push_back((d->act[main_act + 2] - ratio * d->act[main_act + 3]) * 1e-5);  // eq. 52
+      });
+    });
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      StabilityRow& r = report.rows[jobs[j].row];
+      const RunSpec& s = jobs[j].spec;
+      const RunResult& run = results[j];
+      const double from = s.impulse->time + s.impulse->duration;
+      bool saturated = false;
+      for (size_t k = 0; k < run.u_comp.size(); ++k) {
+        saturated |= run.time[k] >= from && std::abs(run.u_comp[k]) >= s.controller.u_comp_limit - 1e-9;
+      }
+      EnvelopeFit f = FitEnvelope(traces[j].t, traces[j].p_load_bar, from, saturated);
+      if (!run.ok) f.verdict = "failed: " + run.failure;
+      if (jobs[j].which == 0) {
+        r.shipped_run = f;
+        r.shipped_damping_nonlinear = FitDecay(run.time, run.tip_z, from, FinalTipZ(run)).damping_ratio;
+      } else {
+        (jobs[j].which == 1 ? r.below_run : r.above_run) = f;
+      }
+      r.ran_time_domain = true;
+      report.simulated_s += run.simulated_s;
+    }
+  }
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace crane::studies
