@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "controller/io/crane_io.h"
+#include "core/random.h"
 #include "scenario/run_spec.h"
 
 namespace crane::sim {
@@ -30,15 +31,11 @@ class Sensors {
   int delay_steps() const { return delay_steps_; }
 
  private:
-  double Normal();  // standard normal, the same sequence on every platform
-
   scenario::SensorSpec spec_;
   int delay_steps_;
   std::vector<controller::CraneState> ring_;  // the last delay_steps_ + 1 readings
   long recorded_ = 0;
-  std::uint64_t rng_;
-  bool has_spare_ = false;
-  double spare_ = 0.0;
+  NormalStream normal_;  // standard normal, the same sequence on every platform
 };
 
 }  // namespace crane::sim
