@@ -135,6 +135,22 @@ TEST(Cli, ExperimentBadInputIsExitCode2NamingTheValue) {
   EXPECT_TRUE(IsUsageError(RunCrane("train " + bad + " --out " + ::testing::TempDir() + "/w.json"), bad + ":2: column 'x_k_m': 'x'"));
 }
 
+TEST(Cli, CalibrateBadInputIsExitCode2NamingTheOption) {
+  const std::string out = ::testing::TempDir() + "/cli_calibrate_bad.csv";
+  std::remove(out.c_str());
+  const std::string o = " --points 4 --out " + out;
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --tracker-noise=-1" + o), "--tracker-noise -1"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --tracker-noise-per-m 0.5" + o), "--tracker-noise-per-m 0.5"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --read=-2" + o), "--read -2"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --drive --drive-settle 1e9" + o), "--drive-settle"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --drive --load-ramp nan" + o), "--load-ramp"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --realistic --sensors /nonexistent/s.yaml" + o), "/nonexistent/s.yaml"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --seed abc" + o), "--seed"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --first 0" + o), "--first"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --evaluate " + ::testing::TempDir() + "/cli_eval_bad --held-out 2"), "--held-out"));
+  EXPECT_FALSE(std::ifstream(out).good()) << "no campaign after bad input";
+}
+
 TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
   const std::string out = ::testing::TempDir() + "/cli_impulse";
   const auto r = RunCrane("experiment impulse --json --out " + out);
