@@ -24,7 +24,8 @@ struct MergeArgs {
   std::string out;
 };
 
-// summary.json's statistics as a table, and a histogram per metric into the output folder
+// summary.json's statistics as a table, a histogram per metric and the metrics over the varied keys
+// into the output folder
 // (gnuplot; without it, said and skipped: the batch's results are its tables).
 void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& rows, const nlohmann::ordered_json& stats,
                       const std::string& dir) {
@@ -42,6 +43,8 @@ void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& ro
   }
   try {
     for (const auto& png : renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir)) fmt::print("wrote {}\n", png);
+    // Over the varied keys, when there are one or two that form a grid.
+    for (const auto& png : renders::WriteSweepPlots(sweep, rows, dir)) fmt::print("wrote {}\n", png);
   } catch (const renders::RenderError& e) {  // the tables are written: a plot that fails is reported, not fatal
     fmt::print(stderr, "crane batch: no distribution plots: {}\n", e.what());
   }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/number.h"
 #include "renders/gl_context.h"
 #include "studies/statistics.h"
 
@@ -116,6 +117,117 @@ std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
                         width, height, data, Quoted(sweep), metric, d.count, d.mean, metric, 1.35 * *std::max_element(counts.begin(), counts.end()), w * 0.95, mark(d.p5, "#cc6677"),
                         mark(d.median, "#222222"), mark(d.p95, "#cc6677"), d.p5, d.p95, d.median),
             out.back());
+  }
+  return out;
+}
+
+std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& rows,
+                                         const std::string& out_dir, int width, int height) {
+  if (!rows.is_array() || rows.empty() || !rows[0].contains("varied") || !rows[0]["varied"].is_object()) return {};
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : rows[0]["varied"].items()) keys.push_back(k);
+  if (keys.empty() || keys.size() > 2) return {};
+  // Each key's distinct values in the order the cases give them, and where each is drawn: at its
+  // number if all are numbers (sorted), else at its place in that order.
+  struct Axis {
+    std::vector<std::string> values;
+    std::vector<double> at;
+    bool numeric = true;
+  };
+  std::vector<Axis> axes(keys.size());
+  std::vector<std::vector<int>> index(rows.size(), std::vector<int>(keys.size()));
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (size_t k = 0; k < keys.size(); ++k) {
+      const auto& varied = rows[r].value("varied", nlohmann::ordered_json::object());
+      if (!varied.contains(keys[k]) || !varied[keys[k]].is_string()) return {};
+      const std::string v = varied[keys[k]].get<std::string>();
+      auto& vals = axes[k].values;
+      auto it = std::find(vals.begin(), vals.end(), v);
+      if (it == vals.end()) it = vals.insert(vals.end(), v);
+      index[r][k] = static_cast<int>(it - vals.begin());
+    }
+  }
+  for (auto& a : axes) {
+    for (size_t i = 0; i < a.values.size(); ++i) {
+      const auto x = ParseNumber(a.values[i]);
+      if (!x) a.numeric = false;
+      a.at.push_back(x ? *x : 0.0);
+    }
+    if (!a.numeric)
+      for (size_t i = 0; i < a.values.size(); ++i) a.at[i] = static_cast<double>(i);
+  }
+  // One case per value (one key), or per combination of a full grid (two keys).
+  size_t cells = 1;
+  for (const auto& a : axes) cells *= a.values.size();
+  if (cells != rows.size()) return {};
+  std::vector<int> seen(cells, 0);
+  for (const auto& ix : index) {
+    const size_t c = keys.size() == 1 ? ix[0] : ix[0] * axes[1].values.size() + ix[1];
+    if (seen[c]++) return {};
+  }
+  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  auto tics = [](const char* axis, const Axis& a) {
+    if (a.numeric) return std::string();
+    std::string t = fmt::format("set {}tics (", axis);
+    for (size_t i = 0; i < a.values.size(); ++i) t += fmt::format("{}\"{}\" {}", i ? ", " : "", a.values[i], i);
+    return t + ")\n";
+  };
+  std::vector<std::string> out;
+  for (const auto& [metric, all] : studies::MetricValues(rows)) {
+    if (all.empty()) continue;
+    std::string data = "$cases << EOD\n";
+    if (keys.size() == 1) {
+      std::vector<std::pair<double, double>> pts;
+      for (size_t r = 0; r < rows.size(); ++r) {
+        const auto& v = rows[r].contains(metric) ? rows[r][metric] : nlohmann::ordered_json(nullptr);
+        if (v.is_number()) pts.emplace_back(axes[0].at[index[r][0]], v.get<double>());
+      }
+      std::sort(pts.begin(), pts.end());
+      for (const auto& [x, y] : pts) data += fmt::format("{:.17g} {:.17g}\n", x, y);
+    }
+    data += "EOD\n";
+    out.push_back(fmt::format("{}/sweep_{}.png", out_dir, metric));
+    const std::string head = fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\n{}"
+                                         "set title '{}: {}'\nset xlabel '{}'\n{}",
+                                         width, height, data, Quoted(sweep), metric, Quoted(keys[0]), tics("x", axes[0]));
+    if (keys.size() == 1) {
+      Gnuplot(head + fmt::format("set ylabel '{}'\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n"
+                                 "plot $cases using 1:2 with linespoints lw 2 pt 7 lc rgb '#4477aa' notitle\n",
+                                 metric),
+              out.back());
+    } else {
+      // Cells at the grid's points: with numeric axes, boxes whose corners sit halfway to the neighbours
+      // (`with boxxyerror`), so that an uneven grid (0.8, 0.9, 1.0, 1.2) keeps its spacing.
+      auto halves = [](const Axis& a) {
+        std::vector<double> s = a.at;
+        std::sort(s.begin(), s.end());
+        std::vector<std::pair<double, double>> h(a.at.size());
+        for (size_t i = 0; i < a.at.size(); ++i) {
+          const size_t j = std::lower_bound(s.begin(), s.end(), a.at[i]) - s.begin();
+          const double lo = j > 0 ? (s[j] - s[j - 1]) / 2 : (s.size() > 1 ? (s[1] - s[0]) / 2 : 0.5);
+          const double hi = j + 1 < s.size() ? (s[j + 1] - s[j]) / 2 : lo;
+          h[i] = {s[j] - lo, s[j] + hi};
+        }
+        return h;
+      };
+      const auto hx = halves(axes[0]), hy = halves(axes[1]);
+      std::string boxes = "$boxes << EOD\n";
+      for (size_t r = 0; r < rows.size(); ++r) {
+        const auto& v = rows[r].contains(metric) ? rows[r][metric] : nlohmann::ordered_json(nullptr);
+        const auto [x0, x1] = hx[index[r][0]];
+        const auto [y0, y1] = hy[index[r][1]];
+        boxes += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {}\n", axes[0].at[index[r][0]],
+                             axes[1].at[index[r][1]], x0, x1, y0, y1,
+                             v.is_number() ? fmt::format("{:.17g}", v.get<double>()) : "NaN");
+      }
+      boxes += "EOD\n";
+      Gnuplot(head + boxes + fmt::format("set ylabel '{}'\n{}set cblabel '{}'\nset palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
+                                         "set style fill solid 1.0 noborder\nunset grid\nset autoscale fix\n"
+                                         "plot $boxes using 1:2:3:4:5:6:7 with boxxyerror fc palette notitle, "
+                                         "$boxes using 1:2:(sprintf('%.4g', $7)) with labels tc rgb '#ffffff' notitle\n",
+                                         Quoted(keys[1]), tics("y", axes[1]), metric),
+              out.back());
+    }
   }
   return out;
 }

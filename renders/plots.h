@@ -5,6 +5,7 @@
 // and a batch's metrics as histograms.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +28,15 @@ std::vector<std::string> WritePlots(const std::string& experiment, const std::ve
 std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
                                                 const std::vector<std::pair<std::string, std::vector<double>>>& metrics,
                                                 const std::string& out_dir, int width = 800, int height = 500);
+
+// A sweep's figures over its varied keys, from summary.json's rows (their `varied` and metrics): for
+// one key, <out_dir>/sweep_<metric>.png draws each numeric metric against the key's values (a line
+// through the cases in the key's order); for two keys that form a full grid (a product), a heatmap
+// with each cell's value written in. A key whose values are not all numbers is placed in the order
+// written, its values as tic labels. Nothing (an empty list) for other sweeps: more keys, or two
+// that are not a grid (a zip, random draws). Each written atomically; throws RenderError as WritePlots.
+std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& rows,
+                                         const std::string& out_dir, int width = 800, int height = 500);
 
 // crane stability's plot from its CSV (apps/stability_cmd.cc): the largest
 // stable k_pL against x_t, the shipped k_pL as a line, and the nonlinear runs

@@ -722,6 +722,40 @@ TEST(Batch, ShardsMergeToTheLocalTable) {
 
 // A sweep with random draws: the same cases, rows and statistics unsharded on two workers as in
 // two shards of one worker each, merged; the statistics are those of the rows.
+// `crane batch` draws a product sweep's metrics over its keys: a line for one key, a heatmap for a
+// grid of two (docs/scenario.md); a zip of two keys is not a grid and gets none.
+TEST(Batch, ProductSweepsDrawTheirMetricsOverTheKeys) {
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  const std::string d = Dir("batch_sweep_plots");
+  std::string base = kGood;
+  base.replace(base.find("duration: 12"), 12, "duration: 5");
+  Write(d, "base.yaml", base);
+  auto run = [&](const std::string& name, const std::string& sweep) {
+    const std::string file = Write(d, name + ".yaml", "base: base.yaml\n" + sweep);
+    FILE* p = popen((std::string(CRANE_BIN) + " batch " + file + " --jobs 2 --out " + d + "/" + name + " 2>&1").c_str(), "r");
+    std::string text;
+    char buf[512];
+    while (p && std::fgets(buf, sizeof buf, p)) text += buf;
+    EXPECT_EQ(p ? pclose(p) : -1, 0) << text;
+    return text;
+  };
+  auto pngs = [&](const std::string& name) {
+    int n = 0;
+    for (const auto& f : fs::directory_iterator(d + "/" + name))
+      n += f.path().filename().string().rfind("sweep_", 0) == 0 && f.path().extension() == ".png";
+    return n;
+  };
+  const std::string one = run("one", "product:\n  payload: [400, 581, 700]\n");
+  EXPECT_NE(one.find("/one/sweep_damping_ratio.png"), std::string::npos) << one;
+  EXPECT_EQ(ReadAll(d + "/one/sweep_static_deflection_mm.png").substr(0, 4), "\x89PNG");
+  const std::string two = run("two", "product:\n  payload: [400, 700]\n  controller.k_pl: [0.01, 0.02]\n");
+  EXPECT_EQ(ReadAll(d + "/two/sweep_damping_ratio.png").substr(0, 4), "\x89PNG") << two;
+  EXPECT_EQ(pngs("two"), pngs("one")) << "one figure per metric either way";
+  EXPECT_GE(pngs("two"), 5);
+  const std::string zip = run("zip", "zip:\n  payload: [400, 700]\n  controller.k_pl: [0.01, 0.02]\n");
+  EXPECT_EQ(pngs("zip"), 0) << zip;
+}
+
 TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   const std::string d = Dir("batch_random");
   std::string base = kGood;
