@@ -19,6 +19,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libosmesa6-dev ffmpeg gnuplot-nox libyaml-cpp-dev slurm-wlm libreaderwriterqueue-dev
   clang libclang-rt-14-dev  # clang and its libFuzzer runtime, for the fuzz targets (fuzz/)
+  xvfb x11-apps  # a virtual display and xwd, for the MuJoCo viewer's test (tests/python_test.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -125,4 +126,16 @@ if [ ! -f "$cantools_dir/.cantools-$cantools_version" ]; then
   rm -rf "$cantools_dir"
   python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore --target "$cantools_dir" "cantools==$cantools_version"
   touch "$cantools_dir/.cantools-$cantools_version"
+fi
+
+# ---- The official mujoco Python package, the pinned version, in a venv ------
+# For python/crane_mujoco.py, scripts/view.sh and tests/python_test.sh: MuJoCo's own bindings and
+# viewer with this project's plugins loaded (README, "MuJoCo's Python and viewer").
+venv="$deps/venv"
+if [ ! -f "$venv/.mujoco-$version" ]; then
+  say "installing mujoco==$version (Python) into $venv"
+  rm -rf "$venv"
+  python3 -m venv "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check "mujoco==$version"
+  touch "$venv/.mujoco-$version"
 fi

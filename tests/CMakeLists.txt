@@ -92,3 +92,10 @@ set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_C
 crane_test(stability_test crane::studies crane::sim crane::controller fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(stability_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
 add_dependencies(stability_test crane)
+
+# MuJoCo's own Python package (the pinned version, .deps/venv) with the plugin library, and its
+# viewer under Xvfb (tests/python_test.sh; README, "MuJoCo's Python and viewer").
+add_test(NAME Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt
+         COMMAND ${CMAKE_COMMAND} -E env "CRANE_PLUGIN_LIBRARY=$<TARGET_FILE:crane_plugins>"
+                 bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt PROPERTIES TIMEOUT 180)
