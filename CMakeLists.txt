@@ -36,8 +36,8 @@ find_package(yaml-cpp REQUIRED)
 set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")
 # The project's data: the campaign and the estimator weights trained from it; and the scenarios.
 # A target's build compiles in where `cmake --install` puts them.
+include(GNUInstallDirs)
 if(CRANE_RUNTIME_ONLY)
-  include(GNUInstallDirs)
   set(CRANE_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/crane/data")
   set(CRANE_SCENARIO_DIR "${CMAKE_INSTALL_FULL_DATADIR}/crane/scenarios")
 else()
@@ -45,6 +45,7 @@ else()
   set(CRANE_SCENARIO_DIR "${CMAKE_SOURCE_DIR}/scenarios")
 endif()
 
+add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(controller)
 add_subdirectory(scenario)
@@ -61,6 +62,8 @@ if(NOT CRANE_RUNTIME_ONLY)
   add_subdirectory(ecu)
 endif()
 add_subdirectory(apps)
+# The CMake package: `cmake --install build --prefix DIR`, then find_package(crane CONFIG) (README).
+include(cmake/Install.cmake)
 if(CRANE_RUNTIME_ONLY)
   return()  # no examples, tests, fuzz targets or benchmarks: they need MuJoCo or the workstation's CLI
 endif()

@@ -1,8 +1,8 @@
 # crane::io: the crane interface and its lifecycle (what every backend implements).
 add_library(crane_io STATIC io/crane_io.cc)
 add_library(crane::io ALIAS crane_io)
-target_include_directories(crane_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_io PUBLIC fmt::fmt PRIVATE crane_warnings)
+target_include_directories(crane_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(crane_io PUBLIC crane::core fmt::fmt PRIVATE $<BUILD_INTERFACE:crane_warnings>)
 
 # crane::controller: the deflection compensator of Figure 3 (no MuJoCo, no
 # allocation in the cyclic step) on its nominal crane, its estimator and training.
@@ -17,6 +17,6 @@ add_library(crane_controller STATIC
   compensator/static_compensator.cc
   deflection_controller.cc)
 add_library(crane::controller ALIAS crane_controller)
-target_include_directories(crane_controller PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(crane_controller PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(crane_controller PUBLIC crane::io crane::kinematics Eigen3::Eigen fmt::fmt
-                      PRIVATE nlohmann_json::nlohmann_json crane_warnings)
+                      PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:crane_warnings>)

@@ -1,5 +1,5 @@
 # crane::ecu: the virtual crane ECU (the simulated crane on a CAN transport).
 add_library(crane_ecu STATIC ecu_sim.cc)
 add_library(crane::ecu ALIAS crane_ecu)
-target_include_directories(crane_ecu PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_ecu PUBLIC crane::sim crane::studies crane::can crane::realtime PRIVATE fmt::fmt crane_warnings)
+target_include_directories(crane_ecu PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(crane_ecu PUBLIC crane::sim crane::studies crane::can crane::realtime PRIVATE fmt::fmt $<BUILD_INTERFACE:crane_warnings>)

@@ -3,7 +3,7 @@
 # runtime reads scenarios too.
 add_library(crane_scenario STATIC run_spec.cc scenario.cc)
 add_library(crane::scenario ALIAS crane_scenario)
-target_include_directories(crane_scenario PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(crane_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_definitions(crane_scenario PRIVATE CRANE_DATA_DIR="${CRANE_DATA_DIR}"
                            CRANE_SCENARIO_DIR="${CRANE_SCENARIO_DIR}")
-target_link_libraries(crane_scenario PUBLIC crane::controller crane::kinematics PRIVATE fmt::fmt yaml-cpp crane_warnings)
+target_link_libraries(crane_scenario PUBLIC crane::controller crane::kinematics PRIVATE fmt::fmt yaml-cpp $<BUILD_INTERFACE:crane_warnings>)

@@ -3,7 +3,7 @@
 # simulated crane behind the controller's interface.
 add_library(crane_sim STATIC model.cc analysis.cc plant.cc sensors.cc sim_crane.cc)
 add_library(crane::sim ALIAS crane_sim)
-target_include_directories(crane_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(crane_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_definitions(crane_sim PRIVATE CRANE_MJCF_DIR="${CRANE_MJCF_DIR}")
 target_link_libraries(crane_sim PUBLIC crane::kinematics crane::controller crane::scenario crane::plugins mujoco::mujoco
-                      Eigen3::Eigen PRIVATE fmt::fmt crane_warnings)
+                      Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:crane_warnings>)

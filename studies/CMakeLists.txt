@@ -3,6 +3,6 @@
 add_library(crane_studies STATIC experiment.cc hydraulic_analysis.cc campaign.cc campaign_evaluation.cc paper_experiments.cc
             batch.cc statistics.cc stability.cc)
 add_library(crane::studies ALIAS crane_studies)
-target_include_directories(crane_studies PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(crane_studies PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(crane_studies PUBLIC crane::sim crane::controller crane::scenario nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt yaml-cpp Threads::Threads crane_warnings)
+                      PRIVATE fmt::fmt yaml-cpp Threads::Threads $<BUILD_INTERFACE:crane_warnings>)

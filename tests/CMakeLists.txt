@@ -92,3 +92,9 @@ set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_C
 crane_test(stability_test crane::studies crane::sim crane::controller fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(stability_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
 add_dependencies(stability_test crane)
+
+# The CMake package: this build installed into a temporary prefix, moved, and examples/consumer
+# configured, built and run against it (cmake/Install.cmake).
+add_test(NAME Package.ConsumerBuildsAgainstAMovedInstall
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Package.ConsumerBuildsAgainstAMovedInstall PROPERTIES TIMEOUT 180 ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")

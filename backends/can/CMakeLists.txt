@@ -15,6 +15,6 @@ add_custom_command(
   VERBATIM)
 add_library(crane_can STATIC codec.cc transport.cc can_crane.cc fault_proxy.cc "${gen}/crane_can.c")
 add_library(crane::can ALIAS crane_can)
-target_include_directories(crane_can PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE "${gen}")
+target_include_directories(crane_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> PRIVATE "${gen}")
 target_link_libraries(crane_can PUBLIC crane::io PRIVATE fmt::fmt)
 set_source_files_properties("${gen}/crane_can.c" PROPERTIES COMPILE_OPTIONS "-w")
