@@ -13,7 +13,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" package 1
 
 cmake --install "$build" --prefix "$t/staged" > "$t/install.log" || fail "cmake --install: $(tail -5 "$t/install.log")"
 mv "$t/staged" "$t/prefix"
-p="$t/prefix"
+p="$(realpath "$t/prefix")"  # TMPDIR may carry a double slash; CMake prints the normalized path
 for f in lib/cmake/crane/craneConfig.cmake lib/cmake/crane/craneConfigVersion.cmake lib/cmake/crane/craneTargets.cmake \
          lib/libcrane_controller.a lib/libcrane_sim.a lib/libcrane_plugins.so include/controller/deflection_controller.h \
          include/controller/io/crane_io.h include/core/errors.h include/sim/sim_crane.h include/backends/can/codec.h \
