@@ -99,3 +99,9 @@ add_test(NAME Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt
          COMMAND ${CMAKE_COMMAND} -E env "CRANE_PLUGIN_LIBRARY=$<TARGET_FILE:crane_plugins>"
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt PROPERTIES TIMEOUT 180)
+
+# The CMake package: this build installed into a temporary prefix, moved, and examples/consumer
+# configured, built and run against it (cmake/Install.cmake).
+add_test(NAME Package.ConsumerBuildsAgainstAMovedInstall
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Package.ConsumerBuildsAgainstAMovedInstall PROPERTIES TIMEOUT 180 ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
