@@ -6,6 +6,8 @@
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
+#include "renders/gl_context.h"
+#include "renders/plots.h"
 #include "studies/paper_experiments.h"
 
 namespace crane::apps {
@@ -158,10 +160,32 @@ Action AddExperiment(CLI::App& sub) {
     } catch (const controller::EstimatorFileError& err) {
       throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
     }
+    // The deflection against time in mm (gnuplot; without it, said and
+    // skipped: the experiment's results are its CSVs and summary).
+    std::string plot;
+    if (r.ok && !e.out_dir.empty()) {
+      if (!renders::GnuplotAvailable()) {
+        fmt::print(stderr, "crane experiment: gnuplot is not installed: no deflection plot (apt-get install gnuplot-nox)\n");
+      } else {
+        std::vector<renders::PlotRun> runs;
+        for (const auto& run : r.summary["runs"]) {
+          runs.push_back({run["name"].get<std::string>(), run["csv"].get<std::string>(),
+                          runs.empty() && run["payload_kg"].get<double>() == 0.0});
+        }
+        try {
+          plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir);
+        } catch (const renders::RenderError& err) {  // the CSVs are written: a plot that fails is reported
+          fmt::print(stderr, "crane experiment: no deflection plot: {}\n", err.what());
+        }
+      }
+    }
     if (*json) {
-      fmt::print("{}\n", r.summary.dump(2));
+      auto s = r.summary;
+      if (!plot.empty()) s["plots"] = {plot};
+      fmt::print("{}\n", s.dump(2));
     } else {
       PrintExperimentTable(r.summary);
+      if (!plot.empty()) fmt::print("  wrote {}\n", plot);
     }
     return r.ok ? 0 : 1;
   };

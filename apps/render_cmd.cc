@@ -15,7 +15,7 @@ namespace crane::apps {
 namespace {
 struct RenderArgs {
   ExperimentArgs experiment;
-  std::string video, quality = "fast";
+  std::string video, quality = "fast", layout = "ghost";
   int width = 640, height = 480;
   double fps = 30.0;
   bool json = false, no_plots = false;
@@ -32,6 +32,10 @@ Action AddRender(CLI::App& sub) {
   sub.add_option("--quality", o->quality, "fast, or best (shadows, reflections, 4x multisampling)")
       ->capture_default_str()
       ->check(CLI::IsMember({"fast", "best"}));
+  sub.add_option("--layout", o->layout,
+                 "ghost: the uncompensated run as a translucent ghost over the compensated; side-by-side: the two "
+                 "runs in two halves (either way with the close-up of the tips, bottom left)")
+      ->capture_default_str();
   sub.add_flag("--no-plots", o->no_plots, "Skip the PNG plots");
   sub.add_flag("--json", o->json, "Print the summary as JSON");
   return [o]() -> int {
@@ -42,6 +46,7 @@ Action AddRender(CLI::App& sub) {
     r.settings.height = o->height;
     r.settings.fps = o->fps;
     r.settings.best = o->quality == "best";
+    r.settings.layout = renders::ParseLayout(o->layout);  // InputError naming --layout: exit code 2
     r.plots = !o->no_plots;
     if (!r.video.empty()) {
       const auto slash = r.video.rfind('/');
@@ -70,13 +75,17 @@ Action AddRender(CLI::App& sub) {
     summary["frames"] = out.frames;
     summary["render_wall_s"] = out.render_wall_s;
     summary["render_fps"] = out.frames / out.render_wall_s;
+    // Video seconds per wall second of rendering and encoding.
+    summary["render_realtime_factor"] = out.frames / o->fps / out.render_wall_s;
+    summary["layout"] = o->layout;
     summary["plots"] = out.plots;
     if (o->json) {
       fmt::print("{}\n", summary.dump(2));
     } else {
       PrintExperimentTable(out.report.summary);
-      fmt::print("  rendered {} frames ({}x{}, {} fps, {}) in {:.1f} s: {:.1f} frames/s\n", out.frames, o->width,
-                 o->height, o->fps, o->quality, out.render_wall_s, out.frames / out.render_wall_s);
+      fmt::print("  rendered {} frames ({}x{}, {} fps, {}, {}) in {:.1f} s: {:.1f} frames/s, {:.2f}x real time\n",
+                 out.frames, o->width, o->height, o->fps, o->quality, o->layout, out.render_wall_s,
+                 out.frames / out.render_wall_s, out.frames / o->fps / out.render_wall_s);
       fmt::print("  wrote {}\n", out.video);
       for (const auto& p : out.plots) fmt::print("  wrote {}\n", p);
     }

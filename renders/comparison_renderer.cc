@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "core/errors.h"
 #include "renders/gl_context.h"
 
 namespace crane::renders {
@@ -16,8 +17,49 @@ constexpr float kGhostTrail[4] = {0.0f, 1.0f, 1.0f, 1.0f};  // cyan: uncompensat
 constexpr float kReference[4] = {0.1f, 0.9f, 0.2f, 1.0f};   // green: the unloaded tip
 constexpr double kTrailSeconds = 10.0;  // how far back a trail reaches [s]
 constexpr int kTrailSegments = 100;
+constexpr double kMarkerY = -0.55;  // the tips' markers, in front of the crane (the reference's 0.15 m behind)
+// The inset's camera: this far from the markers' plane, with the vertical
+// field of view that spans kInsetViewHeightM there (0.46 deg): the crane
+// itself, 0.55 m further, is drawn 2.7% smaller.
+constexpr double kInsetDistance = 20.0;
+constexpr float kInsetFrame[4] = {1.0f, 1.0f, 1.0f, 1.0f};  // the inset's border and scale bar
+
+// A side view of the xz-plane for a viewport of this aspect, framing the
+// column, the tip's range and the payload.
+mjvCamera SideView(const mjModel* m, double aspect, double view_x_max, double view_z_min, double view_z_max) {
+  mjvCamera cam;
+  mjv_defaultFreeCamera(m, &cam);
+  const double half_h = std::tan(m->vis.global.fovy * M_PI / 360.0), half_w = half_h * aspect;
+  const double x0 = -1.0, x1 = view_x_max + 1.0, z0 = view_z_min - 0.5, z1 = view_z_max + 1.0;
+  cam.type = mjCAMERA_FREE;
+  cam.orthographic = 0;
+  cam.lookat[0] = 0.5 * (x0 + x1);
+  cam.lookat[1] = 0.0;
+  cam.lookat[2] = 0.5 * (z0 + z1) - 0.1 * (z1 - z0);  // room for the plot below
+  cam.distance = 1.15 * std::max(0.5 * (x1 - x0) / half_w, 0.7 * (z1 - z0) / half_h);
+  cam.azimuth = 90.0;
+  cam.elevation = -4.0;
+  return cam;
+}
 
 }  // namespace
+
+Layout ParseLayout(const std::string& text) {
+  if (text == "ghost") return Layout::kGhost;
+  if (text == "side-by-side") return Layout::kSideBySide;
+  throw InputError("--layout " + text + ": must be ghost or side-by-side");
+}
+
+const char* LayoutName(Layout l) { return l == Layout::kGhost ? "ghost" : "side-by-side"; }
+
+mjrRect InsetRect(int width, int height) {
+  // Bottom left, over the pedestal: the tips are top right, the labels top
+  // left, the plot bottom right.
+  const int w = width * 2 / 5, h = height * 2 / 5, margin = std::max(4, height / 60);
+  return mjrRect{margin, margin, w, h};
+}
+
+double InsetPixelsPerMetre(int width, int height) { return InsetRect(width, height).height / kInsetViewHeightM; }
 
 ComparisonRenderer::ComparisonRenderer(const mjModel* m, const RenderSettings& s, double view_x_max,
                                        double view_z_min, double view_z_max)
@@ -33,7 +75,6 @@ ComparisonRenderer::ComparisonRenderer(const mjModel* m, const RenderSettings& s
   mjv_defaultScene(&scn_);
   mjr_defaultContext(&con_);
   mjv_defaultOption(&opt_);
-  mjv_defaultFreeCamera(m_, &cam_);
   mjv_makeScene(m_, &scn_, 4000);
   mjr_makeContext(m_, &con_, mjFONTSCALE_100);
   if (con_.offWidth < s.width || con_.offHeight < s.height) {
@@ -45,23 +86,23 @@ ComparisonRenderer::ComparisonRenderer(const mjModel* m, const RenderSettings& s
   scn_.flags[mjRND_SHADOW] = s.best;
   scn_.flags[mjRND_REFLECTION] = s.best;
   scn_.flags[mjRND_SKYBOX] = 0;
-  // Side view of the xz-plane, framing the column, the tip's range and the payload.
-  const double aspect = double(s.width) / s.height;
-  const double half_h = std::tan(m_->vis.global.fovy * M_PI / 360.0), half_w = half_h * aspect;
-  const double x0 = -1.0, x1 = view_x_max + 1.0, z0 = view_z_min - 0.5, z1 = view_z_max + 1.0;
-  cam_.type = mjCAMERA_FREE;
-  cam_.lookat[0] = 0.5 * (x0 + x1);
-  cam_.lookat[1] = 0.0;
-  cam_.lookat[2] = 0.5 * (z0 + z1) - 0.1 * (z1 - z0);  // room for the plot below
-  cam_.distance = 1.15 * std::max(0.5 * (x1 - x0) / half_w, 0.7 * (z1 - z0) / half_h);
-  cam_.azimuth = 90.0;
-  cam_.elevation = -4.0;
+  // Side view of the xz-plane: the whole frame, or each half of it.
+  const double aspect = (s.layout == Layout::kGhost ? double(s.width) : 0.5 * s.width) / s.height;
+  cam_ = SideView(m_, aspect, view_x_max, view_z_min, view_z_max);
+  // The inset: square on to the xz-plane, from kInsetDistance with a narrow
+  // field of view (the model's free-camera fovy, set while its scene is built).
+  mjv_defaultFreeCamera(m_, &inset_cam_);
+  inset_cam_.type = mjCAMERA_FREE;
+  inset_cam_.orthographic = 0;
+  inset_cam_.distance = kInsetDistance;
+  inset_cam_.azimuth = 90.0;
+  inset_cam_.elevation = 0.0;
   mjv_defaultFigure(&fig_);
   fig_.flg_extend = 1;
   fig_.gridsize[0] = 5;
   fig_.gridsize[1] = 3;
   fig_.figurergba[3] = 0.7f;
-  std::snprintf(fig_.title, sizeof(fig_.title), "tip z [m]");
+  std::snprintf(fig_.title, sizeof(fig_.title), "tip z - reference [mm]");
   std::snprintf(fig_.xlabel, sizeof(fig_.xlabel), "time [s]");
 }
 
@@ -94,6 +135,30 @@ void ComparisonRenderer::AddTrail(const TipTrack& t, int k, const float rgba[4])
   }
 }
 
+void ComparisonRenderer::Compose(const mjvCamera& cam, mjData* solid_d, mjData* ghost_d, int k,
+                                 const std::vector<Marked>& tips, const TipTrack& reference, double marker_r) {
+  mjv_updateScene(m_, solid_d, &opt_, nullptr, const_cast<mjvCamera*>(&cam), mjCAT_ALL, &scn_);
+  if (ghost_d) {
+    const int first = scn_.ngeom;
+    mjv_addGeoms(m_, ghost_d, &opt_, nullptr, mjCAT_DYNAMIC, &scn_);
+    for (int i = first; i < scn_.ngeom; ++i)
+      for (int c = 0; c < 4; ++c) scn_.geoms[i].rgba[c] = kGhost[c];
+  }
+  for (const auto& t : tips) AddTrail(*t.track, k, t.rgba);
+  // Markers: the reference, then each tip. All in front of the crane, the
+  // tips nearer the camera than the reference: a tip on the reference shows
+  // inside a green ring.
+  auto marker = [&](const TipTrack& t, double r, double y, const float* rgba) {
+    if (scn_.ngeom >= scn_.maxgeom) return;
+    const mjtNum size[3] = {r, r, r}, pos[3] = {t.x[k], y, t.z[k]};
+    mjv_initGeom(scn_.geoms + scn_.ngeom, mjGEOM_SPHERE, size, pos, nullptr, rgba);
+    scn_.geoms[scn_.ngeom].emission = 0.6f;  // keeps its color whatever the light
+    scn_.geoms[scn_.ngeom++].category = mjCAT_DECOR;
+  };
+  marker(reference, 1.8 * marker_r, kMarkerY + 0.15, kReference);
+  for (const auto& t : tips) marker(*t.track, marker_r, kMarkerY, t.rgba);
+}
+
 void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, const mjtNum* ghost_qpos,
                                 const TipTrack& solid, const TipTrack& ghost, const TipTrack& reference,
                                 std::vector<unsigned char>& rgb) {
@@ -101,35 +166,58 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     mju_copy(d->qpos, d == solid_ ? solid_qpos : ghost_qpos, m_->nq);
     crane_->PoseLinkages(m_, d);  // kinematics, and the drawn linkages placed
   }
-  mjv_updateScene(m_, solid_, &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
-  const int first = scn_.ngeom;
-  mjv_addGeoms(m_, ghost_, &opt_, nullptr, mjCAT_DYNAMIC, &scn_);
-  for (int i = first; i < scn_.ngeom; ++i)
-    for (int c = 0; c < 4; ++c) scn_.geoms[i].rgba[c] = kGhost[c];
-  AddTrail(ghost, k, kGhostTrail);
-  AddTrail(solid, k, kSolidTrail);
-  // Markers: each tip, and the reference.
-  const TipTrack* marked[3] = {&reference, &solid, &ghost};
-  const float* colors_m[3] = {kReference, kSolidTrail, kGhostTrail};
-  for (int i = 0; i < 3 && scn_.ngeom < scn_.maxgeom; ++i) {
-    const mjtNum r = i == 0 ? 0.09 : 0.05;
-    // All in front of the crane, the tips nearer the camera than the
-    // reference: a tip on the reference shows inside a green ring.
-    const mjtNum size[3] = {r, r, r}, pos[3] = {marked[i]->x[k], i == 0 ? -0.4 : -0.55, marked[i]->z[k]};
-    mjv_initGeom(scn_.geoms + scn_.ngeom, mjGEOM_SPHERE, size, pos, nullptr, colors_m[i]);
-    scn_.geoms[scn_.ngeom].emission = 0.6f;  // keeps its color whatever the light
-    scn_.geoms[scn_.ngeom++].category = mjCAT_DECOR;
-  }
+  const Marked solid_m{&solid, kSolidTrail}, ghost_m{&ghost, kGhostTrail};
   const mjrRect full{0, 0, s_.width, s_.height};
-  mjr_render(full, &scn_, &con_);
+  const double dz_solid = (solid.z[k] - reference.z[k]) * 1000.0, dz_ghost = (ghost.z[k] - reference.z[k]) * 1000.0;
+  if (s_.layout == Layout::kGhost) {
+    Compose(cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.05);
+    mjr_render(full, &scn_, &con_);
+    // Labels: time, runs, vertical tip error against the reference.
+    const std::string left = fmt::format("time\n{} (solid)\n{} (ghost)\nreference tip", solid.name, ghost.name);
+    const std::string right =
+        fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta)\ndz {:+.1f} mm (cyan)\ngreen", time, dz_solid, dz_ghost);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, full, left.c_str(), right.c_str(), &con_);
+  } else {
+    // The uncompensated run left, the compensated right, each on its own.
+    const int half = s_.width / 2;
+    const mjrRect left_r{0, 0, half, s_.height}, right_r{half, 0, s_.width - half, s_.height};
+    // Each half frames the crane at half the scale: markers twice the size.
+    Compose(cam_, ghost_, nullptr, k, {ghost_m}, reference, 0.1);
+    mjr_render(left_r, &scn_, &con_);
+    Compose(cam_, solid_, nullptr, k, {solid_m}, reference, 0.1);
+    mjr_render(right_r, &scn_, &con_);
+    mjr_rectangle(mjrRect{half - 1, 0, 2, s_.height}, kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, left_r, fmt::format("{}\nreference tip", ghost.name).c_str(),
+                fmt::format("dz {:+.1f} mm (cyan)\ngreen", dz_ghost).c_str(), &con_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, right_r, fmt::format("time\n{}", solid.name).c_str(),
+                fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta)", time, dz_solid).c_str(), &con_);
+  }
 
-  // Labels: time, runs, vertical tip error against the reference.
-  const std::string left = fmt::format("time\n{} (solid)\n{} (ghost)\nreference tip", solid.name, ghost.name);
-  const std::string right = fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta)\ndz {:+.1f} mm (cyan)\ngreen", time,
-                                        (solid.z[k] - reference.z[k]) * 1000.0, (ghost.z[k] - reference.z[k]) * 1000.0);
-  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, full, left.c_str(), right.c_str(), &con_);
+  // The inset: both runs (the compensated solid, the uncompensated as the
+  // ghost) square on, following the middle of the two tips, at
+  // InsetPixelsPerMetre; a white border, a scale bar.
+  const mjrRect inset = InsetRect(s_.width, s_.height);
+  inset_cam_.lookat[0] = 0.5 * (solid.x[k] + ghost.x[k]);
+  inset_cam_.lookat[1] = kMarkerY;  // the scale is exact in the markers' plane
+  inset_cam_.lookat[2] = 0.5 * (solid.z[k] + ghost.z[k]);
+  const float fovy = m_->vis.global.fovy;
+  m_->vis.global.fovy = static_cast<float>(2.0 * std::atan(0.5 * kInsetViewHeightM / kInsetDistance) * 180.0 / M_PI);
+  Compose(inset_cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.004);
+  m_->vis.global.fovy = fovy;
+  const int border = std::max(1, s_.height / 240);
+  mjr_rectangle(mjrRect{inset.left - border, inset.bottom - border, inset.width + 2 * border, inset.height + 2 * border},
+                kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
+  mjr_render(inset, &scn_, &con_);
+  const double ppm = InsetPixelsPerMetre(s_.width, s_.height);
+  const int bar = static_cast<int>(std::lround(kInsetScaleBarM * ppm)), pad = std::max(6, s_.height / 60);
+  const mjrRect label{inset.left, inset.bottom, inset.width, inset.height};
+  mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, label, fmt::format("{:.0f} mm", kInsetScaleBarM * 1000.0).c_str(),
+              nullptr, &con_);
+  mjr_rectangle(mjrRect{inset.left + pad, inset.bottom + 3 * pad + border, bar, std::max(2, border * 2)}, kInsetFrame[0],
+                kInsetFrame[1], kInsetFrame[2], 1.0f);
+  mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, label, "tip close-up", nullptr, &con_);
 
-  // Live plot of tip z for both runs and the reference.
+  // Live plot of each run's tip z minus the reference, in mm.
   const TipTrack* tracks[3] = {&solid, &ghost, &reference};
   const float colors[3][3] = {{kSolidTrail[0], kSolidTrail[1], kSolidTrail[2]},
                               {kGhostTrail[0], kGhostTrail[1], kGhostTrail[2]},
@@ -139,7 +227,7 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     int n = 0;
     for (int i = 0; i <= k && n < mjMAXLINEPNT; i += stride, ++n) {
       fig_.linedata[l][2 * n] = static_cast<float>(i / s_.fps);
-      fig_.linedata[l][2 * n + 1] = static_cast<float>(tracks[l]->z[i]);
+      fig_.linedata[l][2 * n + 1] = static_cast<float>((tracks[l]->z[i] - reference.z[i]) * 1000.0);
     }
     fig_.linepnt[l] = n;
     for (int c = 0; c < 3; ++c) fig_.linergb[l][c] = colors[l][c];

@@ -1,9 +1,12 @@
 // One rendering path for the comparison videos: the compensated crane solid,
-// the uncompensated one as a translucent ghost in the same scene, the
-// reference tip (where the unloaded crane's tip is) as a marker, a trail of
-// each tip, labels with the live numbers and a live plot of tip z, all
-// drawn by MuJoCo (mjr_render, mjr_overlay, mjr_figure) into its offscreen
-// buffer and read back.
+// the uncompensated one as a translucent ghost in the same scene (layout
+// ghost) or the two runs in two halves of the frame (layout side-by-side),
+// the reference tip (where the unloaded crane's tip is) as a marker, a trail
+// of each tip, labels with the live numbers, a live plot of each run's tip z
+// minus the reference in mm, and an inset: a close-up that
+// follows the tips with both runs in it, at a fixed scale with a scale bar.
+// All drawn by MuJoCo (mjr_render, mjr_overlay, mjr_figure, mjr_rectangle)
+// into its offscreen buffer and read back.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -15,11 +18,30 @@
 
 namespace crane::renders {
 
+// ghost: both runs in one scene, the uncompensated as a translucent ghost;
+// side-by-side: the uncompensated run left, the compensated right.
+enum class Layout { kGhost, kSideBySide };
+
+// "ghost" or "side-by-side"; anything else an InputError naming --layout.
+Layout ParseLayout(const std::string& text);
+const char* LayoutName(Layout l);
+
 struct RenderSettings {
   int width = 640, height = 480;
   double fps = 30.0;
   bool best = false;  // shadows, reflections, 4x multisampling
+  Layout layout = Layout::kGhost;
 };
+
+// The close-up of the tips (bottom left of every frame): its viewport in GL
+// coordinates (origin bottom left) and its scale in the plane of the tips'
+// markers: the viewport's height in pixels over kInsetViewHeightM (a camera
+// 20 m away with a 0.46 degree field of view, following the middle of the
+// two tips; the crane behind the markers is drawn 2.7% smaller).
+constexpr double kInsetViewHeightM = 0.16;   // 1200 px/m at 480 rows: 57 mm = 68 px
+constexpr double kInsetScaleBarM = 0.05;     // the scale bar's length
+mjrRect InsetRect(int width, int height);
+double InsetPixelsPerMetre(int width, int height);
 
 struct TipTrack {
   std::string name;
@@ -47,6 +69,15 @@ class ComparisonRenderer {
               const TipTrack& ghost, const TipTrack& reference, std::vector<unsigned char>& rgb);
 
  private:
+  struct Marked {
+    const TipTrack* track;
+    const float* rgba;
+  };
+  // The scene from `cam`: `solid_d` drawn as it is, `ghost_d` (if any) as the
+  // translucent ghost, each marked tip's trail and marker, the reference's
+  // marker (radius 1.8 r, behind the tips).
+  void Compose(const mjvCamera& cam, mjData* solid_d, mjData* ghost_d, int k, const std::vector<Marked>& tips,
+               const TipTrack& reference, double marker_r);
   void AddTrail(const TipTrack& t, int k, const float rgba[4]);
 
   mjModel* m_;
@@ -56,7 +87,7 @@ class ComparisonRenderer {
   mjvScene scn_;
   mjrContext con_;
   mjvOption opt_;
-  mjvCamera cam_;
+  mjvCamera cam_, inset_cam_;
   mjvFigure fig_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "renders/gl_context.h"
 #include "studies/statistics.h"
@@ -41,6 +42,30 @@ void Gnuplot(const std::string& script, const std::string& png) {
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || std::rename(tmp.c_str(), png.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw RenderError(fmt::format("gnuplot failed drawing {}", png));
+  }
+}
+
+// A run's CSV, columns 1 (time) and 12 (tip z), the header skipped.
+void ReadTipZ(const std::string& csv, std::vector<double>& time, std::vector<double>& z) {
+  std::ifstream f(csv);
+  if (!f) throw RenderError(fmt::format("{}: cannot read the run's CSV for the deflection plot", csv));
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line)) {
+    const char* p = line.c_str();
+    char* end = nullptr;
+    const double t = std::strtod(p, &end);
+    if (end == p) throw RenderError(fmt::format("{}: a row without a time: {}", csv, line.substr(0, 40)));
+    int column = 1;
+    for (const char* c = end; *c && column < 12; ++c)
+      if (*c == ',') {
+        ++column;
+        p = c + 1;
+      }
+    const double v = std::strtod(p, &end);
+    if (column != 12 || end == p) throw RenderError(fmt::format("{}: a row without tip z (column 12)", csv));
+    time.push_back(t);
+    z.push_back(v);
   }
 }
 
@@ -83,7 +108,47 @@ std::vector<std::string> WritePlots(const std::string& experiment, const std::ve
                      "unset multiplot\n",
                      experiment, c.name, c.csv, c.csv, c.csv, c.csv),
           out.back());
+  out.push_back(WriteDeflectionPlot(experiment, runs, out_dir, width, height));
   return out;
+}
+
+std::string WriteDeflectionPlot(const std::string& experiment, const std::vector<PlotRun>& runs,
+                                const std::string& out_dir, int width, int height) {
+  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  if (runs.empty()) throw RenderError("no runs for the deflection plot");
+  std::vector<std::vector<double>> time(runs.size()), z(runs.size());
+  for (size_t i = 0; i < runs.size(); ++i) ReadTipZ(runs[i].csv, time[i], z[i]);
+  const auto ref = std::find_if(runs.begin(), runs.end(), [](const PlotRun& r) { return r.reference; });
+  const int r = ref == runs.end() ? -1 : static_cast<int>(ref - runs.begin());
+  if (r < 0 && z[0].empty()) throw RenderError(fmt::format("{}: no rows", runs[0].csv));
+  std::string data, plot;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (static_cast<int>(i) == r) continue;
+    // Row by row against the reference run (the same 100 Hz grid), as far as both go.
+    const size_t n = r < 0 ? z[i].size() : std::min(z[i].size(), z[r].size());
+    data += fmt::format("$run{} << EOD\n", i);
+    double last = NAN;
+    for (size_t k = 0; k < n; ++k) {
+      if (r >= 0 && std::abs(time[i][k] - time[r][k]) > 1e-6) {
+        throw RenderError(fmt::format("{} and {}: the rows' times differ at row {} ({} s, {} s)", runs[i].csv,
+                                      runs[r].csv, k + 2, time[i][k], time[r][k]));
+      }
+      last = 1000.0 * (z[i][k] - (r < 0 ? z[0][0] : z[r][k]));
+      data += fmt::format("{:.17g} {:.17g}\n", time[i][k], last);
+    }
+    data += "EOD\n";
+    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.1f} mm at the end)'", plot.empty() ? "" : ", ",
+                        i, Quoted(runs[i].name), last);
+  }
+  const std::string reference =
+      r < 0 ? fmt::format("{}'s tip z at t = 0", runs[0].name) : fmt::format("the {} run's tip z", runs[r].name);
+  const std::string png = fmt::format("{}/{}_deflection.png", out_dir, experiment);
+  Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below\n{}"
+                      "set title '{}: deflection (tip z minus {})'\nset xlabel 'time [s]'\n"
+                      "set ylabel 'tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
+                      width, height, data, Quoted(experiment), Quoted(reference), plot),
+          png);
+  return png;
 }
 
 std::vector<std::string> WriteDistributionPlots(const std::string& sweep,

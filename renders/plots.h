@@ -1,8 +1,9 @@
 // PNG plots of an experiment in the manner of the paper's figures, drawn by
 // gnuplot from the runs' CSVs: tip z against time (Figures 23, 27, 29), the
 // tip's path in the xz-plane (Figure 26), and what the compensators did
-// (Figures 24, 28: change of the cylinder references, u_comp beside u_ff + u_fb);
-// and a batch's metrics as histograms.
+// (Figures 24, 28: change of the cylinder references, u_comp beside u_ff + u_fb),
+// the deflection in mm against time (each run's tip z minus the reference's:
+// the figure that shows the reduction); and a batch's metrics as histograms.
 #pragma once
 
 #include <string>
@@ -13,12 +14,22 @@ namespace crane::renders {
 
 struct PlotRun {
   std::string name, csv;  // a run of studies::RunLockstep's CSV format
+  bool reference = false;  // the unloaded run: the others' deflection is their tip z minus its, row by row
 };
 
-// Writes <out_dir>/<experiment>_<plot>.png (each atomically) and returns
-// their paths. Throws RenderError if gnuplot is missing or fails.
+// Writes <out_dir>/<experiment>_<plot>.png (each atomically: tip_z, tip_path,
+// compensation, deflection) and returns their paths. Throws RenderError if
+// gnuplot is missing or fails, or a CSV cannot be read.
 std::vector<std::string> WritePlots(const std::string& experiment, const std::vector<PlotRun>& runs,
                                     const std::string& out_dir, int width = 1000, int height = 600);
+
+// <out_dir>/<experiment>_deflection.png (atomically), which it returns: each
+// run's tip z minus the reference in mm against time, the reference run's
+// tip z row by row (the run marked `reference`, not drawn itself) or, without
+// one, the first run's tip z at its first row (impulse: where it rests). The
+// key has each run's deflection at its last row. Throws RenderError as WritePlots.
+std::string WriteDeflectionPlot(const std::string& experiment, const std::vector<PlotRun>& runs,
+                                const std::string& out_dir, int width = 1000, int height = 600);
 
 // A batch's distributions: per metric (a name and its values, studies::MetricValues)
 // <out_dir>/distribution_<metric>.png, a histogram (Sturges' bins) with the 5th

@@ -95,7 +95,8 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   out.frames = frames;
   if (o.plots) {
     std::vector<PlotRun> runs;
-    for (size_t i = 0; i < specs.size(); ++i) runs.push_back({specs[i].name, out.report.runs[i].csv});
+    for (size_t i = 0; i < specs.size(); ++i)
+      runs.push_back({specs[i].name, out.report.runs[i].csv, static_cast<int>(i) == reference});
     out.plots = WritePlots(o.experiment.name, runs, o.experiment.out_dir);
   }
   return out;

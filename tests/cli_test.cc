@@ -159,6 +159,14 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
   EXPECT_GT(j["damping_ratio"]["on"].get<double>(), j["damping_ratio"]["off"].get<double>());
   EXPECT_TRUE(j.contains("settling_time_s") && j.contains("realtime_factor") && j.contains("wall_s"));
   EXPECT_NEAR(j["simulated_s"].get<double>(), 40.0, 1e-6);
+  // The deflection against time, drawn by gnuplot, written atomically.
+  ASSERT_TRUE(j.contains("plots")) << r.out;
+  EXPECT_EQ(j["plots"][0].get<std::string>(), out + "/impulse_deflection.png");
+  std::ifstream png(out + "/impulse_deflection.png", std::ios::binary);
+  std::string magic(4, '\0');
+  png.read(magic.data(), 4);
+  EXPECT_EQ(magic.substr(1, 3), "PNG");
+  EXPECT_FALSE(std::ifstream(out + "/impulse_deflection.png.tmp").good());
   for (const char* run : {"dynamic-off", "dynamic-on"}) {
     std::ifstream f(out + "/impulse_" + run + ".csv");
     std::string header;
@@ -170,6 +178,8 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
 TEST(Cli, RenderBadInputIsExitCode2) {
   EXPECT_TRUE(IsUsageError(RunCrane("render no-such-experiment")));
   EXPECT_TRUE(IsUsageError(RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad"), "--width 641"));
+  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --layout diagonal --out " + ::testing::TempDir() + "/render_bad"),
+                           {"--layout diagonal", "ghost or side-by-side"}));
 }
 
 // An I/O failure: exit code 1, a message naming the path and the system's reason.

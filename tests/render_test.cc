@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/errors.h"
 #include "renders/render_experiment.h"
 #include "studies/paper_experiments.h"
 
@@ -52,6 +53,41 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
+// A box of image pixels, rows from the top: [x0, x1) x [y0, y1).
+struct Box {
+  int x0, y0, x1, y1;
+  bool Contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+// The inset's viewport (GL, origin bottom left) as image rows from the top.
+Box InsetBox(int w, int h) {
+  const mjrRect r = InsetRect(w, h);
+  return {r.left, h - r.bottom - r.height, r.left + r.width, h - r.bottom};
+}
+
+// The markers' colours after H.264 (renders/comparison_renderer.cc).
+bool IsGreen(const unsigned char* p) { return p[1] > 170 && p[0] < 110 && p[2] < 110; }
+bool IsMagenta(const unsigned char* p) { return p[0] > 170 && p[1] < 100 && p[2] > 170; }
+bool IsCyan(const unsigned char* p) { return p[0] < 100 && p[1] > 170 && p[2] > 170; }
+
+struct Blob {
+  double x = 0, y = 0;
+  int n = 0;
+};
+
+// The centroid of the pixels in `box` of the colour `is`, where `where` allows.
+template <typename Where = bool (*)(int, int)>
+Blob Centroid(const std::vector<unsigned char>& px, int w, Box box, bool (*is)(const unsigned char*),
+              Where where = [](int, int) { return true; }) {
+  const int h = static_cast<int>(px.size() / 3 / w);
+  Blob b;
+  for (int y = std::max(0, box.y0); y < std::min(h, box.y1); ++y)
+    for (int x = std::max(0, box.x0); x < std::min(w, box.x1); ++x)
+      if (where(x, y) && is(&px[(static_cast<size_t>(y) * w + x) * 3])) b.x += x, b.y += y, ++b.n;
+  if (b.n) b.x /= b.n, b.y /= b.n;
+  return b;
+}
+
 class Render : public ::testing::Test {
  protected:
   static std::string Dir(const std::string& name) {
@@ -87,35 +123,46 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
 
   // Not blank, and after the payload settles the two tips are apart: the
   // uncompensated (cyan marker and trail) lower in the image than the
-  // compensated (magenta).
+  // compensated (magenta). First in the full view (outside the inset), where
+  // 57 mm is a few pixels; then in the inset, where it is to scale.
   const auto px = DecodeFrame(r.video, 35.0, 640, 480);  // the trails have shrunk to the resting tips
   EXPECT_GT(Variance(px), 200.0);
+  const Box inset = InsetBox(640, 480);
+  auto outside_inset = [&](int x, int y) { return !inset.Contains(x, y); };
   // The reference marker (green), then the two tips' markers around it.
-  double gx = 0, gy = 0;
-  int green = 0;
-  for (int y = 0; y < 300; ++y)  // above the plot
-    for (int x = 0; x < 640; ++x) {
-      const unsigned char* p = &px[(y * 640 + x) * 3];
-      if (p[1] > 170 && p[0] < 110 && p[2] < 110) gx += x, gy += y, ++green;
-    }
-  ASSERT_GT(green, 5);
-  gx /= green, gy /= green;
-  double magenta_y = 0, cyan_y = 0;
-  int magenta = 0, cyan = 0;
-  for (int y = std::max(0, int(gy) - 30); y < std::min(300, int(gy) + 30); ++y)
-    for (int x = std::max(0, int(gx) - 30); x < std::min(640, int(gx) + 30); ++x) {
-      const unsigned char* p = &px[(y * 640 + x) * 3];
-      if (p[0] > 170 && p[1] < 100 && p[2] > 170) magenta_y += y, ++magenta;
-      if (p[0] < 100 && p[1] > 170 && p[2] > 170) cyan_y += y, ++cyan;
-    }
-  ASSERT_GT(magenta, 3);
-  ASSERT_GT(cyan, 3);
-  std::printf("[ figures  ] reference at (%.1f, %.1f) px; compensated tip row %.1f, uncompensated %.1f\n", gx, gy,
-              magenta_y / magenta, cyan_y / cyan);
-  EXPECT_GT(cyan_y / cyan - magenta_y / magenta, 1.5) << "the uncompensated tip should be drawn lower";
+  const auto green = Centroid(px, 640, {0, 0, 640, 300}, IsGreen, outside_inset);  // above the plot
+  ASSERT_GT(green.n, 5);
+  const Box around{int(green.x) - 30, int(green.y) - 30, int(green.x) + 30, int(green.y) + 30};
+  const auto magenta = Centroid(px, 640, around, IsMagenta, outside_inset);
+  const auto cyan = Centroid(px, 640, around, IsCyan, outside_inset);
+  ASSERT_GT(magenta.n, 3);
+  ASSERT_GT(cyan.n, 3);
+  std::printf("[ figures  ] full view: reference at (%.1f, %.1f) px; compensated tip row %.1f, uncompensated %.1f "
+              "(%.1f px apart)\n", green.x, green.y, magenta.y, cyan.y, std::hypot(cyan.x - magenta.x, cyan.y - magenta.y));
+  EXPECT_GT(cyan.y - magenta.y, 1.5) << "the uncompensated tip should be drawn lower";
+
+  // The inset: the same two tips at InsetPixelsPerMetre, at least 40 px apart
+  // for the lab path's uncompensated against compensated run, and as far apart
+  // as the two runs' tips are in metres times that scale.
+  const auto magenta_in = Centroid(px, 640, inset, IsMagenta);
+  const auto cyan_in = Centroid(px, 640, inset, IsCyan);
+  ASSERT_GT(magenta_in.n, 20);
+  ASSERT_GT(cyan_in.n, 20);
+  const double apart = std::hypot(cyan_in.x - magenta_in.x, cyan_in.y - magenta_in.y);
+  const auto& d = r.report.summary["static_deflection_mm"];
+  const double expected = (d["uncompensated"].get<double>() - d["compensated"].get<double>()) / 1000.0 *
+                          InsetPixelsPerMetre(640, 480);
+  std::printf("[ figures  ] inset (%.0f px/m): compensated tip at (%.1f, %.1f) px, uncompensated (%.1f, %.1f): "
+              "%.1f px apart (%.1f mm - %.1f mm at the run's end: %.1f px)\n",
+              InsetPixelsPerMetre(640, 480), magenta_in.x, magenta_in.y, cyan_in.x, cyan_in.y, apart,
+              d["uncompensated"].get<double>(), d["compensated"].get<double>(), expected);
+  EXPECT_GE(apart, 40.0);
+  EXPECT_NEAR(apart, expected, std::max(3.0, 0.1 * expected));
+  EXPECT_GT(cyan_in.y - magenta_in.y, 0.9 * apart) << "the uncompensated tip should be below the compensated";
 
   // Plots exist, have the size asked for and are not blank.
-  ASSERT_EQ(r.plots.size(), 3u);
+  ASSERT_EQ(r.plots.size(), 4u);
+  EXPECT_EQ(r.plots.back(), o.experiment.out_dir + "/lab-path_deflection.png");
   for (const auto& png : r.plots) {
     const std::string data = ReadAll(png);
     ASSERT_GT(data.size(), 5000u) << png;
@@ -135,6 +182,42 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   for (const char* run : {"no-payload", "payload", "compensated"}) {
     const std::string name = std::string("/lab-path_") + run + ".csv";
     EXPECT_TRUE(ReadAll(o.experiment.out_dir + name) == ReadAll(plain.out_dir + name)) << name;
+  }
+}
+
+// Side by side: the uncompensated run left (cyan tip), the compensated right
+// (magenta), the inset with both over them. A short clip: a few frames.
+TEST_F(Render, SideBySideShowsEachRunInItsHalf) {
+  RenderOptions o;
+  o.experiment.name = "lab-path";
+  o.experiment.duration_s = 2.0;
+  o.experiment.out_dir = Dir("render_side");
+  o.settings = {640, 480, 5.0, false, Layout::kSideBySide};
+  o.plots = false;
+  const auto r = RenderExperiment(o);
+  EXPECT_EQ(r.frames, 11);
+  const auto px = DecodeFrame(r.video, 1.0, 640, 480);
+  const Box inset = InsetBox(640, 480);
+  auto outside_inset = [&](int x, int y) { return !inset.Contains(x, y); };
+  const Box left{0, 0, 320, 300}, right{320, 0, 640, 300};  // above the plot (its lines have the colours)
+  EXPECT_GT(Centroid(px, 640, left, IsCyan, outside_inset).n, 3);
+  EXPECT_EQ(Centroid(px, 640, left, IsMagenta, outside_inset).n, 0);
+  EXPECT_GT(Centroid(px, 640, right, IsMagenta, outside_inset).n, 3);
+  EXPECT_EQ(Centroid(px, 640, right, IsCyan, outside_inset).n, 0);
+  EXPECT_GT(Centroid(px, 640, left, IsGreen, outside_inset).n, 3);
+  EXPECT_GT(Centroid(px, 640, right, IsGreen, outside_inset).n, 3);
+  EXPECT_GT(Centroid(px, 640, inset, IsMagenta).n, 20);
+  EXPECT_GT(Centroid(px, 640, inset, IsCyan).n, 20);
+}
+
+TEST(RenderLayout, ParsesItsNamesAndNamesTheOptionOtherwise) {
+  EXPECT_EQ(ParseLayout("ghost"), Layout::kGhost);
+  EXPECT_EQ(ParseLayout("side-by-side"), Layout::kSideBySide);
+  try {
+    ParseLayout("split");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--layout split"), std::string::npos) << e.what();
   }
 }
 
