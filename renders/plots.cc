@@ -11,6 +11,7 @@
 
 #include "core/number.h"
 #include "renders/gl_context.h"
+#include "studies/experiment.h"
 #include "studies/statistics.h"
 
 namespace crane::renders {
@@ -138,8 +139,12 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
       data += fmt::format("{:.17g} {:.17g}\n", time[i][k], last);
     }
     data += "EOD\n";
-    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.1f} mm at the end)'", plot.empty() ? "" : ", ",
-                        i, Quoted(runs[i].name), last);
+    // The label is the summary's metric: the mean over the settling window (studies/experiment.h).
+    const double settled = 1000.0 * (studies::FinalValue(time[i], z[i], studies::kSettleWindow) -
+                                     (r < 0 ? z[0][0] : studies::FinalValue(time[r], z[r], studies::kSettleWindow)));
+    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, the mean of the last {:g} s)'",
+                        plot.empty() ? "" : ", ", i, Quoted(runs[i].name), std::isfinite(settled) ? settled : last,
+                        studies::kSettleWindow);
   }
   const std::string reference =
       r < 0 ? fmt::format("{}'s tip z at t = 0", runs[0].name) : fmt::format("the {} run's tip z", runs[r].name);
