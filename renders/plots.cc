@@ -75,9 +75,15 @@ void ReadTipZ(const std::string& csv, std::vector<double>& time, std::vector<dou
 
 bool GnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
+namespace {
+void RequireGnuplot() {
+  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+}
+}  // namespace
+
 std::vector<std::string> WritePlots(const std::string& experiment, const std::vector<PlotRun>& runs,
                                     const std::string& out_dir, int width, int height) {
-  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  RequireGnuplot();
   const std::string head = fmt::format(
       "set terminal pngcairo size {},{} font 'sans,12'\nset datafile separator ','\nset grid\nset key outside right\n",
       width, height);
@@ -116,7 +122,7 @@ std::vector<std::string> WritePlots(const std::string& experiment, const std::ve
 
 std::string WriteDeflectionPlot(const std::string& experiment, const std::vector<PlotRun>& runs,
                                 const std::string& out_dir, int width, int height) {
-  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  RequireGnuplot();
   if (runs.empty()) throw RenderError("no runs for the deflection plot");
   std::vector<std::vector<double>> time(runs.size()), z(runs.size());
   for (size_t i = 0; i < runs.size(); ++i) ReadTipZ(runs[i].csv, time[i], z[i]);
@@ -160,7 +166,7 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
 std::vector<std::string> WriteDistributionPlots(const std::string& sweep,
                                                 const std::vector<std::pair<std::string, std::vector<double>>>& metrics,
                                                 const std::string& out_dir, int width, int height) {
-  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  RequireGnuplot();
   std::vector<std::string> out;
   for (const auto& [metric, values] : metrics) {
     if (values.empty()) continue;
@@ -202,6 +208,7 @@ std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohman
   struct Axis {
     std::vector<std::string> values;
     std::vector<double> at;
+    std::vector<std::pair<double, double>> cell;  // a heatmap cell's extent about each value
     bool numeric = true;
   };
   std::vector<Axis> axes(keys.size());
@@ -225,6 +232,16 @@ std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohman
     }
     if (!a.numeric)
       for (size_t i = 0; i < a.values.size(); ++i) a.at[i] = static_cast<double>(i);
+    // Cells whose edges sit halfway to the neighbouring values, so that an uneven grid
+    // (0.8, 0.9, 1.0, 1.2) keeps its spacing.
+    std::vector<double> sorted = a.at;
+    std::sort(sorted.begin(), sorted.end());
+    for (double x : a.at) {
+      const size_t j = std::lower_bound(sorted.begin(), sorted.end(), x) - sorted.begin();
+      const double lo = j > 0 ? (sorted[j] - sorted[j - 1]) / 2 : (sorted.size() > 1 ? (sorted[1] - sorted[0]) / 2 : 0.5);
+      const double hi = j + 1 < sorted.size() ? (sorted[j + 1] - sorted[j]) / 2 : lo;
+      a.cell.emplace_back(x - lo, x + hi);
+    }
   }
   // One case per value (one key), or per combination of a full grid (two keys).
   size_t cells = 1;
@@ -235,7 +252,7 @@ std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohman
     const size_t c = keys.size() == 1 ? ix[0] : ix[0] * axes[1].values.size() + ix[1];
     if (seen[c]++) return {};
   }
-  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  RequireGnuplot();
   auto tics = [](const char* axis, const Axis& a) {
     if (a.numeric) return std::string();
     std::string t = fmt::format("set {}tics (", axis);
@@ -245,47 +262,30 @@ std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohman
   std::vector<std::string> out;
   for (const auto& [metric, all] : studies::MetricValues(rows)) {
     if (all.empty()) continue;
-    std::string data = "$cases << EOD\n";
+    out.push_back(fmt::format("{}/sweep_{}.png", out_dir, metric));
+    const std::string head = fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\n"
+                                         "set title '{}: {}'\nset xlabel '{}'\n{}",
+                                         width, height, Quoted(sweep), metric, Quoted(keys[0]), tics("x", axes[0]));
+    auto value = [&](size_t r) { return rows[r].contains(metric) ? rows[r][metric] : nlohmann::ordered_json(nullptr); };
     if (keys.size() == 1) {
       std::vector<std::pair<double, double>> pts;
-      for (size_t r = 0; r < rows.size(); ++r) {
-        const auto& v = rows[r].contains(metric) ? rows[r][metric] : nlohmann::ordered_json(nullptr);
-        if (v.is_number()) pts.emplace_back(axes[0].at[index[r][0]], v.get<double>());
-      }
+      for (size_t r = 0; r < rows.size(); ++r)
+        if (value(r).is_number()) pts.emplace_back(axes[0].at[index[r][0]], value(r).get<double>());
       std::sort(pts.begin(), pts.end());
+      std::string data = "$cases << EOD\n";
       for (const auto& [x, y] : pts) data += fmt::format("{:.17g} {:.17g}\n", x, y);
-    }
-    data += "EOD\n";
-    out.push_back(fmt::format("{}/sweep_{}.png", out_dir, metric));
-    const std::string head = fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\n{}"
-                                         "set title '{}: {}'\nset xlabel '{}'\n{}",
-                                         width, height, data, Quoted(sweep), metric, Quoted(keys[0]), tics("x", axes[0]));
-    if (keys.size() == 1) {
-      Gnuplot(head + fmt::format("set ylabel '{}'\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n"
-                                 "plot $cases using 1:2 with linespoints lw 2 pt 7 lc rgb '#4477aa' notitle\n",
-                                 metric),
+      data += "EOD\n";
+      Gnuplot(head + data + fmt::format("set ylabel '{}'\nset offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n"
+                                        "plot $cases using 1:2 with linespoints lw 2 pt 7 lc rgb '#4477aa' notitle\n",
+                                        metric),
               out.back());
     } else {
-      // Cells at the grid's points: with numeric axes, boxes whose corners sit halfway to the neighbours
-      // (`with boxxyerror`), so that an uneven grid (0.8, 0.9, 1.0, 1.2) keeps its spacing.
-      auto halves = [](const Axis& a) {
-        std::vector<double> s = a.at;
-        std::sort(s.begin(), s.end());
-        std::vector<std::pair<double, double>> h(a.at.size());
-        for (size_t i = 0; i < a.at.size(); ++i) {
-          const size_t j = std::lower_bound(s.begin(), s.end(), a.at[i]) - s.begin();
-          const double lo = j > 0 ? (s[j] - s[j - 1]) / 2 : (s.size() > 1 ? (s[1] - s[0]) / 2 : 0.5);
-          const double hi = j + 1 < s.size() ? (s[j + 1] - s[j]) / 2 : lo;
-          h[i] = {s[j] - lo, s[j] + hi};
-        }
-        return h;
-      };
-      const auto hx = halves(axes[0]), hy = halves(axes[1]);
+      // A box per case over its cell (`with boxxyerror`), coloured by the value, the value written in.
       std::string boxes = "$boxes << EOD\n";
       for (size_t r = 0; r < rows.size(); ++r) {
-        const auto& v = rows[r].contains(metric) ? rows[r][metric] : nlohmann::ordered_json(nullptr);
-        const auto [x0, x1] = hx[index[r][0]];
-        const auto [y0, y1] = hy[index[r][1]];
+        const auto v = value(r);
+        const auto [x0, x1] = axes[0].cell[index[r][0]];
+        const auto [y0, y1] = axes[1].cell[index[r][1]];
         boxes += fmt::format("{:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {}\n", axes[0].at[index[r][0]],
                              axes[1].at[index[r][1]], x0, x1, y0, y1,
                              v.is_number() ? fmt::format("{:.17g}", v.get<double>()) : "NaN");
@@ -304,7 +304,7 @@ std::vector<std::string> WriteSweepPlots(const std::string& sweep, const nlohman
 
 std::string WriteStabilityPlot(const std::string& csv, double shipped_k_pl, double below, double above,
                                const std::string& png, int width, int height) {
-  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  RequireGnuplot();
   // CSV columns (apps/stability_cmd.cc): 1 x_t, 3 margin, 10 k below, 11 its verdict, 12 k above, 13 its verdict.
   std::string runs;
   const struct {

@@ -170,7 +170,7 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
   if (!(residual < 1e-3)) throw ModelError(fmt::format("actuators cannot hold the pose (residual {})", residual));
   mj_forward(m, d);
 
-  const int nv = m->nv, ns = 2 * nv + m->na;
+  const int nv = m->nv;
   const Eigen::MatrixXd Ad = TransitionJacobian(m, d);
 
   Eigen::MatrixXd M(nv, nv);
@@ -181,23 +181,30 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
 
   Eigen::EigenSolver<Eigen::MatrixXd> es(Ad);
   const double h = m->opt.timestep;
-  Mode best{0, 0, INFINITY};
-  double best_share = -1;
-  for (int i = 0; i < ns; ++i) {
-    const std::complex<double> mu = es.eigenvalues()(i);
+  const VerticalModeChoice pick = MostVerticalMode(es.eigenvalues(), es.eigenvectors(), M, Jz, h);
+  if (pick.index < 0) throw ModelError("no underdamped mode below 100 rad/s");
+  const std::complex<double> lambda = std::log(es.eigenvalues()(pick.index)) / h;
+  const double omega = std::abs(lambda);
+  return {omega, -lambda.real() / omega, 1.0 / pick.share};
+}
+
+VerticalModeChoice MostVerticalMode(const Eigen::VectorXcd& values, const Eigen::MatrixXcd& vectors,
+                                    const Eigen::MatrixXd& mass, const Eigen::RowVectorXd& jz, double h,
+                                    double min_omega) {
+  const int nv = static_cast<int>(mass.rows());
+  VerticalModeChoice best;
+  for (int i = 0; i < values.size(); ++i) {
+    const std::complex<double> mu = values(i);
     if (std::abs(mu) < 1e-12) continue;
     const std::complex<double> lambda = std::log(mu) / h;
     const double omega = std::abs(lambda);
-    if (lambda.imag() <= 1e-6 || omega > 100.0) continue;  // one of each pair, underdamped, structural
-    const Eigen::VectorXcd vq = es.eigenvectors().col(i).head(nv);
-    const double energy = (vq.adjoint() * M.cast<std::complex<double>>() * vq)(0).real();
-    const double share = std::norm(Jz.cast<std::complex<double>>().dot(vq.conjugate())) / energy;
-    if (share > best_share) {
-      best_share = share;
-      best = {omega, -lambda.real() / omega, 1.0 / share};
-    }
+    // One of each pair, underdamped, structural (and above min_omega: not a drift cluster at z = 1).
+    if (lambda.imag() <= 1e-6 || omega > 100.0 || omega < min_omega) continue;
+    const Eigen::VectorXcd vq = vectors.col(i).head(nv);
+    const double energy = (vq.adjoint() * mass.cast<std::complex<double>>() * vq)(0).real();
+    const double share = std::norm(jz.cast<std::complex<double>>().dot(vq.conjugate())) / energy;  // |jz v|^2
+    if (share > best.share) best = {i, share};
   }
-  if (best_share < 0) throw ModelError("no underdamped mode below 100 rad/s");
   return best;
 }
 

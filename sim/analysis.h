@@ -3,6 +3,8 @@
 // under the payload, the first vertical mode, and the geometry check.
 #pragma once
 
+#include <Eigen/Dense>
+
 #include "sim/model.h"
 
 namespace crane::sim {
@@ -37,6 +39,18 @@ struct Mode {
 // the gravity load), linearizes one step and returns the mode that moves the
 // tip vertically the most per unit of kinetic energy, below 100 rad/s.
 Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x);
+
+// The mode choice of FirstVerticalMode on any discrete-time eigensystem of step h [s] (eigenvalues,
+// and eigenvectors whose first nv entries are the displacement): of the underdamped modes (one of
+// each pair) with |s| in [min_omega, 100] rad/s, s = ln(z) / h, the one with the largest share
+// |jz v|^2 / (v^H M v), jz the tip's vertical row of the Jacobian (nv). index -1: none.
+struct VerticalModeChoice {
+  int index = -1;
+  double share = -1.0;  // [m^2 / (kg m^2)]: 1 / the mode's effective tip mass
+};
+VerticalModeChoice MostVerticalMode(const Eigen::VectorXcd& values, const Eigen::MatrixXcd& vectors,
+                                    const Eigen::MatrixXd& mass, const Eigen::RowVectorXd& jz, double h,
+                                    double min_omega = 0.0);
 
 // Sets the servo targets so that the actuators hold the present (static)
 // state; returns the residual of the force balance [N or N m].

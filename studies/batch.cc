@@ -575,14 +575,14 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
                                            : ordered_json(nullptr);
         // After an impulse: the decay's damping ratio, and, compensated, over the same plant's
         // uncompensated (the dynamic compensator's gain in damping).
-        const double zeta = r.ok && sc.run.impulse ? ImpulseDecay(r, sc.run).damping_ratio : NAN;
-        row["damping_ratio"] = number(zeta);
+        const DecayFit decay = r.ok ? ImpulseDecay(r, sc.run) : DecayFit{NAN, NAN, NAN, 0};  // NaN without an impulse
+        row["damping_ratio"] = number(decay.damping_ratio);
         row["uncompensated_damping_ratio"] = number(uncompensated.damping_ratio);
-        row["damping_gain"] = number(zeta / uncompensated.damping_ratio);
-        row["settling_time_s"] = r.ok && sc.run.impulse ? number(ImpulseDecay(r, sc.run).settling_time_s) : ordered_json(nullptr);
+        row["damping_gain"] = number(decay.damping_ratio / uncompensated.damping_ratio);
+        row["settling_time_s"] = number(decay.settling_time_s);
         // The tip's damped frequency after the impulse, and the bandpass centre the controller
         // ended with (eq. 54, or identified online): how well the identification found the mode.
-        row["ringing_omega_rad_s"] = r.ok && sc.run.impulse ? number(ImpulseDecay(r, sc.run).omega_d) : ordered_json(nullptr);
+        row["ringing_omega_rad_s"] = number(decay.omega_d);
         row["bandpass_omega_rad_s"] = r.omega_f.empty() ? ordered_json(nullptr) : number(r.omega_f.back());
         row["simulated_s"] = r.simulated_s;
         row["scenario_yaml"] = yaml;

@@ -240,8 +240,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   if (o.name == "sim-path" || o.name == "impulse") {
     const int off = o.name == "impulse" ? 0 : 1, on = o.name == "impulse" ? 1 : 2;
     const Impulse& imp = *specs[off].impulse;
-    const auto f_off = FitDecay(report.runs[off].time, report.runs[off].tip_z, imp.time + imp.duration, final_z(off));
-    const auto f_on = FitDecay(report.runs[on].time, report.runs[on].tip_z, imp.time + imp.duration, final_z(on));
+    const auto f_off = ImpulseDecay(report.runs[off], specs[off]);
+    const auto f_on = ImpulseDecay(report.runs[on], specs[on]);
     s["impulse"] = {{"time_s", imp.time}, {"duration_s", imp.duration}, {"force_n", imp.force}};
     s["damping_ratio"] = {{"off", Number(f_off.damping_ratio)}, {"on", Number(f_on.damping_ratio)}};
     s["settling_time_s"] = {{"off", Round(f_off.settling_time_s, 2)}, {"on", Round(f_on.settling_time_s, 2)},

@@ -8,6 +8,7 @@
 
 #include "controller/filter/tip_frequency.h"
 #include "core/parallel.h"
+#include "sim/analysis.h"
 #include "sim/model.h"
 #include "sim/plant.h"
 #include "studies/paper_experiments.h"
@@ -238,27 +239,14 @@ SpectralRadius ClosedLoopRadius(const LinearPlant& p, const LinearCompensator& c
 ModeEstimate ClosedLoopVerticalMode(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
   const double ts = p.sample_time;
   const int nv = p.nv;
-  // The open loop's: share = |tip z of the mode's displacement|^2 over its kinetic energy.
+  // The open loop's, chosen as sim::FirstVerticalMode chooses (the tip's vertical share of the
+  // mode's kinetic energy), above 1 rad/s: not the drift cluster at z = 1.
   const Eigen_ es = Eigenvalues(p.phi, true);
-  const Eigen::RowVectorXcd jz = p.c_tip.head(nv).cast<std::complex<double>>();
-  const Eigen::MatrixXcd mass = p.mass.cast<std::complex<double>>();
-  std::complex<double> z0;
-  double best = -1.0;
-  for (int i = 0; i < es.values.size(); ++i) {
-    const std::complex<double> z = es.values(i);
-    if (std::abs(z) < 1e-12) continue;
-    const std::complex<double> s = ToS(z, ts);
-    // One of each pair, oscillatory, structural; not the drift cluster at z = 1.
-    if (s.imag() <= 1e-6 || std::abs(s) > 100.0 || std::abs(s) < 1.0) continue;
-    const Eigen::VectorXcd vq = es.vectors.col(i).head(nv);
-    const double energy = (vq.adjoint() * mass * vq)(0).real();
-    const double share = std::norm((jz * vq)(0)) / energy;
-    if (share > best) best = share, z0 = z;
-  }
+  const VerticalModeChoice pick = MostVerticalMode(es.values, es.vectors, p.mass, p.c_tip.head(nv), ts, 1.0);
   ModeEstimate out;
-  if (best < 0) return out;
+  if (pick.index < 0) return out;
   // Continuation: the closed-loop eigenvalue nearest the last, in small steps of k_pL.
-  std::complex<double> z = z0;
+  std::complex<double> z = es.values(pick.index);
   const int n = k_pl == 0.0 ? 0 : 200;
   for (int i = 1; i <= n; ++i) {
     const Eigen_ cl = Eigenvalues(ClosedLoop(p, c, k_pl * i / n), false);
@@ -463,7 +451,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
       if (!run.ok) f.verdict = "failed: " + run.failure;
       if (jobs[j].which == 0) {
         r.shipped_run = f;
-        r.shipped_damping_nonlinear = FitDecay(run.time, run.tip_z, from, FinalTipZ(run)).damping_ratio;
+        r.shipped_damping_nonlinear = ImpulseDecay(run, s).damping_ratio;
       } else {
         (jobs[j].which == 1 ? r.below_run : r.above_run) = f;
       }
