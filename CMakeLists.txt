@@ -47,6 +47,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(kinematics)
+add_subdirectory(metrics)
 add_subdirectory(controller)
 add_subdirectory(scenario)
 if(NOT CRANE_RUNTIME_ONLY)

@@ -32,22 +32,24 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
   fmt::print("experiment {}: {} -> {}, path {:.1f} s\n", s["experiment"].get<std::string>(), s["from"].dump(),
              s["to"].dump(), s["path_duration_s"].get<double>());
   for (const auto& r : s["runs"]) {
-    fmt::print("  run {:12} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  {}{}\n",
+    fmt::print("  run {:12} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  adaptation {:3}  {}\n",
                r["name"].get<std::string>(), r["payload_kg"].get<double>(), r["position_control"] ? "on" : "off",
                r["static_compensation"] ? "on" : "off", r["dynamic_compensation"] ? "on" : "off",
-               r["ok"] ? "ok" : "FAILED: ", r.value("failure", ""));
+               r.value("payload_adaptation", false) ? "on" : "off", r["verdict"].get<std::string>());
+    fmt::print("      {}\n", r["verdict_reason"].get<std::string>());
   }
   if (s.contains("static_deflection_mm")) {
     const auto& d = s["static_deflection_mm"];
     const auto& p = s["paper"];
     const bool paper = p.contains("static_deflection_mm");
-    fmt::print("\n  static deflection at the path's end   model [mm]   paper [mm]\n");
-    fmt::print("    uncompensated                       {}   {}\n", Mm(d["uncompensated"]),
-               paper ? Mm(p["static_deflection_mm"]["uncompensated"]) : Mm(nullptr));
-    fmt::print("    compensated                         {}   {}\n", Mm(d["compensated"]),
-               paper ? Mm(p["static_deflection_mm"]["compensated"]) : Mm(nullptr));
-    fmt::print("    reduction [%]                       {}   {}\n", Mm(s["reduction_pct"]),
-               paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
+    const auto& pc = s["paper_configuration"];
+    fmt::print("\n  static deflection at the path's end   model [mm]   model, the paper's configuration [mm]   paper [mm]\n");
+    fmt::print("    uncompensated                       {}   {}                            {}\n", Mm(d["uncompensated"]),
+               Mm(pc["static_deflection_mm"]["uncompensated"]), paper ? Mm(p["static_deflection_mm"]["uncompensated"]) : Mm(nullptr));
+    fmt::print("    compensated                         {}   {}                            {}\n", Mm(d["compensated"]),
+               Mm(pc["static_deflection_mm"]["compensated"]), paper ? Mm(p["static_deflection_mm"]["compensated"]) : Mm(nullptr));
+    fmt::print("    reduction [%]                       {}   {}                            {}\n", Mm(s["reduction_pct"]),
+               Mm(pc["reduction_pct"]), paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
   }
   if (s.contains("damping_ratio")) {
     fmt::print("\n  after the load impulse                 off        on\n");
@@ -55,7 +57,8 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
       return v.is_number() ? fmt::format("{:8.3f}", v.get<double>()) : std::string("       -");
     };
     fmt::print("    damping ratio                     {}  {}\n", z(s["damping_ratio"]["off"]), z(s["damping_ratio"]["on"]));
-    fmt::print("    settling time to 2 mm [s]         {}  {}\n", Mm(s["settling_time_s"]["off"]),
+    fmt::print("    oscillation [rad/s]               {}  {}\n", z(s["oscillation_rad_s"]["off"]), z(s["oscillation_rad_s"]["on"]));
+    fmt::print("    settling time to {:.0f} mm [s]         {}  {}\n", s["settling_time_s"]["band_mm"].get<double>(), Mm(s["settling_time_s"]["off"]),
                Mm(s["settling_time_s"]["on"]));
   }
   if (s.contains("first_mode")) {
@@ -73,6 +76,10 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
                  w(f["identified_rad_s"]["on"]), f["identified_error_pct"]["off"].get<double>(),
                  f["identified_error_pct"]["on"].get<double>());
     }
+  }
+  if (s.contains("null_reasons") && !s["null_reasons"].empty()) {
+    fmt::print("\n  not determined:\n");
+    for (const auto& [k, why] : s["null_reasons"].items()) fmt::print("    {}: {}\n", k, why.get<std::string>());
   }
   fmt::print("\n  {:.0f} s simulated in {:.2f} s of wall time ({:.0f}x real time)\n", s["simulated_s"].get<double>(),
              s["wall_s"].get<double>(), s["realtime_factor"].get<double>());
@@ -163,7 +170,7 @@ Action AddExperiment(CLI::App& sub) {
     // The deflection against time in mm (gnuplot; without it, said and
     // skipped: the experiment's results are its CSVs and summary).
     std::string plot;
-    if (r.ok && !e.out_dir.empty()) {
+    if (r.completed && !e.out_dir.empty()) {  // a run that did not settle is the one to look at
       if (!renders::GnuplotAvailable()) {
         fmt::print(stderr, "crane experiment: gnuplot is not installed: no deflection plot (apt-get install gnuplot-nox)\n");
       } else {

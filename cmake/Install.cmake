@@ -21,9 +21,9 @@ set(CRANE_INSTALL_PKGDATADIR "${CMAKE_INSTALL_DATADIR}/crane")
 
 # target -> exported name (crane::<name>)
 set(crane_export_targets
-    crane_core:core crane_io:io crane_kinematics:kinematics crane_controller:controller crane_scenario:scenario
+    crane_core:core crane_io:io crane_kinematics:kinematics crane_metrics:metrics crane_controller:controller crane_scenario:scenario
     crane_can:can crane_realtime:realtime crane_deploy:deploy)
-set(crane_header_dirs core kinematics controller scenario backends/can backends/deploy)
+set(crane_header_dirs core kinematics metrics controller scenario backends/can backends/deploy)
 if(NOT CRANE_RUNTIME_ONLY)
   list(APPEND crane_export_targets crane_hydraulics:hydraulics crane_plugins_static:plugins crane_plugins:plugin_library
        crane_sim:sim crane_studies:studies crane_ecu:ecu)

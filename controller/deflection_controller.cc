@@ -27,6 +27,8 @@ void DeflectionController::Reset() {
   identifier_.Reset();
   has_previous_ = false;
   p_load_primed_ = false;
+  payload_scale_primed_ = false;
+  payload_scale_ = 1.0;
   first_time_ = NAN;
   integral_ = {};
   out_ = ControllerOutput{};
@@ -42,18 +44,36 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   std::array<double, 3> velocity = ref.velocity;
   if (std::isnan(first_time_)) first_time_ = s.time;
 
-  // Load pressure (eq. 52) and, for payload adaptation, its low-passed value.
+  // Load pressure (eq. 52) and the bandpass (eq. 54-62) on it: the dynamic compensator's
+  // input, and what the payload adaptation takes out.
   out_.p_load_bar = (s.p_a[kMain] - c.main_area_ratio * s.p_b[kMain]) * 1e-5;
+  out_.omega_eq54 = EstimatedTipFrequency(s.position[kTelescope]);              // eq. 54
+  out_.omega_f = c.frequency_identification ? identifier_.Step(out_.p_load_bar, out_.omega_eq54)  // not in the paper
+                                            : out_.omega_eq54;                  // eq. 58
+  out_.frequency_updates = identifier_.updates();
+  const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
+  // For the payload estimate: the load pressure less its bandpassed part (a notch at the first
+  // mode: the bandpass has gain 1 and no phase at omega_f), low-passed.
   const double k = c.sample_time / (c.payload_filter_s + c.sample_time);
-  p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (out_.p_load_bar - p_load_filtered_) : out_.p_load_bar;
+  const double p_static = out_.p_load_bar - band;
+  p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (p_static - p_load_filtered_) : p_static;
   p_load_primed_ = true;
-  double scale = 1.0;
   out_.payload_kg = NAN;
   if (c.payload_adaptation && estimator_ && estimator_->payload_model()) {
     const auto& pm = *estimator_->payload_model();
     out_.payload_kg = pm.Payload(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]), p_load_filtered_);
-    scale = std::clamp(out_.payload_kg / pm.payload_kg, 0.0, 1.5);
+    const double target = std::clamp(out_.payload_kg / pm.payload_kg, 0.0, 1.5);
+    const bool resting = std::abs(ref.velocity[0]) < 1e-3 && std::abs(ref.velocity[1]) < 1e-3 &&
+                         std::abs(ref.velocity[2]) < 1e-3;
+    if (!payload_scale_primed_) {
+      payload_scale_ = target;  // the crane at rest when the controller starts
+      payload_scale_primed_ = true;
+    } else if (resting && std::abs(band) <= c.payload_quiet_band) {
+      const double step = c.payload_rate * c.sample_time;
+      payload_scale_ += std::clamp(target - payload_scale_, -step, step);
+    }
   }
+  const double scale = c.payload_adaptation && payload_scale_primed_ ? payload_scale_ : 1.0;
 
   // Static compensator: modified main and knuckle references.
   out_.delta.setZero();
@@ -100,11 +120,6 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   }
 
   // Dynamic compensator on the main valve.
-  out_.omega_eq54 = EstimatedTipFrequency(s.position[kTelescope]);              // eq. 54
-  out_.omega_f = c.frequency_identification ? identifier_.Step(out_.p_load_bar, out_.omega_eq54)  // not in the paper
-                                            : out_.omega_eq54;                  // eq. 58
-  out_.frequency_updates = identifier_.updates();
-  const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
   // Eq. 57 with the sign that damps: a rising load pressure (the load pulling
   // harder) lowers the boom (docs/model.md, "Dynamic compensator").
   out_.u_comp = c.dynamic_compensation ? std::clamp(-c.k_pl * band, -c.u_comp_limit, c.u_comp_limit) : 0.0;

@@ -25,7 +25,21 @@
 
 namespace crane::controller {
 
+// The defaults below are the configuration the project recommends for a real
+// crane (docs/controller.md, "Recommended configuration"): the paper's gains,
+// eq. 66 with the paper's transition 0.01, plus integral action on the
+// cylinder loops and payload adaptation, which the robustness studies and
+// sweeps/configurations.yaml measure. Paper() is the paper's own.
 struct ControllerConfig {
+  // The paper's configuration: proportional loops (no integral action), eq. 66
+  // with u~ = 0.01, no payload adaptation; the same blocks as this one.
+  static ControllerConfig Paper() {
+    ControllerConfig c;
+    c.ki = {0.0, 0.0, 0.0};
+    c.SetTransition(0.01);
+    c.payload_adaptation = false;
+    return c;
+  }
   double sample_time = 0.01;                      // [s]
   // Table 7.
   std::array<double, 3> kp = kPositionGain;       // position feedback [1/m]
@@ -40,19 +54,20 @@ struct ControllerConfig {
   // reset when the cylinder crosses its reference, and holds within
   // integral_deadzone of it (a few sensor noise levels), so that it does not
   // hunt.
-  std::array<double, 3> ki{0.0, 0.0, 0.0};
+  // The telescope's 0.5 (not 2): with 2 its stages, held by Coulomb friction,
+  // stick while the integral winds and then jump 2-3 mm past the reference,
+  // again and again (tip x hunting by 2 mm; sweeps/configurations.yaml).
+  std::array<double, 3> ki{15.0, 20.0, 0.5};
   double integral_band = 0.02;      // [m]
   double integral_limit = 0.3;      // [-], of the valve command
   double integral_deadzone = 1e-5;  // [m]
   double k_pl = kPressureGain;                    // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
-  // Table 6 and eq. 66's transition region u~. The paper's u~ = 0.01 leaves
-  // the position loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm
-  // knuckle): the valve stays shut below it, and at this crane's levers
-  // (15-18 mm of tip per mm of cylinder) the tip ends up to ~20 mm off
-  // depending on the direction it came from. 0.001 (0.07 / 0.05 mm) is the
-  // default; SetTransition(0.01) restores the paper's (docs/model.md).
-  std::array<Deadband, 3> deadband{WithTransition(kMainDeadband, 0.001), WithTransition(kKnuckleDeadband, 0.001),
-                                   WithTransition(kTelescopeDeadband, 0.001)};
+  // Table 6 and eq. 66's transition region u~, the paper's 0.01. It leaves the
+  // proportional loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm knuckle,
+  // 5 mm telescope), which the integral action closes; a sharper transition
+  // (0.001) makes eq. 66 a relay that hunts on a valve narrower than Table 6
+  // (docs/controller.md, "Robustness").
+  std::array<Deadband, 3> deadband{kMainDeadband, kKnuckleDeadband, kTelescopeDeadband};
   void SetTransition(double u) {
     for (auto& d : deadband) d.transition = u;
   }
@@ -75,9 +90,18 @@ struct ControllerConfig {
   FrequencyIdentifierConfig identification;
   // Not in the paper: scale the static compensator's estimate by the payload
   // estimated from the main cylinder's static load pressure (the estimator's
-  // payload model), so that one estimator serves other payloads.
-  bool payload_adaptation = false;
+  // payload model), so that one estimator serves other payloads. The load
+  // pressure is static only while the crane is quiet: the scale follows the
+  // estimate only while the reference rests and the bandpassed load pressure
+  // (the first mode's ringing) is within payload_quiet_band, and then at most
+  // payload_rate per second. Without that gate the estimate closed a loop
+  // load pressure -> scale -> references -> boom -> load pressure at the first
+  // mode's frequency, which went unstable whenever the dynamic compensator
+  // did not damp the mode (a +-0.37 m limit cycle; docs/controller.md).
+  bool payload_adaptation = true;     // effective only with static_compensation
   double payload_filter_s = 1.0;      // low-pass time constant of the load pressure [s]
+  double payload_quiet_band = 2.0;    // |G_BP p_L| below which the crane counts as quiet [bar]
+  double payload_rate = 0.1;          // largest change of the scale per second [1/s]
   // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
   // on what the compensators may add).
   double u_comp_limit = 0.5;                 // [-]
@@ -142,6 +166,8 @@ class DeflectionController {
   bool has_previous_ = false;
   double p_load_filtered_ = 0.0;  // [bar]
   bool p_load_primed_ = false;
+  double payload_scale_ = 1.0;    // the scale applied (payload adaptation) [-]
+  bool payload_scale_primed_ = false;
   double first_time_ = NAN;       // time of the first step since Reset [s]
 };
 

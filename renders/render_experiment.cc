@@ -37,12 +37,16 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   for (auto& r : recorders) observers.push_back([&r](const mjModel* m, const mjData* d) { r(m, d); });
   RenderResult out;
   out.report = studies::RunExperiment(o.experiment, observers);
-  if (!out.report.ok) throw RenderError("a run failed; nothing rendered (see the summary)");
+  if (!out.report.completed) throw RenderError("a run failed; nothing rendered (see the summary)");
 
-  // Solid: the last run (compensated); ghost: the one before; reference: the
+  // Solid: the compensated run (the last, or the one named so: a path's fourth
+  // run is the paper's configuration); ghost: the one before; reference: the
   // unloaded run's tip if there is one, else where the solid's tip starts.
   const int n = static_cast<int>(specs.size());
-  const int solid = n - 1, ghost = n - 2;
+  int solid = n - 1;
+  for (int i = 0; i < n; ++i)
+    if (specs[i].name == "compensated") solid = i;
+  const int ghost = solid - 1;
   const int reference = specs[0].payload_kg == 0.0 ? 0 : -1;
   int frames = static_cast<int>(recorders[solid].frames().size());
   for (const auto& r : recorders) frames = std::min<int>(frames, r.frames().size());

@@ -15,6 +15,7 @@
 
 #include "controller/deflection_controller.h"
 #include "kinematics/kinematics.h"
+#include "metrics/verdict.h"
 
 namespace crane::scenario {
 
@@ -72,6 +73,7 @@ struct RunSpec {
   SensorSpec sensors;
   std::optional<Impulse> impulse;
   std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
+  metrics::VerdictCriteria verdict;    // how the run is judged (verdict.band, verdict.window)
   // Every impulse in time order: what a plant built from this spec gets.
   std::vector<Impulse> Impulses() const {
     std::vector<Impulse> all;

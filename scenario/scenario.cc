@@ -123,7 +123,7 @@ namespace {
 Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where, const std::string& base_dir) {
   const Map top(node, "", where,
                 {"name", "duration", "payload", "model", "weights", "path", "impulses", "controller", "model_overrides",
-                 "sensors", "deploy"});
+                 "sensors", "deploy", "verdict"});
   Scenario sc;
   RunSpec& r = sc.run;
   r.name = top.String("name", std::nullopt);
@@ -176,14 +176,21 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   auto& c = r.controller;
   if (top.Has("controller")) {
     const Map ctl(top.Get("controller"), "controller", where,
-                  {"position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
+                  {"preset", "position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
                    "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "integral_deadzone", "kff_out", "kff_in", "k_pl",
                    "transition", "deadband_scale", "u_comp_limit", "reference_change_limit", "payload_filter",
+                   "payload_quiet_band", "payload_rate",
                    "frequency_identification"});
+    if (ctl.Has("preset")) {  // the configuration the other keys start from
+      const std::string preset = ctl.String("preset", std::nullopt);
+      if (preset == "paper") c = controller::ControllerConfig::Paper();
+      else if (preset == "recommended") c = controller::ControllerConfig{};
+      else ctl.Fail(ctl.Get("preset"), "controller.preset", fmt::format("'{}' is not a preset (recommended, paper)", preset));
+    }
     c.position_control = ctl.Bool("position_control", c.position_control);
     c.static_compensation = ctl.Bool("static_compensation", c.static_compensation);
     c.dynamic_compensation = ctl.Bool("dynamic_compensation", c.dynamic_compensation);
-    c.payload_adaptation = ctl.Bool("payload_adaptation", c.static_compensation);
+    c.payload_adaptation = ctl.Bool("payload_adaptation", c.payload_adaptation);
     c.deadband_compensation = ctl.Bool("deadband_compensation", c.deadband_compensation);
     c.kp = ctl.Triple("kp", 0.0, 1000.0, "1/m", c.kp);
     c.ki = ctl.Triple("ki", 0.0, 1000.0, "1/(m s)", c.ki);
@@ -198,13 +205,9 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.u_comp_limit = ctl.Number("u_comp_limit", 0.0, 1.0, "", c.u_comp_limit);
     c.reference_change_limit = ctl.Number("reference_change_limit", 0.0, 0.5, "m", c.reference_change_limit);
     c.payload_filter_s = ctl.Number("payload_filter", 0.0, 100.0, "s", c.payload_filter_s, true);
+    c.payload_quiet_band = ctl.Number("payload_quiet_band", 0.0, 1000.0, "bar", c.payload_quiet_band);
+    c.payload_rate = ctl.Number("payload_rate", 0.0, 100.0, "1/s", c.payload_rate);
     c.frequency_identification = ctl.Bool("frequency_identification", c.frequency_identification);
-  } else {
-    c.position_control = true;
-    c.static_compensation = c.dynamic_compensation = c.payload_adaptation = false;
-  }
-  if (c.payload_adaptation && !c.static_compensation) {
-    top.Fail(top.Get("controller"), "controller.payload_adaptation", "needs static_compensation: true");
   }
   if (top.Has("model_overrides")) {
     const Map mo(top.Get("model_overrides"), "model_overrides", where,
@@ -246,6 +249,11 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     const double seed = sn.Number("seed", 0.0, 9007199254740992.0, "", static_cast<double>(s.seed));
     if (seed != std::floor(seed)) sn.Fail(sn.Get("seed"), "sensors.seed", fmt::format("{} is not a whole number", seed));
     s.seed = static_cast<std::uint64_t>(seed);
+  }
+  if (top.Has("verdict")) {  // how the run is judged (metrics/verdict.h)
+    const Map v(top.Get("verdict"), "verdict", where, {"band", "window"});
+    r.verdict.band = v.Number("band", 0.0, 1.0, "m", r.verdict.band, true);
+    r.verdict.window = v.Number("window", 0.0, 3600.0, "s", r.verdict.window, true);
   }
   if (top.Has("deploy")) {
     const Map dep(top.Get("deploy"), "deploy", where, {"start_tolerance", "tracking_error_limit", "tracking_error_cycles"});
@@ -334,6 +342,8 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "u_comp_limit" << YAML::Value << c.u_comp_limit;
   e << YAML::Key << "reference_change_limit" << YAML::Value << c.reference_change_limit;
   e << YAML::Key << "payload_filter" << YAML::Value << c.payload_filter_s;
+  e << YAML::Key << "payload_quiet_band" << YAML::Value << c.payload_quiet_band;
+  e << YAML::Key << "payload_rate" << YAML::Value << c.payload_rate;
   e << YAML::Key << "frequency_identification" << YAML::Value << c.frequency_identification;
   e << YAML::EndMap;
   e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
@@ -363,6 +373,10 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "pressure_bias" << YAML::Value << sn.pressure_bias;
   e << YAML::Key << "delay" << YAML::Value << sn.delay;
   e << YAML::Key << "seed" << YAML::Value << sn.seed;
+  e << YAML::EndMap;
+  e << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "band" << YAML::Value << r.verdict.band;
+  e << YAML::Key << "window" << YAML::Value << r.verdict.window;
   e << YAML::EndMap;
   e << YAML::Key << "deploy" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "start_tolerance" << YAML::Value << s.deploy.start_tolerance;

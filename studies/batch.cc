@@ -236,30 +236,57 @@ std::string ReadAll(const std::string& path) {
 // The batch table: the varied keys, then the metrics.
 // summary.json: {sweep, rows, statistics}; the statistics from studies/statistics.h.
 ordered_json WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
-                         const std::string& dir, std::string& csv_path, std::string& json_path) {
-  static const char* metrics[] = {"ok", "failure", "final_tip_z_m", "final_tip_range_mm", "static_deflection_mm",
-                                  "reduction_pct", "damping_ratio", "uncompensated_damping_ratio", "damping_gain",
-                                  "settling_time_s", "ringing_omega_rad_s", "bandpass_omega_rad_s",
-                                  "simulated_s"};
+                         const std::string& dir, std::string& csv_path, std::string& json_path,
+                         std::vector<std::string>& out_of_spec) {
+  std::vector<std::string> columns{"ok", "verdict", "verdict_reason", "in_spec", "spec_failures", "failure"};
+  for (const auto& m : RowMetrics()) columns.push_back(m);
+  columns.push_back("null_reasons");
   std::string csv = "case";
   for (const auto& k : keys) csv += "," + k;
-  for (const char* m : metrics) csv += std::string(",") + m;
+  for (const auto& m : columns) csv += "," + m;
   csv += "\n";
+  auto quoted = [](const std::string& s) {  // CSV: a field in quotes, quotes doubled
+    std::string q = "\"";
+    for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return q + "\"";
+  };
   for (const auto& r : rows) {
     csv += r["case"].get<std::string>();
-    for (const auto& k : keys) csv += ",\"" + r["varied"].value(k, std::string()) + "\"";
-    for (const char* m : metrics) {
+    for (const auto& k : keys) csv += "," + quoted(r["varied"].value(k, std::string()));
+    for (const auto& m : columns) {
       const auto& v = r.contains(m) ? r[m] : ordered_json(nullptr);
       csv += ',';  // appended piecewise: "\"" + string + "\"" here set off GCC 12's false -Wrestrict
-      if (v.is_string()) csv += '"' + v.get<std::string>() + '"';
-      else if (!v.is_null()) csv += v.dump();
+      if (m == "null_reasons" && v.is_object()) {
+        std::string all;
+        for (const auto& [k, why] : v.items()) all += (all.empty() ? "" : "; ") + k + ": " + why.get<std::string>();
+        csv += quoted(all);
+      } else if (v.is_string()) {
+        csv += quoted(v.get<std::string>());
+      } else if (!v.is_null()) {
+        csv += v.dump();
+      }
     }
     csv += "\n";
   }
   csv_path = dir + "/summary.csv";
   json_path = dir + "/summary.json";
   WriteAtomic(csv_path, csv);
-  ordered_json summary = {{"sweep", sweep}, {"rows", rows}, {"statistics", Statistics(rows)}};
+  // Cases per verdict, and the cases out of spec.
+  ordered_json verdicts = ordered_json::object();
+  for (const char* v : {"settled", "limit_cycle", "diverged", "not_settled", "faulted"}) verdicts[v] = 0;
+  out_of_spec.clear();
+  for (const auto& r : rows) {
+    const std::string v = r.value("verdict", std::string("faulted"));
+    verdicts[v] = verdicts.value(v, 0) + 1;
+    if (!r.value("in_spec", false)) {
+      out_of_spec.push_back(fmt::format("{}: {}", r["case"].get<std::string>(), r.value("spec_failures", std::string("no spec result"))));
+    }
+  }
+  ordered_json summary = {{"sweep", sweep},
+                          {"rows", rows},
+                          {"verdicts", verdicts},
+                          {"out_of_spec", {{"count", out_of_spec.size()}, {"cases", out_of_spec}}},
+                          {"statistics", Statistics(rows)}};
   WriteAtomic(json_path, summary.dump(2) + "\n");
   return summary["statistics"];
 }
@@ -301,8 +328,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   for (const auto& kv : n) {
     if (!kv.first.IsScalar()) Fail(path, kv.first, "(top level)", "a key must be a plain word");
     const auto k = kv.first.as<std::string>();
-    if (k != "base" && k != "name" && k != "product" && k != "zip" && k != "random") {
-      Fail(path, kv.first, k, "unknown key (base, name, product, zip, random)");
+    if (k != "base" && k != "name" && k != "product" && k != "zip" && k != "random" && k != "spec") {
+      Fail(path, kv.first, k, "unknown key (base, name, product, zip, random, spec)");
     }
     if (!seen.insert(k).second) Fail(path, kv.first, k, "given twice");
   }
@@ -331,6 +358,7 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   } else {
     s.name = fs::path(path).stem().string();
   }
+  if (n["spec"]) s.spec = ParseSpec(path, n["spec"]);
   // Product keys, then zip keys (equal lengths), in the file's order.
   std::vector<std::pair<std::string, std::vector<YAML::Node>>> product, zip;
   std::vector<YAML::Node> marks;
@@ -442,6 +470,79 @@ Shard ParseShard(const std::string& text) {
   return {task - lo + 1, n};
 }
 
+namespace {
+
+// A reference run's results that a case's metrics need.
+struct Reference {
+  double final_z = NAN;  // [m]
+  DecayFit decay;
+  metrics::RunVerdict verdict = metrics::Failed(metrics::Verdict::kFaulted, "the reference run could not run");
+};
+
+// A case's verdict and metrics; a metric that cannot be determined is null, with its reason in
+// null_reasons.
+void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const Reference& unloaded,
+             const std::optional<Reference>& uncompensated) {
+  ordered_json nulls = ordered_json::object();
+  auto put = [&](const char* key, double v, const std::string& reason) {
+    if (std::isfinite(v)) {
+      row[key] = v;
+    } else {
+      row[key] = nullptr;
+      if (!reason.empty()) nulls[key] = reason;
+    }
+  };
+  row["ok"] = r.verdict.ok();
+  row["verdict"] = metrics::VerdictName(r.verdict.verdict);
+  row["verdict_reason"] = r.verdict.reason;
+  row["failure"] = r.completed ? ordered_json(nullptr) : ordered_json(r.failure);
+  const std::string incomplete = r.completed ? "" : "the run did not complete";
+  const double zf = FinalTipZ(r);
+  put("final_tip_z_m", zf, incomplete);
+  put("final_tip_range_mm", FinalTipRangeMm(r), incomplete);
+  // The paper's static metrics (studies/experiment.h): only between settled runs.
+  std::string why;
+  if (!r.verdict.ok()) why = fmt::format("this run is {}", metrics::VerdictName(r.verdict.verdict));
+  else if (!unloaded.verdict.ok()) why = fmt::format("the unloaded reference run is {}: {}", metrics::VerdictName(unloaded.verdict.verdict), unloaded.verdict.reason);
+  const double defl = why.empty() ? StaticDeflectionMm(zf, unloaded.final_z) : NAN;
+  put("static_deflection_mm", defl, why);
+  if (uncompensated) {
+    std::string rwhy = why;
+    const double unc = StaticDeflectionMm(uncompensated->final_z, unloaded.final_z);
+    if (rwhy.empty() && !uncompensated->verdict.ok()) {
+      rwhy = fmt::format("the uncompensated reference run is {}: {}", metrics::VerdictName(uncompensated->verdict.verdict),
+                         uncompensated->verdict.reason);
+    } else if (rwhy.empty() && !(std::abs(unc) > spec.verdict.band * 1e3)) {
+      rwhy = fmt::format("the uncompensated deflection {:.3f} mm is within the verdict band (+-{:.2f} mm): no reduction to measure",
+                         unc, spec.verdict.band * 1e3);
+    }
+    put("reduction_pct", rwhy.empty() ? ReductionPct(defl, unc) : NAN, rwhy);
+  } else {
+    row["reduction_pct"] = nullptr;  // no compensator: nothing to reduce
+  }
+  // After an impulse: the decay's damping ratio, and, compensated, over the same plant's
+  // uncompensated (the dynamic compensator's gain in damping).
+  const DecayFit decay = ImpulseDecay(r, spec);
+  const bool impulse = spec.impulse.has_value();
+  put("damping_ratio", decay.damping_ratio, impulse ? decay.damping_reason : "");
+  const double unc_zeta = uncompensated ? uncompensated->decay.damping_ratio : NAN;
+  put("uncompensated_damping_ratio", unc_zeta, impulse && uncompensated ? uncompensated->decay.damping_reason : "");
+  std::string gwhy;
+  if (impulse && uncompensated) gwhy = !decay.damping_reason.empty() ? "damping_ratio is null" : (!std::isfinite(unc_zeta) ? "uncompensated_damping_ratio is null" : "");
+  put("damping_gain", decay.damping_ratio / unc_zeta, gwhy);
+  put("settling_time_s", decay.settling_time_s, impulse ? decay.settling_reason : "");
+  // The tip's damped frequency after the impulse (the fit's), and the bandpass centre the
+  // controller ended with (eq. 54, or identified online): how well the identification found the mode.
+  put("ringing_omega_rad_s", decay.omega_d, impulse ? "no damped mode in the response" : "");
+  put("bandpass_omega_rad_s", r.omega_f.empty() ? NAN : r.omega_f.back(), "");
+  put("limit_cycle_amplitude_mm", r.verdict.amplitude * 1e3, "");
+  put("limit_cycle_period_s", r.verdict.period, "");
+  row["simulated_s"] = r.simulated_s;
+  row["null_reasons"] = nulls;
+}
+
+}  // namespace
+
 BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   BatchReport report;
   std::vector<int> mine;
@@ -474,7 +575,8 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   fs::create_directories(o.out_dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", o.out_dir, ec.message()));
   ordered_json manifest = {{"sweep", sweep.name}, {"file", sweep.file}, {"cases", sweep.cases.size()},
-                           {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)}, {"varied", sweep.varied_keys}};
+                           {"shard", fmt::format("{}/{}", o.shard.index, o.shard.count)}, {"varied", sweep.varied_keys},
+                           {"spec", SpecJson(sweep.spec)}};
   ordered_json ids = ordered_json::array();
   for (int i : mine) ids.push_back(sweep.cases[i].id);
   if (sweep.seed) manifest["seed"] = *sweep.seed;
@@ -485,12 +587,8 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   std::atomic<int> done{0}, failed{0}, skipped{0};
   std::mutex progress_mutex;
   // Reference runs (no payload, no compensator) by their resolved spec: each is run once, by the
-  // first worker that needs it; the others wait for its final tip z (and, after an impulse, the
-  // damping ratio of its decay).
-  struct Reference {
-    double final_z = NAN;       // [m]
-    double damping_ratio = NAN;  // [-]
-  };
+  // first worker that needs it; the others wait for its final tip z, its verdict and, after an
+  // impulse, the damping ratio of its decay.
   std::mutex reference_mutex;
   std::map<std::string, std::shared_future<Reference>> references;
   auto reference = [&](const mjModel* m, const RunSpec& spec) {
@@ -515,10 +613,13 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         const RunResult r = RunLockstep(m, spec, nullptr, "");
         Reference ref;
         ref.final_z = FinalTipZ(r);
-        if (r.ok && spec.impulse) ref.damping_ratio = ImpulseDecay(r, spec).damping_ratio;
+        ref.verdict = r.verdict;
+        ref.decay = ImpulseDecay(r, spec);
         mine.set_value(ref);
-      } catch (const std::exception&) {
-        mine.set_value(Reference{});  // a reference that cannot run: the metrics are null
+      } catch (const std::exception& e) {
+        Reference ref;
+        ref.verdict = metrics::Failed(metrics::Verdict::kFaulted, e.what());
+        mine.set_value(ref);  // a reference that cannot run: the metrics are null
       }
     }
     return f.get();
@@ -535,7 +636,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
       bool skip = false;
       if (fs::exists(summary_path)) {
         const auto old = ordered_json::parse(ReadAll(summary_path), nullptr, false);
-        if (!old.is_discarded() && old.value("scenario_yaml", "") == yaml) {
+        if (!old.is_discarded() && old.value("scenario_yaml", "") == yaml && old.contains("verdict")) {
           row = old;
           skip = true;
         }
@@ -551,46 +652,25 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         try {
           r = RunLockstep(m, sc.run, e, dir + "/run.csv");
         } catch (const std::exception& ex) {
-          r.ok = false;
+          r.completed = false;
           r.failure = ex.what();
+          r.verdict = metrics::Failed(metrics::Verdict::kFaulted, ex.what());
         }
         row["case"] = c.id;
         ordered_json varied;
         for (const auto& [key, value] : c.varied) varied[key] = value;
         row["varied"] = varied;
-        row["ok"] = r.ok;
-        row["failure"] = r.ok ? ordered_json(nullptr) : ordered_json(r.failure);
-        const double zf = FinalTipZ(r);
-        auto number = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
-        row["final_tip_z_m"] = number(zf);
-        row["final_tip_range_mm"] = number(FinalTipRangeMm(r));
-        // The paper's metrics (sim/experiment.h): against the same plant and path unloaded, and,
-        // for a compensated case, against it uncompensated; reference runs shared between cases.
-        const double unloaded_z = reference(m, UnloadedReference(sc.run)).final_z;
-        const double defl = StaticDeflectionMm(zf, unloaded_z);
-        row["static_deflection_mm"] = number(defl);
-        const bool compensated = Compensated(sc.run);
-        const Reference uncompensated = compensated ? reference(m, UncompensatedReference(sc.run)) : Reference{};
-        row["reduction_pct"] = compensated ? number(ReductionPct(defl, StaticDeflectionMm(uncompensated.final_z, unloaded_z)))
-                                           : ordered_json(nullptr);
-        // After an impulse: the decay's damping ratio, and, compensated, over the same plant's
-        // uncompensated (the dynamic compensator's gain in damping).
-        const DecayFit decay = r.ok ? ImpulseDecay(r, sc.run) : DecayFit{NAN, NAN, NAN, 0};  // NaN without an impulse
-        row["damping_ratio"] = number(decay.damping_ratio);
-        row["uncompensated_damping_ratio"] = number(uncompensated.damping_ratio);
-        row["damping_gain"] = number(decay.damping_ratio / uncompensated.damping_ratio);
-        row["settling_time_s"] = number(decay.settling_time_s);
-        // The tip's damped frequency after the impulse, and the bandpass centre the controller
-        // ended with (eq. 54, or identified online): how well the identification found the mode.
-        row["ringing_omega_rad_s"] = number(decay.omega_d);
-        row["bandpass_omega_rad_s"] = r.omega_f.empty() ? ordered_json(nullptr) : number(r.omega_f.back());
-        row["simulated_s"] = r.simulated_s;
+        FillRow(row, r, sc.run, reference(m, UnloadedReference(sc.run)),
+                Compensated(sc.run) ? std::optional<Reference>(reference(m, UncompensatedReference(sc.run))) : std::nullopt);
+        const std::string spec_failures = CheckSpec(sweep.spec, row);
+        row["in_spec"] = spec_failures.empty();
+        row["spec_failures"] = spec_failures.empty() ? ordered_json(nullptr) : ordered_json(spec_failures);
         row["scenario_yaml"] = yaml;
         WriteAtomic(summary_path, row.dump(2) + "\n");  // last: marks the case complete
       } else {
         ++skipped;
       }
-      if (!row["ok"].get<bool>()) ++failed;
+      if (!row.value("ok", false)) ++failed;
       rows[k] = row;
       const int n = ++done;
       if (o.progress) {
@@ -609,7 +689,8 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     shown.erase("scenario_yaml");
     report.rows.push_back(shown);
   }
-  report.statistics = WriteTables(sweep.name, report.rows, sweep.varied_keys, o.out_dir, report.summary_csv, report.summary_json);
+  report.statistics = WriteTables(sweep.name, report.rows, sweep.varied_keys, o.out_dir, report.summary_csv,
+                                  report.summary_json, report.out_of_spec);
   return report;
 }
 
@@ -661,7 +742,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
   m.sweep = sweep;
-  m.statistics = WriteTables(sweep, m.rows, keys, out_dir, m.summary_csv, m.summary_json);
+  m.statistics = WriteTables(sweep, m.rows, keys, out_dir, m.summary_csv, m.summary_json, m.out_of_spec);
   return m;
 }
 

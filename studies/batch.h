@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "scenario/scenario.h"
+#include "studies/spec.h"
 
 namespace crane::studies {
 
@@ -34,6 +35,7 @@ struct Sweep {
   std::vector<std::string> varied_keys;  // the product's, the zip's, then the random block's
   std::vector<SweepCase> cases;
   std::optional<uint64_t> seed;  // the random block's, if it has one
+  Spec spec;                     // the acceptance (`spec:`; default verdict: settled)
 };
 
 // Reads, expands and validates every case before anything runs; throws
@@ -61,7 +63,9 @@ struct BatchOptions {
 };
 
 struct BatchReport {
-  int total = 0, ran = 0, skipped = 0, failed = 0;
+  int total = 0, ran = 0, skipped = 0;
+  int failed = 0;       // cases whose verdict is not settled
+  std::vector<std::string> out_of_spec;  // "case-0003: reason", in case order
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
   nlohmann::ordered_json statistics;  // studies::Statistics(rows), as in summary.json
   std::string summary_csv, summary_json;
@@ -71,6 +75,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o);
 
 struct MergeReport {
   std::string sweep;
+  std::vector<std::string> out_of_spec;  // as BatchReport's
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   nlohmann::ordered_json statistics;
   std::vector<std::string> missing, duplicates;

@@ -157,7 +157,7 @@ ordered_json EvaluateCampaigns(const EvaluationOptions& o, const std::function<v
     estimators[i]["lab_path_realistic"] = {{"reduction_pct", Number(ReductionPct(comp, unc))},
                                            {"residual_mm", Number(comp)},
                                            {"uncompensated_mm", Number(unc)},
-                                           {"ok", runs[0].ok && runs[1].ok && runs[2 + i].ok}};
+                                           {"ok", runs[0].verdict.ok() && runs[1].verdict.ok() && runs[2 + i].verdict.ok()}};
   }
   wall["lab_path_realistic_s"] = lap();
 

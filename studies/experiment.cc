@@ -64,7 +64,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   for (long k = 0; k <= ticks; ++k) {
     const double t = k * ts;  // exact 100 Hz grid of simulated time
     if (io.Read(t, ts, state) != controller::IoStatus::kOk) {
-      r.ok = false;
+      r.completed = false;
       r.failure = io.fault();
       break;
     }
@@ -72,7 +72,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     if (k == 0) ctrl.SetPath(scenario::PathFromMeasured(spec, state.position));
     const auto& o = ctrl.Step(state);
     if (io.Write(t, ts, o.command) != controller::IoStatus::kOk) {
-      r.ok = false;
+      r.completed = false;
       r.failure = io.fault();
       break;
     }
@@ -95,7 +95,11 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     }
   }
   r.simulated_s = std::round(d->time * 1e6) / 1e6;  // the sum of 1 ms steps, to the microsecond
-  if (r.ok && csv.get()) {
+  r.window = spec.verdict.window;
+  // The simulated crane's failures are the plant's (a MuJoCo warning, a non-finite reading, a
+  // cylinder past its stop): it diverged.
+  r.verdict = r.completed ? JudgeRun(r, spec) : metrics::Failed(metrics::Verdict::kDiverged, r.failure);
+  if (r.completed && csv.get()) {
     csv.CommitOrThrow();
   }
   return r;
@@ -111,16 +115,26 @@ double FinalValue(const std::vector<double>& t, const std::vector<double>& z, do
   return sum / n;
 }
 
-double FinalTipZ(const RunResult& r) { return r.ok ? FinalValue(r.time, r.tip_z, kSettleWindow) : NAN; }
+double FinalTipZ(const RunResult& r) { return r.completed ? FinalValue(r.time, r.tip_z, r.window) : NAN; }
 
 double FinalTipRangeMm(const RunResult& r) {
-  if (!r.ok || r.time.empty()) return NAN;
-  const double from = r.time.back() - kSettleWindow;
+  if (!r.completed || r.time.empty()) return NAN;
+  const double from = r.time.back() - r.window;
   double lo = INFINITY, hi = -INFINITY;
   for (size_t i = 0; i < r.time.size(); ++i) {
     if (r.time[i] >= from - 1e-9) lo = std::min(lo, r.tip_z[i]), hi = std::max(hi, r.tip_z[i]);
   }
   return (hi - lo) * 1000.0;
+}
+
+double QuietFrom(const RunSpec& spec) {
+  double t = spec.path_start + (spec.path_duration > 0 ? spec.path_duration : scenario::PathDuration(spec.from, spec.to));
+  for (const auto& i : spec.Impulses()) t = std::max(t, i.time + i.duration);
+  return t;
+}
+
+metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec) {
+  return metrics::Judge(r.time, {{"tip z", &r.tip_z}, {"tip x", &r.tip_x}}, QuietFrom(spec), spec.verdict);
 }
 
 double StaticDeflectionMm(double z_run, double z_unloaded) { return (z_unloaded - z_run) * 1000.0; }
@@ -143,6 +157,8 @@ RunSpec UncompensatedReference(const RunSpec& run) {
   c.u_comp_limit = defaults.u_comp_limit;
   c.reference_change_limit = defaults.reference_change_limit;
   c.payload_filter_s = defaults.payload_filter_s;
+  c.payload_quiet_band = defaults.payload_quiet_band;
+  c.payload_rate = defaults.payload_rate;
   c.frequency_identification = defaults.frequency_identification;
   c.identification = defaults.identification;
   c.static_fade_in_s = defaults.static_fade_in_s;
@@ -157,45 +173,47 @@ RunSpec UnloadedReference(const RunSpec& run) {
   return r;
 }
 
-DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
-                  double band, double floor) {
+DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double to, double z_final,
+                  double band, double window) {
   DecayFit f;
-  // The decaying extrema after `from`, up to the first that is smaller than
-  // `floor` (what follows is the residue the valves' deadband leaves, not
-  // the decay of the mode).
-  std::vector<double> te, ae;
-  for (size_t i = 1; i + 1 < t.size(); ++i) {
-    if (t[i] < from) continue;
-    const double a = z[i - 1] - z_final, b = z[i] - z_final, c = z[i + 1] - z_final;
-    const bool extremum = (b > a && b >= c) || (b < a && b <= c);
-    if (!extremum) continue;
-    if (std::abs(b) < floor) break;
-    te.push_back(t[i]);
-    ae.push_back(std::log(std::abs(b)));
-  }
-  f.extrema = static_cast<int>(te.size());
-  if (te.size() >= 2) {
-    // ln|A| = a - sigma t, least squares; half a period between extrema.
-    Eigen::MatrixXd A(te.size(), 2);
-    Eigen::VectorXd y(te.size());
-    for (size_t i = 0; i < te.size(); ++i) A(i, 0) = 1.0, A(i, 1) = te[i], y(i) = ae[i];
-    const Eigen::Vector2d p = A.colPivHouseholderQr().solve(y);
-    const double sigma = -p(1);
-    f.omega_d = M_PI * (te.size() - 1) / (te.back() - te.front());
-    f.damping_ratio = sigma / std::sqrt(sigma * sigma + f.omega_d * f.omega_d);
-  } else {
-    f.damping_ratio = NAN;  // fewer than two extrema above the floor: not an oscillation
+  std::vector<double> tt, zz;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] < to) tt.push_back(t[i]), zz.push_back(z[i]);
+  const metrics::DampingFit fit = metrics::FitDampedMode(tt, zz, from);
+  f.damping_ratio = fit.damping_ratio;
+  f.damping_reason = fit.reason;
+  // The frequency the fit found, when it found a mode (even one too poorly determined for zeta).
+  if (fit.explained >= metrics::DampingFitOptions{}.min_explained) f.omega_d = fit.omega_d;
+  if (t.empty() || !std::isfinite(z_final)) {
+    f.settling_reason = "the run has no final value";
+    return f;
   }
   double last_out = from;
-  for (size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= from && std::abs(z[i] - z_final) > band) last_out = t[i];
-  f.settling_time_s = last_out - from;
+  for (size_t i = 0; i < tt.size(); ++i)
+    if (tt[i] >= from && std::abs(zz[i] - z_final) > band) last_out = tt[i];
+  const double end = tt.empty() ? from : tt.back();
+  if (last_out > end - window) {
+    f.settling_reason = fmt::format("still outside +-{:.2f} mm at t = {:.2f} s, within the last {:.2f} s before {:.2f} s",
+                                    band * 1e3, last_out, window, end);
+  } else {
+    f.settling_time_s = last_out - from;
+  }
   return f;
 }
 
 DecayFit ImpulseDecay(const RunResult& r, const RunSpec& spec) {
-  if (!spec.impulse) return DecayFit{NAN, NAN, NAN, 0};
-  return FitDecay(r.time, r.tip_z, spec.impulse->time + spec.impulse->duration, FinalTipZ(r));
+  DecayFit none;
+  if (!spec.impulse) {
+    none.damping_reason = none.settling_reason = "no impulse";
+    return none;
+  }
+  if (!r.completed) {
+    none.damping_reason = none.settling_reason = "the run did not complete";
+    return none;
+  }
+  const double from = spec.impulse->time + spec.impulse->duration;
+  const double to = spec.more_impulses.empty() ? INFINITY : spec.more_impulses.front().time;
+  return FitDecay(r.time, r.tip_z, from, to, FinalTipZ(r), spec.verdict.band, spec.verdict.window);
 }
 
 }  // namespace crane::studies

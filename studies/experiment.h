@@ -13,6 +13,8 @@
 
 #include "controller/deflection_controller.h"
 #include "controller/estimator/estimator.h"
+#include "metrics/damping.h"
+#include "metrics/verdict.h"
 #include "scenario/run_spec.h"
 #include "sim/model.h"
 
@@ -36,8 +38,10 @@ struct RunResult {
   std::vector<double> omega_f;        // the bandpass centre [rad/s]
   int frequency_updates = 0;          // accepted periods of the frequency identification, at the end
   double simulated_s = 0.0;
-  bool ok = true;
-  std::string failure;                // why not ok (divergence, fault)
+  bool completed = true;              // ran to its end (no divergence, no fault)
+  std::string failure;                // why not completed
+  double window = metrics::VerdictCriteria{}.window;  // the spec's verdict.window: every final value's [s]
+  metrics::RunVerdict verdict;        // settled, limit_cycle, ... (metrics/verdict.h); ok() = settled
 };
 
 // Runs one spec on its own copy of the model at `model_path`, writing the
@@ -56,12 +60,16 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
 double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window);
 
 // The one set of static metrics (the paper's section 7), for experiments and batches alike.
-// A run's final tip z: the mean over the last 5 s [m].
-inline constexpr double kSettleWindow = 5.0;  // [s]
+// A run's final tip z: the mean over its last window (verdict.window, 5 s by default) [m].
+inline constexpr double kSettleWindow = metrics::VerdictCriteria{}.window;  // the default window [s]
 double FinalTipZ(const RunResult& r);
-// How much the tip still moves once settled: its range (max - min) over the
-// same last 5 s [mm]. A mean hides a crane that hunts about its reference.
+// How much the tip still moves at the end: its range (max - min) over the
+// same window [mm]. A mean hides a crane that hunts about its reference.
 double FinalTipRangeMm(const RunResult& r);
+// When a run is quiet: after its path and its last impulse [s]. The verdict judges from here.
+double QuietFrom(const RunSpec& spec);
+// The verdict of a run that completed, from its tip x and z (metrics::Judge with the spec's criteria).
+metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec);
 // The static deflection [mm]: the unloaded run's final tip z minus this run's, on the same
 // plant and path (positive: below the unloaded crane).
 double StaticDeflectionMm(double z_run, double z_unloaded);
@@ -74,18 +82,18 @@ RunSpec UncompensatedReference(const RunSpec& run);
 bool Compensated(const RunSpec& run);
 
 struct DecayFit {
-  double damping_ratio = 0.0;   // from the decay of the extrema of z - z_final
-  double omega_d = 0.0;         // damped frequency [rad/s]
-  double settling_time_s = 0.0; // from `from` until |z - z_final| stays within `band`
-  int extrema = 0;              // how many extrema the fit used
+  double damping_ratio = NAN;    // fitted over the whole decay (metrics/damping.h); NaN: see damping_reason
+  double omega_d = NAN;          // the damped frequency the fit found [rad/s]
+  double settling_time_s = NAN;  // from `from` until |z - z_final| stays within the band; NaN: never
+  std::string damping_reason, settling_reason;  // why NaN ("" when a number)
 };
-// The oscillation of z after time `from` [s]: its successive extrema, until
-// the first smaller than `floor` [m], are fitted with ln|A| = a - sigma t
-// (least squares); zeta = sigma / sqrt(sigma^2 + omega_d^2), omega_d from
-// the extrema's spacing; NaN with fewer than two extrema.
-DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double z_final,
-                  double band = 2e-3, double floor = 1e-3);
-// The decay of a run's tip z after its (first) impulse, about the run's final tip z (FinalTipZ).
+// The oscillation of z over [from, to): one damped mode with offset and drift
+// fitted to every sample (metrics::FitDampedMode), and the settling time into
+// `band` about z_final (null when z still leaves the band in the last `window`).
+DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double to, double z_final,
+                  double band, double window);
+// The decay of a run's tip z after its first impulse (until the next one, or the end), about
+// the run's final tip z, with the spec's verdict band and window; all NaN without an impulse.
 DecayFit ImpulseDecay(const RunResult& r, const RunSpec& spec);
 
 }  // namespace crane::studies

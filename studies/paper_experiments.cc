@@ -94,6 +94,7 @@ const std::vector<std::string>& ExperimentNames() {
 std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
   auto runs = ExperimentRunsAsSpecified(o);
   for (auto& r : runs) {
+    if (r.name.size() > 6 && r.name.substr(r.name.size() - 6) == "-paper") continue;  // the paper's stays the paper's
     if (o.transition) r.controller.SetTransition(*o.transition);
     if (o.payload_adaptation) r.controller.payload_adaptation = r.controller.static_compensation && *o.payload_adaptation;
     if (o.frequency_identification) r.controller.frequency_identification = *o.frequency_identification;
@@ -109,7 +110,8 @@ namespace {
 std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
   std::vector<std::string> runs;
   if (o.name == "lab-path" || o.name == "sim-path") {
-    runs = {"no-payload", "payload", "compensated"};
+    // Ours, then the same three in the paper's configuration (ControllerConfig::Paper).
+    runs = {"no-payload", "payload", "compensated", "no-payload-paper", "payload-paper", "compensated-paper"};
   } else if (o.name == "impulse") {
     runs = {"dynamic-off", "dynamic-on"};
   } else {
@@ -204,18 +206,25 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   ordered_json runs = ordered_json::array();
   for (size_t i = 0; i < specs.size(); ++i) {
     const auto& r = report.runs[i];
-    report.ok = report.ok && r.ok;
+    report.ok = report.ok && r.verdict.ok();
+    report.completed = report.completed && r.completed;
     simulated += r.simulated_s;
     ordered_json j = {{"name", r.name},
                       {"payload_kg", specs[i].payload_kg},
                       {"position_control", specs[i].controller.position_control},
                       {"static_compensation", specs[i].controller.static_compensation},
                       {"dynamic_compensation", specs[i].controller.dynamic_compensation},
-                      {"ok", r.ok},
-                      {"final_tip_z_m", Number(FinalValue(r.time, r.tip_z, kSettleWindow))},
+                      {"payload_adaptation", specs[i].controller.payload_adaptation},
+                      {"ok", r.verdict.ok()},
+                      {"verdict", metrics::VerdictName(r.verdict.verdict)},
+                      {"verdict_reason", r.verdict.reason},
+                      {"final_tip_z_m", Number(FinalTipZ(r))},
                       {"final_tip_range_mm", Number(FinalTipRangeMm(r))},
                       {"simulated_s", r.simulated_s}};
-    if (!r.ok) j["failure"] = r.failure;
+    if (std::isfinite(r.verdict.amplitude)) {
+      j["limit_cycle"] = {{"amplitude_mm", r.verdict.amplitude * 1e3}, {"period_s", r.verdict.period}};
+    }
+    if (!r.completed) j["failure"] = r.failure;
     if (!r.csv.empty()) j["csv"] = r.csv;
     runs.push_back(j);
   }
@@ -227,10 +236,44 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   s["payload_adaptation"] = specs.back().controller.payload_adaptation;
 
   auto final_z = [&](int i) { return FinalTipZ(report.runs[i]); };
+  ordered_json nulls = ordered_json::object();  // why a metric is null
   if (o.name == "lab-path" || o.name == "sim-path") {
-    const double unc = StaticDeflectionMm(final_z(1), final_z(0)), comp = StaticDeflectionMm(final_z(2), final_z(0));
+    // Between settled runs only; the reduction only over a deflection beyond the verdict band.
+    auto unsettled = [&](std::initializer_list<int> idx) {
+      for (int i : idx)
+        if (!report.runs[i].verdict.ok()) {
+          return fmt::format("run {} is {}: {}", report.runs[i].name, metrics::VerdictName(report.runs[i].verdict.verdict),
+                             report.runs[i].verdict.reason);
+        }
+      return std::string();
+    };
+    const std::string why_unc = unsettled({0, 1}), why_comp = unsettled({0, 2});
+    const double unc = why_unc.empty() ? StaticDeflectionMm(final_z(1), final_z(0)) : NAN;
+    const double comp = why_comp.empty() ? StaticDeflectionMm(final_z(2), final_z(0)) : NAN;
+    if (!why_unc.empty()) nulls["static_deflection_mm.uncompensated"] = why_unc;
+    if (!why_comp.empty()) nulls["static_deflection_mm.compensated"] = why_comp;
     s["static_deflection_mm"] = {{"uncompensated", Number(unc)}, {"compensated", Number(comp)}};
-    s["reduction_pct"] = Number(ReductionPct(comp, unc));
+    std::string why_red = !why_unc.empty() ? why_unc : why_comp;
+    const double band_mm = specs[0].verdict.band * 1e3;
+    if (why_red.empty() && !(std::abs(unc) > band_mm)) {
+      why_red = fmt::format("the uncompensated deflection {:.3f} mm is within the verdict band (+-{:.2f} mm): no reduction to measure",
+                            unc, band_mm);
+    }
+    if (!why_red.empty()) nulls["reduction_pct"] = why_red;
+    s["reduction_pct"] = why_red.empty() ? Number(ReductionPct(comp, unc)) : ordered_json(nullptr);
+    // The same path in the paper's configuration (ControllerConfig::Paper), beside ours.
+    // Against its own references (the same loops: the deadzone u~/k_p of proportional loops moves
+    // the unloaded tip too).
+    const std::string why_paper = unsettled({3, 4, 5});
+    const double paper_unc = why_paper.empty() ? StaticDeflectionMm(final_z(4), final_z(3)) : NAN;
+    const double paper = why_paper.empty() ? StaticDeflectionMm(final_z(5), final_z(3)) : NAN;
+    std::string why_paper_red = why_paper;
+    if (why_paper_red.empty() && !(std::abs(paper_unc) > band_mm)) why_paper_red = "the uncompensated deflection is within the verdict band";
+    if (!why_paper.empty()) nulls["paper_configuration.static_deflection_mm"] = why_paper;
+    if (!why_paper_red.empty()) nulls["paper_configuration.reduction_pct"] = why_paper_red;
+    s["paper_configuration"] = {
+        {"static_deflection_mm", {{"uncompensated", Number(paper_unc)}, {"compensated", Number(paper)}}},
+        {"reduction_pct", why_paper_red.empty() ? Number(ReductionPct(paper, paper_unc)) : ordered_json(nullptr)}};
     if (o.name == "lab-path") {
       s["paper"] = {{"static_deflection_mm", {{"uncompensated", 56.8}, {"compensated", 5.7}}}, {"reduction_pct", 90.0}};
     } else {
@@ -242,18 +285,27 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     const Impulse& imp = *specs[off].impulse;
     const auto f_off = ImpulseDecay(report.runs[off], specs[off]);
     const auto f_on = ImpulseDecay(report.runs[on], specs[on]);
+    auto reason = [&](const char* key, const char* which, const std::string& why) {
+      if (!why.empty()) nulls[fmt::format("{}.{}", key, which)] = why;
+    };
+    reason("damping_ratio", "off", f_off.damping_reason);
+    reason("damping_ratio", "on", f_on.damping_reason);
+    reason("settling_time_s", "off", f_off.settling_reason);
+    reason("settling_time_s", "on", f_on.settling_reason);
     s["impulse"] = {{"time_s", imp.time}, {"duration_s", imp.duration}, {"force_n", imp.force}};
-    s["damping_ratio"] = {{"off", Number(f_off.damping_ratio)}, {"on", Number(f_on.damping_ratio)}};
-    s["settling_time_s"] = {{"off", Round(f_off.settling_time_s, 2)}, {"on", Round(f_on.settling_time_s, 2)},
-                            {"band_mm", 2.0}};
+    s["damping_ratio"] = {{"off", Number(f_off.damping_ratio)}, {"on", Number(f_on.damping_ratio)},
+                          {"method", "one damped mode with offset and drift fitted to the whole decay (metrics/damping.h)"}};
+    s["settling_time_s"] = {{"off", Number(Round(f_off.settling_time_s, 2))}, {"on", Number(Round(f_on.settling_time_s, 2))},
+                            {"band_mm", specs[off].verdict.band * 1e3}};
     s["oscillation_rad_s"] = {{"off", Number(f_off.omega_d)}, {"on", Number(f_on.omega_d)}};
   }
+  s["null_reasons"] = nulls;
   if (o.name == "impulse") s["first_mode"] = FirstModeSummary(model, specs, report.runs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s["simulated_s"] = simulated;
   s["wall_s"] = wall;
   s["realtime_factor"] = simulated / wall;
-  s["ok"] = report.ok;
+  s["ok"] = report.ok;  // every run settled
   if (!o.out_dir.empty()) {
     const std::string path = fmt::format("{}/{}_summary.json", o.out_dir, o.name);
     io::WriteFileAtomically(path, s.dump(2) + "\n");

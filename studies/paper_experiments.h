@@ -39,7 +39,8 @@ std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o);
 struct ExperimentReport {
   nlohmann::ordered_json summary;
   std::vector<RunResult> runs;
-  bool ok = true;  // every run finished
+  bool ok = true;         // every run settled (its verdict, metrics/verdict.h)
+  bool completed = true;  // every run ran to its end (its CSV is written)
 };
 
 // Runs and measures; throws sim::ModelError / EstimatorFileError for bad input.

@@ -448,7 +448,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
         saturated |= run.time[k] >= from && std::abs(run.u_comp[k]) >= s.controller.u_comp_limit - 1e-9;
       }
       EnvelopeFit f = FitEnvelope(traces[j].t, traces[j].p_load_bar, from, saturated);
-      if (!run.ok) f.verdict = "failed: " + run.failure;
+      if (!run.completed) f.verdict = "failed: " + run.failure;
       if (jobs[j].which == 0) {
         r.shipped_run = f;
         r.shipped_damping_nonlinear = ImpulseDecay(run, s).damping_ratio;

@@ -15,6 +15,7 @@ endfunction()
 
 crane_test(kinematics_test crane::kinematics crane::controller)
 crane_test(hydraulics_test crane::hydraulics)
+crane_test(metrics_test crane::metrics)
 crane_test(controller_test crane::controller)
 crane_test(sim_model_test crane::sim)
 crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulics)

@@ -34,14 +34,14 @@ double Reduction(const ExperimentReport& r) { return r.summary["reduction_pct"].
 // The settled tip's range: max - min over the last 5 s, in mm; NaN for a failed run.
 TEST(Metrics, FinalTipRangeIsTheSettledWindowsSpread) {
   RunResult r;
-  r.ok = true;
+  r.completed = true;
   for (int k = 0; k <= 1000; ++k) {  // 10 s at 100 Hz
     r.time.push_back(k * 0.01);
     r.tip_z.push_back(k < 400 ? 1.0 : 3.0 + 0.002 * std::sin(k * 0.3));  // a large step before the window
   }
   EXPECT_NEAR(FinalTipRangeMm(r), 4.0, 0.01);  // +-2 mm about 3 m, sampled densely
   EXPECT_NEAR(FinalTipZ(r), 3.0, 2e-4);
-  r.ok = false;
+  r.completed = false;
   EXPECT_TRUE(std::isnan(FinalTipRangeMm(r)));
 }
 
@@ -107,7 +107,7 @@ TEST(Experiment, IdentifiesTheFirstModeOfASofterCraneAndHoldsWhenDamped) {
     o.frequency_identification = true;
     o.duration_s = 14.0;
   });
-  ASSERT_TRUE(r.ok);
+  ASSERT_TRUE(r.completed);  // the uncompensated ringing has not settled in 12 s: the verdict says so
   const auto& f = r.summary["first_mode"];
   std::printf("[ figures  ] impulse, flex x0.8: plant %.3f rad/s, eq. 54 %.3f (%+.1f%%), identified %.3f (%+.2f%%, %d "
               "periods)\n",
@@ -125,7 +125,7 @@ TEST(Experiment, IdentifiesTheFirstModeOfASofterCraneAndHoldsWhenDamped) {
     o.flex_scale = 0.8;
     o.duration_s = 14.0;
   });
-  ASSERT_TRUE(eq54.ok);
+  ASSERT_TRUE(eq54.completed);
   EXPECT_EQ(r.summary["damping_ratio"]["on"].get<double>(), eq54.summary["damping_ratio"]["on"].get<double>());
 }
 
@@ -140,7 +140,8 @@ TEST(Experiment, CompensatedRunsDoNotOscillateOver120s) {
     ASSERT_TRUE(spec.controller.static_compensation && spec.controller.dynamic_compensation);
     const auto est = controller::DeflectionEstimator::Load(DefaultWeightsPath());
     const auto run = RunLockstep(DefaultModelPath(), spec, &est, "");
-    ASSERT_TRUE(run.ok) << run.failure;
+    ASSERT_TRUE(run.completed) << run.failure;
+    EXPECT_TRUE(run.verdict.ok()) << name << ": " << run.verdict.reason;
     const double zf = FinalValue(run.time, run.tip_z, 10.0);
     auto swing = [&](double a, double b) {
       double m = 0;

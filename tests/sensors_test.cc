@@ -115,7 +115,7 @@ TEST(SensorsInARun, RealisticSensorsChangeTheResultRepeatably) {
   sc.run.sensors.delay = 0.002;
   const auto real1 = studies::RunLockstep(model.get(), sc.run, est ? &*est : nullptr, "");
   const auto real2 = studies::RunLockstep(model.get(), sc.run, est ? &*est : nullptr, "");
-  ASSERT_TRUE(ideal.ok && real1.ok) << real1.failure;
+  ASSERT_TRUE(ideal.completed && real1.completed) << real1.failure;
   EXPECT_EQ(real1.tip_z, real2.tip_z) << "the same seed, the same run";
   double worst = 0;
   for (size_t i = 0; i < ideal.tip_z.size(); ++i) worst = std::max(worst, std::abs(real1.tip_z[i] - ideal.tip_z[i]));

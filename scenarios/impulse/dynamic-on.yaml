@@ -2,7 +2,7 @@
 # Figure 15's pose (x_t 3.288 m); the load lifted at t = 2 s.
 name: dynamic-on
 payload: 581
-duration: 20
+duration: 25   # s: 23 s after the impulse, so that the uncompensated ringing settles within the 2 mm band
 path:
   from: [0.395, 0.6151, 3.288]
 impulses:

@@ -1,0 +1,129 @@
+#include "studies/spec.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "scenario/scenario.h"
+
+namespace crane::studies {
+namespace {
+
+[[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& what) {
+  throw scenario::ScenarioError(fmt::format("{}:{}: {}: {}", file, scenario::LineOf(at), key, what), key);
+}
+
+std::string Names() {
+  std::string s;
+  for (const auto& m : RowMetrics()) s += (s.empty() ? "" : ", ") + m;
+  return s;
+}
+
+metrics::Verdict VerdictOf(const std::string& file, const YAML::Node& v) {
+  metrics::Verdict out;
+  if (!v.IsScalar() || !metrics::ParseVerdict(v.Scalar(), out)) {
+    Fail(file, v, "spec.verdict",
+         fmt::format("'{}' is not a verdict (settled, limit_cycle, diverged, not_settled, faulted)",
+                     v.IsScalar() ? v.Scalar() : "a map"));
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& RowMetrics() {
+  static const std::vector<std::string> m{
+      "final_tip_z_m",   "final_tip_range_mm",          "static_deflection_mm", "reduction_pct",
+      "damping_ratio",   "uncompensated_damping_ratio", "damping_gain",         "settling_time_s",
+      "ringing_omega_rad_s", "bandpass_omega_rad_s",     "limit_cycle_amplitude_mm", "limit_cycle_period_s",
+      "simulated_s"};
+  return m;
+}
+
+Spec ParseSpec(const std::string& file, const YAML::Node& n) {
+  Spec s;
+  s.explicit_spec = true;
+  if (!n.IsMap() || n.size() == 0) Fail(file, n, "spec", "expected a mapping of metric -> {min, max}, and verdict");
+  for (const auto& kv : n) {
+    if (!kv.first.IsScalar()) Fail(file, kv.first, "spec", "a key must be a metric's name");
+    const std::string key = kv.first.Scalar();
+    if (key == "verdict") {
+      s.verdicts.clear();
+      if (kv.second.IsSequence()) {
+        if (kv.second.size() == 0) Fail(file, kv.second, "spec.verdict", "an empty list");
+        for (const auto& v : kv.second) s.verdicts.push_back(VerdictOf(file, v));
+      } else {
+        s.verdicts.push_back(VerdictOf(file, kv.second));
+      }
+      continue;
+    }
+    const auto& names = RowMetrics();
+    if (std::find(names.begin(), names.end(), key) == names.end()) {
+      Fail(file, kv.first, "spec." + key, fmt::format("unknown metric (verdict, {})", Names()));
+    }
+    if (std::any_of(s.bounds.begin(), s.bounds.end(), [&](const SpecBound& b) { return b.metric == key; })) {
+      Fail(file, kv.first, "spec." + key, "given twice");
+    }
+    if (!kv.second.IsMap() || kv.second.size() == 0) Fail(file, kv.second, "spec." + key, "expected {min: X, max: Y}");
+    SpecBound b;
+    b.metric = key;
+    for (const auto& mm : kv.second) {
+      const std::string k = mm.first.IsScalar() ? mm.first.Scalar() : "";
+      double d = 0;
+      if (k != "min" && k != "max") Fail(file, mm.first, "spec." + key + "." + k, "unknown key (min, max)");
+      if (!mm.second.IsScalar() || !YAML::convert<double>::decode(mm.second, d) || !std::isfinite(d)) {
+        Fail(file, mm.second, "spec." + key + "." + k, "expected a number");
+      }
+      (k == "min" ? b.min : b.max) = d;
+    }
+    if (b.min && b.max && *b.min > *b.max) Fail(file, kv.second, "spec." + key, "min is above max");
+    s.bounds.push_back(b);
+  }
+  return s;
+}
+
+std::string CheckSpec(const Spec& spec, const nlohmann::ordered_json& row) {
+  std::vector<std::string> out;
+  const std::string verdict = row.value("verdict", std::string("faulted"));
+  metrics::Verdict v = metrics::Verdict::kFaulted;
+  metrics::ParseVerdict(verdict, v);
+  if (std::find(spec.verdicts.begin(), spec.verdicts.end(), v) == spec.verdicts.end()) {
+    out.push_back(fmt::format("verdict {} ({})", verdict, row.value("verdict_reason", std::string())));
+  }
+  for (const auto& b : spec.bounds) {
+    const auto& x = row.contains(b.metric) ? row[b.metric] : nlohmann::ordered_json(nullptr);
+    if (!x.is_number()) {
+      std::string why = "no value";
+      if (row.contains("null_reasons") && row["null_reasons"].contains(b.metric)) {
+        why = row["null_reasons"][b.metric].get<std::string>();
+      }
+      out.push_back(fmt::format("{} is null ({})", b.metric, why));
+      continue;
+    }
+    const double d = x.get<double>();
+    if (b.min && d < *b.min) out.push_back(fmt::format("{} {:.6g} < {:.6g}", b.metric, d, *b.min));
+    if (b.max && d > *b.max) out.push_back(fmt::format("{} {:.6g} > {:.6g}", b.metric, d, *b.max));
+  }
+  std::string s;
+  for (const auto& o : out) s += (s.empty() ? "" : "; ") + o;
+  return s;
+}
+
+nlohmann::ordered_json SpecJson(const Spec& spec) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& b : spec.bounds) {
+    nlohmann::ordered_json m = nlohmann::ordered_json::object();
+    if (b.min) m["min"] = *b.min;
+    if (b.max) m["max"] = *b.max;
+    j[b.metric] = m;
+  }
+  nlohmann::ordered_json v = nlohmann::ordered_json::array();
+  for (auto x : spec.verdicts) v.push_back(metrics::VerdictName(x));
+  j["verdict"] = v;
+  j["given"] = spec.explicit_spec;
+  return j;
+}
+
+}  // namespace crane::studies
