@@ -10,7 +10,7 @@ endif()
 
 option(CRANE_BUILD_TESTS "Build the test suite" ON)
 option(CRANE_BUILD_BENCH "Build the Google Benchmark targets" ON)
-option(CRANE_BUILD_FUZZ "Build the libFuzzer targets and their short runs (needs clang; skipped without)" ON)
+option(CRANE_BUILD_FUZZ "Build the libFuzzer targets and their short runs (needs clang; without it their tests fail)" ON)
 # A target's build (docs/can.md, "Building for a target"): crane-deploy and the libraries it links, no MuJoCo,
 # OSMesa, ffmpeg, tests or benchmarks; its data at the install prefix; `cmake --install` puts them there.
 option(CRANE_RUNTIME_ONLY "Build only crane-deploy (the crane computer's program) and its install rules" OFF)

@@ -18,24 +18,31 @@
 # The seed corpus is fuzz/corpus/<target>/. ctest runs each target briefly
 # (Fuzz.*ShortRun, fixed seed, the committed corpus read only, new inputs
 # into a temporary folder); scripts/fuzz.sh [RUNS] is the long run.
-# Without clang (or its libFuzzer runtime) the targets are skipped.
+# Without clang (or its libFuzzer runtime) the tests are still registered and
+# each fails naming what is missing: a missing tool is a failure, not a
+# target that silently disappears (issue 19, part 7).
 
 find_program(CRANE_CLANGXX clang++)
 find_program(CRANE_CLANG clang)
-if(NOT CRANE_CLANGXX OR NOT CRANE_CLANG)
-  message(STATUS "fuzz: clang not found, the fuzz targets are not built (scripts/setup.sh installs clang)")
-  return()
+set(CRANE_FUZZ_MISSING "")
+if(NOT CRANE_CLANGXX OR NOT CRANE_CLANG OR NOT EXISTS "${CRANE_CLANGXX}" OR NOT EXISTS "${CRANE_CLANG}")
+  set(CRANE_FUZZ_MISSING "clang or clang++ not found (CRANE_CLANG=${CRANE_CLANG}, CRANE_CLANGXX=${CRANE_CLANGXX}); package clang")
+else()
+  # The libFuzzer runtime is a separate Debian package (libclang-rt-14-dev).
+  set(_probe "${CMAKE_CURRENT_BINARY_DIR}/probe")
+  file(WRITE "${_probe}.cc" "#include <cstddef>\n#include <cstdint>\nextern \"C\" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }\n")
+  execute_process(COMMAND ${CRANE_CLANGXX} -fsanitize=fuzzer,address,undefined "${_probe}.cc" -o "${_probe}"
+                  RESULT_VARIABLE _probe_rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _probe_rc EQUAL 0)
+    set(CRANE_FUZZ_MISSING "${CRANE_CLANGXX} cannot link -fsanitize=fuzzer; package libclang-rt-14-dev")
+  endif()
 endif()
-# The libFuzzer runtime is a separate Debian package (libclang-rt-14-dev).
-set(_probe "${CMAKE_CURRENT_BINARY_DIR}/probe")
-file(WRITE "${_probe}.cc" "#include <cstddef>\n#include <cstdint>\nextern \"C\" int LLVMFuzzerTestOneInput(const uint8_t*, size_t) { return 0; }\n")
-execute_process(COMMAND ${CRANE_CLANGXX} -fsanitize=fuzzer,address,undefined "${_probe}.cc" -o "${_probe}"
-                RESULT_VARIABLE _probe_rc OUTPUT_QUIET ERROR_QUIET)
-if(NOT _probe_rc EQUAL 0)
-  message(STATUS "fuzz: ${CRANE_CLANGXX} cannot link -fsanitize=fuzzer (libclang-rt missing?), the fuzz targets are not built")
-  return()
+if(CRANE_FUZZ_MISSING)
+  message(WARNING "fuzz: ${CRANE_FUZZ_MISSING}. The Fuzz tests will fail; scripts/setup.sh installs clang and "
+                  "libclang-rt-14-dev (or configure with -DCRANE_BUILD_FUZZ=OFF to leave them out)")
+else()
+  message(STATUS "fuzz: libFuzzer targets with ${CRANE_CLANGXX}")
 endif()
-message(STATUS "fuzz: libFuzzer targets with ${CRANE_CLANGXX}")
 
 set(CRANE_FUZZ_FLAGS -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 set(CRANE_FUZZ_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/corpus")
@@ -53,6 +60,13 @@ file(GLOB_RECURSE CRANE_FUZZ_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/ba
 # Fuzz.<NAME>ShortRun) runs RUNS inputs of at most MAX_LEN bytes.
 function(crane_fuzz name)
   cmake_parse_arguments(F "" "RUNS;MAX_LEN;TEST" "SOURCES;C_SOURCES;LIBS;DEFINES;DEPENDS;FLAGS" ${ARGN})
+  if(NOT F_TEST)
+    set(F_TEST "Fuzz.${name}ShortRun")
+  endif()
+  if(CRANE_FUZZ_MISSING)  # the test that says why there is no target
+    add_test(NAME ${F_TEST} COMMAND sh -c "echo \"FAIL: no fuzz target ${name}: $0\"; exit 1" "${CRANE_FUZZ_MISSING}")
+    return()
+  endif()
   set(out "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${name}")
   set(includes -I${PROJECT_SOURCE_DIR} -I${MUJOCO_INCLUDE_DIR} -I${EIGEN3_INCLUDE_DIR} -I${CRANE_CAN_GENERATED})
   set(defines)
@@ -99,9 +113,6 @@ function(crane_fuzz name)
   endforeach()
   if(NOT F_MAX_LEN)
     set(F_MAX_LEN 4096)
-  endif()
-  if(NOT F_TEST)
-    set(F_TEST "Fuzz.${name}ShortRun")
   endif()
   add_test(NAME ${F_TEST}
            COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/short_run.sh" "${out}" "${CRANE_FUZZ_CORPUS}/${name}"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what the project needs and is quick when everything is present:
-#  - Debian packages (only the missing ones, one apt-get call);
+#  - Debian packages (only the missing ones), the arm64 cross build's among them:
+#    all mandatory, setup stops (exit 1) naming any it cannot install;
 #  - the pinned MuJoCo wheel from PyPI, unpacked into .deps/mujoco-<version>.
 # The MuJoCo version is pinned in exactly one place: cmake/mujoco.version.
 set -euo pipefail
@@ -21,67 +22,78 @@ packages=(
   clang libclang-rt-14-dev  # clang and its libFuzzer runtime, for the fuzz targets (fuzz/)
   xvfb x11-apps  # a virtual display and xwd, for the MuJoCo viewer's test (tests/python_test.sh)
 )
-missing=()
-for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  sudo_cmd=()
-  if [ "$(id -u)" -ne 0 ]; then
-    if command -v sudo >/dev/null; then sudo_cmd=(sudo); else
-      say "missing Debian packages and not root (no sudo): ${missing[*]}"; exit 1; fi
-  fi
-  say "installing Debian packages: ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -qq
-  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# Every package is mandatory: each is a tool or library some test uses, and a
+# machine where one is missing must not give a green run (issue 19, part 7).
+# When apt cannot install them, setup stops here naming them (exit 1).
+installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+sudo_cmd=() can_install=1
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null; then sudo_cmd=(sudo); else can_install=0; fi
 fi
+# apt-get install of the given packages, or stop naming them and why.
+install_or_stop() {
+  local what="$1" status=0
+  shift
+  [ "$can_install" = 1 ] || { say "cannot install $what, not root and no sudo: $*"; exit 1; }
+  say "installing $what: $*"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq || status=$?
+  if [ "$status" -eq 0 ]; then "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "$@" >/dev/null || status=$?; fi
+  if [ "$status" -ne 0 ]; then
+    say "could not install $what (apt-get exit $status): $*; the tests need every one of them"; exit 1
+  fi
+}
+missing=()
+for p in "${packages[@]}"; do installed "$p" || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then install_or_stop "Debian packages" "${missing[@]}"; fi
 
-# ---- The arm64 target (scripts/build_arm64.sh): optional ---------------------
+# ---- The arm64 target (scripts/build_arm64.sh, tests/arm64_test.sh) -----------
 # The cross compiler, qemu to try its programs here (and `file`, which the test
 # asks), and the target's libraries crane-deploy links, from Debian multiarch;
 # with them come libc6:arm64 and libstdc++6:arm64, which qemu runs it with.
 # yaml-cpp's development package is not Multi-Arch: same (installing it for
 # arm64 removes the host's), so it is unpacked into .deps/aarch64-linux-gnu
-# instead. When apt cannot provide them, only the arm64 build and its test are
-# skipped, and say why.
+# instead.
 arm64_packages=(g++-aarch64-linux-gnu qemu-user-static file libfmt-dev:arm64 libyaml-cpp0.7:arm64)
 arm64_dir="$deps/aarch64-linux-gnu"
 arm64_missing=()
-for p in "${arm64_packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then arm64_missing+=("$p"); fi
-done
-if [ ${#arm64_missing[@]} -gt 0 ] || [ ! -f "$arm64_dir/.complete" ]; then
-  if [ "$(id -u)" -ne 0 ] && command -v sudo >/dev/null; then sudo_cmd=(sudo); else sudo_cmd=(); fi
-  export DEBIAN_FRONTEND=noninteractive
-  if [ ${#arm64_missing[@]} -gt 0 ]; then
-    say "installing the arm64 cross build's packages: ${arm64_missing[*]}"
-    { dpkg --print-foreign-architectures | grep -qx arm64 || "${sudo_cmd[@]}" dpkg --add-architecture arm64; } &&
-      "${sudo_cmd[@]}" apt-get update -qq &&
-      "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${arm64_missing[@]}" >/dev/null ||
-      say "could not install ${arm64_missing[*]}: the arm64 build and its test are skipped"
+for p in "${arm64_packages[@]}"; do installed "$p" || arm64_missing+=("$p"); done
+if [ ${#arm64_missing[@]} -gt 0 ]; then
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    [ "$can_install" = 1 ] && "${sudo_cmd[@]}" dpkg --add-architecture arm64 ||
+      { say "could not add the arm64 architecture (dpkg --add-architecture arm64), needed for ${arm64_missing[*]}"; exit 1; }
   fi
-  if dpkg-query -W -f='${Status}' libyaml-cpp0.7:arm64 2>/dev/null | grep -q "install ok installed"; then
-    yaml_version="$(dpkg-query -W -f='${Version}' libyaml-cpp0.7:arm64)"
-    tmp_arm64="$(mktemp -d)"
-    if (cd "$tmp_arm64" && apt-get download -qq "libyaml-cpp-dev:arm64=$yaml_version" "libyaml-cpp0.7:arm64=$yaml_version" 2>/dev/null); then
-      rm -rf "$arm64_dir"
-      mkdir -p "$arm64_dir"  # .deps itself may not exist yet (a fresh clone)
-      unpacked=1
-      for d in "$tmp_arm64"/*.deb; do dpkg-deb -x "$d" "$arm64_dir" || unpacked=0; done
-      if [ "$unpacked" = 1 ]; then
-        touch "$arm64_dir/.complete"
-        say "yaml-cpp $yaml_version for arm64 in $arm64_dir"
-      else
-        say "could not unpack libyaml-cpp-dev:arm64 into $arm64_dir: the arm64 build and its test are skipped"
-      fi
-    else
-      say "could not download libyaml-cpp-dev:arm64=$yaml_version: the arm64 build and its test are skipped"
-    fi
+  install_or_stop "the arm64 cross build's packages" "${arm64_missing[@]}"
+fi
+if [ ! -f "$arm64_dir/.complete" ]; then
+  yaml_version="$(dpkg-query -W -f='${Version}' libyaml-cpp0.7:arm64)"
+  tmp_arm64="$(mktemp -d)"
+  if ! (cd "$tmp_arm64" && apt-get download -qq "libyaml-cpp-dev:arm64=$yaml_version" "libyaml-cpp0.7:arm64=$yaml_version"); then
     rm -rf "$tmp_arm64"
+    say "could not download libyaml-cpp-dev:arm64=$yaml_version (apt-get download), needed by the arm64 build"; exit 1
   fi
+  rm -rf "$arm64_dir"
+  mkdir -p "$arm64_dir"  # .deps itself may not exist yet (a fresh clone)
+  for d in "$tmp_arm64"/*.deb; do
+    dpkg-deb -x "$d" "$arm64_dir" || { rm -rf "$tmp_arm64"; say "could not unpack $d into $arm64_dir"; exit 1; }
+  done
+  rm -rf "$tmp_arm64"
+  touch "$arm64_dir/.complete"
+  say "yaml-cpp $yaml_version for arm64 in $arm64_dir"
+fi
+
+# ---- Every program a test runs, on the PATH ---------------------------------
+# A package can be installed and its program still not found (a PATH without
+# /usr/sbin, a broken install): said here, naming the package, not later as a
+# confusing test failure.
+tools=(cmake:cmake g++:build-essential python3:python3 ffmpeg:ffmpeg gnuplot:gnuplot-nox
+       clang:clang clang++:clang slurmctld:slurm-wlm slurmd:slurm-wlm sbatch:slurm-wlm squeue:slurm-wlm
+       sinfo:slurm-wlm Xvfb:xvfb xwd:x11-apps aarch64-linux-gnu-g++:g++-aarch64-linux-gnu
+       qemu-aarch64-static:qemu-user-static file:file)
+absent=()
+for t in "${tools[@]}"; do command -v "${t%%:*}" >/dev/null || absent+=("${t%%:*} (package ${t#*:})"); done
+if [ ${#absent[@]} -gt 0 ]; then
+  say "not on the PATH after setup: ${absent[*]}; the tests need every one of them"; exit 1
 fi
 
 # ---- MuJoCo from the official wheel ---------------------------------------

@@ -39,11 +39,10 @@ set_target_properties(plugin_library_test PROPERTIES BUILD_RPATH "${MUJOCO_LIBRA
 add_dependencies(plugin_library_test crane_plugins)
 gtest_discover_tests(plugin_library_test DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "TEST_TMPDIR=${CRANE_TEST_TMPDIR}")
 
-# A single-node Slurm cluster in a temporary folder (skipped, exit 77, only
-# when slurm-wlm cannot be installed).
+# A single-node Slurm cluster in a temporary folder (fails, naming them, without Slurm's programs).
 add_test(NAME Slurm.ArraySweepMergesToTheLocalTable
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
-set_tests_properties(Slurm.ArraySweepMergesToTheLocalTable PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(Slurm.ArraySweepMergesToTheLocalTable PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The CAN codec, and its frames checked against cantools.
 add_executable(can_codec_test can_codec_test.cc)
@@ -75,6 +74,11 @@ add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_injection_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
 set_tests_properties(FaultInjection.EveryFaultNeutralWithinOneCycle PROPERTIES TIMEOUT 300)
 
+# scripts/test.sh's check that every test ran (issue 19, part 7), against this ctest's own output.
+add_test(NAME CI.CtestCheckNamesEveryTestThatDidNotRun
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_check_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
+set_tests_properties(CI.CtestCheckNamesEveryTestThatDidNotRun PROPERTIES TIMEOUT 60)
+
 # The layers' include rules (README, "Layout").
 add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.py ${PROJECT_SOURCE_DIR})
 
@@ -82,11 +86,11 @@ add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_
 crane_test(plugin_contract_test crane::plugins mujoco::mujoco)
 
 # crane-deploy cross-built for arm64 (scripts/build_arm64.sh) under qemu against the x86 ecu-sim, sync mode:
-# the native run's reduction (skipped, exit 77, only when setup could not install the cross build's packages).
+# the native run's reduction (fails, naming them, without the cross build's packages).
 add_test(NAME Deploy.Arm64UnderQemuMatchesNative
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arm64_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:crane-deploy> ${PROJECT_SOURCE_DIR}/build-arm64)
-set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+set_tests_properties(Deploy.Arm64UnderQemuMatchesNative PROPERTIES TIMEOUT 120)
 
 # The dynamic compensator's stability margin (studies/stability.h) and `crane stability`.
 crane_test(stability_test crane::studies crane::sim crane::controller fmt::fmt nlohmann_json::nlohmann_json)

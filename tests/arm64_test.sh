@@ -7,8 +7,8 @@
 # reduction, and the controller's signals agree to the CSV's printed digits.
 # Its staged install (build-arm64/stage) holds the program, the weights and the
 # scenarios, and the program's default paths are the install's.
-# Skipped (exit 77) only when scripts/setup.sh could not install the cross
-# build's packages (it said so); then there is nothing to run.
+# Without the cross build's packages it fails naming them (scripts/setup.sh
+# installs them): a missing tool is a failure, never a skip.
 # Usage: arm64_test.sh CRANE_BIN SOURCE_DIR CRANE_DEPLOY_BIN ARM64_BUILD_DIR
 set -euo pipefail
 crane="$1"; src="$2"; native="$3"; tree="$4"
@@ -21,8 +21,8 @@ for p in libfmt-dev:arm64 libyaml-cpp0.7:arm64; do
 done
 [ -f "$src/.deps/aarch64-linux-gnu/.complete" ] || missing+=("libyaml-cpp-dev:arm64 (unpacked into .deps/aarch64-linux-gnu)")
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "SKIP: scripts/setup.sh could not install the arm64 cross build's packages: ${missing[*]}"
-  exit 77
+  echo "FAIL: missing the arm64 cross build's packages: ${missing[*]} (scripts/setup.sh installs them)"
+  exit 1
 fi
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" arm64 4
 lab="$src/scenarios/lab-path"

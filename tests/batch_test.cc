@@ -725,7 +725,8 @@ TEST(Batch, ShardsMergeToTheLocalTable) {
 // `crane batch` draws a product sweep's metrics over its keys: a line for one key, a heatmap for a
 // grid of two (docs/scenario.md); a zip of two keys is not a grid and gets none.
 TEST(Batch, ProductSweepsDrawTheirMetricsOverTheKeys) {
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  // gnuplot is a tool the suite needs (scripts/setup.sh installs it): without it this fails, never skips.
+  ASSERT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
   const std::string d = Dir("batch_sweep_plots");
   std::string base = kGood;
   base.replace(base.find("duration: 12"), 12, "duration: 5");
@@ -822,7 +823,8 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("drawn with seed 2027, not 2026"), std::string::npos) << e.what();
   }
-  // `crane batch-merge` prints the table and draws one histogram per metric (gnuplot permitting).
+  // `crane batch-merge` prints the table and draws one histogram per metric (gnuplot is required here;
+  // its absence is checked below with a PATH that has none).
   FILE* p = popen((std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d + "/cli 2>&1").c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string text;
@@ -833,18 +835,15 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   EXPECT_NE(text.find("\nstatic_deflection_mm        4 "), std::string::npos) << text;
   EXPECT_EQ(ReadAll(d + "/cli/summary.json"), ReadAll(d + "/all/summary.json"));
   std::printf("[ figures  ] crane batch-merge:\n%s", text.c_str());
-  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
-    for (const auto& [metric, v] : st.items()) {
-      const std::string png = ReadAll(d + "/cli/distribution_" + metric + ".png");
-      EXPECT_EQ(png.substr(0, 4), "\x89PNG") << metric;
-      EXPECT_NE(text.find("distribution_" + metric + ".png"), std::string::npos) << text;
-    }
-    int pngs = 0;
-    for (const auto& f : fs::directory_iterator(d + "/cli")) pngs += f.path().extension() == ".png";
-    EXPECT_EQ(pngs, static_cast<int>(st.size()));
-  } else {
-    EXPECT_NE(text.find("gnuplot is not installed: no distribution plots"), std::string::npos) << text;
+  EXPECT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
+  for (const auto& [metric, v] : st.items()) {
+    const std::string png = ReadAll(d + "/cli/distribution_" + metric + ".png");
+    EXPECT_EQ(png.substr(0, 4), "\x89PNG") << metric;
+    EXPECT_NE(text.find("distribution_" + metric + ".png"), std::string::npos) << text;
   }
+  int pngs = 0;
+  for (const auto& f : fs::directory_iterator(d + "/cli")) pngs += f.path().extension() == ".png";
+  EXPECT_EQ(pngs, static_cast<int>(st.size()));
   // Without gnuplot on the PATH: said, no plots, the tables written and exit code 0.
   p = popen(("env PATH=/nonexistent " + std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d +
              "/noplot 2>&1").c_str(), "r");

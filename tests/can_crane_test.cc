@@ -348,12 +348,18 @@ TEST(Transport, BadSpecsAndMissingCanAreClearErrors) {
     EXPECT_THROW(OpenTransport(bad), TransportError) << bad;
   }
   EXPECT_THROW(OpenTransport(""), TransportError);
+  // An interface no machine has: the error path on every kernel (with CAN: "no such CAN interface";
+  // without: "cannot open a SocketCAN socket ... this kernel has no CAN"), so the test neither skips
+  // nor depends on whether a vcan0 exists.
   try {
-    OpenTransport("vcan0");
-    GTEST_SKIP() << "this kernel has CAN and a vcan0: the SocketCAN path opened";
+    OpenTransport("nocrane7");
+    ADD_FAILURE() << "opened a CAN interface named nocrane7";
   } catch (const TransportError& e) {
-    EXPECT_NE(std::string(e.what()).find("vcan0"), std::string::npos) << e.what();
-    std::printf("[ figures  ] SocketCAN here: %s\n", e.what());
+    const std::string what = e.what();
+    EXPECT_NE(what.find("nocrane7"), std::string::npos) << what;
+    EXPECT_TRUE(what.find("no such CAN interface") != std::string::npos || what.find("SocketCAN socket") != std::string::npos)
+        << what;
+    std::printf("[ figures  ] SocketCAN here: %s\n", what.c_str());
   }
 }
 

@@ -2,16 +2,16 @@
 # A single-node Slurm (slurmctld and slurmd on 127.0.0.1, auth/none) in this
 # test's own temporary folder: a small sweep submitted as an array job with
 # scripts/slurm_sweep.sh, merged, and compared with the same sweep run
-# locally. Both daemons are stopped whatever the outcome. Skipped (exit 77)
-# only when the Slurm packages cannot be installed.
+# locally. Both daemons are stopped whatever the outcome. Without Slurm's
+# programs it fails naming them (scripts/setup.sh installs slurm-wlm).
 # Usage: slurm_test.sh CRANE_BIN SOURCE_DIR
 set -euo pipefail
 crane="$1"; src="$2"
-if ! command -v slurmctld > /dev/null || ! command -v slurmd > /dev/null || ! command -v sbatch > /dev/null; then
-  if ! (apt-get install -y slurm-wlm > /dev/null 2>&1 || (apt-get update > /dev/null 2>&1 && apt-get install -y slurm-wlm > /dev/null 2>&1)); then
-    echo "SKIPPED: the Slurm packages (slurm-wlm) cannot be installed here"
-    exit 77
-  fi
+missing=()
+for p in slurmctld slurmd sbatch squeue sinfo; do command -v "$p" > /dev/null || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "FAIL: ${missing[*]} not on the PATH (package slurm-wlm; scripts/setup.sh installs it)"
+  exit 1
 fi
 t="$(mktemp -d "${TMPDIR:-/tmp}/crane-slurm.XXXXXX")"
 stop() {
