@@ -19,7 +19,8 @@ crane_test(controller_test crane::controller)
 crane_test(sim_model_test crane::sim)
 crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulics)
 crane_test(experiment_test crane::studies crane::sim crane::controller)
-crane_test(sensors_test crane::studies crane::sim crane::plugins)
+crane_test(sensors_test crane::studies crane::sim crane::plugins yaml-cpp)
+crane_test(lifecycle_test crane::sim crane::can)
 crane_test(campaign_test crane::studies crane::sim crane::controller)
 crane_test(render_test crane::renders)
 crane_test(batch_test crane::studies crane::sim fmt::fmt)
@@ -79,8 +80,10 @@ add_test(NAME CI.CtestCheckNamesEveryTestThatDidNotRun
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_check_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
 set_tests_properties(CI.CtestCheckNamesEveryTestThatDidNotRun PROPERTIES TIMEOUT 60)
 
-# The layers' include rules (README, "Layout").
+# The layers' include and link rules (README, "Layout"), and the check itself catching each kind of violation.
 add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.py ${PROJECT_SOURCE_DIR})
+add_test(NAME Layout.IncludeRulesCatchEachViolation
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.py ${PROJECT_SOURCE_DIR})
 
 # The plugins' contract with MuJoCo on tiny inline models.
 crane_test(plugin_contract_test crane::plugins mujoco::mujoco)

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
+#include "controller/path/deadband.h"
 #include "plugins/hydraulic_plugins.h"
 #include "scenario/scenario.h"
 #include "sim/model.h"
@@ -123,17 +126,54 @@ TEST(SensorsInARun, RealisticSensorsChangeTheResultRepeatably) {
   EXPECT_LT(worst, 5e-3) << "and do not wreck a short run";
 }
 
+// `model_overrides.deadband_scale` in a scenario's text, through the parser to the compiled
+// plant: every valve's deadband scaled, the controller's eq. 66 still inverting Table 6's. The
+// same file without the key is the baseline, so a parser that dropped the key (or sent it to the
+// controller's `deadband_scale`) fails here.
 TEST(SensorsInARun, DeadbandScaleIsThePlantsNotTheControllers) {
-  auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/payload.yaml");
-  sc.run.plugin_overrides["main"]["deadband_scale"] = "1.5";
-  auto model = LoadModel(DefaultModelPath(), sc.run.plugin_overrides);
-  auto data = MakeData(model.get());
-  const Crane crane(model.get());
-  const auto* c = plugins::CylinderCircuitOf(model.get(), data.get(), crane.actuators()[0]);
-  ASSERT_NE(c, nullptr);
-  EXPECT_NEAR(c->valve.deadband_out, 1.5 * 0.24, 1e-12);
-  EXPECT_NEAR(c->valve.deadband_in, 1.5 * -0.22, 1e-12);
-  EXPECT_NEAR(sc.run.controller.deadband[0].out, 0.24, 1e-12) << "the controller keeps Table 6";
+  const std::string dir = scenario::ScenarioDir() + "/lab-path";
+  const std::string base = "name: deadband\npayload: 581\npath:\n  from: [0.395, 0.6151, 4.168]\n"
+                           "  to: [0.4869, 0.6161, 2.015]\n";
+  const auto plain = scenario::ParseScenario(YAML::Load(base), "deadband.yaml", dir);
+  const auto wide = scenario::ParseScenario(YAML::Load(base + "model_overrides:\n  deadband_scale: 1.5\n"), "deadband.yaml", dir);
+  struct Deadbands {
+    double out[3], in[3];
+  };
+  auto plant = [](const scenario::Scenario& sc) {
+    auto model = LoadModel(DefaultModelPath(), sc.run.plugin_overrides);
+    auto data = MakeData(model.get());
+    const Crane crane(model.get());
+    Deadbands b;
+    for (int i = 0; i < 2; ++i) {
+      const auto* c = plugins::CylinderCircuitOf(model.get(), data.get(), crane.actuators()[i]);
+      EXPECT_NE(c, nullptr);
+      b.out[i] = c ? c->valve.deadband_out : 0.0;
+      b.in[i] = c ? c->valve.deadband_in : 0.0;
+    }
+    const auto* t = plugins::TelescopeCircuitOf(model.get(), data.get(), crane.actuators()[2]);
+    EXPECT_NE(t, nullptr);
+    b.out[2] = t ? t->valve.deadband_out : 0.0;
+    b.in[2] = t ? t->valve.deadband_in : 0.0;
+    return b;
+  };
+  const Deadbands table6 = plant(plain), scaled = plant(wide);
+  const controller::Deadband nominal[3] = {controller::kMainDeadband, controller::kKnuckleDeadband,
+                                           controller::kTelescopeDeadband};
+  for (int i = 0; i < 3; ++i) {
+    // Without the key the MJCF's deadbands are Table 6's; with it each is 1.5 times that.
+    EXPECT_NEAR(table6.out[i], nominal[i].out, 1e-12) << "valve " << i;
+    EXPECT_NEAR(table6.in[i], nominal[i].in, 1e-12) << "valve " << i;
+    EXPECT_NEAR(scaled.out[i], 1.5 * nominal[i].out, 1e-12) << "valve " << i << ": the plant's deadband is not scaled";
+    EXPECT_NEAR(scaled.in[i], 1.5 * nominal[i].in, 1e-12) << "valve " << i << ": the plant's deadband is not scaled";
+    // The controller's belief stays Table 6's, and unscaled.
+    EXPECT_EQ(wide.run.controller.deadband[i].out, plain.run.controller.deadband[i].out) << "valve " << i;
+    EXPECT_EQ(wide.run.controller.deadband[i].in, plain.run.controller.deadband[i].in) << "valve " << i;
+    EXPECT_NEAR(wide.run.controller.deadband[i].out, nominal[i].out, 1e-12) << "valve " << i;
+  }
+  EXPECT_EQ(wide.run.controller.deadband_scale, 1.0) << "the plant's key must not reach the controller's";
+  // The resolved scenario says it too, and reads back to the same plant.
+  const auto again = scenario::ParseScenario(YAML::Load(scenario::ScenarioYaml(wide)), "resolved.yaml", dir);
+  EXPECT_EQ(again.run.plugin_overrides, wide.run.plugin_overrides);
 }
 
 }  // namespace
