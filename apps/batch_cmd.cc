@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
@@ -27,6 +28,16 @@ struct MergeArgs {
 // summary.json's statistics as a table, a histogram per metric and the metrics over the varied keys
 // into the output folder
 // (gnuplot; without it, said and skipped: the batch's results are its tables).
+// Cases per verdict and the cases out of spec (from the rows).
+void ReportVerdicts(const nlohmann::ordered_json& rows, const std::vector<std::string>& out_of_spec) {
+  std::map<std::string, int> count;
+  for (const auto& r : rows) ++count[r.value("verdict", std::string("faulted"))];
+  fmt::print("verdicts:");
+  for (const char* v : {"settled", "limit_cycle", "diverged", "not_settled", "faulted"}) fmt::print(" {} {}", v, count[v]);
+  fmt::print("\n{} of {} cases out of spec{}\n", out_of_spec.size(), rows.size(), out_of_spec.empty() ? "" : ":");
+  for (const auto& c : out_of_spec) fmt::print("  {}\n", c);
+}
+
 void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& rows, const nlohmann::ordered_json& stats,
                       const std::string& dir) {
   fmt::print("statistics ({} rows; p5, p95: percentiles by linear interpolation, type 7):\n", rows.size());
@@ -58,7 +69,8 @@ Action AddBatch(CLI::App& sub) {
   sub.add_option("--jobs", o->jobs, "Cases in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
   sub.add_option("--shard", o->shard, "Run the I-th of N slices, I/N (default: from SLURM_ARRAY_TASK_ID, else all)");
   sub.footer("Cases already complete in the output folder are skipped: rerun the same command after an interruption.\n"
-             "Exit codes: 0 every case ran, 1 some case failed (recorded in the summary), 2 bad input.");
+             "Exit codes: 0 every case met the sweep's spec (without `spec:`, every case settled), 1 some case\n"
+             "did not (each listed, and recorded in the summary), 2 bad input.");
   return [o]() -> int {
     studies::Sweep sweep;
     try {
@@ -76,19 +88,20 @@ Action AddBatch(CLI::App& sub) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (tty) {
         const int width = 30, full = total ? width * done / total : width;
-        fmt::print(stderr, "\r[{}{}] {}/{} done, {} failed, {:.0f} s left   ", std::string(full, '#'),
+        fmt::print(stderr, "\r[{}{}] {}/{} done, {} not settled, {:.0f} s left   ", std::string(full, '#'),
                    std::string(width - full, '.'), done, total, failed, s / done * (total - done));
         if (done == total) fmt::print(stderr, "\n");
       } else {
-        fmt::print(stderr, "batch: {}/{} done, {} failed\n", done, total, failed);
+        fmt::print(stderr, "batch: {}/{} done, {} not settled\n", done, total, failed);
       }
     };
     const studies::BatchReport r = studies::RunBatch(sweep, b);
-    fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} failed\nwrote {}\nwrote {}\n",
+    fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} not settled\nwrote {}\nwrote {}\n",
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);
     ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir);
-    return r.failed ? 1 : 0;
+    ReportVerdicts(r.rows, r.out_of_spec);
+    return r.out_of_spec.empty() ? 0 : 1;
   };
 }
 
@@ -103,7 +116,8 @@ Action AddBatchMerge(CLI::App& sub) {
     for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);
     fmt::print("wrote {}\nwrote {}\n", m.summary_csv, m.summary_json);
     ReportStatistics(m.sweep, m.rows, m.statistics, o->out);
-    return m.missing.empty() && m.duplicates.empty() ? 0 : 1;
+    ReportVerdicts(m.rows, m.out_of_spec);
+    return m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() ? 0 : 1;
   };
 }
 

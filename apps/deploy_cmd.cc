@@ -99,6 +99,7 @@ Action AddDeploy(CLI::App& sub) {
                  r.cycles, o->time_scale, r.timing.p50 * 1e3, r.timing.p99 * 1e3, r.timing.max * 1e3,
                  r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames, outcome);
     }
+    if (r.cycles > 0) fmt::print("deploy: verdict {}: {}\n", metrics::VerdictName(r.verdict.verdict), r.verdict.reason);
     return r.fault.empty() && r.stopped_by.empty() && r.log_error.empty() ? 0 : 1;
   };
 }

@@ -60,6 +60,13 @@ ordered_json ReportJson(const studies::StabilityReport& r, const studies::Stabil
                                            {"damping_ratio", Num(row.open_mode.damping_ratio)}}},
                       {"first_mode_shipped", {{"omega_rad_s", Num(row.shipped_mode.omega)},
                                               {"damping_ratio", Num(row.shipped_mode.damping_ratio)}}}};
+    nlohmann::ordered_json modes = nlohmann::ordered_json::array();
+    for (const auto& m : row.shipped_modes) {
+      modes.push_back({{"omega_rad_s", Num(m.omega)},
+                       {"damped_rad_s", Num(m.omega * std::sqrt(std::max(0.0, 1.0 - m.damping_ratio * m.damping_ratio)))},
+                       {"damping_ratio", Num(m.damping_ratio)}});
+    }
+    j["closed_loop_modes_shipped"] = modes;
     if (row.ran_time_domain) {
       j["time_domain"] = {{"shipped", RunJson(row.shipped_run, row.shipped_k_pl)},
                           {"shipped_damping_ratio", Num(row.shipped_damping_nonlinear)},

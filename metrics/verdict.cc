@@ -55,23 +55,29 @@ RunVerdict JudgeOne(const std::vector<double>& t, const std::vector<double>& y, 
     return v;
   }
   // Half-cycles about the final mean over the quiet span: a sign change counts once the
-  // deviation has crossed half the band, or half the last window's largest deviation if more,
-  // on the other side (hysteresis against noise, and against a ripple riding on a slower swing).
-  const double hysteresis = std::max(0.5 * c.band, 0.5 * dev);
+  // deviation has crossed the hysteresis on the other side. First with half the last window's
+  // largest deviation (the dominant swing, not a ripple riding on it), and, if that finds fewer
+  // than four, with half the band (a swing that grew into the window, or a small one).
   std::vector<double> crossings, peaks;  // crossing times; peak |deviation| of each completed half-cycle
-  int sign = 0;
-  double peak = 0.0;
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (t[i] < quiet_from) continue;
-    const double e = y[i] - mean;
-    const int s = e > hysteresis ? 1 : (e < -hysteresis ? -1 : 0);
-    if (s != 0 && s != sign) {
-      if (sign != 0) crossings.push_back(t[i]), peaks.push_back(peak);
-      sign = s;
-      peak = 0.0;
+  auto half_cycles = [&](double hysteresis) {
+    crossings.clear();
+    peaks.clear();
+    int sign = 0;
+    double peak = 0.0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      if (t[i] < quiet_from) continue;
+      const double e = y[i] - mean;
+      const int s = e > hysteresis ? 1 : (e < -hysteresis ? -1 : 0);
+      if (s != 0 && s != sign) {
+        if (sign != 0) crossings.push_back(t[i]), peaks.push_back(peak);
+        sign = s;
+        peak = 0.0;
+      }
+      peak = std::max(peak, std::abs(e));
     }
-    peak = std::max(peak, std::abs(e));
-  }
+  };
+  half_cycles(std::max(0.5 * c.band, 0.5 * dev));
+  if (peaks.size() < 4) half_cycles(0.5 * c.band);
   const size_t h = peaks.size();  // completed half-cycles; peaks[0] may be cut by quiet_from
   if (h >= 4) {
     // The trend of the peaks over the quiet span (ln peak against time, least squares, the

@@ -4,7 +4,7 @@
 //   settled      every judged signal stays within `band` of its mean over the last `window`;
 //   limit_cycle  it does not, and oscillates about it with an amplitude that holds: over the
 //                quiet span at least four half-cycles (crossings with a hysteresis of half the
-//                band, or of half the last window's largest deviation), whose peaks' trend
+//                last window's largest deviation, or of half the band if that finds fewer), whose peaks' trend
 //                (least squares of ln peak on time, the first left out) is within x0.95-x1.05
 //                per period;
 //   diverged     the oscillation grows (above x1.05 per period), or the plant

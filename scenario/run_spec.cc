@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "scenario/run_spec.h"
 
 #include "controller/path/trajectory.h"
@@ -20,5 +21,11 @@ controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Ve
 
 std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
 std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
+
+double QuietFrom(const RunSpec& run) {
+  double t = run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to));
+  for (const auto& i : run.Impulses()) t = std::max(t, i.time + i.duration);
+  return t;
+}
 
 }  // namespace crane::scenario

@@ -93,6 +93,10 @@ double PathDuration(const kinematics::CylinderPositions& from, const kinematics:
 // Lockstep, deploy and replay all plan it here.
 controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Vec3& measured);
 
+// When a run is quiet: after its path and its last impulse [s]. Its verdict judges from here
+// (metrics/verdict.h), in lockstep and on the bus alike.
+double QuietFrom(const RunSpec& run);
+
 // data/estimator_581kg.json in the source tree.
 std::string DefaultWeightsPath();
 // scenarios/ in the source tree: the paper's experiments as scenario files.

@@ -127,12 +127,6 @@ double FinalTipRangeMm(const RunResult& r) {
   return (hi - lo) * 1000.0;
 }
 
-double QuietFrom(const RunSpec& spec) {
-  double t = spec.path_start + (spec.path_duration > 0 ? spec.path_duration : scenario::PathDuration(spec.from, spec.to));
-  for (const auto& i : spec.Impulses()) t = std::max(t, i.time + i.duration);
-  return t;
-}
-
 metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec) {
   return metrics::Judge(r.time, {{"tip z", &r.tip_z}, {"tip x", &r.tip_x}}, QuietFrom(spec), spec.verdict);
 }
@@ -170,6 +164,10 @@ RunSpec UnloadedReference(const RunSpec& run) {
   RunSpec r = UncompensatedReference(run);
   r.name = run.name + "-unloaded";
   r.payload_kg = 0.0;
+  // No payload, nothing for a load impulse to push: 4000 N on the empty hook rings the tip by far
+  // more than the loaded crane, and the reference is for the static deflection alone.
+  r.impulse.reset();
+  r.more_impulses.clear();
   return r;
 }
 

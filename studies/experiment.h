@@ -66,8 +66,7 @@ double FinalTipZ(const RunResult& r);
 // How much the tip still moves at the end: its range (max - min) over the
 // same window [mm]. A mean hides a crane that hunts about its reference.
 double FinalTipRangeMm(const RunResult& r);
-// When a run is quiet: after its path and its last impulse [s]. The verdict judges from here.
-double QuietFrom(const RunSpec& spec);
+using scenario::QuietFrom;
 // The verdict of a run that completed, from its tip x and z (metrics::Judge with the spec's criteria).
 metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec);
 // The static deflection [mm]: the unloaded run's final tip z minus this run's, on the same
@@ -75,8 +74,9 @@ metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec);
 double StaticDeflectionMm(double z_run, double z_unloaded);
 // The reduction [%] of a compensated run's static deflection against the uncompensated one's.
 double ReductionPct(double deflection_mm, double uncompensated_mm);
-// The reference runs a run's metrics need: the same plant, path and gains with no payload and no
-// compensator (the paper's "no payload" run), and with the payload but no compensator.
+// The reference runs a run's metrics need: the same plant, path and gains with no payload, no
+// compensator and no load impulse (the paper's "no payload" run), and with the payload and its
+// impulses but no compensator.
 RunSpec UnloadedReference(const RunSpec& run);
 RunSpec UncompensatedReference(const RunSpec& run);
 bool Compensated(const RunSpec& run);

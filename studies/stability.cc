@@ -387,6 +387,14 @@ StabilityReport RunStability(const StabilityOptions& o) {
     r.drift_growth_shipped = at_shipped.drift_growth;
     r.open_mode = ClosedLoopVerticalMode(plant, comp, 0.0);
     r.shipped_mode = ClosedLoopVerticalMode(plant, comp, shipped);
+    const Eigen::VectorXcd z = ClosedLoopEigenvalues(plant, comp, shipped);
+    for (Eigen::Index i = 0; i < z.size(); ++i) {
+      const std::complex<double> s = std::log(z(i)) / ts;
+      if (s.imag() <= 0.05 || std::abs(s) < 0.5 || std::abs(s) > 25.0) continue;  // one of each pair
+      r.shipped_modes.push_back({std::abs(s), -s.real() / std::abs(s), z(i)});
+    }
+    std::sort(r.shipped_modes.begin(), r.shipped_modes.end(),
+              [](const ModeEstimate& a, const ModeEstimate& b) { return a.omega < b.omega; });
   });
 
   if (o.time_domain) {

@@ -155,6 +155,10 @@ struct StabilityRow {
   double rho_shipped = NAN;          // the spectral radius there
   double drift_growth_shipped = NAN; // the drift modes' largest Re s there [1/s]
   ModeEstimate open_mode, shipped_mode;  // first vertical mode at k_pL = 0 and at the shipped k_pL
+  // Every oscillatory closed-loop pair from 0.5 to 25 rad/s at the shipped k_pL, slowest first: the
+  // feedback adds a slower pair (about 3.8 rad/s at 3.3 m) that the continuation above does not
+  // follow and that dominates the tip's response to an impulse (docs/controller.md).
+  std::vector<ModeEstimate> shipped_modes;
   // Nonlinear lockstep impulse runs (position control off, dynamic on):
   // Figure 29's at the shipped k_pL (its damping ratio as `crane experiment
   // impulse` measures it, FitDecay of tip z), and the margin's two sides.

@@ -1,8 +1,12 @@
 # The reality gap's study of the dynamic compensator (issue 13): the 200 cranes of
 # sweeps/robustness.yaml and sweeps/robustness-paper.yaml (same set, same seed, case by case) in
 # Figure 29's test (scenarios/robustness/dynamic.yaml: the same blocks in both configurations).
-# damping_gain: each crane's damping ratio with the compensator over its own without.
+# damping_gain: each crane's damping ratio with the compensator over its own without (both fitted
+# over the whole decay, metrics/damping.h). Spec: settled, at least 3x the uncompensated damping.
 base: ../scenarios/robustness/dynamic.yaml
+spec:
+  verdict: settled
+  damping_gain: {min: 3}
 random:
   count: 200
   seed: 13

@@ -1,9 +1,12 @@
 # The reality gap's study (issue 13) in the paper's configuration (scenarios/robustness/paper.yaml:
 # eq. 66 with its transition 0.01, proportional loops, no payload adaptation): the cranes of
-# sweeps/robustness.yaml (same set, same seed, case by case), on the laboratory path with a load
-# impulse at its end. Acceptance: the paper's measured 90% lies between the predicted p5 and p95 of
-# reduction_pct (docs/model.md, "Imperfection set").
+# sweeps/robustness.yaml (same set, same seed, case by case), on the laboratory path (no load
+# impulse). Spec: every crane settles with the paper's measured 90%; the cases out of spec are the
+# cranes on which the paper's configuration does not reach the paper's figure.
 base: ../scenarios/robustness/paper.yaml
+spec:
+  verdict: settled
+  reduction_pct: {min: 90}
 random:
   count: 200
   seed: 13

@@ -1,10 +1,14 @@
 # The reality gap's study (issue 13): 200 cranes drawn from one documented imperfection set
-# (docs/model.md, "Imperfection set"), each run on the laboratory path with a load impulse at its
-# end, in the project's recommended configuration (scenarios/robustness/recommended.yaml). Every
-# case is compared with the same crane uncompensated (reduction_pct, damping_gain).
-# sweeps/robustness-paper.yaml is the same set in the paper's configuration: same seed, the same
-# cranes, case by case.
+# (docs/model.md, "Imperfection set"), each run on the laboratory path (no load impulse: the
+# dynamic compensator's damping is sweeps/robustness-dynamic.yaml's), in the project's recommended
+# configuration (scenarios/robustness/recommended.yaml: the controller's defaults). Every case is
+# compared with the same crane uncompensated (reduction_pct). sweeps/robustness-paper.yaml is the
+# same set in the paper's configuration: same seed, the same cranes, case by case.
+# Spec: every crane settles, with at least the paper's 90% reduction.
 base: ../scenarios/robustness/recommended.yaml
+spec:
+  verdict: settled
+  reduction_pct: {min: 90}
 random:
   count: 200
   seed: 13

@@ -182,8 +182,8 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
       {with("  - {time: 2, duration: 0.1, force: 4000}\n", "  force: 4000\n"), ":7: impulses: expected a list"},
       {with("  - {time: 2, duration: 0.1, force: 4000}\n", "  - {time: 2, duration: 0.1, force: 4000}\n  - {time: 1, force: 10}\n"),
        ":8: impulses[1].time: impulses must be in time order"},
-      {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  payload_adaptation: true\n"),
-       "controller.payload_adaptation: needs static_compensation: true"},
+      {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  preset: fancy\n"),
+       "controller.preset: 'fancy' is not a preset (recommended, paper)"},
       {with("duration: 12", "duration: 0"), ":3: duration: 0 is outside (0, 36000] s"},
       {with("name: test", "name: two words"), ":1: name: 'two words' must be a non-empty word"},
       {with("path:\n", "path: [\n"), "not valid YAML"},
@@ -450,7 +450,8 @@ TEST(Sweep, ShippedSweepsLoadAndTheRobustnessStudiesShareTheirCranes) {
   EXPECT_EQ(p.ki, (std::array<double, 3>{0, 0, 0}));
   EXPECT_EQ(p.deadband[0].transition, 0.01);
   EXPECT_FALSE(p.payload_adaptation);
-  EXPECT_EQ(r.ki, (std::array<double, 3>{15, 20, 2}));
+  EXPECT_EQ(r.ki, controller::ControllerConfig{}.ki) << "the recommended study runs the controller's defaults";
+  EXPECT_EQ(r.ki, (std::array<double, 3>{15, 20, 0.5}));
   EXPECT_EQ(r.deadband[0].transition, 0.01);
   EXPECT_TRUE(r.payload_adaptation);
 }
@@ -729,7 +730,7 @@ TEST(Batch, ProductSweepsDrawTheirMetricsOverTheKeys) {
   ASSERT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
   const std::string d = Dir("batch_sweep_plots");
   std::string base = kGood;
-  base.replace(base.find("duration: 12"), 12, "duration: 5");
+  base.replace(base.find("duration: 12"), 12, "duration: 9");  // settled: 5 s judged after the ringing
   Write(d, "base.yaml", base);
   auto run = [&](const std::string& name, const std::string& sweep) {
     const std::string file = Write(d, name + ".yaml", "base: base.yaml\n" + sweep);
@@ -760,7 +761,7 @@ TEST(Batch, ProductSweepsDrawTheirMetricsOverTheKeys) {
 TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   const std::string d = Dir("batch_random");
   std::string base = kGood;
-  base.replace(base.find("duration: 12"), 12, "duration: 5");
+  base.replace(base.find("duration: 12"), 12, "duration: 9");  // settled: 5 s judged after the ringing
   Write(d, "base.yaml", base);
   const std::string file = Write(d, "s.yaml",
                                  "base: base.yaml\nrandom:\n  count: 4\n  seed: 2026\n  keys:\n"
@@ -796,12 +797,17 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   EXPECT_DOUBLE_EQ(st["final_tip_z_m"]["min"].get<double>(), *std::min_element(z.begin(), z.end()));
   EXPECT_EQ(st["static_deflection_mm"]["count"], 4);
   EXPECT_EQ(st["damping_ratio"]["count"], 4);
-  EXPECT_EQ(st["reduction_pct"]["count"], 4);  // kGood's dynamic compensator is on
+  // kGood's dynamic compensator is on, but its uncompensated reference still rings 7 s after the
+  // impulse (zeta 0.04): no reduction can be measured against it, and each row says so.
+  EXPECT_FALSE(st.contains("reduction_pct")) << st.dump();
   EXPECT_EQ(st["final_tip_range_mm"]["count"], 4);
-  // final_tip_z_m, its range, static_deflection_mm, reduction_pct, damping, the uncompensated damping
-  // and the gain, settling, the ringing's and the bandpass's frequencies, simulated_s.
-  EXPECT_EQ(st.size(), 11u) << st.dump();
+  // final_tip_z_m, its range, static_deflection_mm, damping, the uncompensated damping and the gain,
+  // settling, the ringing's and the bandpass's frequencies, simulated_s.
+  EXPECT_EQ(st.size(), 10u) << st.dump();
   for (const auto& row : summary["rows"]) {
+    EXPECT_EQ(row["verdict"], "settled") << row.dump();
+    EXPECT_NE(row["null_reasons"]["reduction_pct"].get<std::string>().find("the uncompensated reference run is not_settled"),
+              std::string::npos);
     const double zeta = row["damping_ratio"], zeta0 = row["uncompensated_damping_ratio"];
     EXPECT_GT(zeta0, 0.0);
     EXPECT_GT(zeta, zeta0) << "the dynamic compensator damps";
@@ -875,6 +881,7 @@ TEST(Batch, DivergingRunsAreRecordedAndTheBatchGoesOn) {
   ASSERT_EQ(r.rows.size(), 2u);
   for (const auto& row : r.rows) {
     EXPECT_FALSE(row["ok"].get<bool>());
+    EXPECT_EQ(row["verdict"], "diverged") << row.dump();
     const std::string why = row["failure"].get<std::string>();
     EXPECT_TRUE(why.find("past its stop") != std::string::npos || why.find("MuJoCo warning") != std::string::npos) << why;
     EXPECT_FALSE(fs::exists(d + "/out/" + row["case"].get<std::string>() + "/run.csv")) << "no CSV of a failed run";

@@ -158,7 +158,7 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["damping_ratio"]["on"].get<double>(), j["damping_ratio"]["off"].get<double>());
   EXPECT_TRUE(j.contains("settling_time_s") && j.contains("realtime_factor") && j.contains("wall_s"));
-  EXPECT_NEAR(j["simulated_s"].get<double>(), 40.0, 1e-6);
+  EXPECT_NEAR(j["simulated_s"].get<double>(), 50.0, 1e-6);  // two runs of 25 s
   // The deflection against time, drawn by gnuplot, written atomically.
   ASSERT_TRUE(j.contains("plots")) << r.out;
   EXPECT_EQ(j["plots"][0].get<std::string>(), out + "/impulse_deflection.png");

@@ -595,9 +595,17 @@ TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
 
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
   const auto& g = kinematics::NominalGeometry();
-  const DeflectionEstimator e(SmallNetwork(), {});
+  // A payload model (p0 = 100 bar, p1 = 130 bar everywhere), so that the adaptation's path runs too.
+  PayloadModel pm;
+  pm.payload_kg = 581.0;
+  pm.area_ratio = 0.609375;
+  pm.x_max = Eigen::Vector3d(1, 1, 5);
+  pm.unloaded(0) = 100.0;
+  pm.loaded(0) = 130.0;
+  const DeflectionEstimator e(SmallNetwork(), {}, pm);
   ControllerConfig cfg;
   cfg.static_compensation = cfg.dynamic_compensation = true;
+  ASSERT_TRUE(cfg.payload_adaptation) << "the default: its step allocates nothing either";
   cfg.frequency_identification = true;  // its step allocates nothing either
   DeflectionController c(cfg, g, &e);
   c.SetPath(Trajectory({0.395, 0.6151, 4.168}, {0.4869, 0.6161, 2.015}, 0.5, 20.0));

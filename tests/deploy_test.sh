@@ -55,9 +55,10 @@ ok "sync mode: lab-path reduction $deployed% over the bus, $lockstep% in lockste
 # ends where the lockstep run of the same scenario ends (crane batch, one case).
 { cat "$lab/payload.yaml"; printf 'impulses:\n  - {time: 22, duration: 0.1, force: 4000}\n  - {time: 30, duration: 0.1, force: -3000}\n'
   printf 'model_overrides:\n  flex_stiffness: 1.3e6\n'; } > "$t/soft.yaml"
-printf 'base: soft.yaml\nname: soft\n' > "$t/soft-sweep.yaml"
+# The soft crane still rings 10 s after its second impulse: not settled, which the spec allows here.
+printf 'base: soft.yaml\nname: soft\nspec:\n  verdict: [settled, not_settled]\n' > "$t/soft-sweep.yaml"
 "$crane" batch "$t/soft-sweep.yaml" --out "$t/soft-batch" > /dev/null
-zl=$(awk -F, 'NR == 2 { print $4 }' "$t/soft-batch/summary.csv")
+zl=$(python3 -c 'import csv, sys; print(next(csv.DictReader(open(sys.argv[1])))["final_tip_z_m"])' "$t/soft-batch/summary.csv")
 sync_pair "$t/soft.yaml" soft
 zb=$(final_z soft)
 awk -v a="$zl" -v b="$zb" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 5e-4) }' \

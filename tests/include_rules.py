@@ -20,23 +20,25 @@ import sys
 ALLOWED = {
     "core": set(),
     "kinematics": set(),
+    "metrics": set(),  # verdicts and the damping fit: for simulated runs and crane deploy alike
     "controller/io": {"core"},  # the crane interface: what the plant implements, without the controller
     "controller": {"controller/io", "kinematics", "core"},
     "hydraulics": set(),
     "plugins": {"hydraulics", "kinematics", "core"},
-    "scenario": {"controller", "controller/io", "kinematics", "core"},
-    "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller/io", "core"},
-    "studies": {"sim", "plugins", "kinematics", "scenario", "controller", "controller/io", "core"},
+    "scenario": {"controller", "controller/io", "kinematics", "metrics", "core"},
+    "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller/io", "metrics", "core"},
+    "studies": {"sim", "plugins", "kinematics", "scenario", "controller", "controller/io", "metrics", "core"},
     "backends/can": {"controller/io", "core"},
-    "backends/deploy": {"backends/can", "controller", "controller/io", "kinematics", "scenario", "core"},
+    "backends/deploy": {"backends/can", "controller", "controller/io", "kinematics", "scenario", "metrics", "core"},
     "ecu": {"sim", "studies", "backends/can", "backends/deploy", "scenario", "controller", "controller/io", "kinematics",
-            "core"},
-    "renders": {"sim", "studies", "scenario", "controller", "controller/io", "kinematics", "core"},
+            "metrics", "core"},
+    "renders": {"sim", "studies", "scenario", "controller", "controller/io", "kinematics", "metrics", "core"},
 }
 # folder -> system headers it must not include (prefixes).
 FORBIDDEN = {
     "core": ["mujoco/", "GL/", "linux/can"],
     "kinematics": ["mujoco/", "GL/", "linux/can"],
+    "metrics": ["mujoco/", "GL/", "linux/can"],
     "controller": ["mujoco/", "GL/", "linux/can"],
     "controller/io": ["mujoco/", "GL/", "linux/can"],
     "hydraulics": ["mujoco/", "GL/", "linux/can"],

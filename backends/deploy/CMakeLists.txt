@@ -8,5 +8,5 @@ target_link_libraries(crane_realtime PRIVATE fmt::fmt $<BUILD_INTERFACE:crane_wa
 add_library(crane_deploy STATIC deploy.cc replay.cc)
 add_library(crane::deploy ALIAS crane_deploy)
 target_include_directories(crane_deploy PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(crane_deploy PUBLIC crane::can crane::controller crane::realtime crane::scenario Threads::Threads
+target_link_libraries(crane_deploy PUBLIC crane::can crane::controller crane::realtime crane::scenario crane::metrics Threads::Threads
                       PRIVATE fmt::fmt $<BUILD_INTERFACE:crane_warnings>)

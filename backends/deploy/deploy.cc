@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "kinematics/kinematics.h"
 #include "backends/deploy/async_log.h"
 #include "backends/can/transport.h"
 #include "controller/deflection_controller.h"
@@ -104,6 +105,10 @@ DeployResult RunDeploy(const DeployOptions& o) {
   crane.Activate(0.0);
 
   const long ticks = std::lround(spec.duration / kPeriod);
+  // The tip the verdict judges, one sample a cycle (allocated here, not in the loop).
+  std::vector<double> times, tip_x, tip_z;
+  for (auto* v : {&times, &tip_x, &tip_z}) v->reserve(static_cast<size_t>(ticks) + 2);
+  const auto& geometry = kinematics::NominalGeometry();
   Pacer pacer(kPeriod, o.time_scale, o.sync ? 0 : ticks + 1);  // its clock starts after the handshake
   auto row = [&](double t, controller::IoStatus status, const controller::ControllerOutput* out,
                  const controller::ValveCommand& sent) {
@@ -130,6 +135,11 @@ DeployResult RunDeploy(const DeployOptions& o) {
     controller::ValveCommand cmd;
     const controller::ControllerOutput* out = nullptr;
     if (status == controller::IoStatus::kOk) {
+      if (const auto tip = kinematics::TipOf(geometry, {state.position[0], state.position[1], state.position[2]})) {
+        times.push_back(t);
+        tip_x.push_back(tip->x);
+        tip_z.push_back(tip->z);
+      }
       out = &ctrl.Step(state);
       cmd = out->command;
       std::string why;
@@ -154,6 +164,14 @@ DeployResult RunDeploy(const DeployOptions& o) {
   row(r.stop_time, crane.faulted() ? controller::IoStatus::kFault : controller::IoStatus::kClosed, nullptr, {});
   if (!r.stopped_by.empty()) say(fmt::format("deploy: stopped by {} at t = {:.2f} s; valves neutral", r.stopped_by, r.stop_time));
   r.fault = crane.fault();
+  if (!r.fault.empty()) {
+    r.verdict = metrics::Failed(metrics::Verdict::kFaulted, r.fault);
+  } else if (!r.stopped_by.empty()) {
+    r.verdict = metrics::Failed(metrics::Verdict::kNotSettled, fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time));
+  } else {
+    r.verdict = metrics::Judge(times, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
+                               scenario::QuietFrom(spec), spec.verdict);
+  }
   r.timing = pacer.Statistics();
   r.rejected_frames = crane.decoder().rejected();
   r.log_dropped = frames.dropped() + rows.dropped();

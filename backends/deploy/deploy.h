@@ -9,6 +9,7 @@
 
 #include "backends/deploy/realtime.h"
 #include "controller/estimator/estimator.h"
+#include "metrics/verdict.h"
 #include "scenario/scenario.h"
 
 namespace crane::deploy {
@@ -40,6 +41,10 @@ struct DeployResult {
   long rejected_frames = 0;
   long log_dropped = 0;              // log records the rings had no room for (a stalled disk)
   std::string log_error;             // a log the system would not write (path and reason; exit 1)
+  // How the run ended, judged on the tip from the measured cylinder positions through the
+  // controller's nominal kinematics (the flexible joint's deflection is not measured on the
+  // crane): faulted, not_settled when stopped by a signal, else metrics::Judge's verdict.
+  metrics::RunVerdict verdict;
 };
 
 DeployResult RunDeploy(const DeployOptions& o);

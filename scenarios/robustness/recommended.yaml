@@ -16,10 +16,7 @@ controller:
   position_control: true
   static_compensation: true
   dynamic_compensation: true
-  payload_adaptation: true
-  transition: 0.01
-  ki: [15, 20, 2]                # 1/(m s)
-  deadband_scale: 1.0
+  preset: recommended            # the controller's defaults: ki [15, 20, 0.5], transition 0.01, payload adaptation
 # The transducers of scenarios/realistic/lab-path.yaml (docs/model.md, "Sensors"); the sweep
 # draws each case's noise seed and pressure offset.
 sensors:

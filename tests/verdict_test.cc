@@ -1,0 +1,174 @@
+// Verdicts and specs on real runs: a configuration that hunts is called a
+// limit cycle, the payload-adaptation configurations that swung settle now, a
+// sweep's spec lists the cases out of it and `crane batch` exits 1.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include "studies/batch.h"
+#include "studies/experiment.h"
+#include "studies/paper_experiments.h"
+
+namespace crane::studies {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Dir(const std::string& name) {
+  const auto d = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  const std::string p = dir + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The configurations base (section 7's path, an impulse after it) with `controller` lines added.
+RunResult RunConfiguration(const std::string& controller, double payload, const std::string& extra = "") {
+  YAML::Node n = YAML::LoadFile(ScenarioDir() + "/configurations/base.yaml");
+  const YAML::Node more = YAML::Load(controller);
+  for (const auto& kv : more) n["controller"][kv.first.Scalar()] = kv.second;
+  if (!extra.empty()) {
+    const YAML::Node e = YAML::Load(extra);
+    for (const auto& kv : e) n[kv.first.Scalar()] = kv.second;
+  }
+  n["payload"] = payload;
+  const auto sc = scenario::ParseScenario(n, "configurations", ScenarioDir() + "/configurations");
+  const auto est = scenario::EstimatorFor(sc);
+  return RunLockstep(sim::DefaultModelPath(), sc.run, est ? &*est : nullptr, "");
+}
+
+// The configuration that swung by 0.7 m (static compensation and payload adaptation on, the
+// dynamic compensator off), at the payloads it swung at and on both loops' settings: settled.
+TEST(Configurations, PayloadAdaptationWithoutTheDynamicCompensatorSettles) {
+  for (double payload : {581.0, 700.0}) {
+    for (const char* loops : {"{ki: [0, 0, 0], transition: 0.001}", "{}"}) {
+      const std::string c = fmt::format("{{static_compensation: true, dynamic_compensation: false, "
+                                        "payload_adaptation: true}}");
+      YAML::Node both = YAML::Load(c);
+      for (const auto& kv : YAML::Load(loops)) both[kv.first.Scalar()] = kv.second;
+      YAML::Emitter e;
+      e << YAML::Flow << both;
+      const RunResult r = RunConfiguration(e.c_str(), payload);
+      ASSERT_TRUE(r.completed) << r.failure;
+      EXPECT_EQ(r.verdict.verdict, metrics::Verdict::kSettled) << payload << " kg, " << loops << ": " << r.verdict.reason;
+      std::printf("[ figures  ] %.0f kg %s: %s, tip range %.3f mm\n", payload, loops,
+                  metrics::VerdictName(r.verdict.verdict), FinalTipRangeMm(r));
+    }
+  }
+}
+
+// A real hunting crane: eq. 66 as a relay (u~ 0.001) over valves 30% narrower than the Table 6
+// it inverts, proportional loops (measured: the telescope hunts, tip x +-6 mm at 1.3 s). The
+// verdict must call it a limit cycle, with its amplitude and period.
+TEST(Configurations, ARelayOverANarrowerValveIsALimitCycle) {
+  const RunResult r = RunConfiguration("{static_compensation: true, dynamic_compensation: true, ki: [0, 0, 0], "
+                                       "transition: 0.001}",
+                                       581.0, "{model_overrides: {deadband_scale: 0.7}}");
+  ASSERT_TRUE(r.completed) << r.failure;
+  EXPECT_EQ(r.verdict.verdict, metrics::Verdict::kLimitCycle) << r.verdict.reason;
+  EXPECT_GT(r.verdict.amplitude, 1e-3);
+  EXPECT_GT(r.verdict.period, 0.1);
+  std::printf("[ figures  ] deadband 0.8, relay: %s: %s\n", metrics::VerdictName(r.verdict.verdict),
+              r.verdict.reason.c_str());
+}
+
+// A spec: each case passes or fails it, summary.json lists those out of it, crane batch exits 1.
+TEST(Spec, CasesOutOfSpecAreListedAndTheBatchExitsOne) {
+  const std::string d = Dir("spec_batch");
+  const std::string sweep = Write(d, "s.yaml",
+                                  "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n"
+                                  "spec:\n"
+                                  "  reduction_pct: {min: 99.9}\n"
+                                  "  verdict: settled\n"
+                                  "product:\n"
+                                  "  controller.preset: [recommended, paper]\n");
+  FILE* p = popen(fmt::format("{} batch {} --out {}/out --jobs 2 2>&1", CRANE_BIN, sweep, d).c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << text;
+  EXPECT_NE(text.find("2 of 2 cases out of spec:"), std::string::npos) << text;
+  EXPECT_NE(text.find("case-0001: reduction_pct"), std::string::npos) << text;
+  EXPECT_NE(text.find("verdicts: settled 2 limit_cycle 0"), std::string::npos) << text;
+  const auto summary = nlohmann::json::parse(ReadAll(d + "/out/summary.json"));
+  EXPECT_EQ(summary["out_of_spec"]["count"], 2);
+  EXPECT_EQ(summary["verdicts"]["settled"], 2);
+  for (const auto& row : summary["rows"]) {
+    EXPECT_FALSE(row["in_spec"].get<bool>());
+    EXPECT_NE(row["spec_failures"].get<std::string>().find("reduction_pct"), std::string::npos);
+  }
+  // The same sweep with a spec both meet passes and exits 0.
+  const std::string loose = Write(d, "l.yaml",
+                                  "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n"
+                                  "spec:\n  reduction_pct: {min: 50}\n"
+                                  "product:\n  controller.preset: [recommended, paper]\n");
+  EXPECT_EQ(WEXITSTATUS(std::system(fmt::format("{} batch {} --out {}/out2 --jobs 2 >/dev/null 2>&1", CRANE_BIN, loose, d).c_str())), 0);
+}
+
+TEST(Spec, ABadSpecIsAnErrorNamingTheLineAndKey) {
+  const std::string d = Dir("spec_bad");
+  const std::string base = "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"spec:\n  reduction: {min: 90}\n", ":5: spec.reduction: unknown metric"},
+      {"spec:\n  reduction_pct: {least: 90}\n", ":5: spec.reduction_pct.least: unknown key (min, max)"},
+      {"spec:\n  reduction_pct: {min: 95, max: 90}\n", ":5: spec.reduction_pct: min is above max"},
+      {"spec:\n  verdict: fine\n", ":5: spec.verdict: 'fine' is not a verdict"},
+      {"spec:\n  reduction_pct: {min: high}\n", ":5: spec.reduction_pct.min: expected a number"},
+  };
+  for (const auto& [text, want] : cases) {
+    try {
+      LoadSweep(Write(d, "s.yaml", base + "product:\n  payload: [581]\n" + text));
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const scenario::ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+    }
+  }
+}
+
+// A metric the run cannot determine is null with its reason: the reduction over a deflection
+// inside the verdict band (a 0.581 kg payload).
+TEST(Metrics, AReductionOverADeflectionInsideTheBandIsNullWithItsReason) {
+  ExperimentOptions o;
+  o.name = "lab-path";
+  o.payload_kg = 0.581;
+  const auto r = RunExperiment(o);
+  EXPECT_TRUE(r.summary["reduction_pct"].is_null()) << r.summary.dump();
+  const std::string why = r.summary["null_reasons"]["reduction_pct"];
+  EXPECT_NE(why.find("within the verdict band"), std::string::npos) << why;
+}
+
+// A run too short for its window after its last event is not settled, and its settling time is
+// null rather than the run's length (the impulse experiment cut to 6 s).
+TEST(Metrics, ATruncatedImpulseRunIsNotSettledAndItsSettlingTimeIsNull) {
+  ExperimentOptions o;
+  o.name = "impulse";
+  o.duration_s = 6.0;
+  const auto r = RunExperiment(o);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.summary["runs"][0]["verdict"], "not_settled");
+  EXPECT_TRUE(r.summary["settling_time_s"]["off"].is_null()) << r.summary.dump();
+  EXPECT_TRUE(r.summary["null_reasons"].contains("settling_time_s.off"));
+}
+
+}  // namespace
+}  // namespace crane::studies
