@@ -26,6 +26,7 @@ Action AddEcuSim(CLI::App& sub) {
     fmt::print("ecu-sim: {} cycles; final tip z {:.6f} m; {} frames rejected; {} heartbeat losses; ended: {}; {}\n",
                r.cycles, r.final_tip_z, r.rejected_frames, r.heartbeat_losses, r.ended,
                r.fault.empty() ? "no fault" : "FAULT " + r.fault);
+    fmt::print("ecu-sim: verdict {}: {}\n", metrics::VerdictName(r.verdict.verdict), r.verdict.reason);
     if (!r.log_error.empty()) fmt::print(stderr, "crane: ecu-sim: log incomplete: {}\n", r.log_error);
     return r.fault.empty() && r.log_error.empty() ? 0 : 1;
   };

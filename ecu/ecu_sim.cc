@@ -44,7 +44,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   can::Decoder dec;
   can::Signals in;
   const long ticks = std::lround((spec.duration + o.extra_s) / kPeriod);
-  std::vector<double> times, tips;
+  std::vector<double> times, tips, tips_x;
   controller::CraneState state;
   uint8_t fault_code = 0;
   bool got_valve[3] = {false, false, false};
@@ -82,6 +82,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
     const auto tip = io.TrackerTip();
     times.push_back(t);
     tips.push_back(tip.z);
+    tips_x.push_back(tip.x);
     csv.Print("{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{}\n", t, tip.x, tip.z, state.position[0],
               state.position[1], state.position[2], cmd.u[0], cmd.u[1], cmd.u[2], alive ? 1 : 0);
     ++r.cycles;
@@ -188,7 +189,10 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
     }
     if (r.ended.empty() && r.fault.empty()) r.ended = "the scenario's duration and the allowance are over";
   }
-  r.final_tip_z = studies::FinalValue(times, tips, 5.0);
+  r.final_tip_z = studies::FinalValue(times, tips, spec.verdict.window);
+  r.verdict = !r.fault.empty() ? metrics::Failed(metrics::Verdict::kFaulted, r.fault)
+                               : metrics::Judge(times, {{"tip z", &tips}, {"tip x", &tips_x}}, scenario::QuietFrom(spec),
+                                                spec.verdict);
   r.rejected_frames = dec.rejected();
   r.log_error = csv.WriteError();
   return r;

@@ -26,12 +26,15 @@ struct EcuSimOptions {
 
 struct EcuSimResult {
   long cycles = 0;
-  double final_tip_z = 0.0;          // mean over the last 5 s [m]
+  double final_tip_z = 0.0;          // mean over the last verdict.window (5 s) [m]
   long rejected_frames = 0;
   long heartbeat_losses = 0;         // times the valves were neutralized for a missing heartbeat
   std::string ended;                 // why it ended
   std::string fault;
   std::string log_error;             // the CSV the system would not write (path and reason; exit 1)
+  // The run's verdict on the tracker's tip (metrics/verdict.h, the scenario's criteria):
+  // faulted for a plant fault, else metrics::Judge's.
+  metrics::RunVerdict verdict;
 };
 
 EcuSimResult RunEcuSim(const EcuSimOptions& o);

@@ -2,8 +2,8 @@
 # both shipped paths, with a load impulse after the path (issue 19 part 4):
 # 2 paths x 4 payloads x 2^7 switches = 1024 cases. Each must settle: a
 # configuration the CLI offers that swings, diverges or does not settle by the
-# end is out of spec (crane batch exits 1 and lists it). About 5 minutes here
-# with --jobs 2. payload_adaptation has no effect without static compensation
+# end is out of spec (crane batch exits 1 and lists it). About 28 minutes here
+# with --jobs 2 (docs/controller.md, "Every configuration"). payload_adaptation has no effect without static compensation
 # (those pairs are the same run twice: kept, so the product stays a grid).
 base: ../scenarios/configurations/base.yaml
 spec:
@@ -17,6 +17,6 @@ product:
   controller.static_compensation: [false, true]
   controller.dynamic_compensation: [false, true]
   controller.payload_adaptation: [false, true]
-  controller.ki: [[0, 0, 0], [15, 20, 2]]           # 1/(m s): the paper's loops, and integral action
+  controller.ki: [[0, 0, 0], [15, 20, 0.5]]         # 1/(m s): the paper's loops, and the recommended integral action
   controller.frequency_identification: [false, true]
   controller.transition: [0.001, 0.01]              # eq. 66's u~: ours, and the paper's

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "studies/batch.h"
+#include "tests/test_files.h"
 #include "studies/paper_experiments.h"
 #include "studies/statistics.h"
 #include "scenario/scenario.h"
@@ -26,25 +27,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Dir(const std::string& name) {
-  const auto d = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
-}
-
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
-  const std::string p = dir + "/" + name;
-  std::ofstream(p) << text;
-  return p;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::Dir;
+using test::ReadAll;
+using test::Write;
 
 const char* kGood =
     "name: test\n"

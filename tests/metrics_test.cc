@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -55,6 +56,7 @@ TEST(DampingFit, RecoversZetaFromTwoPercentToEightyWithNoiseOffsetDriftAndQuanti
     }
   }
   RecordProperty("worst_relative_error", std::to_string(worst));
+  std::printf("[ figures  ] 48 decays, zeta 0.02-0.8 at 3 and 7 rad/s: worst error %.2f%% of zeta\n", 100.0 * worst);
 }
 
 TEST(DampingFit, ZetaIsTheSameWhereverTheFitStartsInTheDecay) {

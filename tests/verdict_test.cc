@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "studies/batch.h"
+#include "tests/test_files.h"
 #include "studies/experiment.h"
 #include "studies/paper_experiments.h"
 
@@ -20,25 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Dir(const std::string& name) {
-  const auto d = fs::path(::testing::TempDir()) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
-}
-
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
-  const std::string p = dir + "/" + name;
-  std::ofstream(p) << text;
-  return p;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using test::Dir;
+using test::ReadAll;
+using test::Write;
 
 // The configurations base (section 7's path, an impulse after it) with `controller` lines added.
 RunResult RunConfiguration(const std::string& controller, double payload, const std::string& extra = "") {
