@@ -97,10 +97,10 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
   sub.add_option("--payload", o->payload, "Payload [kg] (default 581)");
   sub.add_option("--duration", o->duration, "Simulated time of each run [s]");
-  sub.add_option("--transition", o->transition, "Eq. 66's transition region (default 0.001; the paper's is 0.01)");
+  sub.add_option("--transition", o->transition, "Eq. 66's transition region (default 0.01, the paper's; the runs in the paper's configuration keep it)");
   sub.add_option("--payload-adaptation", o->payload_adaptation,
-                 "on (default): scale the static compensation by the payload estimated from the load pressure; off: "
-                 "the paper's compensator")
+                 "on (default): scale the static compensation by the payload estimated from the load pressure while "
+                 "the crane is quiet; off: the paper's compensator (the runs in the paper's configuration keep it off)")
       ->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--flex-scale", o->flex_scale,
                  "Scale the flexible joint's stiffness (the scenario's, else the MJCF's) by this factor: a plant "
