@@ -501,22 +501,14 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   put("final_tip_z_m", zf, incomplete);
   put("final_tip_range_mm", FinalTipRangeMm(r), incomplete);
   // The paper's static metrics (studies/experiment.h): only between settled runs.
-  std::string why;
-  if (!r.verdict.ok()) why = fmt::format("this run is {}", metrics::VerdictName(r.verdict.verdict));
-  else if (!unloaded.verdict.ok()) why = fmt::format("the unloaded reference run is {}: {}", metrics::VerdictName(unloaded.verdict.verdict), unloaded.verdict.reason);
-  const double defl = why.empty() ? StaticDeflectionMm(zf, unloaded.final_z) : NAN;
-  put("static_deflection_mm", defl, why);
+  const Judged unc_judged = uncompensated ? Judged{"the uncompensated reference run", uncompensated->final_z,
+                                                   uncompensated->verdict}
+                                           : Judged{};
+  const StaticComparison st = CompareStatic({"this run", zf, r.verdict}, {"the unloaded reference run", unloaded.final_z, unloaded.verdict},
+                                            uncompensated ? &unc_judged : nullptr, spec.verdict.band);
+  put("static_deflection_mm", st.deflection_mm, st.deflection_null);
   if (uncompensated) {
-    std::string rwhy = why;
-    const double unc = StaticDeflectionMm(uncompensated->final_z, unloaded.final_z);
-    if (rwhy.empty() && !uncompensated->verdict.ok()) {
-      rwhy = fmt::format("the uncompensated reference run is {}: {}", metrics::VerdictName(uncompensated->verdict.verdict),
-                         uncompensated->verdict.reason);
-    } else if (rwhy.empty() && !(std::abs(unc) > spec.verdict.band * 1e3)) {
-      rwhy = fmt::format("the uncompensated deflection {:.3f} mm is within the verdict band (+-{:.2f} mm): no reduction to measure",
-                         unc, spec.verdict.band * 1e3);
-    }
-    put("reduction_pct", rwhy.empty() ? ReductionPct(defl, unc) : NAN, rwhy);
+    put("reduction_pct", st.reduction_pct, st.reduction_null);
   } else {
     row["reduction_pct"] = nullptr;  // no compensator: nothing to reduce
   }

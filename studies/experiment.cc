@@ -133,6 +133,27 @@ metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec) {
 
 double StaticDeflectionMm(double z_run, double z_unloaded) { return (z_unloaded - z_run) * 1000.0; }
 
+StaticComparison CompareStatic(const Judged& run, const Judged& unloaded, const Judged* uncompensated, double band) {
+  auto unsettled = [](const Judged& j) {
+    return j.verdict.ok() ? std::string()
+                          : fmt::format("{} is {}: {}", j.role, metrics::VerdictName(j.verdict.verdict), j.verdict.reason);
+  };
+  StaticComparison c;
+  c.deflection_null = unsettled(run);
+  if (c.deflection_null.empty()) c.deflection_null = unsettled(unloaded);
+  if (c.deflection_null.empty()) c.deflection_mm = StaticDeflectionMm(run.final_z, unloaded.final_z);
+  if (!uncompensated) return c;
+  c.reduction_null = c.deflection_null.empty() ? unsettled(*uncompensated) : c.deflection_null;
+  const double unc = StaticDeflectionMm(uncompensated->final_z, unloaded.final_z);
+  if (c.reduction_null.empty() && !(std::abs(unc) > band * 1e3)) {
+    c.reduction_null = fmt::format(
+        "the uncompensated deflection {:.3f} mm is within the verdict band (+-{:.2f} mm): no reduction to measure", unc,
+        band * 1e3);
+  }
+  if (c.reduction_null.empty()) c.reduction_pct = ReductionPct(c.deflection_mm, unc);
+  return c;
+}
+
 double ReductionPct(double deflection_mm, double uncompensated_mm) {
   return 100.0 * (1.0 - std::abs(deflection_mm) / std::abs(uncompensated_mm));
 }

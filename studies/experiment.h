@@ -74,6 +74,22 @@ metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec);
 double StaticDeflectionMm(double z_run, double z_unloaded);
 // The reduction [%] of a compensated run's static deflection against the uncompensated one's.
 double ReductionPct(double deflection_mm, double uncompensated_mm);
+// A run as the static metrics see it: what it is called in a null's reason ("the unloaded reference
+// run"), its final tip z, its verdict.
+struct Judged {
+  std::string role;
+  double final_z = NAN;  // [m]
+  metrics::RunVerdict verdict;
+};
+// The static deflection (against the unloaded run) and, given the uncompensated run, the reduction;
+// each null, with the reason, unless every run it rests on settled, and the reduction also when the
+// uncompensated deflection is within the verdict band (`band` [m]). For experiments and batches alike.
+struct StaticComparison {
+  double deflection_mm = NAN, reduction_pct = NAN;
+  std::string deflection_null, reduction_null;  // "" when a number
+};
+StaticComparison CompareStatic(const Judged& run, const Judged& unloaded, const Judged* uncompensated, double band);
+
 // The reference runs a run's metrics need: the same plant, path and gains with no payload, no
 // compensator and no load impulse (the paper's "no payload" run), and with the payload and its
 // impulses but no compensator.

@@ -94,7 +94,7 @@ const std::vector<std::string>& ExperimentNames() {
 std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
   auto runs = ExperimentRunsAsSpecified(o);
   for (auto& r : runs) {
-    if (r.name.size() > 6 && r.name.substr(r.name.size() - 6) == "-paper") continue;  // the paper's stays the paper's
+    if (r.name.ends_with("-paper")) continue;  // the paper's configuration stays the paper's
     if (o.transition) r.controller.SetTransition(*o.transition);
     if (o.payload_adaptation) r.controller.payload_adaptation = r.controller.static_compensation && *o.payload_adaptation;
     if (o.frequency_identification) r.controller.frequency_identification = *o.frequency_identification;
@@ -238,42 +238,27 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   auto final_z = [&](int i) { return FinalTipZ(report.runs[i]); };
   ordered_json nulls = ordered_json::object();  // why a metric is null
   if (o.name == "lab-path" || o.name == "sim-path") {
-    // Between settled runs only; the reduction only over a deflection beyond the verdict band.
-    auto unsettled = [&](std::initializer_list<int> idx) {
-      for (int i : idx)
-        if (!report.runs[i].verdict.ok()) {
-          return fmt::format("run {} is {}: {}", report.runs[i].name, metrics::VerdictName(report.runs[i].verdict.verdict),
-                             report.runs[i].verdict.reason);
-        }
-      return std::string();
+    // Between settled runs only (CompareStatic); the paper's configuration against its own references
+    // (the same loops: the deadzone u~/k_p of proportional loops moves the unloaded tip too).
+    auto judged = [&](int i) {
+      return Judged{fmt::format("run {}", report.runs[i].name), final_z(i), report.runs[i].verdict};
     };
-    const std::string why_unc = unsettled({0, 1}), why_comp = unsettled({0, 2});
-    const double unc = why_unc.empty() ? StaticDeflectionMm(final_z(1), final_z(0)) : NAN;
-    const double comp = why_comp.empty() ? StaticDeflectionMm(final_z(2), final_z(0)) : NAN;
-    if (!why_unc.empty()) nulls["static_deflection_mm.uncompensated"] = why_unc;
-    if (!why_comp.empty()) nulls["static_deflection_mm.compensated"] = why_comp;
-    s["static_deflection_mm"] = {{"uncompensated", Number(unc)}, {"compensated", Number(comp)}};
-    std::string why_red = !why_unc.empty() ? why_unc : why_comp;
-    const double band_mm = specs[0].verdict.band * 1e3;
-    if (why_red.empty() && !(std::abs(unc) > band_mm)) {
-      why_red = fmt::format("the uncompensated deflection {:.3f} mm is within the verdict band (+-{:.2f} mm): no reduction to measure",
-                            unc, band_mm);
-    }
-    if (!why_red.empty()) nulls["reduction_pct"] = why_red;
-    s["reduction_pct"] = why_red.empty() ? Number(ReductionPct(comp, unc)) : ordered_json(nullptr);
-    // The same path in the paper's configuration (ControllerConfig::Paper), beside ours.
-    // Against its own references (the same loops: the deadzone u~/k_p of proportional loops moves
-    // the unloaded tip too).
-    const std::string why_paper = unsettled({3, 4, 5});
-    const double paper_unc = why_paper.empty() ? StaticDeflectionMm(final_z(4), final_z(3)) : NAN;
-    const double paper = why_paper.empty() ? StaticDeflectionMm(final_z(5), final_z(3)) : NAN;
-    std::string why_paper_red = why_paper;
-    if (why_paper_red.empty() && !(std::abs(paper_unc) > band_mm)) why_paper_red = "the uncompensated deflection is within the verdict band";
-    if (!why_paper.empty()) nulls["paper_configuration.static_deflection_mm"] = why_paper;
-    if (!why_paper_red.empty()) nulls["paper_configuration.reduction_pct"] = why_paper_red;
-    s["paper_configuration"] = {
-        {"static_deflection_mm", {{"uncompensated", Number(paper_unc)}, {"compensated", Number(paper)}}},
-        {"reduction_pct", why_paper_red.empty() ? Number(ReductionPct(paper, paper_unc)) : ordered_json(nullptr)}};
+    const double band = specs[0].verdict.band;
+    auto compare = [&](int unloaded, int payload, int compensated, const std::string& prefix) {
+      const Judged u = judged(payload);
+      const StaticComparison unc = CompareStatic(u, judged(unloaded), nullptr, band);
+      const StaticComparison comp = CompareStatic(judged(compensated), judged(unloaded), &u, band);
+      if (!unc.deflection_null.empty()) nulls[prefix + "static_deflection_mm.uncompensated"] = unc.deflection_null;
+      if (!comp.deflection_null.empty()) nulls[prefix + "static_deflection_mm.compensated"] = comp.deflection_null;
+      if (!comp.reduction_null.empty()) nulls[prefix + "reduction_pct"] = comp.reduction_null;
+      return std::make_pair(ordered_json{{"uncompensated", Number(unc.deflection_mm)}, {"compensated", Number(comp.deflection_mm)}},
+                            Number(comp.reduction_pct));
+    };
+    const auto ours = compare(0, 1, 2, "");
+    s["static_deflection_mm"] = ours.first;
+    s["reduction_pct"] = ours.second;
+    const auto paper = compare(3, 4, 5, "paper_configuration.");
+    s["paper_configuration"] = {{"static_deflection_mm", paper.first}, {"reduction_pct", paper.second}};
     if (o.name == "lab-path") {
       s["paper"] = {{"static_deflection_mm", {{"uncompensated", 56.8}, {"compensated", 5.7}}}, {"reduction_pct", 90.0}};
     } else {
