@@ -11,14 +11,17 @@
 #include "renders/gl_context.h"
 #include "renders/plots.h"
 #include "studies/batch.h"
+#include "studies/sensitivity.h"
 #include "studies/statistics.h"
 
 namespace crane::apps {
 
 namespace {
 struct BatchArgs {
-  std::string sweep, out, shard;
+  std::string sweep, out, shard, only;
   int jobs = 0;
+  size_t count = 0;
+  bool one_at_a_time = false;
 };
 struct MergeArgs {
   std::vector<std::string> dirs;
@@ -60,6 +63,41 @@ void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& ro
     fmt::print(stderr, "crane batch: no distribution plots: {}\n", e.what());
   }
 }
+
+int RunOneAtATime(const BatchArgs& a) {
+  if (!a.only.empty()) throw UsageError("--only and --one-at-a-time: choose one");
+  if (!a.shard.empty()) throw UsageError("--one-at-a-time runs whole batches: no --shard");
+  studies::BatchOptions b;
+  b.jobs = a.jobs;
+  std::string name;
+  try {
+    name = studies::LoadSweep(a.sweep, {"", a.count}).name;
+  } catch (const scenario::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+  b.out_dir = a.out.empty() ? "out/batch/" + name + "-sensitivity" : a.out;
+  b.progress = [](int done, int failed, int total) {
+    if (done == total) fmt::print(stderr, "batch: {}/{} done, {} not settled\n", done, total, failed);
+  };
+  studies::SensitivityReport r;
+  try {
+    r = studies::RunSensitivity(a.sweep, a.count, b);
+  } catch (const scenario::ScenarioError& e) {
+    throw UsageError(e.what());
+  }
+  fmt::print("sensitivity of {} one key at a time ({} cases each):\n", r.sweep, r.rows.empty() ? 0 : r.rows.back().cases);
+  for (const auto& row : r.rows) {
+    fmt::print("{:<34} {:<30} out of spec {:>4}/{:<4} settled {:>4}", row.key, row.distribution, row.out_of_spec, row.cases,
+               row.verdicts.count("settled") ? row.verdicts.at("settled") : 0);
+    for (const auto& [metric, d] : row.metrics) {
+      fmt::print("  {} p5/median/p95 {:.4g}/{:.4g}/{:.4g}", metric, d.p5, d.median, d.p95);
+      if (row.below_min_share.count(metric)) fmt::print(" ({:.1f}% below min)", 100.0 * row.below_min_share.at(metric));
+    }
+    fmt::print("\n");
+  }
+  fmt::print("wrote {}\nwrote {}\n", r.csv, r.json);
+  return 0;
+}
 }  // namespace
 
 Action AddBatch(CLI::App& sub) {
@@ -68,20 +106,27 @@ Action AddBatch(CLI::App& sub) {
   sub.add_option("--out", o->out, "Output folder (default: out/batch/<sweep name>)");
   sub.add_option("--jobs", o->jobs, "Cases in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
   sub.add_option("--shard", o->shard, "Run the I-th of N slices, I/N (default: from SLURM_ARRAY_TASK_ID, else all)");
+  sub.add_option("--only", o->only, "Draw this random key alone; every other keeps the base scenario's value");
+  sub.add_option("--count", o->count, "The random block's first N draws instead of its count")->check(CLI::PositiveNumber);
+  sub.add_flag("--one-at-a-time", o->one_at_a_time,
+               "Sensitivity: a batch per random key drawn alone, then all together, into the output folder's\n"
+               "<key>/ and all/; one table of each one's verdicts, cases out of spec and spec'd metrics\n"
+               "(sensitivity.csv, sensitivity.json). Exit 0 when every batch ran: out of spec is its result");
   sub.footer("Cases already complete in the output folder are skipped: rerun the same command after an interruption.\n"
              "Exit codes: 0 every case met the sweep's spec (without `spec:`, every case settled), 1 some case\n"
              "did not (each listed, and recorded in the summary), 2 bad input.");
   return [o]() -> int {
+    if (o->one_at_a_time) return RunOneAtATime(*o);
     studies::Sweep sweep;
     try {
-      sweep = studies::LoadSweep(o->sweep);
+      sweep = studies::LoadSweep(o->sweep, {o->only, o->count});
     } catch (const scenario::ScenarioError& e) {
       throw UsageError(e.what());
     }
     studies::BatchOptions b;
     b.shard = studies::ParseShard(o->shard);
     b.jobs = o->jobs;
-    b.out_dir = o->out.empty() ? "out/batch/" + sweep.name : o->out;
+    b.out_dir = o->out.empty() ? "out/batch/" + sweep.name + (o->only.empty() ? "" : "-only-" + o->only) : o->out;
     const bool tty = isatty(fileno(stderr));
     const auto start = std::chrono::steady_clock::now();
     b.progress = [&](int done, int failed, int total) {

@@ -51,12 +51,18 @@ struct SensorSpec {
   std::array<double, 3> position_bias{};   // x_m, x_k, x_t offsets [m]
   double pressure_noise = 0.0;             // standard deviation of each pressure reading [Pa]
   double pressure_resolution = 0.0;        // quantization step [Pa]; 0: none
-  double pressure_bias = 0.0;              // offset of every pressure reading [Pa]
+  // Each transducer's own offset [Pa]: a-side and b-side of main, knuckle, telescope. Eq. 52
+  // cancels an offset common to a and b by (1 - A_b/A_a); independent ones it does not.
+  struct PressureBias {
+    std::array<double, 3> a{}, b{};
+    void SetAll(double v) { a.fill(v), b.fill(v); }
+    bool operator==(const PressureBias& o) const { return a == o.a && b == o.b; }
+  } pressure_bias;
   double delay = 0.0;                      // transport delay [s], in whole physics steps
   std::uint64_t seed = 1;                  // the noise's; the same seed, the same readings
   bool Ideal() const {
     return position_noise == 0 && position_resolution == 0 && position_bias == std::array<double, 3>{} &&
-           pressure_noise == 0 && pressure_resolution == 0 && pressure_bias == 0 && delay == 0;
+           pressure_noise == 0 && pressure_resolution == 0 && pressure_bias == PressureBias{} && delay == 0;
   }
 };
 

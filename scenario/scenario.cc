@@ -244,7 +244,18 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     s.position_bias = sn.Triple("position_bias", -0.05, 0.05, "m", s.position_bias);
     s.pressure_noise = sn.Number("pressure_noise", 0.0, 50e5, "Pa", s.pressure_noise);
     s.pressure_resolution = sn.Number("pressure_resolution", 0.0, 10e5, "Pa", s.pressure_resolution);
-    s.pressure_bias = sn.Number("pressure_bias", -50e5, 50e5, "Pa", s.pressure_bias);
+    // One number for every transducer, or each its own: {main_a, main_b, knuckle_a, ...} (0 if left out).
+    if (sn.Has("pressure_bias") && sn.Get("pressure_bias").IsMap()) {
+      const Map pb(sn.Get("pressure_bias"), "sensors.pressure_bias", where,
+                   {"main_a", "main_b", "knuckle_a", "knuckle_b", "telescope_a", "telescope_b"});
+      const char* cyl[] = {"main", "knuckle", "telescope"};
+      for (int i = 0; i < 3; ++i) {
+        s.pressure_bias.a[i] = pb.Number(std::string(cyl[i]) + "_a", -50e5, 50e5, "Pa", 0.0);
+        s.pressure_bias.b[i] = pb.Number(std::string(cyl[i]) + "_b", -50e5, 50e5, "Pa", 0.0);
+      }
+    } else if (sn.Has("pressure_bias")) {
+      s.pressure_bias.SetAll(sn.Number("pressure_bias", -50e5, 50e5, "Pa", std::nullopt));
+    }
     s.delay = sn.Number("delay", 0.0, 0.2, "s", s.delay);
     const double seed = sn.Number("seed", 0.0, 9007199254740992.0, "", static_cast<double>(s.seed));
     if (seed != std::floor(seed)) sn.Fail(sn.Get("seed"), "sensors.seed", fmt::format("{} is not a whole number", seed));
@@ -370,7 +381,13 @@ std::string ScenarioYaml(const Scenario& s) {
   triple({sn.position_bias[0], sn.position_bias[1], sn.position_bias[2]});
   e << YAML::Key << "pressure_noise" << YAML::Value << sn.pressure_noise;
   e << YAML::Key << "pressure_resolution" << YAML::Value << sn.pressure_resolution;
-  e << YAML::Key << "pressure_bias" << YAML::Value << sn.pressure_bias;
+  e << YAML::Key << "pressure_bias" << YAML::Value << YAML::BeginMap;
+  const char* cylinders[] = {"main", "knuckle", "telescope"};
+  for (int i = 0; i < 3; ++i) {
+    e << YAML::Key << std::string(cylinders[i]) + "_a" << YAML::Value << sn.pressure_bias.a[i];
+    e << YAML::Key << std::string(cylinders[i]) + "_b" << YAML::Value << sn.pressure_bias.b[i];
+  }
+  e << YAML::EndMap;
   e << YAML::Key << "delay" << YAML::Value << sn.delay;
   e << YAML::Key << "seed" << YAML::Value << sn.seed;
   e << YAML::EndMap;

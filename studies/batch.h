@@ -35,17 +35,25 @@ struct Sweep {
   std::vector<std::string> varied_keys;  // the product's, the zip's, then the random block's
   std::vector<SweepCase> cases;
   std::optional<uint64_t> seed;  // the random block's, if it has one
+  std::vector<std::pair<std::string, std::string>> random_keys;  // key -> "uniform [a, b]", in order
   Spec spec;                     // the acceptance (`spec:`; default verdict: settled)
+};
+
+// What a command line changes in a sweep's random block (crane batch --only, --count).
+struct SweepOptions {
+  std::string only;  // draw this random key alone; every other keeps the base's value
+  size_t count = 0;  // the first `count` draws instead of the block's count (0: the block's)
 };
 
 // Reads, expands and validates every case before anything runs; throws
 // ScenarioError naming the file, line and key.
-Sweep LoadSweep(const std::string& path);
+Sweep LoadSweep(const std::string& path, const SweepOptions& options = {});
 // The same from the sweep file's text; `path` names the file in messages and
 // its folder is where the base scenario is looked up. `max_cases` is the
 // limit (fuzz/sweep_fuzz.cc lowers it: under the sanitizers a case costs
 // about 1 ms to expand, so a 40-byte range of 100000 cases stalls the fuzzer).
-Sweep ParseSweep(const std::string& text, const std::string& path, size_t max_cases = 100000);
+Sweep ParseSweep(const std::string& text, const std::string& path, size_t max_cases = 100000,
+                 const SweepOptions& options = {});
 
 struct Shard {
   int index = 1, count = 1;  // 1-based: case i belongs to shard (i % count) + 1

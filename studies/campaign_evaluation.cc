@@ -34,7 +34,8 @@ ordered_json Describe(const CampaignOptions& c) {
                   {"position_bias_m", c.sensors.position_bias},
                   {"pressure_noise_pa", c.sensors.pressure_noise},
                   {"pressure_resolution_pa", c.sensors.pressure_resolution},
-                  {"pressure_bias_pa", c.sensors.pressure_bias},
+                  {"pressure_bias_a_pa", c.sensors.pressure_bias.a},
+                  {"pressure_bias_b_pa", c.sensors.pressure_bias.b},
                   {"delay_s", c.sensors.delay}};
   j["tracker"] = {{"noise_m", c.tracker.noise}, {"noise_per_m", c.tracker.noise_per_m}, {"station_m", c.tracker.station}};
   j["seed"] = c.seed;

@@ -1,10 +1,14 @@
-# The reality gap's study (issue 13): 200 cranes drawn from one documented imperfection set
-# (docs/model.md, "Imperfection set"), each run on the laboratory path (no load impulse: the
-# dynamic compensator's damping is sweeps/robustness-dynamic.yaml's), in the project's recommended
-# configuration (scenarios/robustness/recommended.yaml: the controller's defaults). Every case is
-# compared with the same crane uncompensated (reduction_pct). sweeps/robustness-paper.yaml is the
-# same set in the paper's configuration: same seed, the same cranes, case by case.
+# The reality gap's study (issues 13, 19): 200 cranes drawn from one documented imperfection set
+# (sweeps/sets/imperfections.yaml; every range's source or reason in docs/model.md, "Imperfection
+# set"), each carrying a payload drawn from half the laboratory's 581 kg to the heaviest the crane
+# could lift at this reach (section 2), on the laboratory path, in the project's recommended
+# configuration (scenarios/robustness/recommended.yaml: the controller's defaults, whose payload
+# adaptation meets a payload other than the estimator's here). No load impulse: the dynamic
+# compensator's damping is sweeps/robustness-dynamic.yaml's. Every case is compared with the same
+# crane and payload uncompensated (reduction_pct). sweeps/robustness-paper.yaml runs the same
+# cranes (same seed, case by case) at the paper's 581 kg in the paper's configuration.
 # Spec: every crane settles, with at least the paper's 90% reduction.
+# Sensitivity to each range: crane batch sweeps/robustness.yaml --one-at-a-time --count 40.
 base: ../scenarios/robustness/recommended.yaml
 spec:
   verdict: settled
@@ -12,12 +16,6 @@ spec:
 random:
   count: 200
   seed: 13
+  keys_from: sets/imperfections.yaml
   keys:
-    model_overrides.deadband_scale: {uniform: [0.9, 1.1]}         # valves' deadbands over Table 6's
-    model_overrides.flex_stiffness: {normal: [1.604e6, 4.812e4]}   # N m/rad: the MJCF's, 3% sd
-    model_overrides.flex_damping: {uniform: [1.0e4, 3.0e4]}        # N m s/rad: the MJCF's 2e4 +- 50%
-    model_overrides.bulk_modulus: {uniform: [1.0e9, 1.6e9]}        # Pa: entrained air and hoses up to the oil's
-    model_overrides.cylinder_friction: {uniform: [1000, 4000]}     # N: the plugins' 2000, seals and temperature
-    model_overrides.telescope_friction: {uniform: [5000, 15000]}   # N: the MJCF's 10000 +- 50%, the slide pads
-    sensors.pressure_bias: {uniform: [-2.0e5, 2.0e5]}              # Pa: +-0.5% of a 400 bar span
-    sensors.seed: {integer: [1, 1000000]}                          # every case its own noise
+    payload: {uniform: [290, 581]}   # kg: half the laboratory's payload to the heaviest it could lift

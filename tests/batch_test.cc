@@ -141,6 +141,29 @@ TEST(Scenario, SensorsAndPlantImperfectionsRoundTrip) {
   }
 }
 
+// sensors.pressure_bias: one number for all six transducers, or each its own (0 where left out).
+TEST(Scenario, PressureBiasIsOneNumberOrOnePerTransducer) {
+  const std::string d = Dir("scenario_pressure_bias");
+  const Scenario all = LoadScenario(Write(d, "all.yaml", std::string(kGood) + "sensors:\n  pressure_bias: 2e5\n"));
+  EXPECT_EQ(all.run.sensors.pressure_bias.a, (std::array<double, 3>{2e5, 2e5, 2e5}));
+  EXPECT_EQ(all.run.sensors.pressure_bias.b, (std::array<double, 3>{2e5, 2e5, 2e5}));
+  const std::string each = std::string(kGood) +
+                           "sensors:\n  pressure_bias:\n    main_a: 1.5e5\n    main_b: -2e5\n    telescope_b: 3e4\n";
+  const Scenario e = LoadScenario(Write(d, "each.yaml", each));
+  EXPECT_EQ(e.run.sensors.pressure_bias.a, (std::array<double, 3>{1.5e5, 0, 0}));
+  EXPECT_EQ(e.run.sensors.pressure_bias.b, (std::array<double, 3>{-2e5, 0, 3e4}));
+  const Scenario back = LoadScenario(Write(d, "back.yaml", ScenarioYaml(e)));
+  EXPECT_EQ(back.run.sensors.pressure_bias, e.run.sensors.pressure_bias);
+  std::string bad = each;
+  bad.replace(bad.find("main_b"), 6, "main_c");
+  std::string msg = ErrorOf(Write(d, "bad.yaml", bad));
+  EXPECT_NE(msg.find(":17: sensors.pressure_bias.main_c: unknown key"), std::string::npos) << msg;
+  bad = each;
+  bad.replace(bad.find("-2e5"), 4, "-9e6");
+  msg = ErrorOf(Write(d, "bad2.yaml", bad));
+  EXPECT_NE(msg.find(":17: sensors.pressure_bias.main_b: -9000000 is outside [-5000000, 5000000] Pa"), std::string::npos) << msg;
+}
+
 TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
   const std::string d = Dir("scenario_bad");
   const std::string good = kGood;
@@ -425,10 +448,22 @@ TEST(Sweep, ShippedSweepsLoadAndTheRobustnessStudiesShareTheirCranes) {
   ASSERT_EQ(rec.cases.size(), 200u);
   ASSERT_EQ(paper.cases.size(), 200u);
   ASSERT_EQ(dyn.cases.size(), 200u);
+  // The same cranes (the imperfection set's keys); the payload drawn in the recommended and the
+  // dynamic study alike, the paper's study at its 581 kg.
   for (size_t i = 0; i < rec.cases.size(); ++i) {
-    EXPECT_EQ(rec.cases[i].varied, paper.cases[i].varied) << i;
+    auto without_payload = rec.cases[i].varied;
+    ASSERT_EQ(without_payload.back().first, "payload");
+    without_payload.pop_back();
+    EXPECT_EQ(without_payload, paper.cases[i].varied) << i;
     EXPECT_EQ(rec.cases[i].varied, dyn.cases[i].varied) << i;
     EXPECT_EQ(rec.cases[i].scenario.run.plugin_overrides, paper.cases[i].scenario.run.plugin_overrides) << i;
+    EXPECT_EQ(rec.cases[i].scenario.run.sensors.pressure_bias, paper.cases[i].scenario.run.sensors.pressure_bias) << i;
+    EXPECT_EQ(paper.cases[i].scenario.run.payload_kg, 581.0);
+    const double payload = rec.cases[i].scenario.run.payload_kg;
+    EXPECT_TRUE(payload >= 290.0 && payload <= 581.0) << payload;
+    // Independent transducers: main's two offsets are not one number.
+    const auto& pb = rec.cases[i].scenario.run.sensors.pressure_bias;
+    EXPECT_NE(pb.a[0], pb.b[0]) << i;
   }
   const auto& r = rec.cases[0].scenario.run.controller;
   const auto& p = paper.cases[0].scenario.run.controller;
@@ -485,7 +520,7 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
       {"  count: 2\n  seed: -1\n" + keys, ":4: random.seed: expected a whole number in [0, 2^64 - 1], found '-1'"},
       {"  count: 2\n  seed: 18446744073709551616\n" + keys, ":4: random.seed: expected a whole number"},
       {"  count: 2\n  seed: [1]\n" + keys, ":4: random.seed: expected a whole number"},
-      {"  count: 2\n  seed: 1\n  colour: 3\n" + keys, ":5: random.colour: unknown key (count, seed, keys)"},
+      {"  count: 2\n  seed: 1\n  colour: 3\n" + keys, ":5: random.colour: unknown key (count, seed, keys_from, keys)"},
       {"  count: 2\n  seed: 1\n", ":3: random.keys: missing"},
       {"  count: 2\n  seed: 1\n  keys: {}\n", ":5: random.keys: expected a mapping"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [5, 5]}\n", ":6: random.keys.payload.uniform: needs a < b, found [5, 5]"},
@@ -509,7 +544,7 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
       {"  count: 2\n  seed: 1\n  keys:\n    deploy.tracking_error_cycles: {uniform: [10, 20]}\n", ":6: deploy.tracking_error_cycles: case-0000: "},
       {"  count: 2\n  seed: 1\n  keys:\n    payload.x: {uniform: [1, 2]}\n", ":6: payload.x: a part of this key path is not a mapping"},
       {"  count: 2\n  seed: 1\n  keys:\n    a..b: {uniform: [1, 2]}\n", ":6: a..b: not a key path"},
-      {"  [1, 2]\n", ":3: random: expected a mapping {count, seed, keys}"},
+      {"  [1, 2]\n", ":3: random: expected a mapping {count, seed, keys_from, keys}"},
   };
   for (const auto& [random, expect] : cases) {
     const std::string e = error(random);
@@ -536,6 +571,58 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find(":1: (top level): 101000 cases, more than 100000"), std::string::npos) << e.what();
   }
+}
+
+// keys_from: a set of random keys in a file of its own, shared by sweeps; keys adds to it. --only
+// draws one key alone (the others at the base's values) with the same draws as the whole sweep's,
+// --count the first N draws.
+TEST(Sweep, RandomKeySetsAndOneKeyAtATime) {
+  const std::string d = Dir("sweep_random_set");
+  Write(d, "base.yaml", kGood);
+  Write(d, "set.yaml", "model_overrides.flex_damping: {uniform: [1e4, 3e4]}\ncontroller.k_pl: {uniform: [0.01, 0.03]}\n");
+  const std::string head = "base: base.yaml\nrandom:\n  count: 6\n  seed: 7\n  keys_from: set.yaml\n";
+  const std::string sweep = Write(d, "s.yaml", head + "  keys:\n    payload: {uniform: [300, 581]}\n");
+  const Sweep all = LoadSweep(sweep);
+  ASSERT_EQ(all.cases.size(), 6u);
+  EXPECT_EQ(all.varied_keys, (std::vector<std::string>{"model_overrides.flex_damping", "controller.k_pl", "payload"}));
+  ASSERT_EQ(all.random_keys.size(), 3u);
+  EXPECT_EQ(all.random_keys[0].second, "uniform [10000, 30000]");
+  const Sweep only = LoadSweep(sweep, {"controller.k_pl", 0});
+  const Sweep first = LoadSweep(sweep, {"", 2});
+  ASSERT_EQ(only.cases.size(), 6u);
+  ASSERT_EQ(first.cases.size(), 2u);
+  for (size_t c = 0; c < 6; ++c) {
+    ASSERT_EQ(only.cases[c].varied.size(), 1u);
+    EXPECT_EQ(only.cases[c].varied[0], all.cases[c].varied[1]) << "the same draws as the whole sweep's";
+    EXPECT_EQ(only.cases[c].scenario.run.controller.k_pl, all.cases[c].scenario.run.controller.k_pl);
+    EXPECT_EQ(only.cases[c].scenario.run.payload_kg, 581.0) << "the base's";
+    EXPECT_EQ(only.cases[c].scenario.run.overrides.flex_damping, 2.5e4) << "the base's";
+    if (c < 2) EXPECT_EQ(first.cases[c].varied, all.cases[c].varied);
+  }
+  auto error = [&](const std::string& text, const studies::SweepOptions& o = {}) {
+    try {
+      LoadSweep(Write(d, "bad.yaml", text), o);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string bad = d + "/bad.yaml";
+  std::string e = error(head + "  keys:\n    controller.k_pl: {uniform: [0, 1]}\n");
+  EXPECT_NE(e.find(bad + ":7: random.keys.controller.k_pl: drawn twice (also " + d + "/set.yaml:2)"), std::string::npos) << e;
+  e = error("base: base.yaml\nrandom:\n  count: 2\n  seed: 7\n  keys_from: none.yaml\n");
+  EXPECT_NE(e.find(bad + ":5: random.keys_from: cannot read '" + d + "/none.yaml'"), std::string::npos) << e;
+  Write(d, "set2.yaml", "payload: {uniform: [300, 581]}\npayload.kg: {uniform: [1, 2]}\nsensors.seed: {beta: [1, 2]}\n");
+  e = error("base: base.yaml\nrandom:\n  count: 2\n  seed: 7\n  keys_from: set2.yaml\n");
+  EXPECT_NE(e.find(d + "/set2.yaml:3: sensors.seed.beta: unknown distribution"), std::string::npos) << e;
+  Write(d, "set3.yaml", "payload.kg: {uniform: [1, 2]}\n");
+  e = error("base: base.yaml\nrandom:\n  count: 2\n  seed: 7\n  keys_from: set3.yaml\n");
+  EXPECT_NE(e.find(d + "/set3.yaml:1: payload.kg: a part of this key path is not a mapping"), std::string::npos) << e;
+  e = error(head, {"payload", 0});
+  EXPECT_NE(e.find("--only payload: not a random key of this sweep (its keys: model_overrides.flex_damping, controller.k_pl)"),
+            std::string::npos) << e;
+  e = error("base: base.yaml\nproduct:\n  payload: [300, 400]\n", {"", 3});
+  EXPECT_NE(e.find("--only and --count need a random block"), std::string::npos) << e;
 }
 
 // Type 7 percentiles (R's default, numpy's linear), by hand: for n sorted values h = (n - 1) p,

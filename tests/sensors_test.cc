@@ -44,7 +44,7 @@ TEST(Sensors, BiasThenQuantization) {
   scenario::SensorSpec spec;
   spec.position_bias = {1e-3, -2e-3, 0.0};
   spec.position_resolution = 1e-4;
-  spec.pressure_bias = 2e5;
+  spec.pressure_bias.SetAll(2e5);
   spec.pressure_resolution = 1e4;
   EXPECT_FALSE(spec.Ideal());
   Sensors s(spec, 0.001);
@@ -56,6 +56,23 @@ TEST(Sensors, BiasThenQuantization) {
   EXPECT_NEAR(out.position[2], 0.3704, 1e-12);  // 0.370368
   EXPECT_NEAR(out.p_a[0], 210000.0, 1e-6);      // 12345.6 + 2e5 to the nearest 0.1 bar
   EXPECT_NEAR(out.p_b[2], 270000.0, 1e-6);      // 74073.6 + 2e5
+}
+
+// Independent transducers: each channel its own offset, none leaking into another.
+TEST(Sensors, EachPressureChannelHasItsOwnOffset) {
+  scenario::SensorSpec spec;
+  spec.pressure_bias.a = {1e5, 2e5, 3e5};
+  spec.pressure_bias.b = {-1e5, -2e5, -3e5};
+  EXPECT_FALSE(spec.Ideal());
+  Sensors s(spec, 0.001);
+  const controller::CraneState exact = Reading(0.1);
+  s.Record(exact);
+  controller::CraneState out;
+  s.Measure(out);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(out.p_a[i] - exact.p_a[i], 1e5 * (i + 1)) << i;
+    EXPECT_DOUBLE_EQ(out.p_b[i] - exact.p_b[i], -1e5 * (i + 1)) << i;
+  }
 }
 
 TEST(Sensors, NoiseHasTheAskedSpreadAndTheSeedFixesIt) {
@@ -113,7 +130,7 @@ TEST(SensorsInARun, RealisticSensorsChangeTheResultRepeatably) {
   sc.run.sensors.position_noise = 2.5e-6;
   sc.run.sensors.position_bias = {4e-5, -4e-5, 4e-5};
   sc.run.sensors.pressure_noise = 4e4;
-  sc.run.sensors.pressure_bias = 2e5;
+  sc.run.sensors.pressure_bias.SetAll(2e5);
   sc.run.sensors.pressure_resolution = 1e4;
   sc.run.sensors.delay = 0.002;
   const auto real1 = studies::RunLockstep(model.get(), sc.run, est ? &*est : nullptr, "");

@@ -23,7 +23,13 @@ sensors:
   position_resolution: 2.0e-6    # m
   position_noise: 2.5e-6         # m
   position_bias: [4.0e-5, -4.0e-5, 4.0e-5]  # m
-  pressure_bias: 2.0e5           # Pa
+  pressure_bias:                 # Pa, each transducer its own (the sweeps draw them): the
+    main_a: 2.0e5                #   datasheet's 0.5% of 400 bar, opposite on main's two sides,
+    main_b: -2.0e5               #   which eq. 52 adds up (2 + 0.61 x 2 = 3.2 bar of p_L)
+    knuckle_a: 2.0e5
+    knuckle_b: -2.0e5
+    telescope_a: 2.0e5
+    telescope_b: -2.0e5
   pressure_noise: 4.0e4          # Pa
   pressure_resolution: 1.0e4     # Pa
   delay: 0.002                   # s
