@@ -19,7 +19,7 @@ endif()
 
 # crane: the workstation's CLI (simulation, rendering, batches, and the bus).
 add_executable(crane main.cc kinematics_cmd.cc model_check_cmd.cc experiment_cmd.cc calibrate_cmd.cc train_cmd.cc
-               render_cmd.cc batch_cmd.cc ecu_cmd.cc stability_cmd.cc)
+               render_cmd.cc batch_cmd.cc ecu_cmd.cc stability_cmd.cc adaptation_cmd.cc)
 target_include_directories(crane PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane PRIVATE crane_cli_base crane::kinematics crane::controller crane::sim crane::studies crane::renders
                       crane::deploy crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt crane_warnings)

@@ -25,6 +25,7 @@ Action AddBatch(CLI::App& sub);
 Action AddBatchMerge(CLI::App& sub);
 Action AddEcuSim(CLI::App& sub);
 Action AddStability(CLI::App& sub);
+Action AddAdaptationLoop(CLI::App& sub);
 
 // The experiment's name and overrides, shared by `experiment` and `render`.
 struct ExperimentArgs {

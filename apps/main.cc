@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   add("render", "Run an experiment and render the comparison video and plots", AddRender);
   add("stability", "The dynamic compensator's stability margin in k_pL across x_t (linearized, checked in time)",
       AddStability);
+  add("adaptation-loop", "The payload adaptation's loop at rest: step response, small-gain bound, closed-loop check",
+      AddAdaptationLoop);
   add("batch", "Run every case of a sweep file in parallel (resumable, sliced with --shard)", AddBatch);
   add("batch-merge", "Join the summaries of a sweep's shards", AddBatchMerge);
   add("deploy", "Run the controller at 100 Hz against a crane on a CAN bus", AddDeploy);

@@ -29,6 +29,7 @@ void DeflectionController::Reset() {
   p_load_primed_ = false;
   payload_scale_primed_ = false;
   payload_scale_ = 1.0;
+  held_scale_ = NAN;
   first_time_ = NAN;
   integral_ = {};
   out_ = ControllerOutput{};
@@ -58,14 +59,18 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const double p_static = out_.p_load_bar - band;
   p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (p_static - p_load_filtered_) : p_static;
   p_load_primed_ = true;
-  out_.payload_kg = NAN;
+  out_.payload_kg = out_.payload_target = NAN;
   if (c.payload_adaptation && estimator_ && estimator_->payload_model()) {
     const auto& pm = *estimator_->payload_model();
     out_.payload_kg = pm.Payload(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]), p_load_filtered_);
     const double target = std::clamp(out_.payload_kg / pm.payload_kg, 0.0, 1.5);
+    out_.payload_target = target;
     const bool resting = std::abs(ref.velocity[0]) < 1e-3 && std::abs(ref.velocity[1]) < 1e-3 &&
                          std::abs(ref.velocity[2]) < 1e-3;
-    if (!payload_scale_primed_) {
+    if (std::isfinite(held_scale_)) {
+      payload_scale_ = held_scale_;  // the loop opened
+      payload_scale_primed_ = true;
+    } else if (!payload_scale_primed_) {
       payload_scale_ = target;  // the crane at rest when the controller starts
       payload_scale_primed_ = true;
     } else if (resting && std::abs(band) <= c.payload_quiet_band) {
@@ -74,6 +79,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     }
   }
   const double scale = c.payload_adaptation && payload_scale_primed_ ? payload_scale_ : 1.0;
+  out_.payload_scale = scale;
 
   // Static compensator: modified main and knuckle references.
   out_.delta.setZero();

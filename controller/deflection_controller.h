@@ -128,6 +128,8 @@ struct ControllerOutput {
   int frequency_updates = 0;                   // accepted periods of the identification since Reset
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // estimated deflection [m], as used
   double payload_kg = NAN;                     // estimated payload (payload adaptation) [kg]
+  double payload_target = NAN;                 // payload_kg over the estimator's payload, clamped [-]
+  double payload_scale = 1.0;                  // the scale applied to the static compensation [-]
   ValveCommand command;                        // after deadband compensation, in [-1, 1]
 };
 
@@ -152,6 +154,10 @@ class DeflectionController {
   const ControllerConfig& config() const { return config_; }
   ControllerConfig& config() { return config_; }
 
+  // Opens the payload adaptation's loop: the scale is held at `scale` whatever the estimate
+  // says; NaN adapts again from there. For the loop's analysis (studies/adaptation_loop.h).
+  void HoldPayloadScale(double scale) { held_scale_ = scale; }
+
  private:
   ControllerConfig config_;
   kinematics::CraneGeometry geometry_;
@@ -168,6 +174,7 @@ class DeflectionController {
   bool p_load_primed_ = false;
   double payload_scale_ = 1.0;    // the scale applied (payload adaptation) [-]
   bool payload_scale_primed_ = false;
+  double held_scale_ = NAN;       // HoldPayloadScale's, NaN: not held
   double first_time_ = NAN;       // time of the first step since Reset [s]
 };
 

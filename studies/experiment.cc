@@ -36,7 +36,8 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
 
 RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller::DeflectionEstimator* estimator,
                       const std::string& csv_path,
-                      const std::function<void(const mjModel*, const mjData*)>& observer) {
+                      const std::function<void(const mjModel*, const mjData*)>& observer,
+                      const ControllerHook& after_step) {
   ModelPtr model(mj_copyModel(nullptr, base));
   if (!model) throw ModelError("cannot copy the model");
   mjModel* m = model.get();
@@ -76,6 +77,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
       r.failure = io.fault();
       break;
     }
+    if (after_step) after_step(t, o, ctrl);
     const auto tip = io.TrackerTip();
     r.time.push_back(t);
     r.tip_x.push_back(tip.x);

@@ -593,6 +593,43 @@ TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
   EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3 - 15.0 * 0.5e-3 * 0.01, 1e-12);
 }
 
+// HoldPayloadScale opens the adaptation's loop: the held scale is applied as given, whatever the
+// estimate; NaN closes it again and the scale moves from there at payload_rate toward the target.
+TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
+  PayloadModel pm;  // p0 = 100 bar, p1 = 130 bar everywhere: p_L 130 bar is 581 kg, target 1
+  pm.payload_kg = 581.0;
+  pm.area_ratio = 0.609375;
+  pm.x_max = Eigen::Vector3d(1, 1, 5);
+  pm.unloaded(0) = 100.0;
+  pm.loaded(0) = 130.0;
+  const DeflectionEstimator e(SmallNetwork(), {}, pm);
+  ControllerConfig cfg;
+  cfg.static_compensation = true;
+  cfg.dynamic_compensation = false;
+  DeflectionController c(cfg, kinematics::NominalGeometry(), &e);
+  c.SetPath(Trajectory({0.4869, 0.6161, 2.015}, {0.4869, 0.6161, 2.015}, 0.5, 1.0));
+  CraneState s;
+  s.position = {0.4869, 0.6161, 2.015};
+  s.p_a = {130e5 + 0.609375 * 10e5, 116e5, 1e5};
+  s.p_b = {10e5, 10e5, 10e5};
+  double t = 0.0;
+  auto step = [&]() {
+    s.time = t;
+    t += 0.01;
+    return c.Step(s);
+  };
+  for (int k = 0; k < 300; ++k) step();  // rests: the scale is the target
+  EXPECT_NEAR(step().payload_scale, 1.0, 1e-9);
+  c.HoldPayloadScale(0.4);
+  for (int k = 0; k < 100; ++k) EXPECT_EQ(step().payload_scale, 0.4);
+  EXPECT_NEAR(step().payload_target, 1.0, 1e-9) << "the estimate goes on while the loop is open";
+  c.HoldPayloadScale(NAN);
+  const double first = step().payload_scale;
+  EXPECT_NEAR(first, 0.4 + cfg.payload_rate * cfg.sample_time, 1e-12) << "from the held scale, rate-limited";
+  for (int k = 0; k < 700; ++k) step();
+  EXPECT_NEAR(step().payload_scale, 1.0, 1e-9);
+}
+
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
   const auto& g = kinematics::NominalGeometry();
   // A payload model (p0 = 100 bar, p1 = 130 bar everywhere), so that the adaptation's path runs too.
