@@ -9,3 +9,8 @@ add_executable(render_bench render_bench.cc)
 target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(render_bench PRIVATE crane::renders crane::sim benchmark::benchmark crane_warnings)
 set_target_properties(render_bench PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+
+# The damping fit alone (crane::metrics, no MuJoCo).
+add_executable(damping_bench damping_bench.cc)
+target_include_directories(damping_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(damping_bench PRIVATE crane::metrics benchmark::benchmark crane_warnings)

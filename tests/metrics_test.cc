@@ -94,6 +94,151 @@ TEST(DampingFit, IsNullWhereTheSignalCannotDetermineIt) {
   EXPECT_NE(f.reason.find("fewer than 20"), std::string::npos) << f.reason;
 }
 
+TEST(DampingFit, ADecayRateRunToZeroIsNotDetermined) {
+  // 4 mm of noise on a 20 mm mode of zeta 0.01 over 5 s: the fit's decay rate runs to 0 (ln sigma
+  // to -inf), where zeta's sd, taken as zeta times that of ln zeta, is no longer 0 +- 0.
+  const Signal s = Decay(0.01, 1.5, 0.02, 5.0, 4e-3, 1e-5, 1);
+  const DampingFit f = FitDampedMode(s.t, s.y, 1.0);
+  EXPECT_FALSE(f.determined()) << f.damping_ratio << " +- " << f.zeta_uncertainty;
+  EXPECT_FALSE(f.reason.empty());
+}
+
+// A released mode of the response: y += amplitude e^{-zeta wn tau} sin(wd tau + phase).
+struct ModeSpec {
+  double zeta, wn, amplitude, phase;
+};
+
+// The sum of the modes after a second of rest, sampled at 100 Hz for `span` s, on 2.5 m with
+// a 1e-4 m/s drift; white noise (sd) and quantization (step).
+Signal Modes(const std::vector<ModeSpec>& modes, double span, double noise, double step, unsigned seed) {
+  Signal s;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double t0 = 1.0;
+  for (int k = 0; k <= static_cast<int>((t0 + span) * 100); ++k) {
+    const double t = k * 0.01, tau = t - t0;
+    double y = 2.5 + 1e-4 * t;
+    for (const ModeSpec& m : modes) {
+      if (tau >= 0)
+        y += m.amplitude * std::exp(-m.zeta * m.wn * tau) * std::sin(m.wn * std::sqrt(1 - m.zeta * m.zeta) * tau + m.phase);
+    }
+    y = step * std::round((y + noise * n(rng)) / step);
+    s.t.push_back(t);
+    s.y.push_back(y);
+  }
+  return s;
+}
+
+double Wd(double zeta, double wn) { return wn * std::sqrt(1 - zeta * zeta); }
+
+TEST(DampingFit, ASingleModeGetsNoSecondModeAndTheOneModeFitIsUnchanged) {
+  // The synthetic grid above: the second mode's search finds only noise, and the result is
+  // exactly the one-mode fit's.
+  DampingFitOptions one;
+  one.max_modes = 1;
+  for (double wn : {3.0, 7.0}) {
+    for (double zeta : {0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.65, 0.8}) {
+      for (unsigned seed : {1u, 2u, 3u}) {
+        const Signal s = Decay(zeta, wn, 0.02, 15.0, 4e-5, 1e-5, seed);
+        const DampingFit f = FitDampedMode(s.t, s.y, 1.0), f1 = FitDampedMode(s.t, s.y, 1.0, one);
+        EXPECT_FALSE(f.has_second) << "zeta " << zeta << " wn " << wn << " seed " << seed << ": a second mode zeta "
+                                   << f.second.damping_ratio << " at " << f.second.omega_d << " rad/s, amplitude "
+                                   << f.second.amplitude;
+        EXPECT_FALSE(f.second_reason.empty());
+        EXPECT_FALSE(std::isfinite(f.second.damping_ratio));
+        EXPECT_EQ(f.damping_ratio, f1.damping_ratio) << zeta;
+        EXPECT_EQ(f.omega_d, f1.omega_d) << zeta;
+        EXPECT_EQ(f.explained, f1.explained) << zeta;
+        EXPECT_FALSE(f1.has_second);
+      }
+    }
+  }
+}
+
+TEST(DampingFit, RecoversBothModesOfADominantDecayWithALightRinging) {
+  // 10 mm at 3 rad/s, zeta 0.55, with 0.5-2 mm of ringing at 7 rad/s, zeta 0.02-0.05; 40 um
+  // noise, 1 um steps, 20 s. One mode alone reads the dominant zeta 2-5% low or not at all.
+  double worst1 = 0.0, worst2 = 0.0, worst_w = 0.0;
+  for (double zeta2 : {0.02, 0.03, 0.05}) {
+    for (double a2 : {0.5e-3, 1e-3, 2e-3}) {
+      for (unsigned seed : {1u, 2u, 3u}) {
+        const Signal s = Modes({{0.55, 3.0, 0.01, 0.0}, {zeta2, 7.0, a2, 1.0}}, 20.0, 4e-5, 1e-6, seed);
+        const DampingFit f = FitDampedMode(s.t, s.y, 1.0);
+        ASSERT_TRUE(f.determined()) << f.reason;
+        ASSERT_TRUE(f.has_second) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.second_reason;
+        const double e1 = std::abs(f.damping_ratio - 0.55) / 0.55, e2 = std::abs(f.second.damping_ratio - zeta2) / zeta2;
+        const double ew = std::max(std::abs(f.omega_d / Wd(0.55, 3.0) - 1), std::abs(f.second.omega_d / Wd(zeta2, 7.0) - 1));
+        worst1 = std::max(worst1, e1), worst2 = std::max(worst2, e2), worst_w = std::max(worst_w, ew);
+        EXPECT_LE(e1, 0.05) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.damping_ratio;
+        EXPECT_LE(e2, 0.05) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.second.damping_ratio;
+        EXPECT_LE(ew, 0.01) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.omega_d << ", "
+                            << f.second.omega_d;
+        EXPECT_NEAR(f.second.amplitude, a2, 0.05 * a2);
+        EXPECT_TRUE(f.second_reason.empty()) << f.second_reason;
+        EXPECT_LE(f.second.zeta_uncertainty, 0.1 * f.second.damping_ratio);
+      }
+    }
+  }
+  // A slower ringing too: 10 mm at 7 rad/s, zeta 0.3, with 1 mm at 2 rad/s.
+  for (double zeta2 : {0.02, 0.05}) {
+    const Signal s = Modes({{0.3, 7.0, 0.01, 0.0}, {zeta2, 2.0, 1e-3, 1.0}}, 20.0, 4e-5, 1e-6, 4);
+    const DampingFit f = FitDampedMode(s.t, s.y, 1.0);
+    ASSERT_TRUE(f.has_second) << f.second_reason;
+    const double e1 = std::abs(f.damping_ratio - 0.3) / 0.3, e2 = std::abs(f.second.damping_ratio - zeta2) / zeta2;
+    const double ew = std::max(std::abs(f.omega_d / Wd(0.3, 7.0) - 1), std::abs(f.second.omega_d / Wd(zeta2, 2.0) - 1));
+    worst1 = std::max(worst1, e1), worst2 = std::max(worst2, e2), worst_w = std::max(worst_w, ew);
+    EXPECT_LE(e1, 0.05) << f.damping_ratio;
+    EXPECT_LE(e2, 0.05) << f.second.damping_ratio;
+    EXPECT_LE(ew, 0.01) << f.omega_d << ", " << f.second.omega_d;
+  }
+  std::printf("[ figures  ] 29 two-mode responses: worst error %.2f%% of the dominant zeta, %.2f%% of the second's, "
+              "%.2f%% of omega_d\n", 100.0 * worst1, 100.0 * worst2, 100.0 * worst_w);
+}
+
+TEST(DampingFit, ASecondModeTooSmallToDetermineIsNotReported) {
+  // Ringing of half and of one noise sd (40 um): the first does not pay for its parameters,
+  // the second does but its zeta is not determined to 10%. The dominant mode stands alone.
+  for (double a2 : {20e-6, 40e-6}) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      const Signal s = Modes({{0.55, 3.0, 0.01, 0.0}, {0.03, 7.0, a2, 1.0}}, 20.0, 4e-5, 1e-6, seed);
+      const DampingFit f = FitDampedMode(s.t, s.y, 1.0);
+      EXPECT_FALSE(f.has_second) << "a2 " << a2 << " seed " << seed << ": zeta " << f.second.damping_ratio;
+      EXPECT_FALSE(f.second_reason.empty());
+      ASSERT_TRUE(f.determined()) << f.reason;
+      EXPECT_NEAR(f.damping_ratio, 0.55, 0.05 * 0.55);
+    }
+  }
+}
+
+TEST(DampingFit, TheDominantModeIsTheOneOfLargerAmplitude) {
+  // A light ringing of the larger amplitude is the dominant mode; a heavy decay of the larger
+  // amplitude is, even when the light one (more energy) is the one a single mode finds.
+  struct Case {
+    ModeSpec big, small;
+  };
+  for (const Case& c : {Case{{0.03, 7.0, 0.01, 1.0}, {0.55, 3.0, 0.003, 0.0}},
+                        Case{{0.55, 3.0, 0.006, 0.0}, {0.03, 7.0, 0.004, 1.0}}}) {
+    const Signal s = Modes({c.big, c.small}, 20.0, 4e-5, 1e-6, 1);
+    const DampingFit f = FitDampedMode(s.t, s.y, 1.0);
+    ASSERT_TRUE(f.has_second) << f.second_reason;
+    EXPECT_GT(f.amplitude, f.second.amplitude);
+    EXPECT_NEAR(f.damping_ratio, c.big.zeta, 0.05 * c.big.zeta);
+    EXPECT_NEAR(f.omega_d, Wd(c.big.zeta, c.big.wn), 0.01 * c.big.wn);
+    EXPECT_NEAR(f.second.damping_ratio, c.small.zeta, 0.05 * c.small.zeta);
+    EXPECT_NEAR(f.second.omega_d, Wd(c.small.zeta, c.small.wn), 0.01 * c.small.wn);
+    EXPECT_NEAR(f.amplitude, c.big.amplitude, 0.05 * c.big.amplitude);
+  }
+}
+
+TEST(DampingFit, MaxModesOneFitsOneMode) {
+  const Signal s = Modes({{0.55, 3.0, 0.01, 0.0}, {0.03, 7.0, 1e-3, 1.0}}, 20.0, 4e-5, 1e-6, 1);
+  DampingFitOptions one;
+  one.max_modes = 1;
+  const DampingFit f = FitDampedMode(s.t, s.y, 1.0, one);
+  EXPECT_FALSE(f.has_second);
+  EXPECT_EQ(f.second_reason, "max_modes is 1");
+}
+
 // y = offset + a sin(2 pi t / period) * growth^(t / period) from t = 0 to `end` at 100 Hz.
 Signal Swing(double a, double period, double growth, double end, double noise = 0.0) {
   Signal s;
