@@ -28,6 +28,8 @@ nlohmann::ordered_json Json(const std::string& file, const studies::AdaptationLo
           {"l1_gain", num(r.l1_gain)},
           {"peak_gain", num(r.peak_gain)},
           {"small_gain", r.small_gain},
+          {"describing_max", {{"omega_rad_s", r.describing_max.omega}, {"amplitude", r.describing_max.amplitude},
+                              {"gain", r.describing_max.gain}, {"phase_deg", r.describing_max.phase_deg}}},
           {"check",
            {{"final_scale", num(r.check_final_scale)},
             {"final_target", num(r.check_final_target)},
@@ -81,12 +83,28 @@ Action AddAdaptationLoop(CLI::App& sub) {
       fmt::print("  open loop, scale stepped by {}: dT/ds {:.4f} (quasi-static), peak |h| {:.4f}, l1 gain {:.4f} -> {}\n",
                  o.step, r.dc_gain, r.peak_gain, r.l1_gain,
                  r.small_gain ? "stable by the small-gain bound" : "the small-gain bound does not hold");
+      if (!r.describing.empty()) {
+        fmt::print("  describing function N(a, w) of the open loop (the scale driven as s0 + a sin w t), |N| / arg N [deg]:\n");
+        fmt::print("  {:>8} {:>10}", "w", "a");
+        for (const auto& p : r.describing) {
+          if (&p == &r.describing.front() || p.omega != (&p - 1)->omega) fmt::print("\n  {:>8.3f}", p.omega);
+          fmt::print("   a {:.4f}: {:.3f} / {:+.0f}", p.amplitude, p.gain, p.phase_deg);
+        }
+        fmt::print("\n  largest |N| {:.3f} at w {:.3f} rad/s, a {:.4f}{}\n", r.describing_max.gain, r.describing_max.omega,
+                   r.describing_max.amplitude,
+                   r.describing_max.gain >= 1.0 ? ": a limit cycle is possible there" : ": below 1 over the grid");
+      }
       fmt::print("  check, scale {} held 5 s then the loop closed: scale {:.4f} (target {:.4f}), within 1e-3 after "
                  "{:.1f} s; {}: {}\n",
                  o.start_scale, r.check_final_scale, r.check_final_target, r.converged_s,
                  metrics::VerdictName(r.check_verdict.verdict), r.check_verdict.reason);
     }
-    return r.small_gain && settles ? 0 : 1;
+    if (r.peak_gain < 1e-6) {
+      fmt::print("  the step did not move the estimate (the references' change fell inside the loops' deadzone): the\n"
+                 "  bound says nothing here; try a larger --step\n");
+      return 1;
+    }
+    return r.small_gain && r.describing_max.gain < 1.0 && settles ? 0 : 1;
   };
 }
 

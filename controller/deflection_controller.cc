@@ -56,7 +56,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   // For the payload estimate: the load pressure less its bandpassed part (a notch at the first
   // mode: the bandpass has gain 1 and no phase at omega_f), low-passed.
   const double k = c.sample_time / (c.payload_filter_s + c.sample_time);
-  const double p_static = out_.p_load_bar - band;
+  const double p_static = out_.p_load_bar - (c.payload_notch ? band : 0.0);
   p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (p_static - p_load_filtered_) : p_static;
   p_load_primed_ = true;
   out_.payload_kg = out_.payload_target = NAN;

@@ -102,6 +102,9 @@ struct ControllerConfig {
   double payload_filter_s = 1.0;      // low-pass time constant of the load pressure [s]
   double payload_quiet_band = 2.0;    // |G_BP p_L| below which the crane counts as quiet [bar]
   double payload_rate = 0.1;          // largest change of the scale per second [1/s]
+  // The first mode taken out of the estimate's input (p_L - G_BP p_L). Off only to study the
+  // loop without it (crane adaptation-loop: the limit cycle it removes).
+  bool payload_notch = true;
   // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
   // on what the compensators may add).
   double u_comp_limit = 0.5;                 // [-]

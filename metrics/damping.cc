@@ -337,6 +337,10 @@ DampingFit FitDampedMode(const std::vector<double>& t, const std::vector<double>
   SetPrimary(f, one.modes[0]);
   f.reason = Undetermined(one.modes[0], f.explained, 1, s, t0, o);
   if (f.reason.empty()) f.damping_ratio = one.modes[0].damping_ratio;
+  // A decay the mode explains, faster than any oscillation the data can time, and seen through
+  // (its envelope below e^-3 = 5% by the end: not the first stretch of a slow mode).
+  f.aperiodic = !f.determined() && f.explained >= o.min_explained && one.modes[0].damping_ratio > o.max_zeta &&
+                one.modes[0].sigma * s.span > 3.0;
   if (o.max_modes < 2) return f;
 
   // A second mode: the grid beside the first (held), then both refined together.
@@ -379,6 +383,7 @@ DampingFit FitDampedMode(const std::vector<double>& t, const std::vector<double>
   SetPrimary(f, two.modes[0]);
   f.damping_ratio = two.modes[0].damping_ratio;
   f.reason.clear();
+  f.aperiodic = false;
   f.has_second = true;
   f.second = two.modes[1];
   f.second_reason.clear();

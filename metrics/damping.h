@@ -59,6 +59,11 @@ struct DampingFit {
   double explained = NAN;       // share of the variance about offset and drift the mode(s) explain [-]
   int samples = 0;
   std::string reason;           // why zeta is NaN ("" when determined)
+  // Not determined because the response decays without an oscillation the data can time: one mode
+  // explains it, with zeta above max_zeta (or its frequency run to zero), decayed below 5% by the
+  // end (sigma span > 3: not the first stretch of a slow mode). What the data say is
+  // then zeta >= max_zeta, a bound the studies use (the damping gain's lower bound).
+  bool aperiodic = false;
   // The second mode, when the data justify it (then both zetas are determined and
   // `explained` is both modes'); the dominant one above is then from the joint fit.
   bool has_second = false;

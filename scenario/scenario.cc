@@ -179,7 +179,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
                   {"preset", "position_control", "static_compensation", "dynamic_compensation", "payload_adaptation",
                    "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "integral_deadzone", "kff_out", "kff_in", "k_pl",
                    "transition", "deadband_scale", "u_comp_limit", "reference_change_limit", "payload_filter",
-                   "payload_quiet_band", "payload_rate",
+                   "payload_quiet_band", "payload_rate", "payload_notch",
                    "frequency_identification"});
     if (ctl.Has("preset")) {  // the configuration the other keys start from
       const std::string preset = ctl.String("preset", std::nullopt);
@@ -207,6 +207,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.payload_filter_s = ctl.Number("payload_filter", 0.0, 100.0, "s", c.payload_filter_s, true);
     c.payload_quiet_band = ctl.Number("payload_quiet_band", 0.0, 1000.0, "bar", c.payload_quiet_band);
     c.payload_rate = ctl.Number("payload_rate", 0.0, 100.0, "1/s", c.payload_rate);
+    c.payload_notch = ctl.Bool("payload_notch", c.payload_notch);
     c.frequency_identification = ctl.Bool("frequency_identification", c.frequency_identification);
   }
   if (top.Has("model_overrides")) {
@@ -355,6 +356,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "payload_filter" << YAML::Value << c.payload_filter_s;
   e << YAML::Key << "payload_quiet_band" << YAML::Value << c.payload_quiet_band;
   e << YAML::Key << "payload_rate" << YAML::Value << c.payload_rate;
+  e << YAML::Key << "payload_notch" << YAML::Value << c.payload_notch;
   e << YAML::Key << "frequency_identification" << YAML::Value << c.frequency_identification;
   e << YAML::EndMap;
   e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <stdexcept>
+
+#include "controller/filter/tip_frequency.h"
 
 namespace crane::studies {
 
@@ -72,7 +75,44 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
   rep.dc_gain = tail / std::max(1, tail_n);
   rep.small_gain = rep.l1_gain < 1.0;
 
-  // 2. The check in the time domain: a wrong scale held, then the loop closed.
+  // 2. The describing function: the scale driven sinusoidally about s0, the target's first
+  // harmonic (projected onto sin and cos over whole periods after the first quarter of the run).
+  const double w54 = controller::EstimatedTipFrequency(spec.to.x_t);
+  for (double fw : o.df_frequencies) {
+    for (double fa : o.df_amplitudes) {
+      DescribingPoint p;
+      p.omega = fw * w54;
+      p.amplitude = fa * c.payload_rate / p.omega;
+      const double period = 2.0 * M_PI / p.omega;
+      const double cycles = std::max(4.0, std::min(o.df_cycles, std::floor(60.0 / period)));
+      const double start = step_at + std::ceil(0.25 * cycles) * period;
+      RunSpec driven = quiet;
+      driven.duration = step_at + cycles * period + ts;
+      std::complex<double> acc = 0.0;
+      double mean = 0.0;
+      int n = 0;
+      std::vector<std::pair<double, double>> tail;
+      RunLockstep(model, driven, &estimator, "", {},
+                  [&](double t, const controller::ControllerOutput& out, controller::DeflectionController& ctrl) {
+                    if (t < open_at - 0.5 * ts) return;
+                    if (t >= start && t < step_at + cycles * period - 0.5 * ts) tail.push_back({t - step_at, out.payload_target});
+                    // What is held now is the next step's scale: s(tau) = s0 + a sin(w tau) from the step on.
+                    const double next = t + ts - step_at;
+                    ctrl.HoldPayloadScale(rep.settled_scale + (next >= -0.5 * ts ? p.amplitude * std::sin(p.omega * next) : 0.0));
+                  });
+      for (const auto& [tau, v] : tail) mean += v, ++n;
+      mean /= std::max(1, n);
+      for (const auto& [tau, v] : tail) acc += (v - mean) * std::exp(std::complex<double>(0.0, -p.omega * tau));
+      // s = s0 + a sin(w tau) = s0 + a Im e^{i w tau}: N = (2 / n) acc / (-i a).
+      const std::complex<double> N = 2.0 / std::max(1, n) * acc / std::complex<double>(0.0, -p.amplitude);
+      p.gain = std::abs(N);
+      p.phase_deg = std::arg(N) * 180.0 / M_PI;
+      rep.describing.push_back(p);
+      if (p.gain > rep.describing_max.gain) rep.describing_max = p;
+    }
+  }
+
+  // 3. The check in the time domain: a wrong scale held, then the loop closed.
   rest.duration = o.check_s;
   const double release = 5.0;
   std::vector<double> scale, time;

@@ -23,12 +23,29 @@
 
 namespace crane::studies {
 
+// The describing function of the open loop (Slotine & Li, Applied Nonlinear Control, 1991, ch. 5):
+// the scale driven as s0 + a sin(w t), the target's first harmonic at w over a, N(a, w). The
+// rate limit bounds what the closed loop can do: a w <= payload_rate, so a runs up to that. A
+// small-signal bound below 1 does not rule out a limit cycle at an amplitude where the valves'
+// deadbands and eq. 66's transition change the gain; |N| >= 1 somewhere does not rule it out.
+struct DescribingPoint {
+  double omega = 0.0;      // [rad/s]
+  double amplitude = 0.0;  // of the scale [-]
+  double gain = 0.0;       // |N| [-]
+  double phase_deg = 0.0;  // arg N [deg]
+};
+
 struct AdaptationLoopOptions {
   double settle_s = 20.0;     // the closed loop at rest before it is opened [s]
   double step = 0.05;         // the scale's step [-]
   double record_s = 20.0;     // the open loop's response after the step [s]
   double start_scale = 0.5;   // the time-domain check's wrong scale, held for the first 5 s [-]
   double check_s = 40.0;      // the check's length [s]
+  // The describing function's grid: frequencies as multiples of eq. 54's at the pose, amplitudes
+  // as shares of the largest the rate limit allows there (payload_rate / w). Empty: not computed.
+  std::vector<double> df_frequencies{0.1, 0.25, 0.5, 0.75, 0.9, 1.0, 1.1, 1.25};
+  std::vector<double> df_amplitudes{0.1, 0.3, 1.0};
+  double df_cycles = 40.0;    // periods driven (at most 60 s of them); the first quarter discarded [-]
 };
 
 struct AdaptationLoopReport {
@@ -45,6 +62,8 @@ struct AdaptationLoopReport {
   double check_final_scale = 0.0, check_final_target = 0.0;
   double converged_s = 0.0;              // after release, when |s - final| last exceeded 1e-3 [s]
   metrics::RunVerdict check_verdict;     // the tip's, over the check's last window
+  std::vector<DescribingPoint> describing;  // the grid, frequency-major
+  DescribingPoint describing_max;           // the largest |N|
 };
 
 // The loop of `spec`'s crane, controller and sensors, at rest at its path's end. Throws

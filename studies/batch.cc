@@ -158,6 +158,13 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   std::string gwhy;
   if (impulse && uncompensated) gwhy = !decay.damping_reason.empty() ? "damping_ratio is null" : (!std::isfinite(unc_zeta) ? "uncompensated_damping_ratio is null" : "");
   put("damping_gain", decay.damping_ratio / unc_zeta, gwhy);
+  // What the data determine of the gain: the gain itself, or, when the compensated decay is
+  // aperiodic (zeta >= max_zeta), max_zeta over the uncompensated zeta; null otherwise.
+  const double max_zeta = metrics::DampingFitOptions{}.max_zeta;
+  const double bound = std::isfinite(decay.damping_ratio) ? decay.damping_ratio / unc_zeta
+                       : decay.aperiodic                  ? max_zeta / unc_zeta
+                                                          : NAN;
+  put("damping_gain_lower_bound", bound, gwhy.empty() || decay.aperiodic ? gwhy : gwhy + " and the decay is not aperiodic");
   put("settling_time_s", decay.settling_time_s, impulse ? decay.settling_reason : "");
   // The tip's damped frequency after the impulse (the fit's), and the bandpass centre the
   // controller ended with (eq. 54, or identified online): how well the identification found the mode.

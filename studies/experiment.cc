@@ -203,6 +203,7 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
   const metrics::DampingFit fit = metrics::FitDampedMode(tt, zz, from);
   f.damping_ratio = fit.damping_ratio;
   f.damping_reason = fit.reason;
+  f.aperiodic = fit.aperiodic;
   // The frequency the fit found, when it found a mode (even one too poorly determined for zeta).
   if (fit.explained >= metrics::DampingFitOptions{}.min_explained) f.omega_d = fit.omega_d;
   if (t.empty() || !std::isfinite(z_final)) {

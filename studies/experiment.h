@@ -106,6 +106,7 @@ struct DecayFit {
   double omega_d = NAN;          // the damped frequency the fit found [rad/s]
   double settling_time_s = NAN;  // from `from` until |z - z_final| stays within the band; NaN: never
   std::string damping_reason, settling_reason;  // why NaN ("" when a number)
+  bool aperiodic = false;        // damping_ratio NaN because the decay has no oscillation to time (zeta >= 0.95)
 };
 // The oscillation of z over [from, to): one damped mode with offset and drift
 // fitted to every sample (metrics::FitDampedMode), and the settling time into

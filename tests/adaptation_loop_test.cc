@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "scenario/scenario.h"
@@ -49,10 +50,44 @@ TEST(AdaptationLoop, TheShippedCranesLoopAtRestMeetsTheSmallGainBoundAndSettles)
   EXPECT_TRUE(r.check_verdict.ok()) << r.check_verdict.reason;
   EXPECT_GT(r.converged_s, 4.0) << "0.5 of scale at 0.1 per second takes 5 s";
   EXPECT_LT(r.converged_s, 10.0);
+  ASSERT_EQ(r.describing.size(), o.df_frequencies.size() * o.df_amplitudes.size());
+  EXPECT_LT(r.describing_max.gain, 0.5) << "at " << r.describing_max.omega << " rad/s";
   // Without the adaptation there is no loop to analyse.
   auto off = sc.run;
   off.controller.payload_adaptation = false;
   EXPECT_THROW(AnalyseAdaptationLoop(model.get(), off, *est, o), std::invalid_argument);
+}
+
+// The analysis must see the limit cycle the notch removed: with the loops as they were when it was
+// found (ki 0, eq. 66's transition 0.001), the dynamic compensator off and no notch, the lab path
+// ends in a +-3.4 mm limit cycle at the first mode; the describing function has |N| >= 1 there,
+// the notched loop's stays far below.
+TEST(AdaptationLoop, TheDescribingFunctionFindsTheLimitCycleTheNotchRemoved) {
+  auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/compensated.yaml");
+  const auto est = scenario::EstimatorFor(sc);
+  ASSERT_TRUE(est && est->payload_model());
+  auto& c = sc.run.controller;
+  c.ki = {0, 0, 0};
+  c.SetTransition(0.001);
+  c.dynamic_compensation = false;
+  c.payload_notch = false;
+  sc.run.duration = 60.0;
+  auto model = sim::LoadModel(sim::DefaultModelPath(), sc.run.plugin_overrides);
+  const RunResult run = RunLockstep(model.get(), sc.run, &*est, "");
+  ASSERT_EQ(run.verdict.verdict, metrics::Verdict::kLimitCycle) << run.verdict.reason;
+  const double w = 2.0 * M_PI / run.verdict.period;
+  AdaptationLoopOptions o;
+  o.df_frequencies = {0.9, 1.0, 1.1};  // about the first mode (eq. 54 at the pose)
+  const auto without = AnalyseAdaptationLoop(model.get(), sc.run, *est, o);
+  EXPECT_GE(without.describing_max.gain, 1.0);
+  EXPECT_NEAR(without.describing_max.omega, w, 0.15 * w) << "where the lockstep run swings";
+  c.payload_notch = true;
+  const auto with = AnalyseAdaptationLoop(model.get(), sc.run, *est, o);
+  EXPECT_LT(with.describing_max.gain, 0.3);
+  std::printf("[ figures  ] lab path, old loops, no notch: limit cycle %.2f mm at %.3f rad/s; |N| max %.3f at %.3f rad/s "
+              "(a %.4f); with the notch %.3f\n",
+              run.verdict.amplitude * 1e3, w, without.describing_max.gain, without.describing_max.omega,
+              without.describing_max.amplitude, with.describing_max.gain);
 }
 
 }  // namespace

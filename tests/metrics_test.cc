@@ -94,6 +94,43 @@ TEST(DampingFit, IsNullWhereTheSignalCannotDetermineIt) {
   EXPECT_NE(f.reason.find("fewer than 20"), std::string::npos) << f.reason;
 }
 
+// aperiodic: the fit says "no oscillation to time" only of a decay it explains faster than any
+// oscillation; not of noise, of a mode buried in noise, or of a slow mode cut short.
+TEST(DampingFit, AnAperiodicDecayIsToldFromOneTheDataCannotTime) {
+  for (double zeta : {1.0, 1.5, 3.0}) {  // critically and over-damped, wn 3 rad/s, with noise
+    Signal over;
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0.0, 1.0);
+    const double wn = 3.0;
+    for (int k = 0; k <= 1500; ++k) {
+      const double t = k * 0.01;
+      double y;
+      if (zeta == 1.0) {
+        y = 0.02 * t * std::exp(-wn * t);
+      } else {
+        const double r = wn * std::sqrt(zeta * zeta - 1.0);
+        y = 0.02 * (std::exp((-zeta * wn + r) * t) - std::exp((-zeta * wn - r) * t));
+      }
+      over.t.push_back(t);
+      over.y.push_back(1.0 + y + 4e-6 * n(rng));
+    }
+    const DampingFit f = FitDampedMode(over.t, over.y, 0.0);
+    EXPECT_FALSE(f.determined()) << zeta << ": " << f.damping_ratio;
+    EXPECT_TRUE(f.aperiodic) << zeta << ": " << f.reason;
+  }
+  const Signal noise = Decay(0.1, 7.0, 0.0, 15.0, 4e-5, 0.0, 5, 0.0);
+  EXPECT_FALSE(FitDampedMode(noise.t, noise.y, 1.0).aperiodic);
+  const Signal buried = Decay(0.2, 7.0, 4e-4, 15.0, 4e-3, 0.0, 6);
+  EXPECT_FALSE(FitDampedMode(buried.t, buried.y, 1.0).aperiodic);
+  const Signal slow = Decay(0.05, 0.5, 0.02, 2.0, 4e-5, 0.0, 7);
+  const DampingFit f = FitDampedMode(slow.t, slow.y, 1.0);
+  EXPECT_FALSE(f.aperiodic) << f.reason;
+  const Signal light = Decay(0.3, 3.0, 0.01, 15.0, 4e-5, 1e-6, 8);
+  const DampingFit g = FitDampedMode(light.t, light.y, 1.0);
+  EXPECT_TRUE(g.determined());
+  EXPECT_FALSE(g.aperiodic);
+}
+
 TEST(DampingFit, ADecayRateRunToZeroIsNotDetermined) {
   // 4 mm of noise on a 20 mm mode of zeta 0.01 over 5 s: the fit's decay rate runs to 0 (ln sigma
   // to -inf), where zeta's sd, taken as zeta times that of ln zeta, is no longer 0 +- 0.
