@@ -204,6 +204,7 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
   f.damping_ratio = fit.damping_ratio;
   f.damping_reason = fit.reason;
   f.aperiodic = fit.aperiodic;
+  if (fit.has_second) f.second_damping_ratio = fit.second.damping_ratio, f.second_omega_d = fit.second.omega_d;
   // The frequency the fit found, when it found a mode (even one too poorly determined for zeta).
   if (fit.explained >= metrics::DampingFitOptions{}.min_explained) f.omega_d = fit.omega_d;
   if (t.empty() || !std::isfinite(z_final)) {

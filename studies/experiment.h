@@ -107,8 +107,10 @@ struct DecayFit {
   double settling_time_s = NAN;  // from `from` until |z - z_final| stays within the band; NaN: never
   std::string damping_reason, settling_reason;  // why NaN ("" when a number)
   bool aperiodic = false;        // damping_ratio NaN because the decay has no oscillation to time (zeta >= 0.95)
+  // A second mode beside the dominant one, when the fit finds one (metrics/damping.h); NaN if not.
+  double second_damping_ratio = NAN, second_omega_d = NAN;
 };
-// The oscillation of z over [from, to): one damped mode with offset and drift
+// The oscillation of z over [from, to): one or two damped modes with offset and drift
 // fitted to every sample (metrics::FitDampedMode), and the settling time into
 // `band` about z_final (null when z still leaves the band in the last `window`).
 DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, double from, double to, double z_final,

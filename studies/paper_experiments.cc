@@ -279,7 +279,11 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     reason("settling_time_s", "on", f_on.settling_reason);
     s["impulse"] = {{"time_s", imp.time}, {"duration_s", imp.duration}, {"force_n", imp.force}};
     s["damping_ratio"] = {{"off", Number(f_off.damping_ratio)}, {"on", Number(f_on.damping_ratio)},
-                          {"method", "one damped mode with offset and drift fitted to the whole decay (metrics/damping.h)"}};
+                          {"method", "the dominant of one or two damped modes with offset and drift fitted to the whole "
+                                     "decay (metrics/damping.h)"}};
+    // The second mode, where the fit justifies one (a residual ringing beside the dominant decay).
+    s["second_mode"] = {{"off", {{"damping_ratio", Number(f_off.second_damping_ratio)}, {"omega_d_rad_s", Number(f_off.second_omega_d)}}},
+                        {"on", {{"damping_ratio", Number(f_on.second_damping_ratio)}, {"omega_d_rad_s", Number(f_on.second_omega_d)}}}};
     s["settling_time_s"] = {{"off", Number(Round(f_off.settling_time_s, 2))}, {"on", Number(Round(f_on.settling_time_s, 2))},
                             {"band_mm", specs[off].verdict.band * 1e3}};
     s["oscillation_rad_s"] = {{"off", Number(f_off.omega_d)}, {"on", Number(f_on.omega_d)}};
