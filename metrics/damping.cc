@@ -258,6 +258,12 @@ std::string Undetermined(const DampingFit::Mode& m, double explained, int modes,
   if (m.omega_d * s.span < M_PI)
     return fmt::format("less than half a cycle in the {:.2f} s after t = {:.2f} s (w = {:.3g} rad/s)", s.span, t0,
                        m.omega_d);
+  // Above half the Nyquist frequency (the grid searches up to a quarter) the samples cannot tell the
+  // mode from its aliases: Levenberg-Marquardt can walk off to one (seen: 8e10 rad/s, zeta 6e-11).
+  const double nyquist = M_PI * static_cast<double>(s.tau.size() - 1) / s.span;
+  if (!(m.omega_d <= 0.5 * nyquist))
+    return fmt::format("w = {:.3g} rad/s is above half the samples' Nyquist frequency ({:.3g} rad/s): an alias, "
+                       "not a mode", m.omega_d, nyquist);
   if (explained < o.min_explained)
     return fmt::format("{} explain{} {:.0f}% of the response (at least {:.0f}% needed)",
                        modes == 1 ? "one damped mode" : "two damped modes", modes == 1 ? "s" : "", 100.0 * explained,

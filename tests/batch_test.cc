@@ -873,9 +873,11 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   // impulse (zeta 0.04): no reduction can be measured against it, and each row says so.
   EXPECT_FALSE(st.contains("reduction_pct")) << st.dump();
   EXPECT_EQ(st["final_tip_range_mm"]["count"], 4);
-  // final_tip_z_m, its range, static_deflection_mm, damping, the uncompensated damping and the gain,
-  // settling, the ringing's and the bandpass's frequencies, simulated_s.
-  EXPECT_EQ(st.size(), 10u) << st.dump();
+  // final_tip_z_m, its range, static_deflection_mm, damping, the uncompensated damping, the gain and
+  // its lower bound, settling, the ringing's and the bandpass's frequencies, simulated_s.
+  EXPECT_EQ(st.size(), 11u) << st.dump();
+  // Every gain a damping gain can be: no alias's zeta of 6e-11 (AFitThatWalksOffToAnAliasIsNotAMode).
+  EXPECT_LT(st["damping_gain"]["max"].get<double>(), 100.0) << st.dump();
   for (const auto& row : summary["rows"]) {
     EXPECT_EQ(row["verdict"], "settled") << row.dump();
     EXPECT_NE(row["null_reasons"]["reduction_pct"].get<std::string>().find("the uncompensated reference run is not_settled"),
