@@ -177,7 +177,7 @@ Action AddExperiment(CLI::App& sub) {
         std::vector<renders::PlotRun> runs;
         for (const auto& run : r.summary["runs"]) {
           runs.push_back({run["name"].get<std::string>(), run["csv"].get<std::string>(),
-                          runs.empty() && run["payload_kg"].get<double>() == 0.0});
+                          run["payload_kg"].get<double>() == 0.0});  // each configuration's unloaded run
         }
         try {
           plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "core/number.h"
 #include "renders/gl_context.h"
@@ -126,12 +127,24 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
   if (runs.empty()) throw RenderError("no runs for the deflection plot");
   std::vector<std::vector<double>> time(runs.size()), z(runs.size());
   for (size_t i = 0; i < runs.size(); ++i) ReadTipZ(runs[i].csv, time[i], z[i]);
-  const auto ref = std::find_if(runs.begin(), runs.end(), [](const PlotRun& r) { return r.reference; });
-  const int r = ref == runs.end() ? -1 : static_cast<int>(ref - runs.begin());
-  if (r < 0 && z[0].empty()) throw RenderError(fmt::format("{}: no rows", runs[0].csv));
+  // Each run against its own configuration's unloaded run: the last reference before it in the list
+  // (the first one if none is before it). The paper's configuration rests 7.9 mm below ours unloaded.
+  auto reference_of = [&](size_t i) {
+    int r = -1;
+    for (size_t k = 0; k < runs.size(); ++k) {
+      if (!runs[k].reference) continue;
+      if (k < i || r < 0) r = static_cast<int>(k);
+      if (k >= i) break;
+    }
+    return r;
+  };
+  if (reference_of(0) < 0 && z[0].empty()) throw RenderError(fmt::format("{}: no rows", runs[0].csv));
   std::string data, plot;
+  std::set<int> used;
   for (size_t i = 0; i < runs.size(); ++i) {
-    if (static_cast<int>(i) == r) continue;
+    if (runs[i].reference) continue;
+    const int r = reference_of(i);
+    if (r >= 0) used.insert(r);
     // Row by row against the reference run (the same 100 Hz grid), as far as both go.
     const size_t n = r < 0 ? z[i].size() : std::min(z[i].size(), z[r].size());
     data += fmt::format("$run{} << EOD\n", i);
@@ -148,12 +161,13 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
     // The label is the summary's metric: the mean over the settling window (studies/experiment.h).
     const double settled = 1000.0 * (studies::FinalValue(time[i], z[i], studies::kSettleWindow) -
                                      (r < 0 ? z[0][0] : studies::FinalValue(time[r], z[r], studies::kSettleWindow)));
-    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, the mean of the last {:g} s)'",
+    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, the mean of the last {:g} s{})'",
                         plot.empty() ? "" : ", ", i, Quoted(runs[i].name), std::isfinite(settled) ? settled : last,
-                        studies::kSettleWindow);
+                        studies::kSettleWindow, r >= 0 ? "; against " + Quoted(runs[r].name) : "");
   }
-  const std::string reference =
-      r < 0 ? fmt::format("{}'s tip z at t = 0", runs[0].name) : fmt::format("the {} run's tip z", runs[r].name);
+  std::string reference;
+  for (int r : used) reference += (reference.empty() ? "the " : " or the ") + Quoted(runs[r].name);
+  reference = used.empty() ? fmt::format("{}'s tip z at t = 0", runs[0].name) : reference + " run's tip z";
   const std::string png = fmt::format("{}/{}_deflection.png", out_dir, experiment);
   Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below\n{}"
                       "set title '{}: deflection (tip z minus {})'\nset xlabel 'time [s]'\n"

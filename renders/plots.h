@@ -15,7 +15,9 @@ namespace crane::renders {
 
 struct PlotRun {
   std::string name, csv;  // a run of studies::RunLockstep's CSV format
-  bool reference = false;  // the unloaded run: the others' deflection is their tip z minus its, row by row
+  // An unloaded run: the runs after it (up to the next reference) are plotted as their tip z minus
+  // its, row by row; each configuration its own.
+  bool reference = false;
 };
 
 // Writes <out_dir>/<experiment>_<plot>.png (each atomically: tip_z, tip_path,

@@ -100,7 +100,7 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   if (o.plots) {
     std::vector<PlotRun> runs;
     for (size_t i = 0; i < specs.size(); ++i)
-      runs.push_back({specs[i].name, out.report.runs[i].csv, static_cast<int>(i) == reference});
+      runs.push_back({specs[i].name, out.report.runs[i].csv, specs[i].payload_kg == 0.0});  // each configuration's own
     out.plots = WritePlots(o.experiment.name, runs, o.experiment.out_dir);
   }
   return out;
