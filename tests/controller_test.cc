@@ -593,16 +593,22 @@ TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
   EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3 - 15.0 * 0.5e-3 * 0.01, 1e-12);
 }
 
-// HoldPayloadScale opens the adaptation's loop: the held scale is applied as given, whatever the
-// estimate; NaN closes it again and the scale moves from there at payload_rate toward the target.
-TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
-  PayloadModel pm;  // p0 = 100 bar, p1 = 130 bar everywhere: p_L 130 bar is 581 kg, target 1
+// A payload model with p0 = 100 bar and p1 = 130 bar everywhere (581 kg).
+PayloadModel FlatPayloadModel() {
+  PayloadModel pm;
   pm.payload_kg = 581.0;
   pm.area_ratio = 0.609375;
   pm.x_max = Eigen::Vector3d(1, 1, 5);
   pm.unloaded(0) = 100.0;
   pm.loaded(0) = 130.0;
-  const DeflectionEstimator e(SmallNetwork(), {}, pm);
+  return pm;
+}
+
+// HoldPayloadScale opens the adaptation's loop: the held scale is applied as given, whatever the
+// estimate; NaN closes it again and the scale moves from there at payload_rate toward the target.
+TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
+  // p_L 130 bar is 581 kg: target 1.
+  const DeflectionEstimator e(SmallNetwork(), {}, FlatPayloadModel());
   ControllerConfig cfg;
   cfg.static_compensation = true;
   cfg.dynamic_compensation = false;
@@ -632,14 +638,8 @@ TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
 
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
   const auto& g = kinematics::NominalGeometry();
-  // A payload model (p0 = 100 bar, p1 = 130 bar everywhere), so that the adaptation's path runs too.
-  PayloadModel pm;
-  pm.payload_kg = 581.0;
-  pm.area_ratio = 0.609375;
-  pm.x_max = Eigen::Vector3d(1, 1, 5);
-  pm.unloaded(0) = 100.0;
-  pm.loaded(0) = 130.0;
-  const DeflectionEstimator e(SmallNetwork(), {}, pm);
+  // A payload model, so that the adaptation's path runs too.
+  const DeflectionEstimator e(SmallNetwork(), {}, FlatPayloadModel());
   ControllerConfig cfg;
   cfg.static_compensation = cfg.dynamic_compensation = true;
   ASSERT_TRUE(cfg.payload_adaptation) << "the default: its step allocates nothing either";
