@@ -28,6 +28,7 @@ nlohmann::ordered_json Json(const std::string& file, const studies::AdaptationLo
           {"l1_gain", num(r.l1_gain)},
           {"peak_gain", num(r.peak_gain)},
           {"small_gain", r.small_gain},
+          {"failure", r.failure},
           {"describing_max", {{"omega_rad_s", r.describing_max.omega}, {"amplitude", r.describing_max.amplitude},
                               {"gain", r.describing_max.gain}, {"phase_deg", r.describing_max.phase_deg}}},
           {"check",
@@ -99,9 +100,13 @@ Action AddAdaptationLoop(CLI::App& sub) {
                  o.start_scale, r.check_final_scale, r.check_final_target, r.converged_s,
                  metrics::VerdictName(r.check_verdict.verdict), r.check_verdict.reason);
     }
+    if (!r.failure.empty()) {
+      fmt::print(stderr, "crane adaptation-loop: {}: the figures mean nothing\n", r.failure);
+      return 1;
+    }
     if (r.peak_gain < 1e-6) {
-      fmt::print("  the step did not move the estimate (the references' change fell inside the loops' deadzone): the\n"
-                 "  bound says nothing here; try a larger --step\n");
+      fmt::print(stderr, "crane adaptation-loop: the step did not move the estimate (the references' change fell inside the\n"
+                         "loops' deadzone): the bound says nothing here; try a larger --step\n");
       return 1;
     }
     return r.small_gain && r.describing_max.gain < 1.0 && settles ? 0 : 1;

@@ -48,12 +48,13 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
   auto open_loop = [&](double step) {
     std::vector<double> target;
     bool held = false;
-    RunLockstep(model, quiet, &estimator, "", {},
+    const RunResult r = RunLockstep(model, quiet, &estimator, "", {},
                 [&](double t, const controller::ControllerOutput& out, controller::DeflectionController& ctrl) {
                   if (t >= open_at - 0.5 * ts && !held) rep.settled_scale = out.payload_scale, held = true;
                   if (held) ctrl.HoldPayloadScale(rep.settled_scale + (t >= step_at - 0.5 * ts ? step : 0.0));
                   if (t >= open_at - 0.5 * ts) target.push_back(out.payload_target);  // from the next sample on
                 });
+    if (!r.completed && rep.failure.empty()) rep.failure = "the open loop's run failed: " + r.failure;
     return target;  // from open_at, one per sample
   };
   const std::vector<double> held = open_loop(0.0), stepped = open_loop(o.step);
@@ -92,7 +93,7 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
       double mean = 0.0;
       int n = 0;
       std::vector<std::pair<double, double>> tail;
-      RunLockstep(model, driven, &estimator, "", {},
+      const RunResult r = RunLockstep(model, driven, &estimator, "", {},
                   [&](double t, const controller::ControllerOutput& out, controller::DeflectionController& ctrl) {
                     if (t < open_at - 0.5 * ts) return;
                     if (t >= start && t < step_at + cycles * period - 0.5 * ts) tail.push_back({t - step_at, out.payload_target});
@@ -100,6 +101,7 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
                     const double next = t + ts - step_at;
                     ctrl.HoldPayloadScale(rep.settled_scale + (next >= -0.5 * ts ? p.amplitude * std::sin(p.omega * next) : 0.0));
                   });
+      if (!r.completed && rep.failure.empty()) rep.failure = "a describing-function run failed: " + r.failure;
       for (const auto& [tau, v] : tail) mean += v, ++n;
       mean /= std::max(1, n);
       for (const auto& [tau, v] : tail) acc += (v - mean) * std::exp(std::complex<double>(0.0, -p.omega * tau));

@@ -62,6 +62,7 @@ struct AdaptationLoopReport {
   double check_final_scale = 0.0, check_final_target = 0.0;
   double converged_s = 0.0;              // after release, when |s - final| last exceeded 1e-3 [s]
   metrics::RunVerdict check_verdict;     // the tip's, over the check's last window
+  std::string failure;                   // "" unless an open-loop run failed (then its figures mean nothing)
   std::vector<DescribingPoint> describing;  // the grid, frequency-major
   DescribingPoint describing_max;           // the largest |N|
 };

@@ -38,6 +38,7 @@ TEST(AdaptationLoop, TheShippedCranesLoopAtRestMeetsTheSmallGainBoundAndSettles)
   auto model = sim::LoadModel(sim::DefaultModelPath(), sc.run.plugin_overrides);
   AdaptationLoopOptions o;
   const auto r = AnalyseAdaptationLoop(model.get(), sc.run, *est, o);
+  EXPECT_EQ(r.failure, "");
   EXPECT_NEAR(r.settled_scale, 1.0, 0.01) << "the estimator's own payload: scale 1";
   EXPECT_GT(r.peak_gain, 1e-4) << "the step reached the estimate (else the bound says nothing)";
   EXPECT_LT(r.l1_gain, 0.5);
