@@ -597,7 +597,9 @@ TEST(Sweep, RandomKeySetsAndOneKeyAtATime) {
     EXPECT_EQ(only.cases[c].scenario.run.controller.k_pl, all.cases[c].scenario.run.controller.k_pl);
     EXPECT_EQ(only.cases[c].scenario.run.payload_kg, 581.0) << "the base's";
     EXPECT_EQ(only.cases[c].scenario.run.overrides.flex_damping, 2.5e4) << "the base's";
-    if (c < 2) EXPECT_EQ(first.cases[c].varied, all.cases[c].varied);
+    if (c < 2) {
+      EXPECT_EQ(first.cases[c].varied, all.cases[c].varied);
+    }
   }
   auto error = [&](const std::string& text, const studies::SweepOptions& o = {}) {
     try {

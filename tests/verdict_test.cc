@@ -170,7 +170,9 @@ TEST(Metrics, ADampingFitThatWalksOffToAnAliasIsNotAMode) {
   ASSERT_TRUE(std::isfinite(f.damping_ratio)) << f.damping_reason;
   EXPECT_NEAR(f.damping_ratio, 0.0478, 0.05 * 0.0478);
   EXPECT_NEAR(f.omega_d, 8.04, 0.05);
-  if (std::isfinite(f.second_omega_d)) EXPECT_LT(f.second_omega_d, 50.0 * M_PI) << "half the Nyquist frequency";
+  if (std::isfinite(f.second_omega_d)) {
+    EXPECT_LT(f.second_omega_d, 50.0 * M_PI) << "half the Nyquist frequency";
+  }
 }
 
 }  // namespace
