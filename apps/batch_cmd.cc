@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <map>
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
@@ -31,13 +30,11 @@ struct MergeArgs {
 // summary.json's statistics as a table, a histogram per metric and the metrics over the varied keys
 // into the output folder
 // (gnuplot; without it, said and skipped: the batch's results are its tables).
-// Cases per verdict and the cases out of spec (from the rows).
-void ReportVerdicts(const nlohmann::ordered_json& rows, const std::vector<std::string>& out_of_spec) {
-  std::map<std::string, int> count;
-  for (const auto& r : rows) ++count[r.value("verdict", std::string("faulted"))];
+// Cases per verdict (summary.json's) and the cases out of spec.
+void ReportVerdicts(const nlohmann::ordered_json& verdicts, size_t cases, const std::vector<std::string>& out_of_spec) {
   fmt::print("verdicts:");
-  for (const char* v : {"settled", "limit_cycle", "diverged", "not_settled", "faulted"}) fmt::print(" {} {}", v, count[v]);
-  fmt::print("\n{} of {} cases out of spec{}\n", out_of_spec.size(), rows.size(), out_of_spec.empty() ? "" : ":");
+  for (const auto& [v, n] : verdicts.items()) fmt::print(" {} {}", v, n.get<int>());
+  fmt::print("\n{} of {} cases out of spec{}\n", out_of_spec.size(), cases, out_of_spec.empty() ? "" : ":");
   for (const auto& c : out_of_spec) fmt::print("  {}\n", c);
 }
 
@@ -88,9 +85,10 @@ int RunOneAtATime(const BatchArgs& a) {
   fmt::print("sensitivity of {} one key at a time ({} cases each):\n", r.sweep, r.rows.empty() ? 0 : r.rows.back().cases);
   for (const auto& row : r.rows) {
     fmt::print("{:<34} {:<30} out of spec {:>4}/{:<4} settled {:>4}", row.key, row.distribution, row.out_of_spec, row.cases,
-               row.verdicts.count("settled") ? row.verdicts.at("settled") : 0);
-    for (const auto& [metric, d] : row.metrics) {
-      fmt::print("  {} p5/median/p95 {:.4g}/{:.4g}/{:.4g}", metric, d.p5, d.median, d.p95);
+               row.verdicts.value("settled", 0));
+    for (const auto& [metric, d] : row.metrics.items()) {
+      fmt::print("  {} p5/median/p95 {:.4g}/{:.4g}/{:.4g}", metric, d["p5"].get<double>(), d["median"].get<double>(),
+                 d["p95"].get<double>());
       if (row.below_min_share.count(metric)) fmt::print(" ({:.1f}% below min)", 100.0 * row.below_min_share.at(metric));
     }
     fmt::print("\n");
@@ -145,7 +143,7 @@ Action AddBatch(CLI::App& sub) {
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);
     ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir);
-    ReportVerdicts(r.rows, r.out_of_spec);
+    ReportVerdicts(r.verdicts, r.rows.size(), r.out_of_spec);
     return r.out_of_spec.empty() ? 0 : 1;
   };
 }
@@ -161,7 +159,7 @@ Action AddBatchMerge(CLI::App& sub) {
     for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);
     fmt::print("wrote {}\nwrote {}\n", m.summary_csv, m.summary_json);
     ReportStatistics(m.sweep, m.rows, m.statistics, o->out);
-    ReportVerdicts(m.rows, m.out_of_spec);
+    ReportVerdicts(m.verdicts, m.rows.size(), m.out_of_spec);
     return m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() ? 0 : 1;
   };
 }

@@ -1,5 +1,6 @@
-#include <algorithm>
 #include "scenario/run_spec.h"
+
+#include <algorithm>
 
 #include "controller/path/trajectory.h"
 

@@ -17,6 +17,9 @@ int LineOf(const YAML::Node& n) { return std::max(1, n.Mark().line + 1); }
 
 namespace {
 
+// The three cylinder circuits, as the MJCF's plugin instances and the per-cylinder keys name them.
+constexpr const char* kCylinders[3] = {"main", "knuckle", "telescope"};
+
 // Strict access to one mapping: every key must be known, every value of its
 // type and range; messages carry file:line and the key path.
 class Map {
@@ -216,7 +219,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
                   "cylinder_friction"});
     if (mo.Has("deadband_scale")) {  // the plant's deadbands over the MJCF's (Table 6); the controller keeps Table 6
       const double k = mo.Number("deadband_scale", 0.0, 2.5, "", std::nullopt);
-      for (const char* i : {"main", "knuckle", "telescope"}) r.plugin_overrides[i]["deadband_scale"] = fmt::format("{}", k);
+      for (const char* i : kCylinders) r.plugin_overrides[i]["deadband_scale"] = fmt::format("{}", k);
     }
     if (mo.Has("cylinder_friction")) {  // Coulomb friction of the main and knuckle cylinders
       const double f = mo.Number("cylinder_friction", 0.0, 1e5, "N", std::nullopt);
@@ -224,12 +227,11 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     }
     if (mo.Has("bulk_modulus")) {
       const double b = mo.Number("bulk_modulus", 1e7, 5e9, "Pa", std::nullopt);
-      for (const char* i : {"main", "knuckle", "telescope"}) r.plugin_overrides[i]["bulk_liquid"] = fmt::format("{}", b);
+      for (const char* i : kCylinders) r.plugin_overrides[i]["bulk_liquid"] = fmt::format("{}", b);
     }
     if (mo.Has("valve_flow")) {
       const auto q = mo.Triple("valve_flow", 1e-6, 1.0, "m^3/s", std::nullopt);
-      const char* instances[] = {"main", "knuckle", "telescope"};
-      for (int i = 0; i < 3; ++i) r.plugin_overrides[instances[i]]["rated_flow"] = fmt::format("{}", q[i]);
+      for (int i = 0; i < 3; ++i) r.plugin_overrides[kCylinders[i]]["rated_flow"] = fmt::format("{}", q[i]);
     }
     if (mo.Has("flex_stiffness")) r.overrides.flex_stiffness = mo.Number("flex_stiffness", 0.0, 1e9, "N m/rad", std::nullopt, true);
     if (mo.Has("flex_damping")) r.overrides.flex_damping = mo.Number("flex_damping", 0.0, 1e8, "N m s/rad", std::nullopt);
@@ -249,10 +251,9 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     if (sn.Has("pressure_bias") && sn.Get("pressure_bias").IsMap()) {
       const Map pb(sn.Get("pressure_bias"), "sensors.pressure_bias", where,
                    {"main_a", "main_b", "knuckle_a", "knuckle_b", "telescope_a", "telescope_b"});
-      const char* cyl[] = {"main", "knuckle", "telescope"};
       for (int i = 0; i < 3; ++i) {
-        s.pressure_bias.a[i] = pb.Number(std::string(cyl[i]) + "_a", -50e5, 50e5, "Pa", 0.0);
-        s.pressure_bias.b[i] = pb.Number(std::string(cyl[i]) + "_b", -50e5, 50e5, "Pa", 0.0);
+        s.pressure_bias.a[i] = pb.Number(std::string(kCylinders[i]) + "_a", -50e5, 50e5, "Pa", 0.0);
+        s.pressure_bias.b[i] = pb.Number(std::string(kCylinders[i]) + "_b", -50e5, 50e5, "Pa", 0.0);
       }
     } else if (sn.Has("pressure_bias")) {
       s.pressure_bias.SetAll(sn.Number("pressure_bias", -50e5, 50e5, "Pa", std::nullopt));
@@ -384,10 +385,9 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "pressure_noise" << YAML::Value << sn.pressure_noise;
   e << YAML::Key << "pressure_resolution" << YAML::Value << sn.pressure_resolution;
   e << YAML::Key << "pressure_bias" << YAML::Value << YAML::BeginMap;
-  const char* cylinders[] = {"main", "knuckle", "telescope"};
   for (int i = 0; i < 3; ++i) {
-    e << YAML::Key << std::string(cylinders[i]) + "_a" << YAML::Value << sn.pressure_bias.a[i];
-    e << YAML::Key << std::string(cylinders[i]) + "_b" << YAML::Value << sn.pressure_bias.b[i];
+    e << YAML::Key << std::string(kCylinders[i]) + "_a" << YAML::Value << sn.pressure_bias.a[i];
+    e << YAML::Key << std::string(kCylinders[i]) + "_b" << YAML::Value << sn.pressure_bias.b[i];
   }
   e << YAML::EndMap;
   e << YAML::Key << "delay" << YAML::Value << sn.delay;

@@ -92,19 +92,19 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
       std::complex<double> acc = 0.0;
       double mean = 0.0;
       int n = 0;
-      std::vector<std::pair<double, double>> tail;
+      std::vector<std::pair<double, double>> samples;  // (tau, target) over whole periods
       const RunResult r = RunLockstep(model, driven, &estimator, "", {},
                   [&](double t, const controller::ControllerOutput& out, controller::DeflectionController& ctrl) {
                     if (t < open_at - 0.5 * ts) return;
-                    if (t >= start && t < step_at + cycles * period - 0.5 * ts) tail.push_back({t - step_at, out.payload_target});
+                    if (t >= start && t < step_at + cycles * period - 0.5 * ts) samples.push_back({t - step_at, out.payload_target});
                     // What is held now is the next step's scale: s(tau) = s0 + a sin(w tau) from the step on.
                     const double next = t + ts - step_at;
                     ctrl.HoldPayloadScale(rep.settled_scale + (next >= -0.5 * ts ? p.amplitude * std::sin(p.omega * next) : 0.0));
                   });
       if (!r.completed && rep.failure.empty()) rep.failure = "a describing-function run failed: " + r.failure;
-      for (const auto& [tau, v] : tail) mean += v, ++n;
+      for (const auto& [tau, v] : samples) mean += v, ++n;
       mean /= std::max(1, n);
-      for (const auto& [tau, v] : tail) acc += (v - mean) * std::exp(std::complex<double>(0.0, -p.omega * tau));
+      for (const auto& [tau, v] : samples) acc += (v - mean) * std::exp(std::complex<double>(0.0, -p.omega * tau));
       // s = s0 + a sin(w tau) = s0 + a Im e^{i w tau}: N = (2 / n) acc / (-i a).
       const std::complex<double> N = 2.0 / std::max(1, n) * acc / std::complex<double>(0.0, -p.amplitude);
       p.gain = std::abs(N);

@@ -46,11 +46,18 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
+// What WriteTables computed and wrote, for the reports.
+struct Tables {
+  ordered_json statistics, verdicts;
+  std::vector<std::string> out_of_spec;
+  std::string csv, json;
+};
+
 // The batch table: the varied keys, then the metrics.
-// summary.json: {sweep, rows, statistics}; the statistics from studies/statistics.h.
-ordered_json WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
-                         const std::string& dir, std::string& csv_path, std::string& json_path,
-                         std::vector<std::string>& out_of_spec) {
+// summary.json: {sweep, rows, verdicts, out_of_spec, statistics}; the statistics from studies/statistics.h.
+Tables WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
+                   const std::string& dir) {
+  Tables t;
   std::vector<std::string> columns{"ok", "verdict", "verdict_reason", "in_spec", "spec_failures", "failure"};
   for (const auto& m : RowMetrics()) columns.push_back(m);
   columns.push_back("null_reasons");
@@ -81,27 +88,27 @@ ordered_json WriteTables(const std::string& sweep, const ordered_json& rows, con
     }
     csv += "\n";
   }
-  csv_path = dir + "/summary.csv";
-  json_path = dir + "/summary.json";
-  WriteAtomic(csv_path, csv);
+  t.csv = dir + "/summary.csv";
+  t.json = dir + "/summary.json";
+  WriteAtomic(t.csv, csv);
   // Cases per verdict, and the cases out of spec.
-  ordered_json verdicts = ordered_json::object();
-  for (const char* v : {"settled", "limit_cycle", "diverged", "not_settled", "faulted"}) verdicts[v] = 0;
-  out_of_spec.clear();
+  t.verdicts = ordered_json::object();
+  for (const char* v : {"settled", "limit_cycle", "diverged", "not_settled", "faulted"}) t.verdicts[v] = 0;
   for (const auto& r : rows) {
     const std::string v = r.value("verdict", std::string("faulted"));
-    verdicts[v] = verdicts.value(v, 0) + 1;
+    t.verdicts[v] = t.verdicts.value(v, 0) + 1;
     if (!r.value("in_spec", false)) {
-      out_of_spec.push_back(fmt::format("{}: {}", r["case"].get<std::string>(), r.value("spec_failures", std::string("no spec result"))));
+      t.out_of_spec.push_back(fmt::format("{}: {}", r["case"].get<std::string>(), r.value("spec_failures", std::string("no spec result"))));
     }
   }
-  ordered_json summary = {{"sweep", sweep},
-                          {"rows", rows},
-                          {"verdicts", verdicts},
-                          {"out_of_spec", {{"count", out_of_spec.size()}, {"cases", out_of_spec}}},
-                          {"statistics", Statistics(rows)}};
-  WriteAtomic(json_path, summary.dump(2) + "\n");
-  return summary["statistics"];
+  t.statistics = Statistics(rows);
+  const ordered_json summary = {{"sweep", sweep},
+                                {"rows", rows},
+                                {"verdicts", t.verdicts},
+                                {"out_of_spec", {{"count", t.out_of_spec.size()}, {"cases", t.out_of_spec}}},
+                                {"statistics", t.statistics}};
+  WriteAtomic(t.json, summary.dump(2) + "\n");
+  return t;
 }
 
 }  // namespace
@@ -160,11 +167,13 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   put("damping_gain", decay.damping_ratio / unc_zeta, gwhy);
   // What the data determine of the gain: the gain itself, or, when the compensated decay is
   // aperiodic (zeta >= max_zeta), max_zeta over the uncompensated zeta; null otherwise.
-  const double max_zeta = metrics::DampingFitOptions{}.max_zeta;
-  const double bound = std::isfinite(decay.damping_ratio) ? decay.damping_ratio / unc_zeta
-                       : decay.aperiodic                  ? max_zeta / unc_zeta
-                                                          : NAN;
-  put("damping_gain_lower_bound", bound, gwhy.empty() || decay.aperiodic ? gwhy : gwhy + " and the decay is not aperiodic");
+  std::string bwhy;
+  if (impulse && uncompensated) {
+    bwhy = !std::isfinite(unc_zeta)               ? "uncompensated_damping_ratio is null"
+           : !std::isfinite(decay.zeta_lower_bound) ? "damping_ratio is null and the decay is not aperiodic"
+                                                    : "";
+  }
+  put("damping_gain_lower_bound", decay.zeta_lower_bound / unc_zeta, bwhy);
   put("settling_time_s", decay.settling_time_s, impulse ? decay.settling_reason : "");
   // The tip's damped frequency after the impulse (the fit's), and the bandpass centre the
   // controller ended with (eq. 54, or identified online): how well the identification found the mode.
@@ -324,8 +333,12 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     shown.erase("scenario_yaml");
     report.rows.push_back(shown);
   }
-  report.statistics = WriteTables(sweep.name, report.rows, sweep.varied_keys, o.out_dir, report.summary_csv,
-                                  report.summary_json, report.out_of_spec);
+  Tables t = WriteTables(sweep.name, report.rows, sweep.varied_keys, o.out_dir);
+  report.statistics = std::move(t.statistics);
+  report.verdicts = std::move(t.verdicts);
+  report.out_of_spec = std::move(t.out_of_spec);
+  report.summary_csv = t.csv;
+  report.summary_json = t.json;
   return report;
 }
 
@@ -377,7 +390,12 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
   m.sweep = sweep;
-  m.statistics = WriteTables(sweep, m.rows, keys, out_dir, m.summary_csv, m.summary_json, m.out_of_spec);
+  Tables t = WriteTables(sweep, m.rows, keys, out_dir);
+  m.statistics = std::move(t.statistics);
+  m.verdicts = std::move(t.verdicts);
+  m.out_of_spec = std::move(t.out_of_spec);
+  m.summary_csv = t.csv;
+  m.summary_json = t.json;
   return m;
 }
 

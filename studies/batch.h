@@ -76,6 +76,7 @@ struct BatchReport {
   std::vector<std::string> out_of_spec;  // "case-0003: reason", in case order
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
   nlohmann::ordered_json statistics;  // studies::Statistics(rows), as in summary.json
+  nlohmann::ordered_json verdicts;    // {verdict: cases}, as in summary.json
   std::string summary_csv, summary_json;
 };
 
@@ -86,6 +87,7 @@ struct MergeReport {
   std::vector<std::string> out_of_spec;  // as BatchReport's
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   nlohmann::ordered_json statistics;
+  nlohmann::ordered_json verdicts;  // {verdict: cases}, as in summary.json
   std::vector<std::string> missing, duplicates;
   std::string summary_csv, summary_json;
 };

@@ -203,7 +203,7 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
   const metrics::DampingFit fit = metrics::FitDampedMode(tt, zz, from);
   f.damping_ratio = fit.damping_ratio;
   f.damping_reason = fit.reason;
-  f.aperiodic = fit.aperiodic;
+  f.zeta_lower_bound = fit.determined() ? fit.damping_ratio : fit.aperiodic ? metrics::DampingFitOptions{}.max_zeta : NAN;
   if (fit.has_second) f.second_damping_ratio = fit.second.damping_ratio, f.second_omega_d = fit.second.omega_d;
   // The frequency the fit found, when it found a mode (even one too poorly determined for zeta).
   if (fit.explained >= metrics::DampingFitOptions{}.min_explained) f.omega_d = fit.omega_d;

@@ -106,7 +106,9 @@ struct DecayFit {
   double omega_d = NAN;          // the damped frequency the fit found [rad/s]
   double settling_time_s = NAN;  // from `from` until |z - z_final| stays within the band; NaN: never
   std::string damping_reason, settling_reason;  // why NaN ("" when a number)
-  bool aperiodic = false;        // damping_ratio NaN because the decay has no oscillation to time (zeta >= 0.95)
+  // What the data determine of zeta: damping_ratio, or max_zeta when the decay is aperiodic (it has no
+  // oscillation to time, metrics/damping.h); NaN otherwise.
+  double zeta_lower_bound = NAN;
   // A second mode beside the dominant one, when the fit finds one (metrics/damping.h); NaN if not.
   double second_damping_ratio = NAN, second_omega_d = NAN;
 };

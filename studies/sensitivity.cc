@@ -9,6 +9,7 @@ namespace {
 
 using nlohmann::ordered_json;
 
+// The batch's own tables: its verdict counts and statistics; only the share below a spec's min is new.
 SensitivityRow Summarize(const std::string& key, const std::string& distribution, const Spec& spec,
                          const BatchReport& r) {
   SensitivityRow row;
@@ -16,18 +17,14 @@ SensitivityRow Summarize(const std::string& key, const std::string& distribution
   row.distribution = distribution;
   row.cases = static_cast<int>(r.rows.size());
   row.out_of_spec = static_cast<int>(r.out_of_spec.size());
-  for (const auto& c : r.rows) ++row.verdicts[c.value("verdict", std::string("faulted"))];
+  row.verdicts = r.verdicts;
   for (const auto& b : spec.bounds) {
-    std::vector<double> values;
-    for (const auto& c : r.rows) {
-      if (c.contains(b.metric) && c[b.metric].is_number()) values.push_back(c[b.metric].get<double>());
-    }
-    if (values.empty()) continue;  // every value null: the verdict counts and out_of_spec say why
-    row.metrics[b.metric] = Describe(values);
+    if (!r.statistics.contains(b.metric)) continue;  // every value null: the verdicts and out_of_spec say why
+    row.metrics[b.metric] = r.statistics[b.metric];
     if (b.min) {
       size_t below = 0;
-      for (double v : values) below += v < *b.min;
-      row.below_min_share[b.metric] = static_cast<double>(below) / static_cast<double>(values.size());
+      for (const auto& c : r.rows) below += c.contains(b.metric) && c[b.metric].is_number() && c[b.metric].get<double>() < *b.min;
+      row.below_min_share[b.metric] = static_cast<double>(below) / r.statistics[b.metric]["count"].get<double>();
     }
   }
   return row;
@@ -57,18 +54,17 @@ SensitivityReport RunSensitivity(const std::string& sweep_path, size_t count, co
                        {"verdicts", r.verdicts}, {"metrics", ordered_json::object()}};
     csv += fmt::format("{},\"{}\",{},{}", r.key, r.distribution, r.cases, r.out_of_spec);
     for (const char* v : {"settled", "not_settled", "limit_cycle", "diverged", "faulted"}) {
-      csv += fmt::format(",{}", r.verdicts.count(v) ? r.verdicts.at(v) : 0);
+      csv += fmt::format(",{}", r.verdicts.value(v, 0));
     }
     for (const auto& b : all.spec.bounds) {
-      const auto m = r.metrics.find(b.metric);
       const auto below = r.below_min_share.find(b.metric);
-      if (m == r.metrics.end()) {
+      if (!r.metrics.contains(b.metric)) {
         csv += ",,,,";
         continue;
       }
-      const Distribution& d = m->second;
-      jr["metrics"][b.metric] = {{"count", d.count}, {"p5", d.p5}, {"median", d.median}, {"p95", d.p95}};
-      csv += fmt::format(",{:.6g},{:.6g},{:.6g},", d.p5, d.median, d.p95);
+      const auto& d = r.metrics[b.metric];
+      jr["metrics"][b.metric] = {{"count", d["count"]}, {"p5", d["p5"]}, {"median", d["median"]}, {"p95", d["p95"]}};
+      csv += fmt::format(",{:.6g},{:.6g},{:.6g},", d["p5"].get<double>(), d["median"].get<double>(), d["p95"].get<double>());
       if (below != r.below_min_share.end()) {
         jr["metrics"][b.metric]["below_min_share"] = below->second;
         csv += fmt::format("{:.6g}", below->second);

@@ -157,19 +157,23 @@ TEST(Metrics, ATruncatedImpulseRunIsNotSettledAndItsSettlingTimeIsNull) {
 
 // Replayed from a batch (Batch.RandomSweepIsTheSameForJobsAndShards) that reported an uncompensated
 // zeta of 6e-11 at 8e10 rad/s, a damping gain of 1.2e10: the two-mode fit had walked off to an alias
-// of the 100 Hz samples. The same crane run 20 s long gives zeta 0.0478 at 8.04 rad/s.
+// of the 100 Hz samples. The same crane run 20 s long (zeta 0.0478 at 8.04 rad/s when found) is the
+// reference: the 9 s run must agree with it.
 TEST(Metrics, ADampingFitThatWalksOffToAnAliasIsNotAMode) {
   YAML::Node n = YAML::Load(
       "name: alias\npayload: 357.331676541\nduration: 9\npath:\n  from: [0.395, 0.6151, 3.288]\n"
       "impulses:\n  - {time: 2, duration: 0.1, force: 4000}\n"
       "controller:\n  position_control: false\n  dynamic_compensation: false\n"
       "model_overrides:\n  bulk_modulus: 1.5e9\n  flex_damping: 26506.4517223\n");
-  const auto sc = scenario::ParseScenario(n, "alias", ScenarioDir());
+  auto sc = scenario::ParseScenario(n, "alias", ScenarioDir());
   const RunResult r = RunLockstep(sim::DefaultModelPath(), sc.run, nullptr, "");
   const DecayFit f = ImpulseDecay(r, sc.run);
+  sc.run.duration = 20.0;
+  const DecayFit longer = ImpulseDecay(RunLockstep(sim::DefaultModelPath(), sc.run, nullptr, ""), sc.run);
+  ASSERT_TRUE(std::isfinite(longer.damping_ratio)) << longer.damping_reason;
   ASSERT_TRUE(std::isfinite(f.damping_ratio)) << f.damping_reason;
-  EXPECT_NEAR(f.damping_ratio, 0.0478, 0.05 * 0.0478);
-  EXPECT_NEAR(f.omega_d, 8.04, 0.05);
+  EXPECT_NEAR(f.damping_ratio, longer.damping_ratio, 0.05 * longer.damping_ratio);
+  EXPECT_NEAR(f.omega_d, longer.omega_d, 0.01 * longer.omega_d);
   if (std::isfinite(f.second_omega_d)) {
     EXPECT_LT(f.second_omega_d, 50.0 * M_PI) << "half the Nyquist frequency";
   }

@@ -105,10 +105,12 @@ DeployResult RunDeploy(const DeployOptions& o) {
   crane.Activate(0.0);
 
   const long ticks = std::lround(spec.duration / kPeriod);
-  // The tip the verdict judges, one sample a cycle (allocated here, not in the loop).
-  std::vector<double> times, tip_x, tip_z;
-  for (auto* v : {&times, &tip_x, &tip_z}) v->reserve(static_cast<size_t>(ticks) + 2);
-  const auto& geometry = kinematics::NominalGeometry();
+  // The measured cylinders, one sample a cycle (allocated here, not in the loop), for the verdict:
+  // their tip is computed after the loop, not in the 100 Hz step.
+  std::vector<double> times;
+  std::vector<kinematics::CylinderPositions> measured;
+  times.reserve(static_cast<size_t>(ticks) + 2);
+  measured.reserve(static_cast<size_t>(ticks) + 2);
   Pacer pacer(kPeriod, o.time_scale, o.sync ? 0 : ticks + 1);  // its clock starts after the handshake
   auto row = [&](double t, controller::IoStatus status, const controller::ControllerOutput* out,
                  const controller::ValveCommand& sent) {
@@ -135,11 +137,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
     controller::ValveCommand cmd;
     const controller::ControllerOutput* out = nullptr;
     if (status == controller::IoStatus::kOk) {
-      if (const auto tip = kinematics::TipOf(geometry, {state.position[0], state.position[1], state.position[2]})) {
-        times.push_back(t);
-        tip_x.push_back(tip->x);
-        tip_z.push_back(tip->z);
-      }
+      times.push_back(t);
+      measured.push_back({state.position[0], state.position[1], state.position[2]});
       out = &ctrl.Step(state);
       cmd = out->command;
       std::string why;
@@ -169,7 +168,13 @@ DeployResult RunDeploy(const DeployOptions& o) {
   } else if (!r.stopped_by.empty()) {
     r.verdict = metrics::Failed(metrics::Verdict::kNotSettled, fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time));
   } else {
-    r.verdict = metrics::Judge(times, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
+    std::vector<double> at, tip_x, tip_z;  // a pose the kinematics cannot close is left out
+    for (size_t i = 0; i < measured.size(); ++i) {
+      if (const auto tip = kinematics::TipOf(kinematics::NominalGeometry(), measured[i])) {
+        at.push_back(times[i]), tip_x.push_back(tip->x), tip_z.push_back(tip->z);
+      }
+    }
+    r.verdict = metrics::Judge(at, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
                                scenario::QuietFrom(spec), spec.verdict);
   }
   r.timing = pacer.Statistics();
