@@ -51,6 +51,17 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
     fmt::print("    reduction [%]                       {}   {}                            {}\n", Mm(s["reduction_pct"]),
                Mm(pc["reduction_pct"]), paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
   }
+  if (s.contains("motion")) {
+    const auto& m = s["motion"];
+    const auto& pm = s["paper_configuration"]["motion"];
+    fmt::print("\n  during the motion ({:.1f}-{:.1f} s), tip against the unloaded run   model [mm]   model, the paper's configuration [mm]\n",
+               m["window_s"][0].get<double>(), m["window_s"][1].get<double>());
+    for (const char* run : {"uncompensated", "compensated"}) {
+      fmt::print("    {:13} max |dz| {}   RMS dz {}   max |dx| {}   |  {}  {}  {}\n", run, Mm(m[run]["max_z_mm"]),
+                 Mm(m[run]["rms_z_mm"]), Mm(m[run]["max_x_mm"]), Mm(pm[run]["max_z_mm"]), Mm(pm[run]["rms_z_mm"]),
+                 Mm(pm[run]["max_x_mm"]));
+    }
+  }
   if (s.contains("damping_ratio")) {
     fmt::print("\n  after the load impulse                 off        on\n");
     auto z = [](const nlohmann::ordered_json& v) {
@@ -176,11 +187,17 @@ Action AddExperiment(CLI::App& sub) {
       } else {
         std::vector<renders::PlotRun> runs;
         for (const auto& run : r.summary["runs"]) {
+          const auto& m = run.value("motion_max_z_mm", nlohmann::ordered_json());
           runs.push_back({run["name"].get<std::string>(), run["csv"].get<std::string>(),
-                          run["payload_kg"].get<double>() == 0.0});  // each configuration's unloaded run
+                          run["payload_kg"].get<double>() == 0.0,  // each configuration's unloaded run
+                          m.is_number() ? m.get<double>() : NAN});
+        }
+        renders::MotionWindow window = renders::kNoWindow;
+        if (r.summary.contains("motion")) {
+          window = {r.summary["motion"]["window_s"][0].get<double>(), r.summary["motion"]["window_s"][1].get<double>()};
         }
         try {
-          plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir);
+          plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir, window);
         } catch (const renders::RenderError& err) {  // the CSVs are written: a plot that fails is reported
           fmt::print(stderr, "crane experiment: no deflection plot: {}\n", err.what());
         }

@@ -10,7 +10,7 @@ namespace crane::controller {
 
 DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                                            const DeflectionEstimator* estimator)
-    : config_(config), geometry_(geometry), bandpass_(config.sample_time),
+    : config_(config), geometry_(geometry), bandpass_(config.sample_time), dynamic_bandpass_(config.sample_time),
       identifier_(config.sample_time, config.identification),
       estimator_(estimator) {
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
@@ -24,6 +24,9 @@ DeflectionController::DeflectionController(const ControllerConfig& config, const
 
 void DeflectionController::Reset() {
   bandpass_.Reset();
+  dynamic_bandpass_.Reset();
+  has_model_pose_ = false;
+  model_pressure_ = 0.0;
   identifier_.Reset();
   has_previous_ = false;
   p_load_primed_ = false;
@@ -128,7 +131,22 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   // Dynamic compensator on the main valve.
   // Eq. 57 with the sign that damps: a rising load pressure (the load pulling
   // harder) lowers the boom (docs/model.md, "Dynamic compensator").
-  out_.u_comp = c.dynamic_compensation ? std::clamp(-c.k_pl * band, -c.u_comp_limit, c.u_comp_limit) : 0.0;
+  // Beyond the paper: the static load pressure the payload model expects where the crane is
+  // taken out of the bandpass's input, so that the motion's slow change of it (a ramp, which the
+  // bandpass turns into a steady 2 r / omega_f) does not bias the main valve (docs/controller.md,
+  // "During the motion"). Only the estimator has the model: no effect without static compensation.
+  // The pose's change only, at this step's payload scale: the scale itself moves at rest (payload
+  // adaptation), where a ramp of the model's pressure would bias u_comp just the same.
+  double dynamic_band = band;
+  if (c.dynamic_pressure_model && c.static_compensation && estimator_ && estimator_->payload_model()) {
+    const auto& pm = *estimator_->payload_model();
+    const Eigen::Vector3d x(s.position[0], s.position[1], s.position[2]);
+    if (has_model_pose_) model_pressure_ += pm.LoadPressure(x, scale * pm.payload_kg) - pm.LoadPressure(model_pose_, scale * pm.payload_kg);
+    model_pose_ = x;
+    has_model_pose_ = true;
+    dynamic_band = dynamic_bandpass_.Step(out_.p_load_bar - model_pressure_, out_.omega_f);
+  }
+  out_.u_comp = c.dynamic_compensation ? std::clamp(-c.k_pl * dynamic_band, -c.u_comp_limit, c.u_comp_limit) : 0.0;
   u[kMain] += out_.u_comp;
 
   for (int i = 0; i < 3; ++i) {

@@ -38,6 +38,7 @@ struct ControllerConfig {
     c.ki = {0.0, 0.0, 0.0};
     c.SetTransition(0.01);
     c.payload_adaptation = false;
+    c.dynamic_pressure_model = false;
     return c;
   }
   double sample_time = 0.01;                      // [s]
@@ -105,6 +106,13 @@ struct ControllerConfig {
   // The first mode taken out of the estimate's input (p_L - G_BP p_L). Off only to study the
   // loop without it (crane adaptation-loop: the limit cycle it removes).
   bool payload_notch = true;
+  // Not in the paper: the dynamic compensator's input is the load pressure less the static load
+  // pressure that the estimator's payload model expects at the measured pose (with the payload
+  // scale). The boom's moment changes as the crane moves, so the load pressure ramps through a
+  // motion, and the bandpass turns a ramp r into a steady 2 r / omega_f: u_comp biased the main
+  // valve for the whole motion, the tip 10-20 mm above the unloaded run's (docs/controller.md,
+  // "During the motion"). No effect without static_compensation (the model is the estimator's).
+  bool dynamic_pressure_model = true;
   // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
   // on what the compensators may add).
   double u_comp_limit = 0.5;                 // [-]
@@ -167,6 +175,10 @@ class DeflectionController {
   std::optional<StaticCompensator> compensator_;
   Trajectory path_;
   AdaptiveBandpass bandpass_;
+  AdaptiveBandpass dynamic_bandpass_;  // the dynamic compensator's, on p_L less the model's pressure
+  Eigen::Vector3d model_pose_ = Eigen::Vector3d::Zero();  // the last step's positions [m]
+  bool has_model_pose_ = false;
+  double model_pressure_ = 0.0;  // the model's static load pressure's change since the first step [bar]
   FrequencyIdentifier identifier_;
   ControllerOutput out_;
   const DeflectionEstimator* estimator_;

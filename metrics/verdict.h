@@ -31,6 +31,9 @@ bool ParseVerdict(const std::string& name, Verdict& out);
 struct VerdictCriteria {
   double band = 2e-3;   // half-width about the final mean [m]; also the settling time's band
   double window = 5.0;  // the last seconds judged, and the window of every final value [s]
+  // The motion's metrics run from this time to the path's end [s]: the default leaves out the
+  // static compensation's 2 s fade-in (the loaded crane lifted from rest) and 1 s after it.
+  double motion_from = 3.0;
 };
 
 struct RunVerdict {

@@ -169,13 +169,24 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
   const Marked solid_m{&solid, kSolidTrail}, ghost_m{&ghost, kGhostTrail};
   const mjrRect full{0, 0, s_.width, s_.height};
   const double dz_solid = (solid.z[k] - reference.z[k]) * 1000.0, dz_ghost = (ghost.z[k] - reference.z[k]) * 1000.0;
+  // The motion's largest |dz| so far (the summary's motion metric is the exact one, on every sample).
+  std::string motion;
+  if (std::isfinite(s_.motion_from) && s_.motion_to > s_.motion_from && time >= s_.motion_from) {
+    double most = 0.0;
+    for (int i = 0; i <= k; ++i) {
+      const double t = i / s_.fps;
+      if (t >= s_.motion_from && t <= s_.motion_to) most = std::max(most, std::abs(solid.z[i] - reference.z[i]));
+    }
+    motion = fmt::format("\nmotion {:.0f}-{:.0f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, most * 1000.0);
+  }
   if (s_.layout == Layout::kGhost) {
     Compose(cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.05);
     mjr_render(full, &scn_, &con_);
     // Labels: time, runs, vertical tip error against the reference.
-    const std::string left = fmt::format("time\n{} (solid)\n{} (ghost)\nreference tip", solid.name, ghost.name);
+    const std::string left = fmt::format("time\n{} (solid){}\n{} (ghost)\nreference tip", solid.name,
+                                         motion.empty() ? "" : "\n", ghost.name);
     const std::string right =
-        fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta)\ndz {:+.1f} mm (cyan)\ngreen", time, dz_solid, dz_ghost);
+        fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta){}\ndz {:+.1f} mm (cyan)\ngreen", time, dz_solid, motion, dz_ghost);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, full, left.c_str(), right.c_str(), &con_);
   } else {
     // The uncompensated run left, the compensated right, each on its own.
@@ -189,8 +200,8 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     mjr_rectangle(mjrRect{half - 1, 0, 2, s_.height}, kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, left_r, fmt::format("{}\nreference tip", ghost.name).c_str(),
                 fmt::format("dz {:+.1f} mm (cyan)\ngreen", dz_ghost).c_str(), &con_);
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, right_r, fmt::format("time\n{}", solid.name).c_str(),
-                fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta)", time, dz_solid).c_str(), &con_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, right_r, fmt::format("time\n{}{}", solid.name, motion.empty() ? "" : "\n").c_str(),
+                fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta){}", time, dz_solid, motion).c_str(), &con_);
   }
 
   // The inset: both runs (the compensated solid, the uncompensated as the

@@ -11,6 +11,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct RenderSettings {
   double fps = 30.0;
   bool best = false;  // shadows, reflections, 4x multisampling
   Layout layout = Layout::kGhost;
+  // The motion's window [s] (studies::MotionWindow): the labels show the solid run's largest
+  // |dz| in it so far. NaN: none.
+  double motion_from = NAN, motion_to = NAN;
 };
 
 // The close-up of the tips (bottom left of every frame): its viewport in GL

@@ -83,7 +83,7 @@ void RequireGnuplot() {
 }  // namespace
 
 std::vector<std::string> WritePlots(const std::string& experiment, const std::vector<PlotRun>& runs,
-                                    const std::string& out_dir, int width, int height) {
+                                    const std::string& out_dir, const MotionWindow& window, int width, int height) {
   RequireGnuplot();
   const std::string head = fmt::format(
       "set terminal pngcairo size {},{} font 'sans,12'\nset datafile separator ','\nset grid\nset key outside right\n",
@@ -117,12 +117,12 @@ std::vector<std::string> WritePlots(const std::string& experiment, const std::ve
                      "unset multiplot\n",
                      experiment, c.name, c.csv, c.csv, c.csv, c.csv),
           out.back());
-  out.push_back(WriteDeflectionPlot(experiment, runs, out_dir, width, height));
+  out.push_back(WriteDeflectionPlot(experiment, runs, out_dir, window, width, height));
   return out;
 }
 
 std::string WriteDeflectionPlot(const std::string& experiment, const std::vector<PlotRun>& runs,
-                                const std::string& out_dir, int width, int height) {
+                                const std::string& out_dir, const MotionWindow& window, int width, int height) {
   RequireGnuplot();
   if (runs.empty()) throw RenderError("no runs for the deflection plot");
   std::vector<std::vector<double>> time(runs.size()), z(runs.size());
@@ -161,18 +161,28 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
     // The label is the summary's metric: the mean over the settling window (studies/experiment.h).
     const double settled = 1000.0 * (studies::FinalValue(time[i], z[i], studies::kSettleWindow) -
                                      (r < 0 ? z[0][0] : studies::FinalValue(time[r], z[r], studies::kSettleWindow)));
-    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, the mean of the last {:g} s{})'",
+    const std::string motion = std::isfinite(runs[i].motion_max_z_mm)
+                                   ? fmt::format("; motion max |dz| {:.1f} mm", runs[i].motion_max_z_mm)
+                                   : std::string();
+    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, mean of the last {:g} s{}{})'",
                         plot.empty() ? "" : ", ", i, Quoted(runs[i].name), std::isfinite(settled) ? settled : last,
-                        studies::kSettleWindow, r >= 0 ? "; against " + Quoted(runs[r].name) : "");
+                        studies::kSettleWindow, motion, r >= 0 ? "; vs " + Quoted(runs[r].name) : "");
   }
   std::string reference;
   for (int r : used) reference += (reference.empty() ? "the " : " or the ") + Quoted(runs[r].name);
   reference = used.empty() ? fmt::format("{}'s tip z at t = 0", runs[0].name) : reference + " run's tip z";
   const std::string png = fmt::format("{}/{}_deflection.png", out_dir, experiment);
-  Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below\n{}"
+  // The motion's window, where its metrics are measured (studies::MotionWindow), shaded.
+  const std::string shade =
+      std::isfinite(window.first) && window.second > window.first
+          ? fmt::format("set object 1 rect from {:.3f}, graph 0 to {:.3f}, graph 1 fc rgb '#ececec' fs solid noborder behind\n"
+                        "set label 1 'motion window {:.1f}-{:.1f} s' at {:.3f}, graph 0.96 offset 0.5,0\n",
+                        window.first, window.second, window.first, window.second, window.first)
+          : std::string();
+  Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below font 'sans,10'\n{}{}"
                       "set title '{}: deflection (tip z minus {})'\nset xlabel 'time [s]'\n"
                       "set ylabel 'tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
-                      width, height, data, Quoted(experiment), Quoted(reference), plot),
+                      width, height, shade, data, Quoted(experiment), Quoted(reference), plot),
           png);
   return png;
 }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,13 +19,20 @@ struct PlotRun {
   // An unloaded run: the runs after it (up to the next reference) are plotted as their tip z minus
   // its, row by row; each configuration its own.
   bool reference = false;
+  // Its largest |tip z - the reference's| during the motion (the summary's motion metric) [mm];
+  // NaN: none to show.
+  double motion_max_z_mm = NAN;
 };
+// The motion's window [s] (studies::MotionWindow), shaded in the deflection plot; NaN: none.
+using MotionWindow = std::pair<double, double>;
+inline const MotionWindow kNoWindow{NAN, NAN};
 
 // Writes <out_dir>/<experiment>_<plot>.png (each atomically: tip_z, tip_path,
 // compensation, deflection) and returns their paths. Throws RenderError if
 // gnuplot is missing or fails, or a CSV cannot be read.
 std::vector<std::string> WritePlots(const std::string& experiment, const std::vector<PlotRun>& runs,
-                                    const std::string& out_dir, int width = 1000, int height = 600);
+                                    const std::string& out_dir, const MotionWindow& window = kNoWindow,
+                                    int width = 1000, int height = 600);
 
 // <out_dir>/<experiment>_deflection.png (atomically), which it returns: each
 // run's tip z minus the reference in mm against time, the reference run's
@@ -32,7 +40,8 @@ std::vector<std::string> WritePlots(const std::string& experiment, const std::ve
 // one, the first run's tip z at its first row (impulse: where it rests). The
 // key has each run's deflection at its last row. Throws RenderError as WritePlots.
 std::string WriteDeflectionPlot(const std::string& experiment, const std::vector<PlotRun>& runs,
-                                const std::string& out_dir, int width = 1000, int height = 600);
+                                const std::string& out_dir, const MotionWindow& window = kNoWindow,
+                                int width = 1000, int height = 600);
 
 // A batch's distributions: per metric (a name and its values, studies::MetricValues)
 // <out_dir>/distribution_<metric>.png, a histogram (Sturges' bins) with the 5th

@@ -80,11 +80,16 @@ RenderResult RenderExperiment(const RenderOptions& o) {
       z_max = std::max(z_max, t->z[k]);
     }
 
+  RenderSettings with_window = s;  // the motion's window, from the summary
+  if (out.report.summary.contains("motion")) {
+    with_window.motion_from = out.report.summary["motion"]["window_s"][0].get<double>();
+    with_window.motion_to = out.report.summary["motion"]["window_s"][1].get<double>();
+  }
   out.video = o.video.empty() ? fmt::format("{}/{}.mp4", o.experiment.out_dir, o.experiment.name) : o.video;
   const auto start = std::chrono::steady_clock::now();
   {
     GlContext gl(s.width, s.height);
-    ComparisonRenderer renderer(model.get(), s, x_max, z_min, z_max);
+    ComparisonRenderer renderer(model.get(), with_window, x_max, z_min, z_max);
     FfmpegEncoder video(out.video, s.width, s.height, s.fps, s.best);
     std::vector<unsigned char> rgb;
     for (int k = 0; k < frames; ++k) {
@@ -99,9 +104,17 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   out.frames = frames;
   if (o.plots) {
     std::vector<PlotRun> runs;
-    for (size_t i = 0; i < specs.size(); ++i)
-      runs.push_back({specs[i].name, out.report.runs[i].csv, specs[i].payload_kg == 0.0});  // each configuration's own
-    out.plots = WritePlots(o.experiment.name, runs, o.experiment.out_dir);
+    const auto& summary_runs = out.report.summary["runs"];
+    for (size_t i = 0; i < specs.size(); ++i) {
+      const auto& m = summary_runs[i].value("motion_max_z_mm", nlohmann::ordered_json());
+      runs.push_back({specs[i].name, out.report.runs[i].csv, specs[i].payload_kg == 0.0,  // each configuration's own
+                      m.is_number() ? m.get<double>() : NAN});
+    }
+    MotionWindow window = kNoWindow;
+    if (out.report.summary.contains("motion")) {
+      window = {out.report.summary["motion"]["window_s"][0].get<double>(), out.report.summary["motion"]["window_s"][1].get<double>()};
+    }
+    out.plots = WritePlots(o.experiment.name, runs, o.experiment.out_dir, window);
   }
   return out;
 }

@@ -23,8 +23,12 @@ controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Ve
 std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
 std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
 
+double PathEnd(const RunSpec& run) {
+  return run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to));
+}
+
 double QuietFrom(const RunSpec& run) {
-  double t = run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to));
+  double t = PathEnd(run);
   for (const auto& i : run.Impulses()) t = std::max(t, i.time + i.duration);
   return t;
 }

@@ -102,6 +102,8 @@ controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Ve
 // When a run is quiet: after its path and its last impulse [s]. Its verdict judges from here
 // (metrics/verdict.h), in lockstep and on the bus alike.
 double QuietFrom(const RunSpec& run);
+// When the run's path ends [s].
+double PathEnd(const RunSpec& run);
 
 // data/estimator_581kg.json in the source tree.
 std::string DefaultWeightsPath();

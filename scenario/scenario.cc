@@ -183,7 +183,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
                    "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "integral_deadzone", "kff_out", "kff_in", "k_pl",
                    "transition", "deadband_scale", "u_comp_limit", "reference_change_limit", "payload_filter",
                    "payload_quiet_band", "payload_rate", "payload_notch",
-                   "frequency_identification"});
+                   "frequency_identification", "dynamic_pressure_model"});
     if (ctl.Has("preset")) {  // the configuration the other keys start from
       const std::string preset = ctl.String("preset", std::nullopt);
       if (preset == "paper") c = controller::ControllerConfig::Paper();
@@ -212,6 +212,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.payload_rate = ctl.Number("payload_rate", 0.0, 100.0, "1/s", c.payload_rate);
     c.payload_notch = ctl.Bool("payload_notch", c.payload_notch);
     c.frequency_identification = ctl.Bool("frequency_identification", c.frequency_identification);
+    c.dynamic_pressure_model = ctl.Bool("dynamic_pressure_model", c.dynamic_pressure_model);
   }
   if (top.Has("model_overrides")) {
     const Map mo(top.Get("model_overrides"), "model_overrides", where,
@@ -264,9 +265,10 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     s.seed = static_cast<std::uint64_t>(seed);
   }
   if (top.Has("verdict")) {  // how the run is judged (metrics/verdict.h)
-    const Map v(top.Get("verdict"), "verdict", where, {"band", "window"});
+    const Map v(top.Get("verdict"), "verdict", where, {"band", "window", "motion_from"});
     r.verdict.band = v.Number("band", 0.0, 1.0, "m", r.verdict.band, true);
     r.verdict.window = v.Number("window", 0.0, 3600.0, "s", r.verdict.window, true);
+    r.verdict.motion_from = v.Number("motion_from", 0.0, 36000.0, "s", r.verdict.motion_from);
   }
   if (top.Has("deploy")) {
     const Map dep(top.Get("deploy"), "deploy", where, {"start_tolerance", "tracking_error_limit", "tracking_error_cycles"});
@@ -359,6 +361,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "payload_rate" << YAML::Value << c.payload_rate;
   e << YAML::Key << "payload_notch" << YAML::Value << c.payload_notch;
   e << YAML::Key << "frequency_identification" << YAML::Value << c.frequency_identification;
+  e << YAML::Key << "dynamic_pressure_model" << YAML::Value << c.dynamic_pressure_model;
   e << YAML::EndMap;
   e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
   if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;
@@ -396,6 +399,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "band" << YAML::Value << r.verdict.band;
   e << YAML::Key << "window" << YAML::Value << r.verdict.window;
+  e << YAML::Key << "motion_from" << YAML::Value << r.verdict.motion_from;
   e << YAML::EndMap;
   e << YAML::Key << "deploy" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "start_tolerance" << YAML::Value << s.deploy.start_tolerance;

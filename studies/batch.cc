@@ -118,6 +118,7 @@ namespace {
 // A reference run's results that a case's metrics need.
 struct Reference {
   double final_z = NAN;  // [m]
+  std::vector<double> time, tip_x, tip_z;  // for the motion's metrics [s, m]
   DecayFit decay;
   metrics::RunVerdict verdict = metrics::Failed(metrics::Verdict::kFaulted, "the reference run could not run");
 };
@@ -155,6 +156,14 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   } else {
     row["reduction_pct"] = nullptr;  // no compensator: nothing to reduce
   }
+  // During the motion, against the unloaded run at the same time (studies/experiment.h).
+  const auto [from, to] = MotionWindow(spec);
+  const MotionDeviation mo = CompareMotion(Trace(r, "this run"), {&unloaded.time, &unloaded.tip_x, &unloaded.tip_z,
+                                                                  "the unloaded reference run"}, from, to);
+  put("motion_max_z_mm", mo.max_z_mm, mo.null);
+  put("motion_rms_z_mm", mo.rms_z_mm, mo.null);
+  put("motion_max_x_mm", mo.max_x_mm, mo.null);
+  put("motion_rms_x_mm", mo.rms_x_mm, mo.null);
   // After an impulse: the decay's damping ratio, and, compensated, over the same plant's
   // uncompensated (the dynamic compensator's gain in damping).
   const DecayFit decay = ImpulseDecay(r, spec);
@@ -257,6 +266,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         const RunResult r = RunLockstep(m, spec, nullptr, "");
         Reference ref;
         ref.final_z = FinalTipZ(r);
+        ref.time = r.time, ref.tip_x = r.tip_x, ref.tip_z = r.tip_z;
         ref.verdict = r.verdict;
         ref.decay = ImpulseDecay(r, spec);
         mine.set_value(ref);

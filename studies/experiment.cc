@@ -156,6 +156,52 @@ StaticComparison CompareStatic(const Judged& run, const Judged& unloaded, const 
   return c;
 }
 
+std::pair<double, double> MotionWindow(const RunSpec& run) { return {run.verdict.motion_from, scenario::PathEnd(run)}; }
+
+TipTrace Trace(const RunResult& r, std::string role) { return {&r.time, &r.tip_x, &r.tip_z, std::move(role)}; }
+
+MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, double from, double to) {
+  MotionDeviation m;
+  m.from = from;
+  m.to = to;
+  if (!(to > from)) {
+    m.null = fmt::format("no motion after verdict.motion_from {:.2f} s: the path ends at {:.2f} s", from, to);
+    return m;
+  }
+  for (const TipTrace* t : {&run, &unloaded}) {
+    const auto& time = *t->time;
+    if (time.empty() || time.back() < to - 1e-9) {
+      m.null = fmt::format("{} ended at {:.2f} s, before the motion's end {:.2f} s", t->role,
+                           time.empty() ? 0.0 : time.back(), to);
+      return m;
+    }
+  }
+  const auto &t = *run.time, &tu = *unloaded.time;
+  double sz = 0.0, sx = 0.0;
+  long n = 0;
+  m.max_z_mm = m.max_x_mm = 0.0;
+  for (size_t i = 0; i < t.size() && i < tu.size(); ++i) {
+    if (t[i] < from - 1e-9 || t[i] > to + 1e-9) continue;
+    if (std::abs(t[i] - tu[i]) > 1e-9) {
+      m = MotionDeviation{from, to};
+      m.null = fmt::format("the runs' samples differ at {:.4f} s / {:.4f} s: not on one grid", t[i], tu[i]);
+      return m;
+    }
+    const double dz = ((*run.tip_z)[i] - (*unloaded.tip_z)[i]) * 1e3, dx = ((*run.tip_x)[i] - (*unloaded.tip_x)[i]) * 1e3;
+    if (std::abs(dz) > m.max_z_mm) m.max_z_mm = std::abs(dz), m.max_z_at_s = t[i], m.signed_max_z_mm = dz;
+    m.max_x_mm = std::max(m.max_x_mm, std::abs(dx));
+    sz += dz * dz, sx += dx * dx, ++n;
+  }
+  if (n == 0) {
+    m = MotionDeviation{from, to};
+    m.null = fmt::format("no sample in [{:.2f}, {:.2f}] s", from, to);
+    return m;
+  }
+  m.rms_z_mm = std::sqrt(sz / n);
+  m.rms_x_mm = std::sqrt(sx / n);
+  return m;
+}
+
 double ReductionPct(double deflection_mm, double uncompensated_mm) {
   return 100.0 * (1.0 - std::abs(deflection_mm) / std::abs(uncompensated_mm));
 }
@@ -180,6 +226,7 @@ RunSpec UncompensatedReference(const RunSpec& run) {
   c.identification = defaults.identification;
   c.static_fade_in_s = defaults.static_fade_in_s;
   c.inverse = defaults.inverse;
+  c.dynamic_pressure_model = defaults.dynamic_pressure_model;
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "controller/deflection_controller.h"
@@ -93,6 +94,30 @@ struct StaticComparison {
   std::string deflection_null, reduction_null;  // "" when a number
 };
 StaticComparison CompareStatic(const Judged& run, const Judged& unloaded, const Judged* uncompensated, double band);
+
+// The tip during the motion against the unloaded reference run at the same time (the paper's
+// Figures 23, 26, 27: "the crane tip ... follow[s] the same position as in the no-load case"):
+// over the window [verdict.motion_from, the path's end], the largest |z - z_unloaded| and
+// |x - x_unloaded| and their RMS [mm], on the 100 Hz grid both runs share. Null, with the reason,
+// when a run did not reach the window's end or the window is empty. For experiments and batches.
+struct TipTrace {
+  const std::vector<double>* time = nullptr;  // [s]
+  const std::vector<double>* tip_x = nullptr;  // [m]
+  const std::vector<double>* tip_z = nullptr;  // [m]
+  std::string role;  // "this run", "the unloaded reference run": for a null's reason
+};
+struct MotionDeviation {
+  double from = NAN, to = NAN;              // the window [s]
+  double max_z_mm = NAN, rms_z_mm = NAN;    // |z - z_unloaded|
+  double max_x_mm = NAN, rms_x_mm = NAN;    // |x - x_unloaded|
+  double max_z_at_s = NAN;                  // when |z - z_unloaded| is largest [s]
+  double signed_max_z_mm = NAN;             // z - z_unloaded there (positive: above the unloaded tip)
+  std::string null;                         // why not measured ("" when measured)
+};
+MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, double from, double to);
+// The window of a run's motion metrics: [verdict.motion_from, PathEnd].
+std::pair<double, double> MotionWindow(const RunSpec& run);
+TipTrace Trace(const RunResult& r, std::string role);
 
 // The reference runs a run's metrics need: the same plant, path and gains with no payload, no
 // compensator and no load impulse (the paper's "no payload" run), and with the payload and its

@@ -257,8 +257,24 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     const auto ours = compare(0, 1, 2, "");
     s["static_deflection_mm"] = ours.first;
     s["reduction_pct"] = ours.second;
+    // During the motion, each loaded run against its own configuration's unloaded run.
+    const auto [from, to] = MotionWindow(specs[0]);
+    auto motion = [&](int unloaded, int run, const std::string& key) {
+      const MotionDeviation m = CompareMotion(Trace(report.runs[run], "run " + report.runs[run].name),
+                                              Trace(report.runs[unloaded], "run " + report.runs[unloaded].name), from, to);
+      if (!m.null.empty()) nulls[key] = m.null;
+      s["runs"][run]["motion_max_z_mm"] = Number(m.max_z_mm);  // for the deflection plot
+      return ordered_json{{"max_z_mm", Number(m.max_z_mm)}, {"rms_z_mm", Number(m.rms_z_mm)},
+                          {"max_z_at_s", Number(m.max_z_at_s)}, {"signed_max_z_mm", Number(m.signed_max_z_mm)},
+                          {"max_x_mm", Number(m.max_x_mm)}, {"rms_x_mm", Number(m.rms_x_mm)}};
+    };
+    s["motion"] = {{"window_s", {from, to}},
+                   {"uncompensated", motion(0, 1, "motion.uncompensated")},
+                   {"compensated", motion(0, 2, "motion.compensated")}};
     const auto paper = compare(3, 4, 5, "paper_configuration.");
-    s["paper_configuration"] = {{"static_deflection_mm", paper.first}, {"reduction_pct", paper.second}};
+    s["paper_configuration"] = {{"static_deflection_mm", paper.first}, {"reduction_pct", paper.second},
+                                {"motion", {{"uncompensated", motion(3, 4, "paper_configuration.motion.uncompensated")},
+                                            {"compensated", motion(3, 5, "paper_configuration.motion.compensated")}}}};
     if (o.name == "lab-path") {
       s["paper"] = {{"static_deflection_mm", {{"uncompensated", 56.8}, {"compensated", 5.7}}}, {"reduction_pct", 90.0}};
     } else {

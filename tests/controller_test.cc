@@ -636,6 +636,54 @@ TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
   EXPECT_NEAR(step().payload_scale, 1.0, 1e-9);
 }
 
+// The dynamic compensator during a motion (beyond the paper, docs/controller.md "During the motion"):
+// the load pressure follows the payload model's static load pressure as the telescope retracts, a
+// ramp of r = -2 bar/s, plus a ringing at the bandpass centre. The paper's bandpass turns the ramp
+// into a steady -2 r / omega_f, so u_comp = k_pL 2 r / omega_f... with the pressure model the ramp
+// is gone and the ringing passes as before.
+TEST(Controller, PressureModelTakesTheMotionsLoadPressureRampOutOfUComp) {
+  PayloadModel pm = FlatPayloadModel();
+  pm.loaded(3) = 20.0;  // p1 = 130 + 20 u_t bar: the static load pressure depends on the telescope
+  const DeflectionEstimator e(SmallNetwork(), {}, pm);
+  const double ratio = pm.area_ratio;
+  auto run = [&](bool model, double ringing_bar) {
+    ControllerConfig cfg;
+    cfg.static_compensation = cfg.dynamic_compensation = true;
+    cfg.payload_adaptation = false;  // scale 1: the model's p1
+    cfg.dynamic_pressure_model = model;
+    DeflectionController c(cfg, kinematics::NominalGeometry(), &e);
+    // x_t 4.0 -> 2.0 m over 20 s at constant speed (0.1 m/s): u_t falls 0.04 per s, p1 0.8 bar/s.
+    c.SetPath(Trajectory({0.45, 0.62, 4.0}, {0.45, 0.62, 4.0}, 0.0, 1.0));
+    CraneState s;
+    double worst = 0.0, mean = 0.0, expected = 0.0;
+    const double r = -20.0 * 0.1 * 2.0 / (pm.x_max(2) - pm.x_min(2));  // dp1/dt [bar/s]: 20 bar per unit u_t
+    int n = 0;
+    for (int k = 0; k <= 1500; ++k) {
+      s.time = k * 0.01;
+      s.position = {0.45, 0.62, 4.0 - 0.1 * s.time};
+      const double p_l = pm.LoadPressure({s.position[0], s.position[1], s.position[2]}, pm.payload_kg) +
+                         ringing_bar * std::sin(6.0 * s.time);
+      s.p_b = {10e5, 10e5, 10e5};
+      s.p_a = {p_l * 1e5 + ratio * 10e5, 116e5, 1e5};
+      const auto& o = c.Step(s);
+      if (s.time >= 5.0) {
+        worst = std::max(worst, std::abs(o.u_comp)), mean += o.u_comp, ++n;
+        expected += -cfg.k_pl * 2.0 * r / o.omega_f;  // the steady bandpass of the ramp, at this omega_f
+      }
+    }
+    return std::array<double, 3>{worst, mean / n, expected / n};
+  };
+  const auto paper = run(false, 0.0), ours = run(true, 0.0);
+  // The paper's: the bandpass of a ramp settles to 2 r / omega_f (omega_f moves slowly with x_t).
+  EXPECT_NEAR(paper[1], paper[2], 0.05 * std::abs(paper[2]));
+  EXPECT_GT(paper[0], 2e-3);
+  EXPECT_LT(ours[0], 1e-9) << "the model's own load pressure leaves no u_comp";
+  // A ringing of 5 bar at 6 rad/s: the same u_comp with and without the model (it is linear).
+  const auto paper_ring = run(false, 5.0), ours_ring = run(true, 5.0);
+  EXPECT_GT(ours_ring[0], 0.05);
+  EXPECT_NEAR(ours_ring[0], paper_ring[0], std::abs(paper[1]) + 1e-3);
+}
+
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
   const auto& g = kinematics::NominalGeometry();
   // A payload model, so that the adaptation's path runs too.

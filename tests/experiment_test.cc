@@ -45,6 +45,39 @@ TEST(Metrics, FinalTipRangeIsTheSettledWindowsSpread) {
   EXPECT_TRUE(std::isnan(FinalTipRangeMm(r)));
 }
 
+// The motion's metrics on signals whose answer is known: a run 3 mm above its unloaded run plus a
+// 4 mm sine in z, 1 mm below in x, over [3, 13] s of a 20 s run; outside the window a 1 m error
+// that must not count.
+TEST(Metrics, MotionDeviationOnKnownSignals) {
+  RunResult run, unloaded;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 0.01;
+    const bool inside = t >= 3.0 - 1e-9 && t <= 13.0 + 1e-9;
+    for (RunResult* r : {&run, &unloaded}) r->time.push_back(t);
+    unloaded.tip_z.push_back(2.0 + 0.1 * t), unloaded.tip_x.push_back(8.0 - 0.05 * t);
+    run.tip_z.push_back(unloaded.tip_z.back() + (inside ? 3e-3 + 4e-3 * std::sin(2.0 * M_PI * 0.5 * t) : 1.0));
+    run.tip_x.push_back(unloaded.tip_x.back() + (inside ? -1e-3 : 1.0));
+  }
+  const auto m = CompareMotion(Trace(run, "this run"), Trace(unloaded, "the unloaded run"), 3.0, 13.0);
+  ASSERT_TRUE(m.null.empty()) << m.null;
+  EXPECT_NEAR(m.max_z_mm, 7.0, 1e-6);  // 3 + 4 at the sine's crests (t = 0.5 + 2 k s, on the grid)
+  EXPECT_NEAR(m.signed_max_z_mm, 7.0, 1e-6);
+  EXPECT_NEAR(std::remainder(m.max_z_at_s - 0.5, 2.0), 0.0, 1e-9);
+  EXPECT_NEAR(m.rms_z_mm, std::sqrt(9.0 + 8.0), 0.05);  // sqrt(3^2 + 4^2 / 2), over five whole periods
+  EXPECT_NEAR(m.max_x_mm, 1.0, 1e-9);
+  EXPECT_NEAR(m.rms_x_mm, 1.0, 1e-9);
+  // What cannot be measured is null, with the reason.
+  EXPECT_FALSE(CompareMotion(Trace(run, "this run"), Trace(unloaded, "u"), 13.0, 3.0).null.empty());
+  RunResult short_run = run;
+  short_run.time.resize(1000), short_run.tip_x.resize(1000), short_run.tip_z.resize(1000);  // ends at 9.99 s
+  const auto cut = CompareMotion(Trace(short_run, "this run"), Trace(unloaded, "u"), 3.0, 13.0);
+  EXPECT_TRUE(std::isnan(cut.max_z_mm));
+  EXPECT_NE(cut.null.find("this run ended at 9.99 s"), std::string::npos) << cut.null;
+  RunResult shifted = unloaded;
+  for (double& t : shifted.time) t += 0.005;
+  EXPECT_NE(CompareMotion(Trace(run, "r"), Trace(shifted, "u"), 3.0, 13.0).null.find("not on one grid"), std::string::npos);
+}
+
 TEST(Experiment, LabPathDeflectionReducedByAtLeast97Percent) {
   const auto r = RunNamed("lab-path");
   ASSERT_TRUE(r.ok);
@@ -55,6 +88,15 @@ TEST(Experiment, LabPathDeflectionReducedByAtLeast97Percent) {
               r.summary["realtime_factor"].get<double>());
   EXPECT_NEAR(d["uncompensated"].get<double>(), 56.8, 0.05 * 56.8);
   EXPECT_GE(Reduction(r), 97.0);
+  // During the motion (docs/controller.md, "During the motion"): the paper's bandpass alone left the
+  // tip 26 mm above the unloaded run's, the load pressure model 7.2 mm. A bound against a return of
+  // the bias, not issue 24's target (5 mm, not met yet).
+  const auto& m = r.summary["motion"];
+  std::printf("[ figures  ] lab-path during the motion: max |dz| %.2f mm, RMS %.2f mm (uncompensated %.2f, %.2f)\n",
+              m["compensated"]["max_z_mm"].get<double>(), m["compensated"]["rms_z_mm"].get<double>(),
+              m["uncompensated"]["max_z_mm"].get<double>(), m["uncompensated"]["rms_z_mm"].get<double>());
+  EXPECT_LT(m["compensated"]["max_z_mm"].get<double>(), 10.0);
+  EXPECT_LT(m["compensated"]["rms_z_mm"].get<double>(), 5.0);
 }
 
 // 1. Other paths inside the trained workspace, and other payloads with the

@@ -44,6 +44,12 @@ double PayloadModel::Payload(const Eigen::Vector3d& x, double p_load_bar) const 
   return payload_kg * (p_load_bar - p0) / (p1 - p0);
 }
 
+double PayloadModel::LoadPressure(const Eigen::Vector3d& x, double payload) const {
+  const auto b = Basis(Scale(x));
+  const double p0 = unloaded.dot(b), p1 = loaded.dot(b);
+  return p0 + payload / payload_kg * (p1 - p0);
+}
+
 namespace {
 
 using nlohmann::json;

@@ -58,6 +58,8 @@ struct PayloadModel {
   Eigen::Vector3d Scale(const Eigen::Vector3d& x) const;
   // Payload [kg] at positions x [m] for a static load pressure [bar].
   double Payload(const Eigen::Vector3d& x, double p_load_bar) const;
+  // Its inverse: the static load pressure [bar] at positions x [m] with a payload [kg].
+  double LoadPressure(const Eigen::Vector3d& x, double payload) const;
 };
 
 // Bad weights file (malformed, wrong version or sizes, not finite): the
