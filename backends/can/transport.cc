@@ -1,6 +1,7 @@
 #include "backends/can/transport.h"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
@@ -8,6 +9,7 @@
 #include <poll.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -98,14 +100,45 @@ Frame FromWire(const can_frame& w, ssize_t n) {
   return f;
 }
 
-// Waits for the descriptor to be readable; false on timeout.
-bool Wait(int fd, double timeout_s) {
-  pollfd p{fd, POLLIN, 0};
-  const int ms = timeout_s <= 0 ? 0 : static_cast<int>(std::ceil(timeout_s * 1000.0));
+double Now() {
+  timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+// Waits up to `timeout_s` for `events` on the descriptor; its revents, 0 on
+// timeout. A signal does not restart the whole wait, only what is left of it.
+short Wait(int fd, short events, double timeout_s) {
+  pollfd p{fd, events, 0};
+  const double deadline = Now() + std::max(0.0, timeout_s);
   for (;;) {
-    const int r = poll(&p, 1, ms);
-    if (r >= 0) return r > 0;
-    if (errno != EINTR) return false;
+    const double left = std::max(0.0, deadline - Now());
+    timespec ts;
+    ts.tv_sec = static_cast<time_t>(left);
+    ts.tv_nsec = static_cast<long>((left - static_cast<double>(ts.tv_sec)) * 1e9);
+    const int r = ppoll(&p, 1, &ts, nullptr);
+    if (r > 0) return p.revents;
+    if (r == 0) return 0;
+    if (errno != EINTR) return POLLERR;  // the call that follows reports the error
+    if (left <= 0) return 0;
+  }
+}
+
+// What an errno means on a CAN interface, for the fault's message.
+const char* Hint(int e) {
+  switch (e) {
+    case ENOBUFS: return " (the interface's transmit queue is full: no node acknowledging, or txqueuelen too short)";
+    case ENETDOWN: return " (the interface is down)";
+    case ENXIO:
+    case ENODEV: return " (the interface has gone)";
+    default: return "";
+  }
+}
+
+void MakeNonBlocking(int fd, const std::string& name) {
+  const int flags = fcntl(fd, F_GETFL);
+  if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+    throw TransportError(fmt::format("{}: cannot make the socket non-blocking: {}", name, std::strerror(errno)));
   }
 }
 
@@ -117,7 +150,8 @@ class Socket : public Transport {
   }
   const std::string& name() const override { return name_; }
   bool Receive(Frame& f, double timeout_s) override {
-    if (!Wait(fd_, timeout_s)) return false;
+    // POLLERR too: a socket whose interface went down wakes with its error, which recv then reports.
+    if (timeout_s > 0 && Wait(fd_, POLLIN, timeout_s) == 0) return false;
     // One byte more than a frame: a longer datagram is seen as one, not cut to size.
     union {
       can_frame w;
@@ -125,14 +159,39 @@ class Socket : public Transport {
     } buf{};
     const ssize_t n = recv(fd_, buf.bytes, sizeof buf.bytes, MSG_DONTWAIT);
     if (n < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR || errno == ECONNREFUSED) return false;
-      throw TransportError(fmt::format("{}: receive failed: {}", name_, std::strerror(errno)));
+      const int e = errno;
+      if (e == EAGAIN || e == EWOULDBLOCK || e == EINTR || e == ECONNREFUSED) return false;
+      throw TransportError(fmt::format("{}: receive failed: {}{}", name_, std::strerror(e), Hint(e)));
     }
     f = FromWire(buf.w, n);
     return true;
   }
 
  protected:
+  // One frame out, never blocking: a full socket queue is waited for up to kSendTimeoutS.
+  void SendBounded(const Frame& f, const sockaddr* to, socklen_t to_len) {
+    const can_frame w = ToWire(f);
+    const double deadline = Now() + kSendTimeoutS;
+    for (;;) {
+      const ssize_t n = sendto(fd_, &w, sizeof w, MSG_DONTWAIT | MSG_NOSIGNAL, to, to_len);
+      if (n == static_cast<ssize_t>(sizeof w)) return;
+      if (n >= 0) throw TransportError(fmt::format("{}: send failed: {} of {} bytes written", name_, n, sizeof w));
+      const int e = errno;
+      if (e == EINTR) continue;
+      if (e == ECONNREFUSED && to) return;  // UDP: nobody listening on the peer port (yet)
+      if (e != EAGAIN && e != EWOULDBLOCK) {
+        throw TransportError(fmt::format("{}: send failed: {}{}", name_, std::strerror(e), Hint(e)));
+      }
+      const double left = deadline - Now();
+      if (left <= 0) {
+        throw TransportError(fmt::format("{}: send failed: the socket's queue stayed full for {:.0f} ms (EAGAIN: "
+                                         "frames are not leaving; is any node acknowledging?)",
+                                         name_, kSendTimeoutS * 1e3));
+      }
+      Wait(fd_, POLLOUT, left);
+    }
+  }
+
   int fd_ = -1;
   std::string name_;
 };
@@ -141,7 +200,7 @@ class Udp : public Socket {
  public:
   Udp(const std::string& spec, int local, int remote) {
     name_ = spec;
-    fd_ = socket(AF_INET, SOCK_DGRAM, 0);
+    fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
     if (fd_ < 0) throw TransportError(fmt::format("{}: cannot open a UDP socket: {}", spec, std::strerror(errno)));
     sockaddr_in a{};
     a.sin_family = AF_INET;
@@ -153,13 +212,7 @@ class Udp : public Socket {
     peer_ = a;
     peer_.sin_port = htons(static_cast<uint16_t>(remote));
   }
-  void Send(const Frame& f) override {
-    const can_frame w = ToWire(f);
-    if (sendto(fd_, &w, sizeof w, 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) < 0 &&
-        errno != ECONNREFUSED) {
-      throw TransportError(fmt::format("{}: send failed: {}", name_, std::strerror(errno)));
-    }
-  }
+  void Send(const Frame& f) override { SendBounded(f, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_); }
 
  private:
   sockaddr_in peer_{};
@@ -173,17 +226,13 @@ class SocketCan : public Socket {
   SocketCan(int fd, const std::string& name) {
     fd_ = fd;
     name_ = name;
+    MakeNonBlocking(fd, name);  // after fd_ is set: the destructor closes it if this throws
   }
-  void Send(const Frame& f) override {
-    const can_frame w = ToWire(f);
-    if (write(fd_, &w, sizeof w) != static_cast<ssize_t>(sizeof w)) {
-      throw TransportError(fmt::format("{}: send failed: {}", name_, std::strerror(errno)));
-    }
-  }
+  void Send(const Frame& f) override { SendBounded(f, nullptr, 0); }
 };
 
 std::unique_ptr<Transport> OpenSocketCan(const std::string& iface) {
-  const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
   if (fd < 0) {
     throw TransportError(fmt::format("{}: cannot open a SocketCAN socket: {}{}", iface, std::strerror(errno),
                                      errno == EAFNOSUPPORT ? " (this kernel has no CAN; use udp:LOCAL:REMOTE)" : ""));
