@@ -49,12 +49,13 @@ class Bus : public ::testing::Test {
     crane_->Reset();
     Arm();
   }
-  // The ECU's frames for one cycle.
+  // The ECU's frames for one cycle, its status stamped with the ECU's own cycle (one more per set, as a
+  // real-time ECU keeping pace).
   void EcuSends(double xm = 0.4, double pa = 130e5) {
     ecu_side_->Send(ecu_.Positions(xm, 0.6, 3.0));
     ecu_side_->Send(ecu_.PressuresMainKnuckle(pa, 10e5, 116e5, 10e5));
     ecu_side_->Send(ecu_.PressuresTelescope(20e5, 22e5));
-    ecu_side_->Send(ecu_.EcuStatus(Ecu::kReady, 0));
+    ecu_side_->Send(ecu_.EcuStatus(Ecu::kReady, 0, ecu_cycle_++));
   }
   // What the ECU receives after a controller write.
   Signals EcuReceives() {
@@ -105,6 +106,7 @@ class Bus : public ::testing::Test {
   std::unique_ptr<Transport> controller_side_, ecu_side_;
   std::unique_ptr<CanCrane> crane_;
   Encoder ecu_;
+  uint16_t ecu_cycle_ = 0;
   Decoder ecu_decoder_;
   controller::CraneState state_;
 };

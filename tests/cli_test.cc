@@ -228,7 +228,7 @@ std::vector<std::string> CraneLog(int cycles, double t0 = 1700000000.0) {
   for (int k = 0; k < cycles; ++k) {
     const double t = t0 + k * 0.01;
     for (const auto& f : {e.Positions(0.4, 0.6, 3.0), e.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5),
-                          e.PressuresTelescope(20e5, 22e5), e.EcuStatus(crane::can::Ecu::kReady, 0)}) {
+                          e.PressuresTelescope(20e5, 22e5), e.EcuStatus(crane::can::Ecu::kReady, 0, static_cast<uint16_t>(k))}) {
       lines.push_back(crane::can::CandumpLine(t, "can0", f));
     }
   }
@@ -371,7 +371,7 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
       Encoder ecu;
       for (int k = 0; k < 40; ++k) {
         for (const auto& f : {ecu.Positions(0.4, 0.6, 3.0), ecu.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5),
-                              ecu.PressuresTelescope(20e5, 22e5), ecu.EcuStatus(Ecu::kReady, 0)}) {
+                              ecu.PressuresTelescope(20e5, 22e5), ecu.EcuStatus(Ecu::kReady, 0, static_cast<uint16_t>(k))}) {
           bus.q.push_back(f);
         }
         if (k == 12) {  // foreign traffic (no fault), then the incident

@@ -95,7 +95,7 @@ void CanCrane::Ingest(double time, const Frame& f) {
     ecu_ready_ = signals_.ecu == Ecu::kReady;
     // A set is the three sensor messages and then the status that closes it.
     if (got_positions_ && got_pressures_ && got_telescope_) {
-      have_set_ = true;
+      have_set_ = new_set_ = true;
       set_cycle_ = signals_.ecu_cycle;
     }
     got_positions_ = got_pressures_ = got_telescope_ = false;
@@ -140,6 +140,31 @@ IoStatus CanCrane::OnConfigure(double time) {
   return IoStatus::kFault;
 }
 
+IoStatus CanCrane::OnActivate(double) {
+  new_set_ = paced_ = false;  // the pace is judged from the loop's first cycle, not the handshake's wait
+  return IoStatus::kOk;
+}
+
+void CanCrane::CheckEcuPace(double time) {
+  if (!new_set_ || lifecycle() != Lifecycle::kActive) return;
+  new_set_ = false;
+  const auto lead = static_cast<int16_t>(static_cast<uint16_t>(set_cycle_ - CycleAt(time)));
+  if (!paced_) {
+    paced_ = true;
+    lead_ = best_lead_ = lead;
+  } else {
+    lead_ += static_cast<int16_t>(static_cast<uint16_t>(lead - last_lead_));  // unwrapped
+    best_lead_ = std::max(best_lead_, lead_);
+  }
+  last_lead_ = lead;
+  if (best_lead_ - lead_ > o_.safety.max_missed_cycles) {
+    Fail(fmt::format("the crane ECU lags: its sensor set of cycle {} came at our cycle {}, {} cycles behind the pace "
+                     "it kept (more than {})",
+                     set_cycle_, CycleAt(time), best_lead_ - lead_, o_.safety.max_missed_cycles),
+         time);
+  }
+}
+
 IoStatus CanCrane::DoRead(double time, double, controller::CraneState& state) {
   Frame f;
   if (o_.sync) {
@@ -175,6 +200,7 @@ IoStatus CanCrane::DoRead(double time, double, controller::CraneState& state) {
     } else if (time > stale) {
       Fail("no sensor frames from the crane", time);
     }
+    CheckEcuPace(time);
   }
   state.time = time;
   state.position = {signals_.x_main, signals_.x_knuckle, signals_.x_telescope};

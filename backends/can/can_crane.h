@@ -20,7 +20,13 @@
 //
 // Two timing modes:
 // - real time (default): Read takes whatever arrived since the last cycle;
-//   staleness is judged in cycles of controller time.
+//   staleness is judged in cycles of controller time, and so is the ECU's
+//   pace: while active, a sensor set whose EcuStatus cycle has fallen more
+//   than `max_missed_cycles` behind the pace the ECU has kept since
+//   Activate (the largest lead of its cycle over ours) is a fault, so an ECU
+//   running slow is caught within a few cycles (at a fraction s of our speed,
+//   after about 4 / (1 - s) cycles: 6 at 0.3x), not by the tracking watchdog
+//   seconds later. An ECU ahead is not judged: its sets are fresh.
 // - synchronous (`sync`): the ECU advances one control period per Running
 //   heartbeat and answers with the next cycle's sensor set, stamped with its
 //   cycle in EcuStatus; Read(t) waits (up to `sync_timeout_s` of wall time)
@@ -75,11 +81,14 @@ class CanCrane : public controller::CraneInterface {
 
  protected:
   controller::IoStatus OnConfigure(double time) override;
+  controller::IoStatus OnActivate(double time) override;
   void OnReset() override;
   controller::IoStatus DoRead(double time, double period, controller::CraneState& state) override;
   controller::IoStatus DoWrite(double time, double period, const controller::ValveCommand& command) override;
 
  private:
+  // Real time: the last complete set's cycle against ours at `time` (header comment).
+  void CheckEcuPace(double time);
   // Logs, decodes and books one received frame at controller time `time`.
   void Ingest(double time, const Frame& f);
   // The transport's receive; a transport error latches a fault (false).
@@ -100,6 +109,11 @@ class CanCrane : public controller::CraneInterface {
   bool got_positions_ = false, got_pressures_ = false, got_telescope_ = false;
   bool have_set_ = false, ecu_ready_ = false;
   uint16_t set_cycle_ = 0;
+  // Real time, since Activate: a set completed since the last check; the ECU's cycle minus ours at the last
+  // check and its largest value, unwrapped (16-bit cycles); whether there has been a check.
+  bool new_set_ = false, paced_ = false;
+  int16_t last_lead_ = 0;
+  long lead_ = 0, best_lead_ = 0;
 };
 
 }  // namespace crane::can

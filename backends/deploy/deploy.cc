@@ -131,8 +131,11 @@ DeployResult RunDeploy(const DeployOptions& o) {
       r.stopped_by = SignalName(o.stop->load());
       break;
     }
-    if (!o.sync) pacer.WaitFor(k);
     const double t = k * kPeriod;
+    if (!o.sync) {  // a stall of the loop faults as a stall, before the read would call it missing frames
+      const std::string stall = pacer.Stall(k, pacer.WaitFor(k), co.safety.max_missed_cycles);
+      if (!stall.empty()) crane.Fail(stall, t);
+    }
     const auto status = crane.Read(t, kPeriod, state);
     controller::ValveCommand cmd;
     const controller::ControllerOutput* out = nullptr;

@@ -34,6 +34,13 @@ double Pacer::WaitFor(long k) {
   return late;
 }
 
+std::string Pacer::Stall(long k, double late, int max_cycles) const {
+  if (!(late > max_cycles * wall_period_)) return "";
+  return fmt::format("the control loop stalled: cycle {} began {:.0f} ms late (more than {} cycles of {:.0f} ms; "
+                     "{} overruns so far)",
+                     k, late * 1e3, max_cycles, wall_period_ * 1e3, overruns_);
+}
+
 Pacer::Stats Pacer::Statistics() const {
   Stats s;
   s.overruns = overruns_;

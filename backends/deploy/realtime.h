@@ -16,6 +16,10 @@ class Pacer {
   Pacer(double period, double time_scale, long cycles);
   // Sleeps until cycle k's start; returns how late it woke [s of wall time].
   double WaitFor(long k);
+  // A stall of the loop itself: cycle k began `late` (WaitFor's) more than `max_cycles` periods
+  // late. Beyond the sensor timeout's bound the loop could not have read the frames in time; said
+  // as what it is, not as missing frames. "" or why; formats only when it is a stall.
+  std::string Stall(long k, double late, int max_cycles) const;
   // Cycle time statistics over the cycles so far [s of wall time].
   struct Stats {
     double p50 = 0, p99 = 0, max = 0;  // cycle-to-cycle period
