@@ -133,7 +133,8 @@ Action AddCanProxy(CLI::App& sub) {
   sub.add_option("--ecu", o->ecu, "Transport facing the crane ECU: udp:LOCAL:ECU_PORT")->required();
   sub.add_option("--inject", o->inject,
                  "KIND@N (the N-th frame toward the controller) or KIND@ecu:N (toward the ECU); KIND is drop, delay, "
-                 "duplicate or corrupt. Repeatable");
+                 "duplicate or corrupt, or bus-off or error-passive (an error frame before the N-th frame toward the "
+                 "controller). Repeatable");
   const char* kinds[4] = {"--drop", "--delay", "--duplicate", "--corrupt"};
   for (int i = 0; i < 4; ++i) {
     sub.add_option(kinds[i], o->rate[i], "Random: probability per frame, both directions")->check(CLI::Range(0.0, 1.0));
@@ -155,9 +156,10 @@ Action AddCanProxy(CLI::App& sub) {
       p.stop = stop;
       return can::RunProxy(p);
     });
-    fmt::print("can-proxy: {} frames to the ECU, {} to the controller; injected {} drop, {} delay, {} duplicate, {} corrupt; "
-               "ended: {}\n",
-               r.to_ecu, r.to_controller, r.injected[0], r.injected[1], r.injected[2], r.injected[3], r.ended);
+    fmt::print("can-proxy: {} frames to the ECU, {} to the controller; injected {} drop, {} delay, {} duplicate, {} corrupt, "
+               "{} bus-off, {} error-passive; ended: {}\n",
+               r.to_ecu, r.to_controller, r.injected[0], r.injected[1], r.injected[2], r.injected[3], r.injected[4],
+               r.injected[5], r.ended);
     return 0;
   };
 }

@@ -5,7 +5,8 @@
 # fault, its commands are neutral from the cycle it sees it (at most one
 # cycle after the injection) to the end, and deploy exits 1 (in this mode a
 # late frame is a fault once it is later than --sync-timeout, 2 s here; in
-# real time, 3 cycles); then a random
+# real time, 3 cycles); an error frame (bus-off, error passive) injected
+# toward the controller is named in its fault; then a random
 # schedule, seeded, with a zero rate relays a whole run with no false trip.
 # Usage: fault_injection_test.sh CRANE_BIN SOURCE_DIR
 set -euo pipefail
@@ -27,7 +28,8 @@ trio() {  # tag proxy-args... -> $t/TAG.{deploy,proxy,ecu}.*; sets $status (depl
   wait "$proxy" || true
 }
 
-for inj in drop@400 delay@400 duplicate@400 corrupt@400 drop@ecu:400 corrupt@ecu:400 duplicate@ecu:400; do
+for inj in drop@400 delay@400 duplicate@400 corrupt@400 bus-off@400 error-passive@400 drop@ecu:400 corrupt@ecu:400 \
+           duplicate@ecu:400; do
   tag=${inj//[@:]/-}
   trio "$tag" --inject "$inj" --delay-ms 3000  # a frame held longer than the sync timeout
   [ "$status" -eq 1 ] || fail "$inj: deploy exited $status: $(cat "$t/$tag.out")"
@@ -35,6 +37,12 @@ for inj in drop@400 delay@400 duplicate@400 corrupt@400 drop@ecu:400 corrupt@ecu
   line=$(grep "^proxy: " "$t/$tag.proxy.err" | head -1)
   [ -n "$line" ] || fail "$inj: the proxy injected nothing: $(cat "$t/$tag.proxy.out")"
   injected=$(echo "$line" | sed -n 's/.*the ECU.s last cycle \([0-9]*\)$/\1/p')
+  # An error frame (what the controller's own interface reports) is named in the fault.
+  case "$inj" in
+    bus-off@*) grep -q "FAULT .*error frame: bus-off" "$t/$tag.out" || fail "$inj: $(cat "$t/$tag.out")" ;;
+    error-passive@*) grep -q "FAULT .*error frame: controller problem (RX error passive, TX error passive)" "$t/$tag.out" \
+                       || fail "$inj: $(cat "$t/$tag.out")" ;;
+  esac
   if [[ "$inj" == *ecu:* ]]; then
     # The ECU sees it: its valves neutral from that cycle on (column 10: the controller's commands applied).
     read -r first bad < <(awk -F, 'NR > 1 && $10 == 0 && $1 > 0.5 && !f { f = 1; first = $1 } f && ($7 != 0 || $8 != 0 || $9 != 0) { bad++ }

@@ -2,6 +2,8 @@
 
 #include <poll.h>
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <chrono>
 #include <deque>
@@ -15,18 +17,37 @@ namespace {
 
 double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-constexpr const char* kNames[4] = {"drop", "delay", "duplicate", "corrupt"};
+constexpr const char* kNames[kInjectionKinds] = {"drop", "delay", "duplicate", "corrupt", "bus-off", "error-passive"};
+
+bool IsErrorFrame(int kind) { return kind >= static_cast<int>(Injection::kBusOff); }
 
 }  // namespace
 
 const char* ToString(Injection i) { return kNames[static_cast<int>(i)]; }
+
+Frame InjectedErrorFrame(Injection i) {
+  Frame e;
+  e.kind = Kind::kError;
+  e.extended = true;
+  e.len = 8;  // CAN_ERR_DLC
+  switch (i) {
+    case Injection::kBusOff: e.id = kErrBusOff; break;
+    case Injection::kErrorPassive:
+      e.id = kErrController | kErrCounters;
+      e.data[1] = 0x10 | 0x20;  // CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE
+      e.data[6] = e.data[7] = 128;  // TX and RX error counters: 128 is where error passive begins
+      break;
+    default: throw std::logic_error(fmt::format("{} is not an error frame", ToString(i)));
+  }
+  return e;
+}
 
 ScheduledInjection ParseInjection(const std::string& text) {
   ScheduledInjection s;
   const size_t at = text.find('@');
   const std::string kind = text.substr(0, at);
   int k = -1;
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < kInjectionKinds; ++i)
     if (kind == kNames[i]) k = i;
   std::string where = at == std::string::npos ? "" : text.substr(at + 1);
   if (where.rfind("ecu:", 0) == 0) {
@@ -38,9 +59,14 @@ ScheduledInjection ParseInjection(const std::string& text) {
   for (char c : where) digits = digits && c >= '0' && c <= '9';
   if (digits) n = std::stol(where);
   if (k < 0 || !digits || n < 1) {
-    throw TransportError(fmt::format("--inject '{}': expected KIND@N or KIND@ecu:N with KIND drop, delay, duplicate or "
-                                     "corrupt and N a frame number from 1",
+    throw TransportError(fmt::format("--inject '{}': expected KIND@N or KIND@ecu:N with KIND drop, delay, duplicate, "
+                                     "corrupt, bus-off or error-passive and N a frame number from 1",
                                      text));
+  }
+  if (s.to_ecu && IsErrorFrame(k)) {
+    throw TransportError(fmt::format("--inject '{}': an error frame is a report of the controller's own CAN interface, "
+                                     "injected toward the controller only ({}@N)",
+                                     text, kNames[k]));
   }
   s.kind = static_cast<Injection>(k);
   s.frame = n;
@@ -100,9 +126,11 @@ ProxyResult RunProxy(const ProxyOptions& o) {
     Frame f = in;
     if (pick >= 0) {
       ++r.injected[pick];
-      say(fmt::format("proxy: {} frame {} toward the {} ({:08X}); the ECU's last cycle {}", kNames[pick], n,
-                      to_ecu ? "ECU" : "controller", in.id, ecu_cycle));
+      say(fmt::format("proxy: {} {} {} toward the {} ({:08X}); the ECU's last cycle {}", kNames[pick],
+                      IsErrorFrame(pick) ? "before frame" : "frame", n, to_ecu ? "ECU" : "controller", in.id,
+                      ecu_cycle));
     }
+    if (pick >= 0 && IsErrorFrame(pick)) out.Send(InjectedErrorFrame(static_cast<Injection>(pick)));  // then the frame
     switch (pick) {
       case 0: return;  // dropped
       case 1: held.push_back({Now() + o.delay_s, f, to_ecu}); return;
