@@ -5,14 +5,19 @@
 #include <gtest/gtest.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
+#include <fcntl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
+#include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "backends/can/can_crane.h"
+#include "backends/can/fault_proxy.h"
 #include "backends/can/transport.h"
 
 namespace crane::can {
@@ -36,7 +41,9 @@ class Pair : public ::testing::Test {
     bus_ = AdoptSocketCanFd(fds[0], "pair0");
     peer_ = fds[1];
   }
-  void TearDown() override { close(peer_); }
+  void TearDown() override {
+    if (peer_ >= 0) close(peer_);
+  }
   void Inject(const void* p, size_t n) { ASSERT_EQ(write(peer_, p, n), static_cast<ssize_t>(n)); }
   void Inject(const can_frame& w) { Inject(&w, sizeof w); }
   Frame Next() {
@@ -243,6 +250,140 @@ TEST_F(Pair, CanCraneFaultsOnTheFirstErrorFrame) {
   std::fclose(log);
   EXPECT_NE(text.find("(0.010000) pair0 20000040#0000000000000000\n# rejected: error frame: bus-off\n"), std::string::npos)
       << text;
+}
+
+}  // namespace
+}  // namespace crane::can
+
+namespace crane::can {
+namespace {
+
+// Nothing blocks: the descriptor is non-blocking, a full queue is waited for
+// at most kSendTimeoutS and then is a TransportError naming EAGAIN; with room
+// again, sends go on. (A blocking descriptor would wait here forever.)
+TEST_F(Pair, AFullQueueIsAnErrorAfterTheBoundNotAHang) {
+  EXPECT_TRUE(fcntl(bus_->fd(), F_GETFL) & O_NONBLOCK);
+  Encoder e;
+  long sent = 0;
+  std::string error;
+  try {
+    for (; sent < 1000000; ++sent) bus_->Send(e.Positions(0.4, 0.6, 3.0));
+  } catch (const TransportError& x) {
+    error = x.what();
+  }
+  EXPECT_GT(sent, 0);
+  EXPECT_LT(sent, 1000000) << "a million frames into a socketpair nobody reads";
+  EXPECT_NE(error.find("pair0: send failed: the socket's queue stayed full for 2 ms (EAGAIN"), std::string::npos) << error;
+  can_frame w{};
+  ASSERT_EQ(read(peer_, &w, sizeof w), 16);
+  EXPECT_NO_THROW(bus_->Send(e.Positions(0.4, 0.6, 3.0))) << "room for one frame again";
+  std::printf("[ figures  ] %ld frames queued before EAGAIN\n", sent);
+}
+
+// The peer gone: the send fails at once (EPIPE, no SIGPIPE), naming the interface.
+TEST_F(Pair, APeerGoneIsAnErrorNotASignal) {
+  close(peer_);
+  peer_ = -1;
+  Encoder e;
+  try {
+    bus_->Send(e.Positions(0.4, 0.6, 3.0));
+    ADD_FAILURE() << "a send to a closed peer succeeded";
+  } catch (const TransportError& x) {
+    EXPECT_NE(std::string(x.what()).find("pair0: send failed: Broken pipe"), std::string::npos) << x.what();
+  }
+}
+
+// The ECU's pace in real time: the fake ECU's sets, stamped with its own
+// cycle, against CanCrane's reads at controller time k * 10 ms.
+class Pace : public Pair {
+ protected:
+  void SetUp() override {
+    Pair::SetUp();
+    crane_ = std::make_unique<CanCrane>(*bus_, 0.01);
+    Rearm();
+  }
+  // A fresh start: the operator's reset, configured and active.
+  void Rearm() {
+    crane_->Reset();
+    ASSERT_EQ(crane_->Configure(0.0), IoStatus::kOk);
+    ASSERT_EQ(crane_->Activate(0.0), IoStatus::kOk);
+  }
+  void Set(uint16_t cycle) {
+    Inject(Wire(ecu_.Positions(0.4, 0.6, 3.0)));
+    Inject(Wire(ecu_.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5)));
+    Inject(Wire(ecu_.PressuresTelescope(20e5, 22e5)));
+    Inject(Wire(ecu_.EcuStatus(Ecu::kReady, 0, cycle)));
+  }
+  // Reads cycles 0 .. n-1, the ECU sending the sets sets(k) names before read k; the first faulted cycle or -1.
+  int Run(int n, const std::function<std::vector<uint16_t>(int)>& sets) {
+    for (int k = 0; k < n; ++k) {
+      for (const uint16_t c : sets(k)) Set(c);
+      controller::CraneState st;
+      if (crane_->Read(k * 0.01, 0.01, st) == IoStatus::kFault) return k;
+      crane_->Write(k * 0.01, 0.01, {});
+      for (int i = 0; i < 4; ++i) {
+        can_frame w{};
+        EXPECT_EQ(read(peer_, &w, sizeof w), 16);
+      }
+    }
+    return -1;
+  }
+  Encoder ecu_;
+  std::unique_ptr<CanCrane> crane_;
+};
+
+// An ECU at 0.3x: a set every 3.3 cycles keeps the 3-cycle sensor timeout
+// quiet; its cycle field falls behind by 0.7 a cycle: a fault at cycle 7,
+// the set of ECU cycle 2 five cycles behind.
+TEST_F(Pace, AnEcuAtAThirdOfOurSpeedFaultsWithinSevenCycles) {
+  const int at = Run(200, [](int k) {
+    if (k > 0 && (3 * k) / 10 == (3 * (k - 1)) / 10) return std::vector<uint16_t>{};
+    return std::vector<uint16_t>{static_cast<uint16_t>(100 + (3 * k) / 10)};
+  });
+  EXPECT_EQ(at, 7) << crane_->fault();
+  EXPECT_NE(crane_->fault().find("t = 0.07 s: the crane ECU lags: its sensor set of cycle 102 came at our cycle 7, 5 "
+                                 "cycles behind the pace it kept (more than 3)"),
+            std::string::npos)
+      << crane_->fault();
+}
+
+// What a real-time pair does on a busy machine is not a fault: a set a cycle
+// late now and then, two sets in one read, a start far from our cycle and the
+// 16-bit wrap of both counters; nor is an ECU ahead.
+TEST_F(Pace, JitterOffsetAndWrapAreNotFaults) {
+  EXPECT_EQ(Run(300,
+                [](int k) {
+                  const auto c = [](int j) { return static_cast<uint16_t>(65400 + j); };  // wraps at k = 136
+                  if (k % 10 == 5) return std::vector<uint16_t>{};                    // late ...
+                  if (k % 10 == 6) return std::vector<uint16_t>{c(k - 1), c(k)};      // ... and caught up
+                  if (k % 17 == 3) return std::vector<uint16_t>{c(k - 1)};            // one cycle behind
+                  return std::vector<uint16_t>{c(k)};
+                }),
+            -1)
+      << crane_->fault();
+  Rearm();
+  EXPECT_EQ(Run(100, [](int k) { return std::vector<uint16_t>{static_cast<uint16_t>(3 * k)}; }), -1)
+      << crane_->fault();
+}
+
+// The fault proxy's error frames, as CanCrane sees them: a fault naming them.
+TEST_F(Pace, InjectedErrorFramesFault) {
+  for (const Injection i : {Injection::kBusOff, Injection::kErrorPassive}) {
+    Rearm();
+    const Frame e = InjectedErrorFrame(i);
+    can_frame w{};
+    w.can_id = CAN_ERR_FLAG | e.id;
+    w.can_dlc = e.len;
+    std::memcpy(w.data, e.data.data(), 8);
+    Inject(w);
+    EXPECT_EQ(Run(1, [](int) { return std::vector<uint16_t>{0}; }), 0);
+    const char* expect = i == Injection::kBusOff ? "error frame: bus-off"
+                                                 : "error frame: controller problem (RX error passive, TX error "
+                                                   "passive), error counters TX 128 RX 128";
+    EXPECT_NE(crane_->fault().find(expect), std::string::npos) << crane_->fault();
+  }
+  EXPECT_THROW(ParseInjection("bus-off@ecu:4"), TransportError) << "an error frame is the controller's interface's";
+  EXPECT_EQ(ParseInjection("error-passive@400").kind, Injection::kErrorPassive);
 }
 
 }  // namespace
