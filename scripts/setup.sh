@@ -2,7 +2,9 @@
 # Installs what the project needs and is quick when everything is present:
 #  - Debian packages (only the missing ones), the arm64 cross build's among them:
 #    all mandatory, setup stops (exit 1) naming any it cannot install;
-#  - the pinned MuJoCo wheel from PyPI, unpacked into .deps/mujoco-<version>.
+#  - the pinned MuJoCo wheel from PyPI, unpacked into .deps/mujoco-<version>;
+#  - Debian's kernel and its CAN modules, unpacked into .deps/vm, for the
+#    SocketCAN test in a virtual machine (tests/vcan_vm_test.sh).
 # The MuJoCo version is pinned in exactly one place: cmake/mujoco.version.
 set -euo pipefail
 
@@ -21,6 +23,7 @@ packages=(
   libosmesa6-dev ffmpeg gnuplot-nox libyaml-cpp-dev slurm-wlm libreaderwriterqueue-dev
   clang libclang-rt-14-dev  # clang and its libFuzzer runtime, for the fuzz targets (fuzz/)
   xvfb x11-apps  # a virtual display and xwd, for the MuJoCo viewer's test (tests/python_test.sh)
+  qemu-system-x86 busybox-static iproute2  # the virtual machine with a kernel CAN stack (tests/vcan_vm_test.sh)
 )
 # Every package is mandatory: each is a tool or library some test uses, and a
 # machine where one is missing must not give a green run (issue 19, part 7).
@@ -89,11 +92,45 @@ fi
 tools=(cmake:cmake g++:build-essential python3:python3 ffmpeg:ffmpeg gnuplot:gnuplot-nox
        clang:clang clang++:clang slurmctld:slurm-wlm slurmd:slurm-wlm sbatch:slurm-wlm squeue:slurm-wlm
        sinfo:slurm-wlm Xvfb:xvfb xwd:x11-apps aarch64-linux-gnu-g++:g++-aarch64-linux-gnu
-       qemu-aarch64-static:qemu-user-static file:file)
+       qemu-aarch64-static:qemu-user-static file:file qemu-system-x86_64:qemu-system-x86
+       busybox:busybox-static /usr/sbin/ip:iproute2 /usr/sbin/tc:iproute2)
 absent=()
 for t in "${tools[@]}"; do command -v "${t%%:*}" >/dev/null || absent+=("${t%%:*} (package ${t#*:})"); done
 if [ ${#absent[@]} -gt 0 ]; then
   say "not on the PATH after setup: ${absent[*]}; the tests need every one of them"; exit 1
+fi
+
+# ---- A kernel with CAN, for the virtual machine (tests/vcan_vm_test.sh) -----
+# This machine's kernel has no AF_CAN. Debian's stock kernel has vcan and
+# can-raw as modules: the package linux-image-amd64 depends on is downloaded
+# (apt-get download, not installed into this system) and only the kernel and
+# the five modules the guest loads are unpacked from it, into .deps/vm.
+vm_dir="$deps/vm"
+vm_modules=(net/can/can.ko net/can/can-raw.ko drivers/net/can/dev/can-dev.ko drivers/net/can/vcan.ko
+            net/sched/sch_plug.ko)
+if [ ! -f "$vm_dir/.complete" ]; then
+  kernel_package() { apt-cache depends linux-image-amd64 2> /dev/null | sed -n 's/^ *Depends: \(linux-image-[0-9][^ ]*-amd64\)$/\1/p' | head -1; }
+  kpkg="$(kernel_package)"
+  if [ -z "$kpkg" ] && [ "$can_install" = 1 ]; then "${sudo_cmd[@]}" apt-get update -qq && kpkg="$(kernel_package)"; fi
+  [ -n "$kpkg" ] || { say "no kernel package: apt-cache depends linux-image-amd64 names none (for tests/vcan_vm_test.sh)"; exit 1; }
+  kver="${kpkg#linux-image-}"
+  tmp_vm="$(mktemp -d)"
+  if ! (cd "$tmp_vm" && apt-get download -qq "$kpkg" 2> >(grep -v 'unsandboxed' >&2)); then
+    rm -rf "$tmp_vm"; say "could not download $kpkg (apt-get download), needed by tests/vcan_vm_test.sh"; exit 1
+  fi
+  members=("./boot/vmlinuz-$kver")
+  for m in "${vm_modules[@]}"; do members+=("./lib/modules/$kver/kernel/$m"); done
+  if ! dpkg-deb --fsys-tarfile "$tmp_vm"/*.deb | tar -x -C "$tmp_vm" "${members[@]}"; then
+    rm -rf "$tmp_vm"; say "could not unpack ${members[*]} from $kpkg"; exit 1
+  fi
+  rm -rf "$vm_dir"
+  mkdir -p "$vm_dir/modules"
+  mv "$tmp_vm/boot/vmlinuz-$kver" "$vm_dir/vmlinuz"
+  for m in "${vm_modules[@]}"; do mv "$tmp_vm/lib/modules/$kver/kernel/$m" "$vm_dir/modules/"; done
+  echo "$kver" > "$vm_dir/kernel-version"
+  rm -rf "$tmp_vm"
+  touch "$vm_dir/.complete"
+  say "kernel $kver and its CAN modules in $vm_dir"
 fi
 
 # ---- MuJoCo from the official wheel ---------------------------------------

@@ -117,3 +117,21 @@ set_tests_properties(Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt PROPER
 add_test(NAME Package.ConsumerBuildsAgainstAMovedInstall
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Package.ConsumerBuildsAgainstAMovedInstall PROPERTIES TIMEOUT 180 ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
+
+# The SocketCAN transport on a kernel CAN stack: a qemu virtual machine (TCG) with Debian's kernel, vcan0,
+# crane-deploy against ecu-sim in sync mode (the same bytes as over UDP), ENOBUFS, EAGAIN and ENETDOWN
+# (tests/vcan_vm_test.sh; fails, naming them, without qemu or the kernel files scripts/setup.sh provides).
+add_executable(can_vm_probe can_vm_probe.cc)
+target_include_directories(can_vm_probe PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(can_vm_probe PRIVATE crane::can fmt::fmt crane_warnings)
+# `crane ecu-sim`'s own code without the workstation CLI's renderer libraries (tests/can_vm_ecu_main.cc).
+add_executable(can_vm_ecu can_vm_ecu_main.cc ${PROJECT_SOURCE_DIR}/apps/ecu_cmd.cc)
+target_include_directories(can_vm_ecu PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(can_vm_ecu PRIVATE crane_cli_base crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+                      crane_warnings)
+set_target_properties(can_vm_ecu PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+add_test(NAME Deploy.SocketCanOnVcanInAVirtualMachine
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_vm_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:crane-deploy> $<TARGET_FILE:can_vm_probe> ${PROJECT_SOURCE_DIR}/.deps/vm
+                 $<TARGET_FILE:can_vm_ecu>)
+set_tests_properties(Deploy.SocketCanOnVcanInAVirtualMachine PROPERTIES TIMEOUT 420 ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
