@@ -81,7 +81,8 @@ status=0
 timeout 400 qemu-system-x86_64 -accel tcg -cpu max,la57=off -smp 1 -m 1024 -nographic -no-reboot -kernel "$vm/vmlinuz" \
   -initrd "$t/initrd.gz" -append "console=ttyS0 panic=-1 quiet" < /dev/null > "$t/console.log" 2>&1 || status=$?
 elapsed=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
-tr -d '\r' < "$t/console.log" | grep '^vm: ' > "$t/vm.txt" || true
+# The first line follows the console's escape sequences: what precedes "vm: " is not the guest's.
+tr -d '\r' < "$t/console.log" | grep -o 'vm: .*' > "$t/vm.txt" || true
 cat "$t/vm.txt"
 [ "$status" -eq 0 ] || fail "qemu exited $status after $elapsed s (124: the 400 s bound): $(tail -20 "$t/console.log")"
 grep -q '^vm: end$' "$t/vm.txt" || fail "the guest did not finish its checks: $(tail -20 "$t/console.log")"
