@@ -134,4 +134,4 @@ add_test(NAME Deploy.SocketCanOnVcanInAVirtualMachine
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_vm_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:crane-deploy> $<TARGET_FILE:can_vm_probe> ${PROJECT_SOURCE_DIR}/.deps/vm
                  $<TARGET_FILE:can_vm_ecu>)
-set_tests_properties(Deploy.SocketCanOnVcanInAVirtualMachine PROPERTIES TIMEOUT 420 ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
+set_tests_properties(Deploy.SocketCanOnVcanInAVirtualMachine PROPERTIES TIMEOUT 240 ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")

@@ -78,13 +78,13 @@ wait "$ecu" || true
 # is the outer one; this one ends qemu itself with a message.
 start=$(date +%s.%N)
 status=0
-timeout 400 qemu-system-x86_64 -accel tcg -cpu max,la57=off -smp 1 -m 1024 -nographic -no-reboot -kernel "$vm/vmlinuz" \
+timeout 180 qemu-system-x86_64 -accel tcg -cpu max,la57=off -smp 1 -m 1024 -nographic -no-reboot -kernel "$vm/vmlinuz" \
   -initrd "$t/initrd.gz" -append "console=ttyS0 panic=-1 quiet" < /dev/null > "$t/console.log" 2>&1 || status=$?
 elapsed=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 # The first line follows the console's escape sequences: what precedes "vm: " is not the guest's.
 tr -d '\r' < "$t/console.log" | grep -o 'vm: .*' > "$t/vm.txt" || true
 cat "$t/vm.txt"
-[ "$status" -eq 0 ] || fail "qemu exited $status after $elapsed s (124: the 400 s bound): $(tail -20 "$t/console.log")"
+[ "$status" -eq 0 ] || fail "qemu exited $status after $elapsed s (124: the 180 s bound): $(tail -20 "$t/console.log")"
 grep -q '^vm: end$' "$t/vm.txt" || fail "the guest did not finish its checks: $(tail -20 "$t/console.log")"
 grep -q 'FAIL' "$t/vm.txt" && fail "$(grep FAIL "$t/vm.txt")"
 echo "qemu: $elapsed s from start to power-off"
