@@ -29,8 +29,10 @@ void Say(const std::string& s);
 scenario::Scenario ReadScenario(const std::string& given);
 // The estimator: scenario::EstimatorFor (--weights, else the scenario's, else the project's).
 using scenario::EstimatorFor;
-// SIGINT and SIGTERM set the returned flag (to the signal's number).
+// SIGINT, SIGTERM and SIGHUP set the returned flag (to the signal's number).
 const std::atomic<int>* StopOnSignals();
+// How many of those signals have come.
+const std::atomic<int>* SignalCount();
 
 // Runs a bus session that SIGINT/SIGTERM end cleanly; a bus that cannot be
 // opened is bad input (exit code 2).

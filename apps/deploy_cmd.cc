@@ -16,15 +16,20 @@
 namespace crane::apps {
 
 namespace {
-std::atomic<int> g_stop{0};
-void OnSignal(int s) { g_stop = s; }
+std::atomic<int> g_stop{0}, g_signals{0};  // lock-free: safe to store from a handler
+void OnSignal(int s) {
+  g_stop = s;
+  ++g_signals;
+}
 }  // namespace
 
 const std::atomic<int>* StopOnSignals() {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  // SIGHUP too: an ssh session that drops must stop the crane like Ctrl-C does.
+  for (const int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, OnSignal);
   return &g_stop;
 }
+
+const std::atomic<int>* SignalCount() { return &g_signals; }
 
 void Say(const std::string& s) {
   fmt::print(stderr, "{}\n", s);
@@ -80,10 +85,17 @@ Action AddDeploy(CLI::App& sub) {
     if (est) d.estimator = &*est;
     const auto r = OnBus([&](const std::atomic<int>* stop) {
       d.stop = stop;
+      d.signals = SignalCount();
       return deploy::RunDeploy(d);
     });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
-    if (r.log_dropped > 0) fmt::print(stderr, "crane: deploy: warning: {} log records dropped (the disk did not keep up)\n", r.log_dropped);
+    if (r.log_dropped > 0) {
+      fmt::print(stderr, "crane: deploy: log incomplete: {} records dropped (the disk did not keep up; marked in the logs)\n",
+                 r.log_dropped);
+    }
+    if (r.log_not_written > 0) {
+      fmt::print(stderr, "crane: deploy: log incomplete: {} records not written (a signal cut the final flush)\n", r.log_not_written);
+    }
     if (!r.log_error.empty()) fmt::print(stderr, "crane: deploy: log incomplete: {}\n", r.log_error);
     if (!r.refused.empty()) throw UsageError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
     const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
@@ -100,7 +112,8 @@ Action AddDeploy(CLI::App& sub) {
                  r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames, outcome);
     }
     if (r.cycles > 0) fmt::print("deploy: verdict {}: {}\n", metrics::VerdictName(r.verdict.verdict), r.verdict.reason);
-    return r.fault.empty() && r.stopped_by.empty() && r.log_error.empty() ? 0 : 1;
+    const bool log_complete = r.log_error.empty() && r.log_dropped == 0 && r.log_not_written == 0;
+    return r.fault.empty() && r.stopped_by.empty() && log_complete ? 0 : 1;
   };
 }
 
@@ -114,9 +127,21 @@ Action AddReplay(CLI::App& sub) {
     const scenario::Scenario sc = ReadScenario(o->scenario);
     const auto est = EstimatorFor(sc, o->weights);
     const auto r = deploy::Replay(o->log, sc, est ? &*est : nullptr, o->out);
-    fmt::print("replay: {} cycles from {}; {}\nwrote {}\n", r.cycles, o->log, r.fault.empty() ? "no fault" : "FAULT " + r.fault,
-               o->out);
-    return r.fault.empty() ? 0 : 1;  // the replayed run faulted: a check failed
+    const std::string end = !r.refused.empty() ? "refused: " + r.refused
+                            : !r.fault.empty() ? fmt::format("FAULT {} ({})", r.fault, r.fault_from_log
+                                                                                      ? "as the deployment logged it: no frame shows it"
+                                                                                      : "found by the replay")
+                            : !r.stopped_by.empty() ? "stopped by " + r.stopped_by + " (as the deployment logged it)"
+                                                    : std::string("no fault");
+    fmt::print("replay: {} cycles from {} (to t = {:.2f} s); {}\n", r.cycles, o->log, r.end_time, end);
+    if (!r.logged_end.empty()) {
+      fmt::print("replay: the deployment's end: {}; the replay ends {}\n", r.logged_end, r.same_end ? "the same" : "differently");
+    }
+    if (!r.cut.empty()) fmt::print("replay: the log is cut: {}; replayed up to its last complete cycle, t = {:.2f} s\n", r.cut, r.end_time);
+    fmt::print("wrote {}\n", o->out);
+    // 1: the replayed run faulted, was refused or stopped (a check failed); 3: a cut log replayed to its cut.
+    if (!r.fault.empty() || !r.refused.empty() || !r.stopped_by.empty()) return 1;
+    return r.cut.empty() ? 0 : 3;
   };
 }
 

@@ -112,9 +112,14 @@ inline void WriteFileAtomically(const std::string& path, const std::string& text
 }
 
 // A log kept whatever ends the run (a fault, a signal, an exception); a path
-// that cannot be written is an IoError (exit code 1).
+// that cannot be written is an IoError (exit code 1). Unbuffered: each Write
+// is one write(2), so a crash (SIGKILL) leaves PATH.tmp ending where the last
+// Write did, never inside a line a stdio buffer had half sent.
 struct KeptLog : AtomicFile {
-  explicit KeptLog(const std::string& path) : AtomicFile(path, /*keep_partial=*/true) { OpenOrThrow(); }
+  explicit KeptLog(const std::string& path) : AtomicFile(path, /*keep_partial=*/true) {
+    OpenOrThrow();
+    if (get()) std::setvbuf(get(), nullptr, _IONBF, 0);  // before any output
+  }
 };
 
 }  // namespace crane::io

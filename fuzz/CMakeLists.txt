@@ -129,10 +129,10 @@ set(sim_libs crane_studies crane_sim crane_scenario crane_metrics crane_plugins_
 # ParseCandumpLine (strtoul's end pointer into a destroyed temporary), is gone
 # with the strict parser that checks every character before converting.
 crane_fuzz(can_decoder_fuzz TEST CanCodec.DecoderFuzzShortRun
-           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/decoder_fuzz.cc ${src}/backends/can/codec.cc
+           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/decoder_fuzz.cc ${src}/backends/can/codec.cc ${src}/backends/can/candump.cc
            C_SOURCES ${can_c} LIBS -lfmt DEPENDS crane_can RUNS 200000 MAX_LEN 256)
 crane_fuzz(candump_fuzz TEST Fuzz.CandumpLineShortRun
-           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/candump_fuzz.cc ${src}/backends/can/codec.cc
+           SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/candump_fuzz.cc ${src}/backends/can/codec.cc ${src}/backends/can/candump.cc
            C_SOURCES ${can_c} LIBS -lfmt DEPENDS crane_can RUNS 200000 MAX_LEN 128)
 crane_fuzz(scenario_fuzz TEST Fuzz.ScenarioShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scenario_fuzz.cc ${src}/scenario/scenario.cc

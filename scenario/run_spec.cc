@@ -1,6 +1,9 @@
 #include "scenario/run_spec.h"
 
 #include <algorithm>
+#include <fmt/format.h>
+
+#include "core/errors.h"
 
 #include "controller/path/trajectory.h"
 
@@ -16,15 +19,21 @@ double PathDuration(const kinematics::CylinderPositions& from, const kinematics:
 }
 
 controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Vec3& measured) {
-  const double duration = run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to);
-  return controller::Trajectory(measured, {run.to.x_m, run.to.x_k, run.to.x_t}, run.path_start, duration);
+  const double planned = run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to, run.speed_fraction);
+  const double own = PathDuration({measured[0], measured[1], measured[2]}, run.to, run.speed_fraction);
+  if (!(own <= 36000.0)) {  // scenario.h's kMaxDuration; a derived value, checked where it is computed
+    throw InputError(fmt::format("path.speed_fraction: {} gives the path from the measured pose [{:.4f}, {:.4f}, {:.4f}] m "
+                                 "a duration of {:g} s, more than 36000 s",
+                                 run.speed_fraction, measured[0], measured[1], measured[2], own));
+  }
+  return controller::Trajectory(measured, {run.to.x_m, run.to.x_k, run.to.x_t}, run.path_start, std::max(planned, own));
 }
 
 std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
 std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
 
 double QuietFrom(const RunSpec& run) {
-  double t = run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to));
+  double t = run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to, run.speed_fraction));
   for (const auto& i : run.Impulses()) t = std::max(t, i.time + i.duration);
   return t;
 }

@@ -75,6 +75,9 @@ struct RunSpec {
   kinematics::CylinderPositions from{}, to{};
   double path_start = 0.5;       // [s]
   double path_duration = 0.0;    // [s]; 0: from the cylinders' speeds (PathDuration)
+  // Peak cylinder velocity over 1/k_ff: sets path_duration when none is given, and the
+  // speed of the path from the measured pose (PathFromMeasured).
+  double speed_fraction = kDefaultSpeedFraction;
   double duration = 30.0;        // simulated [s]
   SensorSpec sensors;
   std::optional<Impulse> impulse;
@@ -95,8 +98,11 @@ double PathDuration(const kinematics::CylinderPositions& from, const kinematics:
                     double fraction = kDefaultSpeedFraction);
 
 // The path a run drives, beginning where the crane is (`measured` [m], the first read) and
-// ending at the spec's `to`, starting at path_start over path_duration (or PathDuration when 0).
-// Lockstep, deploy and replay all plan it here.
+// ending at the spec's `to`, starting at path_start. Its duration is its own: the longer of
+// path_duration (or PathDuration(from, to) when 0) and PathDuration(measured, to) at the
+// spec's speed fraction, so a crane that is not exactly at `from` (a hold: from == to)
+// moves at most at that speed, never as a step. Lockstep, deploy and replay all plan it here.
+// Throws InputError naming path.speed_fraction if that duration exceeds 36000 s.
 controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Vec3& measured);
 
 // When a run is quiet: after its path and its last impulse [s]. Its verdict judges from here

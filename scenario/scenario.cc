@@ -151,10 +151,22 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   r.from = point("from", std::nullopt);
   r.to = point("to", std::array<double, 3>{r.from.x_m, r.from.x_k, r.from.x_t});
   r.path_start = path.Number("start", 0.0, 36000.0, "s", defaults.path_start);
-  const double fraction = path.Number("speed_fraction", 0.0, 1.0, "(of 1/k_ff)", kDefaultSpeedFraction, true);
-  r.path_duration = path.Has("duration") ? path.Number("duration", 0.0, 36000.0, "s", std::nullopt, true)
-                                         : PathDuration(r.from, r.to, fraction);
-  r.duration = top.Number("duration", 0.0, 36000.0, "s", r.path_start + r.path_duration + 20.0, true);
+  r.speed_fraction = path.Number("speed_fraction", 0.0, 1.0, "(of 1/k_ff)", kDefaultSpeedFraction, true);
+  if (path.Has("duration")) {
+    r.path_duration = path.Number("duration", 0.0, kMaxDuration, "s", std::nullopt, true);
+  } else {  // derived: checked here, naming the key it came from
+    r.path_duration = PathDuration(r.from, r.to, r.speed_fraction);
+    if (!(r.path_duration <= kMaxDuration)) {
+      path.Fail(path.Has("speed_fraction") ? path.Get("speed_fraction") : path.node(), "path.speed_fraction",
+                fmt::format("{} gives a path duration of {:g} s, more than {} s", r.speed_fraction, r.path_duration, kMaxDuration));
+    }
+  }
+  if (top.Has("duration")) {
+    r.duration = top.Number("duration", 0.0, kMaxDuration, "s", std::nullopt, true);
+  } else if (r.duration = r.path_start + r.path_duration + 20.0; !(r.duration <= kMaxDuration)) {
+    top.Fail(node, "duration", fmt::format("not given, and path.start + path.duration + 20 s is {:g} s, more than {} s",
+                                           r.duration, kMaxDuration));
+  }
 
   if (top.Has("impulses")) {
     const YAML::Node list = top.Get("impulses");
@@ -271,9 +283,12 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
   if (top.Has("deploy")) {
     const Map dep(top.Get("deploy"), "deploy", where, {"start_tolerance", "tracking_error_limit", "tracking_error_cycles"});
     auto& ds = sc.deploy;
-    ds.start_tolerance = dep.Number("start_tolerance", 0.0, 1.0, "m", ds.start_tolerance);
-    ds.tracking_error_limit = dep.Number("tracking_error_limit", 0.0, 1.0, "m", ds.tracking_error_limit, true);
-    const double cycles = dep.Number("tracking_error_cycles", 1.0, 100000.0, "cycles", ds.tracking_error_cycles);
+    // The maxima (scenario.h) keep the start check and the watchdog on: they cannot be configured away.
+    ds.start_tolerance = dep.Number("start_tolerance", 0.0, DeploySafety::kMaxStartTolerance, "m", ds.start_tolerance);
+    ds.tracking_error_limit =
+        dep.Number("tracking_error_limit", 0.0, DeploySafety::kMaxTrackingErrorLimit, "m", ds.tracking_error_limit, true);
+    const double cycles = dep.Number("tracking_error_cycles", 1.0, DeploySafety::kMaxTrackingErrorCycles, "cycles",
+                                     ds.tracking_error_cycles);
     if (cycles != std::floor(cycles)) {
       dep.Fail(dep.Get("tracking_error_cycles"), "deploy.tracking_error_cycles", fmt::format("{} is not a whole number", cycles));
     }
@@ -302,108 +317,6 @@ Scenario LoadScenario(const std::string& path) {
     throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", path, std::max(1, e.mark.line + 1), e.msg));
   }
   return ParseScenario(n, path, std::filesystem::path(path).parent_path().string());
-}
-
-std::string ScenarioYaml(const Scenario& s) {
-  const RunSpec& r = s.run;
-  const auto& c = r.controller;
-  YAML::Emitter e;
-  e.SetDoublePrecision(17);
-  auto triple = [&](const std::array<double, 3>& v) {
-    e << YAML::Flow << YAML::BeginSeq << v[0] << v[1] << v[2] << YAML::EndSeq;
-  };
-  e << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << r.name;
-  e << YAML::Key << "duration" << YAML::Value << r.duration;
-  e << YAML::Key << "payload" << YAML::Value << r.payload_kg;
-  e << YAML::Key << "model" << YAML::Value << (s.model_path.empty() ? "default" : s.model_path);
-  e << YAML::Key << "weights" << YAML::Value << (s.weights_path.empty() ? "default" : s.weights_path);
-  e << YAML::Key << "path" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "from" << YAML::Value;
-  triple({r.from.x_m, r.from.x_k, r.from.x_t});
-  e << YAML::Key << "to" << YAML::Value;
-  triple({r.to.x_m, r.to.x_k, r.to.x_t});
-  e << YAML::Key << "start" << YAML::Value << r.path_start;
-  e << YAML::Key << "duration" << YAML::Value << r.path_duration;
-  e << YAML::EndMap;
-  e << YAML::Key << "impulses" << YAML::Value << YAML::BeginSeq;
-  for (const auto& i : r.Impulses()) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << i.time << YAML::Key << "duration"
-      << YAML::Value << i.duration << YAML::Key << "force" << YAML::Value << i.force << YAML::EndMap;
-  }
-  e << YAML::EndSeq;
-  e << YAML::Key << "controller" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "position_control" << YAML::Value << c.position_control;
-  e << YAML::Key << "static_compensation" << YAML::Value << c.static_compensation;
-  e << YAML::Key << "dynamic_compensation" << YAML::Value << c.dynamic_compensation;
-  e << YAML::Key << "payload_adaptation" << YAML::Value << c.payload_adaptation;
-  e << YAML::Key << "deadband_compensation" << YAML::Value << c.deadband_compensation;
-  e << YAML::Key << "kp" << YAML::Value;
-  triple(c.kp);
-  e << YAML::Key << "ki" << YAML::Value;
-  triple(c.ki);
-  e << YAML::Key << "integral_band" << YAML::Value << c.integral_band;
-  e << YAML::Key << "integral_limit" << YAML::Value << c.integral_limit;
-  e << YAML::Key << "integral_deadzone" << YAML::Value << c.integral_deadzone;
-  e << YAML::Key << "kff_out" << YAML::Value;
-  triple(c.kff_out);
-  e << YAML::Key << "kff_in" << YAML::Value;
-  triple(c.kff_in);
-  e << YAML::Key << "k_pl" << YAML::Value << c.k_pl;
-  e << YAML::Key << "transition" << YAML::Value << c.deadband[0].transition;
-  e << YAML::Key << "deadband_scale" << YAML::Value << c.deadband_scale;
-  e << YAML::Key << "u_comp_limit" << YAML::Value << c.u_comp_limit;
-  e << YAML::Key << "reference_change_limit" << YAML::Value << c.reference_change_limit;
-  e << YAML::Key << "payload_filter" << YAML::Value << c.payload_filter_s;
-  e << YAML::Key << "payload_quiet_band" << YAML::Value << c.payload_quiet_band;
-  e << YAML::Key << "payload_rate" << YAML::Value << c.payload_rate;
-  e << YAML::Key << "payload_notch" << YAML::Value << c.payload_notch;
-  e << YAML::Key << "frequency_identification" << YAML::Value << c.frequency_identification;
-  e << YAML::EndMap;
-  e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
-  if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;
-  if (r.overrides.flex_damping) e << YAML::Key << "flex_damping" << YAML::Value << *r.overrides.flex_damping;
-  if (r.overrides.telescope_friction) e << YAML::Key << "telescope_friction" << YAML::Value << *r.overrides.telescope_friction;
-  const auto& po = r.plugin_overrides;
-  // The overrides were written by the reader above as numbers: they read back.
-  auto number = [&](const char* instance, const char* key) { return ParseNumber(po.at(instance).at(key)).value(); };
-  auto has = [&](const char* instance, const char* key) { return po.count(instance) && po.at(instance).count(key); };
-  if (has("main", "bulk_liquid")) e << YAML::Key << "bulk_modulus" << YAML::Value << number("main", "bulk_liquid");
-  if (has("main", "rated_flow")) {
-    e << YAML::Key << "valve_flow" << YAML::Value;
-    triple({number("main", "rated_flow"), number("knuckle", "rated_flow"), number("telescope", "rated_flow")});
-  }
-  if (has("main", "deadband_scale")) e << YAML::Key << "deadband_scale" << YAML::Value << number("main", "deadband_scale");
-  if (has("main", "coulomb")) e << YAML::Key << "cylinder_friction" << YAML::Value << number("main", "coulomb");
-  e << YAML::EndMap;
-  const auto& sn = r.sensors;
-  e << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "position_noise" << YAML::Value << sn.position_noise;
-  e << YAML::Key << "position_resolution" << YAML::Value << sn.position_resolution;
-  e << YAML::Key << "position_bias" << YAML::Value;
-  triple({sn.position_bias[0], sn.position_bias[1], sn.position_bias[2]});
-  e << YAML::Key << "pressure_noise" << YAML::Value << sn.pressure_noise;
-  e << YAML::Key << "pressure_resolution" << YAML::Value << sn.pressure_resolution;
-  e << YAML::Key << "pressure_bias" << YAML::Value << YAML::BeginMap;
-  for (int i = 0; i < 3; ++i) {
-    e << YAML::Key << std::string(kCylinders[i]) + "_a" << YAML::Value << sn.pressure_bias.a[i];
-    e << YAML::Key << std::string(kCylinders[i]) + "_b" << YAML::Value << sn.pressure_bias.b[i];
-  }
-  e << YAML::EndMap;
-  e << YAML::Key << "delay" << YAML::Value << sn.delay;
-  e << YAML::Key << "seed" << YAML::Value << sn.seed;
-  e << YAML::EndMap;
-  e << YAML::Key << "verdict" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "band" << YAML::Value << r.verdict.band;
-  e << YAML::Key << "window" << YAML::Value << r.verdict.window;
-  e << YAML::EndMap;
-  e << YAML::Key << "deploy" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "start_tolerance" << YAML::Value << s.deploy.start_tolerance;
-  e << YAML::Key << "tracking_error_limit" << YAML::Value << s.deploy.tracking_error_limit;
-  e << YAML::Key << "tracking_error_cycles" << YAML::Value << s.deploy.tracking_error_cycles;
-  e << YAML::EndMap;
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
 }
 
 }  // namespace crane::scenario

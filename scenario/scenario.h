@@ -31,8 +31,18 @@ class ScenarioError : public InputError {
 // node that has none (an empty file).
 int LineOf(const YAML::Node& n);
 
+// The longest a scenario's durations may be, given or derived [s].
+inline constexpr double kMaxDuration = 36000.0;
+
 // The deployment's own safety bounds (crane deploy; the lockstep run uses them too).
 struct DeploySafety {
+  // The largest values a scenario may set (docs/can.md, "Start pose"): beyond them it is refused
+  // (exit 2 naming the key), so neither check can be turned off. 50 mm is as far as the path
+  // from the measured pose may be from the one the scenario names; 100 mm and 100 cycles (1 s) let
+  // a runaway cylinder go at most 1 s (about 30 mm main, 300 mm telescope at full flow) past 100 mm.
+  static constexpr double kMaxStartTolerance = 0.05;     // [m]
+  static constexpr double kMaxTrackingErrorLimit = 0.1;  // [m]
+  static constexpr int kMaxTrackingErrorCycles = 100;    // [cycles of 10 ms]
   // The path starts at the measured pose; farther than this from `path.from`
   // on any cylinder, deploy refuses to start (exit 2) [m].
   double start_tolerance = 0.01;

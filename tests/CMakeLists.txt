@@ -74,6 +74,10 @@ set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 
 
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
 crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
+# What a scenario may ask of the deployment (maxima, derived durations), the start path, log timestamps.
+crane_test(deploy_config_test crane::deploy crane::scenario crane::can fmt::fmt)
+# Every wait of the deployment ends at a signal (handshake, sync wait, pacer, final flush); the logs' writer.
+crane_test(deploy_signal_test crane::deploy crane::can fmt::fmt)
 
 # Faults injected between deploy and ecu-sim by crane can-proxy (sync mode: exact cycles).
 add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle

@@ -280,14 +280,22 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   std::reverse(reversed.begin(), reversed.end());
   log = WriteLog("reversed.log", reversed);
   ExpectBadLog(log, at(log, 5), "the timestamp goes backwards");
-  // Truncated: the last line cut short, without its end.
+  // Cut by a crash: the last line without its end is not refused; the log replays up to it (exit 3).
   log = ::testing::TempDir() + "/truncated.log";
   {
     std::ofstream f(log, std::ios::binary);
     for (int i = 0; i + 1 < last; ++i) f << good[i] << "\n";
     f << good[last - 1].substr(0, 30);
   }
-  ExpectBadLog(log, at(log, last), "no end of line: the log is truncated");
+  const auto cut = RunCrane("replay " + log + " --out " + log + ".csv");
+  EXPECT_EQ(cut.code, 3) << cut.out;
+  EXPECT_NE(cut.out.find("the log is cut: " + at(log, last) + " the last line has no end of line"), std::string::npos) << cut.out;
+  // --out onto its own input, or onto the input through the CSV's temporary (a crashed run's NAME.tmp): refused.
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --out " + log), {"--out " + log + " would overwrite the log"}));
+  const std::string crashed = WriteLog("crashed.log.tmp", good);
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --out " + ::testing::TempDir() + "/crashed.log"),
+                           {"would overwrite the log " + crashed}));
+  EXPECT_EQ(ReadAll(crashed).size(), ReadAll(WriteLog("crashed.copy", good)).size()) << "the log was touched";
   log = WriteLog("id30.log", with(2, "(1700000000.000000) can0 4CFF1113#0000000000000000"));
   ExpectBadLog(log, at(log, 2), "exceeds 29 bits");
   log = WriteLog("id9.log", with(2, "(1700000000.000000) can0 00CFF1113#0000000000000000"));
@@ -392,7 +400,8 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
     ASSERT_NE(fault, "") << which;
     const auto r = RunCrane("replay " + log + " --out " + log + ".csv");
     EXPECT_EQ(r.code, 1) << r.out;
-    EXPECT_NE(r.out.find("FAULT " + fault + "\n"), std::string::npos) << "deployed: " << fault << "\nreplayed: " << r.out;
+    EXPECT_NE(r.out.find("FAULT " + fault + " (found by the replay)\n"), std::string::npos)
+        << "deployed: " << fault << "\nreplayed: " << r.out;
   }
 }
 

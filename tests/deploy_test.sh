@@ -81,9 +81,12 @@ cmp -s "$t/compensated.deploy.csv" "$t/target.deploy.csv" || fail "crane-deploy'
 ok "crane-deploy (links $(ldd "$target" | wc -l) libraries, none of MuJoCo, GL or ffmpeg): byte-identical CSV"
 
 # 3. The log is candump's format, and replaying it gives the commands the deployment sent.
-head -1 "$t/compensated.log" | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9]+ [0-9A-F]{8}#[0-9A-F]{16}$' \
-  || fail "the frame log is not in candump's format: $(head -1 "$t/compensated.log")"
-tail -1 "$t/compensated.log" | grep -Eq ' 0CFF2027#03' || fail "the last frame is not a Stopping heartbeat: $(tail -1 "$t/compensated.log")"
+head -1 "$t/compensated.log" | grep -q '^# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3$' \
+  || fail "the log does not start with its header: $(head -1 "$t/compensated.log")"
+sed -n 2p "$t/compensated.log" | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9]+ [0-9A-F]{8}#[0-9A-F]{16}$' \
+  || fail "the frame log is not in candump's format: $(sed -n 2p "$t/compensated.log")"
+tail -1 "$t/compensated.log" | grep -Eq '^# crane deploy end: completed; [0-9]+ cycles$' || fail "no end line: $(tail -1 "$t/compensated.log")"
+grep -v '^#' "$t/compensated.log" | tail -1 | grep -Eq ' 0CFF2027#03' || fail "the last frame is not a Stopping heartbeat"
 "$crane" replay "$t/compensated.log" --scenario "$lab/compensated.yaml" --out "$t/replay.csv" > /dev/null
 paste -d, <(cut -d, -f1,11-13 "$t/compensated.deploy.csv" | sed '$d') <(cut -d, -f1,7-9 "$t/replay.csv") | awk -F, \
   'NR > 1 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { print n " cycles replayed, " bad + 0 " differ"; exit bad > 0 || n < 4000 }' \
@@ -125,7 +128,7 @@ wait "$ecu" || true
 [ "$status" -eq 1 ] || fail "deploy exited $status after SIGINT: $(cat "$t/sigint.out" "$t/sigint.err")"
 grep -q "stopped by SIGINT at t = " "$t/sigint.out" || fail "the summary does not say SIGINT: $(cat "$t/sigint.out")"
 stop=$(sed -n 's/.*stopped by SIGINT at t = \([0-9.]*\) s.*/\1/p' "$t/sigint.out")
-last=$(tail -1 "$t/sigint.log")
+last=$(grep -v '^#' "$t/sigint.log" | tail -1)
 echo "$last" | grep -Eq ' 0CFF2027#03' || fail "the last frame is not a Stopping heartbeat: $last"
 awk -v s="$stop" -v l="$last" 'BEGIN { split(l, p, /[()]/); d = p[2] - s; exit !(d < 0.006 && d > -0.006 && s > 0.1) }' \
   || fail "the final frames are stamped $last, the stop was at $stop s"
@@ -188,6 +191,36 @@ m5=$(maxu "$t/off5.csv"); m0=$(maxu "$t/payload.deploy.csv")
 awk -v a="$m5" -v b="$m0" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }' \
   || fail "5 mm off, max |u| before the path is $m5, with the exact start $m0: a valve stepped at start-up"
 ok "5 mm off: started from the measured pose; max |u| before the path $m5 (exact start: $m0)"
+
+# 7b. No valve steps at start, whatever the scenario: a hold (from == to) 9 mm from the crane, and a hold at the
+# largest offset a scenario may allow (deploy.start_tolerance at its maximum, 50 mm). The path runs from the measured
+# pose at the scenario's speed; before, the 9 mm hold stepped u_main 0 -> 0.34 in one cycle (a 1 ms path).
+hold() {  # tag main-offset-m [extra yaml]
+  printf 'name: %s\npayload: 581\nduration: 6\npath:\n  from: [%s, 0.6151, 4.168]\n  to: [%s, 0.6151, 4.168]\n%b' \
+    "$1" "$2" "$2" "${3:-}" > "$t/$1.yaml"
+  a=$port; b=$((port + 1)); port=$((port + 2))
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/$1.ecu.out" 2>&1 &
+  local ecu=$!; pids+=("$ecu")
+  "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/$1.yaml" --csv "$t/$1.csv" > "$t/$1.out" 2> "$t/$1.err" \
+    || fail "deploy $1: $(cat "$t/$1.out" "$t/$1.err")"
+  wait "$ecu" || true
+  # The largest change of a valve command in the first cycle (from neutral), and in any cycle before the path
+  # starts at 0.5 s (after it, the path's own motion: the deadband inverse steps through the spool's deadband).
+  awk -F, 'NR == 2 { for (i = 11; i <= 13; i++) { d = $i < 0 ? -$i : $i; if (d > f) f = d } }
+           NR > 1 && $2 == 0 && $1 < 0.5 { for (i = 11; i <= 13; i++) { d = $i - p[i]; d = d < 0 ? -d : d; if (d > m) m = d; p[i] = $i } }
+           END { printf "%.4f %.4f", f, m }' "$t/$1.csv"
+}
+read -r first9 pre9 <<< "$(hold hold9 0.404)"
+read -r first50 pre50 <<< "$(hold hold50 0.445 'deploy:\n  start_tolerance: 0.05\n')"
+echo "start steps: hold 9 mm off: first cycle max |du| $first9, before the path $pre9; 50 mm off (the largest allowed): $first50, $pre50"
+awk -v a="$first9" -v b="$pre9" -v c="$first50" -v d="$pre50" 'BEGIN { exit !(a < 0.01 && c < 0.01 && b < 0.01 && d < 0.01) }' \
+  || fail "a valve stepped at start: first cycle $first9 / $first50, before the path $pre9 / $pre50"
+ok "no step at start: hold 9 mm off, first-cycle |du| $first9 (before the path $pre9); 50 mm off, $first50 ($pre50)"
+printf 'deploy:\n  start_tolerance: 0.3\n' | cat "$lab/payload.yaml" - > "$t/tol.yaml"
+status=0; "$crane" deploy --sync --can "udp:$port:$((port + 1))" --scenario "$t/tol.yaml" > /dev/null 2> "$t/tol.err" || status=$?
+[ "$status" -eq 2 ] && grep -q "tol.yaml:[0-9]*: deploy.start_tolerance: 0.3 is outside \[0, 0.05\] m" "$t/tol.err" \
+  || fail "start_tolerance 0.3 was not refused (exit $status): $(cat "$t/tol.err")"
+ok "start_tolerance 0.3: exit 2: $(cat "$t/tol.err")"
 
 # Over a real CAN interface the same runs would use vcan0; this kernel may have none.
 if why=$("$crane" deploy --can vcan0 --connect-timeout 0.1 2>&1); then :; fi

@@ -13,7 +13,7 @@ add_custom_command(
   DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/crane.dbc"
   COMMENT "cantools: generating the CAN codec from crane.dbc"
   VERBATIM)
-add_library(crane_can STATIC codec.cc transport.cc can_crane.cc fault_proxy.cc "${gen}/crane_can.c")
+add_library(crane_can STATIC codec.cc candump.cc transport.cc can_crane.cc fault_proxy.cc "${gen}/crane_can.c")
 add_library(crane::can ALIAS crane_can)
 target_include_directories(crane_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> PRIVATE "${gen}")
 target_link_libraries(crane_can PUBLIC crane::io PRIVATE fmt::fmt)

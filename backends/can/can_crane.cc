@@ -60,10 +60,19 @@ void CanCrane::OnReset() {
   last_positions_ = last_pressures_ = last_telescope_ = -1e300;
 }
 
+double CanCrane::Now() const { return o_.clock ? o_.clock() : WallSeconds(); }
+
+bool CanCrane::StopAsked() {
+  if (o_.stop && !stopped_) stopped_ = o_.stop->load();
+  return stopped_ != 0;
+}
+
 void CanCrane::Ingest(double time, const Frame& f) {
   const Error e = decoder_.Decode(f, signals_);
+  ++heard_;
   switch (e) {
     case Error::kNone:
+      ++accepted_;
       Log(time, f);
       break;
     case Error::kUnknownId:
@@ -105,12 +114,13 @@ void CanCrane::Ingest(double time, const Frame& f) {
 IoStatus CanCrane::OnConfigure(double time) {
   OnReset();
   if (o_.handshake_timeout_s <= 0) return IoStatus::kOk;
-  const double start = WallSeconds();
+  const double start = Now();
   double next_hello = 0.0, next_progress = 1.0;
   for (;;) {
-    const double waited = WallSeconds() - start;
+    const double waited = Now() - start;
     if (have_set_ && ecu_ready_ && (!o_.sync || set_cycle_ == CycleAt(time))) return IoStatus::kOk;
     if (faulted()) return IoStatus::kFault;
+    if (StopAsked()) return IoStatus::kClosed;
     if (waited >= o_.handshake_timeout_s) break;
     if (waited >= next_hello) {  // "here, not driving": a synchronous ECU answers each with its sensor set
       try {
@@ -128,14 +138,14 @@ IoStatus CanCrane::OnConfigure(double time) {
       next_progress += 1.0;
     }
     Frame f;
-    const double wait = std::min({0.05, next_hello - waited, o_.handshake_timeout_s - waited});
+    const double wait = std::min({kStopPoll_s, next_hello - waited, o_.handshake_timeout_s - waited});
     if (Receive(time, f, std::max(wait, 0.0))) Ingest(time, f);
   }
   Fail(fmt::format("no crane ECU on {}: waited {:.1f} s for its EcuStatus (0x{:08X}, Ready) after a complete set of "
                    "CylinderPositions (0x{:08X}), PressuresMainKnuckle (0x{:08X}) and PressuresTelescope (0x{:08X}){}; "
-                   "{} frames heard",
+                   "{} frames heard, {} of them valid frames of ours",
                    bus_.name(), o_.handshake_timeout_s, kEcuStatus, kPositions, kPressuresMainKnuckle,
-                   kPressuresTelescope, o_.sync ? " for cycle 0" : "", decoder_.rejected() + decoder_.count(Error::kNone)),
+                   kPressuresTelescope, o_.sync ? " for cycle 0" : "", heard_, accepted_),
        time);
   return IoStatus::kFault;
 }
@@ -145,15 +155,16 @@ IoStatus CanCrane::DoRead(double time, double, controller::CraneState& state) {
   if (o_.sync) {
     // Wait for this cycle's set; older sets (answers to repeated hellos) pass through on the way.
     const uint16_t want = CycleAt(time);
-    const double start = WallSeconds();
+    const double start = Now();
     while (!(have_set_ && set_cycle_ == want) && !faulted()) {
-      const double left = o_.sync_timeout_s - (WallSeconds() - start);
+      const double left = o_.sync_timeout_s - (Now() - start);
       if (left <= 0) {
-        Fail(fmt::format("sync: no sensor set for cycle {} within {:.1f} s on {}", want, o_.sync_timeout_s, bus_.name()),
+        Fail(fmt::format("sync: no sensor set for cycle {} within {:g} s on {}", want, o_.sync_timeout_s, bus_.name()),
              time);
         break;
       }
-      if (Receive(time, f, left)) Ingest(time, f);
+      if (StopAsked()) return IoStatus::kClosed;  // the caller ends the run: neutral, Stopping
+      if (Receive(time, f, std::min(left, kStopPoll_s))) Ingest(time, f);
     }
     have_data_ = have_set_;
   } else {

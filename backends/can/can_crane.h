@@ -28,6 +28,7 @@
 //   scheduling, which is what makes the two-process tests deterministic.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -59,6 +60,13 @@ struct CanCraneOptions {
   double handshake_timeout_s = 0;   // Configure's wait for the ECU [s of wall time]; 0: no handshake
   double sync_timeout_s = 5.0;      // sync mode: a cycle's sensor set must arrive within this [s of wall time]
   std::function<void(double waited_s)> progress;  // about once a second while Configure waits
+  // A signal asking to stop (its number; 0: none): Configure's and the sync Read's waits look at it
+  // at least every kStopPoll_s and give up (stopped() then says so), so no wait outlasts a signal.
+  const std::atomic<int>* stop = nullptr;
+  // The wall clock the waits are measured on [s] (default: steady_clock). Replay passes its log's
+  // clock, which advances by each Receive timeout that finds nothing: a sync timeout recorded in a
+  // log fires in its replay, at once, in the same cycle.
+  std::function<double()> clock;
 };
 
 class CanCrane : public controller::CraneInterface {
@@ -66,12 +74,18 @@ class CanCrane : public controller::CraneInterface {
   // Read drains at most this many frames per cycle (500 kbit/s carries about
   // 110 of the shortest frames in 10 ms); more latches a fault.
   static constexpr int kMaxFramesPerRead = 1000;
+  static constexpr double kStopPoll_s = 0.01;  // [s of wall time]
   CanCrane(Transport& bus, CanCraneOptions options = {});
   CanCrane(Transport& bus, double period, SafetyConfig safety = {}, std::FILE* candump = nullptr);
 
   const Decoder& decoder() const { return decoder_; }
   // The last complete sensor set's cycle (sync mode) [-].
   uint16_t last_set_cycle() const { return set_cycle_; }
+  // Every frame received, and those of ours that the decoder accepted.
+  long frames_heard() const { return heard_; }
+  long frames_accepted() const { return accepted_; }
+  // The signal that ended a wait of Configure or Read (0: none did).
+  int stopped() const { return stopped_; }
 
  protected:
   controller::IoStatus OnConfigure(double time) override;
@@ -100,6 +114,11 @@ class CanCrane : public controller::CraneInterface {
   bool got_positions_ = false, got_pressures_ = false, got_telescope_ = false;
   bool have_set_ = false, ecu_ready_ = false;
   uint16_t set_cycle_ = 0;
+  long heard_ = 0, accepted_ = 0;
+  int stopped_ = 0;
+  // True (and stopped_ set) once options' stop flag is raised.
+  bool StopAsked();
+  double Now() const;
 };
 
 }  // namespace crane::can

@@ -138,5 +138,8 @@ namespace crane::can {
 // A "# (time) iface malformed: ..." comment gives a kMalformed frame; other
 // '#' lines are comments the caller skips (IsCandumpComment).
 bool IsCandumpComment(const std::string& line);
+// The timestamp in integer microseconds (digits below the microsecond must be 0).
+bool ParseCandumpLine(const std::string& line, int64_t& time_us, std::string& iface, Frame& f, std::string& why);
+// The same with the time in seconds (a double: exact to the microsecond below about 1e9 s).
 bool ParseCandumpLine(const std::string& line, double& time, std::string& iface, Frame& f, std::string& why);
 }  // namespace crane::can

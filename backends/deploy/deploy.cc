@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "controller/path/start_pose.h"
 #include "core/errors.h"
+#include "backends/deploy/deploy_log.h"
 
 namespace crane::deploy {
 namespace {
@@ -23,7 +24,13 @@ constexpr double kPeriod = 0.01;  // [s]
 
 using Log = io::KeptLog;
 
-std::string SignalName(int s) { return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : fmt::format("signal {}", s); }
+}  // namespace
+
+std::string SignalName(int s) {
+  return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : s == SIGHUP ? "SIGHUP" : fmt::format("signal {}", s);
+}
+
+namespace {
 
 // One row of the controller's CSV, as the loop hands it to the writer thread.
 struct Row {
@@ -33,8 +40,8 @@ struct Row {
   double p_a = 0, p_b = 0, u_ff = 0, u_fb = 0, u_comp = 0;
 };
 
-void WriteRow(io::AtomicFile& f, const Row& r) {
-  f.Print("{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.t, r.status,
+void WriteRow(fmt::memory_buffer& f, const Row& r) {
+  fmt::format_to(std::back_inserter(f), "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.t, r.status,
              r.x[0], r.x[1], r.x[2], r.p_a, r.p_b, r.u_ff, r.u_fb, r.u_comp, r.sent[0], r.sent[1], r.sent[2]);
 }
 
@@ -46,9 +53,39 @@ constexpr const char* kDeployHeader =
     "time_s,status,x_main_m,x_knuckle_m,x_telescope_m,p_a_main_pa,p_b_main_pa,u_ff_main,u_fb_main,u_comp,u_main,"
     "u_knuckle,u_telescope\n";
 
+// Configuration values the loop derives its bounds from, checked before anything is opened
+// (exit 2 naming the key or option): the cycle count, the pacer's wall period, the waits.
+void CheckDerived(const DeployOptions& o) {
+  const double d = o.scenario.run.duration;
+  if (!(d > 0 && d <= scenario::kMaxDuration)) {
+    throw InputError(fmt::format("duration: {:g} s gives {:g} cycles; at most {} s ({} cycles)", d, d / kPeriod,
+                                 scenario::kMaxDuration, std::lround(scenario::kMaxDuration / kPeriod)));
+  }
+  if (!o.sync && !(o.time_scale >= 0.01 && o.time_scale <= 100)) {
+    throw InputError(fmt::format("--time-scale: {:g} gives a cycle of {:g} s of wall time; the scale is in [0.01, 100]",
+                                 o.time_scale, kPeriod / o.time_scale));
+  }
+  if (!(o.connect_timeout_s >= 0.1 && o.connect_timeout_s <= 3600)) {
+    throw InputError(fmt::format("--connect-timeout: {:g} s is outside [0.1, 3600] s", o.connect_timeout_s));
+  }
+  if (!(o.sync_timeout_s >= 0.01 && o.sync_timeout_s <= 3600)) {
+    throw InputError(fmt::format("--sync-timeout: {:g} s is outside [0.01, 3600] s", o.sync_timeout_s));
+  }
+}
+
+// How the run ended, as the candump log's end line and crane replay say it.
+std::string Outcome(const DeployResult& r, bool ran) {
+  const std::string end = !r.fault.empty()        ? "FAULT " + r.fault
+                          : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
+                          : !r.refused.empty()    ? "refused: " + r.refused
+                                                  : "completed";
+  return ran ? fmt::format("{}; {} cycles", end, r.cycles) : "not started; " + end;
+}
+
 }  // namespace
 
 DeployResult RunDeploy(const DeployOptions& o) {
+  CheckDerived(o);
   DeployResult r;
   auto say = [&](const std::string& s) {
     if (o.say) o.say(s);
@@ -62,45 +99,84 @@ DeployResult RunDeploy(const DeployOptions& o) {
   auto bus = can::OpenTransport(o.can);
   Log candump(o.candump), csv(o.csv);
   csv.Write(kDeployHeader);
+  const can::SafetyConfig checks;
+  candump.Write(LogHeaderLine({o.sync, o.sync_timeout_s, kPeriod, checks.max_missed_cycles}) + "\n");  // before any frame
   const std::string iface = o.can;
-  AsyncLog<can::FrameRecord> frames(&candump, kFrameRing, [iface](io::AtomicFile& f, const can::FrameRecord& r) {
-    f.Print("{}\n", can::CandumpRecord(iface, r));
+  AsyncLog<can::FrameRecord> frames(&candump, kFrameRing, [iface](fmt::memory_buffer& f, const can::FrameRecord& r) {
+    fmt::format_to(std::back_inserter(f), "{}\n", can::CandumpRecord(iface, r));
   });
-  AsyncLog<Row> rows(&csv, kRowRing, WriteRow);
   can::CanCraneOptions co;
   co.period = kPeriod;
   if (frames.enabled()) co.frame_log = [&frames](const can::FrameRecord& r) { frames.Push(r); };
   co.sync = o.sync;
   co.handshake_timeout_s = o.connect_timeout_s;
   co.sync_timeout_s = o.sync_timeout_s;
+  co.stop = o.stop;
   co.progress = [&](double waited) {
-    say(fmt::format("deploy: waiting for the crane ECU on {}: {:.0f} s of {:.0f} s", o.can, waited, o.connect_timeout_s));
+    say(fmt::format("deploy: waiting for the crane ECU on {}: {:.0f} s of {:g} s", o.can, waited, o.connect_timeout_s));
   };
   can::CanCrane crane(*bus, co);
   const auto& spec = o.scenario.run;
   const auto& safety = o.scenario.deploy;
 
   // Start-up: the handshake, then where the crane really is.
-  say(fmt::format("deploy: waiting up to {:.0f} s for the crane ECU's status and sensor frames on {}{}",
+  AsyncLog<Row> rows(&csv, kRowRing, WriteRow);
+  // Every end of the run: the last words on the bus are neutral, stamped with the time it ended, with
+  // a Stopping (or Fault) heartbeat; the logs are closed (a signal during the flush cuts it short), the
+  // CSV's last row neutral, the candump log's last line the end line.
+  auto finish = [&](double stop_time, bool ran) {
+    r.stop_time = stop_time;
+    if (crane.lifecycle() == controller::Lifecycle::kActive) crane.Deactivate(stop_time);
+    crane.Shutdown(stop_time);
+    for (int i = 0; i < 2; ++i) crane.Write(stop_time, kPeriod, {});
+    if (!r.stopped_by.empty()) say(fmt::format("deploy: stopped by {} at t = {:.2f} s; valves neutral", r.stopped_by, stop_time));
+    r.fault = crane.fault();
+    r.rejected_frames = crane.decoder().rejected();
+    r.frames_heard = crane.frames_heard();
+    const int signals_before = o.signals ? o.signals->load() : 0;
+    auto cut = [&] { return o.signals && o.signals->load() != signals_before; };
+    frames.Close(cut);
+    rows.Close(cut);
+    r.log_dropped = frames.dropped() + rows.dropped();
+    r.log_not_written = frames.not_written() + rows.not_written();
+    if (r.log_not_written > 0 && r.stopped_by.empty() && o.stop) r.stopped_by = SignalName(o.stop->load());
+    candump.Write(fmt::format("{}{}\n", kLogEnd, Outcome(r, ran)));
+    for (const auto* f : {&csv, &candump}) {
+      const std::string e = f->WriteError();
+      if (!e.empty()) r.log_error += (r.log_error.empty() ? "" : "; ") + e;
+    }
+  };
+  say(fmt::format("deploy: waiting up to {:g} s for the crane ECU's status and sensor frames on {}{}",
                   o.connect_timeout_s, o.can, o.sync ? " (synchronous mode)" : ""));
   controller::CraneState state;
   if (crane.Configure(0.0) != controller::IoStatus::kOk || crane.Read(0.0, kPeriod, state) != controller::IoStatus::kOk) {
-    r.fault = crane.fault().empty() ? "the crane sent no sensor data" : crane.fault();
-    say("deploy: FAULT " + r.fault);
-    crane.Shutdown(0.0);
-    r.rejected_frames = crane.decoder().rejected();
+    if (crane.stopped()) {
+      r.stopped_by = SignalName(crane.stopped());
+    } else if (crane.fault().empty()) {
+      crane.Fail("the crane sent no sensor data", 0.0);
+    }
+    if (!crane.fault().empty()) say("deploy: FAULT " + crane.fault());
+    finish(0.0, false);
     return r;
   }
   const controller::Vec3 from{spec.from.x_m, spec.from.x_k, spec.from.x_t};
   r.refused = controller::StartPoseError(from, state.position, safety.start_tolerance);
+  controller::Trajectory path;
+  if (r.refused.empty()) {
+    try {
+      path = scenario::PathFromMeasured(spec, state.position);
+    } catch (const InputError& e) {  // a derived duration out of range: exit 2 naming the key
+      r.refused = e.what();
+    }
+  }
   if (!r.refused.empty()) {
-    crane.Shutdown(0.0);
+    finish(0.0, false);
     return r;
   }
   say(fmt::format("deploy: crane ECU ready on {}; the path starts at the measured pose [{:.4f}, {:.4f}, {:.4f}] m",
                   o.can, state.position[0], state.position[1], state.position[2]));
   controller::DeflectionController ctrl(spec.controller, o.estimator);
-  ctrl.SetPath(scenario::PathFromMeasured(spec, state.position));
+  ctrl.SetPath(path);
   controller::TrackingWatchdog watchdog(safety.tracking_error_limit, safety.tracking_error_cycles);
   crane.Activate(0.0);
 
@@ -131,9 +207,16 @@ DeployResult RunDeploy(const DeployOptions& o) {
       r.stopped_by = SignalName(o.stop->load());
       break;
     }
-    if (!o.sync) pacer.WaitFor(k);
+    if (!o.sync && pacer.WaitFor(k, o.stop) < 0) {
+      r.stopped_by = SignalName(o.stop->load());
+      break;
+    }
     const double t = k * kPeriod;
     const auto status = crane.Read(t, kPeriod, state);
+    if (crane.stopped()) {  // a signal during the sync wait: this cycle is not driven
+      r.stopped_by = SignalName(crane.stopped());
+      break;
+    }
     controller::ValveCommand cmd;
     const controller::ControllerOutput* out = nullptr;
     if (status == controller::IoStatus::kOk) {
@@ -154,15 +237,10 @@ DeployResult RunDeploy(const DeployOptions& o) {
     }
   }
   if (o.loop_hook) o.loop_hook(false);
-  // Whatever ended the loop, the last words on the bus are neutral, stamped
-  // with the time it ended, with a Stopping (or Fault) heartbeat.
-  r.stop_time = std::min(k, ticks) * kPeriod;
-  if (crane.lifecycle() == controller::Lifecycle::kActive) crane.Deactivate(r.stop_time);
-  crane.Shutdown(r.stop_time);
-  for (int i = 0; i < 2; ++i) crane.Write(r.stop_time, kPeriod, {});
-  row(r.stop_time, crane.faulted() ? controller::IoStatus::kFault : controller::IoStatus::kClosed, nullptr, {});
-  if (!r.stopped_by.empty()) say(fmt::format("deploy: stopped by {} at t = {:.2f} s; valves neutral", r.stopped_by, r.stop_time));
-  r.fault = crane.fault();
+  const double stop_time = std::min(k, ticks) * kPeriod;
+  row(stop_time, crane.faulted() ? controller::IoStatus::kFault : controller::IoStatus::kClosed, nullptr, {});
+  r.timing = pacer.Statistics();
+  finish(stop_time, true);
   if (!r.fault.empty()) {
     r.verdict = metrics::Failed(metrics::Verdict::kFaulted, r.fault);
   } else if (!r.stopped_by.empty()) {
@@ -174,18 +252,9 @@ DeployResult RunDeploy(const DeployOptions& o) {
         at.push_back(times[i]), tip_x.push_back(tip->x), tip_z.push_back(tip->z);
       }
     }
+    // Quiet after the path the crane drove (from its measured pose: maybe longer than the scenario's).
     r.verdict = metrics::Judge(at, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
-                               scenario::QuietFrom(spec), spec.verdict);
-  }
-  r.timing = pacer.Statistics();
-  r.rejected_frames = crane.decoder().rejected();
-  r.log_dropped = frames.dropped() + rows.dropped();
-  // A log that failed does not stop the crane; it is reported once the loop has ended.
-  frames.Close();
-  rows.Close();
-  for (const auto* f : {&csv, &candump}) {
-    const std::string e = f->WriteError();
-    if (!e.empty()) r.log_error += (r.log_error.empty() ? "" : "; ") + e;
+                               std::max(scenario::QuietFrom(spec), path.end()), spec.verdict);
   }
   return r;
 }

@@ -25,7 +25,10 @@ struct DeployOptions {
   double connect_timeout_s = 10.0;   // start-up handshake bound [s of wall time]
   double sync_timeout_s = 5.0;       // sync mode: a cycle's sensor set must come within this [s of wall time]
   std::string csv, candump;          // logs ("" : none)
-  const std::atomic<int>* stop = nullptr;  // the signal that asks to stop (0: none)
+  // The signal that asks to stop (its number, 0: none): every wait looks at it at least every 10 ms.
+  const std::atomic<int>* stop = nullptr;
+  // How many such signals have come: one more during the logs' final flush cuts the flush short.
+  const std::atomic<int>* signals = nullptr;
   std::function<void(const std::string&)> say;  // progress and faults, the moment they happen
   std::function<void(bool entering)> loop_hook;  // tests: called as the cyclic loop starts and ends
 };
@@ -35,11 +38,13 @@ struct DeployResult {
   double stop_time = 0.0;            // controller time of the final neutral frames [s]
   std::string fault;                 // "" : none (the connect failure included)
   std::string refused;               // the start pose is out of tolerance: nothing moved (exit 2)
-  std::string stopped_by;            // "SIGINT", "SIGTERM" or ""
+  std::string stopped_by;            // "SIGINT", "SIGTERM", "SIGHUP" or ""
   std::string priority_warning;
   Pacer::Stats timing;
   long rejected_frames = 0;
-  long log_dropped = 0;              // log records the rings had no room for (a stalled disk)
+  long frames_heard = 0;             // every frame received, the handshake's included
+  long log_dropped = 0;              // log records the rings had no room for (a stalled disk; exit 1)
+  long log_not_written = 0;          // records a signal during the final flush left out (exit 1)
   std::string log_error;             // a log the system would not write (path and reason; exit 1)
   // How the run ended, judged on the tip from the measured cylinder positions through the
   // controller's nominal kinematics (the flexible joint's deflection is not measured on the
@@ -47,7 +52,12 @@ struct DeployResult {
   metrics::RunVerdict verdict;
 };
 
+// Throws InputError (exit 2) for a configuration whose derived bounds are out of range
+// (the duration's cycle count, the time scale's wall period, the waits), before anything opens.
 DeployResult RunDeploy(const DeployOptions& o);
+
+// "SIGINT", "SIGTERM", "SIGHUP", else "signal N".
+std::string SignalName(int signal);
 
 
 

@@ -19,15 +19,19 @@ Pacer::Pacer(double period, double time_scale, long cycles)
   clock_gettime(CLOCK_MONOTONIC, &start_);
 }
 
-double Pacer::WaitFor(long k) {
+double Pacer::WaitFor(long k, const std::atomic<int>* stop) {
   const double target = Seconds(start_) + k * wall_period_;
-  timespec t;
-  t.tv_sec = static_cast<time_t>(std::floor(target));
-  t.tv_nsec = static_cast<long>((target - std::floor(target)) * 1e9);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr) == EINTR) {
-  }
   timespec now;
-  clock_gettime(CLOCK_MONOTONIC, &now);
+  for (;;) {
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (Seconds(now) >= target) break;
+    if (stop && stop->load()) return -1.0;
+    const double until = stop ? std::min(target, Seconds(now) + kStopPoll_s) : target;
+    timespec t;
+    t.tv_sec = static_cast<time_t>(std::floor(until));
+    t.tv_nsec = std::min(999999999L, static_cast<long>((until - std::floor(until)) * 1e9));
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr);  // EINTR: look again
+  }
   const double late = Seconds(now) - target;
   if (late > wall_period_) ++overruns_;
   if (n_ < wakes_.size()) wakes_[n_++] = Seconds(now);

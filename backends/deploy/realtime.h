@@ -3,6 +3,7 @@
 // tests, and the loop's timing statistics.
 #pragma once
 
+#include <atomic>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -14,8 +15,11 @@ class Pacer {
   // period [s] of controller time; time_scale > 1 runs faster than real time;
   // statistics over the first `cycles` cycles (preallocated: WaitFor does not allocate).
   Pacer(double period, double time_scale, long cycles);
-  // Sleeps until cycle k's start; returns how late it woke [s of wall time].
-  double WaitFor(long k);
+  // Sleeps until cycle k's start; returns how late it woke [s of wall time]. With `stop`, it
+  // sleeps in slices of at most kStopPoll_s and returns early (-1) once *stop is nonzero, so a
+  // signal handled on another thread still ends a long period (time scale 0.01: 1 s) at once.
+  static constexpr double kStopPoll_s = 0.01;
+  double WaitFor(long k, const std::atomic<int>* stop = nullptr);
   // Cycle time statistics over the cycles so far [s of wall time].
   struct Stats {
     double p50 = 0, p99 = 0, max = 0;  // cycle-to-cycle period

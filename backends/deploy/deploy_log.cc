@@ -1,0 +1,44 @@
+#include "backends/deploy/deploy_log.h"
+
+#include <fmt/format.h>
+
+#include <sstream>
+#include <vector>
+
+#include "core/number.h"
+
+namespace crane::deploy {
+
+std::string LogHeaderLine(const LogMode& m) {
+  return fmt::format("{}mode {}, sync_timeout_s {:g}, period_s {:g}, max_missed_cycles {}", kLogHeader,
+                     m.sync ? "sync" : "realtime", m.sync_timeout_s, m.period_s, m.max_missed_cycles);
+}
+
+bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why) {
+  const std::string prefix = kLogHeader;
+  if (line.rfind(prefix, 0) != 0) return why = "not a crane deploy header", false;
+  std::vector<std::string> parts;
+  std::stringstream in(line.substr(prefix.size()));
+  for (std::string p; std::getline(in, p, ',');) parts.push_back(!p.empty() && p[0] == ' ' ? p.substr(1) : p);
+  if (parts.size() != 4) return why = "the header has not the four fields 'mode, sync_timeout_s, period_s, max_missed_cycles'", false;
+  auto value = [&](int i, const char* key) -> std::optional<double> {
+    const std::string k = std::string(key) + " ";
+    if (parts[i].rfind(k, 0) != 0) return std::nullopt;
+    return ParseNumber(parts[i].substr(k.size()));
+  };
+  if (parts[0] != "mode sync" && parts[0] != "mode realtime") return why = fmt::format("'{}' is not 'mode sync' or 'mode realtime'", parts[0]), false;
+  m.sync = parts[0] == "mode sync";
+  const auto timeout = value(1, "sync_timeout_s"), period = value(2, "period_s"), missed = value(3, "max_missed_cycles");
+  // The bounds crane deploy itself accepts (--sync-timeout; the fixed 10 ms period; CanCrane's 3 cycles).
+  if (!timeout || !(*timeout >= 0.01 && *timeout <= 3600)) return why = fmt::format("'{}': expected sync_timeout_s in [0.01, 3600]", parts[1]), false;
+  if (!period || *period != 0.01) return why = fmt::format("'{}': expected period_s 0.01", parts[2]), false;
+  if (!missed || !(*missed >= 1 && *missed <= 100) || *missed != static_cast<int>(*missed)) {
+    return why = fmt::format("'{}': expected max_missed_cycles, a whole number in [1, 100]", parts[3]), false;
+  }
+  m.sync_timeout_s = *timeout;
+  m.period_s = *period;
+  m.max_missed_cycles = static_cast<int>(*missed);
+  return true;
+}
+
+}  // namespace crane::deploy
