@@ -72,6 +72,11 @@ add_test(NAME Deploy.TwoProcessesOverUdpMatchLockstep
                  $<TARGET_FILE:crane-deploy>)
 set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
+# Every way a deployment ends, deployed and replayed from its own log: the same end; signals in the waits; SIGKILL.
+add_test(NAME Deploy.EveryEndReplaysTheSame
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_ends_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Deploy.EveryEndReplaysTheSame PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
 crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
 # What a scenario may ask of the deployment (maxima, derived durations), the start path, log timestamps.

@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# Every way a deployment can end, deployed (crane deploy and crane ecu-sim as
+# two processes over UDP) and then replayed from its own candump log: the
+# replay must reach the same end, in the same cycle, with the same cause and
+# the same exit code, finding the fault itself from the logged frames:
+#   the ECU killed, the ECU stopped for 0.5 s, 50 ms of silence (real time);
+#   a sync-mode timeout, the tracking watchdog, SIGINT mid-run, a completed run
+#   (synchronous mode); SIGHUP during the handshake, SIGTERM during the sync wait
+#   (each ends within the bound, not after its 8 s / 15 s wait);
+#   SIGKILL of deploy itself: the logs are left as NAME.tmp, complete lines, and
+#   the candump log replays up to its last complete cycle (exit 3).
+# Timing only picks the moment of an event; every check holds whenever it comes
+# (the bounds on a signal's exit time are generous; the measured times are printed).
+# Usage: deploy_ends_test.sh CRANE_BIN SOURCE_DIR
+set -euo pipefail
+crane="$1"; src="$2"
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh" ends 4
+lab="$src/scenarios/lab-path"
+now() { date +%s.%N; }
+since() { awk -v s="$1" -v e="$(now)" 'BEGIN { printf "%.3f", e - s }'; }
+wait_for() {  # FILE PATTERN: bounded
+  local i
+  for i in $(seq 1 600); do grep -q "$2" "$1" 2> /dev/null && return 0; sleep 0.05; done
+  fail "waited 30 s for '$2' in $1: $(cat "$1" 2> /dev/null)"
+}
+# start TAG MODE(sync|rt) SCENARIO [deploy options...]: the ECU on payload.yaml's crane, then deploy, both in the background.
+start() {
+  tag="$1"; local mode="$2" sc="$3"; shift 3
+  local a=$port b=$((port + 1)) flag=""
+  port=$((port + 2))
+  [ "$mode" = sync ] && flag=--sync
+  "$crane" ecu-sim $flag --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/$tag.ecu.out" 2>&1 &
+  ecu=$!; pids+=("$ecu")
+  "$crane" deploy $flag --can "udp:$a:$b" --scenario "$sc" --csv "$t/$tag.csv" --candump "$t/$tag.log" "$@" \
+    > "$t/$tag.out" 2> "$t/$tag.err" &
+  dep=$!; pids+=("$dep")
+}
+# finish: waits for deploy (its exit in $dstatus), ends the ECU.
+finish() {
+  dstatus=0; wait "$dep" || dstatus=$?
+  kill -CONT "$ecu" 2> /dev/null || true
+  kill -9 "$ecu" 2> /dev/null || true
+  wait "$ecu" 2> /dev/null || true
+}
+# compare TAG SCENARIO EXIT: deploy exited EXIT; its replay exits the same and ends the same way, a fault found by the
+# replay itself, in the same cycle, with the same message.
+compare() {
+  local tag="$1" sc="$2" want="$3" rstatus=0 cause rcause
+  [ "$dstatus" -eq "$want" ] || fail "$tag: deploy exited $dstatus, not $want: $(cat "$t/$tag.out" "$t/$tag.err")"
+  "$crane" replay "$t/$tag.log" --scenario "$sc" --out "$t/$tag.replay.csv" > "$t/$tag.replay.out" 2>&1 || rstatus=$?
+  cause=$(sed -n 's/^deploy: .*; \(FAULT t = .*\|stopped by .*\|no fault\)$/\1/p' "$t/$tag.out")
+  rcause=$(sed -n 's/^replay: [0-9]* cycles from .* (to t = [0-9.]* s); //p' "$t/$tag.replay.out")
+  [ "$rstatus" -eq "$want" ] || fail "$tag: replay exited $rstatus, deploy $want: $(cat "$t/$tag.replay.out")"
+  grep -q "the replay ends the same$" "$t/$tag.replay.out" || fail "$tag: the replay ends differently: $(cat "$t/$tag.replay.out")"
+  case "$cause" in
+    FAULT*) [ "$rcause" = "$cause (found by the replay)" ] || fail "$tag: deploy: $cause; replay: $rcause";;
+    stopped*) [ "$rcause" = "$cause (as the deployment logged it)" ] || fail "$tag: deploy: $cause; replay: $rcause";;
+    "no fault") [ "$rcause" = "no fault" ] || fail "$tag: deploy: no fault; replay: $rcause";;
+    *) fail "$tag: no outcome in $(cat "$t/$tag.out")";;
+  esac
+  ok "$tag: deploy exit $dstatus, $cause | replay exit $rstatus, $rcause"
+}
+
+# 1. Real time: the ECU killed; stopped for 0.5 s; silent for 50 ms (stopped, then continued).
+start killed rt "$lab/payload.yaml"; wait_for "$t/killed.err" "crane ECU ready"; sleep 0.5
+kill -9 "$ecu"; finish; compare killed "$lab/payload.yaml" 1
+start paused rt "$lab/payload.yaml"; wait_for "$t/paused.err" "crane ECU ready"; sleep 0.5
+kill -STOP "$ecu"; sleep 0.5; kill -CONT "$ecu"; finish; compare paused "$lab/payload.yaml" 1
+start silence rt "$lab/payload.yaml"; wait_for "$t/silence.err" "crane ECU ready"; sleep 0.5
+kill -STOP "$ecu"; sleep 0.05; kill -CONT "$ecu"; finish; compare silence "$lab/payload.yaml" 1
+
+# 2. Synchronous mode: a sync timeout (the ECU stopped), the tracking watchdog, SIGINT mid-run, a completed run.
+start timeout sync "$lab/payload.yaml" --sync-timeout 0.5; wait_for "$t/timeout.err" "crane ECU ready"; sleep 0.3
+kill -STOP "$ecu"; finish; compare timeout "$lab/payload.yaml" 1
+grep -q "FAULT t = .*: sync: no sensor set for cycle [0-9]* within 0.5 s" "$t/timeout.out" || fail "not a sync timeout: $(cat "$t/timeout.out")"
+printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/payload.yaml" - > "$t/watchdog.yaml"
+start watchdog sync "$t/watchdog.yaml"; finish; compare watchdog "$t/watchdog.yaml" 1
+sed 's/^name: payload/name: payload\nduration: 3600/' "$lab/payload.yaml" > "$t/long.yaml"
+start sigint sync "$t/long.yaml"; wait_for "$t/sigint.err" "crane ECU ready"; sleep 0.5
+kill -INT "$dep"; finish; compare sigint "$t/long.yaml" 1
+sed 's/^name: payload/name: payload\nduration: 3/' "$lab/payload.yaml" > "$t/short.yaml"
+start completed sync "$t/short.yaml"; finish; compare completed "$t/short.yaml" 0
+
+# 3. Signals in the waits, as processes: SIGHUP during the handshake (no ECU, --connect-timeout 8), SIGTERM during
+# the sync wait (the ECU stopped, --sync-timeout 15). Neutral and Stopping are the last frames of the log.
+a=$port; port=$((port + 2))
+"$crane" deploy --can "udp:$a:$((a + 1))" --connect-timeout 8 --candump "$t/hup.log" > "$t/hup.out" 2> "$t/hup.err" &
+dep=$!; pids+=("$dep")
+wait_for "$t/hup.err" "waiting up to 8 s"; sleep 1
+sent=$(now); kill -HUP "$dep"; dstatus=0; wait "$dep" || dstatus=$?; took=$(since "$sent")
+[ "$dstatus" -eq 1 ] && grep -q "not started; stopped by SIGHUP at t = 0.00 s" "$t/hup.out" || fail "SIGHUP: exit $dstatus: $(cat "$t/hup.out")"
+awk -v x="$took" 'BEGIN { exit !(x < 2) }' || fail "SIGHUP in the handshake took $took s"
+grep -v '^#' "$t/hup.log" | tail -4 | awk '{ split($3, f, "#"); if (f[1] != "0CFF2027" && substr(f[2], 1, 4) != "0000") bad = 1 }
+  END { exit bad }' || fail "the last frames are not neutral: $(tail -5 "$t/hup.log")"
+grep -v '^#' "$t/hup.log" | tail -1 | grep -q ' 0CFF2027#03' || fail "no Stopping heartbeat last: $(tail -2 "$t/hup.log")"
+tail -1 "$t/hup.log" | grep -q '^# crane deploy end: not started; stopped by SIGHUP' || fail "no end line: $(tail -1 "$t/hup.log")"
+ok "SIGHUP in the handshake: exit 1 $took s after the signal (of an 8 s wait), neutral and Stopping last"
+start term sync "$t/long.yaml" --sync-timeout 15; wait_for "$t/term.err" "crane ECU ready"; sleep 0.3
+kill -STOP "$ecu"; sleep 0.5; sent=$(now); kill -TERM "$dep"; finish; took=$(since "$sent")
+grep -q "stopped by SIGTERM at t = " "$t/term.out" || fail "SIGTERM in the sync wait: $(cat "$t/term.out")"
+awk -v x="$took" 'BEGIN { exit !(x < 3) }' || fail "SIGTERM in the sync wait took $took s"
+compare term "$t/long.yaml" 1
+ok "SIGTERM in the sync wait: exit 1 $took s after the signal (of a 15 s wait)"
+
+# 4. SIGKILL of deploy (real time, 1x): what a crash leaves. The logs are NAME.tmp, ending on a complete line, and
+# hold every cycle up to about the kill (the writers flush every 100 ms); the candump log replays to its last
+# complete cycle (exit 3, saying where it was cut), with the commands the deployment sent.
+start crash rt "$lab/payload.yaml"; wait_for "$t/crash.err" "crane ECU ready"; ready=$(now); sleep 1.5
+kill -9 "$dep"; at=$(since "$ready"); finish
+[ -f "$t/crash.csv.tmp" ] && [ -f "$t/crash.log.tmp" ] && [ ! -e "$t/crash.csv" ] && [ ! -e "$t/crash.log" ] \
+  || fail "a crashed run's logs: $(ls "$t" | grep crash)"
+for f in crash.csv.tmp crash.log.tmp; do [ "$(tail -c 1 "$t/$f" | od -An -c | tr -d ' ')" = '\n' ] || fail "$f ends mid-line"; done
+last_csv=$(tail -1 "$t/crash.csv.tmp" | cut -d, -f1)
+rstatus=0; "$crane" replay "$t/crash.log.tmp" --scenario "$lab/payload.yaml" --out "$t/crash.replay.csv" > "$t/crash.replay.out" 2>&1 || rstatus=$?
+[ "$rstatus" -eq 3 ] || fail "the crashed log's replay exited $rstatus: $(cat "$t/crash.replay.out")"
+grep -q "the log is cut: .*crash.log.tmp:[0-9]*: no end line: the deployment did not finish its log" "$t/crash.replay.out" \
+  || fail "the replay does not say where the log was cut: $(cat "$t/crash.replay.out")"
+last_log=$(sed -n 's/.*replayed up to its last complete cycle, t = \([0-9.]*\) s$/\1/p' "$t/crash.replay.out")
+n=$(paste -d, <(cut -d, -f1,11-13 "$t/crash.csv.tmp" | tail -n +2) <(cut -d, -f1,7-9 "$t/crash.replay.csv" | tail -n +2) | awk -F, \
+  'NF == 8 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { if (bad) exit 1; print n + 0 }') \
+  || fail "the crashed log's replay differs from the commands sent"
+awk -v k="$at" -v l="$last_log" 'BEGIN { exit !(l > k - 1 && l < k + 0.1) }' || fail "the log's last cycle $last_log s, the kill at $at s"
+ok "SIGKILL at t ~ $at s (wall time since ready): CSV's last cycle $last_csv s, the candump log's last complete cycle $last_log s; replay exit 3, $n commands the same"
+echo "$passed passed, 0 failed"
