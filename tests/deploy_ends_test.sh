@@ -81,6 +81,28 @@ kill -INT "$dep"; finish; compare sigint "$t/long.yaml" 1
 sed 's/^name: payload/name: payload\nduration: 3/' "$lab/payload.yaml" > "$t/short.yaml"
 start completed sync "$t/short.yaml"; finish; compare completed "$t/short.yaml" 0
 
+# 2b. The completed run's log damaged as a crash or a full ring would: replayed up to its last complete cycle
+# before the damage, exit 3, saying where. A line cut mid-way; a dropped-records marker; the end line lost.
+cut_case() {  # NAME EXPECTED-MESSAGE, on $t/NAME.log
+  local rstatus=0
+  "$crane" replay "$t/$1.log" --scenario "$t/short.yaml" --out "$t/$1.csv" > "$t/$1.out" 2>&1 || rstatus=$?
+  [ "$rstatus" -eq 3 ] && grep -q "the log is cut: .*$1.log:[0-9]*: $2" "$t/$1.out" || fail "$1: exit $rstatus: $(cat "$t/$1.out")"
+  ok "$1: exit 3: $(grep 'the log is cut' "$t/$1.out" | sed "s|$t/||")"
+}
+head -c "$(( $(head -1500 "$t/completed.log" | wc -c) + 20 ))" "$t/completed.log" > "$t/midline.log"
+cut_case midline "the last line has no end of line (cut mid-line)"
+{ head -1500 "$t/completed.log"; echo "# 7 records dropped here: the log's ring was full (the disk did not keep up)"
+  tail -n +1508 "$t/completed.log"; } > "$t/dropped.log"
+cut_case dropped "7 records dropped here"
+grep -v '^# crane deploy end' "$t/completed.log" > "$t/noend.log"
+cut_case noend "no end line: the deployment did not finish its log"
+# The bound printed is the real one (it printed "up to 2 s" for 1.5 s).
+status=0; "$crane" deploy --can "udp:$port:$((port + 1))" --connect-timeout 1.5 > "$t/bound.out" 2> "$t/bound.err" || status=$?
+port=$((port + 2))
+[ "$status" -eq 1 ] && grep -q "waiting up to 1.5 s" "$t/bound.err" && grep -q "waited 1.5 s for its EcuStatus" "$t/bound.out" \
+  || fail "--connect-timeout 1.5: exit $status: $(cat "$t/bound.err" "$t/bound.out")"
+ok "--connect-timeout 1.5: 'waiting up to 1.5 s', 'waited 1.5 s'"
+
 # 3. Signals in the waits, as processes: SIGHUP during the handshake (no ECU, --connect-timeout 8), SIGTERM during
 # the sync wait (the ECU stopped, --sync-timeout 15). Neutral and Stopping are the last frames of the log.
 a=$port; port=$((port + 2))

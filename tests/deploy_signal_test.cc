@@ -29,7 +29,7 @@ double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::n
 
 // The crane's side: answers as told, and records when the controller's Stopping heartbeat came.
 struct FakeEcu {
-  enum class Answer { kNothing, kSync, kEveryHeartbeat };
+  enum class Answer { kNothing, kSync, kEveryHeartbeat, kNotReady };
   Answer answer = Answer::kNothing;
   int silent_after = 1 << 30;            // sync: no set after this cycle
   std::atomic<double> stopping_at{0.0};  // [s, steady clock]
@@ -38,11 +38,11 @@ struct FakeEcu {
   std::unique_ptr<can::Transport> bus;
   can::Encoder enc;
 
-  void Set(uint16_t cycle) {
+  void Set(uint16_t cycle, can::Ecu state = can::Ecu::kReady) {
     bus->Send(enc.Positions(0.395, 0.6151, 4.168));
     bus->Send(enc.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5));
     bus->Send(enc.PressuresTelescope(20e5, 22e5));
-    bus->Send(enc.EcuStatus(can::Ecu::kReady, 0, cycle));
+    bus->Send(enc.EcuStatus(state, 0, cycle));
   }
   void Run() {
     can::Decoder dec;
@@ -64,6 +64,7 @@ struct FakeEcu {
       valves = 0;
       const int cycle = s.controller_cycle;
       if (answer == Answer::kEveryHeartbeat && s.controller != can::Controller::kStopping) Set(static_cast<uint16_t>(cycle));
+      if (answer == Answer::kNotReady && s.controller == can::Controller::kInit) Set(0, can::Ecu::kInit);
       if (answer == Answer::kSync) {
         // The handshake's Init of cycle 0 gets cycle 0's set; a Running heartbeat of cycle k the next one.
         const int next = s.controller == can::Controller::kInit ? cycle : cycle + 1;
@@ -155,6 +156,21 @@ TEST_F(Waits, ThePacersSleepEndsAtASignal) {
   EXPECT_EQ(r.cycles, 1);
   EXPECT_LT(latency, 0.5) << "the pacer sleeps 1 s";
   std::printf("[ figures  ] pacer sleep (1 s period): signal to Stopping heartbeat %.1f ms\n", 1e3 * latency);
+}
+
+// An ECU that answers but never says Ready: the handshake's failure counts the frames it heard.
+TEST_F(Waits, TheHandshakesFailureCountsTheFramesHeard) {
+  d_.connect_timeout_s = 0.5;
+  ecu_.answer = FakeEcu::Answer::kNotReady;
+  std::thread ecu([this] { ecu_.Run(); });
+  const DeployResult r = RunDeploy(d_);
+  ecu_.done = true;
+  ecu.join();
+  ASSERT_GE(r.frames_heard, 8) << r.fault;  // 4 a hello, a hello every 50 ms
+  EXPECT_NE(r.fault.find(fmt::format("no crane ECU on {}: waited 0.5 s", d_.can)), std::string::npos) << r.fault;
+  EXPECT_NE(r.fault.find(fmt::format("; {} frames heard, {} of them valid frames of ours", r.frames_heard, r.frames_heard)),
+            std::string::npos)
+      << r.fault;
 }
 
 TEST(AsyncLogWriter, CompleteLinesReachTheFileWithinItsFlushPeriod) {

@@ -158,7 +158,7 @@ start=$(date +%s.%N); status=0
 "$crane" deploy --can "udp:$a:$b" --connect-timeout 1 > "$t/none.out" 2> "$t/none.err" || status=$?
 took=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }')
 [ "$status" -eq 1 ] || fail "deploy with no ECU exited $status"
-grep -q "no crane ECU on udp:$a:$b: waited 1.0 s for its EcuStatus" "$t/none.out" || fail "unclear message: $(cat "$t/none.out")"
+grep -q "no crane ECU on udp:$a:$b: waited 1 s for its EcuStatus" "$t/none.out" || fail "unclear message: $(cat "$t/none.out")"
 awk -v x="$took" 'BEGIN { exit !(x < 10) }' || fail "deploy with no ECU took $took s"
 ok "no ECU: exit 1 after $took s: $(cat "$t/none.out")"
 

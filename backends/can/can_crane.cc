@@ -141,7 +141,7 @@ IoStatus CanCrane::OnConfigure(double time) {
     const double wait = std::min({kStopPoll_s, next_hello - waited, o_.handshake_timeout_s - waited});
     if (Receive(time, f, std::max(wait, 0.0))) Ingest(time, f);
   }
-  Fail(fmt::format("no crane ECU on {}: waited {:.1f} s for its EcuStatus (0x{:08X}, Ready) after a complete set of "
+  Fail(fmt::format("no crane ECU on {}: waited {:g} s for its EcuStatus (0x{:08X}, Ready) after a complete set of "
                    "CylinderPositions (0x{:08X}), PressuresMainKnuckle (0x{:08X}) and PressuresTelescope (0x{:08X}){}; "
                    "{} frames heard, {} of them valid frames of ours",
                    bus_.name(), o_.handshake_timeout_s, kEcuStatus, kPositions, kPressuresMainKnuckle,
