@@ -4,7 +4,7 @@
 # replay must reach the same end, in the same cycle, with the same cause and
 # the same exit code, finding the fault itself from the logged frames:
 #   the ECU killed, the ECU stopped for 0.5 s, 50 ms of silence (real time);
-#   a sync-mode timeout, the tracking watchdog, SIGINT mid-run, a completed run
+#   a sync-mode timeout, the tracking watchdog, the oscillation watchdog, SIGINT mid-run, a completed run
 #   (synchronous mode); SIGHUP during the handshake, SIGTERM during the sync wait
 #   (each ends within the bound, not after its 8 s / 15 s wait);
 #   SIGKILL of deploy itself: the logs are left as NAME.tmp, complete lines, and
@@ -78,6 +78,12 @@ start watchdog sync "$t/watchdog.yaml"; finish; compare watchdog "$t/watchdog.ya
 sed 's/^name: payload/name: payload\nduration: 3600/' "$lab/payload.yaml" > "$t/long.yaml"
 start sigint sync "$t/long.yaml"; wait_for "$t/sigint.err" "crane ECU ready"; sleep 0.5
 kill -INT "$dep"; finish; compare sigint "$t/long.yaml" 1
+# The oscillation watchdog: k_pL = 0.5 /bar, twice the dynamic compensator's margin crane stability reports
+# (0.245-0.256 /bar, docs/controller.md): the crane swings in a limit cycle after the path; the watchdog faults.
+sed 's/^  dynamic_compensation: true$/  dynamic_compensation: true\n  k_pl: 0.5/' "$lab/compensated.yaml" > "$t/kpl.yaml"
+grep -q 'k_pl: 0.5' "$t/kpl.yaml" || fail "no k_pl in $t/kpl.yaml"
+start swing sync "$t/kpl.yaml"; finish; compare swing "$t/kpl.yaml" 1
+grep -q "FAULT t = .*: oscillation: tip [xz] (from the cylinders) swings" "$t/swing.out" || fail "not the oscillation watchdog: $(cat "$t/swing.out")"
 sed 's/^name: payload/name: payload\nduration: 3/' "$lab/payload.yaml" > "$t/short.yaml"
 start completed sync "$t/short.yaml"; finish; compare completed "$t/short.yaml" 0
 

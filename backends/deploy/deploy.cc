@@ -9,6 +9,7 @@
 
 #include "backends/can/can_crane.h"
 #include "kinematics/kinematics.h"
+#include "metrics/oscillation.h"
 #include "backends/deploy/async_log.h"
 #include "backends/can/transport.h"
 #include "controller/deflection_controller.h"
@@ -178,6 +179,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
   controller::DeflectionController ctrl(spec.controller, o.estimator);
   ctrl.SetPath(path);
   controller::TrackingWatchdog watchdog(safety.tracking_error_limit, safety.tracking_error_cycles);
+  // The limit-cycle detector in causal form on the tip the measured cylinders give (what the verdict judges).
+  metrics::OscillationWatchdog swing_z("tip z (from the cylinders)", kPeriod), swing_x("tip x (from the cylinders)", kPeriod);
   crane.Activate(0.0);
 
   const long ticks = std::lround(spec.duration / kPeriod);
@@ -226,6 +229,9 @@ DeployResult RunDeploy(const DeployOptions& o) {
       cmd = out->command;
       std::string why;
       if (watchdog.Update(out->modified_reference, state.position, why)) crane.Fail(why, t);
+      if (const auto tip = kinematics::TipOf(kinematics::NominalGeometry(), measured.back())) {
+        if (swing_z.Update(t, tip->z, why) || swing_x.Update(t, tip->x, why)) crane.Fail(why, t);
+      }
     }
     crane.Write(t, kPeriod, cmd);  // neutral unless the interface is active (a fault this cycle included)
     ++r.cycles;

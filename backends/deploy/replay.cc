@@ -15,6 +15,8 @@
 #include "controller/path/start_pose.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "kinematics/kinematics.h"
+#include "metrics/oscillation.h"
 
 namespace crane::deploy {
 namespace {
@@ -189,6 +191,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   const auto& spec = scenario.run;
   controller::DeflectionController ctrl(spec.controller, estimator);
   controller::TrackingWatchdog watchdog(scenario.deploy.tracking_error_limit, scenario.deploy.tracking_error_cycles);
+  metrics::OscillationWatchdog swing_z("tip z (from the cylinders)", 0.01), swing_x("tip x (from the cylinders)", 0.01);
   io::AtomicFile file(csv_path);
   file.OpenOrThrow();
   file.Write("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n");
@@ -215,6 +218,9 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
       u_comp = o.u_comp;
       std::string why;
       if (watchdog.Update(o.modified_reference, state.position, why)) crane.Fail(why, t);
+      if (const auto tip = kinematics::TipOf(kinematics::NominalGeometry(), {state.position[0], state.position[1], state.position[2]})) {
+        if (swing_z.Update(t, tip->z, why) || swing_x.Update(t, tip->x, why)) crane.Fail(why, t);
+      }
       if (crane.faulted()) cmd = {}, u_comp = 0;  // the cycle's write is neutral, as deploy's
     }
     file.Print("{:.2f},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t, static_cast<int>(status),
