@@ -78,10 +78,14 @@ start watchdog sync "$t/watchdog.yaml"; finish; compare watchdog "$t/watchdog.ya
 sed 's/^name: payload/name: payload\nduration: 3600/' "$lab/payload.yaml" > "$t/long.yaml"
 start sigint sync "$t/long.yaml"; wait_for "$t/sigint.err" "crane ECU ready"; sleep 0.5
 kill -INT "$dep"; finish; compare sigint "$t/long.yaml" 1
-# The oscillation watchdog: k_pL = 0.5 /bar, twice the dynamic compensator's margin crane stability reports
-# (0.245-0.256 /bar, docs/controller.md): the crane swings in a limit cycle after the path; the watchdog faults.
-sed 's/^  dynamic_compensation: true$/  dynamic_compensation: true\n  k_pl: 0.5/' "$lab/compensated.yaml" > "$t/kpl.yaml"
-grep -q 'k_pl: 0.5' "$t/kpl.yaml" || fail "no k_pl in $t/kpl.yaml"
+# The oscillation watchdog: k_pL twice the dynamic compensator's margin that crane stability reports over the
+# path's telescope lengths (linear, position control off; 0.245-0.255 /bar): the crane swings after the path.
+"$crane" stability --xt-from 2.0 --xt-to 4.4 --time-domain off --no-plot --out "$t/stability" > /dev/null
+kpl=$(awk -F, 'NR > 1 && $3 > m { m = $3 } END { printf "%.3f", 2 * m }' "$t/stability/stability.csv")
+awk -v k="$kpl" 'BEGIN { exit !(k > 0.4 && k < 1) }' || fail "crane stability's margin: k_pL = $kpl"
+sed "s/^  dynamic_compensation: true\$/  dynamic_compensation: true\n  k_pl: $kpl/" "$lab/compensated.yaml" > "$t/kpl.yaml"
+grep -q "k_pl: $kpl" "$t/kpl.yaml" || fail "no k_pl in $t/kpl.yaml"
+echo "k_pL = $kpl /bar: twice crane stability's largest margin over x_t 2.0-4.4 m"
 start swing sync "$t/kpl.yaml"; finish; compare swing "$t/kpl.yaml" 1
 grep -q "FAULT t = .*: oscillation: tip [xz] (from the cylinders) swings" "$t/swing.out" || fail "not the oscillation watchdog: $(cat "$t/swing.out")"
 sed 's/^name: payload/name: payload\nduration: 3/' "$lab/payload.yaml" > "$t/short.yaml"
