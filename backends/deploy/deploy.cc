@@ -120,7 +120,6 @@ DeployResult RunDeploy(const DeployOptions& o) {
   const auto& spec = o.scenario.run;
   const auto& safety = o.scenario.deploy;
 
-  // Start-up: the handshake, then where the crane really is.
   AsyncLog<Row> rows(&csv, kRowRing, WriteRow);
   // Every end of the run: the last words on the bus are neutral, stamped with the time it ended, with
   // a Stopping (or Fault) heartbeat; the logs are closed (a signal during the flush cuts it short), the
@@ -147,6 +146,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
       if (!e.empty()) r.log_error += (r.log_error.empty() ? "" : "; ") + e;
     }
   };
+  // Start-up: the handshake, then where the crane really is.
   say(fmt::format("deploy: waiting up to {:g} s for the crane ECU's status and sensor frames on {}{}",
                   o.connect_timeout_s, o.can, o.sync ? " (synchronous mode)" : ""));
   controller::CraneState state;
@@ -184,8 +184,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
   crane.Activate(0.0);
 
   const long ticks = std::lround(spec.duration / kPeriod);
-  // The measured cylinders, one sample a cycle (allocated here, not in the loop), for the verdict:
-  // their tip is computed after the loop, not in the 100 Hz step.
+  // The measured cylinders, one sample a cycle (allocated here, not in the loop), for the verdict,
+  // judged after the loop (the oscillation watchdog's causal form runs in it).
   std::vector<double> times;
   std::vector<kinematics::CylinderPositions> measured;
   times.reserve(static_cast<size_t>(ticks) + 2);
