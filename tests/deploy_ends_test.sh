@@ -106,6 +106,12 @@ cut_case midline "the last line has no end of line (cut mid-line)"
 cut_case dropped "7 records dropped here"
 grep -v '^# crane deploy end' "$t/completed.log" > "$t/noend.log"
 cut_case noend "no end line: the deployment did not finish its log"
+# A fault no frame shows (a failing socket, a stall): the replay takes the end line's word and says so, exit 1.
+{ grep -v '^# crane deploy end' "$t/completed.log"; echo "# crane deploy end: FAULT t = 3.00 s: can0: send: No buffer space available; 301 cycles"; } > "$t/socket.log"
+rstatus=0; "$crane" replay "$t/socket.log" --scenario "$t/short.yaml" --out "$t/socket.csv" > "$t/socket.out" 2>&1 || rstatus=$?
+[ "$rstatus" -eq 1 ] && grep -q "; FAULT t = 3.00 s: can0: send: No buffer space available (as the deployment logged it: no frame shows it)$" "$t/socket.out" \
+  && grep -q "the replay ends the same$" "$t/socket.out" || fail "a logged fault no frame shows: exit $rstatus: $(cat "$t/socket.out")"
+ok "a fault no frame shows: replay exit 1: $(sed -n 's/^replay: [0-9]* cycles from .* (to t = [0-9.]* s); //p' "$t/socket.out")"
 # The bound printed is the real one (it printed "up to 2 s" for 1.5 s).
 status=0; "$crane" deploy --can "udp:$port:$((port + 1))" --connect-timeout 1.5 > "$t/bound.out" 2> "$t/bound.err" || status=$?
 port=$((port + 2))
