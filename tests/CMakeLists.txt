@@ -16,6 +16,7 @@ endfunction()
 crane_test(kinematics_test crane::kinematics crane::controller)
 crane_test(hydraulics_test crane::hydraulics)
 crane_test(metrics_test crane::metrics)
+crane_test(oscillation_test crane::metrics fmt::fmt)
 crane_test(controller_test crane::controller)
 crane_test(sim_model_test crane::sim)
 crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulics)
@@ -72,8 +73,17 @@ add_test(NAME Deploy.TwoProcessesOverUdpMatchLockstep
                  $<TARGET_FILE:crane-deploy>)
 set_tests_properties(Deploy.TwoProcessesOverUdpMatchLockstep PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
+# Every way a deployment ends, deployed and replayed from its own log: the same end; signals in the waits; SIGKILL.
+add_test(NAME Deploy.EveryEndReplaysTheSame
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy_ends_test.sh $<TARGET_FILE:crane> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Deploy.EveryEndReplaysTheSame PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
 crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
+# What a scenario may ask of the deployment (maxima, derived durations), the start path, log timestamps.
+crane_test(deploy_config_test crane::deploy crane::scenario crane::can fmt::fmt)
+# Every wait of the deployment ends at a signal (handshake, sync wait, pacer, final flush); the logs' writer.
+crane_test(deploy_signal_test crane::deploy crane::can fmt::fmt)
 
 # Faults injected between deploy and ecu-sim by crane can-proxy (sync mode: exact cycles).
 add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle
