@@ -31,11 +31,13 @@ struct MergeArgs {
 // into the output folder
 // (gnuplot; without it, said and skipped: the batch's results are its tables).
 // Cases per verdict (summary.json's) and the cases out of spec.
-void ReportVerdicts(const nlohmann::ordered_json& verdicts, size_t cases, const std::vector<std::string>& out_of_spec) {
+void ReportVerdicts(const nlohmann::ordered_json& verdicts, size_t cases, const std::vector<std::string>& out_of_spec,
+                    const std::vector<std::string>& statistics_out_of_spec) {
   fmt::print("verdicts:");
   for (const auto& [v, n] : verdicts.items()) fmt::print(" {} {}", v, n.get<int>());
   fmt::print("\n{} of {} cases out of spec{}\n", out_of_spec.size(), cases, out_of_spec.empty() ? "" : ":");
   for (const auto& c : out_of_spec) fmt::print("  {}\n", c);
+  for (const auto& c : statistics_out_of_spec) fmt::print("the batch's statistics out of spec: {}\n", c);
 }
 
 void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& rows, const nlohmann::ordered_json& stats,
@@ -143,8 +145,8 @@ Action AddBatch(CLI::App& sub) {
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);
     ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir);
-    ReportVerdicts(r.verdicts, r.rows.size(), r.out_of_spec);
-    return r.out_of_spec.empty() ? 0 : 1;
+    ReportVerdicts(r.verdicts, r.rows.size(), r.out_of_spec, r.statistics_out_of_spec);
+    return r.out_of_spec.empty() && r.statistics_out_of_spec.empty() ? 0 : 1;
   };
 }
 
@@ -159,8 +161,8 @@ Action AddBatchMerge(CLI::App& sub) {
     for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);
     fmt::print("wrote {}\nwrote {}\n", m.summary_csv, m.summary_json);
     ReportStatistics(m.sweep, m.rows, m.statistics, o->out);
-    ReportVerdicts(m.verdicts, m.rows.size(), m.out_of_spec);
-    return m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() ? 0 : 1;
+    ReportVerdicts(m.verdicts, m.rows.size(), m.out_of_spec, m.statistics_out_of_spec);
+    return m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() && m.statistics_out_of_spec.empty() ? 0 : 1;
   };
 }
 

@@ -50,13 +50,14 @@ std::string ReadAll(const std::string& path) {
 struct Tables {
   ordered_json statistics, verdicts;
   std::vector<std::string> out_of_spec;
+  std::vector<std::string> statistics_out_of_spec;  // the spec's bounds on the batch's statistics
   std::string csv, json;
 };
 
 // The batch table: the varied keys, then the metrics.
 // summary.json: {sweep, rows, verdicts, out_of_spec, statistics}; the statistics from studies/statistics.h.
 Tables WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
-                   const std::string& dir) {
+                   const Spec& spec, const std::string& dir) {
   Tables t;
   std::vector<std::string> columns{"ok", "verdict", "verdict_reason", "in_spec", "spec_failures", "failure"};
   for (const auto& m : RowMetrics()) columns.push_back(m);
@@ -102,10 +103,12 @@ Tables WriteTables(const std::string& sweep, const ordered_json& rows, const std
     }
   }
   t.statistics = Statistics(rows);
+  t.statistics_out_of_spec = CheckSpecStatistics(spec, t.statistics);
   const ordered_json summary = {{"sweep", sweep},
                                 {"rows", rows},
                                 {"verdicts", t.verdicts},
-                                {"out_of_spec", {{"count", t.out_of_spec.size()}, {"cases", t.out_of_spec}}},
+                                {"out_of_spec", {{"count", t.out_of_spec.size()}, {"cases", t.out_of_spec},
+                                                 {"statistics", t.statistics_out_of_spec}}},
                                 {"statistics", t.statistics}};
   WriteAtomic(t.json, summary.dump(2) + "\n");
   return t;
@@ -343,10 +346,11 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     shown.erase("scenario_yaml");
     report.rows.push_back(shown);
   }
-  Tables t = WriteTables(sweep.name, report.rows, sweep.varied_keys, o.out_dir);
+  Tables t = WriteTables(sweep.name, report.rows, sweep.varied_keys, sweep.spec, o.out_dir);
   report.statistics = std::move(t.statistics);
   report.verdicts = std::move(t.verdicts);
   report.out_of_spec = std::move(t.out_of_spec);
+  report.statistics_out_of_spec = std::move(t.statistics_out_of_spec);
   report.summary_csv = t.csv;
   report.summary_json = t.json;
   return report;
@@ -360,6 +364,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   size_t total = 0;
   std::string sweep;
   ordered_json seed;  // the random block's seed, null without one: shards of other draws do not merge
+  Spec spec;          // the sweep's, from the first manifest: the statistics are checked on the merge
   for (const auto& d : dirs) {
     const auto manifest = ordered_json::parse(ReadAll(d + "/manifest.json"), nullptr, false);
     if (manifest.is_discarded() || !manifest.is_object() || !manifest.contains("sweep") || !manifest.contains("cases") ||
@@ -371,6 +376,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
       total = manifest["cases"].get<size_t>();
       keys = manifest["varied"].get<std::vector<std::string>>();
       seed = manifest.value("seed", ordered_json(nullptr));
+      spec = SpecFromJson(manifest.value("spec", ordered_json(nullptr)));
     } else if (manifest["sweep"] != sweep || manifest["cases"].get<size_t>() != total) {
       throw ModelError(fmt::format("{}: holds sweep '{}' ({} cases), not '{}' ({} cases)", d,
                                    manifest["sweep"].get<std::string>(), manifest["cases"].get<size_t>(), sweep, total));
@@ -400,10 +406,11 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
   m.sweep = sweep;
-  Tables t = WriteTables(sweep, m.rows, keys, out_dir);
+  Tables t = WriteTables(sweep, m.rows, keys, spec, out_dir);
   m.statistics = std::move(t.statistics);
   m.verdicts = std::move(t.verdicts);
   m.out_of_spec = std::move(t.out_of_spec);
+  m.statistics_out_of_spec = std::move(t.statistics_out_of_spec);
   m.summary_csv = t.csv;
   m.summary_json = t.json;
   return m;

@@ -74,6 +74,7 @@ struct BatchReport {
   int total = 0, ran = 0, skipped = 0;
   int failed = 0;       // cases whose verdict is not settled
   std::vector<std::string> out_of_spec;  // "case-0003: reason", in case order
+  std::vector<std::string> statistics_out_of_spec;  // "p95 of motion_max_z_mm 12.3 > 10": the batch's own
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
   nlohmann::ordered_json statistics;  // studies::Statistics(rows), as in summary.json
   nlohmann::ordered_json verdicts;    // {verdict: cases}, as in summary.json
@@ -84,7 +85,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o);
 
 struct MergeReport {
   std::string sweep;
-  std::vector<std::string> out_of_spec;  // as BatchReport's
+  std::vector<std::string> out_of_spec, statistics_out_of_spec;  // as BatchReport's
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   nlohmann::ordered_json statistics;
   nlohmann::ordered_json verdicts;  // {verdict: cases}, as in summary.json

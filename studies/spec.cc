@@ -67,22 +67,58 @@ Spec ParseSpec(const std::string& file, const YAML::Node& n) {
     if (std::any_of(s.bounds.begin(), s.bounds.end(), [&](const SpecBound& b) { return b.metric == key; })) {
       Fail(file, kv.first, "spec." + key, "given twice");
     }
-    if (!kv.second.IsMap() || kv.second.size() == 0) Fail(file, kv.second, "spec." + key, "expected {min: X, max: Y}");
+    if (!kv.second.IsMap() || kv.second.size() == 0) {
+      Fail(file, kv.second, "spec." + key, "expected {min: X, max: Y} and/or a statistic's {p95: {max: Y}}");
+    }
+    // {min, max} of every case, beside {min, max} of the batch's statistics ({p95: {max: Y}}).
+    auto is_statistic = [](const std::string& k) { return k == "p5" || k == "median" || k == "p95" || k == "mean"; };
+    // min and max of `n` (the metric's own map: its statistics' keys are skipped).
+    auto bound = [&](const YAML::Node& n, const std::string& path, std::optional<double>& lo, std::optional<double>& hi,
+                     bool per_case) {
+      if (!n.IsMap() || n.size() == 0) Fail(file, n, path, "expected {min: X, max: Y}");
+      for (const auto& mm : n) {
+        const std::string k = mm.first.IsScalar() ? mm.first.Scalar() : "";
+        double d = 0;
+        if (per_case && is_statistic(k)) continue;
+        if (k != "min" && k != "max") {
+          Fail(file, mm.first, path + "." + k,
+               per_case ? "unknown key (min, max, or a statistic: p5, median, p95, mean)" : "unknown key (min, max)");
+        }
+        if (!mm.second.IsScalar() || !YAML::convert<double>::decode(mm.second, d) || !std::isfinite(d)) {
+          Fail(file, mm.second, path + "." + k, "expected a number");
+        }
+        (k == "min" ? lo : hi) = d;
+      }
+      if (lo && hi && *lo > *hi) Fail(file, n, path, "min is above max");
+    };
     SpecBound b;
     b.metric = key;
+    bound(kv.second, "spec." + key, b.min, b.max, true);
+    if (b.min || b.max) s.bounds.push_back(b);
     for (const auto& mm : kv.second) {
-      const std::string k = mm.first.IsScalar() ? mm.first.Scalar() : "";
-      double d = 0;
-      if (k != "min" && k != "max") Fail(file, mm.first, "spec." + key + "." + k, "unknown key (min, max)");
-      if (!mm.second.IsScalar() || !YAML::convert<double>::decode(mm.second, d) || !std::isfinite(d)) {
-        Fail(file, mm.second, "spec." + key + "." + k, "expected a number");
-      }
-      (k == "min" ? b.min : b.max) = d;
+      const std::string k = mm.first.Scalar();
+      if (!is_statistic(k)) continue;
+      SpecStatisticBound st{key, k, std::nullopt, std::nullopt};
+      bound(mm.second, "spec." + key + "." + k, st.min, st.max, false);
+      s.statistics.push_back(st);
     }
-    if (b.min && b.max && *b.min > *b.max) Fail(file, kv.second, "spec." + key, "min is above max");
-    s.bounds.push_back(b);
   }
   return s;
+}
+
+std::vector<std::string> CheckSpecStatistics(const Spec& spec, const nlohmann::ordered_json& statistics) {
+  std::vector<std::string> out;
+  for (const auto& b : spec.statistics) {
+    const auto* m = statistics.contains(b.metric) ? &statistics[b.metric] : nullptr;
+    if (!m || !m->contains(b.statistic) || !(*m)[b.statistic].is_number()) {
+      out.push_back(fmt::format("{} of {}: no value (no case has a number)", b.statistic, b.metric));
+      continue;
+    }
+    const double d = (*m)[b.statistic].get<double>();
+    if (b.min && d < *b.min) out.push_back(fmt::format("{} of {} {:.6g} < {:.6g}", b.statistic, b.metric, d, *b.min));
+    if (b.max && d > *b.max) out.push_back(fmt::format("{} of {} {:.6g} > {:.6g}", b.statistic, b.metric, d, *b.max));
+  }
+  return out;
 }
 
 std::string CheckSpec(const Spec& spec, const nlohmann::ordered_json& row) {
@@ -120,11 +156,40 @@ nlohmann::ordered_json SpecJson(const Spec& spec) {
     if (b.max) m["max"] = *b.max;
     j[b.metric] = m;
   }
+  for (const auto& b : spec.statistics) {
+    nlohmann::ordered_json m = nlohmann::ordered_json::object();
+    if (b.min) m["min"] = *b.min;
+    if (b.max) m["max"] = *b.max;
+    j[b.metric][b.statistic] = m;
+  }
   nlohmann::ordered_json v = nlohmann::ordered_json::array();
   for (auto x : spec.verdicts) v.push_back(metrics::VerdictName(x));
   j["verdict"] = v;
   j["given"] = spec.explicit_spec;
   return j;
+}
+
+Spec SpecFromJson(const nlohmann::ordered_json& j) {
+  Spec s;
+  if (!j.is_object()) return s;
+  s.explicit_spec = j.value("given", false);
+  if (j.contains("verdict") && j["verdict"].is_array()) {
+    s.verdicts.clear();
+    for (const auto& v : j["verdict"]) {
+      metrics::Verdict x;
+      if (v.is_string() && metrics::ParseVerdict(v.get<std::string>(), x)) s.verdicts.push_back(x);
+    }
+  }
+  auto number = [](const nlohmann::ordered_json& m, const char* k) {
+    return m.contains(k) && m[k].is_number() ? std::optional<double>(m[k].get<double>()) : std::nullopt;
+  };
+  for (const auto& [metric, m] : j.items()) {
+    if (metric == "verdict" || metric == "given" || !m.is_object()) continue;
+    if (m.contains("min") || m.contains("max")) s.bounds.push_back({metric, number(m, "min"), number(m, "max")});
+    for (const char* st : {"p5", "median", "p95", "mean"})
+      if (m.contains(st)) s.statistics.push_back({metric, st, number(m[st], "min"), number(m[st], "max")});
+  }
+  return s;
 }
 
 }  // namespace crane::studies

@@ -7,12 +7,15 @@
 # compensator's damping is sweeps/robustness-dynamic.yaml's. Every case is compared with the same
 # crane and payload uncompensated (reduction_pct). sweeps/robustness-paper.yaml runs the same
 # cranes (same seed, case by case) at the paper's 581 kg in the paper's configuration.
-# Spec: every crane settles, with at least the paper's 90% reduction.
+# Spec: every crane settles, with at least the paper's 90% reduction; during the motion the tip
+# within 10 mm of the same crane's unloaded run at the 95th percentile of the cranes (issue 24's
+# target, not met yet: docs/controller.md, "During the motion").
 # Sensitivity to each range: crane batch sweeps/robustness.yaml --one-at-a-time --count 40.
 base: ../scenarios/robustness/recommended.yaml
 spec:
   verdict: settled
   reduction_pct: {min: 90}
+  motion_max_z_mm: {p95: {max: 10}}
 random:
   count: 200
   seed: 13

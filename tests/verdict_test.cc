@@ -108,6 +108,26 @@ TEST(Spec, CasesOutOfSpecAreListedAndTheBatchExitsOne) {
                                   "spec:\n  reduction_pct: {min: 50}\n"
                                   "product:\n  controller.preset: [recommended, paper]\n");
   EXPECT_EQ(WEXITSTATUS(std::system(fmt::format("{} batch {} --out {}/out2 --jobs 2 >/dev/null 2>&1", CRANE_BIN, loose, d).c_str())), 0);
+  // A bound on the batch's statistics: every case meets its own bound, the median does not (the
+  // paper's configuration's 61% beside ours' 99%: a median of about 80%), and the batch exits 1.
+  const std::string median = Write(d, "m.yaml",
+                                   "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n"
+                                   "spec:\n  reduction_pct: {min: 50, median: {min: 90}, p5: {max: 100}}\n"
+                                   "product:\n  controller.preset: [recommended, paper]\n");
+  FILE* q = popen(fmt::format("{} batch {} --out {}/out3 --jobs 2 2>&1", CRANE_BIN, median, d).c_str(), "r");
+  ASSERT_NE(q, nullptr);
+  std::string mtext;
+  while (std::fgets(buf, sizeof buf, q)) mtext += buf;
+  EXPECT_EQ(WEXITSTATUS(pclose(q)), 1) << mtext;
+  EXPECT_NE(mtext.find("0 of 2 cases out of spec"), std::string::npos) << mtext;
+  EXPECT_NE(mtext.find("the batch's statistics out of spec: median of reduction_pct 8"), std::string::npos) << mtext;
+  EXPECT_EQ(mtext.find("p5 of reduction_pct"), std::string::npos) << "p5 is within its bound: " << mtext;
+  const auto ms = nlohmann::json::parse(ReadAll(d + "/out3/summary.json"));
+  ASSERT_EQ(ms["out_of_spec"]["statistics"].size(), 1u) << ms["out_of_spec"].dump();
+  // A merge of the batch's folder checks the statistics with the sweep's spec, from its manifest.
+  EXPECT_EQ(WEXITSTATUS(std::system(fmt::format("{} batch-merge {}/out3 --out {}/merged >/dev/null 2>&1", CRANE_BIN, d, d).c_str())), 1);
+  const auto merged = nlohmann::json::parse(ReadAll(d + "/merged/summary.json"));
+  EXPECT_EQ(merged["out_of_spec"]["statistics"], ms["out_of_spec"]["statistics"]);
 }
 
 TEST(Spec, ABadSpecIsAnErrorNamingTheLineAndKey) {
@@ -115,7 +135,10 @@ TEST(Spec, ABadSpecIsAnErrorNamingTheLineAndKey) {
   const std::string base = "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n";
   const std::pair<std::string, std::string> cases[] = {
       {"spec:\n  reduction: {min: 90}\n", ":5: spec.reduction: unknown metric"},
-      {"spec:\n  reduction_pct: {least: 90}\n", ":5: spec.reduction_pct.least: unknown key (min, max)"},
+      {"spec:\n  reduction_pct: {least: 90}\n", ":5: spec.reduction_pct.least: unknown key (min, max, or a statistic: p5, median, p95, mean)"},
+      {"spec:\n  reduction_pct: {p95: {most: 90}}\n", ":5: spec.reduction_pct.p95.most: unknown key (min, max)"},
+      {"spec:\n  reduction_pct: {p95: 90}\n", ":5: spec.reduction_pct.p95: expected {min: X, max: Y}"},
+      {"spec:\n  reduction_pct: {median: {min: 95, max: 90}}\n", ":5: spec.reduction_pct.median: min is above max"},
       {"spec:\n  reduction_pct: {min: 95, max: 90}\n", ":5: spec.reduction_pct: min is above max"},
       {"spec:\n  verdict: fine\n", ":5: spec.verdict: 'fine' is not a verdict"},
       {"spec:\n  reduction_pct: {min: high}\n", ":5: spec.reduction_pct.min: expected a number"},
