@@ -177,7 +177,7 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
       const double t = i / s_.fps;
       if (t >= s_.motion_from && t <= s_.motion_to) most = std::max(most, std::abs(solid.z[i] - reference.z[i]));
     }
-    motion = fmt::format("\nmotion {:.0f}-{:.0f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, most * 1000.0);
+    motion = fmt::format("\nmotion {:.1f}-{:.1f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, most * 1000.0);
   }
   if (s_.layout == Layout::kGhost) {
     Compose(cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.05);
