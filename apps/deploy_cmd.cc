@@ -112,8 +112,7 @@ Action AddDeploy(CLI::App& sub) {
                  r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames, outcome);
     }
     if (r.cycles > 0) fmt::print("deploy: verdict {}: {}\n", metrics::VerdictName(r.verdict.verdict), r.verdict.reason);
-    const bool log_complete = r.log_error.empty() && r.log_dropped == 0 && r.log_not_written == 0;
-    return r.fault.empty() && r.stopped_by.empty() && log_complete ? 0 : 1;
+    return deploy::ExitCode(r);
   };
 }
 

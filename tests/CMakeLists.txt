@@ -84,6 +84,8 @@ crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
 crane_test(deploy_config_test crane::deploy crane::scenario crane::can fmt::fmt)
 # Every wait of the deployment ends at a signal (handshake, sync wait, pacer, final flush); the logs' writer.
 crane_test(deploy_signal_test crane::deploy crane::can fmt::fmt)
+# Replay's own stall check on synthetic real-time logs (4 periods late trips, 2 do not).
+crane_test(replay_stall_test crane::deploy crane::scenario crane::can fmt::fmt)
 
 # Faults injected between deploy and ecu-sim by crane can-proxy (sync mode: exact cycles).
 add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle

@@ -3,7 +3,8 @@
 # two processes over UDP) and then replayed from its own candump log: the
 # replay must reach the same end, in the same cycle, with the same cause and
 # the same exit code, finding the fault itself from the logged frames:
-#   the ECU killed, the ECU stopped for 0.5 s, 50 ms of silence (real time);
+#   the ECU killed, the ECU stopped for 0.5 s, 50 ms of silence, deploy itself stopped for 0.5 s (a stall of
+#   the loop, found by the replay in the log's stamps of each cycle's start) (real time);
 #   a sync-mode timeout, the tracking watchdog, the oscillation watchdog, SIGINT mid-run, a completed run
 #   (synchronous mode); SIGHUP during the handshake, SIGTERM during the sync wait
 #   (each ends within the bound, not after its 8 s / 15 s wait);
@@ -68,6 +69,11 @@ start paused rt "$lab/payload.yaml"; wait_for "$t/paused.err" "crane ECU ready";
 kill -STOP "$ecu"; sleep 0.5; kill -CONT "$ecu"; finish; compare paused "$lab/payload.yaml" 1
 start silence rt "$lab/payload.yaml"; wait_for "$t/silence.err" "crane ECU ready"; sleep 0.5
 kill -STOP "$ecu"; sleep 0.05; kill -CONT "$ecu"; finish; compare silence "$lab/payload.yaml" 1
+start stall rt "$lab/payload.yaml"; wait_for "$t/stall.err" "crane ECU ready"; sleep 0.5
+kill -STOP "$dep"; sleep 0.5; kill -CONT "$dep"; finish; compare stall "$lab/payload.yaml" 1
+grep -q "FAULT t = .*: the control loop stalled: cycle [0-9]* began [0-9]* ms late (more than 3 cycles of 10 ms" "$t/stall.out" \
+  || fail "not a stall of the loop: $(cat "$t/stall.out")"
+head -1 "$t/stall.log" | grep -q ', time_scale 1$' || fail "no time scale in the real-time header: $(head -1 "$t/stall.log")"
 
 # 2. Synchronous mode: a sync timeout (the ECU stopped), the tracking watchdog, SIGINT mid-run, a completed run.
 start timeout sync "$lab/payload.yaml" --sync-timeout 0.5; wait_for "$t/timeout.err" "crane ECU ready"; sleep 0.3
@@ -106,7 +112,7 @@ cut_case midline "the last line has no end of line (cut mid-line)"
 cut_case dropped "7 records dropped here"
 grep -v '^# crane deploy end' "$t/completed.log" > "$t/noend.log"
 cut_case noend "no end line: the deployment did not finish its log"
-# A fault no frame shows (a failing socket, a stall): the replay takes the end line's word and says so, exit 1.
+# A fault no frame shows (a failing socket): the replay takes the end line's word and says so, exit 1.
 { grep -v '^# crane deploy end' "$t/completed.log"; echo "# crane deploy end: FAULT t = 3.00 s: can0: send: No buffer space available; 301 cycles"; } > "$t/socket.log"
 rstatus=0; "$crane" replay "$t/socket.log" --scenario "$t/short.yaml" --out "$t/socket.csv" > "$t/socket.out" 2>&1 || rstatus=$?
 [ "$rstatus" -eq 1 ] && grep -q "; FAULT t = 3.00 s: can0: send: No buffer space available (as the deployment logged it: no frame shows it)$" "$t/socket.out" \

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <ctime>
 
 #include <atomic>
@@ -25,6 +26,7 @@
 #include <thread>
 
 #include "backends/deploy/deploy.h"
+#include "backends/deploy/replay.h"
 #include "ecu/ecu_sim.h"
 #include "controller/estimator/estimator.h"
 #include "studies/paper_experiments.h"
@@ -50,8 +52,11 @@ struct Pair {
   long in_loop = -1;
   std::string csv, candump;
   std::filesystem::path dir;  // the logs' folder, removed by the test
+  scenario::Scenario scenario;  // what deploy ran (its replay runs the same)
+  const controller::DeflectionEstimator* estimator = nullptr;
 };
-Pair RunPair(bool sync, double time_scale, double duration, const std::function<void(bool)>& hook = {}) {
+Pair RunPair(bool sync, double time_scale, double duration, const std::function<void(bool)>& hook = {},
+             const std::function<void(DeployOptions&)>& tweak = {}) {
   static int run = 0;
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("crane-loop-{}-{}", getpid(), ++run);
   std::filesystem::create_directories(dir);
@@ -64,6 +69,8 @@ Pair RunPair(bool sync, double time_scale, double duration, const std::function<
 
   Pair p;
   p.dir = dir;
+  p.scenario = sc;
+  p.estimator = &estimator;
   ecu::EcuSimOptions e;
   e.can = fmt::format("udp:{}:{}", port + 1, port);
   e.scenario = sc;
@@ -92,6 +99,7 @@ Pair RunPair(bool sync, double time_scale, double duration, const std::function<
     }
     if (hook) hook(entering);
   };
+  if (tweak) tweak(d);
   p.deploy = RunDeploy(d);
   ecu_thread.join();
   return p;
@@ -104,6 +112,7 @@ TEST(DeployLoop, SyncModeAllocatesNothingInTheCycleAndLogsEveryCycle) {
   EXPECT_EQ(r.cycles, 601);
   EXPECT_EQ(p.in_loop, 0) << "heap allocations in " << r.cycles << " cycles of the deploy loop";
   EXPECT_EQ(r.log_dropped, 0);
+  EXPECT_EQ(ExitCode(r), 0);
   EXPECT_EQ(Lines(p.csv), 1 + 601 + 1);  // header, every cycle, the final neutral row
   // Per cycle 4 frames in and 4 out, plus the handshake's and the end's.
   EXPECT_GE(Lines(p.candump), 8 * 601);
@@ -125,6 +134,46 @@ TEST(DeployLoop, RealTimeAllocatesNothingInTheCycle) {
   std::printf("[ figures  ] real time at 0.25x: %ld cycles, %ld allocations in the loop; period p50 %.1f ms, p99 %.1f "
               "ms, max %.1f ms, %ld overruns\n",
               r.cycles, p.in_loop, r.timing.p50 * 1e3, r.timing.p99 * 1e3, r.timing.max * 1e3, r.timing.overruns);
+  std::filesystem::remove_all(p.dir);
+}
+
+// A disk that does not keep up, made deterministic: rings of 64 records whose writers take nothing until
+// the run ends. Every record past the 64th is dropped, the logs say so in a marker line where the
+// records are missing, and the run's exit code is 1 though it completed without a fault.
+TEST(DeployLoop, DroppedLogRecordsAreMarkedAndMakeTheExitCodeOne) {
+  constexpr size_t kRing = 64;
+  const Pair p = RunPair(true, 1.0, 1.0, {}, [](DeployOptions& d) {
+    d.test_log_ring = kRing;
+    d.test_hold_log_writers = true;
+  });
+  const DeployResult& r = p.deploy;
+  EXPECT_EQ(r.fault, "");
+  EXPECT_EQ(r.cycles, 101);
+  EXPECT_EQ(ExitCode(r), 1) << r.log_dropped << " records dropped";
+  // The CSV: its header (written before the ring), 64 rows, then the marker for the rest of the 102 rows.
+  std::ifstream csv(p.csv);
+  std::string line, marker;
+  long rows = 0;
+  for (std::getline(csv, line); std::getline(csv, line);) {
+    if (line.rfind("# ", 0) == 0) marker = line; else ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<long>(kRing));
+  EXPECT_EQ(marker, fmt::format("# {} records dropped here: the log's ring was full (the disk did not keep up)", 102 - kRing));
+  // The candump log: the same marker, then the end line (written by the program, not through the ring).
+  std::ifstream can(p.candump);
+  long frames = 0, dropped = 0;
+  std::string last;
+  while (std::getline(can, line)) {
+    long n = 0;
+    if (std::sscanf(line.c_str(), "# %ld records dropped here", &n) == 1) dropped += n;
+    else if (line[0] != '#') ++frames;
+    last = line;
+  }
+  EXPECT_GT(dropped, 0);
+  EXPECT_EQ(r.log_dropped, dropped + static_cast<long>(102 - kRing));
+  EXPECT_EQ(last.rfind("# crane deploy end: completed; 101 cycles", 0), 0u) << last;
+  std::printf("[ figures  ] rings of %zu: %ld records dropped (%ld CSV rows, %ld frame lines kept), exit code %d\n", kRing,
+              r.log_dropped, rows, frames, ExitCode(r));
   std::filesystem::remove_all(p.dir);
 }
 
@@ -155,7 +204,13 @@ TEST(DeployLoop, AStallOfTheLoopIsAStallNotASensorTimeout) {
   EXPECT_NE(f.find("(more than 3 cycles of 40 ms;"), std::string::npos) << f;
   EXPECT_EQ(f.find("sensor"), std::string::npos) << f;
   EXPECT_GT(p.deploy.cycles, 10) << "the stall came 1 s (25 cycles) into the run: " << f;
-  std::printf("[ figures  ] %s\n", f.c_str());
+  // Its log replays to the same fault, in the same cycle, found by the replay in the log's stamps.
+  const ReplayResult replay = Replay(p.candump, p.scenario, p.estimator, (p.dir / "replay.csv").string());
+  EXPECT_EQ(replay.fault, f);
+  EXPECT_FALSE(replay.fault_from_log) << "taken from the end line, not found";
+  EXPECT_TRUE(replay.same_end) << replay.logged_end;
+  EXPECT_EQ(replay.cycles, p.deploy.cycles);
+  std::printf("[ figures  ] deploy: %s\n[ figures  ] replay: %s\n", f.c_str(), replay.fault.c_str());
   std::filesystem::remove_all(p.dir);
 }
 

@@ -34,9 +34,10 @@ class AsyncLog {
   // Appends one record's text (whole lines, each ending in '\n') to the buffer.
   using Format = std::function<void(fmt::memory_buffer&, const Record&)>;
   // `file` may be null or have no file open (nothing is logged); `capacity`
-  // records are allocated here, once.
-  AsyncLog(io::AtomicFile* file, size_t capacity, Format format)
-      : file_(file && file->get() ? file : nullptr), format_(std::move(format)), ring_(file_ ? capacity : 1) {
+  // records are allocated here, once. `hold` (tests: a disk that stalls for the whole run): the
+  // writer takes nothing from the ring until Close.
+  AsyncLog(io::AtomicFile* file, size_t capacity, Format format, bool hold = false)
+      : file_(file && file->get() ? file : nullptr), format_(std::move(format)), ring_(file_ ? capacity : 1), hold_(hold) {
     // The file should be unbuffered (io::KeptLog): each Write is then one write(2) of whole lines.
     if (file_) writer_ = std::thread([this] { Drain(); });
   }
@@ -91,6 +92,10 @@ class AsyncLog {
     Slot s;
     last_flush_ = std::chrono::steady_clock::now();
     while (!done_.load()) {
+      if (hold_) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        continue;
+      }
       if (ring_.wait_dequeue_timed(s, 20000)) {  // [us]
         Add(s);
       } else {
@@ -118,6 +123,7 @@ class AsyncLog {
   io::AtomicFile* file_;
   Format format_;
   moodycamel::BlockingReaderWriterCircularBuffer<Slot> ring_;
+  bool hold_ = false;
   std::thread writer_;
   std::atomic<bool> done_{false};
   std::atomic<long> dropped_{0}, not_written_{0};

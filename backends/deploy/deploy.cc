@@ -1,6 +1,8 @@
 #include "backends/deploy/deploy.h"
 
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
@@ -22,10 +24,16 @@ namespace crane::deploy {
 namespace {
 
 constexpr double kPeriod = 0.01;  // [s]
+constexpr int64_t kPeriodUs = 10000;
 
 using Log = io::KeptLog;
 
 }  // namespace
+
+int ExitCode(const DeployResult& r) {
+  const bool log_complete = r.log_error.empty() && r.log_dropped == 0 && r.log_not_written == 0;
+  return r.fault.empty() && r.stopped_by.empty() && log_complete ? 0 : 1;
+}
 
 std::string SignalName(int s) {
   return s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : s == SIGHUP ? "SIGHUP" : fmt::format("signal {}", s);
@@ -101,14 +109,24 @@ DeployResult RunDeploy(const DeployOptions& o) {
   Log candump(o.candump), csv(o.csv);
   csv.Write(kDeployHeader);
   const can::SafetyConfig checks;
-  candump.Write(LogHeaderLine({o.sync, o.sync_timeout_s, kPeriod, checks.max_missed_cycles}) + "\n");  // before any frame
+  candump.Write(LogHeaderLine({o.sync, o.sync_timeout_s, kPeriod, checks.max_missed_cycles, o.time_scale}) + "\n");  // before any frame
   const std::string iface = o.can;
-  AsyncLog<can::FrameRecord> frames(&candump, kFrameRing, [iface](fmt::memory_buffer& f, const can::FrameRecord& r) {
-    fmt::format_to(std::back_inserter(f), "{}\n", can::CandumpRecord(iface, r));
-  });
+  AsyncLog<can::FrameRecord> frames(
+      &candump, o.test_log_ring ? o.test_log_ring : kFrameRing,
+      [iface](fmt::memory_buffer& f, const can::FrameRecord& r) { fmt::format_to(std::back_inserter(f), "{}\n", can::CandumpRecord(iface, r)); },
+      o.test_hold_log_writers);
   can::CanCraneOptions co;
   co.period = kPeriod;
-  if (frames.enabled()) co.frame_log = [&frames](const can::FrameRecord& r) { frames.Push(r); };
+  // Real time: the controller's frames carry the time their cycle began on the pacer's clock (controller
+  // time, whole microseconds; the final frames no earlier than the last cycle's), so its replay sees a
+  // stall of the loop in the log's own times (deploy_log.h).
+  double began = 0.0;  // [s]
+  if (frames.enabled()) co.frame_log = [&frames, &began, rt = !o.sync](const can::FrameRecord& r) {
+    if (!rt || !IsControllerFrame(r.frame)) return frames.Push(r);
+    can::FrameRecord stamped = r;
+    stamped.time = std::max(r.time, began);
+    frames.Push(stamped);
+  };
   co.sync = o.sync;
   co.handshake_timeout_s = o.connect_timeout_s;
   co.sync_timeout_s = o.sync_timeout_s;
@@ -120,7 +138,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   const auto& spec = o.scenario.run;
   const auto& safety = o.scenario.deploy;
 
-  AsyncLog<Row> rows(&csv, kRowRing, WriteRow);
+  AsyncLog<Row> rows(&csv, o.test_log_ring ? o.test_log_ring : kRowRing, WriteRow, o.test_hold_log_writers);
   // Every end of the run: the last words on the bus are neutral, stamped with the time it ended, with
   // a Stopping (or Fault) heartbeat; the logs are closed (a signal during the flush cuts it short), the
   // CSV's last row neutral, the candump log's last line the end line.
@@ -217,6 +235,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
         r.stopped_by = SignalName(o.stop->load());
         break;
       }
+      began = static_cast<double>(k * kPeriodUs + Pacer::LateUs(late, o.time_scale)) * 1e-6;
       const std::string stall = pacer.Stall(k, late, co.safety.max_missed_cycles);
       if (!stall.empty()) crane.Fail(stall, t);
     }

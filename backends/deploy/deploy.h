@@ -31,6 +31,10 @@ struct DeployOptions {
   const std::atomic<int>* signals = nullptr;
   std::function<void(const std::string&)> say;  // progress and faults, the moment they happen
   std::function<void(bool entering)> loop_hook;  // tests: called as the cyclic loop starts and ends
+  // Tests only (no option of the programs): the rings' capacity in records (0: 60 s of the loop), and
+  // writers that take nothing from them until the run ends (a disk stalled for the whole run).
+  size_t test_log_ring = 0;
+  bool test_hold_log_writers = false;
 };
 
 struct DeployResult {
@@ -56,9 +60,10 @@ struct DeployResult {
 // (the duration's cycle count, the time scale's wall period, the waits), before anything opens.
 DeployResult RunDeploy(const DeployOptions& o);
 
+// crane deploy's exit code for a run that started or failed to connect (a refused start is exit 2,
+// the caller's): 0 only with no fault, no signal and complete logs, else 1.
+int ExitCode(const DeployResult& r);
+
 // "SIGINT", "SIGTERM", "SIGHUP", else "signal N".
 std::string SignalName(int signal);
-
-
-
 }  // namespace crane::deploy

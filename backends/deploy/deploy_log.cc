@@ -10,8 +10,15 @@
 namespace crane::deploy {
 
 std::string LogHeaderLine(const LogMode& m) {
-  return fmt::format("{}mode {}, sync_timeout_s {:g}, period_s {:g}, max_missed_cycles {}", kLogHeader,
-                     m.sync ? "sync" : "realtime", m.sync_timeout_s, m.period_s, m.max_missed_cycles);
+  return fmt::format("{}mode {}, sync_timeout_s {:g}, period_s {:g}, max_missed_cycles {}{}", kLogHeader,
+                     m.sync ? "sync" : "realtime", m.sync_timeout_s, m.period_s, m.max_missed_cycles,
+                     m.sync ? "" : fmt::format(", time_scale {}", m.time_scale));
+}
+
+bool IsControllerFrame(const can::Frame& f) {
+  return f.kind == can::Kind::kData && f.extended &&
+         (f.id == can::kValveCommand[0] || f.id == can::kValveCommand[1] || f.id == can::kValveCommand[2] ||
+          f.id == can::kHeartbeat);
 }
 
 bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why) {
@@ -20,7 +27,10 @@ bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why) {
   std::vector<std::string> parts;
   std::stringstream in(line.substr(prefix.size()));
   for (std::string p; std::getline(in, p, ',');) parts.push_back(!p.empty() && p[0] == ' ' ? p.substr(1) : p);
-  if (parts.size() != 4) return why = "the header has not the four fields 'mode, sync_timeout_s, period_s, max_missed_cycles'", false;
+  // Real time adds time_scale (older logs lack it: 1).
+  if (parts.size() != 4 && !(parts.size() == 5 && parts[0] == "mode realtime")) {
+    return why = "the header has not the fields 'mode, sync_timeout_s, period_s, max_missed_cycles' (and in real time 'time_scale')", false;
+  }
   auto value = [&](int i, const char* key) -> std::optional<double> {
     const std::string k = std::string(key) + " ";
     if (parts[i].rfind(k, 0) != 0) return std::nullopt;
@@ -34,6 +44,12 @@ bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why) {
   if (!period || *period != 0.01) return why = fmt::format("'{}': expected period_s 0.01", parts[2]), false;
   if (!missed || !(*missed >= 1 && *missed <= 100) || *missed != static_cast<int>(*missed)) {
     return why = fmt::format("'{}': expected max_missed_cycles, a whole number in [1, 100]", parts[3]), false;
+  }
+  m.time_scale = 1.0;
+  if (parts.size() == 5) {
+    const auto scale = value(4, "time_scale");  // crane deploy's --time-scale bounds
+    if (!scale || !(*scale >= 0.01 && *scale <= 100)) return why = fmt::format("'{}': expected time_scale in [0.01, 100]", parts[4]), false;
+    m.time_scale = *scale;
   }
   m.sync_timeout_s = *timeout;
   m.period_s = *period;

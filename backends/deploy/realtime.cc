@@ -15,7 +15,7 @@ double Seconds(const timespec& t) { return t.tv_sec + t.tv_nsec * 1e-9; }
 }  // namespace
 
 Pacer::Pacer(double period, double time_scale, long cycles)
-    : wall_period_(period / time_scale), wakes_(static_cast<size_t>(std::max(0L, cycles))) {
+    : wall_period_(period / time_scale), time_scale_(time_scale), wakes_(static_cast<size_t>(std::max(0L, cycles))) {
   clock_gettime(CLOCK_MONOTONIC, &start_);
 }
 
@@ -32,18 +32,25 @@ double Pacer::WaitFor(long k, const std::atomic<int>* stop) {
     t.tv_nsec = std::min(999999999L, static_cast<long>((until - std::floor(until)) * 1e9));
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &t, nullptr);  // EINTR: look again
   }
-  const double late = Seconds(now) - target;
-  if (late > wall_period_) ++overruns_;
+  const double late = LateFromUs(LateUs(Seconds(now) - target, time_scale_), time_scale_);
+  if (Overrun(late, wall_period_)) ++overruns_;
   if (n_ < wakes_.size()) wakes_[n_++] = Seconds(now);
   return late;
 }
 
 std::string Pacer::Stall(long k, double late, int max_cycles) const {
-  if (!(late > max_cycles * wall_period_)) return "";
+  return Stall(k, late, max_cycles, wall_period_, overruns_);
+}
+
+std::string Pacer::Stall(long k, double late, int max_cycles, double wall_period, long overruns) {
+  if (!(late > max_cycles * wall_period)) return "";
   return fmt::format("the control loop stalled: cycle {} began {:.0f} ms late (more than {} cycles of {:.0f} ms; "
                      "{} overruns so far)",
-                     k, late * 1e3, max_cycles, wall_period_ * 1e3, overruns_);
+                     k, late * 1e3, max_cycles, wall_period * 1e3, overruns);
 }
+
+int64_t Pacer::LateUs(double late, double time_scale) { return std::llround(late * time_scale * 1e6); }
+double Pacer::LateFromUs(int64_t late_us, double time_scale) { return static_cast<double>(late_us) * 1e-6 / time_scale; }
 
 Pacer::Stats Pacer::Statistics() const {
   Stats s;

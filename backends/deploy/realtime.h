@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <ctime>
 #include <string>
 #include <vector>
@@ -15,7 +16,8 @@ class Pacer {
   // period [s] of controller time; time_scale > 1 runs faster than real time;
   // statistics over the first `cycles` cycles (preallocated: WaitFor does not allocate).
   Pacer(double period, double time_scale, long cycles);
-  // Sleeps until cycle k's start; returns how late it woke [s of wall time]. With `stop`, it
+  // Sleeps until cycle k's start; returns how late it woke [s of wall time], in whole microseconds
+  // of controller time (LateUs: what the deploy log stamps the cycle's frames with). With `stop`, it
   // sleeps in slices of at most kStopPoll_s and returns early (-1) once *stop is nonzero, so a
   // signal handled on another thread still ends a long period (time scale 0.01: 1 s) at once.
   static constexpr double kStopPoll_s = 0.01;
@@ -24,6 +26,14 @@ class Pacer {
   // late. Beyond the sensor timeout's bound the loop could not have read the frames in time; said
   // as what it is, not as missing frames. "" or why; formats only when it is a stall.
   std::string Stall(long k, double late, int max_cycles) const;
+  // The same bound and message on given figures: the one definition, which crane replay applies to
+  // a real-time deploy log's stamps. `overruns`: cycles so far (k's included) late by more than a period.
+  static std::string Stall(long k, double late, int max_cycles, double wall_period, long overruns);
+  static bool Overrun(double late, double wall_period) { return late > wall_period; }
+  // Lateness [s of wall time] in whole microseconds of controller time, and back: a log stamped with
+  // LateUs gives its replay exactly the number the pacer judged.
+  static int64_t LateUs(double late, double time_scale);
+  static double LateFromUs(int64_t late_us, double time_scale);
   // Cycle time statistics over the cycles so far [s of wall time].
   struct Stats {
     double p50 = 0, p99 = 0, max = 0;  // cycle-to-cycle period
@@ -34,7 +44,7 @@ class Pacer {
 
  private:
   timespec start_{};
-  double wall_period_;
+  double wall_period_, time_scale_;
   std::vector<double> wakes_;
   size_t n_ = 0;
   long overruns_ = 0;

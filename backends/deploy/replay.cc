@@ -11,6 +11,7 @@
 
 #include "backends/can/can_crane.h"
 #include "backends/deploy/deploy_log.h"
+#include "backends/deploy/realtime.h"
 #include "controller/deflection_controller.h"
 #include "controller/path/start_pose.h"
 #include "core/atomic_file.h"
@@ -49,12 +50,6 @@ class LogTransport : public can::Transport {
   double clock_ = 0.0;
 };
 
-bool IsController(const can::Frame& f) {
-  return f.kind == can::Kind::kData && f.extended &&
-         (f.id == can::kValveCommand[0] || f.id == can::kValveCommand[1] || f.id == can::kValveCommand[2] ||
-          f.id == can::kHeartbeat);
-}
-
 // What a log holds, read strictly (bounds in docs/can.md, "Replay").
 struct LogContent {
   std::deque<std::pair<int64_t, can::Frame>> crane;  // [us since the first line]
@@ -63,7 +58,17 @@ struct LogContent {
   std::string cut, iface = "replay";
   // The controller's heartbeats [us]: the first saying Fault, the last saying Running, the last of any.
   int64_t first_fault = -1, last_running = -1, last_heartbeat = -1;
+  // A real-time deploy log: how late each cycle began [us of controller time; -1: no heartbeat of it],
+  // from the stamp of its first Running or Fault heartbeat (deploy_log.h).
+  std::vector<int64_t> late_us;
 };
+
+// The cycle a real-time deploy log's heartbeat of 16-bit cycle `c`, stamped `at` [us], belongs to: the
+// last one with that number that began at or before its stamp (a cycle begins late, never early).
+int64_t CycleOf(uint16_t c, int64_t at) {
+  const int64_t wraps = (at / kCycleUs - c) >= 0 ? (at / kCycleUs - c) / 65536 : -1;
+  return c + 65536 * wraps;
+}
 
 constexpr std::size_t kMaxLineLength = 512;  // [characters]; candump's lines here are under 100
 constexpr int64_t kMaxJump = 5000000;        // [us] between consecutive lines
@@ -79,7 +84,9 @@ LogContent ReadLog(const std::string& log) {
   can::Decoder controller;  // the recorded controller's frames: their heartbeat states
   can::Signals hb;
   std::string line, why, iface;
-  int64_t t0 = -1, previous = 0;
+  // The controller's frames of a real-time deploy log are stamped when their cycle began, up to the
+  // stall bound after the crane's frames of the following cycles: each side goes forward on its own.
+  int64_t t0 = -1, previous = 0, previous_ctrl = 0;
   long n = 0;
   auto bad = [&](const std::string& what) { return InputError(fmt::format("{}:{}: {}", log, n, what)); };
   for (;;) {
@@ -124,18 +131,30 @@ LogContent ReadLog(const std::string& log) {
     int64_t t = 0;
     can::Frame f;
     if (!can::ParseCandumpLine(line, t, iface, f, why)) throw bad(why);
-    if (t0 < 0) t0 = previous = t;
-    if (t < previous) throw bad(fmt::format("the timestamp goes backwards ({:.6f} after {:.6f})", t * 1e-6, previous * 1e-6));
-    if (t - previous > kMaxJump) {
+    if (t0 < 0) t0 = previous = previous_ctrl = t;
+    const bool stamped_at_start = c.mode && !c.mode->sync && IsControllerFrame(f);
+    int64_t& before = stamped_at_start ? previous_ctrl : previous;
+    if (t < before) throw bad(fmt::format("the timestamp goes backwards ({:.6f} after {:.6f})", t * 1e-6, before * 1e-6));
+    const int64_t latest = std::max(previous, previous_ctrl);
+    if (t - latest > kMaxJump) {
       throw bad(fmt::format("the timestamp jumps {:.3f} s ({:.6f} after {:.6f}; at most {} s between lines)",
-                            (t - previous) * 1e-6, t * 1e-6, previous * 1e-6, kMaxJump / 1000000));
+                            (t - latest) * 1e-6, t * 1e-6, latest * 1e-6, kMaxJump / 1000000));
     }
     if (t - t0 > kMaxDuration) throw bad(fmt::format("the log is longer than {} s, replay's bound", kMaxDuration / 1000000));
-    previous = t;
+    before = t;
     c.iface = iface;
-    if (IsController(f)) {
+    if (IsControllerFrame(f)) {
       if (f.id == can::kHeartbeat && controller.Decode(f, hb) == can::Error::kNone) {
-        const int64_t at = t - t0;
+        int64_t at = t - t0;
+        if (stamped_at_start) {  // the cycle's own time; how late it began, once per cycle of the loop
+          const int64_t k = CycleOf(hb.controller_cycle, at);
+          const bool loop = hb.controller == can::Controller::kRunning || hb.controller == can::Controller::kFault;
+          if (k >= 0 && loop) {
+            if (static_cast<size_t>(k) >= c.late_us.size()) c.late_us.resize(static_cast<size_t>(k) + 1, -1);
+            if (c.late_us[static_cast<size_t>(k)] < 0) c.late_us[static_cast<size_t>(k)] = at - k * kCycleUs;
+          }
+          at = std::max<int64_t>(0, k) * kCycleUs;
+        }
         c.last_heartbeat = at;
         if (hb.controller == can::Controller::kRunning) c.last_running = at;
         if (hb.controller == can::Controller::kFault && c.first_fault < 0) c.first_fault = at;
@@ -185,6 +204,10 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   can::CanCraneOptions co;
   co.sync = c.mode && c.mode->sync;
   if (c.mode) co.sync_timeout_s = c.mode->sync_timeout_s, co.safety.max_missed_cycles = c.mode->max_missed_cycles;
+  // A real-time deploy log: the pacer's stall check on the stamps of each cycle's start, as deploy runs it.
+  const bool judge_stall = c.mode && !c.mode->sync;
+  const double wall_period = c.mode ? c.mode->period_s / c.mode->time_scale : 0.0;
+  long overruns = 0;
   LogTransport bus(std::move(c.crane), c.iface);
   co.clock = [&bus] { return bus.clock(); };
   can::CanCrane crane(bus, co);
@@ -202,6 +225,12 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   for (long k = 0; end_us >= 0 && k * kCycleUs <= end_us; ++k) {
     const double t = k * 0.01;
     bus.now_us = k * kCycleUs;
+    if (judge_stall && static_cast<size_t>(k) < c.late_us.size() && c.late_us[static_cast<size_t>(k)] >= 0) {
+      const double late = Pacer::LateFromUs(c.late_us[static_cast<size_t>(k)], c.mode->time_scale);
+      if (Pacer::Overrun(late, wall_period)) ++overruns;
+      const std::string stall = Pacer::Stall(k, late, c.mode->max_missed_cycles, wall_period, overruns);
+      if (!stall.empty()) crane.Fail(stall, t);
+    }
     const auto status = crane.Read(t, 0.01, state);
     controller::ValveCommand cmd;
     double u_comp = 0;
@@ -233,7 +262,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   r.fault = crane.fault();
   const std::string logged = LoggedFault(r.logged_end);
   if (r.fault.empty() && r.refused.empty() && !logged.empty()) {
-    r.fault = logged;  // a fault no frame of the log shows (a failing socket, a stall): the deployment's word
+    r.fault = logged;  // a fault no frame of the log shows (a failing socket; a stall in a log older than the cycle stamps): the deployment's word
     r.fault_from_log = true;
   }
   if (const auto at = r.logged_end.find("stopped by "); at != std::string::npos) {

@@ -3,7 +3,8 @@
 // same CAN backend the deployment uses (through a transport that plays the
 // log), the controller steps at 100 Hz of the log's time with the
 // deployment's checks (sensor timeout, the sync mode's wait, the tracking
-// watchdog, the start pose), and what it would have commanded is written to
+// watchdog, the start pose, in real time the pacer's stall bound on the
+// stamps of each cycle's start), and what it would have commanded is written to
 // a CSV. A crane deploy log (deploy_log.h) is replayed to the controller's
 // last cycle, in the mode its header names, and its end line is compared
 // with the replay's own end (docs/can.md, "Replay").
