@@ -18,9 +18,17 @@ if(CRANE_RUNTIME_ONLY)
 endif()
 
 # crane: the workstation's CLI (simulation, rendering, batches, and the bus).
-add_executable(crane main.cc kinematics_cmd.cc model_check_cmd.cc experiment_cmd.cc calibrate_cmd.cc train_cmd.cc
+add_executable(crane main.cc kinematics_cmd.cc model_check_cmd.cc experiment_cmd.cc run_cmd.cc calibrate_cmd.cc train_cmd.cc
                render_cmd.cc batch_cmd.cc ecu_cmd.cc stability_cmd.cc adaptation_cmd.cc)
 target_include_directories(crane PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane PRIVATE crane_cli_base crane::kinematics crane::controller crane::sim crane::studies crane::renders
                       crane::deploy crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt crane_warnings)
 set_target_properties(crane PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+# crane --version: the project's version, and the commit of every build (cmake/GitCommit.cmake).
+add_custom_target(crane_git_commit
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.h
+                          -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
+                  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.h)
+add_dependencies(crane crane_git_commit)
+target_include_directories(crane PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(crane PRIVATE CRANE_VERSION="${PROJECT_VERSION}")

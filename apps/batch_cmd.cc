@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
+#include <sstream>
 
 #include "apps/cli.h"
 #include "controller/estimator/estimator.h"
@@ -20,11 +22,12 @@ struct BatchArgs {
   std::string sweep, out, shard, only;
   int jobs = 0;
   size_t count = 0;
-  bool one_at_a_time = false;
+  bool one_at_a_time = false, json = false;
 };
 struct MergeArgs {
   std::vector<std::string> dirs;
   std::string out;
+  bool json = false;
 };
 
 // summary.json's statistics as a table, a histogram per metric and the metrics over the varied keys
@@ -38,8 +41,23 @@ void ReportVerdicts(const nlohmann::ordered_json& verdicts, size_t cases, const 
   for (const auto& c : out_of_spec) fmt::print("  {}\n", c);
 }
 
-void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& rows, const nlohmann::ordered_json& stats,
-                      const std::string& dir) {
+// The plots' files; with `json`, the table is left to the caller's JSON and nothing is printed
+// but the errors.
+std::vector<std::string> ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& rows,
+                                          const nlohmann::ordered_json& stats, const std::string& dir, bool json) {
+  std::vector<std::string> plots;
+  if (!renders::GnuplotAvailable()) {
+    fmt::print(json ? stderr : stdout, "gnuplot is not installed: no distribution plots (apt-get install gnuplot-nox)\n");
+  } else {
+    try {
+      plots = renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir);
+      // Over the varied keys, when there are one or two that form a grid.
+      for (const auto& png : renders::WriteSweepPlots(sweep, rows, dir)) plots.push_back(png);
+    } catch (const renders::RenderError& e) {  // the tables are written: a plot that fails is reported, not fatal
+      fmt::print(stderr, "crane batch: no distribution plots: {}\n", e.what());
+    }
+  }
+  if (json) return plots;
   fmt::print("statistics ({} rows; p5, p95: percentiles by linear interpolation, type 7):\n", rows.size());
   fmt::print("{:<22} {:>6} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13}\n", "metric", "count", "mean", "min", "p5", "median",
              "p95", "max");
@@ -48,17 +66,23 @@ void ReportStatistics(const std::string& sweep, const nlohmann::ordered_json& ro
     for (const char* k : {"mean", "min", "p5", "median", "p95", "max"}) fmt::print(" {:>13.6g}", s[k].get<double>());
     fmt::print("\n");
   }
-  if (!renders::GnuplotAvailable()) {
-    fmt::print("gnuplot is not installed: no distribution plots (apt-get install gnuplot-nox)\n");
-    return;
-  }
-  try {
-    for (const auto& png : renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir)) fmt::print("wrote {}\n", png);
-    // Over the varied keys, when there are one or two that form a grid.
-    for (const auto& png : renders::WriteSweepPlots(sweep, rows, dir)) fmt::print("wrote {}\n", png);
-  } catch (const renders::RenderError& e) {  // the tables are written: a plot that fails is reported, not fatal
-    fmt::print(stderr, "crane batch: no distribution plots: {}\n", e.what());
-  }
+  for (const auto& png : plots) fmt::print("wrote {}\n", png);
+  return plots;
+}
+
+// --json: what the tables print, as one object (summary.json's statistics and verdicts).
+nlohmann::ordered_json ReportJson(const nlohmann::ordered_json& verdicts, const std::vector<std::string>& out_of_spec,
+                                  const nlohmann::ordered_json& stats, const std::string& csv, const std::string& json,
+                                  const std::vector<std::string>& plots) {
+  return {{"verdicts", verdicts}, {"out_of_spec", {{"count", out_of_spec.size()}, {"cases", out_of_spec}}},
+          {"statistics", stats}, {"summary_csv", csv}, {"summary_json", json}, {"plots", plots}};
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
 }
 
 int RunOneAtATime(const BatchArgs& a) {
@@ -81,6 +105,10 @@ int RunOneAtATime(const BatchArgs& a) {
     r = studies::RunSensitivity(a.sweep, a.count, b);
   } catch (const scenario::ScenarioError& e) {
     throw UsageError(e.what());
+  }
+  if (a.json) {  // the table's JSON, as written
+    fmt::print("{}\n", nlohmann::ordered_json::parse(ReadFile(r.json)).dump(2));
+    return 0;
   }
   fmt::print("sensitivity of {} one key at a time ({} cases each):\n", r.sweep, r.rows.empty() ? 0 : r.rows.back().cases);
   for (const auto& row : r.rows) {
@@ -110,6 +138,7 @@ Action AddBatch(CLI::App& sub) {
                "Sensitivity: a batch per random key drawn alone, then all together, into the output folder's\n"
                "<key>/ and all/; one table of each one's verdicts, cases out of spec and spec'd metrics\n"
                "(sensitivity.csv, sensitivity.json). Exit 0 when every batch ran: out of spec is its result");
+  sub.add_flag("--json", o->json, "Print the report (counts, verdicts, cases out of spec, statistics, files) as JSON");
   sub.footer("Cases already complete in the output folder are skipped: rerun the same command after an interruption.\n"
              "Exit codes: 0 every case met the sweep's spec (without `spec:`, every case settled), 1 some case\n"
              "did not (each listed, and recorded in the summary), 2 bad input.");
@@ -139,10 +168,18 @@ Action AddBatch(CLI::App& sub) {
       }
     };
     const studies::BatchReport r = studies::RunBatch(sweep, b);
+    if (o->json) {
+      nlohmann::ordered_json j = {{"sweep", sweep.name}, {"shard", fmt::format("{}/{}", b.shard.index, b.shard.count)},
+                                  {"cases", r.total}, {"ran", r.ran}, {"skipped", r.skipped}, {"not_settled", r.failed}};
+      j.update(ReportJson(r.verdicts, r.out_of_spec, r.statistics, r.summary_csv, r.summary_json,
+                          ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, true)));
+      fmt::print("{}\n", j.dump(2));
+      return r.out_of_spec.empty() ? 0 : 1;
+    }
     fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} not settled\nwrote {}\nwrote {}\n",
                sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
                r.summary_json);
-    ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir);
+    ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, false);
     ReportVerdicts(r.verdicts, r.rows.size(), r.out_of_spec);
     return r.out_of_spec.empty() ? 0 : 1;
   };
@@ -152,15 +189,25 @@ Action AddBatchMerge(CLI::App& sub) {
   auto o = std::make_shared<MergeArgs>();
   sub.add_option("dirs", o->dirs, "Batch output folders (shards of one sweep)")->required();
   sub.add_option("--out", o->out, "Folder for the merged summary")->required();
+  sub.add_flag("--json", o->json, "Print the report (missing and duplicate cases, verdicts, statistics, files) as JSON");
   return [o]() -> int {
     const auto m = studies::MergeBatches(o->dirs, o->out);
+    const bool ok = m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty();
+    if (o->json) {
+      nlohmann::ordered_json j = {{"sweep", m.sweep}, {"cases", m.rows.size()}, {"folders", o->dirs.size()},
+                                  {"missing", m.missing}, {"duplicates", m.duplicates}};
+      j.update(ReportJson(m.verdicts, m.out_of_spec, m.statistics, m.summary_csv, m.summary_json,
+                          ReportStatistics(m.sweep, m.rows, m.statistics, o->out, true)));
+      fmt::print("{}\n", j.dump(2));
+      return ok ? 0 : 1;
+    }
     fmt::print("merged {} cases from {} folders\n", m.rows.size(), o->dirs.size());
     for (const auto& c : m.missing) fmt::print("missing: {}\n", c);
     for (const auto& c : m.duplicates) fmt::print("duplicate: {}\n", c);
     fmt::print("wrote {}\nwrote {}\n", m.summary_csv, m.summary_json);
-    ReportStatistics(m.sweep, m.rows, m.statistics, o->out);
+    ReportStatistics(m.sweep, m.rows, m.statistics, o->out, false);
     ReportVerdicts(m.verdicts, m.rows.size(), m.out_of_spec);
-    return m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() ? 0 : 1;
+    return ok ? 0 : 1;
   };
 }
 

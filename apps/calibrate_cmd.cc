@@ -79,7 +79,8 @@ std::string Pct(double v) { return std::isfinite(v) ? fmt::format("{:8.2f}", v) 
 
 Action AddCalibrate(CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  sub.add_option("--out", o->out, "Campaign CSV to write")->capture_default_str();
+  sub.add_option("--csv", o->out, "Campaign CSV to write")->capture_default_str();
+  DeprecatedOption(sub, "--out", "--csv", o->out);
   sub.add_option("--points", o->points, "Poses over the workspace")->capture_default_str()->check(CLI::Range(4, 100000));
   sub.add_option("--first", o->first, "Halton index of the first pose (another range: a held-out set)")
       ->capture_default_str()

@@ -12,11 +12,18 @@
 #include "apps/cli_base.h"
 #include "studies/paper_experiments.h"
 
+namespace crane::renders {
+struct RenderOptions;
+}
+
 namespace crane::apps {
 
 Action AddKinematics(CLI::App& sub);
 Action AddModelCheck(CLI::App& sub);
 Action AddExperiment(CLI::App& sub);
+Action AddRun(CLI::App& sub);
+// Renders (renders/render_experiment.h) and prints as `crane render` does; `layout` as written.
+int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layout);
 Action AddCalibrate(CLI::App& sub);
 Action AddTrain(CLI::App& sub);
 
@@ -38,5 +45,8 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& args);
 // Validated (UsageError naming the value); out defaults to out/NAME.
 studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& args);
 void PrintExperimentTable(const nlohmann::ordered_json& summary);
+// Runs `e`, draws the deflection plot into its out_dir, prints the table (or the summary as
+// JSON); exit code 0 when the runs settled (studies::ExperimentReport::ok), else 1.
+int RunAndReport(const studies::ExperimentOptions& e, bool json, const std::string& program);
 
 }  // namespace crane::apps

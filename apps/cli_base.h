@@ -29,6 +29,14 @@ using Action = std::function<int()>;
 // error.
 int RunCli(CLI::App& app, const std::map<CLI::App*, Action>& actions, int argc, char** argv, const char* program);
 
+// An old spelling of an option that still works: `old_name VALUE` sets `target` as `current` does,
+// with a note on stderr naming the new spelling; hidden from --help.
+void DeprecatedOption(CLI::App& sub, const std::string& old_name, const std::string& current, std::string& target);
+
+// The bash completion script of `app` (its subcommands, their long options, the choices of an
+// option with a fixed set), for `program`: generated from the definition, never written by hand.
+std::string BashCompletion(const CLI::App& app, const std::string& program);
+
 // Parses "a,b,c" into exactly n numbers; throws UsageError naming the option.
 std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n);
 

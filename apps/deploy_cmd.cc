@@ -122,7 +122,8 @@ Action AddReplay(CLI::App& sub) {
   sub.add_option("log", o->log, "A candump log (crane deploy --candump, or a real bus's)")->required();
   sub.add_option("--scenario", o->scenario, "Scenario file of the controller (default: scenarios/lab-path/compensated.yaml)");
   sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
-  sub.add_option("--out", o->out, "CSV of what the controller would have commanded")->capture_default_str();
+  sub.add_option("--csv", o->out, "CSV of what the controller would have commanded")->capture_default_str();
+  DeprecatedOption(sub, "--out", "--csv", o->out);
   return [o]() -> int {
     const scenario::Scenario sc = ReadScenario(o->scenario);
     const auto est = EstimatorFor(sc, o->weights);

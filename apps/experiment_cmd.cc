@@ -2,6 +2,7 @@
 // controller in lockstep at 100 Hz; CSVs and a summary beside the paper's figures.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "apps/cli.h"
@@ -9,6 +10,7 @@
 #include "renders/gl_context.h"
 #include "renders/plots.h"
 #include "studies/paper_experiments.h"
+#include "studies/spec.h"
 
 namespace crane::apps {
 
@@ -26,14 +28,30 @@ std::string Mm(const nlohmann::ordered_json& v) {
   return v.is_number() ? fmt::format("{:8.2f}", v.get<double>()) : std::string("       -");
 }
 
+// A scenario run's metrics (a batch row's, studies/row_metrics.h): each number, "-" for a null
+// (its reason under "not determined").
+void PrintScenarioMetrics(const nlohmann::ordered_json& s) {
+  const auto& m = s["metrics"];
+  fmt::print("\n  run {} against its reference runs (docs/scenario.md, \"Sweeps\", for each metric)\n",
+             s["runs"].back()["name"].get<std::string>());
+  for (const auto& key : studies::RowMetrics()) {
+    if (!m.contains(key)) continue;
+    const auto& v = m[key];
+    fmt::print("    {:28} {}\n", key, v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : std::string("-"));
+  }
+}
+
 }  // namespace
 
 void PrintExperimentTable(const nlohmann::ordered_json& s) {
-  fmt::print("experiment {}: {} -> {}, path {:.1f} s\n", s["experiment"].get<std::string>(), s["from"].dump(),
-             s["to"].dump(), s["path_duration_s"].get<double>());
+  const std::string what = s.contains("scenario") ? "scenario " + s["scenario"].get<std::string>()
+                                                  : "experiment " + s["experiment"].get<std::string>();
+  fmt::print("{}: {} -> {}, path {:.1f} s\n", what, s["from"].dump(), s["to"].dump(), s["path_duration_s"].get<double>());
+  size_t width = 12;  // the longest run name: a scenario's references are NAME-uncompensated
+  for (const auto& r : s["runs"]) width = std::max(width, r["name"].get<std::string>().size());
   for (const auto& r : s["runs"]) {
-    fmt::print("  run {:12} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  adaptation {:3}  {}\n",
-               r["name"].get<std::string>(), r["payload_kg"].get<double>(), r["position_control"] ? "on" : "off",
+    fmt::print("  run {:{}} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  adaptation {:3}  {}\n",
+               r["name"].get<std::string>(), width, r["payload_kg"].get<double>(), r["position_control"] ? "on" : "off",
                r["static_compensation"] ? "on" : "off", r["dynamic_compensation"] ? "on" : "off",
                r.value("payload_adaptation", false) ? "on" : "off", r["verdict"].get<std::string>());
     fmt::print("      {}\n", r["verdict_reason"].get<std::string>());
@@ -51,7 +69,8 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
     fmt::print("    reduction [%]                       {}   {}                            {}\n", Mm(s["reduction_pct"]),
                Mm(pc["reduction_pct"]), paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
   }
-  if (s.contains("motion")) {
+  if (s.contains("metrics")) PrintScenarioMetrics(s);
+  if (s.contains("motion") && s["motion"].contains("compensated")) {
     const auto& m = s["motion"];
     const auto& pm = s["paper_configuration"]["motion"];
     fmt::print("\n  during the motion ({:.1f}-{:.1f} s), tip against the unloaded run   model [mm]   model, the paper's configuration [mm]\n",
@@ -165,54 +184,55 @@ studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
     return e;
 }
 
+int RunAndReport(const studies::ExperimentOptions& e, bool json, const std::string& program) {
+  studies::ExperimentReport r;
+  try {
+    r = studies::RunExperiment(e);
+  } catch (const controller::EstimatorFileError& err) {
+    throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
+  }
+  // The deflection against time in mm (gnuplot; without it, said and
+  // skipped: the experiment's results are its CSVs and summary).
+  std::string plot;
+  if (r.completed && !e.out_dir.empty()) {  // a run that did not settle is the one to look at
+    if (!renders::GnuplotAvailable()) {
+      fmt::print(stderr, "{}: gnuplot is not installed: no deflection plot (apt-get install gnuplot-nox)\n", program);
+    } else {
+      std::vector<renders::PlotRun> runs;
+      for (const auto& run : r.summary["runs"]) {
+        const auto& m = run.value("motion_max_z_mm", nlohmann::ordered_json());
+        runs.push_back({run["name"].get<std::string>(), run["csv"].get<std::string>(),
+                        run["payload_kg"].get<double>() == 0.0,  // each configuration's unloaded run
+                        m.is_number() ? m.get<double>() : NAN});
+      }
+      renders::MotionWindow window = renders::kNoWindow;
+      if (r.summary.contains("motion")) {
+        window = {r.summary["motion"]["window_s"][0].get<double>(), r.summary["motion"]["window_s"][1].get<double>()};
+      }
+      try {
+        plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir, window);
+      } catch (const renders::RenderError& err) {  // the CSVs are written: a plot that fails is reported
+        fmt::print(stderr, "{}: no deflection plot: {}\n", program, err.what());
+      }
+    }
+  }
+  if (json) {
+    auto s = r.summary;
+    if (!plot.empty()) s["plots"] = {plot};
+    fmt::print("{}\n", s.dump(2));
+  } else {
+    PrintExperimentTable(r.summary);
+    if (!plot.empty()) fmt::print("  wrote {}\n", plot);
+  }
+  return r.ok ? 0 : 1;
+}
+
 Action AddExperiment(CLI::App& sub) {
   auto o = std::make_shared<ExperimentArgs>();
   AddExperimentArgs(sub, *o);
   auto json = std::make_shared<bool>(false);
   sub.add_flag("--json", *json, "Print the summary as JSON");
-  return [o, json]() -> int {
-    const studies::ExperimentOptions e = ExperimentOptionsFrom(*o);
-    studies::ExperimentReport r;
-    try {
-      r = studies::RunExperiment(e);
-    } catch (const controller::EstimatorFileError& err) {
-      throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
-    }
-    // The deflection against time in mm (gnuplot; without it, said and
-    // skipped: the experiment's results are its CSVs and summary).
-    std::string plot;
-    if (r.completed && !e.out_dir.empty()) {  // a run that did not settle is the one to look at
-      if (!renders::GnuplotAvailable()) {
-        fmt::print(stderr, "crane experiment: gnuplot is not installed: no deflection plot (apt-get install gnuplot-nox)\n");
-      } else {
-        std::vector<renders::PlotRun> runs;
-        for (const auto& run : r.summary["runs"]) {
-          const auto& m = run.value("motion_max_z_mm", nlohmann::ordered_json());
-          runs.push_back({run["name"].get<std::string>(), run["csv"].get<std::string>(),
-                          run["payload_kg"].get<double>() == 0.0,  // each configuration's unloaded run
-                          m.is_number() ? m.get<double>() : NAN});
-        }
-        renders::MotionWindow window = renders::kNoWindow;
-        if (r.summary.contains("motion")) {
-          window = {r.summary["motion"]["window_s"][0].get<double>(), r.summary["motion"]["window_s"][1].get<double>()};
-        }
-        try {
-          plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir, window);
-        } catch (const renders::RenderError& err) {  // the CSVs are written: a plot that fails is reported
-          fmt::print(stderr, "crane experiment: no deflection plot: {}\n", err.what());
-        }
-      }
-    }
-    if (*json) {
-      auto s = r.summary;
-      if (!plot.empty()) s["plots"] = {plot};
-      fmt::print("{}\n", s.dump(2));
-    } else {
-      PrintExperimentTable(r.summary);
-      if (!plot.empty()) fmt::print("  wrote {}\n", plot);
-    }
-    return r.ok ? 0 : 1;
-  };
+  return [o, json]() -> int { return RunAndReport(ExperimentOptionsFrom(*o), *json, "crane experiment"); };
 }
 
 }  // namespace crane::apps

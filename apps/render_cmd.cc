@@ -22,6 +22,51 @@ struct RenderArgs {
 };
 }  // namespace
 
+int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layout) {
+  if (!r.video.empty()) {
+    const auto slash = r.video.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : r.video.substr(0, slash);
+    if (access(dir.c_str(), W_OK) != 0) throw IoError(fmt::format("--video {}: {}", r.video, IoMessage(dir, "write into")));
+  }
+  const bool tty = isatty(fileno(stderr));
+  const auto start = std::chrono::steady_clock::now();
+  r.progress = [&](int done, int total) {
+    if (!tty || (done % 10 && done != total)) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    fmt::print(stderr, "\rrender: {}/{} frames, {:.0f} s left   ", done, total, s / done * (total - done));
+    if (done == total) fmt::print(stderr, "\n");
+  };
+  renders::RenderResult out;
+  try {
+    out = renders::RenderExperiment(r);
+  } catch (const controller::EstimatorFileError& err) {
+    throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
+  } catch (const renders::RenderError& err) {
+    fmt::print(stderr, "crane: render: {}\n", err.what());
+    return 1;
+  }
+  auto summary = out.report.summary;
+  summary["video"] = out.video;
+  summary["frames"] = out.frames;
+  summary["render_wall_s"] = out.render_wall_s;
+  summary["render_fps"] = out.frames / out.render_wall_s;
+  // Video seconds per wall second of rendering and encoding.
+  summary["render_realtime_factor"] = out.frames / r.settings.fps / out.render_wall_s;
+  summary["layout"] = layout;
+  summary["plots"] = out.plots;
+  if (json) {
+    fmt::print("{}\n", summary.dump(2));
+  } else {
+    PrintExperimentTable(out.report.summary);
+    fmt::print("  rendered {} frames ({}x{}, {} fps, {}, {}) in {:.1f} s: {:.1f} frames/s, {:.2f}x real time\n",
+               out.frames, r.settings.width, r.settings.height, r.settings.fps, r.settings.best ? "best" : "fast", layout,
+               out.render_wall_s, out.frames / out.render_wall_s, out.frames / r.settings.fps / out.render_wall_s);
+    fmt::print("  wrote {}\n", out.video);
+    for (const auto& p : out.plots) fmt::print("  wrote {}\n", p);
+  }
+  return out.report.ok ? 0 : 1;
+}
+
 Action AddRender(CLI::App& sub) {
   auto o = std::make_shared<RenderArgs>();
   AddExperimentArgs(sub, o->experiment);
@@ -48,48 +93,7 @@ Action AddRender(CLI::App& sub) {
     r.settings.best = o->quality == "best";
     r.settings.layout = renders::ParseLayout(o->layout);  // InputError naming --layout: exit code 2
     r.plots = !o->no_plots;
-    if (!r.video.empty()) {
-      const auto slash = r.video.rfind('/');
-      const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : r.video.substr(0, slash);
-      if (access(dir.c_str(), W_OK) != 0) throw IoError(fmt::format("--video {}: {}", r.video, IoMessage(dir, "write into")));
-    }
-    const bool tty = isatty(fileno(stderr));
-    const auto start = std::chrono::steady_clock::now();
-    r.progress = [&](int done, int total) {
-      if (!tty || (done % 10 && done != total)) return;
-      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      fmt::print(stderr, "\rrender: {}/{} frames, {:.0f} s left   ", done, total, s / done * (total - done));
-      if (done == total) fmt::print(stderr, "\n");
-    };
-    renders::RenderResult out;
-    try {
-      out = renders::RenderExperiment(r);
-    } catch (const controller::EstimatorFileError& err) {
-      throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
-    } catch (const renders::RenderError& err) {
-      fmt::print(stderr, "crane: render: {}\n", err.what());
-      return 1;
-    }
-    auto summary = out.report.summary;
-    summary["video"] = out.video;
-    summary["frames"] = out.frames;
-    summary["render_wall_s"] = out.render_wall_s;
-    summary["render_fps"] = out.frames / out.render_wall_s;
-    // Video seconds per wall second of rendering and encoding.
-    summary["render_realtime_factor"] = out.frames / o->fps / out.render_wall_s;
-    summary["layout"] = o->layout;
-    summary["plots"] = out.plots;
-    if (o->json) {
-      fmt::print("{}\n", summary.dump(2));
-    } else {
-      PrintExperimentTable(out.report.summary);
-      fmt::print("  rendered {} frames ({}x{}, {} fps, {}, {}) in {:.1f} s: {:.1f} frames/s, {:.2f}x real time\n",
-                 out.frames, o->width, o->height, o->fps, o->quality, o->layout, out.render_wall_s,
-                 out.frames / out.render_wall_s, out.frames / o->fps / out.render_wall_s);
-      fmt::print("  wrote {}\n", out.video);
-      for (const auto& p : out.plots) fmt::print("  wrote {}\n", p);
-    }
-    return out.report.ok ? 0 : 1;
+    return RenderAndReport(r, o->json, o->layout);
   };
 }
 

@@ -21,7 +21,8 @@ struct Options {
 Action AddTrain(CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("campaign", o->campaign, "Campaign CSV (crane calibrate, or a real laser-tracker campaign)")->required();
-  sub.add_option("--out", o->out, "Weights JSON to write")->capture_default_str();
+  sub.add_option("--weights-out", o->out, "Weights JSON to write")->capture_default_str();
+  DeprecatedOption(sub, "--out", "--weights-out", o->out);
   sub.add_option("--method", o->method, "lm (Levenberg-Marquardt) or backprop (the paper's, eq. 44-51)")
       ->capture_default_str()
       ->check(CLI::IsMember({"lm", "backprop"}));

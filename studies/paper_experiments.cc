@@ -21,7 +21,7 @@
 #include "sim/analysis.h"
 #include "sim/model.h"
 #include "sim/plant.h"
-#include "scenario/scenario.h"
+#include "studies/row_metrics.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -83,12 +83,46 @@ ordered_json FirstModeSummary(const std::string& model_path, const std::vector<R
   return f;
 }
 
+// A scenario file's run (the last) against its references (ExperimentRunsAsSpecified's order):
+// the batch row's metrics (studies/row_metrics.h), their nulls' reasons into `nulls`, and each
+// loaded run's largest |dz| in the motion for the deflection plot.
+void ScenarioMetrics(const std::vector<RunSpec>& specs, const std::vector<RunResult>& runs, ordered_json& s,
+                     ordered_json& nulls) {
+  const size_t n = specs.size();
+  const Reference unloaded = ReferenceOf(runs[0], specs[0]);
+  const std::optional<Reference> uncompensated =
+      n == 3 ? std::optional<Reference>(ReferenceOf(runs[1], specs[1])) : std::nullopt;
+  ordered_json row;
+  FillRow(row, runs[n - 1], specs[n - 1], unloaded, uncompensated);
+  for (const auto& [k, why] : row["null_reasons"].items()) nulls[k] = why;
+  row.erase("null_reasons");
+  const auto [from, to] = MotionWindow(specs[n - 1]);
+  s["motion"] = {{"window_s", {from, to}}};
+  s["runs"][n - 1]["motion_max_z_mm"] = row["motion_max_z_mm"];
+  if (n == 3) {
+    const MotionDeviation m = CompareMotion(Trace(runs[1], "run " + runs[1].name), Trace(runs[0], "run " + runs[0].name), from, to);
+    s["runs"][1]["motion_max_z_mm"] = Number(m.max_z_mm);
+  }
+  s["metrics"] = row;
+}
+
 }  // namespace
 
 
 const std::vector<std::string>& ExperimentNames() {
   static const std::vector<std::string> names{"lab-path", "sim-path", "impulse"};
   return names;
+}
+
+ExperimentOptions ScenarioExperiment(const std::string& file, const std::string& out_dir) {
+  const scenario::Scenario sc = scenario::LoadScenario(file);
+  ExperimentOptions o;
+  o.name = sc.run.name;
+  o.scenario_file = file;
+  o.model_path = sc.model_path;
+  o.weights_path = sc.Weights();
+  o.out_dir = out_dir;
+  return o;
 }
 
 std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
@@ -108,6 +142,13 @@ namespace {
 // with the command line's overrides put into the YAML before it is read, so
 // that they are validated like the file.
 std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
+  if (!o.scenario_file.empty()) {  // the references first, in the named experiments' order
+    const RunSpec run = scenario::LoadScenario(o.scenario_file).run;
+    std::vector<RunSpec> specs{UnloadedReference(run)};
+    if (Compensated(run)) specs.push_back(UncompensatedReference(run));
+    specs.push_back(run);
+    return specs;
+  }
   std::vector<std::string> runs;
   if (o.name == "lab-path" || o.name == "sim-path") {
     // Ours, then the same three in the paper's configuration (ControllerConfig::Paper).
@@ -200,6 +241,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
 
   ordered_json& s = report.summary;
   s["experiment"] = o.name;
+  if (!o.scenario_file.empty()) s["scenario"] = o.scenario_file;
   s["model"] = model;
   if (needs_estimator) s["weights"] = weights;
   double simulated = 0.0;
@@ -237,7 +279,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
 
   auto final_z = [&](int i) { return FinalTipZ(report.runs[i]); };
   ordered_json nulls = ordered_json::object();  // why a metric is null
-  if (o.name == "lab-path" || o.name == "sim-path") {
+  const bool named = o.scenario_file.empty();  // a scenario file may be called lab-path too
+  if (named && (o.name == "lab-path" || o.name == "sim-path")) {
     // Between settled runs only (CompareStatic); the paper's configuration against its own references
     // (the same loops: the deadzone u~/k_p of proportional loops moves the unloaded tip too).
     auto judged = [&](int i) {
@@ -281,7 +324,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
       s["paper"] = ordered_json::object();  // section 6 gives curves, not figures
     }
   }
-  if (o.name == "sim-path" || o.name == "impulse") {
+  if (named && (o.name == "sim-path" || o.name == "impulse")) {
     const int off = o.name == "impulse" ? 0 : 1, on = o.name == "impulse" ? 1 : 2;
     const Impulse& imp = *specs[off].impulse;
     const auto f_off = ImpulseDecay(report.runs[off], specs[off]);
@@ -304,8 +347,12 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
                             {"band_mm", specs[off].verdict.band * 1e3}};
     s["oscillation_rad_s"] = {{"off", Number(f_off.omega_d)}, {"on", Number(f_on.omega_d)}};
   }
+  if (!o.scenario_file.empty()) {
+    ScenarioMetrics(specs, report.runs, s, nulls);
+    report.ok = report.runs.back().verdict.ok();  // the references' verdicts decide only what is measured
+  }
   s["null_reasons"] = nulls;
-  if (o.name == "impulse") s["first_mode"] = FirstModeSummary(model, specs, report.runs);
+  if (o.name == "impulse" && o.scenario_file.empty()) s["first_mode"] = FirstModeSummary(model, specs, report.runs);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s["simulated_s"] = simulated;
   s["wall_s"] = wall;

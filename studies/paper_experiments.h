@@ -16,7 +16,11 @@ using scenario::DefaultWeightsPath;
 using scenario::ScenarioDir;
 
 struct ExperimentOptions {
-  std::string name;  // lab-path | sim-path | impulse
+  std::string name;  // lab-path | sim-path | impulse; a scenario file's run name
+  // "" : the named experiment; else this scenario file's run after its reference runs (the unloaded
+  // one, and the uncompensated one when it has a compensator), measured as a batch row is
+  // (studies/row_metrics.h) into the summary's `metrics` (ScenarioExperiment).
+  std::string scenario_file;
   std::optional<kinematics::CylinderPositions> from, to;
   std::optional<double> payload_kg, duration_s;
   std::optional<double> transition;  // eq. 66's u~ (default ControllerConfig's)
@@ -32,6 +36,10 @@ struct ExperimentOptions {
 };
 
 const std::vector<std::string>& ExperimentNames();
+
+// The options that run one scenario file (crane run FILE.yaml): its name, model and weights, the
+// CSVs and summary into out_dir. Throws ScenarioError naming the file, line and key.
+ExperimentOptions ScenarioExperiment(const std::string& file, const std::string& out_dir);
 
 // The runs an experiment consists of (with the options applied).
 std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o);

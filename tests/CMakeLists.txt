@@ -32,6 +32,13 @@ crane_test(verdict_test crane::studies crane::sim fmt::fmt yaml-cpp)
 crane_test(adaptation_loop_test crane::studies crane::sim)
 target_compile_definitions(verdict_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
 add_dependencies(verdict_test crane)
+crane_test(run_test nlohmann_json::nlohmann_json)
+target_compile_definitions(run_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
+add_dependencies(run_test crane)
+crane_test(cli_conventions_test)
+target_compile_definitions(cli_conventions_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
+                           CRANE_VERSION="${PROJECT_VERSION}")
+add_dependencies(cli_conventions_test crane)
 crane_test(cli_test crane::controller crane::can fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_MJCF_DIR="${CRANE_MJCF_DIR}" CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

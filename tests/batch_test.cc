@@ -299,6 +299,50 @@ TEST(Sweep, BadSweepsNameTheirKey) {
             std::string::npos);
 }
 
+// `set:` fixes keys for every case over the base's; a fixed key is not varied, and an error in it
+// names the sweep's line.
+TEST(Sweep, SetFixesKeysForEveryCase) {
+  const std::string d = Dir("sweep_set");
+  Write(d, "base.yaml", kGood);
+  const auto s = LoadSweep(Write(d, "s.yaml",
+                                 "base: base.yaml\n"
+                                 "set:\n"
+                                 "  controller.dynamic_compensation: false\n"
+                                 "  path.to: [0.40, 0.6151, 3.1]\n"
+                                 "product:\n"
+                                 "  payload: [300, 581]\n"));
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.varied_keys, std::vector<std::string>{"payload"});
+  for (const auto& c : s.cases) {
+    EXPECT_FALSE(c.scenario.run.controller.dynamic_compensation) << c.id;
+    EXPECT_EQ(c.scenario.run.to.x_t, 3.1) << c.id;
+    EXPECT_EQ(c.varied.size(), 1u) << c.id;
+  }
+  EXPECT_EQ(s.cases[1].scenario.run.payload_kg, 581.0);
+  EXPECT_TRUE(LoadScenario(d + "/base.yaml").run.controller.dynamic_compensation) << "the base is not changed";
+  const auto alone = LoadSweep(Write(d, "alone.yaml", "base: base.yaml\nset:\n  payload: 100\n"));
+  ASSERT_EQ(alone.cases.size(), 1u);
+  EXPECT_EQ(alone.cases[0].scenario.run.payload_kg, 100.0);
+  auto error = [&](const std::string& text) {
+    try {
+      LoadSweep(Write(d, "bad.yaml", text));
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string bad = d + "/bad.yaml";
+  EXPECT_NE(error("base: base.yaml\nset:\n  payload: -1\n").find(bad + ":3: set.payload: case-0000"), std::string::npos)
+      << error("base: base.yaml\nset:\n  payload: -1\n");
+  EXPECT_NE(error("base: base.yaml\nset:\n  controller.kpp: 1\n").find(":3: set.controller.kpp: case-0000"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nset:\n  payload: 300\nproduct:\n  payload: [1, 2]\n").find(":5: payload: varied and fixed by set: (line 3)"),
+            std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nset: [payload]\n").find(":2: set: expected a mapping"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nset:\n  payload.x: 1\n").find(":3: set.payload.x: a part of this key path is not a mapping"),
+            std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nfix: {}\n").find("unknown key (base, name, set, product, zip, random, spec)"), std::string::npos);
+}
+
 // The random block: each draw crossed with every product x zip case, the same draws for each.
 TEST(Sweep, RandomDrawsAreCrossedWithProductAndZip) {
   const std::string d = Dir("sweep_random");

@@ -132,7 +132,7 @@ TEST(Cli, ExperimentBadInputIsExitCode2NamingTheValue) {
   EXPECT_NE(std::system(("test -d " + out).c_str()), 0) << "not even the folder";
   const std::string bad = ::testing::TempDir() + "/bad_campaign.csv";
   std::ofstream(bad) << "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa\n0,0,0.4,x,3,7,1,1,1\n";
-  EXPECT_TRUE(IsUsageError(RunCrane("train " + bad + " --out " + ::testing::TempDir() + "/w.json"), bad + ":2: column 'x_k_m': 'x'"));
+  EXPECT_TRUE(IsUsageError(RunCrane("train " + bad + " --weights-out " + ::testing::TempDir() + "/w.json"), bad + ":2: column 'x_k_m': 'x'"));
 }
 
 TEST(Cli, CalibrateBadInputIsExitCode2NamingTheOption) {
@@ -251,7 +251,7 @@ std::string ReadAll(const std::string& path) {
 void ExpectBadLog(const std::string& log, const std::string& where, const std::string& why) {
   const std::string out = log + ".csv";
   std::remove(out.c_str());
-  EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --out " + out), {where, why})) << log;
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --csv " + out), {where, why})) << log;
   EXPECT_FALSE(std::ifstream(out).good()) << "no output after bad input: " << out;
   EXPECT_FALSE(std::ifstream(out + ".tmp").good()) << "no partial output: " << out;
 }
@@ -287,13 +287,13 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
     for (int i = 0; i + 1 < last; ++i) f << good[i] << "\n";
     f << good[last - 1].substr(0, 30);
   }
-  const auto cut = RunCrane("replay " + log + " --out " + log + ".csv");
+  const auto cut = RunCrane("replay " + log + " --csv " + log + ".csv");
   EXPECT_EQ(cut.code, 3) << cut.out;
   EXPECT_NE(cut.out.find("the log is cut: " + at(log, last) + " the last line has no end of line"), std::string::npos) << cut.out;
   // --out onto its own input, or onto the input through the CSV's temporary (a crashed run's NAME.tmp): refused.
-  EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --out " + log), {"--out " + log + " would overwrite the log"}));
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --csv " + log), {"--csv " + log + " would overwrite the log"}));
   const std::string crashed = WriteLog("crashed.log.tmp", good);
-  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --out " + ::testing::TempDir() + "/crashed.log"),
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --csv " + ::testing::TempDir() + "/crashed.log"),
                            {"would overwrite the log " + crashed}));
   EXPECT_EQ(ReadAll(crashed).size(), ReadAll(WriteLog("crashed.copy", good)).size()) << "the log was touched";
   log = WriteLog("id30.log", with(2, "(1700000000.000000) can0 4CFF1113#0000000000000000"));
@@ -323,10 +323,10 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
 TEST(Cli, ReplayReadsCrlfExactlyLikeLfAndExitsOneOnAFault) {
   const auto good = CraneLog(50);
   const std::string lf = WriteLog("lf.log", good), crlf = WriteLog("crlf.log", good, "\r\n");
-  const auto a = RunCrane("replay " + lf + " --out " + lf + ".csv");
+  const auto a = RunCrane("replay " + lf + " --csv " + lf + ".csv");
   ASSERT_EQ(a.code, 0) << a.out;
   EXPECT_NE(a.out.find("no fault"), std::string::npos) << a.out;
-  const auto b = RunCrane("replay " + crlf + " --out " + crlf + ".csv");
+  const auto b = RunCrane("replay " + crlf + " --csv " + crlf + ".csv");
   ASSERT_EQ(b.code, 0) << b.out;
   EXPECT_EQ(ReadAll(lf + ".csv"), ReadAll(crlf + ".csv"));
   EXPECT_GT(ReadAll(lf + ".csv").size(), 1000u);
@@ -335,7 +335,7 @@ TEST(Cli, ReplayReadsCrlfExactlyLikeLfAndExitsOneOnAFault) {
   auto gap = good;
   gap.erase(gap.begin() + 4 * 20, gap.begin() + 4 * 25);
   const std::string log = WriteLog("gap.log", gap);
-  const auto r = RunCrane("replay " + log + " --out " + log + ".csv");
+  const auto r = RunCrane("replay " + log + " --csv " + log + ".csv");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("FAULT t = 0.23 s: no sensor frame for more than 3 cycles"), std::string::npos) << r.out;
   EXPECT_TRUE(std::ifstream(log + ".csv").good()) << "a run that faults still writes its CSV";
@@ -398,7 +398,7 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
       std::fclose(file);
     }
     ASSERT_NE(fault, "") << which;
-    const auto r = RunCrane("replay " + log + " --out " + log + ".csv");
+    const auto r = RunCrane("replay " + log + " --csv " + log + ".csv");
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("FAULT " + fault + " (found by the replay)\n"), std::string::npos)
         << "deployed: " << fault << "\nreplayed: " << r.out;

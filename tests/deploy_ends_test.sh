@@ -47,7 +47,7 @@ finish() {
 compare() {
   local tag="$1" sc="$2" want="$3" rstatus=0 cause rcause
   [ "$dstatus" -eq "$want" ] || fail "$tag: deploy exited $dstatus, not $want: $(cat "$t/$tag.out" "$t/$tag.err")"
-  "$crane" replay "$t/$tag.log" --scenario "$sc" --out "$t/$tag.replay.csv" > "$t/$tag.replay.out" 2>&1 || rstatus=$?
+  "$crane" replay "$t/$tag.log" --scenario "$sc" --csv "$t/$tag.replay.csv" > "$t/$tag.replay.out" 2>&1 || rstatus=$?
   cause=$(sed -n 's/^deploy: .*; \(FAULT t = .*\|stopped by .*\|no fault\)$/\1/p' "$t/$tag.out")
   rcause=$(sed -n 's/^replay: [0-9]* cycles from .* (to t = [0-9.]* s); //p' "$t/$tag.replay.out")
   [ "$rstatus" -eq "$want" ] || fail "$tag: replay exited $rstatus, deploy $want: $(cat "$t/$tag.replay.out")"
@@ -95,7 +95,7 @@ start completed sync "$t/short.yaml"; finish; compare completed "$t/short.yaml" 
 # before the damage, exit 3, saying where. A line cut mid-way; a dropped-records marker; the end line lost.
 cut_case() {  # NAME EXPECTED-MESSAGE, on $t/NAME.log
   local rstatus=0
-  "$crane" replay "$t/$1.log" --scenario "$t/short.yaml" --out "$t/$1.csv" > "$t/$1.out" 2>&1 || rstatus=$?
+  "$crane" replay "$t/$1.log" --scenario "$t/short.yaml" --csv "$t/$1.csv" > "$t/$1.out" 2>&1 || rstatus=$?
   [ "$rstatus" -eq 3 ] && grep -q "the log is cut: .*$1.log:[0-9]*: $2" "$t/$1.out" || fail "$1: exit $rstatus: $(cat "$t/$1.out")"
   ok "$1: exit 3: $(grep 'the log is cut' "$t/$1.out" | sed "s|$t/||")"
 }
@@ -108,7 +108,7 @@ grep -v '^# crane deploy end' "$t/completed.log" > "$t/noend.log"
 cut_case noend "no end line: the deployment did not finish its log"
 # A fault no frame shows (a failing socket, a stall): the replay takes the end line's word and says so, exit 1.
 { grep -v '^# crane deploy end' "$t/completed.log"; echo "# crane deploy end: FAULT t = 3.00 s: can0: send: No buffer space available; 301 cycles"; } > "$t/socket.log"
-rstatus=0; "$crane" replay "$t/socket.log" --scenario "$t/short.yaml" --out "$t/socket.csv" > "$t/socket.out" 2>&1 || rstatus=$?
+rstatus=0; "$crane" replay "$t/socket.log" --scenario "$t/short.yaml" --csv "$t/socket.csv" > "$t/socket.out" 2>&1 || rstatus=$?
 [ "$rstatus" -eq 1 ] && grep -q "; FAULT t = 3.00 s: can0: send: No buffer space available (as the deployment logged it: no frame shows it)$" "$t/socket.out" \
   && grep -q "the replay ends the same$" "$t/socket.out" || fail "a logged fault no frame shows: exit $rstatus: $(cat "$t/socket.out")"
 ok "a fault no frame shows: replay exit 1: $(sed -n 's/^replay: [0-9]* cycles from .* (to t = [0-9.]* s); //p' "$t/socket.out")"
@@ -149,7 +149,7 @@ kill -9 "$dep"; at=$(since "$ready"); finish
   || fail "a crashed run's logs: $(ls "$t" | grep crash)"
 for f in crash.csv.tmp crash.log.tmp; do [ "$(tail -c 1 "$t/$f" | od -An -c | tr -d ' ')" = '\n' ] || fail "$f ends mid-line"; done
 last_csv=$(tail -1 "$t/crash.csv.tmp" | cut -d, -f1)
-rstatus=0; "$crane" replay "$t/crash.log.tmp" --scenario "$lab/payload.yaml" --out "$t/crash.replay.csv" > "$t/crash.replay.out" 2>&1 || rstatus=$?
+rstatus=0; "$crane" replay "$t/crash.log.tmp" --scenario "$lab/payload.yaml" --csv "$t/crash.replay.csv" > "$t/crash.replay.out" 2>&1 || rstatus=$?
 [ "$rstatus" -eq 3 ] || fail "the crashed log's replay exited $rstatus: $(cat "$t/crash.replay.out")"
 grep -q "the log is cut: .*crash.log.tmp:[0-9]*: no end line: the deployment did not finish its log" "$t/crash.replay.out" \
   || fail "the replay does not say where the log was cut: $(cat "$t/crash.replay.out")"

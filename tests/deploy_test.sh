@@ -87,7 +87,7 @@ sed -n 2p "$t/compensated.log" | grep -Eq '^\([0-9]+\.[0-9]{6}\) udp:[0-9]+:[0-9
   || fail "the frame log is not in candump's format: $(sed -n 2p "$t/compensated.log")"
 tail -1 "$t/compensated.log" | grep -Eq '^# crane deploy end: completed; [0-9]+ cycles$' || fail "no end line: $(tail -1 "$t/compensated.log")"
 grep -v '^#' "$t/compensated.log" | tail -1 | grep -Eq ' 0CFF2027#03' || fail "the last frame is not a Stopping heartbeat"
-"$crane" replay "$t/compensated.log" --scenario "$lab/compensated.yaml" --out "$t/replay.csv" > /dev/null
+"$crane" replay "$t/compensated.log" --scenario "$lab/compensated.yaml" --csv "$t/replay.csv" > /dev/null
 paste -d, <(cut -d, -f1,11-13 "$t/compensated.deploy.csv" | sed '$d') <(cut -d, -f1,7-9 "$t/replay.csv") | awk -F, \
   'NR > 1 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { print n " cycles replayed, " bad + 0 " differ"; exit bad > 0 || n < 4000 }' \
   || fail "the replay commands differ from the deployed ones"

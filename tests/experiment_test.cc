@@ -229,8 +229,8 @@ TEST(Experiment, ByteIdenticalCsvForOneAndTwoJobs) {
 }
 
 // The committed data (data/) is what the project's commands produce:
-//   crane calibrate --out data/campaign_581kg.csv
-//   crane train data/campaign_581kg.csv --out data/estimator_581kg.json
+//   crane calibrate --csv data/campaign_581kg.csv
+//   crane train data/campaign_581kg.csv --weights-out data/estimator_581kg.json
 TEST(Experiment, CommittedCampaignAndWeightsRegenerate) {
   const std::string data = std::filesystem::path(DefaultWeightsPath()).parent_path().string();
   const auto committed = controller::ReadCampaign(data + "/campaign_581kg.csv");

@@ -167,7 +167,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   std::error_code ec;
   for (const std::string& written : {csv_path, csv_path + ".tmp"}) {  // the CSV and its temporary
     if (std::filesystem::equivalent(written, log, ec)) {
-      throw InputError(fmt::format("replay: --out {} would overwrite the log {} it replays", csv_path, log));
+      throw InputError(fmt::format("replay: --csv {} would overwrite the log {} it replays", csv_path, log));
     }
   }
   LogContent c = ReadLog(log);
