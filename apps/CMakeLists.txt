@@ -32,3 +32,11 @@ add_custom_target(crane_git_commit
 add_dependencies(crane crane_git_commit)
 target_include_directories(crane PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(crane PRIVATE CRANE_VERSION="${PROJECT_VERSION}")
+
+# The bash completion, generated from the CLI's definition by the built program (crane completion);
+# installed by cmake/Install.cmake.
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/crane.bash
+                   COMMAND crane completion > ${CMAKE_CURRENT_BINARY_DIR}/crane.bash
+                   DEPENDS crane COMMENT "bash completion of crane")
+add_custom_target(crane_completion ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/crane.bash)
+set(CRANE_BASH_COMPLETION ${CMAKE_CURRENT_BINARY_DIR}/crane.bash PARENT_SCOPE)

@@ -90,7 +90,7 @@ Action AddCalibrate(CLI::App& sub) {
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--jobs", o->jobs, "Worker threads (default: one per core)")->check(CLI::NonNegativeNumber);
   sub.add_flag("--realistic", o->realistic,
-               "The laboratory's campaign: --drive, the transducers of --sensors (default "
+               "The laboratory's campaign: --drive, the transducers of --sensors (default: "
                "scenarios/realistic/lab-path.yaml), the AT960-class tracker (7.5 um + 3 um/m), --read 5");
   sub.add_flag("--drive", o->drive,
                "Drive each pose with the position controller from the previous one instead of placing the crane there");
@@ -104,8 +104,8 @@ Action AddCalibrate(CLI::App& sub) {
   given("--tracker-noise-per-m", o->tracker_noise_per_m, o->has_tracker_noise_per_m,
         "Its growth per metre of distance to the reflector [m/m]");
   given("--read", o->read, o->has_read, "Average each reading over this window, a sample per 10 ms [s] (0: one)");
-  given("--drive-settle", o->drive_settle, o->has_drive_settle, "Driven: hold before each reading [s] (default 10)");
-  given("--load-ramp", o->load_ramp, o->has_load_ramp, "Driven: the payload lifted over this long [s] (default 2)");
+  given("--drive-settle", o->drive_settle, o->has_drive_settle, "Driven: hold before each reading [s] (default: 10)");
+  given("--load-ramp", o->load_ramp, o->has_load_ramp, "Driven: the payload lifted over this long [s] (default: 2)");
   sub.add_option("--seed", o->seed, "Seed of the transducer and tracker noise")->capture_default_str();
   sub.add_option("--evaluate", o->evaluate,
                  "Compare estimators trained on the noise-free and the realistic campaign (held-out poses, the lab "

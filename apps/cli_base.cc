@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <regex>
+#include <sstream>
 
 #include "core/number.h"
 
@@ -123,10 +124,61 @@ std::string ConversionMessage(const CLI::App& app, const CLI::ConversionError& e
                                                                                                : "a " + type;
     static const std::regex bracket("\\[([^\\]]+)\\]");
     const std::string help = option->get_description();
-    for (auto it = std::sregex_iterator(help.begin(), help.end(), bracket); it != std::sregex_iterator(); ++it)
-      unit = " in " + (*it)[1].str();  // the last bracket: the option's own unit
+    for (auto it = std::sregex_iterator(help.begin(), help.end(), bracket); it != std::sregex_iterator(); ++it) {
+      if ((*it)[1].str().find(',') != std::string::npos) continue;  // a range, not a unit
+      if ((*it)[1].str() != "-") unit = " in " + (*it)[1].str();
+      break;  // the first: the option's own unit
+    }
   }
   return fmt::format("{}: {} {}: expected {}{}", where, name, value, expected, unit);
+}
+
+// One help format for every subcommand: the option's type (or its choices) beside its name, and
+// after its description its range and its default, each said once, in words.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (opt->get_type_size() == 0) return "";  // a flag
+    const Type t = Split(opt->get_type_name());
+    std::string s = " " + (t.choices.empty() ? t.base : t.choices);
+    if (opt->get_expected_max() == CLI::detail::expected_max_vector_size) s += " ...";
+    if (opt->get_required()) s += " REQUIRED";
+    return s;
+  }
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    std::string d = opt->get_description();
+    const Type t = Split(opt->get_type_name());
+    if (!t.range.empty() && d.find("(range") == std::string::npos) d += " (range " + t.range + ")";
+    if (!opt->get_default_str().empty() && d.find("(default") == std::string::npos && d.find(" (default)") == std::string::npos)
+      d += " (default: " + opt->get_default_str() + ")";
+    return d;
+  }
+
+ private:
+  struct Type {
+    std::string base, choices, range;
+  };
+  // CLI11's "INT:INT in [4 - 100000]", "TEXT:{fast,best}", "INT:NONNEGATIVE".
+  static Type Split(const std::string& name) {
+    Type t;
+    std::stringstream in(name);
+    std::string part;
+    std::getline(in, t.base, ':');
+    static const std::regex range(".* in \\[(.*) - (.*)\\]");
+    std::smatch m;
+    while (std::getline(in, part, ':')) {
+      if (!part.empty() && part.front() == '{') t.choices = part;
+      else if (std::regex_match(part, m, range)) t.range = fmt::format("[{}, {}]", m[1].str(), m[2].str());
+      else if (part == "NONNEGATIVE") t.range = ">= 0";
+      else if (part == "POSITIVE") t.range = "> 0";
+    }
+    return t;
+  }
+};
+
+void UseHelpFormat(CLI::App& app) {
+  app.formatter(std::make_shared<HelpFormatter>());
+  for (CLI::App* sub : app.get_subcommands({})) UseHelpFormat(*sub);
 }
 
 }  // namespace
@@ -187,6 +239,7 @@ complete -o filenames -F {1} {0}
 }
 
 int RunCli(CLI::App& app, const std::map<CLI::App*, Action>& actions, int argc, char** argv, const char* program) {
+  UseHelpFormat(app);
   if (const std::string unknown = UnknownName(app, argc, argv, program); !unknown.empty()) {
     fmt::print(stderr, "{}\n", unknown);
     return 2;

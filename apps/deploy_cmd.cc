@@ -45,7 +45,7 @@ scenario::Scenario ReadScenario(const std::string& given) {
 void Common(CLI::App& sub, Args& a) {
   sub.add_option("--can", a.can, "CAN interface (can0, vcan0) or udp:LOCAL_PORT:REMOTE_PORT on loopback")->required();
   sub.add_option("--scenario", a.scenario, "Scenario file (default: scenarios/lab-path/compensated.yaml)");
-  sub.add_option("--time-scale", a.time_scale, "Cycles per wall second over 100 (tests: 4 runs 400 Hz)")
+  sub.add_option("--time-scale", a.time_scale, "Cycles per wall second over 100 [-] (tests: 4 runs 400 Hz)")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 100.0));
   sub.add_flag("--sync", a.sync,
@@ -163,7 +163,7 @@ Action AddCanProxy(CLI::App& sub) {
                  "controller). Repeatable");
   const char* kinds[4] = {"--drop", "--delay", "--duplicate", "--corrupt"};
   for (int i = 0; i < 4; ++i) {
-    sub.add_option(kinds[i], o->rate[i], "Random: probability per frame, both directions")->check(CLI::Range(0.0, 1.0));
+    sub.add_option(kinds[i], o->rate[i], "Random: probability per frame, both directions [-]")->check(CLI::Range(0.0, 1.0));
   }
   sub.add_option("--seed", o->seed, "Seed of the random schedule")->capture_default_str();
   sub.add_option("--delay-ms", o->delay_ms, "How long a delayed frame is held [ms]")->capture_default_str()->check(CLI::Range(0.0, 10000.0));

@@ -9,12 +9,18 @@
 #include "controller/estimator/estimator.h"
 #include "renders/gl_context.h"
 #include "renders/plots.h"
+#include "scenario/scenario.h"
 #include "studies/paper_experiments.h"
 #include "studies/spec.h"
 
 namespace crane::apps {
 
 namespace {
+
+// The overrides' ranges, for the help and the checks alike (the scenario's, docs/scenario.md).
+constexpr double kMaxPayload = 5000.0;   // [kg]
+constexpr double kMaxTransition = 0.1;   // [-]
+constexpr double kMaxFlexScale = 10.0;   // [-]
 
 kinematics::CylinderPositions Point(const std::string& option, const std::string& text) {
   const auto v = ParseList(option, text, 3);
@@ -125,16 +131,20 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
       ->check(CLI::IsMember(studies::ExperimentNames()));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
-  sub.add_option("--payload", o->payload, "Payload [kg] (default 581)");
-  sub.add_option("--duration", o->duration, "Simulated time of each run [s]");
-  sub.add_option("--transition", o->transition, "Eq. 66's transition region (default 0.01, the paper's; the runs in the paper's configuration keep it)");
+  sub.add_option("--payload", o->payload, fmt::format("Payload [kg] (range [0, {}]) (default: the scenario's, 581)", kMaxPayload));
+  sub.add_option("--duration", o->duration,
+                 fmt::format("Simulated time of each run [s] (range (0, {}]) (default: the scenario's, the path's end + 20)",
+                             scenario::kMaxDuration));
+  sub.add_option("--transition", o->transition,
+                 fmt::format("Eq. 66's transition region [-] (range (0, {}]) (default: 0.01, the paper's; the runs in the "
+                             "paper's configuration keep it)", kMaxTransition));
   sub.add_option("--payload-adaptation", o->payload_adaptation,
                  "on (default): scale the static compensation by the payload estimated from the load pressure while "
                  "the crane is quiet; off: the paper's compensator (the runs in the paper's configuration keep it off)")
       ->check(CLI::IsMember({"on", "off"}));
   sub.add_option("--flex-scale", o->flex_scale,
-                 "Scale the flexible joint's stiffness (the scenario's, else the MJCF's) by this factor: a plant "
-                 "eq. 54 does not describe");
+                 fmt::format("Scale the flexible joint's stiffness (the scenario's, else the MJCF's) by this factor [-]: a "
+                             "plant eq. 54 does not describe (range (0, {}]) (default: 1)", kMaxFlexScale));
   sub.add_option("--identify", o->identify,
                  "on: the bandpass centre identified online from the load pressure (not in the paper); off "
                  "(default): eq. 54")
@@ -152,27 +162,27 @@ studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
     if (!o->from.empty()) e.from = Point("--from", o->from);
     if (!o->to.empty()) e.to = Point("--to", o->to);
     if (!std::isnan(o->payload)) {
-      if (!(o->payload >= 0.0 && o->payload <= 5000.0)) {
-        throw UsageError(fmt::format("--payload {}: must be in [0, 5000] kg", o->payload));
+      if (!(o->payload >= 0.0 && o->payload <= kMaxPayload)) {
+        throw UsageError(fmt::format("--payload {}: must be in [0, {}] kg", o->payload, kMaxPayload));
       }
       e.payload_kg = o->payload;
     }
     if (!std::isnan(o->duration)) {
-      if (!(o->duration > 0.0) || o->duration > 36000.0) {
-        throw UsageError(fmt::format("--duration {}: must be in (0, 36000] s", o->duration));
+      if (!(o->duration > 0.0) || o->duration > scenario::kMaxDuration) {
+        throw UsageError(fmt::format("--duration {}: must be in (0, {}] s", o->duration, scenario::kMaxDuration));
       }
       e.duration_s = o->duration;
     }
     if (!std::isnan(o->transition)) {
-      if (!(o->transition > 0.0 && o->transition <= 0.1)) {
-        throw UsageError(fmt::format("--transition {}: must be in (0, 0.1]", o->transition));
+      if (!(o->transition > 0.0 && o->transition <= kMaxTransition)) {
+        throw UsageError(fmt::format("--transition {}: must be in (0, {}]", o->transition, kMaxTransition));
       }
       e.transition = o->transition;
     }
     if (!o->payload_adaptation.empty()) e.payload_adaptation = o->payload_adaptation == "on";
     if (!std::isnan(o->flex_scale)) {
-      if (!(o->flex_scale > 0.0 && o->flex_scale <= 10.0)) {
-        throw UsageError(fmt::format("--flex-scale {}: must be in (0, 10]", o->flex_scale));
+      if (!(o->flex_scale > 0.0 && o->flex_scale <= kMaxFlexScale)) {
+        throw UsageError(fmt::format("--flex-scale {}: must be in (0, {}]", o->flex_scale, kMaxFlexScale));
       }
       e.flex_scale = o->flex_scale;
     }

@@ -73,7 +73,7 @@ Action AddRender(CLI::App& sub) {
   sub.add_option("--video", o->video, "Video file (default: <out>/<experiment>.mp4)");
   sub.add_option("--width", o->width, "Frame width [px], even")->capture_default_str();
   sub.add_option("--height", o->height, "Frame height [px], even")->capture_default_str();
-  sub.add_option("--fps", o->fps, "Frames per second of simulated time")->capture_default_str();
+  sub.add_option("--fps", o->fps, "Frames per second of simulated time [1/s] (range [1, 240])")->capture_default_str();
   sub.add_option("--quality", o->quality, "fast, or best (shadows, reflections, 4x multisampling)")
       ->capture_default_str()
       ->check(CLI::IsMember({"fast", "best"}));

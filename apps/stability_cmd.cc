@@ -156,8 +156,8 @@ Action AddStability(CLI::App& sub) {
   sub.add_option("--xt-to", o->xt_to, "Last x_t [m]")->capture_default_str();
   sub.add_option("--xt-step", o->xt_step, "Step of x_t [m]")->capture_default_str();
   sub.add_option("--payload", o->payload, "Payload [kg]")->capture_default_str();
-  sub.add_option("--below", o->below, "Time-domain run below the margin: this times k_pL max")->capture_default_str();
-  sub.add_option("--above", o->above, "Time-domain run above the margin: this times k_pL max")->capture_default_str();
+  sub.add_option("--below", o->below, "Time-domain run below the margin: this times k_pL max [-]")->capture_default_str();
+  sub.add_option("--above", o->above, "Time-domain run above the margin: this times k_pL max [-]")->capture_default_str();
   sub.add_option("--check-impulse", o->check_force,
                  "Upward force on the payload for 0.1 s in the runs beside the margin [N]")
       ->capture_default_str();
@@ -174,7 +174,8 @@ Action AddStability(CLI::App& sub) {
   sub.add_option("--out", o->out, "Output folder for stability.csv, stability.json and stability.png")
       ->capture_default_str();
   sub.add_option("--jobs", o->jobs, "Poses and runs in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
-  sub.add_flag("--no-plot", o->no_plot, "Do not draw stability.png");
+  sub.add_flag("--no-plots", o->no_plot, "Do not draw stability.png (as render's --no-plots)");
+  sub.add_flag("--no-plot", o->no_plot)->group("");  // the old spelling, hidden
   sub.add_flag("--json", o->json, "Print the report as JSON");
   return [o]() -> int {
     studies::StabilityOptions s;

@@ -15,6 +15,7 @@ struct Options {
   double payload = 581.0, lambda = 1e-4, eta = 1.0;
   int held_out_every = 7, iterations = 0, restarts = 4;
   unsigned seed = 1;
+  bool json = false;
 };
 }  // namespace
 
@@ -30,11 +31,12 @@ Action AddTrain(CLI::App& sub) {
   sub.add_option("--held-out-every", o->held_out_every, "Hold out every k-th pose for the fit error (7: coprime with the campaign's Halton bases 2, 3, 5, so the held-out poses spread over the box)")
       ->capture_default_str()
       ->check(CLI::Range(2, 1000));
-  sub.add_option("--lambda", o->lambda, "L2 regularization (eq. 50)")->capture_default_str()->check(CLI::Range(0.0, 1e3));
-  sub.add_option("--eta", o->eta, "Learning rate (backprop)")->capture_default_str()->check(CLI::Range(1e-9, 1e3));
+  sub.add_option("--lambda", o->lambda, "L2 regularization (eq. 50) [-]")->capture_default_str()->check(CLI::Range(0.0, 1e3));
+  sub.add_option("--eta", o->eta, "Learning rate (backprop) [-]")->capture_default_str()->check(CLI::Range(1e-9, 1e3));
   sub.add_option("--iterations", o->iterations, "0: 400 (lm) or 300000 (backprop)")->check(CLI::NonNegativeNumber);
   sub.add_option("--restarts", o->restarts, "Initial weights tried (lm)")->capture_default_str()->check(CLI::Range(1, 100));
   sub.add_option("--seed", o->seed, "Seed of the initial weights")->capture_default_str();
+  sub.add_flag("--json", o->json, "Print the fit's errors as JSON");
   return [o]() -> int {
     std::vector<controller::Sample> train, held_out;
     const auto all = controller::DeflectionSamples(controller::ReadCampaign(o->campaign), o->payload, o->campaign);
@@ -56,6 +58,15 @@ Action AddTrain(CLI::App& sub) {
     info.payload_kg = o->payload;
     e = controller::DeflectionEstimator(e.network(), info, e.payload_model());
     e.Save(o->out);
+    if (o->json) {
+      const nlohmann::ordered_json j = {{"method", info.method}, {"training_points", info.training_points},
+                                        {"iterations", info.iterations}, {"wall_s", s},
+                                        {"training_rms_mm", info.training_rms_mm}, {"held_out_points", info.held_out_points},
+                                        {"held_out_rms_mm", info.held_out_rms_mm}, {"held_out_max_mm", info.held_out_max_mm},
+                                        {"weights_file", o->out}};
+      fmt::print("{}\n", j.dump(2));
+      return 0;
+    }
     fmt::print("trained {} on {} poses ({} iterations, {:.2f} s): training RMS {:.3f} mm; held out ({} poses) RMS "
                "{:.3f} mm, max {:.3f} mm\nwrote {}\n",
                info.method, info.training_points, info.iterations, s, info.training_rms_mm, info.held_out_points,

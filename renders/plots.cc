@@ -36,7 +36,8 @@ std::string Quoted(std::string s) {
 
 void Gnuplot(const std::string& script, const std::string& png) {
   const std::string tmp = png + ".tmp";
-  std::FILE* p = popen("gnuplot 2>&1", "w");
+  // Whatever gnuplot says goes to stderr: stdout is the subcommand's (its --json).
+  std::FILE* p = popen("gnuplot 1>&2", "w");
   if (!p) throw RenderError("cannot start gnuplot");
   std::fputs(fmt::format("set output '{}'\n", tmp).c_str(), p);
   std::fputs(script.c_str(), p);

@@ -35,7 +35,7 @@ add_dependencies(verdict_test crane)
 crane_test(run_test nlohmann_json::nlohmann_json)
 target_compile_definitions(run_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
 add_dependencies(run_test crane)
-crane_test(cli_conventions_test)
+crane_test(cli_conventions_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_conventions_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_conventions_test crane)

@@ -3,6 +3,8 @@
 // file options, the generated bash completion, and one help format.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstdio>
 #include <regex>
@@ -132,6 +134,75 @@ TEST(CliConventions, TheBashCompletionIsGeneratedFromEveryOption) {
       if (help.find_first_not_of(' ', line + 1) == at) EXPECT_TRUE(words.count(o)) << sub << ": " << o << " not offered";
     }
   }
+}
+
+// --json on the subcommands that print results, batch and batch-merge among them: one object,
+// nothing else on stdout, the exit code as without it.
+TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
+  const std::string d = crane::test::Dir("cli_batch_json");
+  crane::test::Write(d, "tiny.yaml", "name: tiny\nduration: 8\npath:\n  from: [0.395, 0.6151, 3.288]\n");
+  crane::test::Write(d, "s.yaml", "base: tiny.yaml\nproduct:\n  payload: [200, 300]\n");
+  const auto r = RunShell(std::string(CRANE_BIN) + " batch " + d + "/s.yaml --jobs 2 --json --out " + d + "/out 2>/dev/null");
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  EXPECT_EQ(j["sweep"], "s");
+  EXPECT_EQ(j["cases"], 2);
+  EXPECT_EQ(j["summary_json"], d + "/out/summary.json");
+  const auto summary = nlohmann::ordered_json::parse(crane::test::ReadAll(d + "/out/summary.json"));
+  EXPECT_EQ(j["statistics"], summary["statistics"]);
+  EXPECT_EQ(j["verdicts"], summary["verdicts"]);
+  EXPECT_EQ(r.code, j["out_of_spec"]["count"].get<int>() == 0 ? 0 : 1);
+  const auto m = RunShell(std::string(CRANE_BIN) + " batch-merge " + d + "/out --json --out " + d + "/merged 2>/dev/null");
+  const auto mj = nlohmann::ordered_json::parse(m.out);
+  EXPECT_EQ(mj["cases"], 2);
+  EXPECT_EQ(mj["statistics"], summary["statistics"]);
+  EXPECT_TRUE(mj["missing"].empty());
+}
+
+// One help format over every subcommand: the option column is the name and its type (or its
+// choices), never CLI11's "=DEFAULT" or ":RANGE"; a default is written "(default: X)", a range
+// "(range [a, b])"; every real-valued option names its unit in brackets ("[-]": none).
+TEST(CliConventions, EverySubcommandsHelpHasOneFormat) {
+  const auto subs = Subcommands();
+  ASSERT_GE(subs.size(), 15u);
+  static const std::regex row("^  (-[^ ]*(?: [^ ]+)*?)(?:  +(.*))?$");
+  static const std::regex old_default("\\(default [^:]");
+  static const std::regex unit("\\[[^\\],]+\\]");
+  int options = 0, floats = 0;
+  for (const auto& sub : subs) {
+    const auto r = RunCrane(sub + " --help");
+    ASSERT_EQ(r.code, 0) << sub << ":\n" << r.out;
+    std::istringstream in(r.out);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    for (size_t i = 0; i < lines.size(); ++i) {
+      std::smatch m;
+      if (lines[i].rfind("  -", 0) != 0 || !std::regex_match(lines[i], m, row)) continue;
+      const std::string column = m[1];
+      // A long name's description is on the next line, indented.
+      const std::string desc = m[2].matched ? m[2].str() : (i + 1 < lines.size() ? lines[i + 1] : "");
+      ++options;
+      EXPECT_EQ(column.find('='), std::string::npos) << sub << ": a default in the option column: " << lines[i];
+      EXPECT_EQ(column.find(':'), std::string::npos) << sub << ": a type suffix in the option column: " << lines[i];
+      EXPECT_FALSE(std::regex_search(desc, old_default)) << sub << ": write defaults as (default: X): " << desc;
+      if (column.find(" FLOAT") != std::string::npos) {
+        ++floats;
+        EXPECT_TRUE(std::regex_search(desc, unit)) << sub << ": " << column << " names no unit: " << desc;
+      }
+    }
+  }
+  EXPECT_GE(options, 100);
+  EXPECT_GE(floats, 20);
+  // Ranges and defaults, from the validators and from the options' own words.
+  const std::string calibrate = RunCrane("calibrate --help").out;
+  EXPECT_NE(calibrate.find("Poses over the workspace (range [4, 100000]) (default: 400)"), std::string::npos) << calibrate;
+  EXPECT_NE(calibrate.find("--jobs INT"), std::string::npos) << calibrate;
+  const std::string experiment = RunCrane("experiment --help").out;
+  EXPECT_NE(experiment.find("Payload [kg] (range [0, 5000]) (default: the scenario's, 581)"), std::string::npos) << experiment;
+  EXPECT_NE(experiment.find("Simulated time of each run [s] (range (0, 36000])"), std::string::npos) << experiment;
+  const std::string render = RunCrane("render --help").out;
+  EXPECT_NE(render.find("--quality {fast,best}"), std::string::npos) << render;
+  EXPECT_NE(render.find("(default: fast)"), std::string::npos) << render;
 }
 
 }  // namespace

@@ -225,7 +225,7 @@ TEST(Stability, BadOptionsExitTwoNamingTheOptionAndValue) {
            {"--above 0.9", "--above 0.9"},
            {"--xt-from abc", "--xt-from"},
        }) {
-    const Result r = RunCrane("stability --time-domain off --no-plot --out '' " + args);
+    const Result r = RunCrane("stability --time-domain off --no-plots --out '' " + args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
     EXPECT_NE(r.out.find(names), std::string::npos) << args << ": " << r.out;
   }
