@@ -1,0 +1,208 @@
+// The CLI's conventions over every subcommand: --version, the nearest names for a misspelt
+// subcommand or option, conversion errors naming the option and its unit, the old spellings of
+// file options, the generated bash completion, and one help format.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+#include "tests/test_files.h"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result RunShell(const std::string& cmd) {
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return {-1, "popen failed: " + cmd};
+  std::string out;
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+Result RunCrane(const std::string& args) { return RunShell(std::string(CRANE_BIN) + " " + args + " 2>&1"); }
+
+// The subcommands, from the top-level help ("  NAME  what it does" under "Subcommands:").
+std::vector<std::string> Subcommands() {
+  const std::string help = RunCrane("--help").out;
+  std::vector<std::string> names;
+  const size_t at = help.find("Subcommands:");
+  if (at == std::string::npos) return names;
+  std::istringstream in(help.substr(at));
+  std::string line;
+  std::getline(in, line);
+  static const std::regex row("^  ([a-z][a-z-]*)\\s.*");
+  std::smatch m;
+  while (std::getline(in, line))
+    if (std::regex_match(line, m, row)) names.push_back(m[1]);
+  return names;
+}
+
+TEST(CliConventions, VersionNamesTheProjectItsCommitAndMuJoCo) {
+  const auto r = RunCrane("--version");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("^crane " CRANE_VERSION " \\(commit [0-9a-f]{12}(-dirty)?\\), MuJoCo " MUJOCO_VERSION "\n$")))
+      << r.out;
+}
+
+TEST(CliConventions, AMisspeltNameIsExitCode2NamingTheNearest) {
+  auto r = RunCrane("rendr lab-path");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("crane: unknown subcommand 'rendr' (did you mean render?)"), std::string::npos) << r.out;
+  r = RunCrane("experiment lab-path --duraton 4");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("crane experiment: unknown option '--duraton' (did you mean --duration?)"), std::string::npos) << r.out;
+  r = RunCrane("batch s.yaml --jsno");
+  EXPECT_NE(r.out.find("unknown option '--jsno' (did you mean --json?)"), std::string::npos) << r.out;
+  r = RunCrane("qqqqqqqqqq");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("unknown subcommand 'qqqqqqqqqq'; `crane --help` lists them"), std::string::npos) << r.out;
+}
+
+TEST(CliConventions, AValueThatDoesNotConvertNamesTheOptionAndItsUnit) {
+  auto r = RunCrane("experiment lab-path --duration 40s");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("crane experiment: --duration 40s: expected a number in s\n"), std::string::npos) << r.out;
+  r = RunCrane("render impulse --width wide");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("crane render: --width wide: expected a whole number in px"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("Could not convert"), std::string::npos) << r.out;
+}
+
+TEST(CliConventions, OutIsAFolderAndTheOldFileSpellingsStillWork) {
+  const std::string d = crane::test::Dir("cli_old_spellings");
+  const std::string bad = crane::test::Write(d, "bad.csv", "x_m_m,x_k_m\n0.4,x\n");
+  const auto r = RunCrane("train " + bad + " --out " + d + "/w.json");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("train: --out FILE is deprecated (everywhere else --out is a folder): use --weights-out " + d + "/w.json"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(bad), std::string::npos) << "the old spelling reached the action: " << r.out;
+  for (const char* sub : {"calibrate", "train", "replay"}) {
+    const std::string help = RunCrane(std::string(sub) + " --help").out;
+    EXPECT_EQ(help.find("--out"), std::string::npos) << sub << ": --out is for folders:\n" << help;
+  }
+}
+
+TEST(CliConventions, TheBashCompletionIsGeneratedFromEveryOption) {
+  const std::string d = crane::test::Dir("cli_completion");
+  const auto r = RunCrane("completion > " + d + "/crane.bash");
+  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(RunShell("bash -n " + d + "/crane.bash 2>&1").code, 0);
+  // Completes as bash would: the words so far, the function's answer.
+  auto complete = [&](const std::string& words) {
+    const std::string script = "source " + d + "/crane.bash; COMP_WORDS=(" + words + "); COMP_CWORD=$((${#COMP_WORDS[@]}-1)); "
+                               "_crane; echo \"${COMPREPLY[*]}\"";
+    return RunShell("bash -c '" + script + "' 2>&1").out;
+  };
+  EXPECT_EQ(complete("crane ren"), "render\n");
+  EXPECT_EQ(complete("crane render --qu"), "--quality\n");
+  EXPECT_EQ(complete("crane render --quality \"\""), "fast best\n");
+  EXPECT_EQ(complete("crane --vers"), "--version\n");
+  EXPECT_EQ(complete("crane train --o"), "\n") << "the old spelling is not offered";
+  // Every subcommand's every option in its --help is offered.
+  const auto subs = Subcommands();
+  ASSERT_GE(subs.size(), 15u);
+  static const std::regex option("--[a-z][a-z0-9-]*");
+  for (const auto& sub : subs) {
+    const std::string help = RunCrane(sub + " --help").out;
+    const std::string offered = complete("crane " + sub + " --");
+    std::set<std::string> words;
+    std::istringstream in(offered);
+    for (std::string w; in >> w;) words.insert(w);
+    for (auto it = std::sregex_iterator(help.begin(), help.end(), option); it != std::sregex_iterator(); ++it) {
+      const std::string o = it->str();
+      const auto at = static_cast<size_t>(it->position());
+      if (at > 0 && help[at - 1] != ' ' && help[at - 1] != ',') continue;  // inside a word
+      if (help.compare(at, o.size() + 1, o + " ") != 0 && help.compare(at, o.size() + 1, o + "\n") != 0 &&
+          help.compare(at, o.size() + 1, o + ",") != 0 && help.compare(at, o.size() + 1, o + "=") != 0)
+        continue;
+      // The option's own row: "  --name ..." at the start of a line.
+      const size_t line = help.rfind('\n', at);
+      if (help.find_first_not_of(' ', line + 1) != at && help.compare(line + 1, 2, "  ") != 0) continue;
+      if (help.find_first_not_of(' ', line + 1) == at) EXPECT_TRUE(words.count(o)) << sub << ": " << o << " not offered";
+    }
+  }
+}
+
+// --json on the subcommands that print results, batch and batch-merge among them: one object,
+// nothing else on stdout, the exit code as without it.
+TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
+  const std::string d = crane::test::Dir("cli_batch_json");
+  crane::test::Write(d, "tiny.yaml", "name: tiny\nduration: 8\npath:\n  from: [0.395, 0.6151, 3.288]\n");
+  crane::test::Write(d, "s.yaml", "base: tiny.yaml\nproduct:\n  payload: [200, 300]\n");
+  const auto r = RunShell(std::string(CRANE_BIN) + " batch " + d + "/s.yaml --jobs 2 --json --out " + d + "/out 2>/dev/null");
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
+  const auto j = nlohmann::ordered_json::parse(r.out);
+  EXPECT_EQ(j["sweep"], "s");
+  EXPECT_EQ(j["cases"], 2);
+  EXPECT_EQ(j["summary_json"], d + "/out/summary.json");
+  const auto summary = nlohmann::ordered_json::parse(crane::test::ReadAll(d + "/out/summary.json"));
+  EXPECT_EQ(j["statistics"], summary["statistics"]);
+  EXPECT_EQ(j["verdicts"], summary["verdicts"]);
+  EXPECT_EQ(r.code, j["out_of_spec"]["count"].get<int>() == 0 ? 0 : 1);
+  const auto m = RunShell(std::string(CRANE_BIN) + " batch-merge " + d + "/out --json --out " + d + "/merged 2>/dev/null");
+  const auto mj = nlohmann::ordered_json::parse(m.out);
+  EXPECT_EQ(mj["cases"], 2);
+  EXPECT_EQ(mj["statistics"], summary["statistics"]);
+  EXPECT_TRUE(mj["missing"].empty());
+}
+
+// One help format over every subcommand: the option column is the name and its type (or its
+// choices), never CLI11's "=DEFAULT" or ":RANGE"; a default is written "(default: X)", a range
+// "(range [a, b])"; every real-valued option names its unit in brackets ("[-]": none).
+TEST(CliConventions, EverySubcommandsHelpHasOneFormat) {
+  const auto subs = Subcommands();
+  ASSERT_GE(subs.size(), 15u);
+  static const std::regex row("^  (-[^ ]*(?: [^ ]+)*?)(?:  +(.*))?$");
+  static const std::regex old_default("\\(default [^:]");
+  static const std::regex unit("\\[[^\\],]+\\]");
+  int options = 0, floats = 0;
+  for (const auto& sub : subs) {
+    const auto r = RunCrane(sub + " --help");
+    ASSERT_EQ(r.code, 0) << sub << ":\n" << r.out;
+    std::istringstream in(r.out);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    for (size_t i = 0; i < lines.size(); ++i) {
+      std::smatch m;
+      if (lines[i].rfind("  -", 0) != 0 || !std::regex_match(lines[i], m, row)) continue;
+      const std::string column = m[1];
+      // A long name's description is on the next line, indented.
+      const std::string desc = m[2].matched ? m[2].str() : (i + 1 < lines.size() ? lines[i + 1] : "");
+      ++options;
+      EXPECT_EQ(column.find('='), std::string::npos) << sub << ": a default in the option column: " << lines[i];
+      EXPECT_EQ(column.find(':'), std::string::npos) << sub << ": a type suffix in the option column: " << lines[i];
+      EXPECT_FALSE(std::regex_search(desc, old_default)) << sub << ": write defaults as (default: X): " << desc;
+      if (column.find(" FLOAT") != std::string::npos) {
+        ++floats;
+        EXPECT_TRUE(std::regex_search(desc, unit)) << sub << ": " << column << " names no unit: " << desc;
+      }
+    }
+  }
+  EXPECT_GE(options, 100);
+  EXPECT_GE(floats, 20);
+  // Ranges and defaults, from the validators and from the options' own words.
+  const std::string calibrate = RunCrane("calibrate --help").out;
+  EXPECT_NE(calibrate.find("Poses over the workspace (range [4, 100000]) (default: 400)"), std::string::npos) << calibrate;
+  EXPECT_NE(calibrate.find("--jobs INT"), std::string::npos) << calibrate;
+  const std::string experiment = RunCrane("experiment --help").out;
+  EXPECT_NE(experiment.find("Payload [kg] (range [0, 5000]) (default: the scenario's, 581)"), std::string::npos) << experiment;
+  EXPECT_NE(experiment.find("Simulated time of each run [s] (range (0, 36000])"), std::string::npos) << experiment;
+  const std::string render = RunCrane("render --help").out;
+  EXPECT_NE(render.find("--quality {fast,best}"), std::string::npos) << render;
+  EXPECT_NE(render.find("(default: fast)"), std::string::npos) << render;
+}
+
+}  // namespace
