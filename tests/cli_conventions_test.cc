@@ -14,24 +14,13 @@
 #include <sys/wait.h>
 #include <vector>
 
+#include "tests/run_shell.h"
 #include "tests/test_files.h"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result RunShell(const std::string& cmd) {
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, "popen failed: " + cmd};
-  std::string out;
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using crane::tests::Result;
+using crane::tests::RunShell;
 Result RunCrane(const std::string& args) { return RunShell(std::string(CRANE_BIN) + " " + args + " 2>&1"); }
 
 // The subcommands, from the top-level help ("  NAME  what it does" under "Subcommands:").

@@ -17,24 +17,13 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "tests/run_shell.h"
 #include "controller/kinematics/nominal.h"
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;  // stdout and stderr
-};
-
-Result RunShell(const std::string& cmd) {
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, "popen failed: " + cmd};
-  std::string out;
-  std::array<char, 4096> buf;
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using crane::tests::Result;
+using crane::tests::RunShell;
 Result RunCrane(const std::string& args) { return RunShell(std::string(CRANE_BIN) + " " + args + " 2>&1"); }
 
 // Bad input: exit code 2 and a message naming each of `needles`.
