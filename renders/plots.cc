@@ -142,6 +142,7 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
   if (reference_of(0) < 0 && z[0].empty()) throw RenderError(fmt::format("{}: no rows", runs[0].csv));
   std::string data, plot;
   std::set<int> used;
+  std::vector<std::pair<std::string, int>> titles;  // each drawn run's key entry, less its end, and its reference
   for (size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].reference) continue;
     const int r = reference_of(i);
@@ -165,9 +166,15 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
     const std::string motion = std::isfinite(runs[i].motion_max_z_mm)
                                    ? fmt::format("; motion max |dz| {:.1f} mm", runs[i].motion_max_z_mm)
                                    : std::string();
-    plot += fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, mean of the last {:g} s{}{})'",
-                        plot.empty() ? "" : ", ", i, Quoted(runs[i].name), std::isfinite(settled) ? settled : last,
-                        studies::kSettleWindow, motion, r >= 0 ? "; vs " + Quoted(runs[r].name) : "");
+    titles.push_back({fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, mean of the last {:g} s{}",
+                                  plot.empty() && titles.empty() ? "" : ", ", i, Quoted(runs[i].name),
+                                  std::isfinite(settled) ? settled : last, studies::kSettleWindow, motion),
+                      r});
+  }
+  // Each run's reference in its key only when there are several (the title names a single one): a
+  // key too wide for the plot is dropped by gnuplot.
+  for (const auto& [title, r] : titles) {
+    plot += title + (used.size() > 1 && r >= 0 ? "; vs " + Quoted(runs[r].name) : "") + ")'";
   }
   std::string reference;
   for (int r : used) reference += (reference.empty() ? "the " : " or the ") + Quoted(runs[r].name);
