@@ -162,8 +162,12 @@ TipTrace Trace(const RunResult& r, std::string role) { return {&r.time, &r.tip_x
 
 MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, double from, double to) {
   MotionDeviation m;
-  m.from = from;
-  m.to = to;
+  auto none = [&]() {  // every figure null, the window kept
+    m = MotionDeviation{};
+    m.from = from;
+    m.to = to;
+  };
+  none();
   if (!(to > from)) {
     m.null = fmt::format("no motion after verdict.motion_from {:.2f} s: the path ends at {:.2f} s", from, to);
     return m;
@@ -183,7 +187,7 @@ MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, dou
   for (size_t i = 0; i < t.size() && i < tu.size(); ++i) {
     if (t[i] < from - 1e-9 || t[i] > to + 1e-9) continue;
     if (std::abs(t[i] - tu[i]) > 1e-9) {
-      m = MotionDeviation{from, to};
+      none();
       m.null = fmt::format("the runs' samples differ at {:.4f} s / {:.4f} s: not on one grid", t[i], tu[i]);
       return m;
     }
@@ -193,7 +197,7 @@ MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, dou
     sz += dz * dz, sx += dx * dx, ++n;
   }
   if (n == 0) {
-    m = MotionDeviation{from, to};
+    none();
     m.null = fmt::format("no sample in [{:.2f}, {:.2f}] s", from, to);
     return m;
   }
