@@ -135,13 +135,15 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   // taken out of the bandpass's input, so that the motion's slow change of it (a ramp, which the
   // bandpass turns into a steady 2 r / omega_f) does not bias the main valve (docs/controller.md,
   // "During the motion"). Only the estimator has the model: no effect without static compensation.
-  // The pose's change only, at this step's payload scale: the scale itself moves at rest (payload
-  // adaptation), where a ramp of the model's pressure would bias u_comp just the same.
+  // It sums the pose's change only, at each step's payload scale: the scale itself moves at rest
+  // (payload adaptation), where a ramp of the model's pressure would bias u_comp just the same.
   double dynamic_band = band;
-  if (c.dynamic_pressure_model && c.static_compensation && estimator_ && estimator_->payload_model()) {
+  if (c.dynamic_compensation && c.dynamic_pressure_model && c.static_compensation && estimator_ &&
+      estimator_->payload_model()) {
     const auto& pm = *estimator_->payload_model();
     const Eigen::Vector3d x(s.position[0], s.position[1], s.position[2]);
-    if (has_model_pose_) model_pressure_ += pm.LoadPressure(x, scale * pm.payload_kg) - pm.LoadPressure(model_pose_, scale * pm.payload_kg);
+    const double payload = scale * pm.payload_kg;
+    if (has_model_pose_) model_pressure_ += pm.LoadPressure(x, payload) - pm.LoadPressure(model_pose_, payload);
     model_pose_ = x;
     has_model_pose_ = true;
     dynamic_band = dynamic_bandpass_.Step(out_.p_load_bar - model_pressure_, out_.omega_f);

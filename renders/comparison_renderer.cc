@@ -172,12 +172,14 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
   // The motion's largest |dz| so far (the summary's motion metric is the exact one, on every sample).
   std::string motion;
   if (std::isfinite(s_.motion_from) && s_.motion_to > s_.motion_from && time >= s_.motion_from) {
-    double most = 0.0;
-    for (int i = 0; i <= k; ++i) {
-      const double t = i / s_.fps;
-      if (t >= s_.motion_from && t <= s_.motion_to) most = std::max(most, std::abs(solid.z[i] - reference.z[i]));
+    if (k < motion_frames_) motion_frames_ = 0, motion_most_ = 0.0;  // frames out of order: from the start
+    for (; motion_frames_ <= k; ++motion_frames_) {  // the frames not yet seen, once each
+      const double t = motion_frames_ / s_.fps;
+      if (t >= s_.motion_from && t <= s_.motion_to) {
+        motion_most_ = std::max(motion_most_, std::abs(solid.z[motion_frames_] - reference.z[motion_frames_]));
+      }
     }
-    motion = fmt::format("\nmotion {:.1f}-{:.1f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, most * 1000.0);
+    motion = fmt::format("\nmotion {:.1f}-{:.1f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, motion_most_ * 1000.0);
   }
   if (s_.layout == Layout::kGhost) {
     Compose(cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.05);

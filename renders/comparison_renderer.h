@@ -93,6 +93,8 @@ class ComparisonRenderer {
   mjvOption opt_;
   mjvCamera cam_, inset_cam_;
   mjvFigure fig_;
+  int motion_frames_ = 0;     // frames the motion's running max has seen
+  double motion_most_ = 0.0;  // the solid run's largest |dz| in the motion window over them [m]
 };
 
 }  // namespace crane::renders

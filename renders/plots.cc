@@ -167,7 +167,7 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
                                    ? fmt::format("; motion max |dz| {:.1f} mm", runs[i].motion_max_z_mm)
                                    : std::string();
     titles.push_back({fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, mean of the last {:g} s{}",
-                                  plot.empty() && titles.empty() ? "" : ", ", i, Quoted(runs[i].name),
+                                  titles.empty() ? "" : ", ", i, Quoted(runs[i].name),
                                   std::isfinite(settled) ? settled : last, studies::kSettleWindow, motion),
                       r});
   }

@@ -47,19 +47,12 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
-// What WriteTables computed and wrote, for the reports.
-struct Tables {
-  ordered_json statistics, verdicts;
-  std::vector<std::string> out_of_spec;
-  std::vector<std::string> statistics_out_of_spec;  // the spec's bounds on the batch's statistics
-  std::string csv, json;
-};
-
 // The batch table: the varied keys, then the metrics.
 // summary.json: {sweep, rows, verdicts, out_of_spec, statistics}; the statistics from studies/statistics.h.
-Tables WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
-                   const Spec& spec, const std::string& dir) {
-  Tables t;
+// What it computed and wrote is the reports' BatchTables.
+BatchTables WriteTables(const std::string& sweep, const ordered_json& rows, const std::vector<std::string>& keys,
+                        const Spec& spec, const std::string& dir) {
+  BatchTables t;
   std::vector<std::string> columns{"ok", "verdict", "verdict_reason", "in_spec", "spec_failures", "failure"};
   for (const auto& m : RowMetrics()) columns.push_back(m);
   columns.push_back("null_reasons");
@@ -90,9 +83,9 @@ Tables WriteTables(const std::string& sweep, const ordered_json& rows, const std
     }
     csv += "\n";
   }
-  t.csv = dir + "/summary.csv";
-  t.json = dir + "/summary.json";
-  WriteAtomic(t.csv, csv);
+  t.summary_csv = dir + "/summary.csv";
+  t.summary_json = dir + "/summary.json";
+  WriteAtomic(t.summary_csv, csv);
   // Cases per verdict, and the cases out of spec.
   t.verdicts = ordered_json::object();
   for (const char* v : {"settled", "limit_cycle", "diverged", "not_settled", "faulted"}) t.verdicts[v] = 0;
@@ -111,7 +104,7 @@ Tables WriteTables(const std::string& sweep, const ordered_json& rows, const std
                                 {"out_of_spec", {{"count", t.out_of_spec.size()}, {"cases", t.out_of_spec},
                                                  {"statistics", t.statistics_out_of_spec}}},
                                 {"statistics", t.statistics}};
-  WriteAtomic(t.json, summary.dump(2) + "\n");
+  WriteAtomic(t.summary_json, summary.dump(2) + "\n");
   return t;
 }
 
@@ -260,13 +253,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     shown.erase("scenario_yaml");
     report.rows.push_back(shown);
   }
-  Tables t = WriteTables(sweep.name, report.rows, sweep.varied_keys, sweep.spec, o.out_dir);
-  report.statistics = std::move(t.statistics);
-  report.verdicts = std::move(t.verdicts);
-  report.out_of_spec = std::move(t.out_of_spec);
-  report.statistics_out_of_spec = std::move(t.statistics_out_of_spec);
-  report.summary_csv = t.csv;
-  report.summary_json = t.json;
+  static_cast<BatchTables&>(report) = WriteTables(sweep.name, report.rows, sweep.varied_keys, sweep.spec, o.out_dir);
   return report;
 }
 
@@ -320,13 +307,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(fmt::format("{}: cannot create the output folder: {}", out_dir, ec.message()));
   m.sweep = sweep;
-  Tables t = WriteTables(sweep, m.rows, keys, spec, out_dir);
-  m.statistics = std::move(t.statistics);
-  m.verdicts = std::move(t.verdicts);
-  m.out_of_spec = std::move(t.out_of_spec);
-  m.statistics_out_of_spec = std::move(t.statistics_out_of_spec);
-  m.summary_csv = t.csv;
-  m.summary_json = t.json;
+  static_cast<BatchTables&>(m) = WriteTables(sweep, m.rows, keys, spec, out_dir);
   return m;
 }
 

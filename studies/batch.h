@@ -70,27 +70,27 @@ struct BatchOptions {
   std::function<void(int done, int failed, int total)> progress;
 };
 
-struct BatchReport {
-  int total = 0, ran = 0, skipped = 0;
-  int failed = 0;       // cases whose verdict is not settled
+// What a batch's tables (summary.csv, summary.json) say, for a run and for a merge alike.
+struct BatchTables {
   std::vector<std::string> out_of_spec;  // "case-0003: reason", in case order
   std::vector<std::string> statistics_out_of_spec;  // "p95 of motion_max_z_mm 12.3 > 10": the batch's own
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
   nlohmann::ordered_json statistics;  // studies::Statistics(rows), as in summary.json
   nlohmann::ordered_json verdicts;    // {verdict: cases}, as in summary.json
   std::string summary_csv, summary_json;
 };
 
+struct BatchReport : BatchTables {
+  int total = 0, ran = 0, skipped = 0;
+  int failed = 0;       // cases whose verdict is not settled
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
+};
+
 BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o);
 
-struct MergeReport {
+struct MergeReport : BatchTables {
   std::string sweep;
-  std::vector<std::string> out_of_spec, statistics_out_of_spec;  // as BatchReport's
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  nlohmann::ordered_json statistics;
-  nlohmann::ordered_json verdicts;  // {verdict: cases}, as in summary.json
   std::vector<std::string> missing, duplicates;
-  std::string summary_csv, summary_json;
 };
 // Joins shard folders' case summaries into one table in out_dir.
 MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string& out_dir);
