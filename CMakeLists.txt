@@ -12,7 +12,7 @@ option(CRANE_BUILD_TESTS "Build the test suite" ON)
 option(CRANE_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(CRANE_BUILD_FUZZ "Build the libFuzzer targets and their short runs (needs clang; without it their tests fail)" ON)
 # A target's build (docs/can.md, "Building for a target"): crane-deploy and the libraries it links, no MuJoCo,
-# OSMesa, ffmpeg, tests or benchmarks; its data at the install prefix; `cmake --install` puts them there.
+# OSMesa, ffmpeg, tests or benchmarks; `cmake --install` puts them and their data under any prefix.
 option(CRANE_RUNTIME_ONLY "Build only crane-deploy (the crane computer's program) and its install rules" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
@@ -32,18 +32,17 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
-# The shipped model, so that the CLI finds it from any working directory.
-set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")
-# The project's data: the campaign and the estimator weights trained from it; and the scenarios.
-# A target's build compiles in where `cmake --install` puts them.
 include(GNUInstallDirs)
-if(CRANE_RUNTIME_ONLY)
-  set(CRANE_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/crane/data")
-  set(CRANE_SCENARIO_DIR "${CMAKE_INSTALL_FULL_DATADIR}/crane/scenarios")
-else()
-  set(CRANE_DATA_DIR "${CMAKE_SOURCE_DIR}/data")
-  set(CRANE_SCENARIO_DIR "${CMAKE_SOURCE_DIR}/scenarios")
-endif()
+# The shipped files: the model, the project's data (the campaign, the estimator weights trained from it), the
+# scenarios and the sweeps. The programs find them in share/crane/ beside their bin/ (core/install_paths.h),
+# installed or built: the build tree's share/crane/ links to the source tree's folders, so that nothing
+# compiled into a program or a library names the source tree.
+set(CRANE_SHARE_DIRS mjcf data scenarios sweeps)
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/share/crane")
+foreach(dir IN LISTS CRANE_SHARE_DIRS)
+  file(CREATE_LINK "${CMAKE_SOURCE_DIR}/${dir}" "${CMAKE_BINARY_DIR}/share/crane/${dir}" SYMBOLIC)
+endforeach()
+set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")  # for the tests
 
 add_subdirectory(core)
 add_subdirectory(kinematics)

@@ -8,13 +8,11 @@ target_link_libraries(crane_cli_base PUBLIC CLI11::CLI11 crane::deploy crane::sc
 add_executable(crane-deploy crane_deploy_main.cc)
 target_include_directories(crane-deploy PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane-deploy PRIVATE crane_cli_base crane_warnings)
+# Both programs find the shipped files in share/crane/ beside their bin/ (core/install_paths.h; the data's
+# install rules are in cmake/Install.cmake): the install can go anywhere and be moved.
+install(TARGETS crane-deploy RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 if(CRANE_RUNTIME_ONLY)
-  # A target's build: crane-deploy, and the estimator weights and the scenarios at the paths compiled into it
-  # (absolute: choose CMAKE_INSTALL_PREFIX when configuring, stage with DESTDIR; docs/can.md, "Building for a target").
-  install(TARGETS crane-deploy RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
-  install(FILES "${PROJECT_SOURCE_DIR}/data/estimator_581kg.json" DESTINATION "${CRANE_DATA_DIR}")
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/scenarios/" DESTINATION "${CRANE_SCENARIO_DIR}")
-  return()  # not the workstation's CLI
+  return()  # a target's build: not the workstation's CLI
 endif()
 
 # crane: the workstation's CLI (simulation, rendering, batches, and the bus).
@@ -23,7 +21,9 @@ add_executable(crane main.cc kinematics_cmd.cc model_check_cmd.cc experiment_cmd
 target_include_directories(crane PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane PRIVATE crane_cli_base crane::kinematics crane::controller crane::sim crane::studies crane::renders
                       crane::deploy crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt crane_warnings)
-set_target_properties(crane PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}")
+# Built: MuJoCo in its wheel's folder; installed: the copy in <prefix>/lib (cmake/Install.cmake).
+set_target_properties(crane PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}" INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS crane RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
 # crane --version: the project's version, and the commit of every build (cmake/GitCommit.cmake).
 add_custom_target(crane_git_commit
                   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/git_commit.h

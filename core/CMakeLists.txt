@@ -1,5 +1,6 @@
-# crane::core: what every layer shares (headers only: errors, atomic files, the number reader, the parallel loop).
-add_library(crane_core INTERFACE)
+# crane::core: what every layer shares (errors, atomic files, the number reader, the parallel loop, where
+# the shipped files are).
+add_library(crane_core STATIC install_paths.cc)
 add_library(crane::core ALIAS crane_core)
-target_include_directories(crane_core INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(crane_core INTERFACE Threads::Threads)
+target_include_directories(crane_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(crane_core PUBLIC Threads::Threads PRIVATE $<BUILD_INTERFACE:crane_warnings>)

@@ -122,7 +122,7 @@ endfunction()
 
 set(src "${PROJECT_SOURCE_DIR}")
 set(can_c "${CRANE_CAN_GENERATED}/crane_can.c")
-set(sim_libs crane_studies crane_sim crane_scenario crane_metrics crane_plugins_static crane_controller crane_io crane_hydraulics crane_kinematics mujoco::mujoco
+set(sim_libs crane_studies crane_sim crane_scenario crane_metrics crane_plugins_static crane_controller crane_io crane_hydraulics crane_kinematics crane_core mujoco::mujoco
              -lyaml-cpp -lfmt -lpthread)
 
 # candump_fuzz's first finding, a stack use after scope in the old

@@ -4,6 +4,4 @@
 add_library(crane_scenario STATIC run_spec.cc scenario.cc scenario_yaml.cc)
 add_library(crane::scenario ALIAS crane_scenario)
 target_include_directories(crane_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_compile_definitions(crane_scenario PRIVATE CRANE_DATA_DIR="${CRANE_DATA_DIR}"
-                           CRANE_SCENARIO_DIR="${CRANE_SCENARIO_DIR}")
-target_link_libraries(crane_scenario PUBLIC crane::controller crane::kinematics crane::metrics PRIVATE fmt::fmt yaml-cpp $<BUILD_INTERFACE:crane_warnings>)
+target_link_libraries(crane_scenario PUBLIC crane::controller crane::kinematics crane::metrics crane::core PRIVATE fmt::fmt yaml-cpp $<BUILD_INTERFACE:crane_warnings>)

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "core/errors.h"
+#include "core/install_paths.h"
 
 #include "controller/path/trajectory.h"
 
@@ -29,8 +30,8 @@ controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Ve
   return controller::Trajectory(measured, {run.to.x_m, run.to.x_k, run.to.x_t}, run.path_start, std::max(planned, own));
 }
 
-std::string DefaultWeightsPath() { return std::string(CRANE_DATA_DIR) + "/estimator_581kg.json"; }
-std::string ScenarioDir() { return CRANE_SCENARIO_DIR; }
+std::string DefaultWeightsPath() { return core::SharePath("data/estimator_581kg.json"); }
+std::string ScenarioDir() { return core::SharePath("scenarios"); }
 
 double PathEnd(const RunSpec& run) {
   return run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to, run.speed_fraction));

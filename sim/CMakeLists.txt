@@ -4,7 +4,6 @@
 add_library(crane_sim STATIC model.cc analysis.cc plant.cc sensors.cc sim_crane.cc)
 add_library(crane::sim ALIAS crane_sim)
 target_include_directories(crane_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_compile_definitions(crane_sim PRIVATE CRANE_MJCF_DIR="${CRANE_MJCF_DIR}")
 # crane::io, not crane::controller: sim implements the interface and never uses the controller
 # (the include rules' layering, checked on the link graph too by tests/include_rules.py); the
 # controller's settings in a run's spec come with crane::scenario.

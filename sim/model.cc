@@ -7,11 +7,8 @@
 #include <fmt/format.h>
 #include <numbers>
 
+#include "core/install_paths.h"
 #include "plugins/hydraulic_plugins.h"
-
-#ifndef CRANE_MJCF_DIR
-#error "CRANE_MJCF_DIR must name the folder of the shipped MJCF"
-#endif
 
 namespace crane::sim {
 namespace {
@@ -29,8 +26,8 @@ int Require(const mjModel* m, mjtObj type, const char* name) {
 
 }  // namespace
 
-std::string DefaultModelPath() { return std::string(CRANE_MJCF_DIR) + "/crane.xml"; }
-std::string ServoModelPath() { return std::string(CRANE_MJCF_DIR) + "/crane_servo.xml"; }
+std::string DefaultModelPath() { return core::SharePath("mjcf/crane.xml"); }
+std::string ServoModelPath() { return core::SharePath("mjcf/crane_servo.xml"); }
 
 ModelPtr LoadModel(const std::string& path) {
   plugins::RegisterHydraulicPlugins();

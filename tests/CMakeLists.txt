@@ -109,6 +109,11 @@ add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_
 add_test(NAME Layout.IncludeRulesCatchEachViolation
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.py ${PROJECT_SOURCE_DIR})
 
+# docs/cli.md against every subcommand's --help, both ways (and the check catching a planted change).
+add_test(NAME Docs.CliReferenceMatchesHelp
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_docs_test.py $<TARGET_FILE:crane> $<TARGET_FILE:crane-deploy>
+                 ${PROJECT_SOURCE_DIR}/docs/cli.md)
+
 # The plugins' contract with MuJoCo on tiny inline models.
 crane_test(plugin_contract_test crane::plugins mujoco::mujoco)
 

@@ -3,7 +3,7 @@
 // valve command it gives. No MuJoCo.
 #include <cstdio>
 
-#include "controller/deflection_controller.h"
+#include <crane/controller/deflection_controller.h>
 
 int main() {
   using namespace crane::controller;

@@ -3,10 +3,10 @@
 // and weights): the laboratory path's first seconds with the 581 kg payload.
 #include <cstdio>
 
-#include "controller/deflection_controller.h"
-#include "scenario/scenario.h"
-#include "sim/plant.h"
-#include "sim/sim_crane.h"
+#include <crane/controller/deflection_controller.h>
+#include <crane/scenario/scenario.h>
+#include <crane/sim/plant.h>
+#include <crane/sim/sim_crane.h>
 
 int main() {
   using namespace crane;
