@@ -62,7 +62,7 @@ if(NOT CRANE_RUNTIME_ONLY)
   add_subdirectory(ecu)
 endif()
 add_subdirectory(apps)
-# The CMake package: `cmake --install build --prefix DIR`, then find_package(crane CONFIG) (README).
+# The CMake package: `cmake --install build --prefix DIR`, then find_package(crane CONFIG) (docs/install.md).
 include(cmake/Install.cmake)
 if(CRANE_RUNTIME_ONLY)
   return()  # no examples, tests, fuzz targets or benchmarks: they need MuJoCo or the workstation's CLI

@@ -179,7 +179,7 @@ fi
 
 # ---- The official mujoco Python package, the pinned version, in a venv ------
 # For python/crane_mujoco.py, scripts/view.sh and tests/python_test.sh: MuJoCo's own bindings and
-# viewer with this project's plugins loaded (README, "MuJoCo's Python and viewer").
+# viewer with this project's plugins loaded (docs/python.md).
 venv="$deps/venv"
 if [ ! -f "$venv/.mujoco-$version" ]; then
   say "installing mujoco==$version (Python) into $venv"

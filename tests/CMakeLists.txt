@@ -104,7 +104,7 @@ add_test(NAME CI.CtestCheckNamesEveryTestThatDidNotRun
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ci_check_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_CTEST_COMMAND})
 set_tests_properties(CI.CtestCheckNamesEveryTestThatDidNotRun PROPERTIES TIMEOUT 60)
 
-# The layers' include and link rules (README, "Layout"), and the check itself catching each kind of violation.
+# The layers' include and link rules (docs/layout.md, "Include rules"), and the check itself catching each kind of violation.
 add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.py ${PROJECT_SOURCE_DIR})
 add_test(NAME Layout.IncludeRulesCatchEachViolation
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.py ${PROJECT_SOURCE_DIR})
@@ -130,7 +130,7 @@ target_compile_definitions(stability_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane
 add_dependencies(stability_test crane)
 
 # MuJoCo's own Python package (the pinned version, .deps/venv) with the plugin library, and its
-# viewer under Xvfb (tests/python_test.sh; README, "MuJoCo's Python and viewer").
+# viewer under Xvfb (tests/python_test.sh; docs/python.md).
 add_test(NAME Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt
          COMMAND ${CMAKE_COMMAND} -E env "CRANE_PLUGIN_LIBRARY=$<TARGET_FILE:crane_plugins>"
                  bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh ${PROJECT_SOURCE_DIR})

@@ -1,4 +1,4 @@
-"""The layers' rules (README.md, "Layout"), in the sources and in CMake: each
+"""The layers' rules (docs/layout.md, "Include rules"), in the sources and in CMake: each
 folder may include, and link, only the project folders listed for it, and the
 code that runs on the crane's computer no MuJoCo, OpenGL, ffmpeg or Linux CAN.
 - Includes: every #include of a file in a layer's folder, a relative one
@@ -55,7 +55,7 @@ LIBRARIES = {
 }
 NO_LIBS = {d: ["MuJoCo", "OpenGL", "ffmpeg"] for d in FORBIDDEN}
 NO_LIBS["backends/can"] = ["MuJoCo", "OpenGL", "ffmpeg"]
-# Programs outside the layers with the same duty: the crane computer's (README: no MuJoCo, GL or ffmpeg).
+# Programs outside the layers with the same duty: the crane computer's (docs/layout.md: no MuJoCo, GL or ffmpeg).
 NO_LIBS_TARGETS = {"crane-deploy": ["MuJoCo", "OpenGL", "ffmpeg"]}
 # Known violations, each with the issue that removes it. An entry that no
 # longer matches anything is itself an error (so the list cannot go stale).

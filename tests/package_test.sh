@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# The CMake package end to end (README, "Use it from your own CMake project";
-# docs/install.md): `cmake --install` of this build into a temporary prefix,
+# The CMake package end to end (docs/install.md): `cmake --install` of this build into a temporary prefix,
 # the prefix moved elsewhere (the package must not depend on where it was
 # installed, nor on the source or build tree), its layout checked (programs in
 # bin/, headers only under include/crane/ and include/mujoco/, the shipped

@@ -1,4 +1,4 @@
-# A project of your own on an installed crane (README, "Use it from your own CMake project"):
+# A project of your own on an installed crane (docs/install.md, "Use it from your own CMake project"):
 #   cmake --install build --prefix DIR
 #   cmake -S examples/consumer -B consumer-build -DCMAKE_PREFIX_PATH=DIR && cmake --build consumer-build
 # tests/package_test.sh does exactly this against a temporary install.
