@@ -6,7 +6,9 @@
 # frames), the lab path's three runs give the native runs' tip positions and
 # reduction, and the controller's signals agree to the CSV's printed digits.
 # Its staged install (build-arm64/stage) holds the program, the weights and the
-# scenarios, and the program's default paths are the install's.
+# scenarios, and the program finds them beside itself (share/crane/ beside its
+# bin/, wherever the install is); a consumer (examples/consumer) cross-built
+# against the staged package runs under qemu.
 # Without the cross build's packages it fails naming them (scripts/setup.sh
 # installs them): a missing tool is a failure, never a skip.
 # Usage: arm64_test.sh CRANE_BIN SOURCE_DIR CRANE_DEPLOY_BIN ARM64_BUILD_DIR
@@ -45,23 +47,31 @@ ok "crane-deploy for arm64: $what; installed under $prefix (staged in $stage)"
 # qemu with the target's loader and libraries from Debian multiarch (libc6:arm64 and the rest in
 # /lib/aarch64-linux-gnu), not the cross toolchain's (/usr/aarch64-linux-gnu/lib): with that libc, a
 # program that starts a thread hangs under Debian 12's qemu 7.2 (the deploy log's writer does).
-# `-L DIR` makes qemu look up every absolute path in DIR first: the staged install as the target's root.
 on_arm() { qemu-aarch64-static "$stage$prefix/bin/crane-deploy" "$@"; }
-on_target() { qemu-aarch64-static -L "$stage" "$stage$prefix/bin/crane-deploy" "$@"; }
 
-# 2. The default scenario and weights are the install's: without the stage as its root, the program
-# refuses (exit 2), naming the installed scenario's path, which this host does not have.
+# 2. The default scenario and weights are found beside the program (share/crane/ beside its bin/), so
+# the staged install works where it is: without flags it loads them and waits for an ECU (exit 1, no
+# ECU); the program alone in another folder refuses (exit 2), naming that folder's share/crane/.
 status=0
 on_arm deploy --sync --can "udp:$port:$((port + 1))" --connect-timeout 0.1 > "$t/default.out" 2> "$t/default.err" || status=$?
 port=$((port + 2))
-[ "$status" -eq 2 ] || fail "the default scenario run exited $status: $(cat "$t/default.out" "$t/default.err")"
-grep -q "$prefix/share/crane/scenarios/lab-path/compensated.yaml" "$t/default.err" \
-  || fail "the default scenario is not the installed one: $(cat "$t/default.err")"
-ok "default scenario, no install: exit 2: $(head -1 "$t/default.err")"
+[ "$status" -eq 1 ] && grep -q "no crane ECU on udp:" "$t/default.err" \
+  || fail "the staged program with its default scenario exited $status: $(cat "$t/default.out" "$t/default.err")"
+mkdir -p "$t/alone/bin"
+cp "$stage$prefix/bin/crane-deploy" "$t/alone/bin/"
+status=0
+qemu-aarch64-static "$t/alone/bin/crane-deploy" deploy --sync --can "udp:$port:$((port + 1))" --connect-timeout 0.1 \
+  > "$t/alone.out" 2> "$t/alone.err" || status=$?
+port=$((port + 2))
+[ "$status" -eq 2 ] || fail "the program without its share/crane/ exited $status: $(cat "$t/alone.out" "$t/alone.err")"
+grep -q "$(realpath "$t")/alone/share/crane/scenarios/lab-path/compensated.yaml" "$t/alone.err" \
+  || fail "the program alone did not look for its default scenario beside itself: $(cat "$t/alone.err")"
+if grep -rlaF -e "$src" -e "$tree" "$stage"; then fail "the staged files above name the source tree or the cross build's tree"; fi
+ok "defaults beside the program: the staged install's found, the program alone names $t/alone/share/crane/...; no staged file names $src"
 
 # 3. The lab path's three runs, native and arm64, each against a fresh x86 ECU (synchronous mode).
 # The arm64 runs: no-payload and payload with the staged scenarios and weights named by flags; the
-# compensated one on the stage as its root, with neither flag (the installed defaults).
+# compensated one with neither flag (the installed defaults).
 sync_pair() {  # ecu-scenario tag program deploy-args... -> leaves $t/TAG.*
   local scenario="$1" tag="$2" program="$3" a=$port b=$((port + 1)) status=0
   shift 3
@@ -81,7 +91,7 @@ reduction() {
 start=$SECONDS
 for run in no-payload payload compensated; do
   if [ "$run" = compensated ]; then
-    sync_pair "$lab/$run.yaml" "arm-$run" on_target
+    sync_pair "$lab/$run.yaml" "arm-$run" on_arm
   else
     sync_pair "$lab/$run.yaml" "arm-$run" on_arm --scenario "$share/scenarios/lab-path/$run.yaml" --weights "$share/data/estimator_581kg.json"
   fi
@@ -126,4 +136,18 @@ for run in no-payload payload compensated; do
     || fail "the controller's signals differ beyond the CSV's last digit and 1e-9"
 done
 ok "the controller's signals: equal to the CSV's sixth significant digit or to 1e-9"
+
+# 4. The runtime-only package as a target's developer uses it: examples/consumer cross-built against the
+# staged install (its CMake files relative to it; crane::controller without MuJoCo), run under qemu.
+cmake -S "$src/examples/consumer" -B "$t/consumer" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_TOOLCHAIN_FILE="$src/cmake/toolchains/aarch64-linux-gnu.cmake" -DCMAKE_PREFIX_PATH="$stage$prefix" \
+  > "$t/consumer.log" 2>&1 || fail "configuring the arm64 consumer: $(cat "$t/consumer.log")"
+grep -q "crane 0.1.0 from $stage$prefix/lib/cmake/crane" "$t/consumer.log" || fail "the arm64 consumer did not find the staged package: $(cat "$t/consumer.log")"
+cmake --build "$t/consumer" -j2 > "$t/consumer-build.log" 2>&1 || fail "building the arm64 consumer: $(cat "$t/consumer-build.log")"
+what=$(file -b "$t/consumer/controller_consumer")
+case "$what" in *"ARM aarch64"*) ;; *) fail "the consumer is not an aarch64 program: $what";; esac
+[ ! -e "$t/consumer/sim_consumer" ] || fail "the runtime-only package built the consumer's MuJoCo programs"
+out=$(qemu-aarch64-static "$t/consumer/controller_consumer") || fail "the arm64 controller_consumer: $out"
+[[ "$out" =~ ^controller_consumer:\ t\ =\ 3\.00\ s,\ u\ =\ \[ ]] || fail "the arm64 controller_consumer's output: $out"
+ok "examples/consumer cross-built against the staged runtime-only package, under qemu: $out"
 echo "$passed passed, 0 failed"
