@@ -24,6 +24,7 @@ packages=(
   clang libclang-rt-14-dev  # clang and its libFuzzer runtime, for the fuzz targets (fuzz/)
   xvfb x11-apps  # a virtual display and xwd, for the MuJoCo viewer's test (tests/python_test.sh)
   qemu-system-x86 busybox-static iproute2  # the virtual machine with a kernel CAN stack (tests/vcan_vm_test.sh)
+  util-linux mount  # unshare, mount: the installed programs run with the source tree hidden (tests/package_test.sh)
 )
 # Every package is mandatory: each is a tool or library some test uses, and a
 # machine where one is missing must not give a green run (issue 19, part 7).

@@ -58,13 +58,15 @@ readelf -d "$p/bin/crane" | grep -q 'R.*PATH.*\[\$ORIGIN/../lib\]' || fail "cran
 ok "libcrane_plugins.so finds MuJoCo beside itself, crane in ../lib"
 
 # The installed programs with the source and build trees out of reach: a tmpfs over each, in a mount
-# namespace of this command's own (root, as scripts/setup.sh needs anyway), from a working directory
-# outside both.
+# namespace of this command's own (as root; otherwise in a user namespace of its own too), from a
+# working directory outside both.
+userns=(); [ "$(id -u)" -eq 0 ] || userns=(--map-root-user)
 hidden() {
-  unshare --mount --propagation private bash -c '
+  unshare "${userns[@]}" --mount --propagation private bash -c '
     src="$1"; build="$2"; shift 2
-    mount -t tmpfs crane-hidden "$src" && { [ "${build#"$src"/}" != "$build" ] || mount -t tmpfs crane-hidden "$build"; } || exit 97
-    [ ! -e "$src/CMakeLists.txt" ] && [ ! -e "$build/CMakeCache.txt" ] || exit 98
+    mount -t tmpfs crane-hidden "$src" && { [ "${build#"$src"/}" != "$build" ] || mount -t tmpfs crane-hidden "$build"; } \
+      || { echo "cannot hide $src and $build (mount -t tmpfs in a mount namespace)"; exit 97; }
+    [ ! -e "$src/CMakeLists.txt" ] && [ ! -e "$build/CMakeCache.txt" ] || { echo "$src is still visible"; exit 98; }
     cd / && exec "$@"' hidden "$src" "$build" "$@"
 }
 out=$(hidden "$p/bin/crane" experiment lab-path --out "$moved/lab-path" --json 2>&1) || fail "the installed crane experiment lab-path, the trees hidden: $out"

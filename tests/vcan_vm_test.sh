@@ -5,8 +5,9 @@
 # scripts/setup.sh into .deps/vm), and an initramfs built here holding
 # BusyBox, iproute2's ip and tc, crane-deploy, the virtual ECU (`crane
 # ecu-sim`'s code without the renderer's libraries, tests/can_vm_ecu_main.cc),
-# the probe (tests/can_vm_probe.cc), each with the libraries ldd names, and the
-# scenario, weights and model files at their paths on this machine. The guest
+# the probe (tests/can_vm_probe.cc), each with the libraries ldd names, the
+# model in /share/crane/mjcf (beside /bin, where the programs look), and the
+# scenario and weights at their paths on this machine. The guest
 # (tests/vcan_vm_init.sh) runs:
 #  - crane-deploy against crane ecu-sim over vcan0 in the synchronous mode, and
 #    the same pair over UDP on the guest's loopback; here crane-deploy and
@@ -47,8 +48,10 @@ for p in /usr/sbin/ip /usr/sbin/tc "$ecu_bin" "$deploy" "$probe"; do
     cp -L "$lib" "$root$lib"
   done
 done
-# The model (its path is compiled into crane), the weights and the scenario, where they are here.
-for d in "$src/mjcf" "$(dirname "$weights")"; do mkdir -p "$root$d"; cp -r "$d/." "$root$d/"; done
+# The model where the programs in /bin look for it (/share/crane/, beside their bin/: core/install_paths.h),
+# the weights and the scenario where they are here (named by flags).
+mkdir -p "$root/share/crane/mjcf"; cp -r "$src/mjcf/." "$root/share/crane/mjcf/"
+for d in "$(dirname "$weights")"; do mkdir -p "$root$d"; cp -r "$d/." "$root$d/"; done
 mkdir -p "$root$t"; cp "$scenario" "$root$scenario"
 cat > "$root/etc/vm.env" << EOF
 ECU=/bin/$(basename "$ecu_bin")
