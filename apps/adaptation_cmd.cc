@@ -54,22 +54,16 @@ Action AddAdaptationLoop(CLI::App& sub) {
              "point; 1 it does not (said why); 2 bad input.");
   return [a]() -> int {
     const auto& o = a->o;
-    if (!(std::abs(o.step) >= 1e-3 && std::abs(o.step) <= 0.5)) throw UsageError(fmt::format("--step {}: |step| must be in [0.001, 0.5]", o.step));
-    if (!(o.settle_s >= 5.0 && o.settle_s <= 600.0)) throw UsageError(fmt::format("--settle {}: must be in [5, 600] s", o.settle_s));
-    if (!(o.record_s >= 5.0 && o.record_s <= 600.0)) throw UsageError(fmt::format("--record {}: must be in [5, 600] s", o.record_s));
-    if (!(o.start_scale >= 0.0 && o.start_scale <= 1.5)) throw UsageError(fmt::format("--start-scale {}: must be in [0, 1.5]", o.start_scale));
-    if (!(o.check_s >= 15.0 && o.check_s <= 600.0)) throw UsageError(fmt::format("--check {}: must be in [15, 600] s", o.check_s));
-    scenario::Scenario sc;
-    std::optional<controller::DeflectionEstimator> est;
-    try {
-      sc = scenario::LoadScenario(a->scenario);
-      est = scenario::EstimatorFor(sc);
-    } catch (const scenario::ScenarioError& e) {
-      throw UsageError(e.what());
-    }
+    if (!(std::abs(o.step) >= 1e-3 && std::abs(o.step) <= 0.5)) throw InputError(fmt::format("--step {}: |step| must be in [0.001, 0.5]", o.step));
+    if (!(o.settle_s >= 5.0 && o.settle_s <= 600.0)) throw InputError(fmt::format("--settle {}: must be in [5, 600] s", o.settle_s));
+    if (!(o.record_s >= 5.0 && o.record_s <= 600.0)) throw InputError(fmt::format("--record {}: must be in [5, 600] s", o.record_s));
+    if (!(o.start_scale >= 0.0 && o.start_scale <= 1.5)) throw InputError(fmt::format("--start-scale {}: must be in [0, 1.5]", o.start_scale));
+    if (!(o.check_s >= 15.0 && o.check_s <= 600.0)) throw InputError(fmt::format("--check {}: must be in [15, 600] s", o.check_s));
+    const scenario::Scenario sc = scenario::LoadScenario(a->scenario);
+    const std::optional<controller::DeflectionEstimator> est = scenario::EstimatorFor(sc);
     const auto& c = sc.run.controller;
     if (!c.static_compensation || !c.payload_adaptation || !est || !est->payload_model()) {
-      throw UsageError(fmt::format("{}: the payload adaptation is off here (it needs controller.static_compensation and "
+      throw InputError(fmt::format("{}: the payload adaptation is off here (it needs controller.static_compensation and "
                                    "payload_adaptation, and weights with a payload model)", a->scenario));
     }
     auto model = sim::LoadModel(sc.model_path.empty() ? sim::DefaultModelPath() : sc.model_path, sc.run.plugin_overrides);

@@ -90,26 +90,16 @@ std::string ReadFile(const std::string& path) {
 }
 
 int RunOneAtATime(const BatchArgs& a) {
-  if (!a.only.empty()) throw UsageError("--only and --one-at-a-time: choose one");
-  if (!a.shard.empty()) throw UsageError("--one-at-a-time runs whole batches: no --shard");
+  if (!a.only.empty()) throw InputError("--only and --one-at-a-time: choose one");
+  if (!a.shard.empty()) throw InputError("--one-at-a-time runs whole batches: no --shard");
   studies::BatchOptions b;
   b.jobs = a.jobs;
-  std::string name;
-  try {
-    name = studies::LoadSweep(a.sweep, {"", a.count}).name;
-  } catch (const scenario::ScenarioError& e) {
-    throw UsageError(e.what());
-  }
+  const std::string name = studies::LoadSweep(a.sweep, {"", a.count}).name;
   b.out_dir = a.out.empty() ? "out/batch/" + name + "-sensitivity" : a.out;
   b.progress = [](int done, int failed, int total) {
     if (done == total) fmt::print(stderr, "batch: {}/{} done, {} not settled\n", done, total, failed);
   };
-  studies::SensitivityReport r;
-  try {
-    r = studies::RunSensitivity(a.sweep, a.count, b);
-  } catch (const scenario::ScenarioError& e) {
-    throw UsageError(e.what());
-  }
+  const studies::SensitivityReport r = studies::RunSensitivity(a.sweep, a.count, b);
   if (a.json) {  // the table's JSON, as written
     fmt::print("{}\n", nlohmann::ordered_json::parse(ReadFile(r.json)).dump(2));
     return 0;
@@ -148,12 +138,7 @@ Action AddBatch(CLI::App& sub) {
              "did not (each listed, and recorded in the summary), 2 bad input.");
   return [o]() -> int {
     if (o->one_at_a_time) return RunOneAtATime(*o);
-    studies::Sweep sweep;
-    try {
-      sweep = studies::LoadSweep(o->sweep, {o->only, o->count});
-    } catch (const scenario::ScenarioError& e) {
-      throw UsageError(e.what());
-    }
+    const studies::Sweep sweep = studies::LoadSweep(o->sweep, {o->only, o->count});
     studies::BatchOptions b;
     b.shard = studies::ParseShard(o->shard);
     b.jobs = o->jobs;

@@ -25,7 +25,7 @@ struct Args {
 void Common(CLI::App& sub, Args& a);
 // Progress and faults on stderr, the moment they happen.
 void Say(const std::string& s);
-// The scenario given, or the laboratory path's compensated run; ScenarioError if bad.
+// The scenario given, or the laboratory path's compensated run; InputError if bad.
 scenario::Scenario ReadScenario(const std::string& given);
 // The estimator: scenario::EstimatorFor (--weights, else the scenario's, else the project's).
 using scenario::EstimatorFor;
@@ -42,7 +42,7 @@ auto OnBus(Run run) {
   try {
     return run(stop);
   } catch (const can::TransportError& e) {
-    throw UsageError(e.what());
+    throw InputError(e.what());
   }
 }
 

@@ -12,6 +12,7 @@
 #include "sim/model.h"
 #include "studies/campaign.h"
 #include "studies/campaign_evaluation.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::apps {
 
@@ -19,7 +20,7 @@ namespace {
 struct Options {
   std::string out = "campaign.csv", model, sensors, evaluate;
   int points = 400, first = 1, jobs = 0, held_out = 200, held_out_first = 1001;
-  double payload = 581.0, settle = 2.0;
+  double payload = controller::kNominalPayloadKg, settle = 2.0;
   bool realistic = false, drive = false, json = false;
   // Given or not (a NaN given is a bad value, not an absent one).
   double tracker_noise = 0, tracker_noise_per_m = 0, read = 0, drive_settle = 0, load_ramp = 0;
@@ -29,7 +30,7 @@ struct Options {
 };
 
 void Check(bool ok, const std::string& option, double v, const char* range) {
-  if (!ok) throw UsageError(fmt::format("{} {}: must be in {}", option, v, range));
+  if (!ok) throw InputError(fmt::format("{} {}: must be in {}", option, v, range));
 }
 
 // The campaign the options ask for (validated: a bad value names its option).

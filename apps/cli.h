@@ -42,7 +42,7 @@ struct ExperimentArgs {
   std::string payload_adaptation, identify;
 };
 void AddExperimentArgs(CLI::App& sub, ExperimentArgs& args);
-// Validated (UsageError naming the value); out defaults to out/NAME.
+// Validated (InputError naming the value); out defaults to out/NAME.
 studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& args);
 void PrintExperimentTable(const nlohmann::ordered_json& summary);
 // Runs `e`, draws the deflection plot into its out_dir, prints the table (or the summary as

@@ -19,12 +19,12 @@ std::vector<double> ParseList(const std::string& option, const std::string& text
     const std::size_t end = std::min(text.find(',', start), text.size());
     const std::string item = text.substr(start, end - start);
     const auto v = ParseNumber(item);
-    if (!v) throw UsageError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
+    if (!v) throw InputError(fmt::format("{} '{}': '{}' is not a number", option, text, item));
     out.push_back(*v);
     start = end + 1;
   }
   if (out.size() != n) {
-    throw UsageError(fmt::format("{} '{}': expected {} comma-separated numbers, got {}", option, text, n, out.size()));
+    throw InputError(fmt::format("{} '{}': expected {} comma-separated numbers, got {}", option, text, n, out.size()));
   }
   return out;
 }
@@ -262,15 +262,9 @@ int RunCli(CLI::App& app, const std::map<CLI::App*, Action>& actions, int argc, 
   try {
     for (const auto& [sub, action] : actions)
       if (sub->parsed()) return action();
-  } catch (const crane::InputError& e) {  // usage, scenario, model, weights, campaign, attributes: exit code 2
-    fmt::print(stderr, "{}: {}\n", program, e.what());
-    return 2;
-  } catch (const crane::IoError& e) {  // a file the system would not write: exit code 1, path and reason
-    fmt::print(stderr, "{}: {}\n", program, e.what());
-    return 1;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "{}: error: {}\n", program, e.what());
-    return 1;
+  } catch (const std::exception& e) {  // core/errors.h: the one mapping to an exit code
+    fmt::print(stderr, "{}\n", ExitMessage(program, e));
+    return ExitCodeOf(e);
   }
   return 2;
 }

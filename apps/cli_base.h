@@ -1,6 +1,6 @@
 // The CLI's common ground, for the workstation's `crane` and the target's
-// `crane-deploy` alike: the error that is bad usage, the subcommand registry,
-// and the one place where errors become exit codes (RunCli). No MuJoCo.
+// `crane-deploy` alike: the subcommand registry and the one place where
+// errors are printed and become exit codes (RunCli, by core/errors.h). No MuJoCo.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,12 +12,6 @@
 #include "core/errors.h"
 
 namespace crane::apps {
-
-// Bad usage or bad input: exit code 2 with the message (core/errors.h).
-class UsageError : public InputError {
- public:
-  using InputError::InputError;
-};
 
 // A subcommand registers its options on `sub` and returns the action to run
 // after parsing; the action returns the process exit code.
@@ -37,7 +31,7 @@ void DeprecatedOption(CLI::App& sub, const std::string& old_name, const std::str
 // option with a fixed set), for `program`: generated from the definition, never written by hand.
 std::string BashCompletion(const CLI::App& app, const std::string& program);
 
-// Parses "a,b,c" into exactly n numbers; throws UsageError naming the option.
+// Parses "a,b,c" into exactly n numbers; throws InputError naming the option.
 std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n);
 
 // The bus subcommands (apps/deploy_cmd.cc), in both programs.

@@ -39,7 +39,7 @@ void Say(const std::string& s) {
 // The scenario given, or the laboratory path's compensated run.
 scenario::Scenario ReadScenario(const std::string& given) {
   const std::string path = given.empty() ? scenario::ScenarioDir() + "/lab-path/compensated.yaml" : given;
-  return scenario::LoadScenario(path);  // a bad one: ScenarioError, bad input (exit 2)
+  return scenario::LoadScenario(path);  // a bad one: InputError, bad input (exit 2)
 }
 
 void Common(CLI::App& sub, Args& a) {
@@ -97,7 +97,7 @@ Action AddDeploy(CLI::App& sub) {
       fmt::print(stderr, "crane: deploy: log incomplete: {} records not written (a signal cut the final flush)\n", r.log_not_written);
     }
     if (!r.log_error.empty()) fmt::print(stderr, "crane: deploy: log incomplete: {}\n", r.log_error);
-    if (!r.refused.empty()) throw UsageError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
+    if (!r.refused.empty()) throw InputError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
     const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
                                 : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
                                                         : std::string("no fault");

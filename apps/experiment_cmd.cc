@@ -12,6 +12,7 @@
 #include "scenario/scenario.h"
 #include "studies/paper_experiments.h"
 #include "studies/spec.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::apps {
 
@@ -26,7 +27,7 @@ kinematics::CylinderPositions Point(const std::string& option, const std::string
   const auto v = ParseList(option, text, 3);
   const kinematics::CylinderPositions x{v[0], v[1], v[2]};
   const std::string bad = kinematics::CheckStroke(kinematics::NominalGeometry(), x);
-  if (!bad.empty()) throw UsageError(fmt::format("{} {}: {}", option, text, bad));
+  if (!bad.empty()) throw InputError(fmt::format("{} {}: {}", option, text, bad));
   return x;
 }
 
@@ -131,7 +132,8 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
       ->check(CLI::IsMember(studies::ExperimentNames()));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
-  sub.add_option("--payload", o->payload, fmt::format("Payload [kg] (range [0, {}]) (default: the scenario's, 581)", kMaxPayload));
+  sub.add_option("--payload", o->payload, fmt::format("Payload [kg] (range [0, {}]) (default: the scenario's, {:g})", kMaxPayload,
+                                                  controller::kNominalPayloadKg));
   sub.add_option("--duration", o->duration,
                  fmt::format("Simulated time of each run [s] (range (0, {}]) (default: the scenario's, the path's end + 20)",
                              scenario::kMaxDuration));
@@ -163,26 +165,26 @@ studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
     if (!o->to.empty()) e.to = Point("--to", o->to);
     if (!std::isnan(o->payload)) {
       if (!(o->payload >= 0.0 && o->payload <= kMaxPayload)) {
-        throw UsageError(fmt::format("--payload {}: must be in [0, {}] kg", o->payload, kMaxPayload));
+        throw InputError(fmt::format("--payload {}: must be in [0, {}] kg", o->payload, kMaxPayload));
       }
       e.payload_kg = o->payload;
     }
     if (!std::isnan(o->duration)) {
       if (!(o->duration > 0.0) || o->duration > scenario::kMaxDuration) {
-        throw UsageError(fmt::format("--duration {}: must be in (0, {}] s", o->duration, scenario::kMaxDuration));
+        throw InputError(fmt::format("--duration {}: must be in (0, {}] s", o->duration, scenario::kMaxDuration));
       }
       e.duration_s = o->duration;
     }
     if (!std::isnan(o->transition)) {
       if (!(o->transition > 0.0 && o->transition <= kMaxTransition)) {
-        throw UsageError(fmt::format("--transition {}: must be in (0, {}]", o->transition, kMaxTransition));
+        throw InputError(fmt::format("--transition {}: must be in (0, {}]", o->transition, kMaxTransition));
       }
       e.transition = o->transition;
     }
     if (!o->payload_adaptation.empty()) e.payload_adaptation = o->payload_adaptation == "on";
     if (!std::isnan(o->flex_scale)) {
       if (!(o->flex_scale > 0.0 && o->flex_scale <= kMaxFlexScale)) {
-        throw UsageError(fmt::format("--flex-scale {}: must be in (0, {}]", o->flex_scale, kMaxFlexScale));
+        throw InputError(fmt::format("--flex-scale {}: must be in (0, {}]", o->flex_scale, kMaxFlexScale));
       }
       e.flex_scale = o->flex_scale;
     }
@@ -195,12 +197,7 @@ studies::ExperimentOptions ExperimentOptionsFrom(const ExperimentArgs& a) {
 }
 
 int RunAndReport(const studies::ExperimentOptions& e, bool json, const std::string& program) {
-  studies::ExperimentReport r;
-  try {
-    r = studies::RunExperiment(e);
-  } catch (const controller::EstimatorFileError& err) {
-    throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
-  }
+  const studies::ExperimentReport r = studies::RunExperiment(e);
   // The deflection against time in mm (gnuplot; without it, said and
   // skipped: the experiment's results are its CSVs and summary).
   std::string plot;

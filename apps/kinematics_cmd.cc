@@ -37,13 +37,13 @@ Action AddKinematics(CLI::App& sub) {
     nlohmann::ordered_json out;
     CylinderPositions x;
     if (!o->tip.empty()) {
-      if (!std::isnan(o->xm) || !std::isnan(o->xk)) throw UsageError("--tip takes only --xt, not --xm/--xk");
+      if (!std::isnan(o->xm) || !std::isnan(o->xk)) throw InputError("--tip takes only --xt, not --xm/--xk");
       const auto t = ParseList("--tip", o->tip, 2);
       const auto q = kinematics::InverseKinematics(g.dh, {t[0], t[1]}, o->xt);
-      if (!q) throw UsageError(fmt::format("--tip {}: out of reach with x_t = {} m", o->tip, o->xt));
+      if (!q) throw InputError(fmt::format("--tip {}: out of reach with x_t = {} m", o->tip, o->xt));
       const auto exact = kinematics::JointsToCylinders(g, *q, kinematics::InverseMethod::kExact);
       if (!exact) {
-        throw UsageError(fmt::format("--tip {}: needs joint angles ({:.4f}, {:.4f}) rad outside the cylinders' strokes",
+        throw InputError(fmt::format("--tip {}: needs joint angles ({:.4f}, {:.4f}) rad outside the cylinders' strokes",
                                      o->tip, q->theta_m, q->theta_k));
       }
       x = *exact;
@@ -53,12 +53,12 @@ Action AddKinematics(CLI::App& sub) {
       out["x_t"] = x.x_t;
       out["polynomial"] = {{"x_m", poly->x_m}, {"x_k", poly->x_k}};
     } else {
-      if (std::isnan(o->xm) || std::isnan(o->xk)) throw UsageError("give --xm, --xk and --xt (or --tip X,Z and --xt)");
+      if (std::isnan(o->xm) || std::isnan(o->xk)) throw InputError("give --xm, --xk and --xt (or --tip X,Z and --xt)");
       x = {o->xm, o->xk, o->xt};
     }
-    if (const auto err = kinematics::CheckStroke(g, x); !err.empty()) throw UsageError(err);
+    if (const auto err = kinematics::CheckStroke(g, x); !err.empty()) throw InputError(err);
     const auto q = kinematics::CylindersToJoints(g, x);
-    if (!q) throw UsageError("the linkages cannot close at these positions");
+    if (!q) throw InputError("the linkages cannot close at these positions");
     const auto tip = kinematics::ForwardKinematics(g.dh, q->theta_m, q->theta_k, q->x_t);
     out["coordinates"] = "sensor: pin-to-pin length minus reference length";
     out["length_m"] = {{"main", kinematics::MainPinLength(g, x.x_m)}, {"knuckle", kinematics::KnucklePinLength(g, x.x_k)}};

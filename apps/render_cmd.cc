@@ -39,8 +39,6 @@ int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layo
   renders::RenderResult out;
   try {
     out = renders::RenderExperiment(r);
-  } catch (const controller::EstimatorFileError& err) {
-    throw UsageError(fmt::format("{} (make one with `crane calibrate` then `crane train`)", err.what()));
   } catch (const renders::RenderError& err) {
     fmt::print(stderr, "crane: render: {}\n", err.what());
     return 1;

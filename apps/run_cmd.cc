@@ -38,7 +38,7 @@ Action AddRun(CLI::App& sub) {
       e.name = o->file;  // the named experiment
       e.out_dir = o->out.empty() ? "out/" + e.name : o->out;
     } else {
-      e = studies::ScenarioExperiment(o->file, o->out);  // ScenarioError: exit code 2, nothing written
+      e = studies::ScenarioExperiment(o->file, o->out);  // InputError: exit code 2, nothing written
       if (o->out.empty()) e.out_dir = "out/" + e.name;
     }
     e.jobs = o->jobs;

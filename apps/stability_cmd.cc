@@ -13,6 +13,7 @@
 #include "renders/gl_context.h"
 #include "renders/plots.h"
 #include "studies/stability.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::apps {
 
@@ -20,7 +21,7 @@ namespace {
 
 struct StabilityArgs {
   double xt_from = 2.0, xt_to = 4.6, xt_step = 0.4;
-  double payload = 581.0, below = 0.8, above = 1.25, duration = 30.0, check_force = 400.0;
+  double payload = controller::kNominalPayloadKg, below = 0.8, above = 1.25, duration = 30.0, check_force = 400.0;
   std::string time_domain = "on", valve = "real", model, out = "out/stability";
   bool json = false, no_plot = false;
   int jobs = 0;
@@ -182,27 +183,27 @@ Action AddStability(CLI::App& sub) {
     auto check_xt = [&](const char* option, double v) {
       const std::string bad = kinematics::CheckStroke(kinematics::NominalGeometry(), {s.x_m, s.x_k, v});
       if (!std::isfinite(v) || !bad.empty()) {
-        throw UsageError(fmt::format("{} {}: {}", option, v, bad.empty() ? "not a number" : bad));
+        throw InputError(fmt::format("{} {}: {}", option, v, bad.empty() ? "not a number" : bad));
       }
     };
     check_xt("--xt-from", o->xt_from);
     check_xt("--xt-to", o->xt_to);
     if (!(o->xt_to >= o->xt_from)) {
-      throw UsageError(fmt::format("--xt-to {}: must not be below --xt-from {}", o->xt_to, o->xt_from));
+      throw InputError(fmt::format("--xt-to {}: must not be below --xt-from {}", o->xt_to, o->xt_from));
     }
     if (!(o->xt_step > 0.0) || (o->xt_to - o->xt_from) / o->xt_step > 200.0) {
-      throw UsageError(fmt::format("--xt-step {}: must be positive and give at most 200 poses", o->xt_step));
+      throw InputError(fmt::format("--xt-step {}: must be positive and give at most 200 poses", o->xt_step));
     }
     if (!(o->payload >= 0.0 && o->payload <= 5000.0)) {
-      throw UsageError(fmt::format("--payload {}: must be in [0, 5000] kg", o->payload));
+      throw InputError(fmt::format("--payload {}: must be in [0, 5000] kg", o->payload));
     }
-    if (!(o->below > 0.0 && o->below < 1.0)) throw UsageError(fmt::format("--below {}: must be in (0, 1)", o->below));
-    if (!(o->above > 1.0 && o->above <= 10.0)) throw UsageError(fmt::format("--above {}: must be in (1, 10]", o->above));
+    if (!(o->below > 0.0 && o->below < 1.0)) throw InputError(fmt::format("--below {}: must be in (0, 1)", o->below));
+    if (!(o->above > 1.0 && o->above <= 10.0)) throw InputError(fmt::format("--above {}: must be in (1, 10]", o->above));
     if (!(o->duration >= 5.0 && o->duration <= 3600.0)) {
-      throw UsageError(fmt::format("--duration {}: must be in [5, 3600] s (the impulse is at 2 s)", o->duration));
+      throw InputError(fmt::format("--duration {}: must be in [5, 3600] s (the impulse is at 2 s)", o->duration));
     }
     if (!(o->check_force > 0.0 && o->check_force <= 20000.0)) {
-      throw UsageError(fmt::format("--check-impulse {}: must be in (0, 20000] N", o->check_force));
+      throw InputError(fmt::format("--check-impulse {}: must be in (0, 20000] N", o->check_force));
     }
     s.check_force = o->check_force;
     s.xt_from = o->xt_from;

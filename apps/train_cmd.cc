@@ -6,13 +6,14 @@
 #include "apps/cli.h"
 #include "controller/estimator/campaign.h"
 #include "controller/estimator/training.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::apps {
 
 namespace {
 struct Options {
   std::string campaign, out = "estimator.json", method = "lm";
-  double payload = 581.0, lambda = 1e-4, eta = 1.0;
+  double payload = controller::kNominalPayloadKg, lambda = 1e-4, eta = 1.0;
   int held_out_every = 7, iterations = 0, restarts = 4;
   unsigned seed = 1;
   bool json = false;
@@ -41,7 +42,7 @@ Action AddTrain(CLI::App& sub) {
     std::vector<controller::Sample> train, held_out;
     const auto all = controller::DeflectionSamples(controller::ReadCampaign(o->campaign), o->payload, o->campaign);
     controller::SplitHeldOut(all, o->held_out_every, train, held_out);
-    if (train.size() < 10) throw UsageError(fmt::format("{}: {} training poses are too few", o->campaign, train.size()));
+    if (train.size() < 10) throw InputError(fmt::format("{}: {} training poses are too few", o->campaign, train.size()));
     controller::TrainingOptions t;
     t.method = o->method == "lm" ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
     t.lambda = o->lambda;

@@ -226,7 +226,7 @@ BENCHMARK(BM_ControllerStep);
 void BM_TrainEstimator(benchmark::State& state) {
   const std::string path = std::string(scenario::DefaultWeightsPath()).replace(scenario::DefaultWeightsPath().rfind('/'),
                                                                          std::string::npos, "/campaign_581kg.csv");
-  const auto all = controller::DeflectionSamples(controller::ReadCampaign(path), 581.0, path);
+  const auto all = controller::DeflectionSamples(controller::ReadCampaign(path), controller::kNominalPayloadKg, path);
   std::vector<controller::Sample> train, held;
   controller::SplitHeldOut(all, 7, train, held);
   controller::TrainingOptions o;

@@ -15,6 +15,7 @@ add_library(crane_controller STATIC
   estimator/training.cc
   estimator/campaign.cc
   compensator/static_compensator.cc
+  controller_config.cc
   deflection_controller.cc)
 add_library(crane::controller ALIAS crane_controller)
 target_include_directories(crane_controller PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -5,14 +5,16 @@
 #include <stdexcept>
 
 #include "controller/filter/tip_frequency.h"
+#include "controller/load_pressure.h"
 
 namespace crane::controller {
 
 DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                                            const DeflectionEstimator* estimator)
-    : config_(config), geometry_(geometry), bandpass_(config.sample_time), dynamic_bandpass_(config.sample_time),
-      identifier_(config.sample_time, config.identification),
+    : config_(config), geometry_(geometry), bandpass_(kControlPeriod), dynamic_bandpass_(kControlPeriod),
+      identifier_(kControlPeriod, config.identification),
       estimator_(estimator) {
+  config_.Validate();  // whoever built the configuration (a file, an option, a study)
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
   if (config_.static_compensation && !compensator_) {
     throw std::invalid_argument("static compensation needs a deflection estimator");
@@ -50,7 +52,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   // Load pressure (eq. 52) and the bandpass (eq. 54-62) on it: the dynamic compensator's
   // input, and what the payload adaptation takes out.
-  out_.p_load_bar = (s.p_a[kMain] - c.main_area_ratio * s.p_b[kMain]) * 1e-5;
+  out_.p_load_bar = LoadPressureBar(s.p_a[kMain], s.p_b[kMain], c.main_area_ratio);
   out_.omega_eq54 = EstimatedTipFrequency(s.position[kTelescope]);              // eq. 54
   out_.omega_f = c.frequency_identification ? identifier_.Step(out_.p_load_bar, out_.omega_eq54)  // not in the paper
                                             : out_.omega_eq54;                  // eq. 58
@@ -58,7 +60,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
   // For the payload estimate: the load pressure less its bandpassed part (a notch at the first
   // mode: the bandpass has gain 1 and no phase at omega_f), low-passed.
-  const double k = c.sample_time / (c.payload_filter_s + c.sample_time);
+  const double k = kControlPeriod / (c.payload_filter_s + kControlPeriod);
   const double p_static = out_.p_load_bar - (c.payload_notch ? band : 0.0);
   p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (p_static - p_load_filtered_) : p_static;
   p_load_primed_ = true;
@@ -77,7 +79,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
       payload_scale_ = target;  // the crane at rest when the controller starts
       payload_scale_primed_ = true;
     } else if (resting && std::abs(band) <= c.payload_quiet_band) {
-      const double step = c.payload_rate * c.sample_time;
+      const double step = c.payload_rate * kControlPeriod;
       payload_scale_ += std::clamp(target - payload_scale_, -step, step);
     }
   }
@@ -98,7 +100,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     }
     // Feedforward of the modified reference's own rate.
     if (has_previous_) {
-      for (int i = 0; i < 2; ++i) velocity[i] = (out_.modified_reference[i] - previous_modified_[i]) / c.sample_time;
+      for (int i = 0; i < 2; ++i) velocity[i] = (out_.modified_reference[i] - previous_modified_[i]) / kControlPeriod;
     }
   }
   previous_modified_ = out_.modified_reference;
@@ -115,7 +117,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
           // valve opens sharply past its deadband, the integral winds up while it creeps).
           integral_[i] = 0.0;
         } else if (std::abs(e) > c.integral_deadzone) {
-          integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * c.sample_time, -c.integral_limit, c.integral_limit);
+          integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * kControlPeriod, -c.integral_limit, c.integral_limit);
         }
       } else if (std::abs(velocity[i]) >= 1e-3) {
         integral_[i] = 0.0;  // a moving reference: the proportional loop and the feedforward track it

@@ -1,5 +1,6 @@
-// Table 7's controller parameters and the main cylinder's area ratio, in one
-// place for the controller, the measurements and the training.
+// Table 7's controller parameters, the main cylinder's area ratio and the
+// nominal payload, in one place for the controller, the measurements, the
+// training and the studies.
 #pragma once
 
 #include <array>
@@ -11,6 +12,10 @@ inline constexpr std::array<double, 3> kPositionGain{15.0, 20.0, 2.0};          
 inline constexpr std::array<double, 3> kFeedforwardOut{30.16, 26.51, 3.33};      // k_ff+ [s/m]
 inline constexpr std::array<double, 3> kFeedforwardIn{18.37, 14.72, 3.7};        // k_ff- [s/m]
 inline constexpr double kPressureGain = 0.02;                                    // k_pL [1/bar]
+
+// The laboratory crane's payload (section 7), the one the estimator is trained
+// for (data/estimator_581kg.json) and every run, campaign and study defaults to [kg].
+inline constexpr double kNominalPayloadKg = 581.0;
 
 // A_b / A_a of the main cylinder for eq. 52: 160 mm bore, 100 mm rod (docs/model.md).
 inline constexpr double kMainAreaRatio = 1.0 - (0.100 * 0.100) / (0.160 * 0.160);

@@ -14,11 +14,12 @@
 #include "studies/experiment.h"  // FinalValue: the metric lockstep reports
 #include "sim/model.h"
 #include "sim/sim_crane.h"
+#include "controller/io/control_period.h"
 
 namespace crane::ecu {
 namespace {
 
-constexpr double kPeriod = 0.01;  // [s]
+constexpr double kPeriod = controller::kControlPeriod;  // [s]
 
 using Log = io::KeptLog;
 
@@ -27,6 +28,7 @@ using Log = io::KeptLog;
 EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   EcuSimResult r;
   const auto& spec = o.scenario.run;
+  spec.controller.Validate();  // the configuration deploy runs on this scenario: refused by both ends alike
   auto bus = can::OpenTransport(o.can);
   auto model = sim::LoadModel(o.scenario.model_path.empty() ? sim::DefaultModelPath() : o.scenario.model_path,
                               spec.plugin_overrides);

@@ -25,7 +25,7 @@ int main() {
   io.Configure(0.0);
   io.Activate(0.0);
   controller::CraneState state;
-  const double ts = 0.01;  // [s]
+  const double ts = controller::kControlPeriod;  // [s]
   for (long k = 0; k * ts <= sc.run.duration + 1e-9; ++k) {
     const double t = k * ts;
     if (io.Read(t, ts, state) != controller::IoStatus::kOk) return std::printf("fault: %s\n", io.fault().c_str()), 1;

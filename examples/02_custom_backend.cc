@@ -52,9 +52,9 @@ int main() {
   crane.Activate(0.0);
   CraneState s;
   for (long k = 0; k <= 3000; ++k) {
-    const double t = k * 0.01;
-    crane.Read(t, 0.01, s);
-    crane.Write(t, 0.01, ctrl.Step(s).command);
+    const double t = k * kControlPeriod;  // 10 ms (controller/io/control_period.h)
+    crane.Read(t, kControlPeriod, s);
+    crane.Write(t, kControlPeriod, ctrl.Step(s).command);
   }
   crane.Deactivate(30.0);
   double worst = 0;

@@ -1,6 +1,6 @@
 // libFuzzer target: an estimator weights file's text into
 // controller::DeflectionEstimator::FromJson (what Load reads). Bad input must
-// throw EstimatorFileError; anything else escaping is a finding. Weights that
+// throw crane::InputError; anything else escaping is a finding. Weights that
 // load are finite, and ToJson writes them back to a file that loads to the
 // same JSON.
 #include <cmath>
@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   DeflectionEstimator e;
   try {
     e = DeflectionEstimator::FromJson(text, "fuzz.json");
-  } catch (const EstimatorFileError&) {
+  } catch (const crane::InputError&) {
     return 0;
   }
   const Network& n = e.network();

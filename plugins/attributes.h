@@ -17,11 +17,9 @@
 
 namespace crane::plugins {
 
-// A bad attribute or plugin configuration: bad input (exit code 2).
-class ConfigError : public InputError {
- public:
-  using InputError::InputError;
-};
+// A bad attribute or plugin configuration is an InputError (exit code 2); the
+// name stays for the plugins' throw sites.
+using ConfigError = InputError;
 
 // A closed or open interval a value must lie in, with its unit for messages.
 struct Range {

@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
+#include <string_view>
+#include <vector>
 
 #include "core/number.h"
 #include "renders/gl_context.h"
@@ -56,20 +59,20 @@ void ReadTipZ(const std::string& csv, std::vector<double>& time, std::vector<dou
   std::string line;
   std::getline(f, line);
   while (std::getline(f, line)) {
-    const char* p = line.c_str();
-    char* end = nullptr;
-    const double t = std::strtod(p, &end);
-    if (end == p) throw RenderError(fmt::format("{}: a row without a time: {}", csv, line.substr(0, 40)));
-    int column = 1;
-    for (const char* c = end; *c && column < 12; ++c)
-      if (*c == ',') {
-        ++column;
-        p = c + 1;
-      }
-    const double v = std::strtod(p, &end);
-    if (column != 12 || end == p) throw RenderError(fmt::format("{}: a row without tip z (column 12)", csv));
-    time.push_back(t);
-    z.push_back(v);
+    // The fields as text, each read by the project's one number reader (core/number.h).
+    std::vector<std::string_view> field;
+    for (std::string_view rest = line;;) {
+      const size_t comma = rest.find(',');
+      field.push_back(rest.substr(0, comma));
+      if (comma == std::string_view::npos || field.size() == 12) break;
+      rest.remove_prefix(comma + 1);
+    }
+    const auto t = ParseNumber(field[0]);
+    if (!t) throw RenderError(fmt::format("{}: a row without a time: {}", csv, line.substr(0, 40)));
+    const auto v = field.size() == 12 ? ParseNumber(field[11]) : std::nullopt;
+    if (!v) throw RenderError(fmt::format("{}: a row without tip z (column 12)", csv));
+    time.push_back(*t);
+    z.push_back(*v);
   }
 }
 

@@ -16,19 +16,19 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   const std::string model_path = o.experiment.model_path.empty() ? sim::DefaultModelPath() : o.experiment.model_path;
   auto model = sim::LoadModel(model_path);
   if (s.width < 64 || s.height < 64 || s.width % 2 || s.height % 2) {
-    throw sim::ModelError(fmt::format("--width {} --height {}: must be even and at least 64 (H.264 in yuv420p)",
+    throw InputError(fmt::format("--width {} --height {}: must be even and at least 64 (H.264 in yuv420p)",
                                       s.width, s.height));
   }
   if (s.width > model->vis.global.offwidth || s.height > model->vis.global.offheight) {
-    throw sim::ModelError(fmt::format("--width {} --height {}: larger than the model's offscreen buffer {}x{} "
+    throw InputError(fmt::format("--width {} --height {}: larger than the model's offscreen buffer {}x{} "
                                       "(<visual><global offwidth offheight> in {})",
                                       s.width, s.height, model->vis.global.offwidth, model->vis.global.offheight,
                                       model_path));
   }
-  if (!(s.fps >= 1.0 && s.fps <= 240.0)) throw sim::ModelError(fmt::format("--fps {}: must be in [1, 240]", s.fps));
+  if (!(s.fps >= 1.0 && s.fps <= 240.0)) throw InputError(fmt::format("--fps {}: must be in [1, 240]", s.fps));
   if (!FfmpegEncoder::Available()) throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
   if (o.plots && !GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox)");
-  if (o.experiment.out_dir.empty()) throw sim::ModelError("rendering needs an output folder");
+  if (o.experiment.out_dir.empty()) throw InputError("rendering needs an output folder");
 
   // Record every run at the frame times while the experiment runs.
   const auto specs = studies::ExperimentRuns(o.experiment);

@@ -28,7 +28,7 @@ struct RenderResult {
 };
 
 // Checks the size against the model's offscreen buffer and that ffmpeg and
-// gnuplot are there before anything runs; throws RenderError or ModelError.
+// gnuplot are there before anything runs; throws RenderError or InputError.
 RenderResult RenderExperiment(const RenderOptions& o);
 
 }  // namespace crane::renders

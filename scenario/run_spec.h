@@ -70,7 +70,7 @@ struct RunSpec {
   std::string name;
   ModelOverrides overrides;
   PluginOverrides plugin_overrides;  // hydraulic parameters, applied when the model is compiled
-  double payload_kg = 581.0;
+  double payload_kg = controller::kNominalPayloadKg;
   controller::ControllerConfig controller;
   kinematics::CylinderPositions from{}, to{};
   double path_start = 0.5;       // [s]

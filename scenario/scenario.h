@@ -17,15 +17,9 @@ class Node;
 
 namespace crane::scenario {
 
-class ScenarioError : public InputError {
- public:
-  explicit ScenarioError(const std::string& what, std::string key = "") : InputError(what), key_(std::move(key)) {}
-  // The key path at fault ("" when the file as a whole is).
-  const std::string& key() const { return key_; }
-
- private:
-  std::string key_;
-};
+// A bad scenario is an InputError (exit code 2) whose key() is the key path at
+// fault; the name stays for the scenario layer's throw sites.
+using ScenarioError = InputError;
 
 // Line number for messages: yaml-cpp's 0-based mark, 1-based, and 1 for a
 // node that has none (an empty file).
@@ -63,7 +57,7 @@ struct Scenario {
 
 // The estimator a scenario's static compensator needs: from `weights` when
 // given (a --weights option), else from the scenario's; empty when static
-// compensation is off. Throws EstimatorFileError (bad input) naming the file.
+// compensation is off. Throws InputError naming the file.
 std::optional<controller::DeflectionEstimator> EstimatorFor(const Scenario& s, const std::string& weights = "");
 
 // Reads and validates `path`; relative model and weights paths are relative to it.

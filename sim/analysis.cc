@@ -97,7 +97,7 @@ StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinem
   }
   const Eigen::Vector2d r = Residual(m, d, c);
   if (!(r.norm() < 1e-5)) {
-    throw ModelError(fmt::format("no static equilibrium found at x = [{}, {}, {}] (residual {} N m)", x.x_m, x.x_k,
+    throw InputError(fmt::format("no static equilibrium found at x = [{}, {}, {}] (residual {} N m)", x.x_m, x.x_k,
                                  x.x_t, r.norm()));
   }
   return {c.Tip(d), d->qpos[qf]};
@@ -136,7 +136,7 @@ double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
     bool ok = plugins::HoldCylinder(m, d, acts[0], f(0), kRestPressureB) &&
               plugins::HoldCylinder(m, d, acts[1], f(1), kRestPressureB) &&
               plugins::HoldTelescope(m, d, acts[2], {f(2), f(3), f(4), f(5)}, kRestPressureB);
-    if (!ok) throw ModelError("the crane's actuators are not the hydraulic plugins they claim to be");
+    if (!ok) throw InputError("the crane's actuators are not the hydraulic plugins they claim to be");
     for (int a : acts) d->ctrl[a] = 0.0;
     mj_forward(m, d);
     // What is left on the booms, flex and rope [N m]. The stages are left
@@ -167,7 +167,7 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
   DisableLimits no_limits(m);
   SolveStatic(m, d, c, x);
   const double residual = HoldWithActuators(m, d, c);
-  if (!(residual < 1e-3)) throw ModelError(fmt::format("actuators cannot hold the pose (residual {})", residual));
+  if (!(residual < 1e-3)) throw InputError(fmt::format("actuators cannot hold the pose (residual {})", residual));
   mj_forward(m, d);
 
   const int nv = m->nv;
@@ -182,7 +182,7 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
   Eigen::EigenSolver<Eigen::MatrixXd> es(Ad);
   const double h = m->opt.timestep;
   const VerticalModeChoice pick = MostVerticalMode(es.eigenvalues(), es.eigenvectors(), M, Jz, h);
-  if (pick.index < 0) throw ModelError("no underdamped mode below 100 rad/s");
+  if (pick.index < 0) throw InputError("no underdamped mode below 100 rad/s");
   const std::complex<double> lambda = std::log(es.eigenvalues()(pick.index)) / h;
   const double omega = std::abs(lambda);
   return {omega, -lambda.real() / omega, 1.0 / pick.share};
@@ -223,7 +223,7 @@ GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, const k
         c.SetPose(m, d, x, 0.0);
         const auto tip = c.Tip(d);
         const auto fk = kinematics::TipOf(against, x);
-        if (!fk) throw ModelError("kinematics has no tip inside the strokes");
+        if (!fk) throw InputError("kinematics has no tip inside the strokes");
         out.fk_max_error = std::max(out.fk_max_error, std::hypot(tip.x - fk->x, tip.z - fk->z));
         out.pin_max_mismatch = std::max(out.pin_max_mismatch, c.PinMismatch(m, d));
         ++out.poses;

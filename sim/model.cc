@@ -99,14 +99,7 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m) {
   };
   const Eigen::Vector2d mb = pos("main_boom"), kb = pos("knuckle_boom"), tb = pos("telescope_carrier") + pos("tele1");
   g.dh = {-mb.x(), mb.y(), kb.x(), kb.y(), tb.x(), -tb.y()};
-  auto linkage = [&](const char* name) {
-    try {
-      return plugins::ReadPlantLinkage(m, name);
-    } catch (const plugins::ConfigError& e) {
-      throw ModelError(e.what());
-    }
-  };
-  const auto main = linkage("main"), knuckle = linkage("knuckle");
+  const auto main = plugins::ReadPlantLinkage(m, "main"), knuckle = plugins::ReadPlantLinkage(m, "knuckle");
   g.main = main.layout;
   g.main_range = main.range;
   g.knuckle = knuckle.layout;

@@ -17,12 +17,9 @@
 
 namespace crane::sim {
 
-// Bad input (missing or malformed MJCF, a model without the crane's parts):
-// the CLI turns it into exit code 2.
-class ModelError : public InputError {
- public:
-  using InputError::InputError;
-};
+// Bad input (missing or malformed MJCF, a model without the crane's parts) is
+// an InputError (exit code 2); the name stays for the throw sites in model.cc.
+using ModelError = InputError;
 
 struct ModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
 struct DataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };

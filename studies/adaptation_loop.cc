@@ -36,7 +36,7 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
   AdaptationLoopReport rep;
   rep.pose = spec.to;
   rep.payload_kg = spec.payload_kg;
-  const double ts = c.sample_time, open_at = o.settle_s - 1.0, step_at = o.settle_s;
+  const double ts = controller::kControlPeriod, open_at = o.settle_s - 1.0, step_at = o.settle_s;
 
   // 1. The open loop's step response: the loop's own dynamics, so without the transducers' noise
   // and quantization (a disturbance, not part of the loop; its total variation would swamp the

@@ -69,7 +69,7 @@ struct AdaptationLoopReport {
 
 // The loop of `spec`'s crane, controller and sensors, at rest at its path's end. Throws
 // std::invalid_argument when the spec's controller does not adapt (static compensation and payload
-// adaptation on, an estimator with a payload model), sim::ModelError for a bad model.
+// adaptation on, an estimator with a payload model), InputError for a bad model.
 AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& spec,
                                            const controller::DeflectionEstimator& estimator,
                                            const AdaptationLoopOptions& options = {});

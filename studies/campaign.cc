@@ -15,6 +15,7 @@
 #include "sim/analysis.h"
 #include "sim/model.h"
 #include "sim/sim_crane.h"
+#include "controller/io/control_period.h"
 
 namespace crane::studies {
 
@@ -114,7 +115,7 @@ void PlacedNoisy(Plant& p, const CampaignOptions& o, int i, int index, const kin
   mjModel* m = p.model.get();
   mjData* d = p.data.get();
   const Crane& crane = *p.crane;
-  constexpr double kPeriod = 0.01;  // the controller's, as a logger would sample [s]
+  constexpr double kPeriod = controller::kControlPeriod;  // as a logger would sample [s]
   scenario::SensorSpec sensors = o.sensors;
   sensors.seed = StreamSeed(o.seed, index, 0);
   VirtualTracker tracker(o.tracker, StreamSeed(o.seed, index, 1));
@@ -168,7 +169,7 @@ void Driven(Plant& p, const CampaignOptions& o, int i, int index, const kinemati
   sensors.seed = StreamSeed(o.seed, index, 0);
   io.SetSensors(sensors);
   VirtualTracker tracker(o.tracker, StreamSeed(o.seed, index, 1));
-  const double ts = config.sample_time;
+  const double ts = controller::kControlPeriod;
 
   // The schedule on the controller's 100 Hz grid [ticks].
   constexpr double kPathStart = 0.5;  // [s]

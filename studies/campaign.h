@@ -21,6 +21,7 @@
 #include "core/random.h"
 #include "kinematics/kinematics.h"
 #include "scenario/run_spec.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::studies {
 
@@ -58,7 +59,7 @@ class VirtualTracker {
 struct CampaignOptions {
   int points = 400;                    // poses
   int first = 1;                       // Halton index of the first pose (a held-out set takes another range)
-  double payload_kg = 581.0;
+  double payload_kg = controller::kNominalPayloadKg;
   double settle_s = 2.0;               // simulated rest before reading, placed at rest [s]
   // The workspace box (sensor coordinates) [m]: around both paper paths.
   kinematics::CylinderPositions lo{0.32, 0.52, 1.9}, hi{0.58, 0.72, 4.4};

@@ -39,7 +39,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
                       const std::function<void(const mjModel*, const mjData*)>& observer,
                       const ControllerHook& after_step) {
   ModelPtr model(mj_copyModel(nullptr, base));
-  if (!model) throw ModelError("cannot copy the model");
+  if (!model) throw InputError("cannot copy the model");
   mjModel* m = model.get();
   auto data = MakeData(m);
   mjData* d = data.get();
@@ -57,7 +57,7 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   io::AtomicFile csv(csv_path);  // a failed run leaves no CSV
   csv.OpenOrThrow();
   csv.Write(kHeader);
-  const double ts = spec.controller.sample_time;
+  const double ts = controller::kControlPeriod;
   const long ticks = std::lround(spec.duration / ts);
   controller::CraneState state;
   io.Configure(0.0);

@@ -46,7 +46,7 @@ struct RunResult {
 };
 
 // Runs one spec on its own copy of the model at `model_path`, writing the
-// CSV to `csv_path` ("" to skip). Throws sim::ModelError for a bad model.
+// CSV to `csv_path` ("" to skip). Throws InputError for a bad model.
 // `observer`, if given, sees the state after every physics step (recording
 // for rendering; it must not change the state).
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,

@@ -30,7 +30,6 @@ namespace crane::studies {
 using namespace crane::sim;  // the plant
 
 using scenario::ParseScenario;
-using scenario::ScenarioError;
 namespace {
 
 using nlohmann::ordered_json;
@@ -156,7 +155,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
   } else if (o.name == "impulse") {
     runs = {"dynamic-off", "dynamic-on"};
   } else {
-    throw ModelError(fmt::format("unknown experiment '{}' (one of lab-path, sim-path, impulse)", o.name));
+    throw InputError(fmt::format("unknown experiment '{}' (one of lab-path, sim-path, impulse)", o.name));
   }
   std::vector<RunSpec> specs;
   std::optional<double> mjcf_flex;  // the model's flexible joint stiffness [N m/rad], read once if needed
@@ -166,7 +165,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
     try {
       n = YAML::LoadFile(file);
     } catch (const YAML::Exception& e) {
-      throw ModelError(fmt::format("{}: cannot read the experiment's scenario: {}", file, e.what()));
+      throw InputError(fmt::format("{}: cannot read the experiment's scenario: {}", file, e.what()));
     }
     auto triple = [](const kinematics::CylinderPositions& x) {
       YAML::Node v;
@@ -186,7 +185,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
         try {
           base = given["model_overrides"]["flex_stiffness"].as<double>();
         } catch (const YAML::Exception&) {
-          throw ModelError(fmt::format("{}: model_overrides.flex_stiffness is not a number", file));
+          throw InputError(fmt::format("{}: model_overrides.flex_stiffness is not a number", file));
         }
       } else {
         if (!mjcf_flex) {
@@ -197,11 +196,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
       }
       n["model_overrides"]["flex_stiffness"] = *o.flex_scale * base;
     }
-    try {
-      specs.push_back(ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run);
-    } catch (const ScenarioError& e) {
-      throw ModelError(e.what());
-    }
+    specs.push_back(ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run);
   }
   return specs;
 }
@@ -221,7 +216,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     const bool adapt =
         std::any_of(specs.begin(), specs.end(), [](const RunSpec& s) { return s.controller.payload_adaptation; });
     if (adapt && !estimator->payload_model()) {
-      throw controller::EstimatorFileError(fmt::format(
+      throw InputError(fmt::format(
           "{}: key 'payload_model': missing, payload adaptation needs it (or use --payload-adaptation off)", weights));
     }
   }

@@ -38,7 +38,7 @@ struct ExperimentOptions {
 const std::vector<std::string>& ExperimentNames();
 
 // The options that run one scenario file (crane run FILE.yaml): its name, model and weights, the
-// CSVs and summary into out_dir. Throws ScenarioError naming the file, line and key.
+// CSVs and summary into out_dir. Throws InputError naming the file, line and key.
 ExperimentOptions ScenarioExperiment(const std::string& file, const std::string& out_dir);
 
 // The runs an experiment consists of (with the options applied).
@@ -51,7 +51,7 @@ struct ExperimentReport {
   bool completed = true;  // every run ran to its end (its CSV is written)
 };
 
-// Runs and measures; throws sim::ModelError / EstimatorFileError for bad input.
+// Runs and measures; throws InputError for bad input.
 // observers[i], if given, sees run i's every physics step.
 using StepObserver = std::function<void(const mjModel*, const mjData*)>;
 ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<StepObserver>& observers = {});

@@ -34,7 +34,7 @@ SensitivityRow Summarize(const std::string& key, const std::string& distribution
 
 SensitivityReport RunSensitivity(const std::string& sweep_path, size_t count, const BatchOptions& o) {
   const Sweep all = LoadSweep(sweep_path, {"", count});
-  if (all.random_keys.empty()) throw ScenarioError(fmt::format("{}: --one-at-a-time needs a random block", sweep_path));
+  if (all.random_keys.empty()) throw InputError(fmt::format("{}: --one-at-a-time needs a random block", sweep_path));
   SensitivityReport rep;
   rep.sweep = all.name;
   auto run = [&](const Sweep& s, const std::string& key, const std::string& dist, const std::string& dir) {

@@ -29,7 +29,7 @@ struct SensitivityReport {
 };
 
 // Runs the batches into out_dir/<key>/ and out_dir/all/ (resumable as every batch is) and
-// writes the tables atomically. count 0: the sweep's own count. Throws ScenarioError for a
+// writes the tables atomically. count 0: the sweep's own count. Throws InputError for a
 // sweep without a random block.
 SensitivityReport RunSensitivity(const std::string& sweep_path, size_t count, const BatchOptions& o);
 

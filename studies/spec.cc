@@ -12,7 +12,7 @@ namespace crane::studies {
 namespace {
 
 [[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& what) {
-  throw scenario::ScenarioError(fmt::format("{}:{}: {}: {}", file, scenario::LineOf(at), key, what), key);
+  throw InputError(fmt::format("{}:{}: {}: {}", file, scenario::LineOf(at), key, what), key);
 }
 
 std::string Names() {

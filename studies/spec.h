@@ -41,7 +41,7 @@ struct Spec {
 const std::vector<std::string>& RowMetrics();
 
 // Reads `spec:` ({METRIC: {min, max}}, verdict: NAME or [NAMES]); throws
-// scenario::ScenarioError naming the file, line and key.
+// InputError naming the file, line and key.
 Spec ParseSpec(const std::string& file, const YAML::Node& node);
 
 // The reasons a row is out of spec, "; "-joined ("" when it meets the spec). A bounded metric that

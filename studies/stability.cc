@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "controller/filter/tip_frequency.h"
+#include "controller/load_pressure.h"
 #include "core/parallel.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
@@ -86,7 +87,7 @@ Eigen_ Eigenvalues(const Eigen::MatrixXd& m, bool vectors) {
 
 int SensorAdr(const mjModel* m, const char* name) {
   const int id = mj_name2id(m, mjOBJ_SENSOR, name);
-  if (id < 0) throw ModelError(fmt::format("the model has no sensor '{}' (the stability analysis reads it)", name));
+  if (id < 0) throw InputError(fmt::format("the model has no sensor '{}' (the stability analysis reads it)", name));
   return m->sensor_adr[id];
 }
 
@@ -106,7 +107,7 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   auto data = MakeData(m);
   mjData* d = data.get();
   const Crane crane(m);
-  if (!crane.hydraulic()) throw ModelError("the stability analysis needs the hydraulic crane (mjcf/crane.xml)");
+  if (!crane.hydraulic()) throw InputError("the stability analysis needs the hydraulic crane (mjcf/crane.xml)");
 
   RunSpec spec;
   spec.payload_kg = payload_kg;
@@ -120,7 +121,7 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   const long settle = std::lround(settle_s / h);
   for (long i = 0; i < settle; ++i) mj_step(m, d);
   for (int w = 0; w < mjNWARNING; ++w) {
-    if (d->warning[w].number > 0) throw ModelError(fmt::format("the crane diverged settling at x_t = {} m", pose.x_t));
+    if (d->warning[w].number > 0) throw InputError(fmt::format("the crane diverged settling at x_t = {} m", pose.x_t));
   }
   mj_forward(m, d);
 
@@ -161,7 +162,7 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   p.sample_time = sample_time;
   p.steps = static_cast<int>(std::lround(sample_time / h));
   if (p.steps < 1 || std::abs(p.steps * h - sample_time) > 1e-9) {
-    throw ModelError(fmt::format("the control period {} s is not a whole number of physics steps ({} s)", sample_time, h));
+    throw InputError(fmt::format("the control period {} s is not a whole number of physics steps ({} s)", sample_time, h));
   }
   p.nv = nv;
   p.na = na;
@@ -181,9 +182,9 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   // t, computes, and writes for the steps from t on: no delay of a cycle).
   const int main_adr = SensorAdr(m, "main_cylinder"), tip_adr = SensorAdr(m, "tip");
   const double ratio = controller::ControllerConfig{}.main_area_ratio;  // the controller's eq. 52
-  p.c_pl = (C.row(main_adr + 1) - ratio * C.row(main_adr + 2)) * 1e-5;
+  p.c_pl = controller::LoadPressureBar(C.row(main_adr + 1), C.row(main_adr + 2), ratio);
   p.c_tip = C.row(tip_adr + 2);
-  p.p_load_bar = (d->sensordata[main_adr + 1] - ratio * d->sensordata[main_adr + 2]) * 1e-5;
+  p.p_load_bar = controller::LoadPressureBar(d->sensordata[main_adr + 1], d->sensordata[main_adr + 2], ratio);
   p.mass.resize(nv, nv);
   mj_fullM(m, d, p.mass.data());  // symmetric: the storage order does not matter
   return p;
@@ -369,7 +370,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
   StabilityReport report;
   report.model = o.model_path.empty() ? DefaultModelPath() : o.model_path;
   const auto grid = StabilityGrid(o);
-  const double ts = controller::ControllerConfig{}.sample_time;
+  const double ts = controller::kControlPeriod;
   const double shipped = controller::ControllerConfig{}.k_pl;
   report.rows.resize(grid.size());
   ParallelFor(static_cast<int>(grid.size()), o.jobs, [&](int i, int) {
@@ -443,7 +444,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
       const bool linear = o.linear_valve && jobs[j].which > 0;
       results[j] = RunLockstep(linear ? linear_base.get() : base.get(), jobs[j].spec, nullptr, "", [&](const mjModel*, const mjData* d) {
         tr.t.push_back(d->time);
-        tr.p_load_bar.push_back((d->act[main_act + 2] - ratio * d->act[main_act + 3]) * 1e-5);  // eq. 52
+        tr.p_load_bar.push_back(controller::LoadPressureBar(d->act[main_act + 2], d->act[main_act + 3], ratio));
       });
     });
     for (size_t j = 0; j < jobs.size(); ++j) {

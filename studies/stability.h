@@ -14,6 +14,8 @@
 
 #include "kinematics/kinematics.h"
 #include "studies/experiment.h"
+#include "controller/io/control_period.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::studies {
 
@@ -25,7 +27,7 @@ namespace crane::studies {
 // removed and eq. 66 taken as the identity (docs/controller.md).
 struct LinearPlant {
   kinematics::CylinderPositions pose{};
-  double sample_time = 0.01;     // [s]
+  double sample_time = controller::kControlPeriod;  // [s]
   int steps = 10;                // physics steps per period
   int nv = 0, na = 0;
   Eigen::MatrixXd phi;           // [ns x ns]
@@ -42,9 +44,10 @@ struct LinearPlant {
 // Brings the crane (payload `payload_kg`) to rest at `pose` as lockstep does
 // (sim::PreparePlant, then `settle_s` [s] with the valves shut), on a copy of
 // the model at `model_path` with the main valve's overlap removed, and
-// linearizes it. Throws sim::ModelError for a bad model or pose.
+// linearizes it. Throws InputError for a bad model or pose.
 LinearPlant LinearizePlant(const std::string& model_path, const kinematics::CylinderPositions& pose,
-                           double payload_kg, double sample_time = 0.01, double settle_s = 2.0);
+                           double payload_kg, double sample_time = controller::kControlPeriod,
+                           double settle_s = 2.0);
 
 // The controller's dynamic path (eq. 52, 59-62, 57 with the damping sign) as
 // a discrete system per unit k_pL, state z = [x_prev, y_hp, y_lp] [bar]:
@@ -130,7 +133,7 @@ EnvelopeFit FitEnvelope(const std::vector<double>& t, const std::vector<double>&
 struct StabilityOptions {
   double xt_from = 2.0, xt_to = 4.6, xt_step = 0.4;  // [m]
   double x_m = 0.395, x_k = 0.6151;  // Figure 15's pose, the impulse experiment's [m]
-  double payload_kg = 581.0;
+  double payload_kg = controller::kNominalPayloadKg;
   double below = 0.8, above = 1.25;  // the time-domain runs' k_pL over the margin
   // The margin runs' load impulse: 40 N s, a tenth of Figure 29's, so that
   // u_comp stays below its clamp of 0.5 at the margin's gains for the first

@@ -303,7 +303,7 @@ Shard ParseShard(const std::string& text) {
     int i = 0, n = 0;
     char extra = 0;
     if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
-      throw ModelError(fmt::format("--shard {}: expected I/N with 1 <= I <= N", text));
+      throw InputError(fmt::format("--shard {}: expected I/N with 1 <= I <= N", text));
     }
     return {i, n};
   }
@@ -313,7 +313,7 @@ Shard ParseShard(const std::string& text) {
   const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
   const int task = std::atoi(id), lo = min ? std::atoi(min) : 0, n = count ? std::atoi(count) : 1;
   if (n < 1 || task - lo < 0 || task - lo >= n) {
-    throw ModelError(fmt::format("SLURM_ARRAY_TASK_ID {} does not fit SLURM_ARRAY_TASK_COUNT {} (min {})", task, n, lo));
+    throw InputError(fmt::format("SLURM_ARRAY_TASK_ID {} does not fit SLURM_ARRAY_TASK_COUNT {} (min {})", task, n, lo));
   }
   return {task - lo + 1, n};
 }

@@ -30,7 +30,7 @@ class Bus : public ::testing::Test {
         controller_side_ = OpenTransport(fmt::format("udp:{}:{}", port, port + 1));
         ecu_side_ = OpenTransport(fmt::format("udp:{}:{}", port + 1, port));
         port_ = port;
-      } catch (const TransportError&) {
+      } catch (const InputError&) {  // a port another test holds: cannot bind
         controller_side_.reset();
         ecu_side_.reset();
       }
@@ -344,19 +344,19 @@ TEST(CanCraneBound, EndlessTrafficIsBoundedAndFaults) {
 }
 
 TEST(Transport, BadSpecsAndMissingCanAreClearErrors) {
-  EXPECT_THROW(OpenTransport("udp:1:x"), TransportError);
+  EXPECT_THROW(OpenTransport("udp:1:x"), InputError);
   for (const char* bad : {"udp:99999999999999999999:1", "udp:1:2:3", "udp:+1:2", "udp: 1:2", "udp:1:-2", "udp:65536:1",
                           "udp:0:1", "udp::1", "udp:1:", "udp:1"}) {
-    EXPECT_THROW(OpenTransport(bad), TransportError) << bad;
+    EXPECT_THROW(OpenTransport(bad), InputError) << bad;
   }
-  EXPECT_THROW(OpenTransport(""), TransportError);
+  EXPECT_THROW(OpenTransport(""), InputError);
   // An interface no machine has: the error path on every kernel (with CAN: "no such CAN interface";
   // without: "cannot open a SocketCAN socket ... this kernel has no CAN"), so the test neither skips
   // nor depends on whether a vcan0 exists.
   try {
     OpenTransport("nocrane7");
     ADD_FAILURE() << "opened a CAN interface named nocrane7";
-  } catch (const TransportError& e) {
+  } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("nocrane7"), std::string::npos) << what;
     EXPECT_TRUE(what.find("no such CAN interface") != std::string::npos || what.find("SocketCAN socket") != std::string::npos)

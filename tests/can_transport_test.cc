@@ -382,7 +382,7 @@ TEST_F(Pace, InjectedErrorFramesFault) {
                                                    "passive), error counters TX 128 RX 128";
     EXPECT_NE(crane_->fault().find(expect), std::string::npos) << crane_->fault();
   }
-  EXPECT_THROW(ParseInjection("bus-off@ecu:4"), TransportError) << "an error frame is the controller's interface's";
+  EXPECT_THROW(ParseInjection("bus-off@ecu:4"), InputError) << "an error frame is the controller's interface's";
   EXPECT_EQ(ParseInjection("error-passive@400").kind, Injection::kErrorPassive);
 }
 

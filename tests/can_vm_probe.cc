@@ -54,7 +54,7 @@ int Open() {
   try {
     OpenTransport("vcan9");
     return Fail("open", "vcan9 (absent) opened");
-  } catch (const TransportError& x) {
+  } catch (const crane::InputError& x) {
     if (std::string(x.what()).find("no such CAN interface") == std::string::npos) return Fail("open", x.what());
     fmt::print("probe: open: {}\n", x.what());
   }

@@ -374,7 +374,7 @@ class Files : public ::testing::Test {
   static std::string ErrorOf(const std::string& path) {
     try {
       DeflectionEstimator::Load(path);
-    } catch (const EstimatorFileError& e) {
+    } catch (const crane::InputError& e) {
       return e.what();
     }
     return "";
@@ -421,8 +421,8 @@ TEST_F(Files, BadWeightsNameWhatIsWrong) {
 
 // Found by fuzz/estimator_fuzz.cc: each of these escaped FromJson as a json
 // exception (or, for the count, was undefined behaviour) instead of an
-// EstimatorFileError; version 4294967297 was read as version 1.
-TEST_F(Files, FuzzFindingsAreEstimatorFileErrors) {
+// InputError; version 4294967297 was read as version 1.
+TEST_F(Files, FuzzFindingsAreInputErrors) {
   const std::string good = DeflectionEstimator(SmallNetwork(), {"lm", "c.csv", 581, 300, 60, 0.9, 2.1, 0.5, 40}).ToJson();
   auto with = [&](const std::string& from, const std::string& to) {
     std::string s = good;
@@ -433,7 +433,7 @@ TEST_F(Files, FuzzFindingsAreEstimatorFileErrors) {
   auto error = [](const std::string& text) {
     try {
       DeflectionEstimator::FromJson(text, "w.json");
-    } catch (const EstimatorFileError& e) {
+    } catch (const crane::InputError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -468,7 +468,7 @@ TEST_F(Files, CampaignRoundTripAndBadRowsNamed) {
   auto error = [](const std::string& path) {
     try {
       DeflectionSamples(ReadCampaign(path), 581, path);
-    } catch (const CampaignError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -631,7 +631,7 @@ TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
   EXPECT_NEAR(step().payload_target, 1.0, 1e-9) << "the estimate goes on while the loop is open";
   c.HoldPayloadScale(NAN);
   const double first = step().payload_scale;
-  EXPECT_NEAR(first, 0.4 + cfg.payload_rate * cfg.sample_time, 1e-12) << "from the held scale, rate-limited";
+  EXPECT_NEAR(first, 0.4 + cfg.payload_rate * kControlPeriod, 1e-12) << "from the held scale, rate-limited";
   for (int k = 0; k < 700; ++k) step();
   EXPECT_NEAR(step().payload_scale, 1.0, 1e-9);
 }

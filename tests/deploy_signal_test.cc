@@ -87,7 +87,7 @@ class Waits : public ::testing::Test {
       port_ = 32000 + 2 * static_cast<int>(rng() % 10000);
       try {
         ecu_.bus = can::OpenTransport(fmt::format("udp:{}:{}", port_ + 1, port_));
-      } catch (const can::TransportError&) {
+      } catch (const InputError&) {  // a port another test holds
       }
     }
     ASSERT_TRUE(ecu_.bus) << "no free loopback port";

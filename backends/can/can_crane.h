@@ -43,6 +43,7 @@
 #include "backends/can/codec.h"
 #include "backends/can/transport.h"
 #include "controller/io/crane_io.h"
+#include "controller/io/control_period.h"
 
 namespace crane::can {
 
@@ -54,7 +55,7 @@ struct SafetyConfig {
 };
 
 struct CanCraneOptions {
-  double period = 0.01;             // control period [s]
+  double period = controller::kControlPeriod;  // [s]
   SafetyConfig safety;
   // A candump-format line for every frame sent and received, and a '#'
   // comment line naming why after each one rejected or ignored.

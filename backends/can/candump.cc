@@ -2,9 +2,12 @@
 // rejected or ignored) and reading one back, strictly (docs/can.md).
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <fmt/format.h>
+#include <string_view>
 
 #include "backends/can/codec.h"
+#include "core/number.h"
 
 namespace crane::can {
 
@@ -53,6 +56,16 @@ bool AllOf(const std::string& s, int (*pred)(int)) {
     if (!pred(static_cast<unsigned char>(c))) return false;
   return true;
 }
+// The whole number in [0, 999] between `prefix` (where `text` starts) and the next `suffix`, read by
+// the project's number reader (core/number.h); -1 if there is none.
+int Between(const std::string& text, std::string_view prefix, std::string_view suffix) {
+  if (text.rfind(prefix, 0) != 0) return -1;
+  const size_t end = text.find(suffix, prefix.size());
+  if (end == std::string::npos) return -1;
+  const auto v = ParseNumber(std::string_view(text).substr(prefix.size(), end - prefix.size()));
+  return v && *v >= 0 && *v <= 999 && *v == std::floor(*v) ? static_cast<int>(*v) : -1;
+}
+
 int Hex(char c) { return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10; }  // c already checked by isxdigit
 }  // namespace
 
@@ -97,14 +110,15 @@ bool ParseCandumpLine(const std::string& line, int64_t& time_us, std::string& if
   if (malformed) {
     if (frame.rfind("malformed:", 0) != 0) return why = "a '# (' comment that is not a malformed frame's", false;
     // Read back the reason DescribeMalformed wrote, so a replay names the same fault.
-    unsigned n = 0;
     f.kind = Kind::kMalformed;
-    if (std::sscanf(frame.c_str(), "malformed: a %3u-byte read", &n) == 1 && n < 16) {
-      f.received = static_cast<uint8_t>(n);
+    const int read = Between(frame, "malformed: a ", "-byte read");
+    const int dlc = Between(frame, "malformed: length field ", " exceeds 8");
+    if (read >= 0 && read < 16) {
+      f.received = static_cast<uint8_t>(read);
     } else if (frame.rfind("malformed: a read longer than 16 bytes", 0) == 0) {
       f.received = 17;
-    } else if (std::sscanf(frame.c_str(), "malformed: length field %3u exceeds 8", &n) == 1 && n > 8 && n <= 255) {
-      f.dlc = static_cast<uint8_t>(n);
+    } else if (dlc > 8 && dlc <= 255) {
+      f.dlc = static_cast<uint8_t>(dlc);
     } else {
       return why = "a malformed frame's comment without its reason", false;
     }

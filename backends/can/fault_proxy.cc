@@ -11,6 +11,8 @@
 #include <random>
 
 #include "backends/can/codec.h"
+#include "core/errors.h"
+#include "core/number.h"
 
 namespace crane::can {
 namespace {
@@ -57,16 +59,16 @@ ScheduledInjection ParseInjection(const std::string& text) {
   long n = 0;
   bool digits = !where.empty() && where.size() <= 9;
   for (char c : where) digits = digits && c >= '0' && c <= '9';
-  if (digits) n = std::stol(where);
+  if (digits) n = static_cast<long>(*ParseNumber(where));  // at most 9 digits: exact in a double
   if (k < 0 || !digits || n < 1) {
-    throw TransportError(fmt::format("--inject '{}': expected KIND@N or KIND@ecu:N with KIND drop, delay, duplicate, "
-                                     "corrupt, bus-off or error-passive and N a frame number from 1",
-                                     text));
+    throw InputError(fmt::format("--inject '{}': expected KIND@N or KIND@ecu:N with KIND drop, delay, duplicate, "
+                                 "corrupt, bus-off or error-passive and N a frame number from 1",
+                                 text));
   }
   if (s.to_ecu && IsErrorFrame(k)) {
-    throw TransportError(fmt::format("--inject '{}': an error frame is a report of the controller's own CAN interface, "
-                                     "injected toward the controller only ({}@N)",
-                                     text, kNames[k]));
+    throw InputError(fmt::format("--inject '{}': an error frame is a report of the controller's own CAN interface, "
+                                 "injected toward the controller only ({}@N)",
+                                 text, kNames[k]));
   }
   s.kind = static_cast<Injection>(k);
   s.frame = n;

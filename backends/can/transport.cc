@@ -138,7 +138,7 @@ const char* Hint(int e) {
 void MakeNonBlocking(int fd, const std::string& name) {
   const int flags = fcntl(fd, F_GETFL);
   if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
-    throw TransportError(fmt::format("{}: cannot make the socket non-blocking: {}", name, std::strerror(errno)));
+    throw InputError(fmt::format("{}: cannot make the socket non-blocking: {}", name, std::strerror(errno)));
   }
 }
 
@@ -201,13 +201,13 @@ class Udp : public Socket {
   Udp(const std::string& spec, int local, int remote) {
     name_ = spec;
     fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-    if (fd_ < 0) throw TransportError(fmt::format("{}: cannot open a UDP socket: {}", spec, std::strerror(errno)));
+    if (fd_ < 0) throw InputError(fmt::format("{}: cannot open a UDP socket: {}", spec, std::strerror(errno)));
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     a.sin_port = htons(static_cast<uint16_t>(local));
     if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      throw TransportError(fmt::format("{}: cannot bind 127.0.0.1:{}: {}", spec, local, std::strerror(errno)));
+      throw InputError(fmt::format("{}: cannot bind 127.0.0.1:{}: {}", spec, local, std::strerror(errno)));
     }
     peer_ = a;
     peer_.sin_port = htons(static_cast<uint16_t>(remote));
@@ -234,27 +234,27 @@ class SocketCan : public Socket {
 std::unique_ptr<Transport> OpenSocketCan(const std::string& iface) {
   const int fd = socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK, CAN_RAW);
   if (fd < 0) {
-    throw TransportError(fmt::format("{}: cannot open a SocketCAN socket: {}{}", iface, std::strerror(errno),
-                                     errno == EAFNOSUPPORT ? " (this kernel has no CAN; use udp:LOCAL:REMOTE)" : ""));
+    throw InputError(fmt::format("{}: cannot open a SocketCAN socket: {}{}", iface, std::strerror(errno),
+                                 errno == EAFNOSUPPORT ? " (this kernel has no CAN; use udp:LOCAL:REMOTE)" : ""));
   }
   auto t = AdoptSocketCanFd(fd, iface);  // closes fd on every exit from here
   ifreq ifr{};
   std::snprintf(ifr.ifr_name, IFNAMSIZ, "%s", iface.c_str());
   if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
-    throw TransportError(fmt::format("{}: no such CAN interface: {}", iface, std::strerror(errno)));
+    throw InputError(fmt::format("{}: no such CAN interface: {}", iface, std::strerror(errno)));
   }
   // Bus errors, bus-off, controller and protocol problems arrive as error
   // frames, and CanCrane faults on them; lost arbitration is not requested:
   // it is how a shared bus works (the controller retries), not an error.
   const can_err_mask_t errors = CAN_ERR_MASK & ~CAN_ERR_LOSTARB;
   if (setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) != 0) {
-    throw TransportError(fmt::format("{}: cannot enable error frames: {}", iface, std::strerror(errno)));
+    throw InputError(fmt::format("{}: cannot enable error frames: {}", iface, std::strerror(errno)));
   }
   sockaddr_can a{};
   a.can_family = AF_CAN;
   a.can_ifindex = ifr.ifr_ifindex;
   if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    throw TransportError(fmt::format("{}: cannot bind: {}", iface, std::strerror(errno)));
+    throw InputError(fmt::format("{}: cannot bind: {}", iface, std::strerror(errno)));
   }
   return t;
 }
@@ -277,11 +277,11 @@ std::unique_ptr<Transport> OpenTransport(const std::string& spec) {
     const int local = colon == std::string::npos ? 0 : port(spec.substr(4, colon - 4));
     const int remote = colon == std::string::npos ? 0 : port(spec.substr(colon + 1));
     if (local < 1 || remote < 1) {
-      throw TransportError(fmt::format("--can {}: expected udp:LOCAL_PORT:REMOTE_PORT", spec));
+      throw InputError(fmt::format("--can {}: expected udp:LOCAL_PORT:REMOTE_PORT", spec));
     }
     return std::make_unique<Udp>(spec, local, remote);
   }
-  if (spec.empty() || spec.size() >= IFNAMSIZ) throw TransportError(fmt::format("--can '{}': not an interface name", spec));
+  if (spec.empty() || spec.size() >= IFNAMSIZ) throw InputError(fmt::format("--can '{}': not an interface name", spec));
   return OpenSocketCan(spec);
 }
 

@@ -17,9 +17,12 @@
 #include <string>
 
 #include "backends/can/codec.h"
+#include "core/errors.h"
 
 namespace crane::can {
 
+// A bus that fails while it runs (send, receive): CanCrane makes it the crane
+// interface's fault. A bus that cannot be opened is bad input (InputError, exit 2).
 class TransportError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -45,7 +48,7 @@ class Transport {
 };
 
 // "udp:LOCAL_PORT:REMOTE_PORT" (127.0.0.1), or a CAN interface name ("can0",
-// "vcan0") for SocketCAN. Throws TransportError naming the spec and the reason.
+// "vcan0") for SocketCAN. Throws InputError naming the spec and the reason.
 std::unique_ptr<Transport> OpenTransport(const std::string& spec);
 
 // The SocketCAN transport on a descriptor already opened (and bound): a CAN

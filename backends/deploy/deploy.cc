@@ -19,12 +19,13 @@
 #include "controller/path/start_pose.h"
 #include "core/errors.h"
 #include "backends/deploy/deploy_log.h"
+#include "controller/io/control_period.h"
 
 namespace crane::deploy {
 namespace {
 
-constexpr double kPeriod = 0.01;  // [s]
-constexpr int64_t kPeriodUs = 10000;
+constexpr double kPeriod = controller::kControlPeriod;  // [s]
+constexpr int64_t kPeriodUs = controller::kControlPeriodUs;
 
 using Log = io::KeptLog;
 
@@ -63,8 +64,10 @@ constexpr const char* kDeployHeader =
     "u_knuckle,u_telescope\n";
 
 // Configuration values the loop derives its bounds from, checked before anything is opened
-// (exit 2 naming the key or option): the cycle count, the pacer's wall period, the waits.
+// (exit 2 naming the key or option): the controller's configuration, the cycle count, the
+// pacer's wall period, the waits.
 void CheckDerived(const DeployOptions& o) {
+  o.scenario.run.controller.Validate();
   const double d = o.scenario.run.duration;
   if (!(d > 0 && d <= scenario::kMaxDuration)) {
     throw InputError(fmt::format("duration: {:g} s gives {:g} cycles; at most {} s ({} cycles)", d, d / kPeriod,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/number.h"
+#include "controller/io/control_period.h"
 
 namespace crane::deploy {
 
@@ -41,7 +42,9 @@ bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why) {
   const auto timeout = value(1, "sync_timeout_s"), period = value(2, "period_s"), missed = value(3, "max_missed_cycles");
   // The bounds crane deploy itself accepts (--sync-timeout; the fixed 10 ms period; CanCrane's 3 cycles).
   if (!timeout || !(*timeout >= 0.01 && *timeout <= 3600)) return why = fmt::format("'{}': expected sync_timeout_s in [0.01, 3600]", parts[1]), false;
-  if (!period || *period != 0.01) return why = fmt::format("'{}': expected period_s 0.01", parts[2]), false;
+  if (!period || *period != controller::kControlPeriod) {
+    return why = fmt::format("'{}': expected period_s {:g}", parts[2], controller::kControlPeriod), false;
+  }
   if (!missed || !(*missed >= 1 && *missed <= 100) || *missed != static_cast<int>(*missed)) {
     return why = fmt::format("'{}': expected max_missed_cycles, a whole number in [1, 100]", parts[3]), false;
   }

@@ -16,6 +16,7 @@
 #include <string>
 
 #include "backends/can/codec.h"
+#include "controller/io/control_period.h"
 
 namespace crane::deploy {
 
@@ -26,7 +27,7 @@ inline constexpr const char* kLogEnd = "# crane deploy end: ";
 struct LogMode {
   bool sync = false;
   double sync_timeout_s = 5.0;  // [s of wall time]
-  double period_s = 0.01;
+  double period_s = controller::kControlPeriod;
   int max_missed_cycles = 3;
   double time_scale = 1.0;  // real time only (a log without the field: 1)
 };

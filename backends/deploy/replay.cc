@@ -18,11 +18,12 @@
 #include "core/errors.h"
 #include "kinematics/kinematics.h"
 #include "metrics/oscillation.h"
+#include "controller/io/control_period.h"
 
 namespace crane::deploy {
 namespace {
 
-constexpr int64_t kCycleUs = 10000;  // the 10 ms period [us]
+constexpr int64_t kCycleUs = controller::kControlPeriodUs;
 
 // Plays the crane's frames of a log: Receive hands out those stamped up to `now_us`. A Receive
 // that finds none advances the log's clock by its timeout, so waits on that clock end at once.
@@ -183,6 +184,7 @@ std::string LoggedFault(const std::string& end) {
 ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
                     const controller::DeflectionEstimator* estimator, const std::string& csv_path) {
   if (csv_path.empty()) throw InputError("replay: no output CSV path");
+  scenario.run.controller.Validate();  // before the log is read
   std::error_code ec;
   for (const std::string& written : {csv_path, csv_path + ".tmp"}) {  // the CSV and its temporary
     if (std::filesystem::equivalent(written, log, ec)) {
@@ -214,7 +216,8 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   const auto& spec = scenario.run;
   controller::DeflectionController ctrl(spec.controller, estimator);
   controller::TrackingWatchdog watchdog(scenario.deploy.tracking_error_limit, scenario.deploy.tracking_error_cycles);
-  metrics::OscillationWatchdog swing_z("tip z (from the cylinders)", 0.01), swing_x("tip x (from the cylinders)", 0.01);
+  metrics::OscillationWatchdog swing_z("tip z (from the cylinders)", controller::kControlPeriod),
+      swing_x("tip x (from the cylinders)", controller::kControlPeriod);
   io::AtomicFile file(csv_path);
   file.OpenOrThrow();
   file.Write("time_s,status,x_main_m,x_knuckle_m,x_telescope_m,u_comp,u_main,u_knuckle,u_telescope\n");
@@ -223,7 +226,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   crane.Configure(0.0);  // no handshake: the log is what the crane said
   crane.Activate(0.0);
   for (long k = 0; end_us >= 0 && k * kCycleUs <= end_us; ++k) {
-    const double t = k * 0.01;
+    const double t = k * controller::kControlPeriod;
     bus.now_us = k * kCycleUs;
     if (judge_stall && static_cast<size_t>(k) < c.late_us.size() && c.late_us[static_cast<size_t>(k)] >= 0) {
       const double late = Pacer::LateFromUs(c.late_us[static_cast<size_t>(k)], c.mode->time_scale);
@@ -231,7 +234,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
       const std::string stall = Pacer::Stall(k, late, c.mode->max_missed_cycles, wall_period, overruns);
       if (!stall.empty()) crane.Fail(stall, t);
     }
-    const auto status = crane.Read(t, 0.01, state);
+    const auto status = crane.Read(t, controller::kControlPeriod, state);
     controller::ValveCommand cmd;
     double u_comp = 0;
     if (status == controller::IoStatus::kOk) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 
+#include "controller/load_pressure.h"
 #include "core/atomic_file.h"
 #include "core/number.h"
 #include <sstream>
@@ -16,10 +17,10 @@ const char* const kCampaignHeader = "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,
 
 std::vector<Measurement> ReadCampaign(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw CampaignError(fmt::format("{}: cannot open the campaign file", path));
+  if (!f) throw InputError(fmt::format("{}: cannot open the campaign file", path));
   std::string line;
   if (!std::getline(f, line) || line != kCampaignHeader) {
-    throw CampaignError(fmt::format("{}:1: expected the header '{}'", path, kCampaignHeader));
+    throw InputError(fmt::format("{}:1: expected the header '{}'", path, kCampaignHeader));
   }
   static const char* names[] = {"point", "payload_kg", "x_m_m", "x_k_m", "x_t_m", "tip_x_m", "tip_z_m",
                                 "p_a_main_pa", "p_b_main_pa"};
@@ -34,22 +35,22 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
     std::string item;
     int col = 0;
     while (std::getline(s, item, ',')) {
-      if (col >= static_cast<int>(kColumns)) throw CampaignError(fmt::format("{}:{}: more than {} columns", path, n, kColumns));
+      if (col >= static_cast<int>(kColumns)) throw InputError(fmt::format("{}:{}: more than {} columns", path, n, kColumns));
       const auto d = ParseNumber(item);
-      if (!d) throw CampaignError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item));
+      if (!d) throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item), names[col]);
       v.push_back(*d);
       ++col;
     }
     if (v.size() != kColumns) {
-      throw CampaignError(fmt::format("{}:{}: expected {} columns, found {}", path, n, kColumns, v.size()));
+      throw InputError(fmt::format("{}:{}: expected {} columns, found {}", path, n, kColumns, v.size()));
     }
     if (v[0] != std::floor(v[0]) || v[0] < 0) {
-      throw CampaignError(fmt::format("{}:{}: column 'point': '{}' is not a pose number", path, n, v[0]));
+      throw InputError(fmt::format("{}:{}: column 'point': '{}' is not a pose number", path, n, v[0]));
     }
-    if (v[1] < 0) throw CampaignError(fmt::format("{}:{}: column 'payload_kg': {} is negative", path, n, v[1]));
+    if (v[1] < 0) throw InputError(fmt::format("{}:{}: column 'payload_kg': {} is negative", path, n, v[1]));
     rows.push_back({static_cast<int>(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]});
   }
-  if (rows.empty()) throw CampaignError(fmt::format("{}: no measurements", path));
+  if (rows.empty()) throw InputError(fmt::format("{}: no measurements", path));
   return rows;
 }
 
@@ -70,24 +71,24 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
   for (const auto& r : rows) {
     auto& p = poses[r.point];
     if (r.payload_kg == 0.0) {
-      if (p.first) throw CampaignError(fmt::format("{}: pose {} is measured twice without payload", where, r.point));
+      if (p.first) throw InputError(fmt::format("{}: pose {} is measured twice without payload", where, r.point));
       p.first = &r;
     } else if (r.payload_kg == payload_kg) {
-      if (p.second) throw CampaignError(fmt::format("{}: pose {} is measured twice with {} kg", where, r.point, payload_kg));
+      if (p.second) throw InputError(fmt::format("{}: pose {} is measured twice with {} kg", where, r.point, payload_kg));
       p.second = &r;
     }
   }
   std::vector<Sample> out;
   for (const auto& [point, p] : poses) {
     if (!p.first || !p.second) {
-      throw CampaignError(fmt::format("{}: pose {} lacks its measurement {}", where, point,
+      throw InputError(fmt::format("{}: pose {} lacks its measurement {}", where, point,
                                       p.first ? fmt::format("with {} kg", payload_kg) : "without payload"));
     }
     Sample s;
     s.x = 0.5 * Eigen::Vector3d(p.first->x_m + p.second->x_m, p.first->x_k + p.second->x_k, p.first->x_t + p.second->x_t);
     s.delta = Eigen::Vector2d(p.second->tip_x - p.first->tip_x, p.second->tip_z - p.first->tip_z);
-    s.p_load_unloaded_bar = (p.first->p_a_main - area_ratio * p.first->p_b_main) * 1e-5;  // eq. 52
-    s.p_load_loaded_bar = (p.second->p_a_main - area_ratio * p.second->p_b_main) * 1e-5;
+    s.p_load_unloaded_bar = LoadPressureBar(p.first->p_a_main, p.first->p_b_main, area_ratio);
+    s.p_load_loaded_bar = LoadPressureBar(p.second->p_a_main, p.second->p_b_main, area_ratio);
     out.push_back(s);
   }
   return out;

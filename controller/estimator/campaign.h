@@ -24,13 +24,7 @@ struct Measurement {
 // "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa"
 extern const char* const kCampaignHeader;
 
-// Bad campaign file: the message names the file, the line and the column.
-// Bad input: exit code 2.
-class CampaignError : public InputError {
- public:
-  using InputError::InputError;
-};
-
+// A bad campaign file: InputError naming the file, the line and the column.
 std::vector<Measurement> ReadCampaign(const std::string& path);
 // Atomic: written to path.tmp, renamed when complete.
 void WriteCampaign(const std::string& path, const std::vector<Measurement>& rows);

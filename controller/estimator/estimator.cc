@@ -72,12 +72,15 @@ json VectorJson(const V& v) {
   return a;
 }
 
+// Every bad weights file's error says how to make a good one.
+constexpr const char* kMakeOne = " (make one with `crane calibrate` then `crane train`)";
+
 // Reads a key of the expected shape, or throws naming it.
 class Reader {
  public:
   Reader(const json& j, const std::string& where) : j_(j), where_(where) {}
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const {
-    throw EstimatorFileError(fmt::format("{}: key '{}': {}", where_, key, what));
+    throw InputError(fmt::format("{}: key '{}': {}{}", where_, key, what, kMakeOne), key);
   }
   const json& At(const std::string& key) const {
     if (!j_.is_object() || !j_.contains(key)) Fail(key, "missing");
@@ -156,7 +159,7 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1e400
-    throw EstimatorFileError(fmt::format("{}: not valid JSON: {}", where, e.what()));
+    throw InputError(fmt::format("{}: not valid JSON: {}{}", where, e.what(), kMakeOne));
   }
   const Reader r(j, where);
   if (r.At("format") != "crane-deflection-estimator") r.Fail("format", "expected \"crane-deflection-estimator\"");
@@ -236,7 +239,7 @@ void DeflectionEstimator::Save(const std::string& path) const {
 
 DeflectionEstimator DeflectionEstimator::Load(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw EstimatorFileError(fmt::format("{}: cannot open the estimator's weights", path));
+  if (!f) throw InputError(fmt::format("{}: cannot open the estimator's weights{}", path, kMakeOne));
   std::stringstream s;
   s << f.rdbuf();
   return FromJson(s.str(), path);

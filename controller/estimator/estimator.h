@@ -62,13 +62,6 @@ struct PayloadModel {
   double LoadPressure(const Eigen::Vector3d& x, double payload) const;
 };
 
-// Bad weights file (malformed, wrong version or sizes, not finite): the
-// message names the file and the key. Bad input: exit code 2.
-class EstimatorFileError : public InputError {
- public:
-  using InputError::InputError;
-};
-
 // What the file records about how the network was made.
 struct TrainingInfo {
   std::string method;        // "levenberg-marquardt" or "backprop"
@@ -97,7 +90,9 @@ class DeflectionEstimator {
 
   // Versioned JSON; Save writes atomically (temporary file, then rename).
   void Save(const std::string& path) const;
-  static DeflectionEstimator Load(const std::string& path);  // throws EstimatorFileError
+  // A bad file (missing, malformed, wrong version or sizes, not finite): InputError naming the
+  // file and the key.
+  static DeflectionEstimator Load(const std::string& path);
   std::string ToJson() const;
   static DeflectionEstimator FromJson(const std::string& text, const std::string& where);
 

@@ -3,11 +3,13 @@
 // updated every sample (eq. 58) so it follows the tip eigenfrequency.
 #pragma once
 
+#include "controller/io/control_period.h"
+
 namespace crane::controller {
 
 class AdaptiveBandpass {
  public:
-  explicit AdaptiveBandpass(double sample_time = 0.01) : ts_(sample_time) {}
+  explicit AdaptiveBandpass(double sample_time = kControlPeriod) : ts_(sample_time) {}
 
   // One sample: input x, centre frequency omega_f [rad/s] for this sample.
   // The first sample after Reset only primes the state (output 0), so a

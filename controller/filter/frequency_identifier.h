@@ -20,6 +20,8 @@
 // Fixed-size state: Step allocates nothing.
 #pragma once
 
+#include "controller/io/control_period.h"
+
 namespace crane::controller {
 
 struct FrequencyIdentifierConfig {
@@ -37,7 +39,7 @@ struct FrequencyIdentifierConfig {
 
 class FrequencyIdentifier {
  public:
-  explicit FrequencyIdentifier(double sample_time = 0.01, const FrequencyIdentifierConfig& config = {})
+  explicit FrequencyIdentifier(double sample_time = kControlPeriod, const FrequencyIdentifierConfig& config = {})
       : ts_(sample_time), c_(config) {}
 
   // One sample: load pressure [bar] and eq. 54's frequency for this sample

@@ -1,0 +1,122 @@
+// The controller's configuration (Figure 3's blocks, Table 7's gains, the
+// project's additions) and its validation, beside it so that every reader of
+// the struct has its ranges.
+#pragma once
+
+#include <array>
+
+#include "controller/compensator/static_compensator.h"
+#include "controller/filter/frequency_identifier.h"
+#include "controller/io/control_period.h"
+#include "controller/paper_parameters.h"
+#include "controller/path/deadband.h"
+
+namespace crane::controller {
+
+// The defaults below are the configuration the project recommends for a real
+// crane (docs/controller.md, "Recommended configuration"): the paper's gains,
+// eq. 66 with the paper's transition 0.01, plus integral action on the
+// cylinder loops and payload adaptation, which the robustness studies and
+// sweeps/configurations.yaml measure. Paper() is the paper's own.
+struct ControllerConfig {
+  // The paper's configuration: proportional loops (no integral action), eq. 66
+  // with u~ = 0.01, no payload adaptation; the same blocks as this one.
+  static ControllerConfig Paper() {
+    ControllerConfig c;
+    c.ki = {0.0, 0.0, 0.0};
+    c.SetTransition(0.01);
+    c.payload_adaptation = false;
+    c.dynamic_pressure_model = false;
+    return c;
+  }
+  // No period of its own: every block steps at kControlPeriod (controller/io/control_period.h).
+  // Table 7.
+  std::array<double, 3> kp = kPositionGain;       // position feedback [1/m]
+  std::array<double, 3> kff_out = kFeedforwardOut;  // velocity feedforward, extending [s/m]
+  std::array<double, 3> kff_in = kFeedforwardIn;    // retracting [s/m]
+  // Not in the paper: integral action on each cylinder loop [1/(m s)], 0 =
+  // the paper's proportional loops. It integrates only while the reference
+  // rests (its velocity below 1 mm/s) and the error is within
+  // integral_band, and its share of the command is bounded by
+  // integral_limit: what it is for is the last millimetre a valve whose
+  // deadband is wider than Table 6's leaves (docs/controller.md). It is
+  // reset when the cylinder crosses its reference, and holds within
+  // integral_deadzone of it (a few sensor noise levels), so that it does not
+  // hunt.
+  // The telescope's 0.5 (not 2): with 2 its stages, held by Coulomb friction,
+  // stick while the integral winds and then jump 2-3 mm past the reference,
+  // again and again (tip x hunting by 2 mm; sweeps/configurations.yaml).
+  std::array<double, 3> ki{15.0, 20.0, 0.5};
+  double integral_band = 0.02;      // [m]
+  double integral_limit = 0.3;      // [-], of the valve command
+  double integral_deadzone = 1e-5;  // [m]
+  double k_pl = kPressureGain;                    // pressure feedback gain [1/bar]; u_comp = -k_pl p_L G_BP
+  // Table 6 and eq. 66's transition region u~, the paper's 0.01. It leaves the
+  // proportional loops a deadzone of u~ / k_p (0.67 mm main, 0.5 mm knuckle,
+  // 5 mm telescope), which the integral action closes; a sharper transition
+  // (0.001) makes eq. 66 a relay that hunts on a valve narrower than Table 6
+  // (docs/controller.md, "Robustness").
+  std::array<Deadband, 3> deadband{kMainDeadband, kKnuckleDeadband, kTelescopeDeadband};
+  void SetTransition(double u) {
+    for (auto& d : deadband) d.transition = u;
+  }
+  // Not in the paper: the deadbands eq. 66 inverts, as a fraction of the
+  // above (Table 6). Below 1 the inverse under-opens a valve whose deadband is
+  // Table 6's, which the integral action (ki) then closes; above the plant's
+  // it over-opens, and the loop hunts (docs/controller.md). 1 = the paper's.
+  double deadband_scale = 1.0;  // [-]
+  // Main cylinder's area ratio A_b / A_a for eq. 52.
+  double main_area_ratio = kMainAreaRatio;
+  // Blocks.
+  bool position_control = true;       // trajectory, feedback, feedforward
+  bool static_compensation = false;   // Figure 14 (needs an estimator)
+  bool dynamic_compensation = false;  // section 4
+  bool deadband_compensation = true;  // eq. 66 on every valve command
+  // Not in the paper (its future work): the bandpass centre identified online
+  // from the load pressure (controller/filter/frequency_identifier.h), as a
+  // ratio to eq. 54 that starts at 1 and holds without excitation. Off: eq. 54.
+  bool frequency_identification = false;
+  FrequencyIdentifierConfig identification;
+  // Not in the paper: scale the static compensator's estimate by the payload
+  // estimated from the main cylinder's static load pressure (the estimator's
+  // payload model), so that one estimator serves other payloads. The load
+  // pressure is static only while the crane is quiet: the scale follows the
+  // estimate only while the reference rests and the bandpassed load pressure
+  // (the first mode's ringing) is within payload_quiet_band, and then at most
+  // payload_rate per second. Without that gate the estimate closed a loop
+  // load pressure -> scale -> references -> boom -> load pressure at the first
+  // mode's frequency, which went unstable whenever the dynamic compensator
+  // did not damp the mode (a +-0.37 m limit cycle; docs/controller.md).
+  bool payload_adaptation = true;     // effective only with static_compensation
+  double payload_filter_s = 1.0;      // low-pass time constant of the load pressure [s]
+  double payload_quiet_band = 2.0;    // |G_BP p_L| below which the crane counts as quiet [bar]
+  double payload_rate = 0.1;          // largest change of the scale per second [1/s]
+  // The first mode taken out of the estimate's input (p_L - G_BP p_L). Off only to study the
+  // loop without it (crane adaptation-loop: the limit cycle it removes).
+  bool payload_notch = true;
+  // Not in the paper: the dynamic compensator's input is the load pressure less the static load
+  // pressure that the estimator's payload model expects at the measured pose (with the payload
+  // scale). The boom's moment changes as the crane moves, so the load pressure ramps through a
+  // motion, and the bandpass turns a ramp r into a steady 2 r / omega_f: u_comp biased the main
+  // valve for the whole motion, the tip 10-20 mm above the unloaded run's (docs/controller.md,
+  // "During the motion"). No effect without static_compensation (the model is the estimator's).
+  bool dynamic_pressure_model = true;
+  // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
+  // on what the compensators may add).
+  double u_comp_limit = 0.5;                 // [-]
+  double reference_change_limit = 0.05;      // [m]
+  // Not in the paper: the static compensator's change of the references is
+  // faded in over this long after the first step (minimum-jerk), so that a
+  // loaded crane at rest does not see a step of its references, and no valve
+  // steps open, when the controller starts [s].
+  double static_fade_in_s = 2.0;
+  InverseActuator inverse = InverseActuator::kTable;
+
+  // Throws InputError naming the first value out of its range by its scenario key
+  // ("controller.kp[1]: -1 is outside [0, 1000] 1/m"; a field no scenario sets by its name).
+  // Every path that builds a controller calls it (the controller's constructor included), so
+  // no configuration from a file, an option or a study reaches the loop unchecked.
+  void Validate() const;
+};
+
+}  // namespace crane::controller
