@@ -1,5 +1,5 @@
 // crane model-check: measures the MJCF crane when it runs (nothing stored):
-// the static deflection at the end of the laboratory path, the first vertical
+// the equilibrium deflection (a static solve) at the end of the laboratory path, the first vertical
 // eigenfrequency against eq. 54, the geometry against the kinematics and, for
 // the hydraulic model, the velocities at full command against Table 7 and the
 // telescope's motion sequence.
@@ -39,8 +39,9 @@ Action AddModelCheck(CLI::App& sub) {
     const sim::Crane crane(m);
     const double payload = crane.NominalPayload();
 
-    const auto defl = sim::StaticDeflection(m, d, crane, kLabEnd, payload);
-    const double defl_mm = -defl.dz * 1000.0;
+    // The equilibrium deflection (the static solve; metrics/deflection.h), not the lockstep runs' static one.
+    const auto defl = sim::SolveEquilibriumDeflection(m, d, crane, kLabEnd, payload);
+    const double defl_mm = defl.z_mm;
 
     nlohmann::ordered_json freq = nlohmann::json::array();
     double worst_freq = 0.0;
@@ -91,10 +92,10 @@ Action AddModelCheck(CLI::App& sub) {
     out["model"] = o->model;
     out["mujoco_version"] = mj_versionString();
     out["payload_kg"] = payload;
-    out["static_deflection_mm"] = defl_mm;
-    out["static_deflection_paper_mm"] = kPaperDeflectionMm;
-    out["static_deflection_error_pct"] = defl_err;
-    out["static_deflection_x_mm"] = defl.dx * 1000.0;
+    out["equilibrium_deflection_mm"] = defl_mm;
+    out["equilibrium_deflection_paper_mm"] = kPaperDeflectionMm;
+    out["equilibrium_deflection_error_pct"] = defl_err;
+    out["equilibrium_deflection_x_mm"] = defl.x_mm;
     out["natural_frequency"] = freq;
     out["natural_frequency_max_error_pct"] = worst_freq;
     out["fk_max_error_mm"] = geo.fk_max_error * 1000.0;
@@ -104,7 +105,7 @@ Action AddModelCheck(CLI::App& sub) {
     out["hydraulic"] = crane.hydraulic();
     out["feedforward_velocity"] = feedforward;
     out["telescope_sequence"] = sequence;
-    out["checks"] = {{"static_deflection_within_5pct", ok_defl},
+    out["checks"] = {{"equilibrium_deflection_within_5pct", ok_defl},
                      {"natural_frequency_within_10pct", ok_freq},
                      {"fk_within_0.1mm", ok_fk},
                      {"actuator_inverse_within_2mm", ok_inv},
@@ -115,7 +116,8 @@ Action AddModelCheck(CLI::App& sub) {
       fmt::print("{}\n", out.dump(2));
     } else {
       fmt::print("model          {}\nMuJoCo         {}\n", o->model, mj_versionString());
-      fmt::print("static deflection at the laboratory path's end, {} kg: {:.2f} mm (paper {:.1f} mm, {:+.1f}%)\n",
+      fmt::print("equilibrium deflection (static solve) at the laboratory path's end, {} kg: {:.2f} mm "
+                 "(paper {:.1f} mm, {:+.1f}%)\n",
                  payload, defl_mm, kPaperDeflectionMm, defl_err);
       fmt::print("first vertical eigenfrequency at x_m {}, x_k {}:\n", kLabStart.x_m, kLabStart.x_k);
       fmt::print("  x_t [m]  model [rad/s]  eq. 54 [rad/s]  error   damping ratio\n");

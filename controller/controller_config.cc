@@ -14,8 +14,8 @@ namespace {
 // without the file and line: the struct has none (an option or a study may have built it).
 void Check(const std::string& key, double v, double lo, double hi, const char* unit, bool lo_open = false) {
   if (std::isfinite(v) && v >= lo && v <= hi && !(lo_open && v == lo)) return;
-  throw InputError(fmt::format("{}: {} is outside {}{}, {}]{}{}", key, v, lo_open ? "(" : "[", lo, hi, *unit ? " " : "", unit),
-                   key);
+  const char* space = *unit ? " " : "";
+  throw InputError(fmt::format("{}: {} is outside {}{}, {}]{}{}", key, v, lo_open ? "(" : "[", lo, hi, space, unit), key);
 }
 
 void CheckTriple(const std::string& key, const std::array<double, 3>& v, double lo, double hi, const char* unit) {
@@ -39,8 +39,9 @@ void ControllerConfig::Validate() const {
     // Table 6's shape: u+ in [0, 1), u- in (-1, 0]; eq. 66 divides by the transition.
     Check(fmt::format("controller.deadband[{}].out", i), deadband[i].out, 0.0, 0.99, "");
     Check(fmt::format("controller.deadband[{}].in", i), deadband[i].in, -0.99, 0.0, "");
-    Check(i == 0 ? "controller.transition" : fmt::format("controller.deadband[{}].transition", i), deadband[i].transition,
-          0.0, 0.1, "", true);
+    // The scenario's one transition sets all three (SetTransition); the first is checked by its key.
+    const std::string transition = i == 0 ? "controller.transition" : fmt::format("controller.deadband[{}].transition", i);
+    Check(transition, deadband[i].transition, 0.0, 0.1, "", true);
   }
   Check("controller.deadband_scale", deadband_scale, 0.5, 1.5, "");
   Check("controller.main_area_ratio", main_area_ratio, 0.0, 1.0, "", true);

@@ -169,7 +169,9 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
     const std::string motion = std::isfinite(runs[i].motion_max_z_mm)
                                    ? fmt::format("; motion max |dz| {:.1f} mm", runs[i].motion_max_z_mm)
                                    : std::string();
-    titles.push_back({fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, mean of the last {:g} s{}",
+    // dz, signed (tip z minus the reference); the deflection, metrics/deflection.h's sign, is -dz.
+    titles.push_back({fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} (dz {:+.2f} mm, mean of the last "
+                                  "{:g} s{}",
                                   titles.empty() ? "" : ", ", i, Quoted(runs[i].name),
                                   std::isfinite(settled) ? settled : last, studies::kSettleWindow, motion),
                       r});
@@ -191,8 +193,8 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
                         window.first, window.second, window.first, window.second, window.first)
           : std::string();
   Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below font 'sans,10'\n{}{}"
-                      "set title '{}: deflection (tip z minus {})'\nset xlabel 'time [s]'\n"
-                      "set ylabel 'tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
+                      "set title '{}: dz, the tip z minus {} (the deflection is -dz)'\nset xlabel 'time [s]'\n"
+                      "set ylabel 'dz = tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
                       width, height, shade, data, Quoted(experiment), Quoted(reference), plot),
           png);
   return png;

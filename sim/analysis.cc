@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "plugins/hydraulic_plugins.h"
+#include "sim/linearize.h"
 
 namespace crane::sim {
 namespace {
@@ -31,47 +32,6 @@ struct DisableLimits {
   }
   ~DisableLimits() { m->opt.disableflags = saved; }
 };
-
-// Jacobian of one mj_step in the state [dq, qvel, act] by central
-// differences. Unlike mjd_transitionFD, each act entry gets a step scaled to
-// its size: pressures are ~1e7 Pa, where an absolute 1e-6 is lost in rounding.
-Eigen::MatrixXd TransitionJacobian(const mjModel* m, const mjData* d0) {
-  const int nv = m->nv, na = m->na, ns = 2 * nv + na;
-  DataPtr base = MakeData(m), work = MakeData(m);
-  mj_copyData(base.get(), m, d0);
-  mj_step(m, base.get());
-  std::vector<mjtNum> dq(nv);
-  auto state = [&](const mjData* d) {
-    Eigen::VectorXd y(ns);
-    mj_differentiatePos(m, dq.data(), 1.0, base->qpos, d->qpos);
-    for (int i = 0; i < nv; ++i) y(i) = dq[i];
-    for (int i = 0; i < nv; ++i) y(nv + i) = d->qvel[i];
-    for (int i = 0; i < na; ++i) y(2 * nv + i) = d->act[i];
-    return y;
-  };
-  Eigen::MatrixXd J(ns, ns);
-  for (int k = 0; k < ns; ++k) {
-    const double eps = k < 2 * nv ? 1e-6 : 1e-6 * std::max(1.0, std::abs(d0->act[k - 2 * nv]));
-    Eigen::VectorXd y[2];
-    for (int side = 0; side < 2; ++side) {
-      const double e = side == 0 ? eps : -eps;
-      mj_copyData(work.get(), m, d0);
-      if (k < nv) {
-        std::fill(dq.begin(), dq.end(), 0.0);
-        dq[k] = e;
-        mj_integratePos(m, work->qpos, dq.data(), 1.0);
-      } else if (k < 2 * nv) {
-        work->qvel[k - nv] += e;
-      } else {
-        work->act[k - 2 * nv] += e;
-      }
-      mj_step(m, work.get());
-      y[side] = state(work.get());
-    }
-    J.col(k) = (y[0] - y[1]) / (2.0 * eps);
-  }
-  return J;
-}
 
 }  // namespace
 
@@ -103,8 +63,8 @@ StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinem
   return {c.Tip(d), d->qpos[qf]};
 }
 
-Deflection StaticDeflection(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x,
-                            double payload) {
+EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const Crane& c,
+                                                 const kinematics::CylinderPositions& x, double payload) {
   const double saved = m->body_mass[c.payload_body()];
   struct Restore {
     mjModel* m; mjData* d; const Crane& c; double mass;
@@ -114,7 +74,7 @@ Deflection StaticDeflection(mjModel* m, mjData* d, const Crane& c, const kinemat
   const auto unloaded = SolveStatic(m, d, c, x);
   c.SetPayload(m, d, payload);
   const auto loaded = SolveStatic(m, d, c, x);
-  return {loaded.tip.x - unloaded.tip.x, loaded.tip.z - unloaded.tip.z};
+  return {metrics::DeflectionMm(loaded.tip.x, unloaded.tip.x), metrics::DeflectionMm(loaded.tip.z, unloaded.tip.z)};
 }
 
 double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
@@ -171,19 +131,22 @@ Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::
   mj_forward(m, d);
 
   const int nv = m->nv;
-  const Eigen::MatrixXd Ad = TransitionJacobian(m, d);
 
   Eigen::MatrixXd M(nv, nv);
   mj_fullM(m, d, M.data());  // symmetric, so row/column order does not matter
   std::vector<mjtNum> jz(3 * nv);
   mj_jacSite(m, d, jz.data(), nullptr, c.tip_site());
   Eigen::Map<const Eigen::RowVectorXd> Jz(jz.data() + 2 * nv, nv);
+  // The stability analysis's linearization (after M and Jz: it evaluates perturbed states in d), and
+  // d held at the pose again for the caller.
+  const Eigen::MatrixXd Ad = LinearizeStep(m, d, c).a;
+  mj_forward(m, d);
 
-  Eigen::EigenSolver<Eigen::MatrixXd> es(Ad);
+  const EigenSystem es = BalancedEigen(Ad, true);
   const double h = m->opt.timestep;
-  const VerticalModeChoice pick = MostVerticalMode(es.eigenvalues(), es.eigenvectors(), M, Jz, h);
+  const VerticalModeChoice pick = MostVerticalMode(es.values, es.vectors, M, Jz, h);
   if (pick.index < 0) throw InputError("no underdamped mode below 100 rad/s");
-  const std::complex<double> lambda = std::log(es.eigenvalues()(pick.index)) / h;
+  const std::complex<double> lambda = std::log(es.values(pick.index)) / h;
   const double omega = std::abs(lambda);
   return {omega, -lambda.real() / omega, 1.0 / pick.share};
 }

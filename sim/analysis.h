@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "metrics/deflection.h"
 #include "sim/model.h"
 
 namespace crane::sim {
@@ -19,15 +20,18 @@ struct StaticState {
 // that state with kinematics done.
 StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x);
 
-struct Deflection {
-  double dx;  // tip x with payload minus without [m]
-  double dz;  // tip z with payload minus without [m] (negative: the tip sinks)
+// The equilibrium deflection (metrics/deflection.h: the static solve's metric, crane
+// model-check's; the lockstep runs' is the static deflection), with the one sign: positive when
+// the payload puts the tip below (z) or inside (x) the unloaded tip [mm].
+struct EquilibriumDeflection {
+  double x_mm;
+  double z_mm;
 };
 
-// Tip with `payload` [kg] minus tip without, at the same cylinder positions.
-// Restores the model's payload afterwards.
-Deflection StaticDeflection(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x,
-                            double payload);
+// The tip solved for equilibrium with `payload` [kg] and without, at the same cylinder
+// positions. Restores the model's payload afterwards.
+EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const Crane& c,
+                                                 const kinematics::CylinderPositions& x, double payload);
 
 struct Mode {
   double omega;          // undamped natural frequency [rad/s]

@@ -133,7 +133,7 @@ metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec) {
   return metrics::Judge(r.time, {{"tip z", &r.tip_z}, {"tip x", &r.tip_x}}, QuietFrom(spec), spec.verdict);
 }
 
-double StaticDeflectionMm(double z_run, double z_unloaded) { return (z_unloaded - z_run) * 1000.0; }
+double StaticDeflectionMm(double z_run, double z_unloaded) { return metrics::DeflectionMm(z_run, z_unloaded); }
 
 StaticComparison CompareStatic(const Judged& run, const Judged& unloaded, const Judged* uncompensated, double band) {
   auto unsettled = [](const Judged& j) {

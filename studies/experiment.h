@@ -15,6 +15,7 @@
 #include "controller/deflection_controller.h"
 #include "controller/estimator/estimator.h"
 #include "metrics/damping.h"
+#include "metrics/deflection.h"
 #include "metrics/verdict.h"
 #include "scenario/run_spec.h"
 #include "sim/model.h"
@@ -74,8 +75,9 @@ double FinalTipRangeMm(const RunResult& r);
 using scenario::QuietFrom;
 // The verdict of a run that completed, from its tip x and z (metrics::Judge with the spec's criteria).
 metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec);
-// The static deflection [mm]: the unloaded run's final tip z minus this run's, on the same
-// plant and path (positive: below the unloaded crane).
+// The static deflection [mm] (metrics/deflection.h: the lockstep runs' metric, not model-check's
+// equilibrium deflection): the unloaded run's final tip z minus this run's, on the same plant and
+// path, with the one sign (positive: below the unloaded crane).
 double StaticDeflectionMm(double z_run, double z_unloaded);
 // The reduction [%] of a compensated run's static deflection against the uncompensated one's.
 double ReductionPct(double deflection_mm, double uncompensated_mm);

@@ -10,6 +10,7 @@
 #include "controller/load_pressure.h"
 #include "core/parallel.h"
 #include "sim/analysis.h"
+#include "sim/linearize.h"
 #include "sim/model.h"
 #include "sim/plant.h"
 #include "studies/paper_experiments.h"
@@ -19,71 +20,6 @@ namespace crane::studies {
 using namespace crane::sim;  // the plant
 
 namespace {
-
-using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-// mjd_transitionFD perturbs every coordinate by one eps. The chamber
-// pressures are ~1e7 Pa, where a double resolves 2e-9 Pa: a step of 1e-6
-// would leave their columns with errors of 1e-3 (the difference of two
-// rounded 1e7s over 2e-6), so they get their own call with 1 Pa (the valves'
-// and the oil's nonlinearities are on the scale of 1e5 Pa; the columns agree
-// within 1e-7 from 0.01 to 100 Pa). Everything else (angles, velocities,
-// spools, the command, all near zero) gets 1e-6: the three stages the oil
-// presses onto their stops sit 4-26 um deep in their soft limits, and a step
-// of 1e-5 m lifts one off (its column then changes by 45%); from 1e-7 to
-// 1e-6 the stages' columns agree within 2e-6 (every column within 2.5e-4,
-// the spool rate's, which rounding limits).
-constexpr double kEpsMechanical = 1e-6;
-constexpr double kEpsPressure = 1.0;  // [Pa]
-
-// Balancing (Parlett and Reinsch, as LAPACK's dgebal without permutations):
-// a diagonal d of powers of 2 such that d^-1 m d has rows and columns of
-// like norms. The state mixes Pa (1e7) with rad: unbalanced, the QR
-// algorithm's rounding (1e-16 of the largest entry, ~1e9 Pa/rad) swamps the
-// small couplings (1e-9 rad/s per Pa) and moves the lightly damped modes by
-// several percent of their damping.
-Eigen::VectorXd BalanceScaling(Eigen::MatrixXd a) {
-  const int n = static_cast<int>(a.rows());
-  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
-  constexpr double kRadix = 2.0;
-  for (bool done = false; !done;) {
-    done = true;
-    for (int i = 0; i < n; ++i) {
-      double c = 0.0, r = 0.0;
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        c += std::abs(a(j, i));
-        r += std::abs(a(i, j));
-      }
-      if (c == 0.0 || r == 0.0) continue;
-      const double s = c + r;
-      double f = 1.0;
-      while (c < r / kRadix) f *= kRadix, c *= kRadix * kRadix;
-      while (c > r * kRadix) f /= kRadix, c /= kRadix * kRadix;
-      if ((c + r) / f < 0.95 * s) {
-        done = false;
-        d(i) *= f;
-        a.row(i) /= f;
-        a.col(i) *= f;
-      }
-    }
-  }
-  return d;
-}
-
-// Eigenvalues (and, if asked, eigenvectors in the original coordinates) of a balanced m.
-struct Eigen_ {
-  Eigen::VectorXcd values;
-  Eigen::MatrixXcd vectors;
-};
-Eigen_ Eigenvalues(const Eigen::MatrixXd& m, bool vectors) {
-  const Eigen::VectorXd d = BalanceScaling(m);
-  const Eigen::MatrixXd b = d.cwiseInverse().asDiagonal() * m * d.asDiagonal();
-  Eigen::EigenSolver<Eigen::MatrixXd> es(b, vectors);
-  Eigen_ out{es.eigenvalues(), {}};
-  if (vectors) out.vectors = d.cast<std::complex<double>>().asDiagonal() * es.eigenvectors();
-  return out;
-}
 
 int SensorAdr(const mjModel* m, const char* name) {
   const int id = mj_name2id(m, mjOBJ_SENSOR, name);
@@ -125,37 +61,10 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   }
   mj_forward(m, d);
 
-  const int nv = m->nv, na = m->na, nu = m->nu, ns = 2 * nv + na, nsd = m->nsensordata;
-  RowMajor A1(ns, ns), B1(ns, nu), C1(nsd, ns), D1(nsd, nu);
-  RowMajor A2(ns, ns);
-  mjd_transitionFD(m, d, kEpsMechanical, 1, A1.data(), B1.data(), C1.data(), D1.data());
-  mjd_transitionFD(m, d, kEpsPressure, 1, A2.data(), nullptr, nullptr, nullptr);
-  Eigen::MatrixXd A = A1, C = C1;
-  std::vector<bool> pressure(na, false);
-  for (int act : crane.actuators()) {
-    if (m->actuator_actnum[act] != 4) continue;  // the telescope's stages 2-4 share stage 1's states
-    for (int k : {2, 3}) pressure[m->actuator_actadr[act] + k] = true;  // CircuitState: spool, rate, p_a, p_b
-  }
-  for (int j = 0; j < na; ++j)
-    if (pressure[j]) A.col(2 * nv + j) = A2.col(2 * nv + j);
-  // The sensors' act columns by central differences through mj_forward:
-  // mjd_transitionFD skips the position stage when it perturbs act, and the
-  // plugins' sensors (position stage) read the chamber pressures from act,
-  // so its C has zeros there.
-  {
-    DataPtr work = MakeData(m);
-    for (int j = 0; j < na; ++j) {
-      const double eps = pressure[j] ? kEpsPressure : kEpsMechanical;
-      Eigen::VectorXd y[2];
-      for (int side = 0; side < 2; ++side) {
-        mj_copyData(work.get(), m, d);
-        work->act[j] += side == 0 ? eps : -eps;
-        mj_forward(m, work.get());
-        y[side] = Eigen::Map<const Eigen::VectorXd>(work->sensordata, nsd);
-      }
-      C.col(2 * nv + j) = (y[0] - y[1]) / (2.0 * eps);
-    }
-  }
+  const int nv = m->nv, na = m->na, ns = 2 * nv + na;
+  const StepJacobian step = LinearizeStep(m, d, crane);
+  const Eigen::MatrixXd& A = step.a;
+  const Eigen::MatrixXd& C = step.c;
 
   LinearPlant p;
   p.pose = pose;
@@ -167,7 +76,7 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   p.nv = nv;
   p.na = na;
   p.a_step = A;
-  p.b_step = B1.col(crane.actuators()[0]);
+  p.b_step = step.b.col(crane.actuators()[0]);
   // The period map: the command held over `steps` steps (zero-order hold,
   // as lockstep writes once per period), the Jacobians of each step the same
   // at rest: phi = A^N, gamma = (A^(N-1) + ... + A + I) B.
@@ -218,11 +127,11 @@ Eigen::MatrixXd ClosedLoop(const LinearPlant& p, const LinearCompensator& c, dou
 }
 
 Eigen::VectorXcd ClosedLoopEigenvalues(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
-  return Eigenvalues(ClosedLoop(p, c, k_pl), false).values;
+  return BalancedEigen(ClosedLoop(p, c, k_pl), false).values;
 }
 
 SpectralRadius ClosedLoopRadius(const LinearPlant& p, const LinearCompensator& c, double k_pl) {
-  const Eigen_ es = Eigenvalues(ClosedLoop(p, c, k_pl), false);
+  const EigenSystem es = BalancedEigen(ClosedLoop(p, c, k_pl), false);
   SpectralRadius r;
   for (int i = 0; i < es.values.size(); ++i) {
     const std::complex<double> z = es.values(i);
@@ -242,7 +151,7 @@ ModeEstimate ClosedLoopVerticalMode(const LinearPlant& p, const LinearCompensato
   const int nv = p.nv;
   // The open loop's, chosen as sim::FirstVerticalMode chooses (the tip's vertical share of the
   // mode's kinetic energy), above 1 rad/s: not the drift cluster at z = 1.
-  const Eigen_ es = Eigenvalues(p.phi, true);
+  const EigenSystem es = BalancedEigen(p.phi, true);
   const VerticalModeChoice pick = MostVerticalMode(es.values, es.vectors, p.mass, p.c_tip.head(nv), ts, 1.0);
   ModeEstimate out;
   if (pick.index < 0) return out;
@@ -250,7 +159,7 @@ ModeEstimate ClosedLoopVerticalMode(const LinearPlant& p, const LinearCompensato
   std::complex<double> z = es.values(pick.index);
   const int n = k_pl == 0.0 ? 0 : 200;
   for (int i = 1; i <= n; ++i) {
-    const Eigen_ cl = Eigenvalues(ClosedLoop(p, c, k_pl * i / n), false);
+    const EigenSystem cl = BalancedEigen(ClosedLoop(p, c, k_pl * i / n), false);
     std::complex<double> next = z;
     double dist = INFINITY;
     for (int j = 0; j < cl.values.size(); ++j) {

@@ -78,7 +78,8 @@ TEST(Cli, ModelCheckJsonIsComputedAndPasses) {
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["mujoco_version"], MUJOCO_VERSION);
-  EXPECT_NEAR(j["static_deflection_mm"].get<double>(), 56.8, 0.05 * 56.8);
+  EXPECT_NEAR(j["equilibrium_deflection_mm"].get<double>(), 56.8, 0.05 * 56.8);
+  EXPECT_FALSE(j.contains("static_deflection_mm")) << "the lockstep runs' metric, not model-check's";
   ASSERT_GE(j["natural_frequency"].size(), 5u);
   for (const auto& f : j["natural_frequency"]) {
     EXPECT_TRUE(f.contains("x_t") && f.contains("model_rad_s") && f.contains("paper_rad_s"));

@@ -47,16 +47,16 @@ TEST_F(CraneModel, DrawnLinkagesMeetAtThePinsWhileTheCraneMoves) {
 }
 
 TEST_F(CraneModel, StaticDeflectionAtLabEndMatchesPaper) {
-  const auto defl = StaticDeflection(m(), d(), *crane_, kLabEnd, 581.0);
-  EXPECT_NEAR(-defl.dz * 1000.0, 56.8, 0.05 * 56.8);
+  const auto defl = SolveEquilibriumDeflection(m(), d(), *crane_, kLabEnd, 581.0);
+  EXPECT_NEAR(defl.z_mm, 56.8, 0.05 * 56.8);  // positive: the tip sinks (metrics/deflection.h)
   // The payload is restored afterwards.
   EXPECT_DOUBLE_EQ(m()->body_mass[crane_->payload_body()], 581.0);
 }
 
 TEST_F(CraneModel, DeflectionScalesWithPayload) {
-  const auto full = StaticDeflection(m(), d(), *crane_, kLabEnd, 581.0);
-  const auto half = StaticDeflection(m(), d(), *crane_, kLabEnd, 290.5);
-  EXPECT_NEAR(half.dz / full.dz, 0.5, 0.02);  // nearly linear spring, small angles
+  const auto full = SolveEquilibriumDeflection(m(), d(), *crane_, kLabEnd, 581.0);
+  const auto half = SolveEquilibriumDeflection(m(), d(), *crane_, kLabEnd, 290.5);
+  EXPECT_NEAR(half.z_mm / full.z_mm, 0.5, 0.02);  // nearly linear spring, small angles
 }
 
 TEST_F(CraneModel, FirstVerticalModeFollowsEquation54) {
