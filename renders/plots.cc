@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
+#include <string_view>
+#include <vector>
 
 #include "core/number.h"
 #include "renders/gl_context.h"
@@ -56,20 +59,20 @@ void ReadTipZ(const std::string& csv, std::vector<double>& time, std::vector<dou
   std::string line;
   std::getline(f, line);
   while (std::getline(f, line)) {
-    const char* p = line.c_str();
-    char* end = nullptr;
-    const double t = std::strtod(p, &end);
-    if (end == p) throw RenderError(fmt::format("{}: a row without a time: {}", csv, line.substr(0, 40)));
-    int column = 1;
-    for (const char* c = end; *c && column < 12; ++c)
-      if (*c == ',') {
-        ++column;
-        p = c + 1;
-      }
-    const double v = std::strtod(p, &end);
-    if (column != 12 || end == p) throw RenderError(fmt::format("{}: a row without tip z (column 12)", csv));
-    time.push_back(t);
-    z.push_back(v);
+    // The fields as text, each read by the project's one number reader (core/number.h).
+    std::vector<std::string_view> field;
+    for (std::string_view rest = line;;) {
+      const size_t comma = rest.find(',');
+      field.push_back(rest.substr(0, comma));
+      if (comma == std::string_view::npos || field.size() == 12) break;
+      rest.remove_prefix(comma + 1);
+    }
+    const auto t = ParseNumber(field[0]);
+    if (!t) throw RenderError(fmt::format("{}: a row without a time: {}", csv, line.substr(0, 40)));
+    const auto v = field.size() == 12 ? ParseNumber(field[11]) : std::nullopt;
+    if (!v) throw RenderError(fmt::format("{}: a row without tip z (column 12)", csv));
+    time.push_back(*t);
+    z.push_back(*v);
   }
 }
 
@@ -166,7 +169,9 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
     const std::string motion = std::isfinite(runs[i].motion_max_z_mm)
                                    ? fmt::format("; motion max |dz| {:.1f} mm", runs[i].motion_max_z_mm)
                                    : std::string();
-    titles.push_back({fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} ({:+.2f} mm, mean of the last {:g} s{}",
+    // dz, signed (tip z minus the reference); the deflection, metrics/deflection.h's sign, is -dz.
+    titles.push_back({fmt::format("{}$run{} using 1:2 with lines lw 2 title '{} (dz {:+.2f} mm, mean of the last "
+                                  "{:g} s{}",
                                   titles.empty() ? "" : ", ", i, Quoted(runs[i].name),
                                   std::isfinite(settled) ? settled : last, studies::kSettleWindow, motion),
                       r});
@@ -188,8 +193,8 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
                         window.first, window.second, window.first, window.second, window.first)
           : std::string();
   Gnuplot(fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below font 'sans,10'\n{}{}"
-                      "set title '{}: deflection (tip z minus {})'\nset xlabel 'time [s]'\n"
-                      "set ylabel 'tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
+                      "set title '{}: dz, the tip z minus {} (the deflection is -dz)'\nset xlabel 'time [s]'\n"
+                      "set ylabel 'dz = tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
                       width, height, shade, data, Quoted(experiment), Quoted(reference), plot),
           png);
   return png;

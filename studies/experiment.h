@@ -15,6 +15,7 @@
 #include "controller/deflection_controller.h"
 #include "controller/estimator/estimator.h"
 #include "metrics/damping.h"
+#include "metrics/deflection.h"
 #include "metrics/verdict.h"
 #include "scenario/run_spec.h"
 #include "sim/model.h"
@@ -46,7 +47,7 @@ struct RunResult {
 };
 
 // Runs one spec on its own copy of the model at `model_path`, writing the
-// CSV to `csv_path` ("" to skip). Throws sim::ModelError for a bad model.
+// CSV to `csv_path` ("" to skip). Throws InputError for a bad model.
 // `observer`, if given, sees the state after every physics step (recording
 // for rendering; it must not change the state).
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
@@ -74,8 +75,9 @@ double FinalTipRangeMm(const RunResult& r);
 using scenario::QuietFrom;
 // The verdict of a run that completed, from its tip x and z (metrics::Judge with the spec's criteria).
 metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec);
-// The static deflection [mm]: the unloaded run's final tip z minus this run's, on the same
-// plant and path (positive: below the unloaded crane).
+// The static deflection [mm] (metrics/deflection.h: the lockstep runs' metric, not model-check's
+// equilibrium deflection): the unloaded run's final tip z minus this run's, on the same plant and
+// path, with the one sign (positive: below the unloaded crane).
 double StaticDeflectionMm(double z_run, double z_unloaded);
 // The reduction [%] of a compensated run's static deflection against the uncompensated one's.
 double ReductionPct(double deflection_mm, double uncompensated_mm);
