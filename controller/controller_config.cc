@@ -34,6 +34,7 @@ void ControllerConfig::Validate() const {
   Check("controller.integral_band", integral_band, 0.0, 1.0, "m", true);
   Check("controller.integral_limit", integral_limit, 0.0, 1.0, "");
   Check("controller.integral_deadzone", integral_deadzone, 0.0, 0.01, "m");
+  Check("controller.integral_rest_velocity", integral_rest_velocity, 0.0, 1e-3, "m/s");
   Check("controller.k_pl", k_pl, 0.0, 1.0, "1/bar");
   for (int i = 0; i < 3; ++i) {
     // Table 6's shape: u+ in [0, 1), u- in (-1, 0]; eq. 66 divides by the transition.

@@ -47,6 +47,16 @@ struct ControllerConfig {
   // stick while the integral winds and then jump 2-3 mm past the reference,
   // again and again (tip x hunting by 2 mm; sweeps/configurations.yaml).
   std::array<double, 3> ki{15.0, 20.0, 0.5};
+  // Not in the paper either: the integral also runs while the reference moves slower than 1 mm/s
+  // (the static compensation's change of the knuckle's reference through a motion, 0.05-0.3 mm/s,
+  // is slower than any valve beyond eq. 66's transition moves its cylinder: 0.01 / k_ff, 0.7 mm/s),
+  // and there a crossing does not reset it; it is reset when it pushes against the reference's
+  // direction. Off, the integral is reset at every crossing and the cylinder followed such a
+  // reference by stick and slip, 0.25 mm of knuckle, 5-7 mm of tip (docs/controller.md, "During
+  // the motion"). At rest (below integral_rest_velocity, or the path at rest) the crossing reset
+  // holds as before.
+  bool integral_in_slow_motion = true;
+  double integral_rest_velocity = 1e-5;  // [m/s]
   double integral_band = 0.02;      // [m]
   double integral_limit = 0.3;      // [-], of the valve command
   double integral_deadzone = 1e-5;  // [m]

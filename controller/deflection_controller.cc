@@ -108,13 +108,20 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   // Path control: feedback (with the optional integral) plus direction-dependent feedforward.
   std::array<double, 3> u{};
+  bool path_moves = false;
+  for (double v : ref.velocity) path_moves = path_moves || std::abs(v) >= c.integral_rest_velocity;
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
+      // Slow motion is the path's: after it (a payload scale that moves the modified reference at
+      // rest, the ringing after a load impulse) the crossing reset holds as before.
+      const bool rests = !c.integral_in_slow_motion || !path_moves || std::abs(velocity[i]) < c.integral_rest_velocity;
       if (c.ki[i] > 0.0 && std::abs(velocity[i]) < 1e-3 && std::abs(e) < c.integral_band) {
-        if (e * integral_[i] < 0.0) {
-          // The cylinder crossed its reference: what the integral holds pushes it further on (a
-          // valve opens sharply past its deadband, the integral winds up while it creeps).
+        if (rests ? e * integral_[i] < 0.0 : integral_[i] * velocity[i] < 0.0) {
+          // At rest, the cylinder crossed its reference: what the integral holds pushes it further
+          // on (a valve opens sharply past its deadband, the integral winds up while it creeps).
+          // In slow motion it holds the valve at its opening edge in the direction of motion, and
+          // a crossing is the cylinder catching up; pushing the other way, it is stale.
           integral_[i] = 0.0;
         } else if (std::abs(e) > c.integral_deadzone) {
           integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * kControlPeriod, -c.integral_limit, c.integral_limit);

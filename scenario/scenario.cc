@@ -195,7 +195,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
                    "deadband_compensation", "kp", "ki", "integral_band", "integral_limit", "integral_deadzone", "kff_out", "kff_in", "k_pl",
                    "transition", "deadband_scale", "u_comp_limit", "reference_change_limit", "payload_filter",
                    "payload_quiet_band", "payload_rate", "payload_notch",
-                   "frequency_identification", "dynamic_pressure_model"});
+                   "frequency_identification", "dynamic_pressure_model", "integral_in_slow_motion"});
     if (ctl.Has("preset")) {  // the configuration the other keys start from
       const std::string preset = ctl.String("preset", std::nullopt);
       if (preset == "paper") c = controller::ControllerConfig::Paper();
@@ -225,6 +225,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.payload_notch = ctl.Bool("payload_notch", c.payload_notch);
     c.frequency_identification = ctl.Bool("frequency_identification", c.frequency_identification);
     c.dynamic_pressure_model = ctl.Bool("dynamic_pressure_model", c.dynamic_pressure_model);
+    c.integral_in_slow_motion = ctl.Bool("integral_in_slow_motion", c.integral_in_slow_motion);
   }
   if (top.Has("model_overrides")) {
     const Map mo(top.Get("model_overrides"), "model_overrides", where,

@@ -70,6 +70,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "payload_notch" << YAML::Value << c.payload_notch;
   e << YAML::Key << "frequency_identification" << YAML::Value << c.frequency_identification;
   e << YAML::Key << "dynamic_pressure_model" << YAML::Value << c.dynamic_pressure_model;
+  e << YAML::Key << "integral_in_slow_motion" << YAML::Value << c.integral_in_slow_motion;
   e << YAML::EndMap;
   e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
   if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;
