@@ -174,7 +174,8 @@ Action AddBatch(CLI::App& sub) {
     const studies::BatchReport r = studies::RunBatch(sweep, b);
     if (o->json) {
       nlohmann::ordered_json j = {{"sweep", sweep.name}, {"shard", fmt::format("{}/{}", b.shard.index, b.shard.count)},
-                                  {"cases", r.total}, {"ran", r.ran}, {"skipped", r.skipped}, {"not_settled", r.failed}};
+                                  {"cases", r.total}, {"ran", r.ran}, {"skipped", r.skipped}, {"not_settled", r.failed},
+                                  {"models_compiled", r.models_compiled}};  // one per distinct plant
       j.update(ReportJson(r.verdicts, r.out_of_spec, r.statistics_out_of_spec, r.statistics, r.summary_csv, r.summary_json,
                           ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, true)));
       fmt::print("{}\n", j.dump(2));

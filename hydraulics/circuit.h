@@ -131,8 +131,8 @@ struct TelescopeCircuitParams {
   LoadSensingSupply supply;
   DirectionalValveParams valve;
   CounterbalanceParams counterbalance;  // on the a-side, piloted by the b-line
-  double recirculation_flow = 70.0 / 60000.0;  // b-side to a-side path in out-stroke, at recirculation_dp [m^3/s]
-  double recirculation_dp = 10e5;              // [Pa]
+  double recirculation_flow = kFromMjcf;  // b-side to a-side path in out-stroke, at recirculation_dp [m^3/s]
+  double recirculation_dp = kFromMjcf;    // [Pa]
   // Table 5, stages 1-4 (bore D_i,o, rod D_o,m, stroke h; viscous friction
   // of section 5). Their dead volumes add to the lines' (zero in the crane:
   // the line volumes below include them); Coulomb friction zero (the joints').

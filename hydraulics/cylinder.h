@@ -8,6 +8,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hydraulics/fluid.h"  // kFromMjcf
+
 namespace crane::hydraulics {
 
 struct CylinderParams {
@@ -18,7 +20,7 @@ struct CylinderParams {
   double dead_volume_b = 0.0;  // b-side (annulus) volume at the extended stop, likewise [m^3]
   double coulomb = 0.0;     // Coulomb friction [N] (zero for the telescope: MuJoCo's joint frictionloss there)
   double viscous = 0.0;     // viscous friction [N s/m]
-  double coulomb_velocity = 5e-3;  // velocity over which the Coulomb force builds up (tanh) [m/s]
+  double coulomb_velocity = kFromMjcf;  // velocity over which the Coulomb force builds up (tanh) [m/s]
 
   // Areas [m^2]: piston (a-side, eq. 63) and annulus (b-side, eq. 64).
   double AreaA() const { return std::numbers::pi / 4.0 * bore * bore; }

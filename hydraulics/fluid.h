@@ -2,13 +2,19 @@
 // drop at low pressure, which sets the stiffness of the oil columns.
 #pragma once
 
+#include <limits>
+
 namespace crane::hydraulics {
+
+// A plant number not given: its value is the MJCF's (read by plugins/, which
+// requires every one), never a fallback here. NaN, so a forgotten one shows.
+inline constexpr double kFromMjcf = std::numeric_limits<double>::quiet_NaN();
 
 // Pressures are gauge [Pa] everywhere in hydraulics/; p_atm converts to
 // absolute where the gas law needs it.
 struct Fluid {
-  double bulk_liquid = 1.6e9;   // mineral oil with the compliance of steel pipes and short hoses [Pa]
-  double air_fraction = 0.005;  // undissolved air by volume at atmospheric pressure [-]
+  double bulk_liquid = kFromMjcf;   // liquid bulk modulus, pipes' and hoses' compliance included [Pa]
+  double air_fraction = kFromMjcf;  // undissolved air by volume at atmospheric pressure [-]
   double polytropic = 1.4;      // air compressed faster than heat leaves it (adiabatic) [-]
   double p_atm = 1.01325e5;     // [Pa]
   double p_min = -0.95e5;       // floor of a chamber's gauge pressure (vapour pressure) [Pa]

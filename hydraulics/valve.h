@@ -3,14 +3,16 @@
 // counterbalance valve on the cylinder's load-holding port.
 #pragma once
 
+#include "hydraulics/fluid.h"  // kFromMjcf
+
 namespace crane::hydraulics {
 
 // Load-sensing pump: supply pressure follows the highest load pressure plus
 // a margin, up to the pressure cut-off. The pump's flow covers every section
 // at full command (no flow saturation).
 struct LoadSensingSupply {
-  double margin = 20e5;         // [Pa]
-  double max_pressure = 250e5;  // pressure cut-off [Pa]
+  double margin = kFromMjcf;        // [Pa]
+  double max_pressure = kFromMjcf;  // pressure cut-off [Pa]
 
   // Supply pressure [Pa] for a load pressure [Pa].
   double Pressure(double p_load) const;
@@ -19,13 +21,13 @@ struct LoadSensingSupply {
 };
 
 struct DirectionalValveParams {
-  double rated_flow = 40.0 / 60000.0;  // metered flow at full opening [m^3/s]
-  double metering_dp = 10e5;   // pressure drop the compensator holds across the metering edge [Pa]
-  double return_dp = 10e5;     // drop across the meter-out edge (port to tank) at rated flow [Pa]
-  double deadband_out = 0.0;   // spool overlap in command units, out-stroke (Table 6 u+) [-]
-  double deadband_in = 0.0;    // in-stroke, negative (Table 6 u-) [-]
-  double spool_omega = 50.0;   // natural frequency of the spool's second-order response [rad/s]
-  double spool_zeta = 0.8;     // its damping ratio [-]
+  double rated_flow = kFromMjcf;    // metered flow at full opening [m^3/s]
+  double metering_dp = kFromMjcf;   // pressure drop the compensator holds across the metering edge [Pa]
+  double return_dp = kFromMjcf;     // drop across the meter-out edge (port to tank) at rated flow [Pa]
+  double deadband_out = kFromMjcf;  // spool overlap in command units, out-stroke (Table 6 u+) [-]
+  double deadband_in = kFromMjcf;   // in-stroke, negative (Table 6 u-) [-]
+  double spool_omega = kFromMjcf;   // natural frequency of the spool's second-order response [rad/s]
+  double spool_zeta = kFromMjcf;    // its damping ratio [-]
   double dp_transition = 0.5e5;  // laminar region of the orifices [Pa]
 };
 
@@ -53,11 +55,11 @@ void SpoolStep(const DirectionalValveParams& v, double u, double dt, double& spo
 // out of it only when the load pressure plus pilot_ratio times the pilot
 // pressure (the opposite line) exceeds the crack setting.
 struct CounterbalanceParams {
-  double crack_pressure = 250e5;  // [Pa]
-  double pilot_ratio = 8.0;       // pilot area over seat area [-]
-  double rated_flow = 70.0 / 60000.0;  // [m^3/s] at rated_dp, fully open
-  double rated_dp = 15e5;         // [Pa]
-  double opening_band = 30e5;     // rise of load + ratio * pilot above crack to open fully [Pa]
+  double crack_pressure = kFromMjcf;  // [Pa]
+  double pilot_ratio = kFromMjcf;     // pilot area over seat area [-]
+  double rated_flow = kFromMjcf;      // [m^3/s] at rated_dp, fully open
+  double rated_dp = kFromMjcf;        // [Pa]
+  double opening_band = kFromMjcf;    // rise of load + ratio * pilot above crack to open fully [Pa]
 };
 
 // Opening [0, 1] for load-side and pilot pressures [Pa].

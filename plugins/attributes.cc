@@ -52,6 +52,13 @@ double Number(const std::string& where, const char* key, std::optional<std::stri
   return *v;
 }
 
+double Checked(const std::string& where, const char* key, double value, const Range& range) {
+  if (!std::isfinite(value) || !Inside(range, value)) {
+    Fail(where, fmt::format("override of attribute '{}' = {} is outside {}", key, value, Describe(range)));
+  }
+  return value;
+}
+
 std::vector<double> List(const std::string& where, const char* key, std::optional<std::string_view> raw, size_t n,
                          const Range& range, std::optional<std::vector<double>> fallback) {
   if (!raw) {
@@ -112,8 +119,13 @@ std::string Name(const std::string& where, const char* key, std::optional<std::s
 
 }  // namespace attribute
 
+std::string OverrideNumericName(const std::string& instance, const std::string& attribute) {
+  return "override:" + instance + ":" + attribute;
+}
+
 Attributes::Attributes(const mjModel* m, int instance, std::string plugin) : m_(m), instance_(instance) {
   const char* name = m->name_pluginadr[instance] >= 0 ? m->names + m->name_pluginadr[instance] : "";
+  name_ = name;
   where_ = *name ? fmt::format("plugin '{}' instance '{}'", plugin, name)
                  : fmt::format("plugin '{}' instance {}", plugin, instance);
 }
@@ -124,12 +136,22 @@ std::optional<std::string_view> Attributes::Raw(const char* key) const {
   return attribute::AttributeText(mj_getPluginConfig(m_, instance_, key));
 }
 
+std::optional<double> Attributes::Override(const char* key) const {
+  if (name_.empty()) return std::nullopt;
+  const int id = mj_name2id(m_, mjOBJ_NUMERIC, OverrideNumericName(name_, key).c_str());
+  if (id < 0) return std::nullopt;
+  if (m_->numeric_size[id] != 1) Fail(fmt::format("the override of attribute '{}' must be one number", key));
+  return m_->numeric_data[m_->numeric_adr[id]];
+}
+
 double Attributes::Number(const char* key, const Range& range, std::optional<double> fallback) const {
+  if (const auto v = Override(key)) return attribute::Checked(where_, key, *v, range);
   return attribute::Number(where_, key, Raw(key), range, fallback);
 }
 
 std::vector<double> Attributes::List(const char* key, size_t n, const Range& range,
                                      std::optional<std::vector<double>> fallback) const {
+  if (Override(key)) Fail(fmt::format("attribute '{}' is {} numbers: one number cannot override it", key, n));
   return attribute::List(where_, key, Raw(key), n, range, std::move(fallback));
 }
 

@@ -32,12 +32,23 @@ struct Range {
 inline Range Positive(const char* unit, double hi = 1e300) { return {0.0, hi, true, false, unit}; }
 inline Range NonNegative(const char* unit, double hi = 1e300) { return {0.0, hi, false, false, unit}; }
 
+// A run's override of a plugin attribute is a custom numeric of this name
+// ("override:main:bulk_liquid"), added by sim::ModelSource through mjSpec. Not
+// the config attribute itself: MuJoCo's plugin configuration is a text map
+// reachable only as a std::map of MuJoCo's own C++ library (mjs_setPluginAttributes
+// takes it as void*; the shipped libmujoco is built against libc++, we against
+// libstdc++), so an override would have to be text, through an ABI we do not
+// share. A numeric is a double from mjs_setDouble to m->numeric_data: no number
+// becomes text between the scenario and the plugin. It wins over the attribute.
+std::string OverrideNumericName(const std::string& instance, const std::string& attribute);
+
 class Attributes {
  public:
   // `plugin` is the plugin's registered name, for messages.
   Attributes(const mjModel* m, int instance, std::string plugin);
 
-  // A number; if absent, `fallback` when given, else ConfigError "missing".
+  // A number: the run's override if it has one (OverrideNumericName), else the
+  // attribute; if absent, `fallback` when given, else ConfigError "missing".
   double Number(const char* key, const Range& range, std::optional<double> fallback = std::nullopt) const;
   // N space-separated numbers.
   template <size_t N>
@@ -60,12 +71,14 @@ class Attributes {
 
  private:
   std::optional<std::string_view> Raw(const char* key) const;
+  // The override numeric's value, if the model has one for key.
+  std::optional<double> Override(const char* key) const;
   std::vector<double> List(const char* key, size_t n, const Range& range,
                            std::optional<std::vector<double>> fallback) const;
 
   const mjModel* m_;
   int instance_;
-  std::string where_;
+  std::string name_, where_;
 };
 
 // The project's strict number reader (core/number.h).
@@ -79,6 +92,8 @@ namespace attribute {
 std::optional<std::string_view> AttributeText(const char* value);  // nullptr or blank: nullopt
 double Number(const std::string& where, const char* key, std::optional<std::string_view> raw, const Range& range,
               std::optional<double> fallback);
+// An overridden value, checked against the same range.
+double Checked(const std::string& where, const char* key, double value, const Range& range);
 std::vector<double> List(const std::string& where, const char* key, std::optional<std::string_view> raw, size_t n,
                          const Range& range, std::optional<std::vector<double>> fallback);
 int Integer(const std::string& where, const char* key, std::optional<std::string_view> raw, int lo, int hi,

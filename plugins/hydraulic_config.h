@@ -1,6 +1,7 @@
 // MJCF attributes shared by the hydraulic plugins: fluid, supply, directional
-// valve and counterbalance valve. Units are SI (Pa, m^3/s); the defaults are
-// the documented choices of docs/model.md.
+// valve and counterbalance valve. Units are SI (Pa, m^3/s). Every one is
+// required (a missing one is an error naming the instance and the attribute):
+// the plant's numbers are the MJCF's alone (docs/model.md), none in C++.
 #pragma once
 
 #include <vector>
@@ -16,7 +17,7 @@ std::vector<const char*> SharedHydraulicAttributes();
 
 hydraulics::Fluid ReadFluid(const Attributes& a);
 hydraulics::LoadSensingSupply ReadSupply(const Attributes& a);
-hydraulics::DirectionalValveParams ReadValve(const Attributes& a, double default_return_dp);
+hydraulics::DirectionalValveParams ReadValve(const Attributes& a);
 hydraulics::CounterbalanceParams ReadCounterbalance(const Attributes& a);
 int ReadSubsteps(const Attributes& a);
 

@@ -80,7 +80,7 @@ template <class Circuit>
 void ReadSharedCircuit(const Attributes& a, Circuit& p) {
   p.fluid = ReadFluid(a);
   p.supply = ReadSupply(a);
-  p.valve = ReadValve(a, 10e5);
+  p.valve = ReadValve(a);
   p.counterbalance = ReadCounterbalance(a);
   p.substeps = ReadSubsteps(a);
 }
@@ -114,11 +114,11 @@ class CylinderPlugin {
     c.rod = a.Number("rod", Positive("m", 2.0));
     if (!(c.rod < c.bore)) a.Fail(fmt::format("rod diameter {} m must be smaller than the bore {} m", c.rod, c.bore));
     c.stroke = linkage.range.max_position - linkage.range.min_position;
-    c.dead_volume_a = a.Number("dead_volume_a", Positive("m^3", 1.0), 1.5e-3);
-    c.dead_volume_b = a.Number("dead_volume_b", Positive("m^3", 1.0), 1.5e-3);
-    c.coulomb = a.Number("coulomb", NonNegative("N", 1e7), 2000.0);
-    c.viscous = a.Number("viscous", NonNegative("N s/m", 1e8), 5000.0);
-    c.coulomb_velocity = a.Number("coulomb_velocity", Positive("m/s", 1.0), 5e-3);
+    c.dead_volume_a = a.Number("dead_volume_a", Positive("m^3", 1.0));
+    c.dead_volume_b = a.Number("dead_volume_b", Positive("m^3", 1.0));
+    c.coulomb = a.Number("coulomb", NonNegative("N", 1e7));
+    c.viscous = a.Number("viscous", NonNegative("N s/m", 1e8));
+    c.coulomb_velocity = a.Number("coulomb_velocity", Positive("m/s", 1.0));
 
     const Users users = FindUsers(m, instance);
     if (users.actuators.size() != 1) {
@@ -217,8 +217,8 @@ class TelescopePlugin {
  public:
   static std::vector<const char*> AttributeNames() {
     auto names = SharedHydraulicAttributes();
-    for (const char* n : {"bore", "rod", "stroke", "viscous", "line_volume_a", "line_volume_b", "recirculation_flow",
-                          "recirculation_dp", "retracted_length"})
+    for (const char* n : {"bore", "rod", "viscous", "line_volume_a", "line_volume_b", "recirculation_flow",
+                          "recirculation_dp", "tip_site"})
       names.push_back(n);
     return names;
   }
@@ -229,7 +229,6 @@ class TelescopePlugin {
     ReadSharedCircuit(a, p);
     const auto bore = a.Numbers<4>("bore", Positive("m", 2.0));
     const auto rod = a.Numbers<4>("rod", Positive("m", 2.0));
-    const auto stroke = a.Numbers<4>("stroke", Positive("m", 50.0));
     const auto viscous = a.Numbers<4>("viscous", NonNegative("N s/m", 1e8));
     for (int i = 0; i < 4; ++i) {
       if (!(rod[i] < bore[i])) {
@@ -238,15 +237,13 @@ class TelescopePlugin {
       auto& c = p.cylinders[i];
       c.bore = bore[i];
       c.rod = rod[i];
-      c.stroke = stroke[i];
       c.viscous = viscous[i];
     }
-    p.line_volume_a = a.Number("line_volume_a", Positive("m^3", 1.0), 1.0e-3);
-    p.line_volume_b = a.Number("line_volume_b", Positive("m^3", 1.0), 1.0e-3);
-    p.recirculation_flow = a.Number("recirculation_flow", Positive("m^3/s", 1.0), p.recirculation_flow);
-    p.recirculation_dp = a.Number("recirculation_dp", Positive("Pa", 1e8), p.recirculation_dp);
-    // The position sensor reads x_t = retracted_length + the four stages (eq. 1).
-    const double retracted = a.Number("retracted_length", NonNegative("m", 100.0));
+    p.line_volume_a = a.Number("line_volume_a", Positive("m^3", 1.0));
+    p.line_volume_b = a.Number("line_volume_b", Positive("m^3", 1.0));
+    p.recirculation_flow = a.Number("recirculation_flow", Positive("m^3/s", 1.0));
+    p.recirculation_dp = a.Number("recirculation_dp", Positive("Pa", 1e8));
+    const std::string tip = a.Name("tip_site");
 
     const Users users = FindUsers(m, instance);
     if (users.actuators.size() != 4) {
@@ -259,6 +256,20 @@ class TelescopePlugin {
       CheckActdim(a, m, acts[i], i == 0 ? hydraulics::kCircuitStateSize : 0);
       qpos[i] = m->jnt_qposadr[j];
       dofs[i] = m->jnt_dofadr[j];
+      // The stage's stroke is its joint's range, the one place it is written.
+      try {
+        p.cylinders[i].stroke = StageStroke(m, j);
+      } catch (const ConfigError& e) {
+        a.Fail(e.what());
+      }
+    }
+    // The position sensor reads x_t = the telescope's zero + the four stages (eq. 1); the zero is
+    // the tip site's distance from the first stage's origin, every stage retracted.
+    double retracted = 0.0;
+    try {
+      retracted = TelescopeZero(m, m->jnt_bodyid[m->actuator_trnid[2 * acts[0]]], tip);
+    } catch (const ConfigError& e) {
+      a.Fail(e.what());
     }
     return std::unique_ptr<TelescopePlugin>(
         new TelescopePlugin(p, retracted, acts, qpos, dofs, m->actuator_actadr[acts[0]], users.sensors));

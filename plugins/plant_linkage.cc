@@ -67,4 +67,30 @@ PlantLinkage ReadPlantLinkage(const mjModel* m, const std::string& name) {
   return p;
 }
 
+double StageStroke(const mjModel* m, int j) {
+  const char* name = m->names + m->name_jntadr[j];
+  if (!m->jnt_limited[j] || m->jnt_range[2 * j] != 0.0 || !(m->jnt_range[2 * j + 1] > 0.0)) {
+    throw ConfigError(fmt::format("joint '{}' needs range=\"0 stroke\" (the stage's stroke)", name));
+  }
+  return m->jnt_range[2 * j + 1];
+}
+
+double TelescopeZero(const mjModel* m, int first_stage_body, const std::string& site) {
+  const int s = mj_name2id(m, mjOBJ_SITE, site.c_str());
+  if (s < 0) throw ConfigError(fmt::format("the model has no site named '{}' (the telescope's tip)", site));
+  double pos[3] = {m->site_pos[3 * s], m->site_pos[3 * s + 1], m->site_pos[3 * s + 2]};
+  // Up the tree to the first stage: each frame between only translates (a stage's slide joint at 0).
+  for (int b = m->site_bodyid[s]; b != first_stage_body; b = m->body_parentid[b]) {
+    const mjtNum* q = m->body_quat + 4 * b;
+    if (b == 0 || q[0] != 1.0 || q[1] != 0.0 || q[2] != 0.0 || q[3] != 0.0) {
+      throw ConfigError(fmt::format("site '{}' must sit on a stage of the telescope, in unrotated frames", site));
+    }
+    for (int k = 0; k < 3; ++k) pos[k] += m->body_pos[3 * b + k];
+  }
+  if (std::abs(pos[1]) > 1e-9 || std::abs(pos[2]) > 1e-9) {
+    throw ConfigError(fmt::format("site '{}' must lie on the telescope's axis (x of its first stage), eq. 1", site));
+  }
+  return pos[0];
+}
+
 }  // namespace crane::plugins

@@ -31,4 +31,13 @@ struct PlantLinkage {
 // somewhere on its stroke.
 PlantLinkage ReadPlantLinkage(const mjModel* m, const std::string& name);
 
+// The telescope's numbers from the MJCF's structure, read by the telescope plugin and by
+// sim::PlantGeometry alike (one source each). Both throw ConfigError naming the joint or site.
+// A stage's stroke: its slide joint's range "0 stroke" [m].
+double StageStroke(const mjModel* m, int joint);
+// The telescope's zero (x_t with every stage retracted, eq. 1) [m]: the site's distance along
+// the first stage's x axis from that stage's origin, through the frames of the stages between
+// (unrotated, as a telescope's are); the site must lie on the axis.
+double TelescopeZero(const mjModel* m, int first_stage_body, const std::string& site);
+
 }  // namespace crane::plugins

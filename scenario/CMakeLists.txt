@@ -1,7 +1,7 @@
 # crane::scenario: one run as a scenario describes it, the schema with its
 # defaults (YAML in and out), the shipped data's paths. No MuJoCo: the deploy
 # runtime reads scenarios too.
-add_library(crane_scenario STATIC run_spec.cc scenario.cc scenario_yaml.cc)
+add_library(crane_scenario STATIC override_keys.cc run_spec.cc scenario.cc scenario_yaml.cc)
 add_library(crane::scenario ALIAS crane_scenario)
 target_include_directories(crane_scenario PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_definitions(crane_scenario PRIVATE CRANE_DATA_DIR="${CRANE_DATA_DIR}"

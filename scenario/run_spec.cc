@@ -38,7 +38,7 @@ double PathEnd(const RunSpec& run) {
 
 double QuietFrom(const RunSpec& run) {
   double t = PathEnd(run);
-  for (const auto& i : run.Impulses()) t = std::max(t, i.time + i.duration);
+  for (const auto& i : run.impulses) t = std::max(t, i.time + i.duration);
   return t;
 }
 

@@ -19,9 +19,11 @@
 
 namespace crane::scenario {
 
-// Plugin attributes to set before compiling: instance name -> key -> value
-// (replacing the file's value, or added). The file itself is not changed.
-using PluginOverrides = std::map<std::string, std::map<std::string, std::string>>;
+// Plugin attributes to set before compiling: instance name -> attribute -> value
+// (replacing the file's value, or added), typed: the one conversion to text is
+// MuJoCo's plugin-config boundary (sim/model_source.h). The file is not changed.
+// Two runs with equal overrides (and model file) are the same plant.
+using PluginOverrides = std::map<std::string, std::map<std::string, double>>;
 
 struct Impulse {
   double time = 20.0;      // start [s]
@@ -80,16 +82,11 @@ struct RunSpec {
   double speed_fraction = kDefaultSpeedFraction;
   double duration = 30.0;        // simulated [s]
   SensorSpec sensors;
-  std::optional<Impulse> impulse;
-  std::vector<Impulse> more_impulses;  // further impulses, after `impulse`
+  // The load impulses, one list in time order and not overlapping (scenario.cc
+  // checks it): what a plant built from this spec gets; the first is the one
+  // the damping is measured after.
+  std::vector<Impulse> impulses;
   metrics::VerdictCriteria verdict;    // how the run is judged (verdict.band, verdict.window)
-  // Every impulse in time order: what a plant built from this spec gets.
-  std::vector<Impulse> Impulses() const {
-    std::vector<Impulse> all;
-    if (impulse) all.push_back(*impulse);
-    all.insert(all.end(), more_impulses.begin(), more_impulses.end());
-    return all;
-  }
 };
 
 // Shortest path duration [s] with every cylinder's peak velocity within

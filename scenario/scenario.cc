@@ -10,6 +10,7 @@
 
 #include "controller/kinematics/nominal.h"
 #include "core/number.h"
+#include "scenario/override_keys.h"
 
 namespace crane::scenario {
 
@@ -58,10 +59,11 @@ class Map {
   }
   double NumberAt(const YAML::Node& v, const std::string& key, double lo, double hi, const char* unit,
                   bool lo_open = false) const {
-    double d = 0;
-    if (!v.IsScalar() || !YAML::convert<double>::decode(v, d) || !std::isfinite(d)) {
+    const auto parsed = v.IsScalar() ? ParseNumber(v.Scalar()) : std::nullopt;  // core/number.h
+    if (!parsed) {
       Fail(v, key, fmt::format("expected a number, found '{}'", v.IsScalar() ? v.Scalar() : std::string("a list or map")));
     }
+    const double d = *parsed;
     if (d < lo || d > hi || (lo_open && d == lo)) {
       Fail(v, key, fmt::format("{} is outside {}{}, {}] {}", d, lo_open ? "(" : "[", lo, hi, unit));
     }
@@ -177,12 +179,10 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
       p.time = imp.Number("time", 0.0, 36000.0, "s", std::nullopt);
       p.duration = imp.Number("duration", 0.0, 10.0, "s", Impulse{}.duration, true);
       p.force = imp.Number("force", -1e5, 1e5, "N", std::nullopt);
-      if (i == 0) r.impulse = p; else r.more_impulses.push_back(p);
+      r.impulses.push_back(p);
     }
-    for (size_t i = 1; i < list.size(); ++i) {
-      const double prev = i == 1 ? r.impulse->time + r.impulse->duration
-                                 : r.more_impulses[i - 2].time + r.more_impulses[i - 2].duration;
-      if (r.more_impulses[i - 1].time < prev) {
+    for (size_t i = 1; i < r.impulses.size(); ++i) {
+      if (r.impulses[i].time < r.impulses[i - 1].time + r.impulses[i - 1].duration) {
         top.Fail(list[i], fmt::format("impulses[{}].time", i), "impulses must be in time order and not overlap");
       }
     }
@@ -226,29 +226,19 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     c.frequency_identification = ctl.Bool("frequency_identification", c.frequency_identification);
     c.dynamic_pressure_model = ctl.Bool("dynamic_pressure_model", c.dynamic_pressure_model);
   }
-  if (top.Has("model_overrides")) {
-    const Map mo(top.Get("model_overrides"), "model_overrides", where,
-                 {"flex_stiffness", "flex_damping", "telescope_friction", "bulk_modulus", "valve_flow", "deadband_scale",
-                  "cylinder_friction"});
-    if (mo.Has("deadband_scale")) {  // the plant's deadbands over the MJCF's (Table 6); the controller keeps Table 6
-      const double k = mo.Number("deadband_scale", 0.0, 2.5, "", std::nullopt);
-      for (const char* i : kCylinders) r.plugin_overrides[i]["deadband_scale"] = fmt::format("{}", k);
+  if (top.Has("model_overrides")) {  // every key and its target: scenario/override_keys.h
+    std::set<std::string> known;
+    for (const auto& k : OverrideKeys()) known.insert(k.key);
+    const Map mo(top.Get("model_overrides"), "model_overrides", where, known);
+    for (const auto& k : OverrideKeys()) {
+      if (!mo.Has(k.key)) continue;
+      if (k.per_cylinder) {
+        const auto v = mo.Triple(k.key, k.lo, k.hi, k.unit, std::nullopt);
+        SetOverride(r, k, {v[0], v[1], v[2]});
+      } else {
+        SetOverride(r, k, {mo.Number(k.key, k.lo, k.hi, k.unit, std::nullopt, k.lo_open)});
+      }
     }
-    if (mo.Has("cylinder_friction")) {  // Coulomb friction of the main and knuckle cylinders
-      const double f = mo.Number("cylinder_friction", 0.0, 1e5, "N", std::nullopt);
-      for (const char* i : {"main", "knuckle"}) r.plugin_overrides[i]["coulomb"] = fmt::format("{}", f);
-    }
-    if (mo.Has("bulk_modulus")) {
-      const double b = mo.Number("bulk_modulus", 1e7, 5e9, "Pa", std::nullopt);
-      for (const char* i : kCylinders) r.plugin_overrides[i]["bulk_liquid"] = fmt::format("{}", b);
-    }
-    if (mo.Has("valve_flow")) {
-      const auto q = mo.Triple("valve_flow", 1e-6, 1.0, "m^3/s", std::nullopt);
-      for (int i = 0; i < 3; ++i) r.plugin_overrides[kCylinders[i]]["rated_flow"] = fmt::format("{}", q[i]);
-    }
-    if (mo.Has("flex_stiffness")) r.overrides.flex_stiffness = mo.Number("flex_stiffness", 0.0, 1e9, "N m/rad", std::nullopt, true);
-    if (mo.Has("flex_damping")) r.overrides.flex_damping = mo.Number("flex_damping", 0.0, 1e8, "N m s/rad", std::nullopt);
-    if (mo.Has("telescope_friction")) r.overrides.telescope_friction = mo.Number("telescope_friction", 0.0, 1e6, "N", std::nullopt);
   }
   if (top.Has("sensors")) {
     const Map sn(top.Get("sensors"), "sensors", where,

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/number.h"
+#include "scenario/override_keys.h"
 #include "scenario/scenario.h"
 
 namespace crane::scenario {
@@ -37,7 +37,7 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "speed_fraction" << YAML::Value << r.speed_fraction;
   e << YAML::EndMap;
   e << YAML::Key << "impulses" << YAML::Value << YAML::BeginSeq;
-  for (const auto& i : r.Impulses()) {
+  for (const auto& i : r.impulses) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << i.time << YAML::Key << "duration"
       << YAML::Value << i.duration << YAML::Key << "force" << YAML::Value << i.force << YAML::EndMap;
   }
@@ -72,20 +72,12 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "dynamic_pressure_model" << YAML::Value << c.dynamic_pressure_model;
   e << YAML::EndMap;
   e << YAML::Key << "model_overrides" << YAML::Value << YAML::BeginMap;
-  if (r.overrides.flex_stiffness) e << YAML::Key << "flex_stiffness" << YAML::Value << *r.overrides.flex_stiffness;
-  if (r.overrides.flex_damping) e << YAML::Key << "flex_damping" << YAML::Value << *r.overrides.flex_damping;
-  if (r.overrides.telescope_friction) e << YAML::Key << "telescope_friction" << YAML::Value << *r.overrides.telescope_friction;
-  const auto& po = r.plugin_overrides;
-  // The overrides were written by the reader above as numbers: they read back.
-  auto number = [&](const char* instance, const char* key) { return ParseNumber(po.at(instance).at(key)).value(); };
-  auto has = [&](const char* instance, const char* key) { return po.count(instance) && po.at(instance).count(key); };
-  if (has("main", "bulk_liquid")) e << YAML::Key << "bulk_modulus" << YAML::Value << number("main", "bulk_liquid");
-  if (has("main", "rated_flow")) {
-    e << YAML::Key << "valve_flow" << YAML::Value;
-    triple({number("main", "rated_flow"), number("knuckle", "rated_flow"), number("telescope", "rated_flow")});
+  for (const auto& k : OverrideKeys()) {  // the reader's table (scenario/override_keys.h)
+    const auto v = GetOverride(r, k);
+    if (!v) continue;
+    e << YAML::Key << k.key << YAML::Value;
+    if (k.per_cylinder) triple({(*v)[0], (*v)[1], (*v)[2]}); else e << (*v)[0];
   }
-  if (has("main", "deadband_scale")) e << YAML::Key << "deadband_scale" << YAML::Value << number("main", "deadband_scale");
-  if (has("main", "coulomb")) e << YAML::Key << "cylinder_friction" << YAML::Value << number("main", "coulomb");
   e << YAML::EndMap;
   const auto& sn = r.sensors;
   e << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;

@@ -1,7 +1,7 @@
 # crane::sim: the plant only: the MuJoCo crane (loading, the plant's geometry,
 # pose assembly), the plant of a run from its spec, statics and modes, and the
 # simulated crane behind the controller's interface.
-add_library(crane_sim STATIC model.cc analysis.cc plant.cc sensors.cc sim_crane.cc)
+add_library(crane_sim STATIC model.cc model_source.cc analysis.cc plant.cc sensors.cc sim_crane.cc)
 add_library(crane::sim ALIAS crane_sim)
 target_include_directories(crane_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_definitions(crane_sim PRIVATE CRANE_MJCF_DIR="${CRANE_MJCF_DIR}")

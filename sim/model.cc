@@ -1,13 +1,12 @@
 #include "sim/model.h"
 
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 #include <cmath>
 #include <fmt/format.h>
 #include <numbers>
 
 #include "plugins/hydraulic_plugins.h"
+#include "sim/model_source.h"
 
 #ifndef CRANE_MJCF_DIR
 #error "CRANE_MJCF_DIR must name the folder of the shipped MJCF"
@@ -32,50 +31,12 @@ int Require(const mjModel* m, mjtObj type, const char* name) {
 std::string DefaultModelPath() { return std::string(CRANE_MJCF_DIR) + "/crane.xml"; }
 std::string ServoModelPath() { return std::string(CRANE_MJCF_DIR) + "/crane_servo.xml"; }
 
-ModelPtr LoadModel(const std::string& path) {
-  plugins::RegisterHydraulicPlugins();
-  char error[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  if (!m) throw ModelError(fmt::format("{}: cannot load the model: {}", path, error));
-  return ModelPtr(m);
-}
+// Both through mjSpec (sim/model_source.h): the overrides are typed numerics on
+// a copy of the parsed file, not edits of its text.
+ModelPtr LoadModel(const std::string& path) { return ModelSource(path).Compile({}); }
 
 ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides) {
-  if (overrides.empty()) return LoadModel(path);
-  plugins::RegisterHydraulicPlugins();
-  std::ifstream f(path);
-  if (!f) throw ModelError(fmt::format("{}: cannot open the model", path));
-  std::stringstream text;
-  text << f.rdbuf();
-  std::string xml = text.str();
-  for (const auto& [instance, configs] : overrides) {
-    const std::string open = fmt::format("<instance name=\"{}\">", instance);
-    const size_t begin = xml.find(open);
-    if (begin == std::string::npos) {
-      throw ModelError(fmt::format("{}: no plugin instance '{}' to override", path, instance));
-    }
-    for (const auto& [key, value] : configs) {
-      const size_t end = xml.find("</instance>", begin);
-      const std::string tag = fmt::format("<config key=\"{}\"", key);
-      const size_t at = xml.find(tag, begin);
-      const std::string config = fmt::format("<config key=\"{}\" value=\"{}\"/>", key, value);
-      if (at != std::string::npos && at < end) {
-        xml.replace(at, xml.find("/>", at) + 2 - at, config);
-      } else {
-        xml.insert(begin + open.size(), config);
-      }
-    }
-  }
-  // The edited text under the file's own name, so that its includes resolve
-  // beside it on disk.
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  mj_addBufferVFS(&vfs, path.c_str(), xml.data(), static_cast<int>(xml.size()));
-  char error[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
-  if (!m) throw ModelError(fmt::format("{} (with overrides): cannot load the model: {}", path, error));
-  return ModelPtr(m);
+  return ModelSource(path).Compile(overrides);
 }
 
 DataPtr MakeData(const mjModel* m) {
@@ -111,25 +72,15 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m) {
   g.main_range = main.range;
   g.knuckle = knuckle.layout;
   g.knuckle_range = knuckle.range;
-  for (int i = 0; i < 4; ++i) {
-    const std::string name = fmt::format("tele{}", i + 1);
-    const int j = Require(m, mjOBJ_JOINT, name.c_str());
-    if (!m->jnt_limited[j] || m->jnt_range[2 * j] != 0.0 || !(m->jnt_range[2 * j + 1] > 0.0)) {
-      throw ModelError(fmt::format("joint '{}' needs range=\"0 stroke\" (the stage's stroke)", name));
+  // The strokes and x_t retracted as the telescope plugin reads them (plugins/plant_linkage.h).
+  try {
+    for (int i = 0; i < 4; ++i) {
+      g.telescope_strokes[i] = plugins::StageStroke(m, Require(m, mjOBJ_JOINT, fmt::format("tele{}", i + 1).c_str()));
     }
-    g.telescope_strokes[i] = m->jnt_range[2 * j + 1];
+    g.telescope_retracted = plugins::TelescopeZero(m, Require(m, mjOBJ_BODY, "tele1"), "tip");
+  } catch (const plugins::ConfigError& e) {
+    throw ModelError(e.what());
   }
-  // x_t retracted: the tip site from tele1's origin, every joint at qpos0.
-  DataPtr d = MakeData(m);
-  mj_kinematics(m, d.get());
-  const int tele1 = Require(m, mjOBJ_BODY, "tele1"), tip = Require(m, mjOBJ_SITE, "tip");
-  mjtNum rel[3], local[3];
-  mju_sub3(rel, d->site_xpos + 3 * tip, d->xpos + 3 * tele1);
-  mju_mulMatTVec3(local, d->xmat + 9 * tele1, rel);
-  if (std::abs(local[1]) > 1e-9 || std::abs(local[2]) > 1e-9) {
-    throw ModelError("the tip site must lie on the telescope's axis (x of body 'tele1'), eq. 1");
-  }
-  g.telescope_retracted = local[0];
   return g;
 }
 

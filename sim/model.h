@@ -37,7 +37,9 @@ std::string ServoModelPath();
 // Compiles an MJCF file; throws ModelError with the file name and MuJoCo's message.
 ModelPtr LoadModel(const std::string& path);
 
-// Plugin attributes to set before compiling (scenario/run_spec.h).
+// The same with plugin attributes overridden (scenario/run_spec.h), through
+// mjSpec (sim/model_source.h); a study that compiles several plants of one file
+// uses ModelCache instead (one parse, one compile per distinct plant).
 using scenario::PluginOverrides;
 ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides);
 

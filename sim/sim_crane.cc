@@ -15,7 +15,7 @@ SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane) 
 
 SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane, const scenario::RunSpec& spec)
     : SimulatedCrane(m, d, crane) {
-  SetLoadImpulses(spec.Impulses());
+  SetLoadImpulses(spec.impulses);
   SetSensors(spec.sensors);
 }
 

@@ -31,8 +31,7 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
   RunSpec rest = spec;
   rest.from = rest.to = spec.to;
   rest.path_duration = 0.0;
-  rest.impulse.reset();
-  rest.more_impulses.clear();
+  rest.impulses.clear();
   AdaptationLoopReport rep;
   rep.pose = spec.to;
   rep.payload_kg = spec.payload_kg;

@@ -24,6 +24,7 @@
 #include "core/random.h"
 #include "core/atomic_file.h"
 #include "sim/model.h"
+#include "sim/model_source.h"
 #include "studies/paper_experiments.h"
 #include "studies/row_metrics.h"
 #include "studies/statistics.h"
@@ -108,6 +109,13 @@ BatchTables WriteTables(const std::string& sweep, const ordered_json& rows, cons
   return t;
 }
 
+// A plant: its MJCF file and plugin overrides (the compiled model's; the rest of a run's
+// overrides are set on each run's copy).
+using PlantKey = std::pair<std::string, scenario::PluginOverrides>;
+PlantKey PlantOf(const Scenario& sc) {
+  return {sc.model_path.empty() ? DefaultModelPath() : sc.model_path, sc.run.plugin_overrides};
+}
+
 }  // namespace
 
 
@@ -118,25 +126,24 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     if (o.shard.Owns(i)) mine.push_back(i);
   report.total = static_cast<int>(mine.size());
 
-  // One compiled model and one estimator per distinct file, shared read-only.
-  // (A case with other hydraulic parameters compiles its own: cached by file and overrides.)
-  std::map<std::string, ModelPtr> models;
+  // One compiled model per distinct plant (file and plugin overrides), shared read-only by the
+  // cases and workers that run on it (each its own copy and state): every file parsed and every
+  // override checked here, before any output; each plant compiled by the first worker that needs
+  // it and released after its last case. One estimator per distinct weights file.
+  ModelCache models;
+  std::map<PlantKey, int> uses;  // the shard's cases per plant: when it reaches 0, the plant goes
+  std::mutex uses_mutex;
   std::map<std::string, std::unique_ptr<controller::DeflectionEstimator>> estimators;
-  auto model_key = [](const Scenario& sc) {
-    std::string k = sc.model_path.empty() ? DefaultModelPath() : sc.model_path;
-    for (const auto& [inst, cfg] : sc.run.plugin_overrides)
-      for (const auto& [key, value] : cfg) k += "|" + inst + "." + key + "=" + value;
-    return k;
-  };
   for (int i : mine) {
     const auto& sc = sweep.cases[i].scenario;
-    const std::string m = sc.model_path.empty() ? DefaultModelPath() : sc.model_path;
-    if (!models.count(model_key(sc))) models[model_key(sc)] = LoadModel(m, sc.run.plugin_overrides);
+    const PlantKey plant = PlantOf(sc);
+    if (!uses[plant]++) models.Source(plant.first).Check(plant.second);
     if (sc.run.controller.static_compensation) {
       const std::string w = sc.Weights();
       if (!estimators.count(w)) estimators[w] = std::make_unique<controller::DeflectionEstimator>(controller::DeflectionEstimator::Load(w));
     }
   }
+  const int compiled_before = ModelsCompiled();
 
   // Everything is loaded: now the output folder, and what it holds.
   std::error_code ec;
@@ -159,10 +166,11 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   // impulse, the damping ratio of its decay.
   std::mutex reference_mutex;
   std::map<std::string, std::shared_future<Reference>> references;
-  auto reference = [&](const mjModel* m, const RunSpec& spec) {
-    Scenario key_scenario;
+  auto reference = [&](const mjModel* m, const Scenario& sc, const RunSpec& spec) {
+    Scenario key_scenario;  // the plant (its file and overrides are in the YAML) and the run
     key_scenario.run = spec;
-    const std::string key = fmt::format("{}\n{}", static_cast<const void*>(m), ScenarioYaml(key_scenario));
+    key_scenario.model_path = PlantOf(sc).first;
+    const std::string key = ScenarioYaml(key_scenario);
     std::promise<Reference> mine;
     std::shared_future<Reference> f;
     bool run_it = false;
@@ -209,7 +217,9 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         fs::create_directories(dir);
         WriteAtomic(dir + "/scenario.yaml", yaml);
         const auto& sc = c.scenario;
-        const mjModel* m = models.at(model_key(sc)).get();
+        const PlantKey plant = PlantOf(sc);
+        const ModelCache::Shared model = models.Get(plant.first, plant.second);
+        const mjModel* m = model.get();
         const controller::DeflectionEstimator* e = nullptr;
         if (sc.run.controller.static_compensation) e = estimators.at(sc.Weights()).get();
         RunResult r;
@@ -224,8 +234,8 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         ordered_json varied;
         for (const auto& [key, value] : c.varied) varied[key] = value;
         row["varied"] = varied;
-        FillRow(row, r, sc.run, reference(m, UnloadedReference(sc.run)),
-                Compensated(sc.run) ? std::optional<Reference>(reference(m, UncompensatedReference(sc.run))) : std::nullopt);
+        FillRow(row, r, sc.run, reference(m, sc, UnloadedReference(sc.run)),
+                Compensated(sc.run) ? std::optional<Reference>(reference(m, sc, UncompensatedReference(sc.run))) : std::nullopt);
         const std::string spec_failures = CheckSpec(sweep.spec, row);
         row["in_spec"] = spec_failures.empty();
         row["spec_failures"] = spec_failures.empty() ? ordered_json(nullptr) : ordered_json(spec_failures);
@@ -233,6 +243,11 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         WriteAtomic(summary_path, row.dump(2) + "\n");  // last: marks the case complete
       } else {
         ++skipped;
+      }
+      {
+        std::lock_guard<std::mutex> lock(uses_mutex);
+        const PlantKey plant = PlantOf(c.scenario);
+        if (--uses[plant] == 0) models.Release(plant.first, plant.second);
       }
       if (!row.value("ok", false)) ++failed;
       rows[k] = row;
@@ -245,6 +260,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   } catch (const IoError& e) {
     throw IoError(fmt::format("{}: the batch stopped: {}", o.out_dir, e.what()));
   }
+  report.models_compiled = ModelsCompiled() - compiled_before;
   report.skipped = skipped;
   report.failed = failed;
   report.ran = report.total - report.skipped;

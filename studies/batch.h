@@ -1,6 +1,6 @@
 // Headless batches: a sweep file names a base scenario and the keys to vary
 // (lists, ranges, cartesian product, zip, random draws); every case runs in parallel on
-// one compiled model (each worker its own copy and state), each output is
+// the compiled model of its plant, compiled once per distinct plant (each worker its own copy and state), each output is
 // written atomically, a case already complete in the output folder is
 // skipped, and --shard slices a sweep deterministically for Slurm arrays.
 #pragma once
@@ -82,6 +82,7 @@ struct BatchTables {
 struct BatchReport : BatchTables {
   int total = 0, ran = 0, skipped = 0;
   int failed = 0;       // cases whose verdict is not settled
+  int models_compiled = 0;  // one per distinct plant (file and plugin overrides) the shard ran
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
 };
 

@@ -240,8 +240,7 @@ RunSpec UnloadedReference(const RunSpec& run) {
   r.payload_kg = 0.0;
   // No payload, nothing for a load impulse to push: 4000 N on the empty hook rings the tip by far
   // more than the loaded crane, and the reference is for the static deflection alone.
-  r.impulse.reset();
-  r.more_impulses.clear();
+  r.impulses.clear();
   return r;
 }
 
@@ -277,7 +276,7 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
 
 DecayFit ImpulseDecay(const RunResult& r, const RunSpec& spec) {
   DecayFit none;
-  if (!spec.impulse) {
+  if (spec.impulses.empty()) {
     none.damping_reason = none.settling_reason = "no impulse";
     return none;
   }
@@ -285,8 +284,8 @@ DecayFit ImpulseDecay(const RunResult& r, const RunSpec& spec) {
     none.damping_reason = none.settling_reason = "the run did not complete";
     return none;
   }
-  const double from = spec.impulse->time + spec.impulse->duration;
-  const double to = spec.more_impulses.empty() ? INFINITY : spec.more_impulses.front().time;
+  const double from = spec.impulses[0].time + spec.impulses[0].duration;
+  const double to = spec.impulses.size() < 2 ? INFINITY : spec.impulses[1].time;
   return FitDecay(r.time, r.tip_z, from, to, FinalTipZ(r), spec.verdict.band, spec.verdict.window);
 }
 

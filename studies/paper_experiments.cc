@@ -1,5 +1,6 @@
 #include "studies/paper_experiments.h"
 
+#include "scenario/override_keys.h"
 #include "scenario/scenario.h"
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include "core/atomic_file.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
+#include "sim/model_source.h"
 #include "sim/plant.h"
 #include "studies/row_metrics.h"
 
@@ -179,15 +181,16 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
     if (o.to) n["path"]["to"] = triple(*o.to);
     if (o.payload_kg && n["payload"].as<double>() > 0.0) n["payload"] = *o.payload_kg;
     if (o.duration_s) n["duration"] = *o.duration_s;
-    if (o.flex_scale) {
-      const YAML::Node& given = n;  // const: looking does not add keys
-      double base = NAN;
-      if (given["model_overrides"] && given["model_overrides"]["flex_stiffness"]) {
-        try {
-          base = given["model_overrides"]["flex_stiffness"].as<double>();
-        } catch (const YAML::Exception&) {
-          throw ModelError(fmt::format("{}: model_overrides.flex_stiffness is not a number", file));
-        }
+    RunSpec spec;
+    try {
+      spec = ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run;
+    } catch (const ScenarioError& e) {
+      throw ModelError(e.what());
+    }
+    if (o.flex_scale) {  // an ordinary override of the typed run (scenario/override_keys.h)
+      double base = 0.0;
+      if (spec.overrides.flex_stiffness) {
+        base = *spec.overrides.flex_stiffness;
       } else {
         if (!mjcf_flex) {
           const auto m = LoadModel(o.model_path.empty() ? DefaultModelPath() : o.model_path);
@@ -195,13 +198,9 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
         }
         base = *mjcf_flex;
       }
-      n["model_overrides"]["flex_stiffness"] = *o.flex_scale * base;
+      scenario::ApplyOverride(spec, "flex_stiffness", {*o.flex_scale * base});
     }
-    try {
-      specs.push_back(ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run);
-    } catch (const ScenarioError& e) {
-      throw ModelError(e.what());
-    }
+    specs.push_back(std::move(spec));
   }
   return specs;
 }
@@ -233,9 +232,12 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   }
   ExperimentReport report;
   report.runs.resize(specs.size());
+  ModelCache models;  // the runs of one plant share its compiled model (an experiment's runs: one)
+  models.Source(model);
   ParallelFor(static_cast<int>(specs.size()), o.jobs, [&](int i, int) {
     const std::string csv = o.out_dir.empty() ? "" : fmt::format("{}/{}_{}.csv", o.out_dir, o.name, specs[i].name);
-    report.runs[i] = RunLockstep(model, specs[i], estimator ? &*estimator : nullptr, csv,
+    const auto m = models.Get(model, specs[i].plugin_overrides);
+    report.runs[i] = RunLockstep(m.get(), specs[i], estimator ? &*estimator : nullptr, csv,
                                  i < static_cast<int>(observers.size()) ? observers[i] : StepObserver{});
   });
 
@@ -326,7 +328,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   }
   if (named && (o.name == "sim-path" || o.name == "impulse")) {
     const int off = o.name == "impulse" ? 0 : 1, on = o.name == "impulse" ? 1 : 2;
-    const Impulse& imp = *specs[off].impulse;
+    const Impulse& imp = specs[off].impulses.at(0);
     const auto f_off = ImpulseDecay(report.runs[off], specs[off]);
     const auto f_on = ImpulseDecay(report.runs[on], specs[on]);
     auto reason = [&](const char* key, const char* which, const std::string& why) {

@@ -57,7 +57,7 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   // After an impulse: the decay's damping ratio, and, compensated, over the same plant's
   // uncompensated (the dynamic compensator's gain in damping).
   const DecayFit decay = ImpulseDecay(r, spec);
-  const bool impulse = spec.impulse.has_value();
+  const bool impulse = !spec.impulses.empty();
   put("damping_ratio", decay.damping_ratio, impulse ? decay.damping_reason : "");
   const double unc_zeta = uncompensated ? uncompensated->decay.damping_ratio : NAN;
   put("uncompensated_damping_ratio", unc_zeta, impulse && uncompensated ? uncompensated->decay.damping_reason : "");

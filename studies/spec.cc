@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "core/number.h"
 #include "scenario/scenario.h"
 
 namespace crane::studies {
@@ -78,16 +79,14 @@ Spec ParseSpec(const std::string& file, const YAML::Node& n) {
       if (!n.IsMap() || n.size() == 0) Fail(file, n, path, "expected {min: X, max: Y}");
       for (const auto& mm : n) {
         const std::string k = mm.first.IsScalar() ? mm.first.Scalar() : "";
-        double d = 0;
         if (per_case && is_statistic(k)) continue;
         if (k != "min" && k != "max") {
           Fail(file, mm.first, path + "." + k,
                per_case ? "unknown key (min, max, or a statistic: p5, median, p95, mean)" : "unknown key (min, max)");
         }
-        if (!mm.second.IsScalar() || !YAML::convert<double>::decode(mm.second, d) || !std::isfinite(d)) {
-          Fail(file, mm.second, path + "." + k, "expected a number");
-        }
-        (k == "min" ? lo : hi) = d;
+        const auto d = mm.second.IsScalar() ? ParseNumber(mm.second.Scalar()) : std::nullopt;  // core/number.h
+        if (!d) Fail(file, mm.second, path + "." + k, "expected a number");
+        (k == "min" ? lo : hi) = *d;
       }
       if (lo && hi && *lo > *hi) Fail(file, n, path, "min is above max");
     };

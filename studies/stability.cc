@@ -100,7 +100,7 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   // valve and compensation together are the identity from the command to
   // the opening beyond 0.001; with the overlap in place the plant's Jacobian
   // in the spool would be zero at rest and the product 240 x 0.
-  const scenario::PluginOverrides linear_valve{{"main", {{"deadband_scale", "0"}}}};
+  const scenario::PluginOverrides linear_valve{{"main", {{"deadband_scale", 0.0}}}};
   auto model = LoadModel(model_path, linear_valve);
   mjModel* m = model.get();
   auto data = MakeData(m);
@@ -402,7 +402,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
     // shipped k_pL with its impulse, and `below`, `above` times the margin
     // with the smaller check impulse.
     const auto base = LoadModel(report.model);
-    const auto linear_base = o.linear_valve ? LoadModel(report.model, {{"main", {{"deadband_scale", "0"}}}}) : nullptr;
+    const auto linear_base = o.linear_valve ? LoadModel(report.model, {{"main", {{"deadband_scale", 0.0}}}}) : nullptr;
     const int main_act = base->actuator_actadr[Crane(base.get()).actuators()[0]];
     const double ratio = controller::ControllerConfig{}.main_area_ratio;
     struct Job {
@@ -425,7 +425,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
         if (!std::isfinite(ks[w])) continue;
         Job j{i, w, on};
         j.spec.controller.k_pl = ks[w];
-        if (w > 0) j.spec.impulse->force = o.check_force;
+        if (w > 0) j.spec.impulses.at(0).force = o.check_force;
         if (w > 0 && o.linear_valve) j.spec.controller.deadband_compensation = false;
         j.spec.name = fmt::format("stability-xt{}-{}", r.x_t, w);
         jobs.push_back(std::move(j));
@@ -450,7 +450,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
       StabilityRow& r = report.rows[jobs[j].row];
       const RunSpec& s = jobs[j].spec;
       const RunResult& run = results[j];
-      const double from = s.impulse->time + s.impulse->duration;
+      const double from = s.impulses.at(0).time + s.impulses.at(0).duration;
       bool saturated = false;
       for (size_t k = 0; k < run.u_comp.size(); ++k) {
         saturated |= run.time[k] >= from && std::abs(run.u_comp[k]) >= s.controller.u_comp_limit - 1e-9;

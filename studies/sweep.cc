@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/number.h"
 #include "core/random.h"
 #include "sim/model.h"
 #include "studies/batch.h"
@@ -43,11 +44,9 @@ std::vector<YAML::Node> Values(const std::string& file, const std::string& key, 
     if (k != "from" && k != "to" && k != "step" && k != "end") Fail(file, kv.first, key + "." + k, "unknown key (from, to, step, end)");
   }
   auto num = [&](const char* k) {
-    double d = 0;
-    if (!v[k] || !YAML::convert<double>::decode(v[k], d) || !std::isfinite(d)) {
-      Fail(file, v[k] ? v[k] : v, key + "." + k, "expected a number");
-    }
-    return d;
+    const auto d = v[k] && v[k].IsScalar() ? ParseNumber(v[k].Scalar()) : std::nullopt;
+    if (!d) Fail(file, v[k] ? v[k] : v, key + "." + k, "expected a number");
+    return *d;
   };
   const double from = num("from"), to = num("to"), step = num("step");
   if (v["end"] && !v["end"].IsScalar()) Fail(file, v["end"], key + ".end", "expected inclusive or exclusive");
@@ -298,25 +297,34 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
 }  // namespace
 
 Shard ParseShard(const std::string& text) {
-  Shard s;
   if (!text.empty()) {
-    int i = 0, n = 0;
-    char extra = 0;
-    if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 1 || i > n) {
-      throw ModelError(fmt::format("--shard {}: expected I/N with 1 <= I <= N", text));
+    const auto slash = text.find('/');
+    const auto i = slash == std::string::npos ? std::nullopt : ParseInteger(std::string_view(text).substr(0, slash));
+    const auto n = slash == std::string::npos ? std::nullopt : ParseInteger(std::string_view(text).substr(slash + 1));
+    if (!i || !n || *n < 1 || *i < 1 || *i > *n || *n > 1000000) {
+      throw ScenarioError(fmt::format("--shard {}: expected I/N with 1 <= I <= N", text));
     }
-    return {i, n};
+    return {static_cast<int>(*i), static_cast<int>(*n)};
   }
   const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-  if (!id) return s;
-  const char* count = std::getenv("SLURM_ARRAY_TASK_COUNT");
-  const char* min = std::getenv("SLURM_ARRAY_TASK_MIN");
-  const int task = std::atoi(id), lo = min ? std::atoi(min) : 0, n = count ? std::atoi(count) : 1;
+  if (!id) return {};
+  // Each variable whole digits (core/number.h), or the batch refuses to start: a garbled one must
+  // not run shard 1 of 1 (every case) on every task of the array.
+  auto variable = [](const char* name, long long fallback) {
+    const char* v = std::getenv(name);
+    if (!v) return fallback;
+    const auto x = ParseInteger(v);
+    if (!x || *x < 0 || *x > 1000000) {
+      throw ScenarioError(fmt::format("{}='{}': expected a whole number in [0, 1000000]", name, v));
+    }
+    return *x;
+  };
+  const long long task = variable("SLURM_ARRAY_TASK_ID", 0), lo = variable("SLURM_ARRAY_TASK_MIN", 0),
+                  n = variable("SLURM_ARRAY_TASK_COUNT", 1);
   if (n < 1 || task - lo < 0 || task - lo >= n) {
-    throw ModelError(fmt::format("SLURM_ARRAY_TASK_ID {} does not fit SLURM_ARRAY_TASK_COUNT {} (min {})", task, n, lo));
+    throw ScenarioError(fmt::format("SLURM_ARRAY_TASK_ID {} does not fit SLURM_ARRAY_TASK_COUNT {} (min {})", task, n, lo));
   }
-  return {task - lo + 1, n};
+  return {static_cast<int>(task - lo + 1), static_cast<int>(n)};
 }
-
 
 }  // namespace crane::studies

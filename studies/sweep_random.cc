@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "core/number.h"
 #include "core/random.h"
 #include "studies/sweep_random.h"
 
@@ -91,9 +92,9 @@ void ParseRandomKeys(const std::string& file, const YAML::Node& keys, const std:
     double x[2];
     if (!v.IsSequence() || v.size() != 2) Fail(file, v, at + "." + rk.kind, "expected a list of 2 numbers " + what);
     for (int i = 0; i < 2; ++i) {
-      if (!v[i].IsScalar() || !YAML::convert<double>::decode(v[i], x[i]) || !std::isfinite(x[i])) {
-        Fail(file, v[i], at + "." + rk.kind, fmt::format("expected a number, found '{}'", Text(v[i])));
-      }
+      const auto parsed = v[i].IsScalar() ? ParseNumber(v[i].Scalar()) : std::nullopt;  // core/number.h
+      if (!parsed) Fail(file, v[i], at + "." + rk.kind, fmt::format("expected a number, found '{}'", Text(v[i])));
+      x[i] = *parsed;
     }
     rk.a = x[0];
     rk.b = x[1];
@@ -126,13 +127,11 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     const YAML::Node v = n[k];
     if (!v) Fail(file, n, std::string("random.") + k, fmt::format("missing ({})", what));
     const std::string t = v.IsScalar() ? v.Scalar() : "";
-    errno = 0;
-    char* end = nullptr;
-    const unsigned long long x = t.empty() ? 0 : std::strtoull(t.c_str(), &end, 10);
-    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos || errno == ERANGE || *end) {
+    const auto parsed = ParseUnsigned(t);  // core/number.h: a seed takes all 64 bits
+    if (!parsed) {
       Fail(file, v, std::string("random.") + k, fmt::format("expected {}, found '{}'", what, v.IsScalar() ? t : Text(v)));
     }
-    return static_cast<uint64_t>(x);
+    return static_cast<uint64_t>(*parsed);
   };
   const uint64_t count = whole("count", "a whole number of draws");
   if (count < 1 || count > max_cases) {

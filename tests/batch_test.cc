@@ -60,10 +60,10 @@ TEST(Scenario, GoodFileRoundTripsThroughItsResolvedForm) {
   const Scenario a = LoadScenario(Write(d, "a.yaml", kGood));
   EXPECT_EQ(a.run.name, "test");
   EXPECT_EQ(a.run.duration, 12.0);
-  ASSERT_TRUE(a.run.impulse.has_value());
-  EXPECT_EQ(a.run.impulse->force, 4000.0);
+  ASSERT_EQ(a.run.impulses.size(), 1u);
+  EXPECT_EQ(a.run.impulses[0].force, 4000.0);
   EXPECT_FALSE(a.run.controller.position_control);
-  EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("bulk_liquid"), "1500000000");
+  EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("bulk_liquid"), 1.5e9);
   EXPECT_EQ(*a.run.overrides.flex_damping, 2.5e4);
   const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
@@ -114,13 +114,13 @@ TEST(Scenario, SensorsAndPlantImperfectionsRoundTrip) {
   EXPECT_EQ(a.run.sensors.position_resolution, 0.0) << "left out: the default";
   EXPECT_EQ(a.run.sensors.delay, 0.002);
   EXPECT_EQ(a.run.sensors.seed, 17u);
-  EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("deadband_scale"), "1.2");
-  EXPECT_EQ(a.run.plugin_overrides.at("knuckle").at("coulomb"), "3000");
+  EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("deadband_scale"), 1.2);
+  EXPECT_EQ(a.run.plugin_overrides.at("knuckle").at("coulomb"), 3000.0);
   EXPECT_EQ(a.run.plugin_overrides.at("telescope").count("coulomb"), 0u) << "the stages' friction is telescope_friction";
   const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.run.sensors.seed, 17u);
-  EXPECT_EQ(b.run.plugin_overrides.at("main").at("deadband_scale"), "1.2");
+  EXPECT_EQ(b.run.plugin_overrides.at("main").at("deadband_scale"), 1.2);
   // Bad values name the file, the line and the key.
   struct Case {
     std::string from, to, expect;
@@ -723,14 +723,33 @@ TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
     for (int c = 0; c < 50; ++c) EXPECT_EQ(owners[c], 1) << "case " << c << " of " << n << " shards";
   }
   EXPECT_EQ(ParseShard("2/5").index, 2);
-  EXPECT_THROW(ParseShard("6/5"), ModelError);
-  EXPECT_THROW(ParseShard("x"), ModelError);
+  EXPECT_THROW(ParseShard("6/5"), ScenarioError);
+  EXPECT_THROW(ParseShard("x"), ScenarioError);
+  EXPECT_THROW(ParseShard("2/5x"), ScenarioError) << "all of it a number";
+  EXPECT_THROW(ParseShard("1.5/5"), ScenarioError);
   setenv("SLURM_ARRAY_TASK_ID", "3", 1);
   setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
   setenv("SLURM_ARRAY_TASK_MIN", "0", 1);
   const Shard s = ParseShard("");
   EXPECT_EQ(s.index, 4);
   EXPECT_EQ(s.count, 4);
+  // A garbled variable is an error naming it and its value, not shard 1 of 1 (atoi's 0).
+  auto error = [] {
+    try {
+      ParseShard("");
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  setenv("SLURM_ARRAY_TASK_ID", "3abc", 1);
+  EXPECT_EQ(error(), "SLURM_ARRAY_TASK_ID='3abc': expected a whole number in [0, 1000000]");
+  setenv("SLURM_ARRAY_TASK_ID", "3", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "four", 1);
+  EXPECT_EQ(error(), "SLURM_ARRAY_TASK_COUNT='four': expected a whole number in [0, 1000000]");
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "-1", 1);
+  EXPECT_EQ(error(), "SLURM_ARRAY_TASK_MIN='-1': expected a whole number in [0, 1000000]");
   unsetenv("SLURM_ARRAY_TASK_ID");
   unsetenv("SLURM_ARRAY_TASK_COUNT");
   unsetenv("SLURM_ARRAY_TASK_MIN");
@@ -749,6 +768,8 @@ TEST(Batch, SameOutputsForOneAndTwoJobs) {
   BatchOptions a{d + "/one", 1, {}, {}}, b{d + "/two", 2, {}, {}};
   const auto ra = RunBatch(sweep, a), rb = RunBatch(sweep, b);
   EXPECT_EQ(ra.failed, 0);
+  EXPECT_EQ(ra.models_compiled, 1) << "four payloads, one plant";
+  EXPECT_EQ(rb.models_compiled, 1);
   for (const auto& c : sweep.cases) {
     const std::string x = ReadAll(a.out_dir + "/" + c.id + "/run.csv"), y = ReadAll(b.out_dir + "/" + c.id + "/run.csv");
     EXPECT_GT(x.size(), 10000u);

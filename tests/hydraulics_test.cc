@@ -15,8 +15,53 @@
 namespace crane::hydraulics {
 namespace {
 
+// The shipped MJCF's values (mjcf/crane.xml, docs/model.md): the library has
+// none of its own (kFromMjcf), so each test states the ones it runs on.
+Fluid Oil() {
+  Fluid f;
+  f.bulk_liquid = 1.6e9;
+  f.air_fraction = 0.005;
+  return f;
+}
+LoadSensingSupply Supply() {
+  LoadSensingSupply s;
+  s.margin = 20e5;
+  s.max_pressure = 250e5;
+  return s;
+}
+// A 40 L/min section without overlap.
+DirectionalValveParams Valve() {
+  DirectionalValveParams v;
+  v.rated_flow = 40.0 / 60000.0;
+  v.metering_dp = 10e5;
+  v.return_dp = 10e5;
+  v.deadband_out = 0.0;
+  v.deadband_in = 0.0;
+  v.spool_omega = 50.0;
+  v.spool_zeta = 0.8;
+  return v;
+}
+CounterbalanceParams Cbv() {
+  CounterbalanceParams c;
+  c.crack_pressure = 250e5;
+  c.pilot_ratio = 8.0;
+  c.rated_flow = 70.0 / 60000.0;
+  c.rated_dp = 15e5;
+  c.opening_band = 30e5;
+  return c;
+}
+CylinderCircuitParams Circuit() {
+  CylinderCircuitParams c;
+  c.fluid = Oil();
+  c.supply = Supply();
+  c.valve = Valve();
+  c.counterbalance = Cbv();
+  c.cylinder.coulomb_velocity = 5e-3;
+  return c;
+}
+
 TEST(Fluid, EntrainedAirSoftensTheOilAtLowPressureOnly) {
-  const Fluid f;
+  const Fluid f = Oil();
   // Near liquid stiffness at working pressure, far softer near atmospheric.
   EXPECT_NEAR(f.BulkModulus(200e5), f.bulk_liquid, 0.03 * f.bulk_liquid);
   EXPECT_LT(f.BulkModulus(0.0), 0.05 * f.bulk_liquid);
@@ -28,7 +73,7 @@ TEST(Fluid, EntrainedAirSoftensTheOilAtLowPressureOnly) {
     previous = b;
   }
   // Without air it is the liquid's.
-  Fluid pure;
+  Fluid pure = Oil();
   pure.air_fraction = 0.0;
   EXPECT_DOUBLE_EQ(pure.BulkModulus(1e5), pure.bulk_liquid);
 }
@@ -57,7 +102,7 @@ double Eq66(double u, double up, double un, double transition = 0.01) {
 }
 
 TEST(DirectionalValve, DeadbandIsTheOneEq66Inverts) {
-  DirectionalValveParams v;
+  DirectionalValveParams v = Valve();
   v.deadband_out = 0.24;  // Table 6, main
   v.deadband_in = -0.22;
   // Inside the deadband nothing opens.
@@ -70,8 +115,8 @@ TEST(DirectionalValve, DeadbandIsTheOneEq66Inverts) {
 }
 
 TEST(DirectionalValve, FlowIsLoadIndependentWhileTheMarginLasts) {
-  const DirectionalValveParams v;
-  const LoadSensingSupply s;
+  const DirectionalValveParams v = Valve();
+  const LoadSensingSupply s = Supply();
   for (double p : {0.0, 50e5, 150e5, s.max_pressure - s.margin}) {
     EXPECT_NEAR(MeterInFlow(v, s, 1.0, p), v.rated_flow, 1e-9 * v.rated_flow) << p;
     EXPECT_NEAR(MeterInFlow(v, s, 0.4, p), 0.4 * v.rated_flow, 1e-9 * v.rated_flow) << p;
@@ -84,7 +129,7 @@ TEST(DirectionalValve, FlowIsLoadIndependentWhileTheMarginLasts) {
 }
 
 TEST(DirectionalValve, SpoolRespondsAsASecondOrderSystem) {
-  DirectionalValveParams v;
+  DirectionalValveParams v = Valve();
   double x = 0.0, xd = 0.0, peak = 0.0, t98 = -1.0;
   const double dt = 1e-3;
   for (int i = 1; i <= 1000; ++i) {
@@ -100,7 +145,7 @@ TEST(DirectionalValve, SpoolRespondsAsASecondOrderSystem) {
 }
 
 TEST(CounterbalanceValve, OpensOnLoadPlusPilotAboveCrack) {
-  CounterbalanceParams c;
+  CounterbalanceParams c = Cbv();
   c.crack_pressure = 250e5;
   c.pilot_ratio = 8.0;
   EXPECT_EQ(CounterbalanceOpening(c, 200e5, 0.0), 0.0);  // load alone stays held
@@ -111,7 +156,7 @@ TEST(CounterbalanceValve, OpensOnLoadPlusPilotAboveCrack) {
 }
 
 TEST(Fluid, BulkModulusSlopeIsTheDerivative) {
-  const Fluid f;
+  const Fluid f = Oil();
   for (double p : {f.p_min + 100.0, -0.5e5, -1e3, 0.0, 2e4, 1e5, 10e5, 100e5, 300e5}) {
     double slope = 0.0;
     const double b = f.BulkModulus(p, &slope);
@@ -127,7 +172,7 @@ TEST(Fluid, BulkModulusSlopeIsTheDerivative) {
 
 // The crane's main circuit (mjcf/crane.xml) and its telescope circuit.
 CylinderCircuitParams MainCircuit() {
-  CylinderCircuitParams c;
+  CylinderCircuitParams c = Circuit();
   c.valve.rated_flow = 6.66667e-4;
   c.valve.deadband_out = 0.24;
   c.valve.deadband_in = -0.22;
@@ -144,6 +189,12 @@ CylinderCircuitParams MainCircuit() {
 
 TelescopeCircuitParams TelescopeCircuit() {
   TelescopeCircuitParams c;
+  c.fluid = Oil();
+  c.supply = Supply();
+  c.valve = Valve();
+  c.counterbalance = Cbv();
+  c.recirculation_flow = 70.0 / 60000.0;
+  c.recirculation_dp = 10e5;
   c.valve.rated_flow = 6.66667e-4;
   c.valve.return_dp = 26.4e5;
   c.valve.deadband_out = 0.33;
@@ -359,7 +410,7 @@ TEST(CylinderCircuit, BlockedPortsTakeOneStepWithinTheTolerance) {
 }
 
 TEST(CylinderCircuit, HeldLoadDoesNotMoveTheOil) {
-  CylinderCircuitParams c;
+  CylinderCircuitParams c = Circuit();
   c.cylinder = MainCircuit().cylinder;
   CircuitState x = CylinderRestState(c, 150e3, 10e5);
   const CircuitState x0 = x;
@@ -372,7 +423,7 @@ TEST(CylinderCircuit, HeldLoadDoesNotMoveTheOil) {
 // A cylinder pushing a mass against gravity, integrated with the library
 // alone: the oil's volume balance holds through the integration.
 TEST(CylinderCircuit, VolumeBalanceOfAMassLift) {
-  CylinderCircuitParams c;
+  CylinderCircuitParams c = Circuit();
   c.cylinder = MainCircuit().cylinder;
   const double mass = 15000.0, g = 9.81, dt = 1e-3;
   CircuitState x = CylinderRestState(c, mass * g, 10e5);

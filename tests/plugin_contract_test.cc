@@ -35,6 +35,23 @@ const char* kCylinder = R"(
         <config key="deadband_in" value="-0.22"/>
         <config key="crack_pressure" value="250e5"/>
         <config key="pilot_ratio" value="8"/>
+        <config key="bulk_liquid" value="1.6e9"/>
+        <config key="air_fraction" value="0.005"/>
+        <config key="supply_margin" value="20e5"/>
+        <config key="supply_max" value="250e5"/>
+        <config key="metering_dp" value="10e5"/>
+        <config key="spool_omega" value="50"/>
+        <config key="spool_zeta" value="0.8"/>
+        <config key="cbv_dp" value="15e5"/>
+        <config key="cbv_band" value="30e5"/>
+        <config key="substeps" value="4"/>
+        <config key="return_dp" value="10e5"/>
+        <config key="cbv_flow" value="1.1666666666666668e-3"/>
+        <config key="dead_volume_a" value="0.5e-3"/>
+        <config key="dead_volume_b" value="0.5e-3"/>
+        <config key="coulomb" value="2000"/>
+        <config key="coulomb_velocity" value="5e-3"/>
+        <config key="viscous" value="5000"/>
       </instance>
     </plugin>
   </extension>
@@ -64,7 +81,6 @@ const char* kTelescope = R"(
       <instance name="t">
         <config key="bore" value="0.070 0.070 0.070 0.070"/>
         <config key="rod" value="0.055 0.055 0.050 0.050"/>
-        <config key="stroke" value="1.885 1.950 2.000 2.100"/>
         <config key="viscous" value="2000 2100 2200 2300"/>
         <config key="rated_flow" value="6.66667e-4"/>
         <config key="deadband_out" value="0.33"/>
@@ -73,7 +89,21 @@ const char* kTelescope = R"(
         <config key="pilot_ratio" value="4"/>
         <config key="cbv_flow" value="1.166667e-3"/>
         <config key="return_dp" value="26.4e5"/>
-        <config key="retracted_length" value="2.5"/>
+        <config key="tip_site" value="tip"/>  <!-- x_t retracted: 2.5 m -->
+        <config key="bulk_liquid" value="1.6e9"/>
+        <config key="air_fraction" value="0.005"/>
+        <config key="supply_margin" value="20e5"/>
+        <config key="supply_max" value="250e5"/>
+        <config key="metering_dp" value="10e5"/>
+        <config key="spool_omega" value="50"/>
+        <config key="spool_zeta" value="0.8"/>
+        <config key="cbv_dp" value="15e5"/>
+        <config key="cbv_band" value="30e5"/>
+        <config key="substeps" value="4"/>
+        <config key="line_volume_a" value="1.0e-3"/>
+        <config key="line_volume_b" value="1.0e-3"/>
+        <config key="recirculation_flow" value="1.1666666666666668e-3"/>
+        <config key="recirculation_dp" value="10e5"/>
       </instance>
     </plugin>
   </extension>
@@ -81,7 +111,7 @@ const char* kTelescope = R"(
     <body name="s1"><joint name="j1" range="0 1.885"/><geom/>
       <body name="s2"><joint name="j2" range="0 1.95"/><geom/>
         <body name="s3"><joint name="j3" range="0 2"/><geom/>
-          <body name="s4"><joint name="j4" range="0 2.1"/><geom/></body>
+          <body name="s4"><joint name="j4" range="0 2.1"/><geom/><site name="tip" pos="2.5 0 0"/></body>
         </body>
       </body>
     </body>
@@ -204,6 +234,11 @@ TEST(InlineCylinder, BadConfigIsNamed) {
       {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060 2.5")", "the main linkage cannot close at pin length 3.485 m"},
       {R"(data="1.473 1.514 0.143 0.490)", R"(data="1.473 1.514 0 0.490)", "length 3 = 0 m is not > 0"},
       {R"(<numeric name="main_linkage_base" data="-1.48353"/>)", "", "no <numeric name=\"main_linkage_base\">"},
+      // Every plant number is the MJCF's: none has a fallback in C++.
+      {R"(<config key="bulk_liquid" value="1.6e9"/>)", "", "instance 'c': missing required attribute 'bulk_liquid'"},
+      {R"(<config key="spool_omega" value="50"/>)", "", "instance 'c': missing required attribute 'spool_omega'"},
+      {R"(<config key="supply_margin" value="20e5"/>)", "", "instance 'c': missing required attribute 'supply_margin'"},
+      {R"(<config key="coulomb" value="2000"/>)", "", "instance 'c': missing required attribute 'coulomb'"},
   };
   for (const auto& k : cases) {
     std::string error;
@@ -242,6 +277,33 @@ TEST(InlineTelescope, FourStagesOneCircuit) {
   std::string bad;
   EXPECT_FALSE(Load(Replace(kTelescope, R"(<plugin joint="j4" instance="t" actdim="0" ctrlrange="-1 1"/>)", ""), &bad));
   EXPECT_NE(bad.find("needs four actuators (one per stage), 3 reference it"), std::string::npos) << bad;
+}
+
+// The strokes are the stage joints' ranges and the zero the tip site's place: one source each.
+TEST(InlineTelescope, StrokesAndZeroComeFromTheStructure) {
+  struct Case {
+    std::string from, to, expect;
+  };
+  const Case cases[] = {
+      {R"(<joint name="j3" range="0 2"/>)", R"(<joint name="j3"/>)", "instance 't': joint 'j3' needs range=\"0 stroke\""},
+      {R"(<site name="tip" pos="2.5 0 0"/>)", "", "instance 't': the model has no site named 'tip'"},
+      {R"(<site name="tip" pos="2.5 0 0"/>)", R"(<site name="tip" pos="2.5 0 0.1"/>)", "site 'tip' must lie on the telescope's axis"},
+      {R"(<config key="recirculation_dp" value="10e5"/>)", "", "instance 't': missing required attribute 'recirculation_dp'"},
+      {R"(<config key="line_volume_b" value="1.0e-3"/>)", "", "instance 't': missing required attribute 'line_volume_b'"},
+  };
+  for (const auto& k : cases) {
+    std::string error;
+    EXPECT_FALSE(Load(Replace(kTelescope, k.from, k.to), &error)) << k.to;
+    EXPECT_NE(error.find(k.expect), std::string::npos) << "expected '" << k.expect << "' in: " << error;
+  }
+  // The strokes the plugin integrates are the joints' (a stage on its stop at its range's end).
+  Model m = Load(kTelescope);
+  ASSERT_TRUE(m);
+  Data d(mj_makeData(m.get()));
+  const auto* p = TelescopeCircuitOf(m.get(), d.get(), 0);
+  ASSERT_NE(p, nullptr);
+  const double strokes[4] = {1.885, 1.95, 2.0, 2.1};
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(p->cylinders[i].stroke, strokes[i]) << "stage " << i + 1;
 }
 
 }  // namespace

@@ -87,7 +87,7 @@ void CompareClosedLoop(double k_pl, double tolerance) {
   const double dv = 2e-3;  // flexible joint velocity [rad/s]
   const int periods = 150;
   auto nonlinear = [&](double perturbation) {
-    auto model = sim::LoadModel(sim::DefaultModelPath(), {{"main", {{"deadband_scale", "0"}}}});
+    auto model = sim::LoadModel(sim::DefaultModelPath(), {{"main", {{"deadband_scale", 0.0}}}});
     mjModel* m = model.get();
     auto data = sim::MakeData(m);
     mjData* d = data.get();
