@@ -19,6 +19,8 @@
 #include "scenario/scenario.h"
 
 #include <fmt/format.h>
+
+#include "scenario/override_keys.h"
 #include <sys/wait.h>
 
 namespace crane::sim {
@@ -164,6 +166,26 @@ TEST(Scenario, PressureBiasIsOneNumberOrOnePerTransducer) {
   EXPECT_NE(msg.find(":17: sensors.pressure_bias.main_b: -9000000 is outside [-5000000, 5000000] Pa"), std::string::npos) << msg;
 }
 
+// A command line's override takes the scenario file's path: the same table, the same checks.
+TEST(Scenario, ApplyOverrideUsesTheTable) {
+  RunSpec r;
+  scenario::ApplyOverride(r, "bulk_modulus", {1.25e9});
+  for (const char* i : {"main", "knuckle", "telescope"}) EXPECT_EQ(r.plugin_overrides.at(i).at("bulk_liquid"), 1.25e9) << i;
+  scenario::ApplyOverride(r, "flex_stiffness", {1.2832e6});
+  EXPECT_EQ(*r.overrides.flex_stiffness, 1.2832e6);
+  auto error = [&](const std::string& key, const std::vector<double>& v) {
+    try {
+      scenario::ApplyOverride(r, key, v);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("bulk", {1e9}).find("model_overrides.bulk: unknown key (known here: flex_stiffness"), std::string::npos);
+  EXPECT_EQ(error("flex_stiffness", {0.0}), "model_overrides.flex_stiffness: 0 is outside (0, 1000000000] N m/rad");
+  EXPECT_EQ(error("valve_flow", {1e-3}), "model_overrides.valve_flow: expected 3 number(s), found 1");
+}
+
 TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
   const std::string d = Dir("scenario_bad");
   const std::string good = kGood;
@@ -199,6 +221,10 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
        ":7: impulses[0].colour: unknown key"},
       {with("payload: 581", "payload: 581\npayload: 300"), ":3: payload: given twice"},
       {with("payload: 581", "payload: ~"), ":2: payload: has no value"},
+      // An override key the table (scenario/override_keys.h) does not have.
+      {with("  flex_damping: 2.5e4\n", "  flex_damping: 2.5e4\n  oil_colour: 3\n"),
+       ":14: model_overrides.oil_colour: unknown key (known here: bulk_modulus, cylinder_friction"},
+      {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e9abc"), ":12: model_overrides.bulk_modulus: expected a number, found '1.5e9abc'"},
   };
   int n = 0;
   for (const auto& k : cases) {
