@@ -108,14 +108,10 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   // Path control: feedback (with the optional integral) plus direction-dependent feedforward.
   std::array<double, 3> u{};
-  bool path_moves = false;
-  for (double v : ref.velocity) path_moves = path_moves || std::abs(v) >= c.integral_rest_velocity;
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
-      // Slow motion is the path's: after it (a payload scale that moves the modified reference at
-      // rest, the ringing after a load impulse) the crossing reset holds as before.
-      const bool rests = !c.integral_in_slow_motion || !path_moves || std::abs(velocity[i]) < c.integral_rest_velocity;
+      const bool rests = !c.integral_in_slow_motion || std::abs(velocity[i]) < c.integral_rest_velocity;
       if (c.ki[i] > 0.0 && std::abs(velocity[i]) < 1e-3 && std::abs(e) < c.integral_band) {
         if (rests ? e * integral_[i] < 0.0 : integral_[i] * velocity[i] < 0.0) {
           // At rest, the cylinder crossed its reference: what the integral holds pushes it further
