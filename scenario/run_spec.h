@@ -108,9 +108,9 @@ double QuietFrom(const RunSpec& run);
 // When the run's path ends [s].
 double PathEnd(const RunSpec& run);
 
-// data/estimator_581kg.json in the source tree.
+// share/crane/data/estimator_581kg.json beside the program (core/install_paths.h).
 std::string DefaultWeightsPath();
-// scenarios/ in the source tree: the paper's experiments as scenario files.
+// share/crane/scenarios/ beside the program: the paper's experiments as scenario files.
 std::string ScenarioDir();
 
 }  // namespace crane::scenario

@@ -26,7 +26,7 @@ struct DataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-// The shipped crane (mjcf/crane.xml in the source tree), hydraulic.
+// The shipped crane (share/crane/mjcf/crane.xml beside the program, core/install_paths.h), hydraulic.
 std::string DefaultModelPath();
 // The same structure with built-in position servos (mjcf/crane_servo.xml).
 std::string ServoModelPath();
