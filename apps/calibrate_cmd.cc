@@ -157,9 +157,15 @@ Action AddCalibrate(CLI::App& sub) {
                    Pct(num("lab_path_realistic", "reduction_pct")), Mm(num("lab_path_realistic", "residual_mm")));
       }
       fmt::print("  (fit: crane train's every-7th pose of its own campaign; lab: `crane experiment lab-path`, ideal "
-                 "sensors; real: {})\n  verdict: {}\n  wrote {}/ in {:.1f} s\n",
-                 r["lab_path_realistic_scenario"].get<std::string>(), r["verdict"].get<std::string>(), o->evaluate,
-                 elapsed());
+                 "sensors; real: {})\n  verdict: {}\n",
+                 r["lab_path_realistic_scenario"].get<std::string>(), r["verdict"].get<std::string>());
+      const auto& spec = r["spec"];
+      fmt::print("  spec (held-out RMS at most {:.2f} x, lab path at most {:.1f} points below): {:.3f} x, {:+.2f} "
+                 "points: {}\n  wrote {}/ in {:.1f} s\n",
+                 spec["held_out_rms_ratio_max"].get<double>(), -spec["lab_path_points_min"].get<double>(),
+                 spec["held_out_rms_ratio"].is_number() ? spec["held_out_rms_ratio"].get<double>() : NAN,
+                 spec["lab_path_points"].is_number() ? spec["lab_path_points"].get<double>() : NAN,
+                 spec["met"].get<bool>() ? "met" : "NOT met", o->evaluate, elapsed());
       return 0;
     }
     const studies::CampaignOptions c = CampaignFrom(*o, o->realistic);

@@ -14,7 +14,7 @@ namespace {
 struct Options {
   std::string campaign, out = "estimator.json", method = "lm";
   double payload = controller::kNominalPayloadKg, lambda = 1e-4, eta = 1.0;
-  int held_out_every = 7, iterations = 0, restarts = 4;
+  int held_out_every = 7, iterations = 0, restarts = 1, members = 32, jobs = 0;
   unsigned seed = 1;
   bool json = false;
 };
@@ -35,7 +35,14 @@ Action AddTrain(CLI::App& sub) {
   sub.add_option("--lambda", o->lambda, "L2 regularization (eq. 50) [-]")->capture_default_str()->check(CLI::Range(0.0, 1e3));
   sub.add_option("--eta", o->eta, "Learning rate (backprop) [-]")->capture_default_str()->check(CLI::Range(1e-9, 1e3));
   sub.add_option("--iterations", o->iterations, "0: 400 (lm) or 300000 (backprop)")->check(CLI::NonNegativeNumber);
-  sub.add_option("--restarts", o->restarts, "Initial weights tried (lm)")->capture_default_str()->check(CLI::Range(1, 100));
+  sub.add_option("--members", o->members, "Networks in the ensemble, each from its own initial weights (1: the paper's single network)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, controller::DeflectionEstimator::kMaxMembers));
+  sub.add_option("--restarts", o->restarts, "Initial weights tried per member, the best by its cost (lm)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  sub.add_option("--jobs", o->jobs, "Threads fitting members (default: one per core; the result does not depend on it)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_option("--seed", o->seed, "Seed of the initial weights")->capture_default_str();
   sub.add_flag("--json", o->json, "Print the fit's errors as JSON");
   return [o]() -> int {
@@ -49,6 +56,8 @@ Action AddTrain(CLI::App& sub) {
     t.eta = o->eta;
     t.iterations = o->iterations;
     t.restarts = o->restarts;
+    t.members = o->members;
+    t.jobs = o->jobs;
     t.seed = o->seed;
     t.payload_kg = o->payload;
     const auto start = std::chrono::steady_clock::now();
@@ -57,10 +66,10 @@ Action AddTrain(CLI::App& sub) {
     auto info = e.info();
     info.data = o->campaign;
     info.payload_kg = o->payload;
-    e = controller::DeflectionEstimator(e.network(), info, e.payload_model());
+    e = e.WithInfo(info);
     e.Save(o->out);
     if (o->json) {
-      const nlohmann::ordered_json j = {{"method", info.method}, {"training_points", info.training_points},
+      const nlohmann::ordered_json j = {{"method", info.method}, {"members", info.members}, {"training_points", info.training_points},
                                         {"iterations", info.iterations}, {"wall_s", s},
                                         {"training_rms_mm", info.training_rms_mm}, {"held_out_points", info.held_out_points},
                                         {"held_out_rms_mm", info.held_out_rms_mm}, {"held_out_max_mm", info.held_out_max_mm},
@@ -68,9 +77,9 @@ Action AddTrain(CLI::App& sub) {
       fmt::print("{}\n", j.dump(2));
       return 0;
     }
-    fmt::print("trained {} on {} poses ({} iterations, {:.2f} s): training RMS {:.3f} mm; held out ({} poses) RMS "
+    fmt::print("trained {} x {} on {} poses ({} iterations, {:.2f} s): training RMS {:.3f} mm; held out ({} poses) RMS "
                "{:.3f} mm, max {:.3f} mm\nwrote {}\n",
-               info.method, info.training_points, info.iterations, s, info.training_rms_mm, info.held_out_points,
+               info.members, info.method, info.training_points, info.iterations, s, info.training_rms_mm, info.held_out_points,
                info.held_out_rms_mm, info.held_out_max_mm, o->out);
     return 0;
   };

@@ -19,10 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const crane::InputError&) {
     return 0;
   }
-  const Network& n = e.network();
-  if (!n.w_h.allFinite() || !n.b_h.allFinite() || !n.w_y.allFinite() || !n.b_y.allFinite() || !n.x_min.allFinite() ||
-      !n.x_max.allFinite() || !n.y_min.allFinite() || !n.y_max.allFinite()) {
-    __builtin_trap();
+  for (const Network& n : e.members()) {
+    if (!n.w_h.allFinite() || !n.b_h.allFinite() || !n.w_y.allFinite() || !n.b_y.allFinite() || !n.x_min.allFinite() ||
+        !n.x_max.allFinite() || !n.y_min.allFinite() || !n.y_max.allFinite()) {
+      __builtin_trap();
+    }
   }
   const std::string json = e.ToJson();
   if (DeflectionEstimator::FromJson(json, "again.json").ToJson() != json) __builtin_trap();

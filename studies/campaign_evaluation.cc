@@ -53,7 +53,7 @@ controller::DeflectionEstimator TrainLikeCraneTrain(const std::vector<controller
   auto info = e.info();
   info.data = csv;
   info.payload_kg = payload;
-  return controller::DeflectionEstimator(e.network(), info, e.payload_model());
+  return e.WithInfo(info);
 }
 
 }  // namespace
@@ -181,12 +181,24 @@ ordered_json EvaluateCampaigns(const EvaluationOptions& o, const std::function<v
     for (size_t i = 0; i < worse.size(); ++i) verdict += (i ? ", " : "") + worse[i];
   }
 
+  // The spec (issue 23): what a laboratory's campaign must deliver against the
+  // noise-free one for its estimator to be the one a user can trust.
+  const double rms_ratio = get(1, "held_out_rms_mm") / get(0, "held_out_rms_mm");
+  const double lab_points = get(1, "lab_path", "reduction_pct") - get(0, "lab_path", "reduction_pct");
+  const bool meets = rms_ratio <= 1.0 + kRealisticRmsMargin && lab_points >= -kRealisticLabPoints;
+  ordered_json spec = {{"held_out_rms_ratio", Number(rms_ratio)},
+                       {"held_out_rms_ratio_max", 1.0 + kRealisticRmsMargin},
+                       {"lab_path_points", Number(lab_points)},
+                       {"lab_path_points_min", -kRealisticLabPoints},
+                       {"met", meets}};
+
   ordered_json out;
   out["held_out"] = {{"points", h.points}, {"first", h.first}, {"csv", held_csv}, {"truth", "placed at rest, read exactly"}};
   out["lab_path_realistic_scenario"] = RealisticSensorsFile();
   out["estimators"] = estimators;
   out["worse"] = worse;
   out["verdict"] = verdict;
+  out["spec"] = spec;
   out["wall_s"] = wall;
   out["file"] = o.out_dir + "/evaluation.json";
   io::WriteFileAtomically(o.out_dir + "/evaluation.json", out.dump(2) + "\n");

@@ -15,6 +15,12 @@ namespace crane::studies {
 // scenarios/realistic/lab-path.yaml: the realistic transducers and the lab path on them.
 std::string RealisticSensorsFile();
 
+// The spec a realistic campaign's estimator meets (issue 23): its held-out RMS
+// within 15% of the noise-free one's, and the lab path's reduction (ideal
+// transducers) within 0.5 points below it.
+inline constexpr double kRealisticRmsMargin = 0.15;
+inline constexpr double kRealisticLabPoints = 0.5;
+
 struct EvaluationOptions {
   CampaignOptions ideal;      // the noise-free campaign (today's)
   CampaignOptions realistic;  // RealisticCampaign(...)
@@ -29,7 +35,7 @@ struct EvaluationOptions {
 // file into out_dir and returns what evaluation.json has: per estimator the
 // held-out RMS and max error [mm], crane train's own fit figures, the lab
 // path's reduction [%] and compensated residual [mm] ideal and realistic; the
-// wall time of each step [s]; a verdict.
+// wall time of each step [s]; a verdict, figure by figure; the spec above, met or not.
 nlohmann::ordered_json EvaluateCampaigns(const EvaluationOptions& o,
                                          const std::function<void(const std::string&)>& progress = {});
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <new>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "controller/compensator/static_compensator.h"
@@ -405,8 +406,9 @@ TEST_F(Files, BadWeightsNameWhatIsWrong) {
   EXPECT_NE(ErrorOf(Path("none.json")).find("cannot open"), std::string::npos);
   const auto p1 = Write("a.json", "{ not json");
   EXPECT_NE(ErrorOf(p1).find(p1 + ": not valid JSON"), std::string::npos) << ErrorOf(p1);
-  const auto p2 = Write("b.json", with("\"version\": 1", "\"version\": 2"));
-  EXPECT_NE(ErrorOf(p2).find("key 'version': this build reads version 1, the file has 2"), std::string::npos) << ErrorOf(p2);
+  const auto p2 = Write("b.json", with("\"version\": 2", "\"version\": 3"));
+  EXPECT_NE(ErrorOf(p2).find("key 'version': this build reads versions 1 and 2, the file has 3"), std::string::npos)
+      << ErrorOf(p2);
   const auto p3 = Write("c.json", with("\"hidden\": 10", "\"hidden\": 12"));
   EXPECT_NE(ErrorOf(p3).find("key 'hidden'"), std::string::npos) << ErrorOf(p3);
   const auto p4 = Write("d.json", with("\"b_y\"", "\"b_z\""));
@@ -445,12 +447,53 @@ TEST_F(Files, FuzzFindingsAreInputErrors) {
             std::string::npos);
   EXPECT_NE(error(with("\"training_points\": 300", "\"training_points\": 1e300")).find("key 'training_points'"),
             std::string::npos);
-  EXPECT_NE(error(with("\"version\": 1", "\"version\": 4294967297")).find("key 'version'"), std::string::npos);
+  EXPECT_NE(error(with("\"version\": 2", "\"version\": 4294967298")).find("key 'version'"), std::string::npos);
   EXPECT_NE(error(with("\"hidden\": 10", "\"hidden\": 4294967306")).find("key 'hidden'"), std::string::npos);
   // What loaded before still loads the same.
   EXPECT_EQ(DeflectionEstimator::FromJson(good, "w.json").info().training_points, 300);
   EXPECT_EQ(DeflectionEstimator::FromJson(with("\"training_points\": 300", "\"training_points\": 300.0"), "w.json")
                 .info().training_points, 300);
+}
+
+// An ensemble's file keeps every member; the estimate is their mean; a
+// version-1 file (one network, its weights at the top level) still loads.
+TEST_F(Files, EnsembleRoundTripsAndVersionOneLoads) {
+  Network a = SmallNetwork(), b = SmallNetwork();
+  b.w_y *= -0.5;
+  b.b_y(1) = 0.3;
+  const DeflectionEstimator e(std::vector<Network>{a, b}, {"lm", "c.csv", 581, 300, 60, 0.9, 2.1, 0.5, 40, 2});
+  const Eigen::Vector3d x(0.41, 0.63, 3.1);
+  const Eigen::Vector2d mean = 0.5 * (DeflectionEstimator(a, {}).Estimate(x) + DeflectionEstimator(b, {}).Estimate(x));
+  EXPECT_NEAR((e.Estimate(x) - mean).norm(), 0.0, 1e-15);
+  EXPECT_GT((DeflectionEstimator(a, {}).Estimate(x) - mean).norm(), 1e-3);  // the members differ
+  const auto p = Path("ensemble.json");
+  e.Save(p);
+  const auto back = DeflectionEstimator::Load(p);
+  ASSERT_EQ(back.members().size(), 2u);
+  EXPECT_EQ(back.Estimate(x), e.Estimate(x));
+  EXPECT_EQ(back.info().members, 2);
+
+  auto v1 = nlohmann::json::parse(DeflectionEstimator(a, {}).ToJson());
+  for (const char* key : {"W_h", "b_h", "W_y", "b_y"}) v1[key] = v1["members"][0][key];
+  v1.erase("members");
+  v1["version"] = 1;
+  const auto one = DeflectionEstimator::FromJson(v1.dump(), "v1.json");
+  ASSERT_EQ(one.members().size(), 1u);
+  EXPECT_EQ(one.Estimate(x), DeflectionEstimator(a, {}).Estimate(x));
+
+  auto bad = nlohmann::json::parse(e.ToJson());
+  bad["members"][1]["W_y"][0][3] = "x";
+  try {
+    DeflectionEstimator::FromJson(bad.dump(), "w.json");
+    ADD_FAILURE() << "a bad member loaded";
+  } catch (const crane::InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("w.json: members[1]: key 'W_y[0][3]'"), std::string::npos) << err.what();
+  }
+  bad["members"] = nlohmann::json::array();
+  EXPECT_THROW(DeflectionEstimator::FromJson(bad.dump(), "w.json"), crane::InputError);
+  Network other = SmallNetwork();
+  other.x_max(2) += 1.0;
+  EXPECT_THROW(DeflectionEstimator(std::vector<Network>{a, other}, {}), std::invalid_argument);
 }
 
 TEST_F(Files, CampaignRoundTripAndBadRowsNamed) {

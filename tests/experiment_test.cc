@@ -14,6 +14,8 @@
 #include "controller/estimator/training.h"
 #include "controller/kinematics/paper_paths.h"
 #include "studies/campaign.h"
+#include "studies/campaign_evaluation.h"
+#include "scenario/scenario.h"
 #include "sim/model.h"
 #include "studies/paper_experiments.h"
 
@@ -228,6 +230,43 @@ TEST(Experiment, ByteIdenticalCsvForOneAndTwoJobs) {
   }
 }
 
+// The rows of two campaigns agree to the CSV's last digits (9 decimals of a
+// metre, 0.1 Pa).
+void ExpectSameRows(const std::vector<controller::Measurement>& fresh,
+                    const std::vector<controller::Measurement>& committed) {
+  ASSERT_LE(fresh.size(), committed.size());
+  double worst_m = 0, worst_p = 0;
+  for (size_t i = 0; i < fresh.size(); ++i) {
+    ASSERT_EQ(fresh[i].point, committed[i].point);
+    ASSERT_EQ(fresh[i].payload_kg, committed[i].payload_kg);
+    const auto &f = fresh[i], &c = committed[i];
+    worst_m = std::max({worst_m, std::abs(f.tip_x - c.tip_x), std::abs(f.tip_z - c.tip_z), std::abs(f.x_m - c.x_m),
+                        std::abs(f.x_k - c.x_k), std::abs(f.x_t - c.x_t)});
+    worst_p = std::max({worst_p, std::abs(f.p_a_main - c.p_a_main), std::abs(f.p_b_main - c.p_b_main)});
+  }
+  EXPECT_LT(worst_m, 1e-8);
+  EXPECT_LT(worst_p, 0.1);
+}
+
+// `crane train` on the committed campaign gives the committed weights.
+void ExpectWeightsRetrain(const std::vector<controller::Measurement>& committed, const std::string& weights) {
+  std::vector<controller::Sample> train, held;
+  controller::SplitHeldOut(controller::DeflectionSamples(committed, 581.0, "committed campaign"), 7, train, held);
+  controller::TrainingOptions t;
+  t.payload_kg = 581.0;
+  const auto e = controller::Train(train, held, t);
+  const auto kept = controller::DeflectionEstimator::Load(weights);
+  std::printf("[ figures  ] %s retrained: held-out RMS %.3f mm (committed %.3f mm), max %.3f mm, %zu members\n",
+              weights.c_str(), e.info().held_out_rms_mm, kept.info().held_out_rms_mm, e.info().held_out_max_mm,
+              e.members().size());
+  ASSERT_EQ(kept.members().size(), e.members().size());
+  EXPECT_LT(e.info().held_out_rms_mm, 1.5);
+  double worst = 0;
+  for (const auto* set : {&train, &held})
+    for (const auto& s : *set) worst = std::max(worst, (e.Estimate(s.x) - kept.Estimate(s.x)).norm());
+  EXPECT_LT(worst, 1e-12);  // the same training gives the same estimator
+}
+
 // The committed data (data/) is what the project's commands produce:
 //   crane calibrate --csv data/campaign_581kg.csv
 //   crane train data/campaign_581kg.csv --weights-out data/estimator_581kg.json
@@ -236,30 +275,26 @@ TEST(Experiment, CommittedCampaignAndWeightsRegenerate) {
   const auto committed = controller::ReadCampaign(data + "/campaign_581kg.csv");
   const auto fresh = RunCampaign(DefaultModelPath(), CampaignOptions{});
   ASSERT_EQ(fresh.size(), committed.size());
-  double worst_tip = 0, worst_p = 0;
-  for (size_t i = 0; i < fresh.size(); ++i) {
-    ASSERT_EQ(fresh[i].point, committed[i].point);
-    ASSERT_EQ(fresh[i].payload_kg, committed[i].payload_kg);
-    worst_tip = std::max({worst_tip, std::abs(fresh[i].tip_x - committed[i].tip_x), std::abs(fresh[i].tip_z - committed[i].tip_z),
-                          std::abs(fresh[i].x_m - committed[i].x_m), std::abs(fresh[i].x_t - committed[i].x_t)});
-    worst_p = std::max(worst_p, std::abs(fresh[i].p_a_main - committed[i].p_a_main));
-  }
-  EXPECT_LT(worst_tip, 1e-8);  // the CSV keeps 9 decimals of a metre
-  EXPECT_LT(worst_p, 1.0);     // and 0.1 Pa
-  std::vector<controller::Sample> all, train, held;
-  all = controller::DeflectionSamples(fresh, 581.0, "fresh campaign");
-  controller::SplitHeldOut(all, 7, train, held);
-  controller::TrainingOptions t;
-  t.payload_kg = 581.0;
-  const auto e = controller::Train(train, held, t);
-  const auto kept = controller::DeflectionEstimator::Load(DefaultWeightsPath());
-  std::printf("[ figures  ] regenerated: held-out RMS %.3f mm (committed %.3f mm), max %.3f mm\n",
-              e.info().held_out_rms_mm, kept.info().held_out_rms_mm, e.info().held_out_max_mm);
-  EXPECT_NEAR(e.info().held_out_rms_mm, kept.info().held_out_rms_mm, 0.05);
-  EXPECT_LT(e.info().held_out_rms_mm, 1.5);
-  double worst = 0;
-  for (const auto& s : held) worst = std::max(worst, (e.Estimate(s.x) - kept.Estimate(s.x)).norm());
-  EXPECT_LT(worst, 5e-4);  // the two estimators agree within 0.5 mm on the held-out poses
+  ExpectSameRows(fresh, committed);
+  ExpectWeightsRetrain(committed, DefaultWeightsPath());
+}
+
+//   crane calibrate --realistic --csv data/campaign_581kg_realistic.csv
+//   crane train data/campaign_581kg_realistic.csv --weights-out data/estimator_581kg_realistic.json
+// The whole campaign takes minutes; a pose's readings depend only on its
+// Halton index (its drive starts at the pose before), so its first poses are
+// run here and compared row by row, and the training is repeated in full.
+TEST(Experiment, CommittedRealisticCampaignAndWeightsRegenerate) {
+  const std::string data = std::filesystem::path(DefaultWeightsPath()).parent_path().string();
+  const auto committed = controller::ReadCampaign(data + "/campaign_581kg_realistic.csv");
+  ASSERT_EQ(committed.size(), 800u);
+  CampaignOptions c;
+  c.points = 6;
+  c = RealisticCampaign(c, scenario::LoadScenario(RealisticSensorsFile()).run.sensors);
+  const auto fresh = RunCampaign(DefaultModelPath(), c);
+  ASSERT_EQ(fresh.size(), 12u);
+  ExpectSameRows(fresh, committed);
+  ExpectWeightsRetrain(committed, data + "/estimator_581kg_realistic.json");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 
+#include "controller/kinematics/nominal.h"
 #include "controller/load_pressure.h"
 #include "core/atomic_file.h"
 #include "core/number.h"
@@ -84,9 +85,24 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
       throw InputError(fmt::format("{}: pose {} lacks its measurement {}", where, point,
                                       p.first ? fmt::format("with {} kg", payload_kg) : "without payload"));
     }
+    // The two readings are not at the same cylinder positions (a driven crane's
+    // loops stop within their deadbands, the cylinders give under the payload),
+    // and the tracker's difference holds the rigid motion between them. The
+    // nominal kinematics removes it: delta is the deflection at the unloaded
+    // reading's positions, the definition of eq. 30.
+    const kinematics::CylinderPositions xu{p.first->x_m, p.first->x_k, p.first->x_t},
+        xl{p.second->x_m, p.second->x_k, p.second->x_t};
+    const auto fu = kinematics::TipOf(kinematics::NominalGeometry(), xu),
+               fl = kinematics::TipOf(kinematics::NominalGeometry(), xl);
+    if (!fu || !fl) {
+      throw InputError(fmt::format("{}: pose {}: cylinder positions ({:.4f}, {:.4f}, {:.4f}) m outside the nominal "
+                                   "linkages' range", where, point, (fu ? xl : xu).x_m, (fu ? xl : xu).x_k,
+                                   (fu ? xl : xu).x_t));
+    }
     Sample s;
-    s.x = 0.5 * Eigen::Vector3d(p.first->x_m + p.second->x_m, p.first->x_k + p.second->x_k, p.first->x_t + p.second->x_t);
-    s.delta = Eigen::Vector2d(p.second->tip_x - p.first->tip_x, p.second->tip_z - p.first->tip_z);
+    s.x = Eigen::Vector3d(xu.x_m, xu.x_k, xu.x_t);
+    s.delta = Eigen::Vector2d(p.second->tip_x - p.first->tip_x - (fl->x - fu->x),
+                              p.second->tip_z - p.first->tip_z - (fl->z - fu->z));
     s.p_load_unloaded_bar = LoadPressureBar(p.first->p_a_main, p.first->p_b_main, area_ratio);
     s.p_load_loaded_bar = LoadPressureBar(p.second->p_a_main, p.second->p_b_main, area_ratio);
     out.push_back(s);

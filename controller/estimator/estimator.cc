@@ -21,6 +21,20 @@ Forward Propagate(const Network& n, const Eigen::Vector3d& x) {
   return f;
 }
 
+DeflectionEstimator::DeflectionEstimator(std::vector<Network> members, TrainingInfo info,
+                                         std::optional<PayloadModel> payload)
+    : members_(std::move(members)), info_(std::move(info)), payload_(std::move(payload)) {
+  if (members_.empty() || members_.size() > static_cast<size_t>(kMaxMembers)) {
+    throw std::invalid_argument(fmt::format("an estimator has 1 to {} members, not {}", kMaxMembers, members_.size()));
+  }
+  for (const Network& n : members_) {
+    if (n.x_min != members_[0].x_min || n.x_max != members_[0].x_max || n.y_min != members_[0].y_min ||
+        n.y_max != members_[0].y_max) {
+      throw std::invalid_argument("an estimator's members share one scaling (eq. 31-32, 42-43)");
+    }
+  }
+}
+
 Eigen::Matrix<double, PayloadModel::kTerms, 1> PayloadModel::Basis(const Eigen::Vector3d& u) {
   Eigen::Matrix<double, kTerms, 1> b;
   int k = 0;
@@ -125,14 +139,18 @@ std::string DeflectionEstimator::ToJson() const {
   j["units"] = "m";
   j["deflection"] = "tip with payload minus tip without, same cylinder positions";
   j["hidden"] = kHidden;
-  j["x_min"] = VectorJson(net_.x_min);
-  j["x_max"] = VectorJson(net_.x_max);
-  j["y_min"] = VectorJson(net_.y_min);
-  j["y_max"] = VectorJson(net_.y_max);
-  j["W_h"] = MatrixJson(net_.w_h);
-  j["b_h"] = VectorJson(net_.b_h);
-  j["W_y"] = MatrixJson(net_.w_y);
-  j["b_y"] = VectorJson(net_.b_y);
+  const Network& first = members_.front();
+  j["x_min"] = VectorJson(first.x_min);
+  j["x_max"] = VectorJson(first.x_max);
+  j["y_min"] = VectorJson(first.y_min);
+  j["y_max"] = VectorJson(first.y_max);
+  json members = json::array();
+  for (const Network& n : members_) {
+    members.push_back({{"W_h", MatrixJson(n.w_h)}, {"b_h", VectorJson(n.b_h)}, {"W_y", MatrixJson(n.w_y)},
+                       {"b_y", VectorJson(n.b_y)}});
+  }
+  j["estimate"] = "mean of the members";
+  j["members"] = members;
   j["training"] = {{"method", info_.method},
                    {"data", info_.data},
                    {"payload_kg", info_.payload_kg},
@@ -141,7 +159,8 @@ std::string DeflectionEstimator::ToJson() const {
                    {"training_rms_mm", info_.training_rms_mm},
                    {"held_out_rms_mm", info_.held_out_rms_mm},
                    {"held_out_max_mm", info_.held_out_max_mm},
-                   {"iterations", info_.iterations}};
+                   {"iterations", info_.iterations},
+                   {"members", info_.members}};
   if (payload_) {
     j["payload_model"] = {{"payload_kg", payload_->payload_kg},
                           {"area_ratio", payload_->area_ratio},
@@ -164,26 +183,40 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
   const Reader r(j, where);
   if (r.At("format") != "crane-deflection-estimator") r.Fail("format", "expected \"crane-deflection-estimator\"");
   const json& version = r.At("version");
-  if (!version.is_number_integer() || version != kFormatVersion) {  // compared as JSON: 4294967297 is not 1
-    r.Fail("version", fmt::format("this build reads version {}, the file has {}", kFormatVersion, version.dump()));
+  if (!version.is_number_integer() || (version != 1 && version != kFormatVersion)) {  // compared as JSON: 4294967297 is not 1
+    r.Fail("version", fmt::format("this build reads versions 1 and {}, the file has {}", kFormatVersion, version.dump()));
   }
   const json& hidden = r.At("hidden");
   if (!hidden.is_number_integer() || hidden != kHidden) {
     r.Fail("hidden", fmt::format("expected {} hidden units, the file has {}", kHidden, hidden.dump()));
   }
-  Network n;
-  n.x_min = r.Matrix<3, 1>("x_min");
-  n.x_max = r.Matrix<3, 1>("x_max");
-  n.y_min = r.Matrix<2, 1>("y_min");
-  n.y_max = r.Matrix<2, 1>("y_max");
+  Network scaling;
+  scaling.x_min = r.Matrix<3, 1>("x_min");
+  scaling.x_max = r.Matrix<3, 1>("x_max");
+  scaling.y_min = r.Matrix<2, 1>("y_min");
+  scaling.y_max = r.Matrix<2, 1>("y_max");
   for (int i = 0; i < 3; ++i)
-    if (!(n.x_max(i) > n.x_min(i))) r.Fail("x_max", fmt::format("x_max[{}] must exceed x_min[{}]", i, i));
+    if (!(scaling.x_max(i) > scaling.x_min(i))) r.Fail("x_max", fmt::format("x_max[{}] must exceed x_min[{}]", i, i));
   for (int i = 0; i < 2; ++i)
-    if (!(n.y_max(i) > n.y_min(i))) r.Fail("y_max", fmt::format("y_max[{}] must exceed y_min[{}]", i, i));
-  n.w_h = r.Matrix<kHidden, kInputs>("W_h");
-  n.b_h = r.Matrix<kHidden, 1>("b_h");
-  n.w_y = r.Matrix<kOutputs, kHidden>("W_y");
-  n.b_y = r.Matrix<kOutputs, 1>("b_y");
+    if (!(scaling.y_max(i) > scaling.y_min(i))) r.Fail("y_max", fmt::format("y_max[{}] must exceed y_min[{}]", i, i));
+  auto weights = [&](const Reader& m) {
+    Network n = scaling;
+    n.w_h = m.Matrix<kHidden, kInputs>("W_h");
+    n.b_h = m.Matrix<kHidden, 1>("b_h");
+    n.w_y = m.Matrix<kOutputs, kHidden>("W_y");
+    n.b_y = m.Matrix<kOutputs, 1>("b_y");
+    return n;
+  };
+  std::vector<Network> members;
+  if (version == 1) {
+    members.push_back(weights(r));  // one network, its weights at the top level
+  } else {
+    const json& list = r.At("members");
+    if (!list.is_array() || list.empty() || list.size() > static_cast<size_t>(kMaxMembers)) {
+      r.Fail("members", fmt::format("expected a list of 1 to {} networks", kMaxMembers));
+    }
+    for (size_t i = 0; i < list.size(); ++i) members.push_back(weights(Reader(list[i], fmt::format("{}: members[{}]", where, i))));
+  }
   std::optional<PayloadModel> payload;
   if (j.contains("payload_model")) {
     const Reader p(j["payload_model"], where + ": payload_model");
@@ -229,8 +262,9 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
     info.held_out_rms_mm = number_of("held_out_rms_mm");
     info.held_out_max_mm = number_of("held_out_max_mm");
     info.iterations = count_of("iterations");
+    info.members = count_of("members");
   }
-  return DeflectionEstimator(n, info, payload);
+  return DeflectionEstimator(std::move(members), info, payload);
 }
 
 void DeflectionEstimator::Save(const std::string& path) const {

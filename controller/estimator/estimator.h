@@ -3,6 +3,12 @@
 // delta_z [m]), with the input and output scaling of eq. 30-43. Fixed sizes:
 // evaluating it allocates nothing.
 //
+// Not in the paper: the estimate is the mean of an ensemble of such networks,
+// each fitted from its own initial weights (one member is the paper's
+// estimator). A single fit lands in one of many local minima, and which one
+// depends on the seed: 0.77-0.97 mm of held-out RMS over ten seeds on the
+// shipped campaign; the mean of 32 repeats within 3% (docs/controller.md).
+//
 // Deflection convention: delta = tip with payload - tip without, at the same
 // cylinder positions (delta_z < 0: the tip sinks). The static compensator
 // aims the unloaded tip at reference - delta.
@@ -12,6 +18,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/errors.h"
 
@@ -70,23 +77,34 @@ struct TrainingInfo {
   int training_points = 0, held_out_points = 0;
   double held_out_rms_mm = 0.0, held_out_max_mm = 0.0;
   double training_rms_mm = 0.0;
-  int iterations = 0;
+  int iterations = 0;  // of the longest member's fit
+  int members = 0;
 };
 
 class DeflectionEstimator {
  public:
-  static constexpr int kFormatVersion = 1;
+  static constexpr int kFormatVersion = 2;  // 2: an ensemble; 1 (one network) is still read
+  static constexpr int kMaxMembers = 256;
 
-  DeflectionEstimator() = default;
+  DeflectionEstimator() : members_(1) {}
   DeflectionEstimator(Network n, TrainingInfo info, std::optional<PayloadModel> payload = std::nullopt)
-      : net_(std::move(n)), info_(std::move(info)), payload_(std::move(payload)) {}
+      : DeflectionEstimator(std::vector<Network>{std::move(n)}, std::move(info), std::move(payload)) {}
+  // Members share the scaling of eq. 31-32 and 42-43 (std::invalid_argument otherwise, or when there are
+  // none or more than kMaxMembers).
+  DeflectionEstimator(std::vector<Network> members, TrainingInfo info, std::optional<PayloadModel> payload = std::nullopt);
 
-  // Estimated deflection [m] (x, z) at cylinder positions x [m].
-  Eigen::Vector2d Estimate(const Eigen::Vector3d& x) const { return Propagate(net_, x).s_y; }
+  // Estimated deflection [m] (x, z) at cylinder positions x [m]: the members' mean.
+  Eigen::Vector2d Estimate(const Eigen::Vector3d& x) const {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const Network& n : members_) sum += Propagate(n, x).s_y;
+    return sum / static_cast<double>(members_.size());
+  }
 
-  const Network& network() const { return net_; }
+  const std::vector<Network>& members() const { return members_; }
   const TrainingInfo& info() const { return info_; }
   const std::optional<PayloadModel>& payload_model() const { return payload_; }
+  // The same networks with other records (a command adds the file it trained on).
+  DeflectionEstimator WithInfo(TrainingInfo info) const { return {members_, std::move(info), payload_}; }
 
   // Versioned JSON; Save writes atomically (temporary file, then rename).
   void Save(const std::string& path) const;
@@ -97,7 +115,7 @@ class DeflectionEstimator {
   static DeflectionEstimator FromJson(const std::string& text, const std::string& where);
 
  private:
-  Network net_;
+  std::vector<Network> members_;
   TrainingInfo info_;
   std::optional<PayloadModel> payload_;
 };

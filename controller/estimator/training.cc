@@ -3,7 +3,10 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <random>
+
+#include "core/parallel.h"
 
 namespace crane::controller {
 namespace {
@@ -179,43 +182,51 @@ void BackpropStep(Network& n, const std::vector<Sample>& pts, double eta, double
 DeflectionEstimator Train(const std::vector<Sample>& train, const std::vector<Sample>& held_out,
                           const TrainingOptions& o) {
   if (train.size() < 2) throw std::invalid_argument("training needs at least two points");
+  if (o.members < 1 || o.members > DeflectionEstimator::kMaxMembers) {
+    throw std::invalid_argument(fmt::format("members: {} is not in [1, {}]", o.members, DeflectionEstimator::kMaxMembers));
+  }
   Network base;
   SetScaling(base, train);
-  Network best;
-  double best_cost = INFINITY;
-  int iterations_used = 0;
   const bool lm = o.method == TrainingMethod::kLevenbergMarquardt;
   const int iterations = o.iterations > 0 ? o.iterations : (lm ? 400 : 300000);
   const int restarts = lm ? std::max(1, o.restarts) : 1;
-  for (int k = 0; k < restarts; ++k) {
-    Network n = base;
-    RandomWeights(n, o.seed + 7919u * k);
-    int used = 0;
-    if (lm) {
-      n = LevenbergMarquardt(n, train, o.lambda, iterations, &used);
-    } else {
-      for (used = 0; used < iterations; ++used) BackpropStep(n, train, o.eta, o.lambda);
+  // Each member's initial weights come from its own seed, so the members and
+  // their mean do not depend on the number of threads.
+  std::vector<Network> members(o.members, base);
+  std::vector<int> used(o.members, 0);
+  ParallelFor(o.members, o.jobs, [&](int m, int) {
+    double best_cost = INFINITY;
+    for (int k = 0; k < restarts; ++k) {
+      Network n = base;
+      RandomWeights(n, o.seed + 7919u * static_cast<unsigned>(k) + 104729u * static_cast<unsigned>(m));
+      int it = 0;
+      if (lm) {
+        n = LevenbergMarquardt(n, train, o.lambda, iterations, &it);
+      } else {
+        for (it = 0; it < iterations; ++it) BackpropStep(n, train, o.eta, o.lambda);
+      }
+      const double c = Cost(n, train, o.lambda);
+      if (k == 0 || c < best_cost) {
+        best_cost = c;
+        members[m] = n;
+        used[m] = it;
+      }
     }
-    const double c = Cost(n, train, o.lambda);
-    if (c < best_cost) {
-      best_cost = c;
-      best = n;
-      iterations_used = used;
-    }
-  }
+  });
   TrainingInfo info;
   info.method = lm ? "levenberg-marquardt" : "backprop";
   info.training_points = static_cast<int>(train.size());
   info.held_out_points = static_cast<int>(held_out.size());
-  info.iterations = iterations_used;
-  DeflectionEstimator e(best, info);
-  const FitError tr = Evaluate(e, train), ho = Evaluate(e, held_out);
+  info.iterations = *std::max_element(used.begin(), used.end());
+  info.members = o.members;
   std::optional<PayloadModel> payload;
   if (o.payload_kg > 0) payload = FitPayloadModel(train, o.payload_kg, o.area_ratio);
+  DeflectionEstimator e(members, info);
+  const FitError tr = Evaluate(e, train), ho = Evaluate(e, held_out);
   info.training_rms_mm = tr.rms_mm;
   info.held_out_rms_mm = ho.rms_mm;
   info.held_out_max_mm = ho.max_mm;
-  return DeflectionEstimator(best, info, payload);
+  return DeflectionEstimator(std::move(members), info, payload);
 }
 
 PayloadModel FitPayloadModel(const std::vector<Sample>& train, double payload_kg, double area_ratio) {

@@ -27,7 +27,11 @@ struct TrainingOptions {
   double eta = 1.0;         // learning rate (backprop), section 3.6.3
   double lambda = 1e-4;     // L2 regularization of W_h, eq. 50-51
   unsigned seed = 1;        // initial weights (deterministic)
-  int restarts = 4;         // Levenberg-Marquardt: best of this many initial weights
+  // The ensemble's size (estimator.h): each member fitted from its own
+  // initial weights; 1 is the paper's single network.
+  int members = 32;
+  int restarts = 1;         // Levenberg-Marquardt: each member the best (by its cost) of this many initial weights
+  int jobs = 0;             // threads fitting members (0: one per core); the result does not depend on it
   // > 0: also fit the payload model from the samples' pressures, for this
   // payload [kg] and main-cylinder area ratio (A_b / A_a; 160/100 mm).
   double payload_kg = 0.0;

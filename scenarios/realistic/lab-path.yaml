@@ -3,7 +3,9 @@
 # docs/scenario.md). A base for robustness sweeps.
 name: lab-path-realistic
 payload: 581  # kg
-weights: ../../data/estimator_581kg.json
+# The estimator calibrated on this crane with these transducers (crane calibrate --realistic):
+# their offsets are in its payload model, as a real crane's calibration carries its own.
+weights: ../../data/estimator_581kg_realistic.json
 path:
   from: [0.395, 0.6151, 4.168]   # x_m, x_k, x_t [m], sensor coordinates
   to: [0.4869, 0.6161, 2.015]
