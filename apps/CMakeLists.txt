@@ -2,7 +2,8 @@
 # The bus subcommands and the CLI's common ground, without MuJoCo.
 add_library(crane_cli_base STATIC cli_base.cc deploy_cmd.cc)
 target_include_directories(crane_cli_base PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(crane_cli_base PUBLIC CLI11::CLI11 crane::deploy crane::scenario PRIVATE fmt::fmt crane_warnings)
+target_link_libraries(crane_cli_base PUBLIC CLI11::CLI11 crane::runtime crane::scenario
+                      PRIVATE fmt::fmt nlohmann_json::nlohmann_json crane_warnings)
 
 # crane-deploy: the crane computer's program; links no MuJoCo, OpenGL or ffmpeg.
 add_executable(crane-deploy crane_deploy_main.cc)
@@ -20,7 +21,7 @@ add_executable(crane main.cc kinematics_cmd.cc model_check_cmd.cc experiment_cmd
                render_cmd.cc batch_cmd.cc ecu_cmd.cc stability_cmd.cc adaptation_cmd.cc)
 target_include_directories(crane PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(crane PRIVATE crane_cli_base crane::kinematics crane::controller crane::sim crane::studies crane::renders
-                      crane::deploy crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt crane_warnings)
+                      crane::runtime crane::ecu CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt crane_warnings)
 # Built: MuJoCo in its wheel's folder; installed: the copy in <prefix>/lib (cmake/Install.cmake).
 set_target_properties(crane PROPERTIES BUILD_RPATH "${MUJOCO_LIBRARY_DIR}" INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS crane RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

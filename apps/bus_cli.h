@@ -17,7 +17,7 @@ namespace crane::apps {
 struct Args {
   std::string can, scenario, weights, csv, candump, log, out = "replay.csv";
   double time_scale = 1.0, connect_timeout = 10.0, sync_timeout = 5.0;
-  bool sync = false, mlock = false;
+  bool sync = false, mlock = false, json = false;
   int cpu = -1;
 };
 

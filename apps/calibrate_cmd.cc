@@ -10,7 +10,7 @@
 #include "apps/cli.h"
 #include "scenario/scenario.h"
 #include "sim/model.h"
-#include "studies/campaign.h"
+#include "studies/virtual_campaign.h"
 #include "studies/campaign_evaluation.h"
 #include "controller/paper_parameters.h"
 

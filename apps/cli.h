@@ -10,7 +10,7 @@
 #include <string>
 
 #include "apps/cli_base.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 namespace crane::renders {
 struct RenderOptions;

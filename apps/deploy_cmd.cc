@@ -5,12 +5,13 @@
 
 #include <atomic>
 #include <csignal>
+#include <nlohmann/json.hpp>
 
 #include "apps/bus_cli.h"
 #include "backends/can/fault_proxy.h"
 #include "backends/can/transport.h"
-#include "backends/deploy/deploy.h"
-#include "backends/deploy/replay.h"
+#include "runtime/deploy.h"
+#include "runtime/replay.h"
 #include "scenario/scenario.h"
 
 namespace crane::apps {
@@ -34,6 +35,52 @@ const std::atomic<int>* SignalCount() { return &g_signals; }
 void Say(const std::string& s) {
   fmt::print(stderr, "{}\n", s);
   std::fflush(stderr);
+}
+
+// "" as null: a field that is not there (no fault, no signal) reads as such in the JSON.
+nlohmann::ordered_json TextOrNull(const std::string& s) { return s.empty() ? nlohmann::ordered_json() : s; }
+
+// crane deploy --json: what the text lines say, one object on stdout (warnings stay on stderr).
+nlohmann::ordered_json DeployJson(const runtime::DeployResult& r, const Args& a) {
+  nlohmann::ordered_json j;
+  j["cycles"] = r.cycles;
+  j["mode"] = a.sync ? "sync" : "realtime";
+  j["time_scale"] = a.time_scale;
+  if (!a.sync && r.cycles > 0) {
+    j["period_ms"] = {{"p50", r.timing.p50 * 1e3}, {"p99", r.timing.p99 * 1e3}, {"max", r.timing.max * 1e3},
+                      {"jitter_p99", r.timing.jitter_p99 * 1e3}};
+    j["overruns"] = r.timing.overruns;
+  }
+  j["frames_heard"] = r.frames_heard;
+  j["rejected_frames"] = r.rejected_frames;
+  j["fault"] = TextOrNull(r.fault);
+  j["stopped_by"] = TextOrNull(r.stopped_by);
+  j["stop_time_s"] = r.stop_time;
+  j["verdict"] = r.cycles > 0 ? nlohmann::ordered_json{{"verdict", metrics::VerdictName(r.verdict.verdict)},
+                                                       {"reason", r.verdict.reason}}
+                              : nlohmann::ordered_json();
+  j["log"] = {{"dropped", r.log_dropped}, {"not_written", r.log_not_written}, {"error", TextOrNull(r.log_error)}};
+  j["exit_code"] = runtime::ExitCode(r);
+  return j;
+}
+
+// crane replay --json.
+nlohmann::ordered_json ReplayJson(const runtime::ReplayResult& r, const Args& a, int exit_code) {
+  nlohmann::ordered_json j;
+  j["log"] = a.log;
+  j["cycles"] = r.cycles;
+  j["frames"] = r.frames;
+  j["end_time_s"] = r.end_time;
+  j["fault"] = TextOrNull(r.fault);
+  j["fault_from_log"] = r.fault_from_log;
+  j["refused"] = TextOrNull(r.refused);
+  j["stopped_by"] = TextOrNull(r.stopped_by);
+  j["logged_end"] = TextOrNull(r.logged_end);
+  j["same_end"] = r.logged_end.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.same_end);
+  j["cut"] = TextOrNull(r.cut);
+  j["csv"] = a.out;
+  j["exit_code"] = exit_code;
+  return j;
 }
 
 // The scenario given, or the laboratory path's compensated run.
@@ -68,8 +115,9 @@ Action AddDeploy(CLI::App& sub) {
       ->check(CLI::Range(0.01, 3600.0));
   sub.add_flag("--mlockall", o->mlock, "Lock the process's memory (no page faults in the loop)");
   sub.add_option("--cpu", o->cpu, "Pin the control loop to this CPU")->check(CLI::Range(0, 1023));
+  sub.add_flag("--json", o->json, "Print the result as JSON");
   return [o]() -> int {
-    deploy::DeployOptions d;
+    runtime::DeployOptions d;
     d.sync_timeout_s = o->sync_timeout;
     d.lock_memory = o->mlock;
     d.cpu = o->cpu;
@@ -86,7 +134,7 @@ Action AddDeploy(CLI::App& sub) {
     const auto r = OnBus([&](const std::atomic<int>* stop) {
       d.stop = stop;
       d.signals = SignalCount();
-      return deploy::RunDeploy(d);
+      return runtime::RunDeploy(d);
     });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
     if (r.log_dropped > 0) {
@@ -98,6 +146,10 @@ Action AddDeploy(CLI::App& sub) {
     }
     if (!r.log_error.empty()) fmt::print(stderr, "crane: deploy: log incomplete: {}\n", r.log_error);
     if (!r.refused.empty()) throw InputError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
+    if (o->json) {
+      fmt::print("{}\n", DeployJson(r, *o).dump(2));
+      return runtime::ExitCode(r);
+    }
     const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
                                 : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
                                                         : std::string("no fault");
@@ -112,7 +164,7 @@ Action AddDeploy(CLI::App& sub) {
                  r.timing.jitter_p99 * 1e3, r.timing.overruns, r.rejected_frames, outcome);
     }
     if (r.cycles > 0) fmt::print("deploy: verdict {}: {}\n", metrics::VerdictName(r.verdict.verdict), r.verdict.reason);
-    return deploy::ExitCode(r);
+    return runtime::ExitCode(r);
   };
 }
 
@@ -123,10 +175,17 @@ Action AddReplay(CLI::App& sub) {
   sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
   sub.add_option("--csv", o->out, "CSV of what the controller would have commanded")->capture_default_str();
   DeprecatedOption(sub, "--out", "--csv", o->out);
+  sub.add_flag("--json", o->json, "Print the result as JSON");
   return [o]() -> int {
     const scenario::Scenario sc = ReadScenario(o->scenario);
     const auto est = EstimatorFor(sc, o->weights);
-    const auto r = deploy::Replay(o->log, sc, est ? &*est : nullptr, o->out);
+    const auto r = runtime::Replay(o->log, sc, est ? &*est : nullptr, o->out);
+    // 1: the replayed run faulted, was refused or stopped (a check failed); 3: a cut log replayed to its cut.
+    const int code = !r.fault.empty() || !r.refused.empty() || !r.stopped_by.empty() ? 1 : r.cut.empty() ? 0 : 3;
+    if (o->json) {
+      fmt::print("{}\n", ReplayJson(r, *o, code).dump(2));
+      return code;
+    }
     const std::string end = !r.refused.empty() ? "refused: " + r.refused
                             : !r.fault.empty() ? fmt::format("FAULT {} ({})", r.fault, r.fault_from_log
                                                                                       ? "as the deployment logged it: no frame shows it"
@@ -139,9 +198,7 @@ Action AddReplay(CLI::App& sub) {
     }
     if (!r.cut.empty()) fmt::print("replay: the log is cut: {}; replayed up to its last complete cycle, t = {:.2f} s\n", r.cut, r.end_time);
     fmt::print("wrote {}\n", o->out);
-    // 1: the replayed run faulted, was refused or stopped (a check failed); 3: a cut log replayed to its cut.
-    if (!r.fault.empty() || !r.refused.empty() || !r.stopped_by.empty()) return 1;
-    return r.cut.empty() ? 0 : 3;
+    return code;
   };
 }
 

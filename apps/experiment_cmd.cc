@@ -10,7 +10,7 @@
 #include "renders/gl_context.h"
 #include "renders/plots.h"
 #include "scenario/scenario.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 #include "studies/spec.h"
 #include "controller/paper_parameters.h"
 
@@ -26,7 +26,7 @@ constexpr double kMaxFlexScale = 10.0;   // [-]
 kinematics::CylinderPositions Point(const std::string& option, const std::string& text) {
   const auto v = ParseList(option, text, 3);
   const kinematics::CylinderPositions x{v[0], v[1], v[2]};
-  const std::string bad = kinematics::CheckStroke(kinematics::NominalGeometry(), x);
+  const std::string bad = kinematics::CheckStroke(controller::NominalGeometry(), x);
   if (!bad.empty()) throw InputError(fmt::format("{} {}: {}", option, text, bad));
   return x;
 }

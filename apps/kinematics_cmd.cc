@@ -19,7 +19,7 @@ struct Options {
 
 Action AddKinematics(CLI::App& sub) {
   auto o = std::make_shared<Options>();
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   sub.footer(fmt::format(
       "Coordinates: cylinder positions are position-sensor coordinates, the pin-to-pin length minus a\n"
       "reference length ({:.3f} m main, {:.3f} m knuckle), as in the paper's laboratory path (section 7).\n"

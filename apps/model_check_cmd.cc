@@ -22,8 +22,8 @@ struct Options {
 };
 
 // Section 7: the laboratory path's end (where 56.8 mm was measured) and start.
-constexpr kinematics::CylinderPositions kLabStart = kinematics::kLabPathStart;
-constexpr kinematics::CylinderPositions kLabEnd = kinematics::kLabPathEnd;
+constexpr kinematics::CylinderPositions kLabStart = controller::kLabPathStart;
+constexpr kinematics::CylinderPositions kLabEnd = controller::kLabPathEnd;
 constexpr double kPaperDeflectionMm = 56.8;
 }  // namespace
 
@@ -36,7 +36,7 @@ Action AddModelCheck(CLI::App& sub) {
     auto data = sim::MakeData(model.get());
     mjModel* m = model.get();
     mjData* d = data.get();
-    const sim::Crane crane(m);
+    const sim::CraneModel crane(m);
     const double payload = crane.NominalPayload();
 
     // The equilibrium deflection (the static solve; metrics/deflection.h), not the lockstep runs' static one.
@@ -53,8 +53,8 @@ Action AddModelCheck(CLI::App& sub) {
       freq.push_back({{"x_t", xt}, {"model_rad_s", mode.omega}, {"paper_rad_s", paper}, {"error_pct", err},
                       {"damping_ratio", mode.damping_ratio}, {"tip_mass_kg", mode.tip_mass}});
     }
-    const auto geo = sim::CheckGeometry(m, d, crane, kinematics::NominalGeometry(), 6);
-    const double inverse_err = kinematics::PolynomialInverseMaxError(kinematics::NominalGeometry(), 200);
+    const auto geo = sim::CheckGeometry(m, d, crane, controller::NominalGeometry(), 6);
+    const double inverse_err = kinematics::PolynomialInverseMaxError(controller::NominalGeometry(), 200);
 
     // Hydraulics: 1/k_ff within 5% (main, knuckle) and 15% (telescope, each
     // pair of stages); the sequence the circuit gives.

@@ -181,7 +181,7 @@ Action AddStability(CLI::App& sub) {
   return [o]() -> int {
     studies::StabilityOptions s;
     auto check_xt = [&](const char* option, double v) {
-      const std::string bad = kinematics::CheckStroke(kinematics::NominalGeometry(), {s.x_m, s.x_k, v});
+      const std::string bad = kinematics::CheckStroke(controller::NominalGeometry(), {s.x_m, s.x_k, v});
       if (!std::isfinite(v) || !bad.empty()) {
         throw InputError(fmt::format("{} {}: {}", option, v, bad.empty() ? "not a number" : bad));
       }

@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "apps/cli.h"
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "controller/estimator/training.h"
 #include "controller/paper_parameters.h"
 

@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "controller/deflection_controller.h"
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "controller/estimator/training.h"
 #include "controller/kinematics/nominal.h"
 #include "controller/kinematics/paper_paths.h"
@@ -12,7 +12,7 @@
 #include "sim/analysis.h"
 #include "sim/model.h"
 #include "studies/batch.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 #include <algorithm>
 #include <chrono>
@@ -29,8 +29,8 @@ void BM_MjStepCrane(benchmark::State& state) {
   const bool hydraulic = state.range(0) == 1;
   auto m = sim::LoadModel(hydraulic ? sim::DefaultModelPath() : sim::ServoModelPath());
   auto d = sim::MakeData(m.get());
-  const sim::Crane crane(m.get());
-  sim::SolveStatic(m.get(), d.get(), crane, kinematics::kLabPathStart);
+  const sim::CraneModel crane(m.get());
+  sim::SolveStatic(m.get(), d.get(), crane, controller::kLabPathStart);
   sim::HoldWithActuators(m.get(), d.get(), crane);
   for (auto _ : state) {
     mj_step(m.get(), d.get());
@@ -57,10 +57,10 @@ void BM_MjStepBreakdown(benchmark::State& state) {
   auto ms = sim::LoadModel(sim::ServoModelPath());
   auto dh = sim::MakeData(mh.get());
   auto ds = sim::MakeData(ms.get());
-  const sim::Crane ch(mh.get()), cs(ms.get());
-  sim::SolveStatic(mh.get(), dh.get(), ch, kinematics::kLabPathStart);
+  const sim::CraneModel ch(mh.get()), cs(ms.get());
+  sim::SolveStatic(mh.get(), dh.get(), ch, controller::kLabPathStart);
   sim::HoldWithActuators(mh.get(), dh.get(), ch);
-  sim::SolveStatic(ms.get(), ds.get(), cs, kinematics::kLabPathStart);
+  sim::SolveStatic(ms.get(), ds.get(), cs, controller::kLabPathStart);
   sim::HoldWithActuators(ms.get(), ds.get(), cs);
   const auto& acts = ch.actuators();
   const auto* main = plugins::CylinderCircuitOf(mh.get(), dh.get(), acts[0]);
@@ -133,8 +133,8 @@ void BM_MjStepCraneMoving(benchmark::State& state) {
   auto m = sim::LoadModel(sim::DefaultModelPath());
   auto d = sim::MakeData(m.get());
   auto start = sim::MakeData(m.get());
-  const sim::Crane crane(m.get());
-  sim::SolveStatic(m.get(), start.get(), crane, kinematics::kLabPathStart);
+  const sim::CraneModel crane(m.get());
+  sim::SolveStatic(m.get(), start.get(), crane, controller::kLabPathStart);
   sim::HoldWithActuators(m.get(), start.get(), crane);
   for (int a : crane.actuators()) start->ctrl[a] = 0.6;
   mj_copyData(d.get(), m.get(), start.get());
@@ -153,7 +153,7 @@ void BM_MjStepCraneMoving(benchmark::State& state) {
 BENCHMARK(BM_MjStepCraneMoving);
 
 void BM_ForwardKinematics(benchmark::State& state) {
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   double tm = 0.3;
   for (auto _ : state) {
     benchmark::DoNotOptimize(kinematics::ForwardKinematics(g.dh, tm, -0.4, 3.0));
@@ -163,7 +163,7 @@ void BM_ForwardKinematics(benchmark::State& state) {
 BENCHMARK(BM_ForwardKinematics);
 
 void BM_InverseKinematics(benchmark::State& state) {
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   const auto tip = kinematics::ForwardKinematics(g.dh, 0.3, -0.4, 3.0);
   double x = tip.x;
   for (auto _ : state) {
@@ -174,7 +174,7 @@ void BM_InverseKinematics(benchmark::State& state) {
 BENCHMARK(BM_InverseKinematics);
 
 void BM_ActuatorKinematics(benchmark::State& state) {
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   double xm = 0.4;
   for (auto _ : state) {
     benchmark::DoNotOptimize(kinematics::CylindersToJoints(g, {xm, 0.6, 3.0}));
@@ -185,7 +185,7 @@ BENCHMARK(BM_ActuatorKinematics);
 
 // Arg 0: Table 4's polynomials (eq. 29); arg 1: the exact inverse of eq. 28.
 void BM_InverseActuatorKinematics(benchmark::State& state) {
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   const auto method = state.range(0) == 0 ? kinematics::InverseMethod::kPolynomial : kinematics::InverseMethod::kExact;
   state.SetLabel(state.range(0) == 0 ? "polynomial" : "exact");
   double t = 0.3;
@@ -204,7 +204,7 @@ void BM_ControllerStep(benchmark::State& state) {
   const auto est = controller::DeflectionEstimator::Load(scenario::DefaultWeightsPath());
   controller::ControllerConfig c;
   c.static_compensation = c.dynamic_compensation = c.payload_adaptation = true;
-  controller::DeflectionController ctrl(c, kinematics::NominalGeometry(), &est);
+  controller::DeflectionController ctrl(c, controller::NominalGeometry(), &est);
   ctrl.SetPath(controller::Trajectory({0.395, 0.6151, 4.168}, {0.4869, 0.6161, 2.015}, 0.5, 20.0));
   controller::CraneState s;
   s.position = {0.42, 0.615, 3.5};

@@ -24,8 +24,8 @@ struct Scene {
   sim::DataPtr d = sim::MakeData(m.get());
   renders::TipTrack solid{"compensated", {}, {}}, ghost{"payload", {}, {}}, reference{"reference", {}, {}};
   Scene() {
-    const sim::Crane c(m.get());
-    sim::SolveStatic(m.get(), d.get(), c, kinematics::kLabPathEnd);
+    const sim::CraneModel c(m.get());
+    sim::SolveStatic(m.get(), d.get(), c, controller::kLabPathEnd);
     for (int k = 0; k < 300; ++k) {
       for (auto* t : {&solid, &ghost, &reference}) {
         t->x.push_back(6.2 + 0.001 * k);

@@ -17,8 +17,8 @@
 # craneConfig.cmake makes mujoco::mujoco point at the copy unless the consumer already has a
 # mujoco::mujoco target.
 #
-# With CRANE_RUNTIME_ONLY (a target's build) the package has the runtime targets only (core, io,
-# kinematics, controller, scenario, can, realtime, deploy), crane-deploy and its data, and no MuJoCo.
+# With CRANE_RUNTIME_ONLY (a target's build) the package has the runtime targets only (core, interface,
+# kinematics, controller, scenario, can, runtime), crane-deploy and its data, and no MuJoCo.
 include(CMakePackageConfigHelpers)
 
 set(CRANE_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/crane")
@@ -26,9 +26,9 @@ set(CRANE_INSTALL_PKGDATADIR "${CMAKE_INSTALL_DATADIR}/crane")
 
 # target -> exported name (crane::<name>)
 set(crane_export_targets
-    crane_core:core crane_io:io crane_kinematics:kinematics crane_metrics:metrics crane_controller:controller crane_scenario:scenario
-    crane_can:can crane_realtime:realtime crane_deploy:deploy)
-set(crane_header_dirs core kinematics metrics controller scenario backends/can backends/deploy)
+    crane_core:core crane_interface:interface crane_kinematics:kinematics crane_metrics:metrics crane_controller:controller crane_scenario:scenario
+    crane_can:can crane_runtime:runtime)
+set(crane_header_dirs core kinematics metrics controller scenario backends/can runtime)
 if(NOT CRANE_RUNTIME_ONLY)
   list(APPEND crane_export_targets crane_hydraulics:hydraulics crane_plugins_static:plugins crane_plugins:plugin_library
        crane_sim:sim crane_studies:studies crane_ecu:ecu)
@@ -51,7 +51,7 @@ install(TARGETS ${crane_targets} EXPORT craneTargets
         LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}"
         INCLUDES DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}")
 # The headers, rewritten to the package's include paths at build time (cmake/PackageHeaders.cmake).
-set(crane_header_roots core kinematics metrics controller scenario backends hydraulics plugins sim studies ecu)
+set(crane_header_roots core kinematics metrics controller scenario backends runtime hydraulics plugins sim studies ecu)
 string(JOIN "|" crane_header_roots_regex ${crane_header_roots})
 string(JOIN "|" crane_header_dirs_arg ${crane_header_dirs})
 set(crane_header_sources)

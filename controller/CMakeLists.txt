@@ -1,8 +1,8 @@
-# crane::io: the crane interface and its lifecycle (what every backend implements).
-add_library(crane_io STATIC io/crane_io.cc)
-add_library(crane::io ALIAS crane_io)
-target_include_directories(crane_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(crane_io PUBLIC crane::core fmt::fmt PRIVATE $<BUILD_INTERFACE:crane_warnings>)
+# crane::interface: the crane interface and its lifecycle (what every backend implements).
+add_library(crane_interface STATIC io/crane_io.cc)
+add_library(crane::interface ALIAS crane_interface)
+target_include_directories(crane_interface PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(crane_interface PUBLIC crane::core fmt::fmt PRIVATE $<BUILD_INTERFACE:crane_warnings>)
 
 # crane::controller: the deflection compensator of Figure 3 (no MuJoCo, no
 # allocation in the cyclic step) on its nominal crane, its estimator and training.
@@ -13,11 +13,11 @@ add_library(crane_controller STATIC
   filter/frequency_identifier.cc
   estimator/estimator.cc
   estimator/training.cc
-  estimator/campaign.cc
+  estimator/campaign_file.cc
   compensator/static_compensator.cc
   controller_config.cc
   deflection_controller.cc)
 add_library(crane::controller ALIAS crane_controller)
 target_include_directories(crane_controller PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(crane_controller PUBLIC crane::io crane::kinematics Eigen3::Eigen fmt::fmt
+target_link_libraries(crane_controller PUBLIC crane::interface crane::kinematics Eigen3::Eigen fmt::fmt
                       PRIVATE nlohmann_json::nlohmann_json $<BUILD_INTERFACE:crane_warnings>)

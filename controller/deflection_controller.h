@@ -51,7 +51,7 @@ class DeflectionController {
   // whatever the plant is: how every run builds it. `estimator` must outlive
   // the controller; required if static compensation is on.
   DeflectionController(const ControllerConfig& config, const DeflectionEstimator* estimator)
-      : DeflectionController(config, kinematics::NominalGeometry(), estimator) {}
+      : DeflectionController(config, controller::NominalGeometry(), estimator) {}
   // The same on another belief about the crane (studies of a mis-modelled controller).
   DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                        const DeflectionEstimator* estimator);

@@ -7,11 +7,11 @@
 
 #include "backends/can/codec.h"
 #include "backends/can/transport.h"
-#include "backends/deploy/realtime.h"
+#include "core/pacer.h"
 #include "core/atomic_file.h"
 #include "sim/plant.h"
 #include "sim/sim_crane.h"
-#include "studies/experiment.h"  // FinalValue: the metric lockstep reports
+#include "metrics/deflection.h"  // FinalValue: the metric lockstep reports
 #include "sim/model.h"
 #include "sim/sim_crane.h"
 #include "controller/io/control_period.h"
@@ -35,7 +35,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   auto data = sim::MakeData(model.get());
   mjModel* m = model.get();
   mjData* d = data.get();
-  const sim::Crane crane(m);
+  const sim::CraneModel crane(m);
   sim::PreparePlant(m, d, crane, spec);  // the very plant the lockstep run builds
   sim::SimulatedCrane io(m, d, crane, spec);  // impulses and sensors as lockstep's
   io.Configure(0.0);
@@ -155,7 +155,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       }
     }
   } else {
-    deploy::Pacer pacer(kPeriod, o.time_scale, ticks + 1);
+    core::Pacer pacer(kPeriod, o.time_scale, ticks + 1);
     double last_heartbeat = -1e300, last_heard = -1e300;
     bool neutral = true;
     for (long k = 0; k <= ticks && r.ended.empty(); ++k) {
@@ -191,7 +191,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
     }
     if (r.ended.empty() && r.fault.empty()) r.ended = "the scenario's duration and the allowance are over";
   }
-  r.final_tip_z = studies::FinalValue(times, tips, spec.verdict.window);
+  r.final_tip_z = metrics::FinalValue(times, tips, spec.verdict.window);
   r.verdict = !r.fault.empty() ? metrics::Failed(metrics::Verdict::kFaulted, r.fault)
                                : metrics::Judge(times, {{"tip z", &tips}, {"tip x", &tips_x}}, scenario::QuietFrom(spec),
                                                 spec.verdict);

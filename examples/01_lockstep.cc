@@ -17,7 +17,7 @@ int main() {
   // 2. The plant: the MJCF crane with its hydraulic plugins, at rest at the path's start.
   auto model = sim::LoadModel(sim::DefaultModelPath());
   auto data = sim::MakeData(model.get());
-  const sim::Crane crane(model.get());
+  const sim::CraneModel crane(model.get());
   const double unloaded_z = sim::PreparePlant(model.get(), data.get(), crane, sc.run);
   sim::SimulatedCrane io(model.get(), data.get(), crane, sc.run);
   // 3. The controller with its own nominal crane, behind the crane interface.

@@ -122,7 +122,7 @@ endfunction()
 
 set(src "${PROJECT_SOURCE_DIR}")
 set(can_c "${CRANE_CAN_GENERATED}/crane_can.c")
-set(sim_libs crane_studies crane_sim crane_scenario crane_metrics crane_plugins_static crane_controller crane_io crane_hydraulics crane_kinematics crane_core mujoco::mujoco
+set(sim_libs crane_studies crane_sim crane_scenario crane_metrics crane_plugins_static crane_controller crane_interface crane_hydraulics crane_kinematics crane_core mujoco::mujoco
              -lyaml-cpp -lfmt -lpthread)
 
 # candump_fuzz's first finding, a stack use after scope in the old
@@ -143,7 +143,7 @@ crane_fuzz(sweep_fuzz TEST Fuzz.SweepShortRun
            LIBS ${sim_libs} RUNS 10000 MAX_LEN 1024)
 crane_fuzz(estimator_fuzz TEST Fuzz.EstimatorWeightsShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/estimator_fuzz.cc ${src}/controller/estimator/estimator.cc
-           LIBS crane_controller crane_io crane_kinematics -lfmt RUNS 20000 MAX_LEN 8192)
+           LIBS crane_controller crane_interface crane_kinematics -lfmt RUNS 20000 MAX_LEN 8192)
 crane_fuzz(attributes_fuzz TEST Fuzz.PluginAttributesShortRun
            SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/attributes_fuzz.cc ${src}/plugins/attributes.cc
            LIBS mujoco::mujoco -lfmt RUNS 200000 MAX_LEN 128)

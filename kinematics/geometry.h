@@ -1,5 +1,5 @@
 // The crane's geometry as values the equations take (eq. 1-29). No numbers
-// here: the plant reads its own from the MJCF (sim::Crane, plugins/), the
+// here: the plant reads its own from the MJCF (sim::CraneModel, plugins/), the
 // controller brings its nominal crane (controller/kinematics/nominal.h).
 // Units: metres and radians. Plane: x forward, z up, origin on the slewing
 // axis at the column base (the frame of eq. 1-4).

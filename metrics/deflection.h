@@ -17,9 +17,14 @@
 //     against the unloaded reference run's (studies::CompareStatic).
 #pragma once
 
+#include <vector>
+
 namespace crane::metrics {
 
 // The deflection [mm] of a tip coordinate `loaded` against the unloaded tip's `unloaded` [m].
 inline double DeflectionMm(double loaded, double unloaded) { return (unloaded - loaded) * 1000.0; }
+
+// The mean of z over the last `window` of t [s]: a run's final value (NaN for an empty run).
+double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window);
 
 }  // namespace crane::metrics

@@ -5,7 +5,7 @@
 //   NAME_cylinder      pin-to-pin length at position-sensor zero, retracted and extended stop
 //                      in sensor coordinates [m]
 // The boom joint Q is where the joint's body sits in its parent (x, z). Read by
-// the cylinder plugin (the physics) and by sim::Crane (poses and drawing), so
+// the cylinder plugin (the physics) and by sim::CraneModel (poses and drawing), so
 // that both see one crane, and never the controller's nominal one.
 #pragma once
 

@@ -71,7 +71,7 @@ ComparisonRenderer::ComparisonRenderer(const mjModel* m, const RenderSettings& s
   m_->vis.quality.shadowsize = s.best ? 2048 : 512;
   solid_ = mj_makeData(m_);
   ghost_ = mj_makeData(m_);
-  crane_ = std::make_unique<sim::Crane>(m_);
+  crane_ = std::make_unique<sim::CraneModel>(m_);
   mjv_defaultScene(&scn_);
   mjr_defaultContext(&con_);
   mjv_defaultOption(&opt_);

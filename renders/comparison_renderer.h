@@ -86,7 +86,7 @@ class ComparisonRenderer {
 
   mjModel* m_;
   mjData *solid_, *ghost_;
-  std::unique_ptr<sim::Crane> crane_;
+  std::unique_ptr<sim::CraneModel> crane_;
   RenderSettings s_;
   mjvScene scn_;
   mjrContext con_;

@@ -15,7 +15,7 @@
 
 #include "core/number.h"
 #include "renders/gl_context.h"
-#include "studies/experiment.h"
+#include "studies/run_metrics.h"
 #include "studies/statistics.h"
 
 namespace crane::renders {
@@ -163,9 +163,9 @@ std::string WriteDeflectionPlot(const std::string& experiment, const std::vector
       data += fmt::format("{:.17g} {:.17g}\n", time[i][k], last);
     }
     data += "EOD\n";
-    // The label is the summary's metric: the mean over the settling window (studies/experiment.h).
-    const double settled = 1000.0 * (studies::FinalValue(time[i], z[i], studies::kSettleWindow) -
-                                     (r < 0 ? z[0][0] : studies::FinalValue(time[r], z[r], studies::kSettleWindow)));
+    // The label is the summary's metric: the mean over the settling window (studies/run_metrics.h).
+    const double settled = 1000.0 * (metrics::FinalValue(time[i], z[i], studies::kSettleWindow) -
+                                     (r < 0 ? z[0][0] : metrics::FinalValue(time[r], z[r], studies::kSettleWindow)));
     const std::string motion = std::isfinite(runs[i].motion_max_z_mm)
                                    ? fmt::format("; motion max |dz| {:.1f} mm", runs[i].motion_max_z_mm)
                                    : std::string();

@@ -55,7 +55,7 @@ RenderResult RenderExperiment(const RenderOptions& o) {
     t.name = name;
     auto m = model.get();
     auto d = sim::MakeData(m);
-    const sim::Crane crane(m);
+    const sim::CraneModel crane(m);
     for (int k = 0; k < frames; ++k) {
       mju_copy(d->qpos, recorders[run].frames()[k].qpos.data(), m->nq);
       mj_kinematics(m, d.get());

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "renders/comparison_renderer.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 namespace crane::renders {
 

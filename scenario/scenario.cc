@@ -142,7 +142,7 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
 
   if (!top.Has("path")) top.Fail(node, "path", "missing (required)");
   const Map path(top.Get("path"), "path", where, {"from", "to", "start", "duration", "speed_fraction"});
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   auto point = [&](const std::string& key, std::optional<std::array<double, 3>> fallback) {
     const auto v = path.Triple(key, -100.0, 100.0, "m", fallback);
     const kinematics::CylinderPositions x{v[0], v[1], v[2]};
@@ -274,7 +274,8 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
     r.verdict.motion_from = v.Number("motion_from", 0.0, 36000.0, "s", r.verdict.motion_from);
   }
   if (top.Has("deploy")) {
-    const Map dep(top.Get("deploy"), "deploy", where, {"start_tolerance", "tracking_error_limit", "tracking_error_cycles"});
+    const Map dep(top.Get("deploy"), "deploy", where,
+                  {"start_tolerance", "tracking_error_limit", "tracking_error_cycles", "position_min", "position_max"});
     auto& ds = sc.deploy;
     // The maxima (scenario.h) keep the start check and the watchdog on: they cannot be configured away.
     ds.start_tolerance = dep.Number("start_tolerance", 0.0, DeploySafety::kMaxStartTolerance, "m", ds.start_tolerance);
@@ -286,6 +287,16 @@ Scenario ParseScenarioUnchecked(const YAML::Node& node, const std::string& where
       dep.Fail(dep.Get("tracking_error_cycles"), "deploy.tracking_error_cycles", fmt::format("{} is not a whole number", cycles));
     }
     ds.tracking_error_cycles = static_cast<int>(cycles);
+    ds.position_min = dep.Triple("position_min", 0.0, DeploySafety::kMaxPosition, "m", ds.position_min);
+    ds.position_max = dep.Triple("position_max", 0.0, DeploySafety::kMaxPosition, "m", ds.position_max);
+    for (int i = 0; i < 3; ++i) {
+      if (!(ds.position_max[i] > ds.position_min[i])) {
+        const std::string key = dep.Has("position_max") ? "position_max" : "position_min";
+        dep.Fail(dep.Get(key), fmt::format("deploy.{}[{}]", key, i),
+                 fmt::format("the {} range [{}, {}] m is empty: position_max must exceed position_min", kCylinders[i],
+                             ds.position_min[i], ds.position_max[i]));
+      }
+    }
   }
   return sc;
 }

@@ -5,6 +5,7 @@
 // error naming the file, the line and the key path. Schema: docs/scenario.md.
 #pragma once
 
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -44,6 +45,13 @@ struct DeploySafety {
   // on any cylinder for `tracking_error_cycles` cycles in a row is a fault.
   double tracking_error_limit = 0.05;  // [m]
   int tracking_error_cycles = 50;      // [cycles of 10 ms]
+  // The plausible reading of each position sensor [m] (main, knuckle in sensor coordinates, the
+  // telescope's x_t): the crane's strokes with a margin. A reading outside is a fault of the CAN
+  // layer (backends/can/can_crane.h), which takes these and no numbers of its own. The defaults are
+  // the laboratory crane's end stops (controller/kinematics/nominal.h) with 20 mm (x_t: 20, 25 mm).
+  static constexpr double kMaxPosition = 20.0;  // [m]: a bound on a typo, not on a crane
+  std::array<double, 3> position_min{0.04, 0.07, 0.98};
+  std::array<double, 3> position_max{0.78, 0.82, 8.96};
 };
 
 struct Scenario {

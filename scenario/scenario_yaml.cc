@@ -106,6 +106,10 @@ std::string ScenarioYaml(const Scenario& s) {
   e << YAML::Key << "start_tolerance" << YAML::Value << s.deploy.start_tolerance;
   e << YAML::Key << "tracking_error_limit" << YAML::Value << s.deploy.tracking_error_limit;
   e << YAML::Key << "tracking_error_cycles" << YAML::Value << s.deploy.tracking_error_cycles;
+  e << YAML::Key << "position_min" << YAML::Value;
+  triple(s.deploy.position_min);
+  e << YAML::Key << "position_max" << YAML::Value;
+  triple(s.deploy.position_max);
   e << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

@@ -17,7 +17,7 @@ namespace {
 constexpr double kRestPressureB = 10e5;
 
 // Generalized force left over on the flexible joint and the rope [N m].
-Eigen::Vector2d Residual(const mjModel* m, mjData* d, const Crane& c) {
+Eigen::Vector2d Residual(const mjModel* m, mjData* d, const CraneModel& c) {
   mj_forward(m, d);
   auto r = [&](int dof) { return d->qfrc_passive[dof] + d->qfrc_actuator[dof] - d->qfrc_bias[dof]; };
   return {r(c.flex_dof()), r(c.swing_dof())};
@@ -35,7 +35,7 @@ struct DisableLimits {
 
 }  // namespace
 
-StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x) {
+StaticState SolveStatic(const mjModel* m, mjData* d, const CraneModel& c, const kinematics::CylinderPositions& x) {
   c.SetPose(m, d, x);
   const int qf = m->jnt_qposadr[m->dof_jntid[c.flex_dof()]];
   const int qs = m->jnt_qposadr[m->dof_jntid[c.swing_dof()]];
@@ -63,11 +63,11 @@ StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinem
   return {c.Tip(d), d->qpos[qf]};
 }
 
-EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const Crane& c,
+EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const CraneModel& c,
                                                  const kinematics::CylinderPositions& x, double payload) {
   const double saved = m->body_mass[c.payload_body()];
   struct Restore {
-    mjModel* m; mjData* d; const Crane& c; double mass;
+    mjModel* m; mjData* d; const CraneModel& c; double mass;
     ~Restore() { c.SetPayload(m, d, mass); }
   } restore{m, d, c, saved};
   c.SetPayload(m, d, 0.0);
@@ -77,7 +77,7 @@ EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const Cr
   return {metrics::DeflectionMm(loaded.tip.x, unloaded.tip.x), metrics::DeflectionMm(loaded.tip.z, unloaded.tip.z)};
 }
 
-double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
+double HoldWithActuators(const mjModel* m, mjData* d, const CraneModel& c) {
   mj_forward(m, d);
   const int nv = m->nv;
   const auto& acts = c.actuators();
@@ -121,7 +121,7 @@ double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c) {
   return (A * f - b).norm();
 }
 
-Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x) {
+Mode FirstVerticalMode(mjModel* m, mjData* d, const CraneModel& c, const kinematics::CylinderPositions& x) {
   // Stages rest where the servos hold them; an end stop touched exactly would
   // make the finite differences one-sided.
   DisableLimits no_limits(m);
@@ -171,7 +171,7 @@ VerticalModeChoice MostVerticalMode(const Eigen::VectorXcd& values, const Eigen:
   return best;
 }
 
-GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, const kinematics::CraneGeometry& against,
+GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const CraneModel& c, const kinematics::CraneGeometry& against,
                             int n) {
   const auto& g = c.geometry();
   GeometryCheck out{0, 0, 0};

@@ -18,7 +18,7 @@ struct StaticState {
 // Cylinders held exactly at x (every linkage body placed by the kinematics);
 // solves the flexible joint and the rope for static equilibrium. Leaves d at
 // that state with kinematics done.
-StaticState SolveStatic(const mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x);
+StaticState SolveStatic(const mjModel* m, mjData* d, const CraneModel& c, const kinematics::CylinderPositions& x);
 
 // The equilibrium deflection (metrics/deflection.h: the static solve's metric, crane
 // model-check's; the lockstep runs' is the static deflection), with the one sign: positive when
@@ -30,7 +30,7 @@ struct EquilibriumDeflection {
 
 // The tip solved for equilibrium with `payload` [kg] and without, at the same cylinder
 // positions. Restores the model's payload afterwards.
-EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const Crane& c,
+EquilibriumDeflection SolveEquilibriumDeflection(mjModel* m, mjData* d, const CraneModel& c,
                                                  const kinematics::CylinderPositions& x, double payload);
 
 struct Mode {
@@ -42,7 +42,7 @@ struct Mode {
 // Holds x with the actuators at static equilibrium (servo targets solved for
 // the gravity load), linearizes one step and returns the mode that moves the
 // tip vertically the most per unit of kinetic energy, below 100 rad/s.
-Mode FirstVerticalMode(mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x);
+Mode FirstVerticalMode(mjModel* m, mjData* d, const CraneModel& c, const kinematics::CylinderPositions& x);
 
 // The mode choice of FirstVerticalMode on any discrete-time eigensystem of step h [s] (eigenvalues,
 // and eigenvectors whose first nv entries are the displacement): of the underdamped modes (one of
@@ -58,7 +58,7 @@ VerticalModeChoice MostVerticalMode(const Eigen::VectorXcd& values, const Eigen:
 
 // Sets the servo targets so that the actuators hold the present (static)
 // state; returns the residual of the force balance [N or N m].
-double HoldWithActuators(const mjModel* m, mjData* d, const Crane& c);
+double HoldWithActuators(const mjModel* m, mjData* d, const CraneModel& c);
 
 struct GeometryCheck {
   double fk_max_error;      // |MuJoCo tip - eq. 1-4, 22-28 tip on `against`| [m], rigid and unloaded
@@ -70,7 +70,7 @@ struct GeometryCheck {
 // kinematics on the geometry `against` (the controller's nominal crane: how far
 // its belief is from this plant; the plant's own: whether the MJCF is the
 // crane the equations describe).
-GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const Crane& c, const kinematics::CraneGeometry& against,
+GeometryCheck CheckGeometry(const mjModel* m, mjData* d, const CraneModel& c, const kinematics::CraneGeometry& against,
                             int n);
 
 }  // namespace crane::sim

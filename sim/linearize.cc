@@ -57,7 +57,7 @@ Eigen::VectorXd BalanceScaling(Eigen::MatrixXd a) {
 // of 1e-5 m lifts one off (its column then changes by 45%); from 1e-7 to
 // 1e-6 the stages' columns agree within 2e-6 (every column within 2.5e-4,
 // the spool rate's, which rounding limits).
-StepJacobian LinearizeStep(const mjModel* m, mjData* d, const Crane& crane) {
+StepJacobian LinearizeStep(const mjModel* m, mjData* d, const CraneModel& crane) {
   const int nv = m->nv, na = m->na, nu = m->nu, ns = 2 * nv + na, nsd = m->nsensordata;
   RowMajor A1(ns, ns), B1(ns, nu), C1(nsd, ns), D1(nsd, nu);
   RowMajor A2(ns, ns);

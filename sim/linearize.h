@@ -22,7 +22,7 @@ struct StepJacobian {
 // Central differences of one mj_step at d's state (d itself is left as it was). Each chamber
 // pressure (~1e7 Pa) is stepped by kEpsPressure, everything else by kEpsMechanical (linearize.cc
 // says why).
-StepJacobian LinearizeStep(const mjModel* m, mjData* d, const Crane& crane);
+StepJacobian LinearizeStep(const mjModel* m, mjData* d, const CraneModel& crane);
 inline constexpr double kEpsMechanical = 1e-6;
 inline constexpr double kEpsPressure = 1.0;  // [Pa]
 

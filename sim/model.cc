@@ -74,7 +74,7 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m) {
   return g;
 }
 
-Crane::Crane(const mjModel* m) : geometry_(PlantGeometry(m)) {
+CraneModel::CraneModel(const mjModel* m) : geometry_(PlantGeometry(m)) {
   const auto& g = geometry_;
   auto joint = [&](const char* n) { return Require(m, mjOBJ_JOINT, n); };
   main_ = MakeParts(m, "main", g.main, g.main_range, "column");
@@ -111,8 +111,9 @@ Crane::Crane(const mjModel* m) : geometry_(PlantGeometry(m)) {
 
 }
 
-Crane::LinkageParts Crane::MakeParts(const mjModel* m, const char* name, const kinematics::LinkageLayout& layout,
-                                     const kinematics::CylinderRange& range, const char* parent) {
+CraneModel::LinkageParts CraneModel::MakeParts(const mjModel* m, const char* name,
+                                               const kinematics::LinkageLayout& layout,
+                                               const kinematics::CylinderRange& range, const char* parent) {
   auto mocap = [&](const char* part) {
     const std::string body = fmt::format("{}_{}", name, part);
     const int id = m->body_mocapid[Require(m, mjOBJ_BODY, body.c_str())];
@@ -140,8 +141,8 @@ Crane::LinkageParts Crane::MakeParts(const mjModel* m, const char* name, const k
   return p;
 }
 
-void Crane::PoseLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLayout& layout,
-                        const kinematics::CylinderRange& range, const LinkageParts& parts) const {
+void CraneModel::PoseLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLayout& layout,
+                             const kinematics::CylinderRange& range, const LinkageParts& parts) const {
   const double angle = d->qpos[m->jnt_qposadr[parts.boom_joint]];
   // A joint pressed slightly past its stop is drawn at the stop.
   const double lo = range.reference_length + range.min_position, hi = range.reference_length + range.max_position;
@@ -168,14 +169,14 @@ void Crane::PoseLinkage(const mjModel* m, mjData* d, const kinematics::LinkageLa
   place(parts.rod, p->P + axis * (*pin - range.reference_length - parts.rod_ref), barrel);
 }
 
-void Crane::PoseLinkages(const mjModel* m, mjData* d) const {
+void CraneModel::PoseLinkages(const mjModel* m, mjData* d) const {
   mj_kinematics(m, d);
   PoseLinkage(m, d, geometry_.main, geometry_.main_range, main_);
   PoseLinkage(m, d, geometry_.knuckle, geometry_.knuckle_range, knuckle_);
   mj_kinematics(m, d);
 }
 
-void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex) const {
+void CraneModel::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex) const {
   auto boom_angle = [&](const kinematics::LinkageLayout& layout, double pin_length) {
     const auto p = kinematics::Assemble(layout, pin_length);
     if (!p) throw ModelError(fmt::format("a linkage cannot close at pin length {} m", pin_length));
@@ -203,18 +204,18 @@ void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPosit
   PoseLinkages(m, d);
 }
 
-Crane::CylinderReading Crane::Reading(const mjModel* m, const mjData* d, int circuit) const {
+CraneModel::CylinderReading CraneModel::Reading(const mjModel* m, const mjData* d, int circuit) const {
   const int s = cylinder_sensors_.at(circuit);
   if (s < 0) throw ModelError("the model has no hydraulic sensors (is it crane_servo.xml?)");
   const mjtNum* v = d->sensordata + m->sensor_adr[s];
   return {v[0], v[1], v[2]};
 }
 
-kinematics::TipPosition Crane::Tip(const mjData* d) const {
+kinematics::TipPosition CraneModel::Tip(const mjData* d) const {
   return {d->site_xpos[3 * tip_site_], d->site_xpos[3 * tip_site_ + 2]};
 }
 
-double Crane::PinMismatch(const mjModel*, const mjData* d) const {
+double CraneModel::PinMismatch(const mjModel*, const mjData* d) const {
   double worst = 0.0;
   for (const auto& s : pin_sites_)
     for (int a = 0; a < 3; ++a)
@@ -223,7 +224,7 @@ double Crane::PinMismatch(const mjModel*, const mjData* d) const {
   return worst;
 }
 
-void Crane::SetPayload(mjModel* m, mjData* d, double mass) const {
+void CraneModel::SetPayload(mjModel* m, mjData* d, double mass) const {
   if (!(mass >= 0.0) || !std::isfinite(mass)) throw ModelError(fmt::format("payload mass {} kg is not >= 0", mass));
   const double scale = nominal_payload_ > 0 ? mass / nominal_payload_ : 0.0;
   m->body_mass[payload_body_] = mass;

@@ -52,11 +52,11 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m);
 // Names and indices of the crane's parts in a compiled model, the pose
 // assembly from cylinder positions, and the drawing of the linkages: all on
 // the plant's own geometry, never the controller's nominal one.
-class Crane {
+class CraneModel {
  public:
   // Throws ModelError naming the first missing joint, body, site, actuator or
   // numeric.
-  explicit Crane(const mjModel* m);
+  explicit CraneModel(const mjModel* m);
 
   // The plant's geometry (PlantGeometry of the model).
   const kinematics::CraneGeometry& geometry() const { return geometry_; }

@@ -4,7 +4,7 @@
 
 namespace crane::sim {
 
-void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& ov) {
+void ApplyModelOverrides(mjModel* m, const CraneModel& crane, const ModelOverrides& ov) {
   if (ov.flex_stiffness) m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]] = *ov.flex_stiffness;
   if (ov.flex_damping) m->dof_damping[crane.flex_dof()] = *ov.flex_damping;
   if (ov.telescope_friction) {
@@ -12,7 +12,7 @@ void ApplyModelOverrides(mjModel* m, const Crane& crane, const ModelOverrides& o
   }
 }
 
-double PreparePlant(mjModel* m, mjData* d, const Crane& crane, const RunSpec& spec) {
+double PreparePlant(mjModel* m, mjData* d, const CraneModel& crane, const RunSpec& spec) {
   ApplyModelOverrides(m, crane, spec.overrides);
   crane.SetPayload(m, d, 0.0);
   const double unloaded_tip_z = SolveStatic(m, d, crane, spec.to).tip.z;

@@ -7,13 +7,13 @@ namespace crane::sim {
 
 using controller::IoStatus;
 
-SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane) : m_(m), d_(d), crane_(crane) {
+SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const CraneModel& crane) : m_(m), d_(d), crane_(crane) {
   if (!crane.hydraulic()) throw InputError("the simulated crane needs the hydraulic model (mjcf/crane.xml)");
   // mj_step1 / mj_step2 split: sensors are current when read, ctrl set between.
   mj_step1(m_, d_);
 }
 
-SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane, const scenario::RunSpec& spec)
+SimulatedCrane::SimulatedCrane(const mjModel* m, mjData* d, const CraneModel& crane, const scenario::RunSpec& spec)
     : SimulatedCrane(m, d, crane) {
   SetLoadImpulses(spec.impulses);
   SetSensors(spec.sensors);

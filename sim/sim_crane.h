@@ -23,10 +23,10 @@ class SimulatedCrane : public controller::CraneInterface {
  public:
   // Drives m and d (not owned) from their present state; the crane must be
   // the hydraulic one.
-  SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane);
+  SimulatedCrane(const mjModel* m, mjData* d, const CraneModel& crane);
   // The same with what a run's spec asks of the simulated crane: every load
   // impulse and the sensor model (how lockstep and the virtual ECU build it).
-  SimulatedCrane(const mjModel* m, mjData* d, const Crane& crane, const scenario::RunSpec& spec);
+  SimulatedCrane(const mjModel* m, mjData* d, const CraneModel& crane, const scenario::RunSpec& spec);
 
   // The transducers between the plant and the controller (sim/sensors.h);
   // ideal ones (the default) report the exact state.
@@ -58,7 +58,7 @@ class SimulatedCrane : public controller::CraneInterface {
  private:
   const mjModel* m_;
   mjData* d_;
-  const Crane& crane_;
+  const CraneModel& crane_;
   double impulse_from_ = 0.0, impulse_to_ = 0.0, impulse_force_ = 0.0;
   std::vector<Impulse> impulses_;
   size_t next_impulse_ = 0;

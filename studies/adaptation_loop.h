@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "metrics/verdict.h"
-#include "studies/experiment.h"
+#include "studies/lockstep.h"
 
 namespace crane::studies {
 

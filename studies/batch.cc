@@ -25,7 +25,7 @@
 #include "core/atomic_file.h"
 #include "sim/model.h"
 #include "sim/model_source.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 #include "studies/row_metrics.h"
 #include "studies/statistics.h"
 

@@ -12,8 +12,9 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "scenario/scenario.h"
-#include "studies/experiment.h"
-#include "studies/paper_experiments.h"
+#include "studies/lockstep.h"
+#include "studies/run_metrics.h"
+#include "studies/experiments.h"
 
 namespace crane::studies {
 

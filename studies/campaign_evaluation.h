@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "studies/campaign.h"
+#include "studies/virtual_campaign.h"
 
 namespace crane::studies {
 

@@ -15,13 +15,13 @@ namespace {
 
 
 // At rest at x, held by the hydraulics.
-void Rest(const mjModel* m, mjData* d, const Crane& c, const kinematics::CylinderPositions& x) {
+void Rest(const mjModel* m, mjData* d, const CraneModel& c, const kinematics::CylinderPositions& x) {
   SolveStatic(m, d, c, x);
   HoldWithActuators(m, d, c);
   mj_forward(m, d);
 }
 
-int StageQpos(const mjModel* m, const Crane& c, int stage) {
+int StageQpos(const mjModel* m, const CraneModel& c, int stage) {
   return m->jnt_qposadr[m->actuator_trnid[2 * c.actuators()[2 + stage]]];
 }
 
@@ -31,7 +31,7 @@ PaperVelocity PaperFeedforwardVelocity(int circuit) {
   return {1.0 / controller::kFeedforwardOut[circuit], 1.0 / controller::kFeedforwardIn[circuit]};
 }
 
-double SteadyVelocity(const mjModel* m, mjData* d, const Crane& c, int circuit, double u,
+double SteadyVelocity(const mjModel* m, mjData* d, const CraneModel& c, int circuit, double u,
                       const kinematics::CylinderPositions& x, double t_from, double t_to) {
   Rest(m, d, c, x);
   const double t0 = d->time;
@@ -49,9 +49,9 @@ double SteadyVelocity(const mjModel* m, mjData* d, const Crane& c, int circuit, 
   return (c.Reading(m, d, circuit).position - x0) / (d->time - ta);
 }
 
-std::vector<FeedforwardCheck> MeasureFeedforward(const mjModel* m, mjData* d, const Crane& c) {
+std::vector<FeedforwardCheck> MeasureFeedforward(const mjModel* m, mjData* d, const CraneModel& c) {
   const auto& g = c.geometry();
-  const auto start = kinematics::kLabPathStart;
+  const auto start = controller::kLabPathStart;
   const double retracted = g.telescope_retracted;
   const double stages12 = retracted + g.telescope_strokes[0] + g.telescope_strokes[1];
   struct Case {
@@ -80,9 +80,9 @@ std::vector<FeedforwardCheck> MeasureFeedforward(const mjModel* m, mjData* d, co
   return out;
 }
 
-TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const Crane& c, double u, double t_max) {
+TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const CraneModel& c, double u, double t_max) {
   const auto& g = c.geometry();
-  const auto start = kinematics::kLabPathStart;
+  const auto start = controller::kLabPathStart;
   Rest(m, d, c, {start.x_m, start.x_k, u > 0 ? g.telescope_retracted : g.TelescopeMax()});
   TelescopeMotion r;
   r.start_s.fill(NAN);

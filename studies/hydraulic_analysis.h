@@ -19,7 +19,7 @@ PaperVelocity PaperFeedforwardVelocity(int circuit);  // 0 main, 1 knuckle, 2 te
 // Mean velocity [m/s] of circuit's position sensor between t_from and t_to [s]
 // after the valve of `circuit` steps to command u at rest at x (held by
 // HoldWithActuators, other valves closed), with the model's payload.
-double SteadyVelocity(const mjModel* m, mjData* d, const sim::Crane& c, int circuit, double u,
+double SteadyVelocity(const mjModel* m, mjData* d, const sim::CraneModel& c, int circuit, double u,
                       const kinematics::CylinderPositions& x, double t_from = 1.0, double t_to = 3.0);
 
 struct FeedforwardCheck {
@@ -33,7 +33,7 @@ struct FeedforwardCheck {
 
 // Main and knuckle both ways from the laboratory start; the telescope both
 // ways with stages 1-2 moving and with stages 3-4 moving.
-std::vector<FeedforwardCheck> MeasureFeedforward(const mjModel* m, mjData* d, const sim::Crane& c);
+std::vector<FeedforwardCheck> MeasureFeedforward(const mjModel* m, mjData* d, const sim::CraneModel& c);
 
 struct TelescopeMotion {
   std::array<double, 4> start_s;  // when each stage has moved 10 mm [s]; NaN if it never did
@@ -43,6 +43,7 @@ struct TelescopeMotion {
 
 // Full telescope command u (+1 out from retracted, -1 in from fully out) for
 // up to t_max [s] at the laboratory start's main and knuckle positions.
-TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const sim::Crane& c, double u, double t_max = 45.0);
+TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const sim::CraneModel& c, double u,
+                                         double t_max = 45.0);
 
 }  // namespace crane::studies

@@ -34,7 +34,7 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   const double zf = FinalTipZ(r);
   put("final_tip_z_m", zf, incomplete);
   put("final_tip_range_mm", FinalTipRangeMm(r), incomplete);
-  // The paper's static metrics (studies/experiment.h): only between settled runs.
+  // The paper's static metrics (studies/run_metrics.h): only between settled runs.
   const Judged unc_judged = uncompensated ? Judged{"the uncompensated reference run", uncompensated->final_z,
                                                    uncompensated->verdict}
                                            : Judged{};
@@ -46,7 +46,7 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   } else {
     row["reduction_pct"] = nullptr;  // no compensator: nothing to reduce
   }
-  // During the motion, against the unloaded run at the same time (studies/experiment.h).
+  // During the motion, against the unloaded run at the same time (studies/run_metrics.h).
   const auto [from, to] = MotionWindow(spec);
   const MotionDeviation mo = CompareMotion(Trace(r, "this run"), {&unloaded.time, &unloaded.tip_x, &unloaded.tip_z,
                                                                   "the unloaded reference run"}, from, to);

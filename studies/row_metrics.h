@@ -1,4 +1,4 @@
-// One case's metrics against its reference runs (studies/experiment.h's UnloadedReference and
+// One case's metrics against its reference runs (studies/lockstep.h's UnloadedReference and
 // UncompensatedReference): a batch row, and the `metrics` of `crane run FILE.yaml`'s summary.
 #pragma once
 
@@ -7,7 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "studies/experiment.h"
+#include "studies/lockstep.h"
+#include "studies/run_metrics.h"
 
 namespace crane::studies {
 

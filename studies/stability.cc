@@ -13,7 +13,7 @@
 #include "sim/linearize.h"
 #include "sim/model.h"
 #include "sim/plant.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 namespace crane::studies {
 
@@ -42,7 +42,7 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   mjModel* m = model.get();
   auto data = MakeData(m);
   mjData* d = data.get();
-  const Crane crane(m);
+  const CraneModel crane(m);
   if (!crane.hydraulic()) throw InputError("the stability analysis needs the hydraulic crane (mjcf/crane.xml)");
 
   RunSpec spec;
@@ -313,7 +313,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
     // with the smaller check impulse.
     const auto base = LoadModel(report.model);
     const auto linear_base = o.linear_valve ? LoadModel(report.model, {{"main", {{"deadband_scale", 0.0}}}}) : nullptr;
-    const int main_act = base->actuator_actadr[Crane(base.get()).actuators()[0]];
+    const int main_act = base->actuator_actadr[CraneModel(base.get()).actuators()[0]];
     const double ratio = controller::ControllerConfig{}.main_area_ratio;
     struct Job {
       int row;

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "kinematics/kinematics.h"
-#include "studies/experiment.h"
+#include "studies/run_metrics.h"
 #include "controller/io/control_period.h"
 #include "controller/paper_parameters.h"
 

@@ -26,7 +26,7 @@ crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulic
 crane_test(experiment_test crane::studies crane::sim crane::controller)
 crane_test(slow_motion_test crane::studies crane::sim crane::controller)
 crane_test(sensors_test crane::studies crane::sim crane::plugins yaml-cpp)
-crane_test(lifecycle_test crane::sim crane::can)
+crane_test(lifecycle_test crane::sim crane::can crane::runtime)
 crane_test(campaign_test crane::studies crane::sim crane::controller)
 crane_test(render_test crane::renders)
 crane_test(batch_test crane::studies crane::sim fmt::fmt)
@@ -43,7 +43,7 @@ crane_test(cli_conventions_test nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_conventions_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_conventions_test crane)
-crane_test(cli_test crane::controller crane::can fmt::fmt nlohmann_json::nlohmann_json)
+crane_test(cli_test crane::controller crane::can crane::runtime fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_MJCF_DIR="${CRANE_MJCF_DIR}" CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test crane)
@@ -74,8 +74,8 @@ add_test(NAME CanCodec.CantoolsReadsTheFrames
                  ${PROJECT_SOURCE_DIR}/backends/can/crane.dbc $<TARGET_FILE:can_codec_test>)
 
 # The frame decoder under libFuzzer: fuzz/CMakeLists.txt, with the other fuzz targets.
-crane_test(can_crane_test crane::can fmt::fmt)
-crane_test(can_transport_test crane::can)
+crane_test(can_crane_test crane::can crane::runtime fmt::fmt)
+crane_test(can_transport_test crane::can crane::runtime)
 
 # Deployment end to end: deploy and ecu-sim as two processes over UDP on
 # loopback (this kernel has no CAN), 8x real time.
@@ -90,13 +90,13 @@ add_test(NAME Deploy.EveryEndReplaysTheSame
 set_tests_properties(Deploy.EveryEndReplaysTheSame PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 
 # The deploy loop and the virtual ECU on two threads (sync mode): no allocation in the cycle.
-crane_test(deploy_loop_test crane::deploy crane::ecu fmt::fmt)
+crane_test(deploy_loop_test crane::runtime crane::ecu fmt::fmt)
 # What a scenario may ask of the deployment (maxima, derived durations), the start path, log timestamps.
-crane_test(deploy_config_test crane::deploy crane::scenario crane::can fmt::fmt)
+crane_test(deploy_config_test crane::runtime crane::scenario crane::can fmt::fmt)
 # Every wait of the deployment ends at a signal (handshake, sync wait, pacer, final flush); the logs' writer.
-crane_test(deploy_signal_test crane::deploy crane::can fmt::fmt)
+crane_test(deploy_signal_test crane::runtime crane::can fmt::fmt)
 # Replay's own stall check on synthetic real-time logs (4 periods late trips, 2 do not).
-crane_test(replay_stall_test crane::deploy crane::scenario crane::can fmt::fmt)
+crane_test(replay_stall_test crane::runtime crane::scenario crane::can fmt::fmt)
 
 # Faults injected between deploy and ecu-sim by crane can-proxy (sync mode: exact cycles).
 add_test(NAME FaultInjection.EveryFaultNeutralWithinOneCycle
@@ -151,7 +151,7 @@ set_tests_properties(Package.ConsumerBuildsAgainstAMovedInstall PROPERTIES TIMEO
 # (tests/vcan_vm_test.sh; fails, naming them, without qemu or the kernel files scripts/setup.sh provides).
 add_executable(can_vm_probe can_vm_probe.cc)
 target_include_directories(can_vm_probe PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(can_vm_probe PRIVATE crane::can fmt::fmt crane_warnings)
+target_link_libraries(can_vm_probe PRIVATE crane::can crane::runtime fmt::fmt crane_warnings)
 # `crane ecu-sim`'s own code without the workstation CLI's renderer libraries (tests/can_vm_ecu_main.cc).
 add_executable(can_vm_ecu can_vm_ecu_main.cc ${PROJECT_SOURCE_DIR}/apps/ecu_cmd.cc)
 target_include_directories(can_vm_ecu PRIVATE ${PROJECT_SOURCE_DIR})

@@ -34,7 +34,10 @@ prefix=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$tree/CMakeCache.txt" 2> /de
 stage="$tree/stage"
 share="$stage$prefix/share/crane"
 [ -n "$prefix" ] || fail "no $tree/CMakeCache.txt: the packages are installed, so scripts/build_arm64.sh should have configured it"
-for f in "$stage$prefix/bin/crane-deploy" "$share/data/estimator_581kg.json" "$share/scenarios/lab-path/compensated.yaml"; do
+for f in "$stage$prefix/bin/crane-deploy" "$share/data/estimator_581kg.json" \
+         "$share/scenarios/lab-path/compensated.yaml" \
+         "$stage$prefix/include/crane/runtime/deploy.h" "$stage$prefix/include/crane/core/pacer.h" \
+         "$stage$prefix/lib/libcrane_runtime.a"; do
   [ -f "$f" ] || fail "the staged install has no $f (scripts/build_arm64.sh stages it)"
 done
 for f in "$tree/bin/crane-deploy" "$stage$prefix/bin/crane-deploy"; do

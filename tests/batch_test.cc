@@ -14,7 +14,7 @@
 
 #include "studies/batch.h"
 #include "tests/test_files.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 #include "studies/statistics.h"
 #include "scenario/scenario.h"
 

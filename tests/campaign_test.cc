@@ -1,4 +1,4 @@
-// The laser-tracker campaign (studies/campaign.h): its defaults are today's
+// The laser-tracker campaign (studies/virtual_campaign.h): its defaults are today's
 // campaign (the shipped data); the realistic one drives each pose with the
 // position controller, reads noisy transducers and a noisy tracker, and is
 // the same for a seed whatever the number of jobs.
@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <vector>
 
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "scenario/run_spec.h"
 #include "sim/model.h"
-#include "studies/campaign.h"
+#include "studies/virtual_campaign.h"
 
 namespace crane::studies {
 namespace {

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "tests/can_safety.h"
+#include "tests/test_files.h"
 #include "backends/can/transport.h"
 
 namespace crane::can {
@@ -36,7 +38,7 @@ class Bus : public ::testing::Test {
       }
     }
     ASSERT_TRUE(ecu_side_) << "no free loopback ports";
-    crane_ = std::make_unique<CanCrane>(*controller_side_);
+    crane_ = std::make_unique<CanCrane>(*controller_side_, test::DefaultCanOptions());
     Arm();
   }
   // Configured and active (no handshake in these tests: the fake ECU speaks when told).
@@ -149,6 +151,50 @@ TEST_F(Bus, SilentCraneGoesNeutralWithinOneCycleAndStaysLatched) {
   EcuSends();
   EXPECT_EQ(Cycle(13), IoStatus::kOk) << crane_->fault();
   EXPECT_NEAR(EcuReceives().valve[0], 0.5, 1e-4);
+}
+
+// The plausible ranges are the deploy configuration's (a scenario's deploy block, through
+// runtime::CanSafety), not the CAN layer's: a shorter main stroke there faults a reading the
+// default accepts, a longer one accepts a reading the default faults.
+TEST_F(Bus, TheDeployConfigurationsStrokesAreWhatTheSafetyCheckAccepts) {
+  const std::string dir = test::Dir("can_crane_ranges");
+  auto with_main_max = [&](double max) {
+    const std::string yaml = fmt::format("name: ranges\npath:\n  from: [0.395, 0.6151, 4.168]\n"
+                                         "deploy:\n  position_max: [{}, 0.82, 8.96]\n", max);
+    const auto sc = scenario::LoadScenario(test::Write(dir, fmt::format("max{}.yaml", max), yaml));
+    EXPECT_EQ(sc.deploy.position_max[0], max);
+    crane_ = std::make_unique<CanCrane>(*controller_side_, 0.01, runtime::CanSafety(sc.deploy));
+    Arm();
+  };
+  int k = 0;
+  Steady(k);  // the default configuration: the main cylinder at 0.4 m is plausible
+  EcuSends(1.2);
+  EXPECT_EQ(Cycle(k++), IoStatus::kFault) << "the default's main range ends at 0.78 m";
+  EcuReceives();
+
+  with_main_max(0.35);
+  EcuSends(0.4);
+  EXPECT_EQ(Cycle(k++), IoStatus::kFault);
+  EXPECT_NE(crane_->fault().find("cylinder 0 at 0.4000 m is outside its plausible range [0.04, 0.35] m"),
+            std::string::npos) << crane_->fault();
+  EcuReceives();
+
+  with_main_max(1.3);
+  EcuSends(1.2);
+  EXPECT_EQ(Cycle(k++), IoStatus::kOk) << crane_->fault();
+  EcuReceives();
+
+  // An empty range is refused where the CAN layer is made, naming the keys that give it.
+  can::SafetyConfig empty = test::DefaultCanSafety();
+  empty.x_max[2] = empty.x_min[2];
+  try {
+    CanCrane c(*controller_side_, 0.01, empty);
+    ADD_FAILURE() << "an empty range was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cylinder 2's plausible range [0.98, 0.98] m is empty"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("deploy.position_max"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(Bus, GarbageFaultsAndImplausibleSensorsFault) {
@@ -266,7 +312,7 @@ TEST_F(Bus, ForeignTrafficIsCountedNotAFault) {
 TEST_F(Bus, RejectedFramesAreLoggedAsReceivedWithTheReason) {
   std::FILE* log = std::tmpfile();
   ASSERT_TRUE(log);
-  crane_ = std::make_unique<CanCrane>(*controller_side_, 0.01, SafetyConfig{}, log);
+  crane_ = std::make_unique<CanCrane>(*controller_side_, 0.01, test::DefaultCanSafety(), log);
   Arm();
   int k = 0;
   Steady(k);
@@ -335,7 +381,7 @@ TEST(CanCraneBound, EndlessTrafficIsBoundedAndFaults) {
     }
     const std::string& name() const override { return n; }
   } bus;
-  CanCrane crane(bus);
+  CanCrane crane(bus, test::DefaultCanOptions());
   crane.Configure(0.0);
   controller::CraneState st;
   EXPECT_EQ(crane.Read(0.0, 0.01, st), IoStatus::kFault);

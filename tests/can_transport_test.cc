@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "tests/can_safety.h"
 #include "backends/can/fault_proxy.h"
 #include "backends/can/transport.h"
 
@@ -198,7 +199,7 @@ TEST_F(Pair, ErrorRemoteAndStandardFrames) {
 TEST_F(Pair, CanCraneFaultsOnTheFirstErrorFrame) {
   std::FILE* log = std::tmpfile();
   ASSERT_TRUE(log);
-  CanCrane crane(*bus_, 0.01, {}, log);
+  CanCrane crane(*bus_, 0.01, test::DefaultCanSafety(), log);
   ASSERT_EQ(crane.Configure(0.0), IoStatus::kOk);
   ASSERT_EQ(crane.Activate(0.0), IoStatus::kOk);
   Encoder ecu;
@@ -299,7 +300,7 @@ class Pace : public Pair {
  protected:
   void SetUp() override {
     Pair::SetUp();
-    crane_ = std::make_unique<CanCrane>(*bus_, 0.01);
+    crane_ = std::make_unique<CanCrane>(*bus_, 0.01, test::DefaultCanSafety());
     Rearm();
   }
   // A fresh start: the operator's reset, configured and active.

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "backends/can/can_crane.h"
+#include "tests/can_safety.h"
 #include "backends/can/fault_proxy.h"
 #include "backends/can/transport.h"
 
@@ -70,7 +71,7 @@ struct Outcome {
   double longest_write = 0;
 };
 Outcome WriteUntilFault(Transport& bus, int cycles) {
-  CanCrane crane(bus, 0.01);
+  CanCrane crane(bus, 0.01, test::DefaultCanSafety());
   crane.Configure(0.0);
   crane.Activate(0.0);
   Outcome o;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "tests/can_safety.h"
 #include "tests/run_shell.h"
 #include "controller/kinematics/nominal.h"
 
@@ -40,7 +41,7 @@ TEST(Cli, KinematicsJsonMatchesTheLibrary) {
   const auto r = RunCrane("kinematics --xm 0.395 --xk 0.6151 --xt 4.168 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
-  const auto& g = crane::kinematics::NominalGeometry();
+  const auto& g = crane::controller::NominalGeometry();
   const auto tip = crane::kinematics::TipOf(g, {0.395, 0.6151, 4.168});
   EXPECT_DOUBLE_EQ(j["tip_x_m"].get<double>(), tip->x);
   EXPECT_DOUBLE_EQ(j["tip_z_m"].get<double>(), tip->z);
@@ -363,7 +364,7 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
       std::FILE* file = std::fopen(log.c_str(), "w");
       ASSERT_TRUE(file);
       Queue bus;
-      CanCrane crane(bus, 0.01, {}, file);
+      CanCrane crane(bus, 0.01, test::DefaultCanSafety(), file);
       crane.Configure(0.0);
       crane.Activate(0.0);
       Encoder ecu;

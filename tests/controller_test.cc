@@ -13,7 +13,7 @@
 
 #include "controller/compensator/static_compensator.h"
 #include "controller/deflection_controller.h"
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "controller/estimator/estimator.h"
 #include "controller/estimator/training.h"
 #include "controller/filter/bandpass.h"
@@ -211,7 +211,7 @@ TEST(FrequencyIdentifier, ControllerUsesEquation54UntilItIdentifiesAndAfterReset
   cfg.dynamic_compensation = true;
   ControllerConfig ident = cfg;
   ident.frequency_identification = true;
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   DeflectionController a(cfg, g, nullptr), b(ident, g, nullptr);
   CraneState s;
   s.position = {0.395, 0.6151, 3.288};
@@ -506,9 +506,9 @@ TEST(StaticCompensator, MovesTheUnloadedTipByMinusTheEstimate) {
   n.y_min << -1e-9, -0.05 - 1e-9;
   n.y_max << 1e-9, -0.05 + 1e-9;
   const DeflectionEstimator e(n, {});
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   const StaticCompensator c(g, e);
-  const kinematics::CylinderPositions ref = kinematics::kLabPathEnd;
+  const kinematics::CylinderPositions ref = controller::kLabPathEnd;
   const auto r = c.Modify(ref);
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.modified.x_t, ref.x_t);
@@ -612,7 +612,7 @@ TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
   ControllerConfig cfg;
   cfg.static_compensation = true;
   cfg.dynamic_compensation = false;
-  DeflectionController c(cfg, kinematics::NominalGeometry(), &e);
+  DeflectionController c(cfg, controller::NominalGeometry(), &e);
   c.SetPath(Trajectory({0.4869, 0.6161, 2.015}, {0.4869, 0.6161, 2.015}, 0.5, 1.0));
   CraneState s;
   s.position = {0.4869, 0.6161, 2.015};
@@ -651,7 +651,7 @@ TEST(Controller, PressureModelTakesTheMotionsLoadPressureRampOutOfUComp) {
     cfg.static_compensation = cfg.dynamic_compensation = true;
     cfg.payload_adaptation = false;  // scale 1: the model's p1
     cfg.dynamic_pressure_model = model;
-    DeflectionController c(cfg, kinematics::NominalGeometry(), &e);
+    DeflectionController c(cfg, controller::NominalGeometry(), &e);
     // x_t 4.0 -> 2.0 m over 20 s at constant speed (0.1 m/s): u_t falls 0.04 per s, p1 0.8 bar/s.
     c.SetPath(Trajectory({0.45, 0.62, 4.0}, {0.45, 0.62, 4.0}, 0.0, 1.0));
     CraneState s;
@@ -685,7 +685,7 @@ TEST(Controller, PressureModelTakesTheMotionsLoadPressureRampOutOfUComp) {
 }
 
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
-  const auto& g = kinematics::NominalGeometry();
+  const auto& g = controller::NominalGeometry();
   // A payload model, so that the adaptation's path runs too.
   const DeflectionEstimator e(SmallNetwork(), {}, FlatPayloadModel());
   ControllerConfig cfg;

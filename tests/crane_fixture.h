@@ -1,4 +1,4 @@
-// The shipped crane loaded for a test: model, data and the Crane binding.
+// The shipped crane loaded for a test: model, data and the CraneModel binding.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,21 +10,21 @@
 
 namespace crane::sim::testing {
 
-inline constexpr kinematics::CylinderPositions kLabStart = kinematics::kLabPathStart;
-inline constexpr kinematics::CylinderPositions kLabEnd = kinematics::kLabPathEnd;
+inline constexpr kinematics::CylinderPositions kLabStart = controller::kLabPathStart;
+inline constexpr kinematics::CylinderPositions kLabEnd = controller::kLabPathEnd;
 
 class CraneFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     model_ = LoadModel(DefaultModelPath());
     data_ = MakeData(model_.get());
-    crane_ = std::make_unique<Crane>(model_.get());
+    crane_ = std::make_unique<CraneModel>(model_.get());
   }
   mjModel* m() { return model_.get(); }
   mjData* d() { return data_.get(); }
   ModelPtr model_;
   DataPtr data_;
-  std::unique_ptr<Crane> crane_;
+  std::unique_ptr<CraneModel> crane_;
 };
 
 }  // namespace crane::sim::testing

@@ -11,7 +11,9 @@
 #include <string>
 
 #include "backends/can/codec.h"
-#include "backends/deploy/deploy_log.h"
+#include "controller/kinematics/nominal.h"
+#include "runtime/deploy.h"
+#include "runtime/deploy_log.h"
 #include "scenario/scenario.h"
 #include "tests/test_files.h"
 
@@ -58,6 +60,50 @@ TEST(DeployConfig, SafetyBoundsHaveMaxima) {
   EXPECT_EQ(sc.deploy.start_tolerance, scenario::DeploySafety::kMaxStartTolerance);
   EXPECT_EQ(sc.deploy.tracking_error_limit, scenario::DeploySafety::kMaxTrackingErrorLimit);
   EXPECT_EQ(sc.deploy.tracking_error_cycles, scenario::DeploySafety::kMaxTrackingErrorCycles);
+}
+
+// The CAN layer's plausible position ranges come from the deploy block, checked naming the key;
+// the defaults are the nominal crane's end stops with the margin scenario.h states, and what a
+// deploy configuration gives is what the CAN layer gets.
+TEST(DeployConfig, PositionRangesAreReadCheckedAndHandedToTheCanLayer) {
+  struct Case {
+    std::string text, expect;
+  };
+  const Case cases[] = {
+      {"deploy:\n  position_max: [0.78, 0.82]\n", ":5: deploy.position_max: expected a list of 3 numbers"},
+      {"deploy:\n  position_max: [0.78, 0.82, 30]\n", ":5: deploy.position_max[2]: 30 is outside [0, 20] m"},
+      {"deploy:\n  position_min: [0.04, -0.1, 0.98]\n", ":5: deploy.position_min[1]: -0.1 is outside [0, 20] m"},
+      {"deploy:\n  position_min: [0.04, 0.9, 0.98]\n",
+       ":5: deploy.position_min[1]: the knuckle range [0.9, 0.82] m is empty"},
+      {"deploy:\n  position_min: [0.04, 0.07, 0.98]\n  position_max: [0.78, 0.82, 0.98]\n",
+       ":6: deploy.position_max[2]: the telescope range [0.98, 0.98] m is empty"},
+      {"deploy:\n  position_max: 0.5\n", ":5: deploy.position_max: expected a list of 3 numbers"},
+  };
+  int n = 0;
+  for (const auto& c : cases) {
+    const std::string e = ErrorOf(std::string(kBase) + c.text, fmt::format("range{}", n++));
+    EXPECT_NE(e.find("s.yaml" + c.expect), std::string::npos) << "expected '" << c.expect << "' in: " << e;
+  }
+  const scenario::DeploySafety d;
+  const kinematics::CylinderRange stops[2] = {controller::kMainCylinder, controller::kKnuckleCylinder};
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(d.position_min[i], stops[i].min_position - 0.02, 1e-12) << i;
+    EXPECT_NEAR(d.position_max[i], stops[i].max_position + 0.02, 1e-12) << i;
+  }
+  double extended = controller::kTelescopeRetracted;
+  for (const double h : controller::kTelescopeStrokes) extended += h;
+  EXPECT_NEAR(d.position_min[2], controller::kTelescopeRetracted - 0.02, 1e-12);
+  EXPECT_NEAR(d.position_max[2], extended + 0.025, 1e-12);
+
+  const std::string path = test::Write(test::Dir("deploy_config_ranges"), "s.yaml",
+                                       std::string(kBase) + "deploy:\n  position_min: [0.1, 0.2, 1.5]\n"
+                                                            "  position_max: [0.5, 0.6, 4.5]\n");
+  const auto safety = runtime::CanSafety(scenario::LoadScenario(path).deploy);
+  const double lo[3] = {0.1, 0.2, 1.5}, hi[3] = {0.5, 0.6, 4.5};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(safety.x_min[i], lo[i]) << i;
+    EXPECT_EQ(safety.x_max[i], hi[i]) << i;
+  }
 }
 
 TEST(DeployConfig, DerivedDurationsAreCheckedNamingTheirKey) {
@@ -147,11 +193,11 @@ TEST(DeployConfig, CandumpTimestampsAreIntegerMicroseconds) {
 }
 
 TEST(DeployConfig, LogHeaderReadsBackAndRefusesOthers) {
-  deploy::LogMode m{true, 0.5, 0.01, 3}, back;
+  runtime::LogMode m{true, 0.5, 0.01, 3}, back;
   std::string why;
-  const std::string line = deploy::LogHeaderLine(m);
+  const std::string line = runtime::LogHeaderLine(m);
   EXPECT_EQ(line, "# crane deploy: mode sync, sync_timeout_s 0.5, period_s 0.01, max_missed_cycles 3");
-  ASSERT_TRUE(deploy::ParseLogHeader(line, back, why)) << why;
+  ASSERT_TRUE(runtime::ParseLogHeader(line, back, why)) << why;
   EXPECT_TRUE(back.sync);
   EXPECT_EQ(back.sync_timeout_s, 0.5);
   for (const char* bad : {"# crane deploy: mode fast, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3",
@@ -160,7 +206,7 @@ TEST(DeployConfig, LogHeaderReadsBackAndRefusesOthers) {
                           "# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01, max_missed_cycles 2.5",
                           "# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01",
                           "# crane deploy: mode sync,,,"}) {
-    EXPECT_FALSE(deploy::ParseLogHeader(bad, back, why)) << bad;
+    EXPECT_FALSE(runtime::ParseLogHeader(bad, back, why)) << bad;
   }
 }
 

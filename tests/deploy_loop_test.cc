@@ -25,15 +25,15 @@
 #include <random>
 #include <thread>
 
-#include "backends/deploy/deploy.h"
-#include "backends/deploy/replay.h"
+#include "runtime/deploy.h"
+#include "runtime/replay.h"
 #include "ecu/ecu_sim.h"
 #include "controller/estimator/estimator.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 #include "tests/alloc_counter.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 namespace {
 
 long Lines(const std::string& path) {
@@ -216,11 +216,11 @@ TEST(DeployLoop, AStallOfTheLoopIsAStallNotASensorTimeout) {
 
 // The bound itself, on given values: more than max_cycles periods of wall time late.
 TEST(Pacer, StallBound) {
-  const Pacer p(0.01, 0.5, 10);  // 20 ms of wall time a cycle
+  const core::Pacer p(0.01, 0.5, 10);  // 20 ms of wall time a cycle
   EXPECT_EQ(p.Stall(5, 0.060, 3), "");
   EXPECT_EQ(p.Stall(5, 0.059, 3), "");
   EXPECT_EQ(p.Stall(5, 0.0601, 3), "the control loop stalled: cycle 5 began 60 ms late (more than 3 cycles of 20 ms; 0 overruns so far)");
 }
 
 }  // namespace
-}  // namespace crane::deploy
+}  // namespace crane::runtime

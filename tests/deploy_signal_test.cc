@@ -18,11 +18,11 @@
 #include <thread>
 
 #include "backends/can/transport.h"
-#include "backends/deploy/async_log.h"
-#include "backends/deploy/deploy.h"
+#include "runtime/async_log.h"
+#include "runtime/deploy.h"
 #include "tests/test_files.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 namespace {
 
 double Now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
@@ -259,4 +259,4 @@ TEST(AsyncLogWriter, ASignalCutsTheFinalFlushShort) {
 }
 
 }  // namespace
-}  // namespace crane::deploy
+}  // namespace crane::runtime

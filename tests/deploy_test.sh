@@ -92,6 +92,15 @@ paste -d, <(cut -d, -f1,11-13 "$t/compensated.deploy.csv" | sed '$d') <(cut -d, 
   'NR > 1 { n++; if ($1 != $5 || $2 != $6 || $3 != $7 || $4 != $8) bad++ } END { print n " cycles replayed, " bad + 0 " differ"; exit bad > 0 || n < 4000 }' \
   || fail "the replay commands differ from the deployed ones"
 ok "replay of the sync log reproduces every command"
+"$crane" replay "$t/compensated.log" --scenario "$lab/compensated.yaml" --csv "$t/replay-json.csv" --json > "$t/replay.json" \
+  || fail "replay --json exited $?: $(cat "$t/replay.json")"
+python3 - "$t/replay.json" "$t/replay-json.csv" << 'PY' || fail "replay --json: $(cat "$t/replay.json")"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["cycles"] > 4000 and j["fault"] is None and j["same_end"] is True and j["exit_code"] == 0, j
+assert j["logged_end"].startswith("completed;") and j["csv"] == sys.argv[2], j
+PY
+ok "replay --json: $(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["cycles"], "cycles, same end:", j["same_end"])' "$t/replay.json")"
 
 # 4. Real time: the ECU killed mid-run -> fault at once, neutral from then on, exit 1.
 a=$port; b=$((port + 1)); port=$((port + 2))
@@ -151,6 +160,21 @@ grep -q "FAULT t = .*tracking error: the .* cylinder is .* mm from its reference
 awk -F, 'NR > 1 && $2 == 2 { f = 1 } f && ($11 != 0 || $12 != 0 || $13 != 0) { bad = 1 } END { exit !(f && !bad) }' "$t/watchdog.csv" \
   || fail "a command was not neutral after the watchdog tripped"
 ok "tracking watchdog: $(cat "$t/watchdog.out")"
+# The same run with --json: one object on stdout, the fault and the verdict in it, the same exit code.
+a=$port; b=$((port + 1)); port=$((port + 2))
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > /dev/null 2>&1 &
+ecu=$!; pids+=("$ecu")
+status=0
+"$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/watchdog.yaml" --json > "$t/watchdog.json" 2> /dev/null || status=$?
+wait "$ecu" || true
+[ "$status" -eq 1 ] || fail "deploy --json: the watchdog run exited $status"
+python3 - "$t/watchdog.json" << 'PY' || fail "deploy --json: $(cat "$t/watchdog.json")"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["mode"] == "sync" and j["cycles"] > 0 and "tracking error" in j["fault"], j
+assert j["verdict"]["verdict"] == "faulted" and j["exit_code"] == 1 and j["stopped_by"] is None, j
+PY
+ok "deploy --json: $(python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["cycles"], "cycles,", j["verdict"]["verdict"])' "$t/watchdog.json")"
 
 # 6. No ECU: exit 1 within the bound, naming the port and what it waited for.
 a=$port; b=$((port + 1)); port=$((port + 2))

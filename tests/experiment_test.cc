@@ -10,12 +10,12 @@
 #include <functional>
 #include <sstream>
 
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "controller/estimator/training.h"
 #include "controller/kinematics/paper_paths.h"
-#include "studies/campaign.h"
+#include "studies/virtual_campaign.h"
 #include "sim/model.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 namespace crane::sim {
 using namespace crane::studies;  // the runs and measurements on the plant
@@ -110,7 +110,7 @@ TEST(Experiment, ReductionHoldsOnOtherPathsAndPayloads) {
   const Case cases[] = {
       {"up and out", {0.35, 0.55, 2.2}, {0.55, 0.70, 4.2}, 581.0},
       {"down and in", {0.55, 0.70, 4.3}, {0.36, 0.56, 2.5}, 581.0},
-      {"lab path, 400 kg", kinematics::kLabPathStart, kinematics::kLabPathEnd, 400.0},
+      {"lab path, 400 kg", controller::kLabPathStart, controller::kLabPathEnd, 400.0},
   };
   for (const auto& k : cases) {
     const auto r = RunNamed("lab-path", [&](ExperimentOptions& o) {
@@ -184,7 +184,7 @@ TEST(Experiment, CompensatedRunsDoNotOscillateOver120s) {
     const auto run = RunLockstep(DefaultModelPath(), spec, &est, "");
     ASSERT_TRUE(run.completed) << run.failure;
     EXPECT_TRUE(run.verdict.ok()) << name << ": " << run.verdict.reason;
-    const double zf = FinalValue(run.time, run.tip_z, 10.0);
+    const double zf = metrics::FinalValue(run.time, run.tip_z, 10.0);
     auto swing = [&](double a, double b) {
       double m = 0;
       for (size_t i = 0; i < run.time.size(); ++i)

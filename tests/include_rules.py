@@ -1,14 +1,18 @@
-"""The layers' rules (docs/layout.md, "Include rules"), in the sources and in CMake: each
-folder may include, and link, only the project folders listed for it, and the
-code that runs on the crane's computer no MuJoCo, OpenGL, ffmpeg or Linux CAN.
-- Includes: every #include of a file in a layer's folder, a relative one
-  ("../controller/x.h", "x.h") resolved the way the compiler does (the
-  including file's folder first, then the source root) to the folder it
-  really names.
-- Links: every target_link_libraries of a target defined in a layer's
-  CMakeLists.txt. A project target it links directly must be of an allowed
-  folder; MuJoCo, OpenGL and ffmpeg must not be anywhere in what it links,
-  directly or through other project targets (crane-deploy likewise).
+"""The layers' rules (../shared/guide/layout-next.md, docs/layout.md "Include rules"), in the
+sources and in CMake: each folder may include, and link, only the folders the guide puts below
+it, and the code that runs on the crane's computer no MuJoCo, OpenGL, ffmpeg or Linux CAN.
+- The layers: GUIDE is the guide's drawing, edge by edge; BEYOND_GUIDE the folders and edges it
+  does not draw, each with its reason. A folder may use the folders it builds on and, through
+  them, what those build on (the closure); KNOWN lists the exceptions, each with its reason (an
+  exception allows that one folder, never what builds on it); the plant (plugins/, hydraulics/)
+  has none.
+- Includes: every #include of a file in a layer's folder. A relative one ("../controller/x.h")
+  is an error of its own (name the file from the source root), and is checked as the folder it
+  resolves to.
+- Links: every target_link_libraries of a target defined in a layer's CMakeLists.txt. A project
+  target it links directly, and every one it reaches through them (PUBLIC links are part of what
+  it links), must be of an allowed folder, unless the chain passes a known exception; MuJoCo,
+  OpenGL and ffmpeg must not be anywhere in what it links (crane-deploy likewise).
 Fails naming the file, the line and what breaks a rule.
 Usage: include_rules.py SOURCE_DIR"""
 import os
@@ -16,24 +20,71 @@ import pathlib
 import re
 import sys
 
-# folder -> the project folders it may include and link (itself always).
-ALLOWED = {
+# The guide's layers: folder -> the folders it builds on ("core <- kinematics, hydraulics <- plugins;
+# controller -> kinematics, core; scenario -> core; sim -> plugins, scenario; studies -> sim, controller;
+# runtime -> controller, backends/can, scenario (never sim); ecu -> sim, backends/can"; plugins "->
+# hydraulics, kinematics, core. Never controller/"). core is below every layer.
+GUIDE = {
     "core": set(),
-    "kinematics": set(),
-    "metrics": set(),  # verdicts and the damping fit: for simulated runs and crane deploy alike
-    "controller/io": {"core"},  # the crane interface: what the plant implements, without the controller
-    "controller": {"controller/io", "kinematics", "core"},
-    "hydraulics": set(),
+    "kinematics": {"core"},
+    "hydraulics": {"core"},
     "plugins": {"hydraulics", "kinematics", "core"},
-    "scenario": {"controller", "controller/io", "kinematics", "metrics", "core"},
-    "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller/io", "metrics", "core"},
-    "studies": {"sim", "plugins", "kinematics", "scenario", "controller", "controller/io", "metrics", "core"},
-    "backends/can": {"controller/io", "core"},
-    "backends/deploy": {"backends/can", "controller", "controller/io", "kinematics", "scenario", "metrics", "core"},
-    "ecu": {"sim", "studies", "backends/can", "backends/deploy", "scenario", "controller", "controller/io", "kinematics",
-            "metrics", "core"},
-    "renders": {"sim", "studies", "scenario", "controller", "controller/io", "kinematics", "metrics", "core"},
+    "controller": {"kinematics", "core"},
+    "scenario": {"core"},
+    "sim": {"plugins", "scenario"},
+    "studies": {"sim", "controller"},
+    "runtime": {"controller", "backends/can", "scenario"},
+    "ecu": {"sim", "backends/can"},
 }
+# What the guide does not draw: (folder, what it builds on) -> why.
+BEYOND_GUIDE = {
+    ("metrics", "core"): "metrics/ is not in the guide: verdicts, the damping fit, the deflection's sign, for "
+                         "simulated runs and crane deploy alike (studies/ cannot be below runtime/)",
+    ("controller/io", "core"): "the crane interface, in the guide part of controller/: a sub-folder of its own so that "
+                               "what implements it need not see the control law",
+    ("controller", "controller/io"): "the crane interface is controller/'s own",
+    ("backends/can", "controller/io"): "the guide gives backends/can/ no rule: the CAN backend implements the crane "
+                                       "interface",
+    ("backends/can", "core"): "the guide gives backends/can/ no rule",
+    ("renders", "sim"): "the guide gives renders/ no rule: video and plots of simulated runs",
+    ("renders", "studies"): "the guide gives renders/ no rule: video and plots of the experiments",
+    ("sim", "metrics"): "the deflection's one sign (metrics/deflection.h) for model-check's equilibrium deflection",
+    ("runtime", "metrics"): "a deployment's verdict and its oscillation watchdog (metrics/verdict.h, oscillation.h)",
+}
+# Known exceptions: (folder, the folder it may use anyway) -> why. An entry that no longer matches
+# any include or link is itself an error (so the list cannot go stale).
+KNOWN = {
+    ("sim", "controller/io"): "the simulated crane (sim/sim_crane.h) implements the crane interface, which the guide "
+                              "keeps in controller/: the interface only, the control law stays out of sim/",
+    ("scenario", "controller"): "run_spec.h holds the controller's configuration (controller_config.h); being removed "
+                                "on branch sweeps",
+    ("scenario", "kinematics"): "run_spec.h's path in kinematics::CylinderPositions; being removed on branch sweeps",
+    ("scenario", "metrics"): "run_spec.h's verdict criteria (metrics/verdict.h); being removed on branch sweeps",
+}
+# The plant: never an exception (the plant never depends on the controller).
+PLANT = {"plugins", "hydraulics", "mjcf"}
+
+
+def layers():
+    """folder -> every folder it may use (the closure of GUIDE and BEYOND_GUIDE, itself excluded)."""
+    edges = {d: set(ts) for d, ts in GUIDE.items()}
+    for d, t in BEYOND_GUIDE:
+        edges.setdefault(d, set()).add(t)
+        edges.setdefault(t, set())
+    allowed = {}
+    for d in edges:
+        seen, todo = set(), list(edges[d])
+        while todo:
+            x = todo.pop()
+            if x not in seen:
+                seen.add(x)
+                todo.extend(edges.get(x, ()))
+        seen.discard(d)
+        allowed[d] = seen
+    return allowed
+
+
+ALLOWED = layers()
 # folder -> system headers it must not include (prefixes).
 FORBIDDEN = {
     "core": ["mujoco/", "GL/", "linux/can"],
@@ -44,7 +95,7 @@ FORBIDDEN = {
     "hydraulics": ["mujoco/", "GL/", "linux/can"],
     "scenario": ["mujoco/", "GL/", "linux/can"],
     "backends/can": ["mujoco/", "GL/"],
-    "backends/deploy": ["mujoco/", "GL/", "linux/can"],
+    "runtime": ["mujoco/", "GL/", "linux/can"],
 }
 # The libraries behind those headers, as a link item names them (Linux CAN is
 # the kernel's: no library; linking crane_can is a folder rule, backends/can).
@@ -54,12 +105,8 @@ LIBRARIES = {
     "ffmpeg": re.compile(r"avcodec|avformat|avutil|swscale|swresample|ffmpeg", re.I),
 }
 NO_LIBS = {d: ["MuJoCo", "OpenGL", "ffmpeg"] for d in FORBIDDEN}
-NO_LIBS["backends/can"] = ["MuJoCo", "OpenGL", "ffmpeg"]
 # Programs outside the layers with the same duty: the crane computer's (docs/layout.md: no MuJoCo, GL or ffmpeg).
 NO_LIBS_TARGETS = {"crane-deploy": ["MuJoCo", "OpenGL", "ffmpeg"]}
-# Known violations, each with the issue that removes it. An entry that no
-# longer matches anything is itself an error (so the list cannot go stale).
-KNOWN = {}
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = (".h", ".cc", ".c", ".hpp", ".cpp")
 
@@ -105,6 +152,8 @@ def check_includes(root, errors, seen_known):
                     if inc.startswith(".."):
                         errors.append(f"{rel}:{n}: \"{inc}\" climbs out of the source tree")
                     continue
+                if quote == '"' and ".." in pathlib.PurePosixPath(inc).parts:
+                    errors.append(f"{rel}:{n}: relative include \"{inc}\": name it from the source root (\"{path}\")")
                 target = folder_of(path)
                 if target is None or target == d:
                     continue
@@ -184,7 +233,7 @@ def read_cmake(root):
     return targets
 
 
-def check_links(root, errors):
+def check_links(root, errors, seen_known):
     targets = read_cmake(root)
 
     def closure(name, chain, out):
@@ -195,6 +244,13 @@ def check_links(root, errors):
             if item in targets:
                 closure(item, chain + [item], out)
         return out
+
+    def known(a, b):
+        """The exception that allows folder a to use folder b, marked as seen; None if there is none."""
+        if (a, b) in KNOWN:
+            seen_known.add((a, b))
+            return (a, b)
+        return None
 
     checked = 0
     for name, t in sorted(targets.items()):
@@ -208,31 +264,50 @@ def check_links(root, errors):
                 errors.append(f"{rel}: {name} links {item}: name the targets, a variable hides them from the link rules")
             elif item in targets and d in ALLOWED:
                 g = targets[item]["folder"]
-                if g is not None and g != d and g not in ALLOWED[d]:
+                if g is not None and g != d and g not in ALLOWED[d] and not known(d, g):
                     errors.append(f"{rel}: {name} ({d}/) may not link {item} ({g}/); allowed: "
                                   f"{', '.join(sorted(ALLOWED[d])) or 'nothing'}")
             elif item not in targets and item.startswith("crane"):
                 errors.append(f"{rel}: {name} links {item}, which no CMakeLists.txt read here defines")
-        for item, chain in closure(name, [name], {}).items():
+        reached = closure(name, [name], {})
+        for item, chain in reached.items():
             for lib in banned:
                 if item not in targets and LIBRARIES[lib].search(item):
                     how = " -> ".join(chain)
                     errors.append(f"{t['file']}: {name} ({d or 'the crane computer'}) must not link {lib}: {how}")
+            if d not in ALLOWED or item not in targets or len(chain) < 3:
+                continue  # what it links directly is judged above
+            g = targets[item]["folder"]
+            if g is None or g == d or g in ALLOWED[d]:
+                continue
+            # Through a link a known exception allows (scenario's to the controller): that exception's.
+            hops = [(targets[a]["folder"], targets[b]["folder"]) for a, b in zip(chain, chain[1:])]
+            if any(h in KNOWN for h in hops) or known(d, g):
+                continue
+            errors.append(f"{t['file']}: {name} ({d}/) links {item} ({g}/) through {' -> '.join(chain)}; allowed: "
+                          f"{', '.join(sorted(ALLOWED[d])) or 'nothing'}")
     return checked, len(targets)
 
 
 def main():
     root = pathlib.Path(sys.argv[1])
     errors, seen_known = [], set()
+    for d, g in KNOWN:
+        if d in PLANT:
+            errors.append(f"KNOWN lists {d}/ -> {g}/: the plant has no exceptions")
     files = check_includes(root, errors, seen_known)
-    for k, why in KNOWN.items():
-        if k in seen_known:
-            print(f"known: {k[0]}/ includes {k[1]}/: {why}")
-        else:
-            errors.append(f"the known violation {k[0]}/ -> {k[1]}/ is gone: remove it from KNOWN")
-    checked, defined = check_links(root, errors)
+    checked, defined = check_links(root, errors, seen_known)
     if defined == 0 or checked == 0:
         errors.append(f"no CMake targets found under {root}: the link rules checked nothing")
+    for d in sorted(GUIDE):
+        print(f"rule: {d}/ -> {', '.join(sorted(GUIDE[d])) or 'nothing'} (the guide)")
+    for (d, g), why in BEYOND_GUIDE.items():
+        print(f"rule: {d}/ -> {g}/ (beyond the guide: {why})")
+    for k, why in KNOWN.items():
+        if k in seen_known:
+            print(f"known: {k[0]}/ uses {k[1]}/: {why}")
+        else:
+            errors.append(f"the known exception {k[0]}/ -> {k[1]}/ is gone: remove it from KNOWN")
     for e in errors:
         print("FAIL:", e)
     print(f"{files} files checked against the include rules, {checked} of {defined} CMake targets against the link rules")

@@ -1,8 +1,10 @@
 """tests/include_rules.py catches what it claims to: a copy of this tree's
 layer folders (their sources and CMakeLists.txt) passes, and the same copy with
-one violation each fails naming it: relative includes that climb into a
-forbidden folder, and the CMake link graph (a forbidden project target, MuJoCo
-directly and through another target, a variable hiding the targets).
+one violation each fails naming it: the guide's layers (runtime -> sim, ecu ->
+studies), relative includes (one that climbs into a forbidden folder, one that
+climbs at all), the CMake link graph (a forbidden project target directly and
+through another target, MuJoCo directly and through another target, a variable
+hiding the targets), and a known exception that no longer holds.
 Usage: include_rules_test.py SOURCE_DIR"""
 import pathlib
 import shutil
@@ -42,6 +44,28 @@ VIOLATIONS = {
                                 "target_link_libraries(crane-deploy PRIVATE crane_cli_base crane::sim"),
         "crane-deploy (the crane computer) must not link MuJoCo: crane-deploy -> crane_sim -> crane_plugins_static -> "
         "mujoco::mujoco"),
+    "runtime including the simulation": (
+        "runtime/deploy.cc", '#include "sim/model.h"\n', 'runtime/deploy.cc:{n}: runtime/ may not include sim/'),
+    "the ECU including the studies": (
+        "ecu/ecu_sim.cc", '#include "studies/lockstep.h"\n', 'ecu/ecu_sim.cc:{n}: ecu/ may not include studies/'),
+    "a relative include into an allowed folder": (
+        "sim/plant.cc", '#include "../scenario/run_spec.h"\n',
+        'sim/plant.cc:{n}: relative include "../scenario/run_spec.h": name it from the source root '
+        '("scenario/run_spec.h")'),
+    "sim linking the controller": (
+        "sim/CMakeLists.txt", ("crane::interface crane::scenario", "crane::controller crane::scenario"),
+        "crane_sim (sim/) may not link crane_controller (controller/)"),
+    "the plant reaching the controller through another target": (
+        "hydraulics/CMakeLists.txt", ("PRIVATE $<BUILD_INTERFACE:crane_warnings>",
+                                      "PUBLIC crane::controller PRIVATE $<BUILD_INTERFACE:crane_warnings>"),
+        "crane_plugins_static (plugins/) links crane_controller (controller/) through crane_plugins_static -> "
+        "crane_hydraulics -> crane_controller"),
+    "a known exception that no longer holds": (
+        [("sim/sim_crane.h", '#include "controller/io/crane_io.h"\n', ""),
+         ("sim/sensors.h", '#include "controller/io/crane_io.h"\n', ""),
+         ("sim/CMakeLists.txt", "crane::kinematics crane::interface crane::scenario",
+          "crane::kinematics crane::scenario")],
+        "the known exception sim/ -> controller/io/ is gone: remove it from KNOWN"),
     "a variable in a link line": (
         "scenario/CMakeLists.txt", ("PRIVATE fmt::fmt yaml-cpp", "PRIVATE fmt::fmt yaml-cpp ${EXTRA_LIBS}"),
         "crane_scenario links ${EXTRA_LIBS}: name the targets"),
@@ -74,21 +98,29 @@ def main():
         if code != 0:
             print(f"FAIL: the unchanged copy does not pass (exit {code}):\n{out}")
             return 1
-        print(f"ok: the unchanged copy passes: {out.splitlines()[0]}")
-        for i, (name, (rel, change, expect)) in enumerate(VIOLATIONS.items()):
+        print(f"ok: the unchanged copy passes: {next(ln for ln in out.splitlines() if 'files checked' in ln)}")
+        for i, (name, spec) in enumerate(VIOLATIONS.items()):
+            rel, change, expect = spec if len(spec) == 3 else (spec[0], None, spec[1])
             tree = pathlib.Path(tmp) / f"v{i}"
             shutil.copytree(clean, tree)
-            f = tree / rel
-            text = f.read_text()
-            if isinstance(change, tuple):
-                if change[0] not in text:
-                    print(f"FAIL: {name}: '{change[0]}' is not in {rel} any more: update this test")
-                    failed += 1
-                    continue
-                text = text.replace(change[0], change[1], 1)
-            else:
-                text += change
-            f.write_text(text)
+            # One change (append, or replace in one file), or several replacements in several files.
+            edits = rel if isinstance(rel, list) else [(rel, *change) if isinstance(change, tuple) else (rel, change)]
+            stale = False
+            for edit in edits:
+                f = tree / edit[0]
+                text = f.read_text()
+                if len(edit) == 3:
+                    if edit[1] not in text:
+                        print(f"FAIL: {name}: '{edit[1]}' is not in {edit[0]} any more: update this test")
+                        stale = True
+                        break
+                    text = text.replace(edit[1], edit[2], 1)
+                else:
+                    text += edit[1]
+                f.write_text(text)
+            if stale:
+                failed += 1
+                continue
             expect = expect.replace("{n}", str(len(text.splitlines())))  # an appended include is the last line
             code, out = run(tree)
             if code == 1 and expect in out:

@@ -8,6 +8,17 @@
 namespace crane::kinematics {
 namespace {
 
+// The equations checked on the controller's nominal crane (controller/kinematics/nominal.h).
+using controller::kKnuckleLinkage;
+using controller::kKnucklePolynomial;
+using controller::kLabPathEnd;
+using controller::kLabPathStart;
+using controller::kMainLinkage;
+using controller::kSimPathEnd;
+using controller::kSimPathStart;
+using controller::kTable1;
+using controller::NominalGeometry;
+
 const CraneGeometry& G() { return NominalGeometry(); }
 
 // Joint-angle ranges the strokes reach.

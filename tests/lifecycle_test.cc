@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "backends/can/can_crane.h"
+#include "tests/can_safety.h"
 #include "backends/can/transport.h"
 #include "controller/io/crane_io.h"
 #include "scenario/scenario.h"
@@ -178,7 +179,7 @@ TEST(Lifecycle, SimulatedCraneStepsAndDrivesOnlyWhenAllowed) {
   const auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/payload.yaml");
   auto model = sim::LoadModel(sim::DefaultModelPath());
   auto data = sim::MakeData(model.get());
-  const sim::Crane crane(model.get());
+  const sim::CraneModel crane(model.get());
   sim::PreparePlant(model.get(), data.get(), crane, sc.run);
   sim::SimulatedCrane io(model.get(), data.get(), crane, sc.run);
   const int main = crane.actuators()[0];
@@ -216,7 +217,7 @@ TEST(Lifecycle, CanCraneSendsNeutralAndItsStateOutsideActive) {
     bool Receive(can::Frame&, double) override { return false; }
     const std::string& name() const override { return n; }
   } bus;
-  can::CanCrane io(bus);
+  can::CanCrane io(bus, test::DefaultCanOptions());
   can::Decoder ecu;
   // One Write's frames as the ECU decodes them.
   auto cycle = [&](double u) {

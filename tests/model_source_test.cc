@@ -16,7 +16,7 @@ namespace crane::sim {
 namespace {
 
 const hydraulics::CylinderCircuitParams& MainCircuit(const mjModel* m, mjData* d) {
-  const auto* p = plugins::CylinderCircuitOf(m, d, Crane(m).actuators()[0]);
+  const auto* p = plugins::CylinderCircuitOf(m, d, CraneModel(m).actuators()[0]);
   EXPECT_NE(p, nullptr);
   return *p;
 }
@@ -31,7 +31,7 @@ TEST(ModelSource, AnOverrideReachesThePluginAsTheSameDouble) {
   EXPECT_EQ(MainCircuit(over.get(), d_over.get()).cylinder.coulomb, 3000.5);
   EXPECT_EQ(MainCircuit(plain.get(), d_plain.get()).fluid.bulk_liquid, 1.6e9) << "the MJCF's value";
   // The other circuits keep the file's.
-  const auto* knuckle = plugins::CylinderCircuitOf(over.get(), d_over.get(), Crane(over.get()).actuators()[1]);
+  const auto* knuckle = plugins::CylinderCircuitOf(over.get(), d_over.get(), CraneModel(over.get()).actuators()[1]);
   ASSERT_NE(knuckle, nullptr);
   EXPECT_EQ(knuckle->fluid.bulk_liquid, 1.6e9);
 }

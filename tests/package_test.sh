@@ -31,6 +31,8 @@ for f in bin/crane bin/crane-deploy \
          include/crane/controller/deflection_controller.h include/crane/controller/io/crane_io.h \
          include/crane/core/errors.h include/crane/core/install_paths.h include/crane/sim/sim_crane.h \
          include/crane/backends/can/codec.h include/crane/scenario/scenario.h include/mujoco/mujoco.h \
+         include/crane/runtime/deploy.h include/crane/runtime/replay.h include/crane/core/pacer.h \
+         lib/libcrane_runtime.a \
          share/crane/mjcf/crane.xml share/crane/mjcf/crane_structure.xml share/crane/data/estimator_581kg.json \
          share/crane/scenarios/lab-path/compensated.yaml share/crane/sweeps/payload-and-gain.yaml \
          share/crane/sweeps/sets/imperfections.yaml share/bash-completion/completions/crane; do
@@ -38,6 +40,8 @@ for f in bin/crane bin/crane-deploy \
 done
 ls "$p"/lib/libmujoco.so.* > /dev/null 2>&1 || fail "the install has no libmujoco.so.*"
 [ "$(ls "$p/include" | tr '\n' ' ')" = "crane mujoco " ] || fail "include/ has more than crane/ and mujoco/: $(ls "$p/include")"
+[ "$(ls "$p/include/crane/backends" | tr '\n' ' ')" = "can " ] ||
+  fail "include/crane/backends/ holds more than the bus: $(ls "$p/include/crane/backends")"
 [ "$(ls "$p/share/crane" | tr '\n' ' ')" = "data mjcf scenarios sweeps " ] || fail "share/crane/ holds: $(ls "$p/share/crane")"
 ok "install tree: bin/crane and bin/crane-deploy, libraries, headers under include/crane/, plugin library, MuJoCo, share/crane/{mjcf,data,scenarios,sweeps}, CMake files"
 

@@ -14,7 +14,7 @@
 
 #include "core/errors.h"
 #include "renders/render_experiment.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 namespace crane::renders {
 namespace {

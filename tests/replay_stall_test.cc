@@ -13,12 +13,12 @@
 #include <string>
 
 #include "backends/can/codec.h"
-#include "backends/deploy/deploy_log.h"
-#include "backends/deploy/replay.h"
+#include "runtime/deploy_log.h"
+#include "runtime/replay.h"
 #include "scenario/scenario.h"
 #include "tests/test_files.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 namespace {
 
 // A real-time deploy log of `cycles` cycles at `time_scale`: the crane's set at the scenario's start pose
@@ -95,4 +95,4 @@ TEST(ReplayStall, AHeaderWithoutTimeScaleIsOneAndSyncHasNone) {
 }
 
 }  // namespace
-}  // namespace crane::deploy
+}  // namespace crane::runtime

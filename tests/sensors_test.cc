@@ -14,7 +14,7 @@
 #include "scenario/scenario.h"
 #include "sim/model.h"
 #include "sim/sensors.h"
-#include "studies/experiment.h"
+#include "studies/lockstep.h"
 
 namespace crane::sim {
 namespace {
@@ -159,7 +159,7 @@ TEST(SensorsInARun, DeadbandScaleIsThePlantsNotTheControllers) {
   auto plant = [](const scenario::Scenario& sc) {
     auto model = LoadModel(DefaultModelPath(), sc.run.plugin_overrides);
     auto data = MakeData(model.get());
-    const Crane crane(model.get());
+    const CraneModel crane(model.get());
     Deadbands b;
     for (int i = 0; i < 2; ++i) {
       const auto* c = plugins::CylinderCircuitOf(model.get(), data.get(), crane.actuators()[i]);

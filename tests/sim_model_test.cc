@@ -22,7 +22,7 @@ using testing::kLabStart;
 class CraneModel : public testing::CraneFixture {};
 
 TEST_F(CraneModel, TipMatchesAnalyticForwardKinematics) {
-  const auto g = CheckGeometry(m(), d(), *crane_, kinematics::NominalGeometry(), 7);
+  const auto g = CheckGeometry(m(), d(), *crane_, controller::NominalGeometry(), 7);
   EXPECT_EQ(g.poses, 343);
   EXPECT_LT(g.fk_max_error, 1e-4);  // 0.1 mm
   // With the linkage bodies placed by the kinematics, the MJCF's pins meet.
@@ -127,7 +127,7 @@ TEST(ModelLoading, NotACraneNamesTheMissingPart) {
   std::ofstream(path) << "<mujoco><worldbody><body><joint name='main'/><geom size='0.1'/></body></worldbody></mujoco>";
   auto m = LoadModel(path);
   try {
-    Crane c(m.get());
+    CraneModel c(m.get());
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("'column'"), std::string::npos) << e.what();
@@ -141,7 +141,7 @@ TEST_F(CraneModel, NegativePayloadIsRejected) {
 // The plant is the MJCF's, the controller's crane its own: a copy of the
 // model with the main linkage's rocker (l_d, O to R in Figure 8) 1% longer
 // moves the simulated tip for the same cylinder position, the plugin's
-// position sensor agrees with sim::Crane on the edited linkage, and the
+// position sensor agrees with sim::CraneModel on the edited linkage, and the
 // controller's kinematics stay as they were.
 TEST(PlantApartFromController, LongerRockerMovesThePlantNotTheController) {
   namespace fs = std::filesystem;
@@ -159,12 +159,12 @@ TEST(PlantApartFromController, LongerRockerMovesThePlantNotTheController) {
   xml.replace(at, stock.size(), R"(<numeric name="main_linkage" data="1.473 1.514 0.143 0.4949 )");
   std::ofstream(dir / "crane_structure.xml") << xml;
 
-  const auto nominal = kinematics::NominalGeometry();
+  const auto nominal = controller::NominalGeometry();
   const auto x = kLabStart;
   auto tip_of = [&](const std::string& path, double* sensor, double* ld) {
     auto m = LoadModel(path);
     auto d = MakeData(m.get());
-    const Crane c(m.get());
+    const CraneModel c(m.get());
     *ld = c.geometry().main.lengths.ld;
     c.SetPose(m.get(), d.get(), x, 0.0);
     mj_forward(m.get(), d.get());
@@ -176,14 +176,14 @@ TEST(PlantApartFromController, LongerRockerMovesThePlantNotTheController) {
   const auto b = tip_of((dir / "crane.xml").string(), &sensor_long, &ld_long);
   EXPECT_DOUBLE_EQ(ld_stock, 0.490);
   EXPECT_DOUBLE_EQ(ld_long, 0.4949);
-  // The plugin reads the same linkage as sim::Crane: the pose set for x_m reads back as x_m.
+  // The plugin reads the same linkage as sim::CraneModel: the pose set for x_m reads back as x_m.
   EXPECT_NEAR(sensor_stock, x.x_m, 1e-9);
   EXPECT_NEAR(sensor_long, x.x_m, 1e-9);
   // The same cylinder position puts the tip elsewhere (31.5 mm at the lab path's start).
   EXPECT_GT(std::hypot(b.x - a.x, b.z - a.z), 5e-3) << "moved " << std::hypot(b.x - a.x, b.z - a.z) << " m";
   // The controller's belief is untouched: same numbers, same tip for x.
-  EXPECT_DOUBLE_EQ(kinematics::NominalGeometry().main.lengths.ld, 0.490);
-  const auto t0 = kinematics::TipOf(nominal, x), t1 = kinematics::TipOf(kinematics::NominalGeometry(), x);
+  EXPECT_DOUBLE_EQ(controller::NominalGeometry().main.lengths.ld, 0.490);
+  const auto t0 = kinematics::TipOf(nominal, x), t1 = kinematics::TipOf(controller::NominalGeometry(), x);
   ASSERT_TRUE(t0 && t1);
   EXPECT_EQ(t0->x, t1->x);
   EXPECT_EQ(t0->z, t1->z);
@@ -196,7 +196,7 @@ TEST(PlantApartFromController, LongerRockerMovesThePlantNotTheController) {
 TEST(PlantApartFromController, ShippedPlantIsTheNominalCrane) {
   auto m = LoadModel(DefaultModelPath());
   const auto p = PlantGeometry(m.get());
-  const auto& n = kinematics::NominalGeometry();
+  const auto& n = controller::NominalGeometry();
   const double dh_p[] = {p.dh.l1, p.dh.l2, p.dh.l3, p.dh.l4, p.dh.l5, p.dh.l6};
   const double dh_n[] = {n.dh.l1, n.dh.l2, n.dh.l3, n.dh.l4, n.dh.l5, n.dh.l6};
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(dh_p[i], dh_n[i], 1e-12) << "l" << i + 1;

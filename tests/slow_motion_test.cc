@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "sim/model.h"
-#include "studies/experiment.h"
+#include "studies/lockstep.h"
 
 namespace crane::studies {
 namespace {

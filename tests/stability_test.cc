@@ -91,7 +91,7 @@ void CompareClosedLoop(double k_pl, double tolerance) {
     mjModel* m = model.get();
     auto data = sim::MakeData(m);
     mjData* d = data.get();
-    const sim::Crane crane(m);
+    const sim::CraneModel crane(m);
     scenario::RunSpec spec;
     spec.from = spec.to = kPose;
     sim::PreparePlant(m, d, crane, spec);
@@ -122,7 +122,7 @@ void CompareClosedLoop(double k_pl, double tolerance) {
   // The linear loop: the first step primes the bandpass (u = 0, x_prev = y_0).
   const int ns = static_cast<int>(lp.phi.rows());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(ns);
-  x(lp.nv + sim::Crane(sim::LoadModel(sim::DefaultModelPath()).get()).flex_dof()) = dv;
+  x(lp.nv + sim::CraneModel(sim::LoadModel(sim::DefaultModelPath()).get()).flex_dof()) = dv;
   Eigen::Vector3d z = Eigen::Vector3d::Zero();
   double worst = 0.0, peak = 0.0;
   for (int k = 0; k < periods; ++k) {

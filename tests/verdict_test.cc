@@ -13,8 +13,9 @@
 
 #include "studies/batch.h"
 #include "tests/test_files.h"
-#include "studies/experiment.h"
-#include "studies/paper_experiments.h"
+#include "studies/lockstep.h"
+#include "studies/run_metrics.h"
+#include "studies/experiments.h"
 
 namespace crane::studies {
 namespace {

@@ -16,5 +16,5 @@ add_custom_command(
 add_library(crane_can STATIC codec.cc candump.cc transport.cc can_crane.cc fault_proxy.cc "${gen}/crane_can.c")
 add_library(crane::can ALIAS crane_can)
 target_include_directories(crane_can PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> PRIVATE "${gen}")
-target_link_libraries(crane_can PUBLIC crane::io PRIVATE fmt::fmt)
+target_link_libraries(crane_can PUBLIC crane::interface PRIVATE fmt::fmt)
 set_source_files_properties("${gen}/crane_can.c" PROPERTIES COMPILE_OPTIONS "-w")

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 
 namespace crane::can {
 
@@ -14,13 +15,27 @@ namespace {
 double WallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+// The ranges are the deploy configuration's: an empty one is a caller's bug, not a crane's fault.
+const SafetyConfig& CheckedRanges(const SafetyConfig& s) {
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(s.x_min[i]) || !std::isfinite(s.x_max[i]) || !(s.x_max[i] > s.x_min[i])) {
+      throw std::invalid_argument(fmt::format("CanCrane: cylinder {}'s plausible range [{}, {}] m is empty: the deploy "
+                                              "configuration gives it (deploy.position_min, deploy.position_max)",
+                                              i, s.x_min[i], s.x_max[i]));
+    }
+  }
+  return s;
+}
 }  // namespace
 
-CanCrane::CanCrane(Transport& bus, CanCraneOptions options) : bus_(bus), o_(std::move(options)) {}
+CanCrane::CanCrane(Transport& bus, CanCraneOptions options) : bus_(bus), o_(std::move(options)) {
+  CheckedRanges(o_.safety);
+}
 
 CanCrane::CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE* candump) : bus_(bus) {
   o_.period = period;
-  o_.safety = safety;
+  o_.safety = CheckedRanges(safety);
   o_.candump = candump;
 }
 

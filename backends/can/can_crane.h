@@ -34,6 +34,7 @@
 //   scheduling, which is what makes the two-process tests deterministic.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
@@ -49,8 +50,10 @@ namespace crane::can {
 
 struct SafetyConfig {
   int max_missed_cycles = 3;
-  // Plausible sensor ranges: the strokes with a margin, and pressures [Pa].
-  double x_min[3] = {0.04, 0.07, 0.98}, x_max[3] = {0.78, 0.82, 8.96};
+  // The plausible position readings [m] (main, knuckle, telescope x_t): the crane's strokes with a
+  // margin, given by the deploy configuration (scenario deploy.position_min/max, runtime::CanSafety);
+  // no default: a CanCrane without them refuses to be made. Pressures [Pa].
+  std::array<double, 3> x_min{}, x_max{};
   double p_min = -1.0e5, p_max = 400e5;
 };
 
@@ -82,8 +85,9 @@ class CanCrane : public controller::CraneInterface {
   // 110 of the shortest frames in 10 ms); more latches a fault.
   static constexpr int kMaxFramesPerRead = 1000;
   static constexpr double kStopPoll_s = 0.01;  // [s of wall time]
-  CanCrane(Transport& bus, CanCraneOptions options = {});
-  CanCrane(Transport& bus, double period, SafetyConfig safety = {}, std::FILE* candump = nullptr);
+  // Throws std::invalid_argument when a cylinder's plausible range is empty or not finite.
+  CanCrane(Transport& bus, CanCraneOptions options);
+  CanCrane(Transport& bus, double period, SafetyConfig safety, std::FILE* candump = nullptr);
 
   const Decoder& decoder() const { return decoder_; }
   // The last complete sensor set's cycle (sync mode) [-].

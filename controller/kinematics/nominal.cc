@@ -2,12 +2,12 @@
 
 #include <numbers>
 
-namespace crane::kinematics {
+namespace crane::controller {
 
-const CraneGeometry& NominalGeometry() {
-  static const CraneGeometry g = [] {
+const kinematics::CraneGeometry& NominalGeometry() {
+  static const kinematics::CraneGeometry g = [] {
     constexpr double deg = std::numbers::pi / 180.0;
-    CraneGeometry c;
+    kinematics::CraneGeometry c;
     c.dh = kTable1;
     // Main cylinder base pin 85 deg below the main joint's horizontal, on the
     // column; knuckle cylinder base under the main boom, 10 deg below its axis
@@ -25,4 +25,4 @@ const CraneGeometry& NominalGeometry() {
   return g;
 }
 
-}  // namespace crane::kinematics
+}  // namespace crane::controller

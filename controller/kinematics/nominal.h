@@ -8,16 +8,16 @@
 
 #include "kinematics/kinematics.h"
 
-namespace crane::kinematics {
+namespace crane::controller {
 
 // Table 1: dimensions of Figure 7 [m].
-inline constexpr DhLengths kTable1{0.250, 1.569, 2.400, 0.070, 2.429, 0.093};
+inline constexpr kinematics::DhLengths kTable1{0.250, 1.569, 2.400, 0.070, 2.429, 0.093};
 
 // Table 3, with the offset fitted to Table 4 (minimax over the stroke, docs/model.md).
-inline constexpr LinkageLengths kMainLinkage{1.473, 1.514, 0.143, 0.490, 0.170, 0.340, 1.29973};
+inline constexpr kinematics::LinkageLengths kMainLinkage{1.473, 1.514, 0.143, 0.490, 0.170, 0.340, 1.29973};
 // Not in the paper: the same topology fitted to Table 4's knuckle polynomial,
 // rounded to the millimetre (docs/model.md).
-inline constexpr LinkageLengths kKnuckleLinkage{1.625, 1.649, 0.168, 0.490, 0.218, 0.280, 3.10395};
+inline constexpr kinematics::LinkageLengths kKnuckleLinkage{1.625, 1.649, 0.168, 0.490, 0.218, 0.280, 3.10395};
 
 // Table 4: coefficients p9 ... p0 of eq. 29, x [m] = p(theta [rad]).
 inline constexpr std::array<double, 10> kMainPolynomial{
@@ -30,8 +30,8 @@ inline constexpr std::array<double, 10> kKnucklePolynomial{
 // Reference lengths put the laboratory path's start (section 7) on the
 // simulation path's start (section 6); end stops keep each linkage in its
 // valid range (docs/model.md).
-inline constexpr CylinderRange kMainCylinder{0.985, 0.060, 0.760};
-inline constexpr CylinderRange kKnuckleCylinder{1.185, 0.090, 0.800};
+inline constexpr kinematics::CylinderRange kMainCylinder{0.985, 0.060, 0.760};
+inline constexpr kinematics::CylinderRange kKnuckleCylinder{1.185, 0.090, 0.800};
 
 // Telescope: x_t of eq. 1 is the distance from the point (l5, -l6) of the
 // knuckle boom to the tip along the boom. Retracted it is kTelescopeRetracted;
@@ -41,6 +41,6 @@ inline constexpr std::array<double, 4> kTelescopeStrokes{1.885, 1.950, 2.000, 2.
 
 // All of the above in one value: the crane the controller plans and
 // compensates for.
-const CraneGeometry& NominalGeometry();
+const kinematics::CraneGeometry& NominalGeometry();
 
-}  // namespace crane::kinematics
+}  // namespace crane::controller

@@ -14,7 +14,7 @@ int main() {
   const auto estimator = controller::DeflectionEstimator::Load(CRANE_WEIGHTS);
   auto model = sim::LoadModel(CRANE_MJCF);
   auto data = sim::MakeData(model.get());
-  const sim::Crane crane(model.get());
+  const sim::CraneModel crane(model.get());
   sim::PreparePlant(model.get(), data.get(), crane, sc.run);
   sim::SimulatedCrane io(model.get(), data.get(), crane, sc.run);
   controller::DeflectionController ctrl(sc.run.controller, &estimator);

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace crane::deploy {
+namespace crane::core {
 
 class Pacer {
  public:
@@ -58,4 +58,4 @@ std::string TryLockMemory();
 // Pins the calling thread to one CPU; returns "" or a warning.
 std::string TryPinToCpu(int cpu);
 
-}  // namespace crane::deploy
+}  // namespace crane::core

@@ -1,4 +1,4 @@
-#include "backends/deploy/replay.h"
+#include "runtime/replay.h"
 
 #include <cerrno>
 #include <cmath>
@@ -10,8 +10,9 @@
 #include <optional>
 
 #include "backends/can/can_crane.h"
-#include "backends/deploy/deploy_log.h"
-#include "backends/deploy/realtime.h"
+#include "runtime/deploy.h"
+#include "runtime/deploy_log.h"
+#include "core/pacer.h"
 #include "controller/deflection_controller.h"
 #include "controller/path/start_pose.h"
 #include "core/atomic_file.h"
@@ -20,7 +21,7 @@
 #include "metrics/oscillation.h"
 #include "controller/io/control_period.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 namespace {
 
 constexpr int64_t kCycleUs = controller::kControlPeriodUs;
@@ -204,6 +205,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   }
   r.frames = static_cast<long>(c.crane.size());
   can::CanCraneOptions co;
+  co.safety = CanSafety(scenario.deploy);  // the deployment's ranges, as deploy checks them
   co.sync = c.mode && c.mode->sync;
   if (c.mode) co.sync_timeout_s = c.mode->sync_timeout_s, co.safety.max_missed_cycles = c.mode->max_missed_cycles;
   // A real-time deploy log: the pacer's stall check on the stamps of each cycle's start, as deploy runs it.
@@ -229,9 +231,9 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
     const double t = k * controller::kControlPeriod;
     bus.now_us = k * kCycleUs;
     if (judge_stall && static_cast<size_t>(k) < c.late_us.size() && c.late_us[static_cast<size_t>(k)] >= 0) {
-      const double late = Pacer::LateFromUs(c.late_us[static_cast<size_t>(k)], c.mode->time_scale);
-      if (Pacer::Overrun(late, wall_period)) ++overruns;
-      const std::string stall = Pacer::Stall(k, late, c.mode->max_missed_cycles, wall_period, overruns);
+      const double late = core::Pacer::LateFromUs(c.late_us[static_cast<size_t>(k)], c.mode->time_scale);
+      if (core::Pacer::Overrun(late, wall_period)) ++overruns;
+      const std::string stall = core::Pacer::Stall(k, late, c.mode->max_missed_cycles, wall_period, overruns);
       if (!stall.empty()) crane.Fail(stall, t);
     }
     const auto status = crane.Read(t, controller::kControlPeriod, state);
@@ -250,7 +252,7 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
       u_comp = o.u_comp;
       std::string why;
       if (watchdog.Update(o.modified_reference, state.position, why)) crane.Fail(why, t);
-      if (const auto tip = kinematics::TipOf(kinematics::NominalGeometry(), {state.position[0], state.position[1], state.position[2]})) {
+      if (const auto tip = kinematics::TipOf(controller::NominalGeometry(), {state.position[0], state.position[1], state.position[2]})) {
         if (swing_z.Update(t, tip->z, why) || swing_x.Update(t, tip->x, why)) crane.Fail(why, t);
       }
       if (crane.faulted()) cmd = {}, u_comp = 0;  // the cycle's write is neutral, as deploy's
@@ -276,4 +278,4 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   return r;
 }
 
-}  // namespace crane::deploy
+}  // namespace crane::runtime

@@ -1,4 +1,4 @@
-#include "backends/deploy/realtime.h"
+#include "core/pacer.h"
 
 #include <sched.h>
 #include <sys/mman.h>
@@ -9,7 +9,7 @@
 #include <cstring>
 #include <fmt/format.h>
 
-namespace crane::deploy {
+namespace crane::core {
 namespace {
 double Seconds(const timespec& t) { return t.tv_sec + t.tv_nsec * 1e-9; }
 }  // namespace
@@ -92,4 +92,4 @@ std::string TryPinToCpu(int cpu) {
   return "";
 }
 
-}  // namespace crane::deploy
+}  // namespace crane::core

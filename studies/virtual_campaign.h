@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "core/random.h"
 #include "kinematics/kinematics.h"
 #include "scenario/run_spec.h"

@@ -25,7 +25,7 @@
 
 #include "core/atomic_file.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 
 template <class Record>
 class AsyncLog {
@@ -133,4 +133,4 @@ class AsyncLog {
   std::chrono::steady_clock::time_point last_flush_;
 };
 
-}  // namespace crane::deploy
+}  // namespace crane::runtime

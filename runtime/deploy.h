@@ -7,12 +7,13 @@
 #include <functional>
 #include <string>
 
-#include "backends/deploy/realtime.h"
+#include "backends/can/can_crane.h"
+#include "core/pacer.h"
 #include "controller/estimator/estimator.h"
 #include "metrics/verdict.h"
 #include "scenario/scenario.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 
 struct DeployOptions {
   std::string can;                   // transport spec (backends/can/transport.h)
@@ -44,7 +45,7 @@ struct DeployResult {
   std::string refused;               // the start pose is out of tolerance: nothing moved (exit 2)
   std::string stopped_by;            // "SIGINT", "SIGTERM", "SIGHUP" or ""
   std::string priority_warning;
-  Pacer::Stats timing;
+  core::Pacer::Stats timing;
   long rejected_frames = 0;
   long frames_heard = 0;             // every frame received, the handshake's included
   long log_dropped = 0;              // log records the rings had no room for (a stalled disk; exit 1)
@@ -56,6 +57,10 @@ struct DeployResult {
   metrics::RunVerdict verdict;
 };
 
+// The CAN layer's checks from the deploy configuration (a scenario's deploy block): the cylinders'
+// plausible position ranges; the sensor timeout and the pressure range are the CAN layer's own.
+can::SafetyConfig CanSafety(const scenario::DeploySafety& deploy);
+
 // Throws InputError (exit 2) for a configuration whose derived bounds are out of range
 // (the duration's cycle count, the time scale's wall period, the waits), before anything opens.
 DeployResult RunDeploy(const DeployOptions& o);
@@ -66,4 +71,4 @@ int ExitCode(const DeployResult& r);
 
 // "SIGINT", "SIGTERM", "SIGHUP", else "signal N".
 std::string SignalName(int signal);
-}  // namespace crane::deploy
+}  // namespace crane::runtime

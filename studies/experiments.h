@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/experiment.h"
+#include "studies/lockstep.h"
 
 namespace crane::studies {
 

@@ -1,4 +1,4 @@
-#include "backends/deploy/deploy.h"
+#include "runtime/deploy.h"
 
 #include <algorithm>
 #include <array>
@@ -12,16 +12,16 @@
 #include "backends/can/can_crane.h"
 #include "kinematics/kinematics.h"
 #include "metrics/oscillation.h"
-#include "backends/deploy/async_log.h"
+#include "runtime/async_log.h"
 #include "backends/can/transport.h"
 #include "controller/deflection_controller.h"
 #include "core/atomic_file.h"
 #include "controller/path/start_pose.h"
 #include "core/errors.h"
-#include "backends/deploy/deploy_log.h"
+#include "runtime/deploy_log.h"
 #include "controller/io/control_period.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 namespace {
 
 constexpr double kPeriod = controller::kControlPeriod;  // [s]
@@ -96,22 +96,28 @@ std::string Outcome(const DeployResult& r, bool ran) {
 
 }  // namespace
 
+can::SafetyConfig CanSafety(const scenario::DeploySafety& deploy) {
+  can::SafetyConfig s;
+  for (int i = 0; i < 3; ++i) s.x_min[i] = deploy.position_min[i], s.x_max[i] = deploy.position_max[i];
+  return s;
+}
+
 DeployResult RunDeploy(const DeployOptions& o) {
   CheckDerived(o);
   DeployResult r;
   auto say = [&](const std::string& s) {
     if (o.say) o.say(s);
   };
-  r.priority_warning = TryRealtimePriority();
+  r.priority_warning = core::TryRealtimePriority();
   auto warn = [&](const std::string& w) {
     if (!w.empty()) r.priority_warning += (r.priority_warning.empty() ? "" : "; ") + w;
   };
-  if (o.cpu >= 0) warn(TryPinToCpu(o.cpu));
-  if (o.lock_memory) warn(TryLockMemory());  // before the clock starts: locking takes a while
+  if (o.cpu >= 0) warn(core::TryPinToCpu(o.cpu));
+  if (o.lock_memory) warn(core::TryLockMemory());  // before the clock starts: locking takes a while
   auto bus = can::OpenTransport(o.can);
   Log candump(o.candump), csv(o.csv);
   csv.Write(kDeployHeader);
-  const can::SafetyConfig checks;
+  const can::SafetyConfig checks = CanSafety(o.scenario.deploy);
   candump.Write(LogHeaderLine({o.sync, o.sync_timeout_s, kPeriod, checks.max_missed_cycles, o.time_scale}) + "\n");  // before any frame
   const std::string iface = o.can;
   AsyncLog<can::FrameRecord> frames(
@@ -120,6 +126,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
       o.test_hold_log_writers);
   can::CanCraneOptions co;
   co.period = kPeriod;
+  co.safety = checks;
   // Real time: the controller's frames carry the time their cycle began on the pacer's clock (controller
   // time, whole microseconds; the final frames no earlier than the last cycle's), so its replay sees a
   // stall of the loop in the log's own times (deploy_log.h).
@@ -211,7 +218,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   std::vector<kinematics::CylinderPositions> measured;
   times.reserve(static_cast<size_t>(ticks) + 2);
   measured.reserve(static_cast<size_t>(ticks) + 2);
-  Pacer pacer(kPeriod, o.time_scale, o.sync ? 0 : ticks + 1);  // its clock starts after the handshake
+  core::Pacer pacer(kPeriod, o.time_scale, o.sync ? 0 : ticks + 1);  // its clock starts after the handshake
   auto row = [&](double t, controller::IoStatus status, const controller::ControllerOutput* out,
                  const controller::ValveCommand& sent) {
     Row w;
@@ -238,7 +245,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
         r.stopped_by = SignalName(o.stop->load());
         break;
       }
-      began = static_cast<double>(k * kPeriodUs + Pacer::LateUs(late, o.time_scale)) * 1e-6;
+      began = static_cast<double>(k * kPeriodUs + core::Pacer::LateUs(late, o.time_scale)) * 1e-6;
       const std::string stall = pacer.Stall(k, late, co.safety.max_missed_cycles);
       if (!stall.empty()) crane.Fail(stall, t);
     }
@@ -256,7 +263,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
       cmd = out->command;
       std::string why;
       if (watchdog.Update(out->modified_reference, state.position, why)) crane.Fail(why, t);
-      if (const auto tip = kinematics::TipOf(kinematics::NominalGeometry(), measured.back())) {
+      if (const auto tip = kinematics::TipOf(controller::NominalGeometry(), measured.back())) {
         if (swing_z.Update(t, tip->z, why) || swing_x.Update(t, tip->x, why)) crane.Fail(why, t);
       }
     }
@@ -281,7 +288,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
   } else {
     std::vector<double> at, tip_x, tip_z;  // a pose the kinematics cannot close is left out
     for (size_t i = 0; i < measured.size(); ++i) {
-      if (const auto tip = kinematics::TipOf(kinematics::NominalGeometry(), measured[i])) {
+      if (const auto tip = kinematics::TipOf(controller::NominalGeometry(), measured[i])) {
         at.push_back(times[i]), tip_x.push_back(tip->x), tip_z.push_back(tip->z);
       }
     }
@@ -292,4 +299,4 @@ DeployResult RunDeploy(const DeployOptions& o) {
   return r;
 }
 
-}  // namespace crane::deploy
+}  // namespace crane::runtime

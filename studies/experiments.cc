@@ -1,4 +1,4 @@
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 #include "scenario/override_keys.h"
 #include "scenario/scenario.h"
@@ -54,7 +54,7 @@ ordered_json FirstModeSummary(const std::string& model_path, const std::vector<R
   auto model = LoadModel(model_path, spec.plugin_overrides);
   mjModel* m = model.get();
   auto data = MakeData(m);
-  const Crane crane(m);
+  const CraneModel crane(m);
   ApplyModelOverrides(m, crane, spec.overrides);
   crane.SetPayload(m, data.get(), spec.payload_kg);
   const Mode mode = FirstVerticalMode(m, data.get(), crane, spec.from);
@@ -188,7 +188,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
       } else {
         if (!mjcf_flex) {
           const auto m = LoadModel(o.model_path.empty() ? DefaultModelPath() : o.model_path);
-          mjcf_flex = m->jnt_stiffness[m->dof_jntid[Crane(m.get()).flex_dof()]];
+          mjcf_flex = m->jnt_stiffness[m->dof_jntid[CraneModel(m.get()).flex_dof()]];
         }
         base = *mjcf_flex;
       }

@@ -1,4 +1,4 @@
-#include "studies/campaign.h"
+#include "studies/virtual_campaign.h"
 
 #include <fmt/format.h>
 
@@ -76,7 +76,7 @@ int Samples(const CampaignOptions& o, double period) {
 struct Plant {
   ModelPtr model;
   DataPtr data, scratch;  // scratch: mj_setConst's workspace while a run goes on
-  std::unique_ptr<Crane> crane;
+  std::unique_ptr<CraneModel> crane;
 };
 
 // Today's campaign: placed at rest at the pose, settled, read exactly.
@@ -84,7 +84,7 @@ void PlacedExact(Plant& p, const CampaignOptions& o, int i, const kinematics::Cy
                  controller::Measurement* rows) {
   mjModel* m = p.model.get();
   mjData* d = p.data.get();
-  const Crane& crane = *p.crane;
+  const CraneModel& crane = *p.crane;
   for (int k = 0; k < 2; ++k) {
     const double payload = k == 0 ? 0.0 : o.payload_kg;
     crane.SetPayload(m, d, payload);
@@ -114,7 +114,7 @@ void PlacedNoisy(Plant& p, const CampaignOptions& o, int i, int index, const kin
                  controller::Measurement* rows) {
   mjModel* m = p.model.get();
   mjData* d = p.data.get();
-  const Crane& crane = *p.crane;
+  const CraneModel& crane = *p.crane;
   constexpr double kPeriod = controller::kControlPeriod;  // as a logger would sample [s]
   scenario::SensorSpec sensors = o.sensors;
   sensors.seed = StreamSeed(o.seed, index, 0);
@@ -150,7 +150,7 @@ void Driven(Plant& p, const CampaignOptions& o, int i, int index, const kinemati
             controller::Measurement* rows) {
   mjModel* m = p.model.get();
   mjData* d = p.data.get();
-  const Crane& crane = *p.crane;
+  const CraneModel& crane = *p.crane;
   const kinematics::CylinderPositions start = HaltonPose(o, index - 1);
   // A fresh state each pose (no solver warm start from the worker's last
   // pose): the rows do not depend on which worker ran them.
@@ -251,7 +251,7 @@ std::vector<controller::Measurement> RunCampaign(const std::string& model_path, 
       p.model = LoadModel(model_path);
       p.data = MakeData(p.model.get());
       p.scratch = MakeData(p.model.get());
-      p.crane = std::make_unique<Crane>(p.model.get());
+      p.crane = std::make_unique<CraneModel>(p.model.get());
     }
     if (o.drive) {
       Driven(p, o, i, o.first + i, poses[i], &rows[2 * i]);

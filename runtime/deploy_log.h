@@ -18,7 +18,7 @@
 #include "backends/can/codec.h"
 #include "controller/io/control_period.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 
 inline constexpr const char* kLogHeader = "# crane deploy: ";
 inline constexpr const char* kLogEnd = "# crane deploy end: ";
@@ -38,4 +38,4 @@ bool IsControllerFrame(const can::Frame& f);
 // Parses a header line (starting with kLogHeader); false with `why` if it is not one.
 bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why);
 
-}  // namespace crane::deploy
+}  // namespace crane::runtime

@@ -1,4 +1,4 @@
-#include "backends/deploy/deploy_log.h"
+#include "runtime/deploy_log.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include "core/number.h"
 #include "controller/io/control_period.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 
 std::string LogHeaderLine(const LogMode& m) {
   return fmt::format("{}mode {}, sync_timeout_s {:g}, period_s {:g}, max_missed_cycles {}{}", kLogHeader,
@@ -60,4 +60,4 @@ bool ParseLogHeader(const std::string& line, LogMode& m, std::string& why) {
   return true;
 }
 
-}  // namespace crane::deploy
+}  // namespace crane::runtime

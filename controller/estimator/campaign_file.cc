@@ -1,4 +1,4 @@
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 
 #include <cmath>
 #include <cstdio>

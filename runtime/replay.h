@@ -15,7 +15,7 @@
 #include "controller/estimator/estimator.h"
 #include "scenario/scenario.h"
 
-namespace crane::deploy {
+namespace crane::runtime {
 
 struct ReplayResult {
   long cycles = 0, frames = 0;
@@ -40,4 +40,4 @@ struct ReplayResult {
 ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
                     const controller::DeflectionEstimator* estimator, const std::string& csv);
 
-}  // namespace crane::deploy
+}  // namespace crane::runtime

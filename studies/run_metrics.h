@@ -1,69 +1,21 @@
-// The paper's experiments on the simulated crane, run with the controller in
-// lockstep (controller at exactly 100 Hz of simulated time, physics at the
-// model's step): one run is a path (or a rest) with a payload, a set of
-// compensator blocks and an optional load impulse; its time series goes to a
-// CSV written atomically.
+// The one set of metrics of lockstep runs (studies/lockstep.h), for the experiments and batches
+// alike: a run's final tip z and its range, its verdict, the static deflection and the reduction
+// against the reference runs, the tip during the motion against the unloaded run's, the decay after
+// an impulse. The deflection's sign and the final value are metrics/deflection.h's.
 #pragma once
 
 #include <cmath>
-#include <functional>
-#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "controller/deflection_controller.h"
-#include "controller/estimator/estimator.h"
 #include "metrics/damping.h"
 #include "metrics/deflection.h"
 #include "metrics/verdict.h"
 #include "scenario/run_spec.h"
-#include "sim/model.h"
+#include "studies/lockstep.h"
 
 namespace crane::studies {
-
-using scenario::Impulse;
-using scenario::ModelOverrides;
-using scenario::PathDuration;
-using scenario::RunSpec;
-
-
-
-
-
-struct RunResult {
-  std::string name;
-  double unloaded_tip_z = NAN;        // static tip z without payload at the path's end [m]
-  std::string csv;                    // path written
-  std::vector<double> time, tip_x, tip_z;  // 100 Hz [s, m]
-  std::vector<double> u_comp;
-  std::vector<double> omega_f;        // the bandpass centre [rad/s]
-  int frequency_updates = 0;          // accepted periods of the frequency identification, at the end
-  double simulated_s = 0.0;
-  bool completed = true;              // ran to its end (no divergence, no fault)
-  std::string failure;                // why not completed
-  double window = metrics::VerdictCriteria{}.window;  // the spec's verdict.window: every final value's [s]
-  metrics::RunVerdict verdict;        // settled, limit_cycle, ... (metrics/verdict.h); ok() = settled
-};
-
-// Runs one spec on its own copy of the model at `model_path`, writing the
-// CSV to `csv_path` ("" to skip). Throws InputError for a bad model.
-// `observer`, if given, sees the state after every physics step (recording
-// for rendering; it must not change the state).
-RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
-                      const controller::DeflectionEstimator* estimator, const std::string& csv_path,
-                      const std::function<void(const mjModel*, const mjData*)>& observer = {});
-// What a study may do after each control step, with the step's output and the controller
-// (studies/adaptation_loop.h opens the payload adaptation's loop with it).
-using ControllerHook = std::function<void(double t, const controller::ControllerOutput&, controller::DeflectionController&)>;
-// The same on a copy of an already compiled model (shared by a batch's workers).
-RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller::DeflectionEstimator* estimator,
-                      const std::string& csv_path,
-                      const std::function<void(const mjModel*, const mjData*)>& observer = {},
-                      const ControllerHook& after_step = {});
-
-// Mean of z over the last `window` [s] of a run [m].
-double FinalValue(const std::vector<double>& t, const std::vector<double>& z, double window);
 
 // The one set of static metrics (the paper's section 7), for experiments and batches alike.
 // A run's final tip z: the mean over its last window (verdict.window, 5 s by default) [m].
@@ -121,12 +73,6 @@ MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, dou
 std::pair<double, double> MotionWindow(const RunSpec& run);
 TipTrace Trace(const RunResult& r, std::string role);
 
-// The reference runs a run's metrics need: the same plant, path and gains with no payload, no
-// compensator and no load impulse (the paper's "no payload" run), and with the payload and its
-// impulses but no compensator.
-RunSpec UnloadedReference(const RunSpec& run);
-RunSpec UncompensatedReference(const RunSpec& run);
-bool Compensated(const RunSpec& run);
 
 struct DecayFit {
   double damping_ratio = NAN;    // fitted over the whole decay (metrics/damping.h); NaN: see damping_reason
