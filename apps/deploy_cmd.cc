@@ -38,7 +38,9 @@ void Say(const std::string& s) {
 }
 
 // "" as null: a field that is not there (no fault, no signal) reads as such in the JSON.
-nlohmann::ordered_json TextOrNull(const std::string& s) { return s.empty() ? nlohmann::ordered_json() : s; }
+nlohmann::ordered_json TextOrNull(const std::string& s) {
+  return s.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(s);
+}
 
 // crane deploy --json: what the text lines say, one object on stdout (warnings stay on stderr).
 nlohmann::ordered_json DeployJson(const runtime::DeployResult& r, const Args& a) {

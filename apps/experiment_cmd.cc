@@ -11,6 +11,7 @@
 #include "renders/plots.h"
 #include "scenario/scenario.h"
 #include "studies/experiments.h"
+#include "studies/run_metrics.h"
 #include "studies/spec.h"
 #include "controller/paper_parameters.h"
 

@@ -1,4 +1,5 @@
 #include "studies/experiments.h"
+#include "studies/run_metrics.h"
 
 #include "scenario/override_keys.h"
 #include "scenario/scenario.h"

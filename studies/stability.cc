@@ -14,6 +14,7 @@
 #include "sim/model.h"
 #include "sim/plant.h"
 #include "studies/experiments.h"
+#include "studies/run_metrics.h"
 
 namespace crane::studies {
 

@@ -364,7 +364,7 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
       std::FILE* file = std::fopen(log.c_str(), "w");
       ASSERT_TRUE(file);
       Queue bus;
-      CanCrane crane(bus, 0.01, test::DefaultCanSafety(), file);
+      CanCrane crane(bus, 0.01, crane::test::DefaultCanSafety(), file);
       crane.Configure(0.0);
       crane.Activate(0.0);
       Encoder ecu;

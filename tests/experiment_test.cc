@@ -15,7 +15,9 @@
 #include "controller/kinematics/paper_paths.h"
 #include "studies/virtual_campaign.h"
 #include "sim/model.h"
+#include "metrics/deflection.h"
 #include "studies/experiments.h"
+#include "studies/run_metrics.h"
 
 namespace crane::sim {
 using namespace crane::studies;  // the runs and measurements on the plant

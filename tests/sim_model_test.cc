@@ -127,7 +127,7 @@ TEST(ModelLoading, NotACraneNamesTheMissingPart) {
   std::ofstream(path) << "<mujoco><worldbody><body><joint name='main'/><geom size='0.1'/></body></worldbody></mujoco>";
   auto m = LoadModel(path);
   try {
-    CraneModel c(m.get());
+    sim::CraneModel c(m.get());
     FAIL();
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("'column'"), std::string::npos) << e.what();
@@ -164,7 +164,7 @@ TEST(PlantApartFromController, LongerRockerMovesThePlantNotTheController) {
   auto tip_of = [&](const std::string& path, double* sensor, double* ld) {
     auto m = LoadModel(path);
     auto d = MakeData(m.get());
-    const CraneModel c(m.get());
+    const sim::CraneModel c(m.get());
     *ld = c.geometry().main.lengths.ld;
     c.SetPose(m.get(), d.get(), x, 0.0);
     mj_forward(m.get(), d.get());
