@@ -164,6 +164,7 @@ TEST_F(Bus, TheDeployConfigurationsStrokesAreWhatTheSafetyCheckAccepts) {
     const auto sc = scenario::LoadScenario(test::Write(dir, fmt::format("max{}.yaml", max), yaml));
     EXPECT_EQ(sc.deploy.position_max[0], max);
     crane_ = std::make_unique<CanCrane>(*controller_side_, 0.01, runtime::CanSafety(sc.deploy));
+    ecu_decoder_.Resync();  // a new controller: its counters start afresh
     Arm();
   };
   int k = 0;
