@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 #include "controller/estimator/training.h"
 #include "core/install_paths.h"
 

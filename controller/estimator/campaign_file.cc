@@ -1,4 +1,4 @@
-#include "controller/estimator/campaign.h"
+#include "controller/estimator/campaign_file.h"
 
 #include <cmath>
 #include <cstdio>
@@ -92,8 +92,8 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
     // reading's positions, the definition of eq. 30.
     const kinematics::CylinderPositions xu{p.first->x_m, p.first->x_k, p.first->x_t},
         xl{p.second->x_m, p.second->x_k, p.second->x_t};
-    const auto fu = kinematics::TipOf(kinematics::NominalGeometry(), xu),
-               fl = kinematics::TipOf(kinematics::NominalGeometry(), xl);
+    const auto fu = kinematics::TipOf(NominalGeometry(), xu),
+               fl = kinematics::TipOf(NominalGeometry(), xl);
     if (!fu || !fl) {
       throw InputError(fmt::format("{}: pose {}: cylinder positions ({:.4f}, {:.4f}, {:.4f}) m outside the nominal "
                                    "linkages' range", where, point, (fu ? xl : xu).x_m, (fu ? xl : xu).x_k,
