@@ -2,7 +2,7 @@
 // mj_getPluginConfig gives it) through the parsing Attributes uses
 // (plugins::attribute::Number, List, Integer, Choice). The first byte picks
 // the reader and its range, the rest is the text. Bad text must throw
-// ConfigError; a value that is accepted lies in its range and is what the C
+// InputError; a value that is accepted lies in its range and is what the C
 // library reads from the same text (strtod / strtol consume all of it).
 #include <cctype>
 #include <cerrno>
@@ -80,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         break;
       }
     }
-  } catch (const ConfigError& e) {
+  } catch (const crane::InputError& e) {
     if (std::strncmp(e.what(), where.c_str(), where.size()) != 0) __builtin_trap();  // message without its prefix
   }
   return 0;

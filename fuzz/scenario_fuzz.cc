@@ -1,6 +1,6 @@
 // libFuzzer target: a scenario file's text through YAML::Load (whose
 // exceptions LoadScenario reports as "not valid YAML") into
-// scenario::ParseScenario. Bad input must throw ScenarioError; anything else
+// scenario::ParseScenario. Bad input must throw InputError; anything else
 // escaping is a finding (libFuzzer reports it as a deadly signal). A scenario
 // that parses must come back from ScenarioYaml as YAML that parses to the
 // same scenario (the resolved file `crane batch` writes per case).
@@ -24,10 +24,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string resolved;
   try {
     resolved = ScenarioYaml(ParseScenario(node, "fuzz.yaml", "/fuzz"));
-  } catch (const ScenarioError&) {
+  } catch (const crane::InputError&) {
     return 0;
   }
-  // The resolved file reads back (no ScenarioError) to the same scenario.
+  // The resolved file reads back (no InputError) to the same scenario.
   const Scenario again = ParseScenario(YAML::Load(resolved), "resolved.yaml", "/fuzz");
   if (ScenarioYaml(again) != resolved) __builtin_trap();
   return 0;

@@ -32,7 +32,7 @@ std::string Describe(const Range& r) {
 
 namespace attribute {
 namespace {
-[[noreturn]] void Fail(const std::string& where, const std::string& message) { throw ConfigError(where + ": " + message); }
+[[noreturn]] void Fail(const std::string& where, const std::string& message) { throw InputError(where + ": " + message); }
 }  // namespace
 
 std::optional<std::string_view> AttributeText(const char* value) {
@@ -130,7 +130,7 @@ Attributes::Attributes(const mjModel* m, int instance, std::string plugin) : m_(
                  : fmt::format("plugin '{}' instance {}", plugin, instance);
 }
 
-void Attributes::Fail(const std::string& message) const { throw ConfigError(where_ + ": " + message); }
+void Attributes::Fail(const std::string& message) const { throw InputError(where_ + ": " + message); }
 
 std::optional<std::string_view> Attributes::Raw(const char* key) const {
   return attribute::AttributeText(mj_getPluginConfig(m_, instance_, key));

@@ -17,10 +17,6 @@
 
 namespace crane::plugins {
 
-// A bad attribute or plugin configuration is an InputError (exit code 2); the
-// name stays for the plugins' throw sites.
-using ConfigError = InputError;
-
 // A closed or open interval a value must lie in, with its unit for messages.
 struct Range {
   double lo, hi;
@@ -46,7 +42,7 @@ class Attributes {
   Attributes(const mjModel* m, int instance, std::string plugin);
 
   // A number: the run's override if it has one (OverrideNumericName), else the
-  // attribute; if absent, `fallback` when given, else ConfigError "missing".
+  // attribute; if absent, `fallback` when given, else InputError "missing".
   double Number(const char* key, const Range& range, std::optional<double> fallback = std::nullopt) const;
   // N space-separated numbers.
   template <size_t N>
@@ -85,7 +81,7 @@ using crane::ParseNumber;
 // What Attributes does with one attribute's text, without a model (tests and
 // the fuzz target fuzz/attributes_fuzz.cc call these directly). `raw` is the
 // attribute's value, nullopt when absent or blank (AttributeText); errors are
-// ConfigError "<where>: <message>", exactly the messages of Attributes.
+// InputError "<where>: <message>", exactly the messages of Attributes.
 namespace attribute {
 std::optional<std::string_view> AttributeText(const char* value);  // nullptr or blank: nullopt
 double Number(const std::string& where, const char* key, std::optional<std::string_view> raw, const Range& range,

@@ -106,7 +106,7 @@ class CylinderPlugin {
     PlantLinkage linkage;
     try {
       linkage = ReadPlantLinkage(m, name);
-    } catch (const ConfigError& e) {
+    } catch (const InputError& e) {
       a.Fail(fmt::format("linkage '{}': {}", name, e.what()));
     }
     auto& c = p.cylinder;
@@ -259,7 +259,7 @@ class TelescopePlugin {
       // The stage's stroke is its joint's range, the one place it is written.
       try {
         p.cylinders[i].stroke = StageStroke(m, j);
-      } catch (const ConfigError& e) {
+      } catch (const InputError& e) {
         a.Fail(e.what());
       }
     }
@@ -268,7 +268,7 @@ class TelescopePlugin {
     double retracted = 0.0;
     try {
       retracted = TelescopeZero(m, m->jnt_bodyid[m->actuator_trnid[2 * acts[0]]], tip);
-    } catch (const ConfigError& e) {
+    } catch (const InputError& e) {
       a.Fail(e.what());
     }
     return std::unique_ptr<TelescopePlugin>(

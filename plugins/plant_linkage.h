@@ -26,13 +26,13 @@ struct PlantLinkage {
   double pin_max() const { return range.reference_length + range.max_position; }
 };
 
-// Throws ConfigError (plugins/attributes.h) naming the numeric and the value at
+// Throws InputError (plugins/attributes.h) naming the numeric and the value at
 // fault: missing, wrong size, out of range, or a linkage that cannot close
 // somewhere on its stroke.
 PlantLinkage ReadPlantLinkage(const mjModel* m, const std::string& name);
 
 // The telescope's numbers from the MJCF's structure, read by the telescope plugin and by
-// sim::PlantGeometry alike (one source each). Both throw ConfigError naming the joint or site.
+// sim::PlantGeometry alike (one source each). Both throw InputError naming the joint or site.
 // A stage's stroke: its slide joint's range "0 stroke" [m].
 double StageStroke(const mjModel* m, int joint);
 // The telescope's zero (x_t with every stage retracted, eq. 1) [m]: the site's distance along

@@ -29,6 +29,7 @@ struct Impulse {
   double time = 20.0;      // start [s]
   double duration = 0.1;   // [s]
   double force = 4000.0;   // upward on the payload [N]: 400 N s
+  bool operator==(const Impulse&) const = default;
 };
 
 // Changes to the compiled model for one run (a scenario's model_overrides).

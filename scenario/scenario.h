@@ -17,10 +17,6 @@ class Node;
 
 namespace crane::scenario {
 
-// A bad scenario is an InputError (exit code 2) whose key() is the key path at
-// fault; the name stays for the scenario layer's throw sites.
-using ScenarioError = InputError;
-
 // Line number for messages: yaml-cpp's 0-based mark, 1-based, and 1 for a
 // node that has none (an empty file).
 int LineOf(const YAML::Node& n);

@@ -17,7 +17,7 @@ double Direction(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
 int Require(const mjModel* m, mjtObj type, const char* name) {
   const int id = mj_name2id(m, type, name);
   if (id < 0) {
-    throw ModelError(fmt::format("the model has no {} named '{}' (is it the crane MJCF?)",
+    throw InputError(fmt::format("the model has no {} named '{}' (is it the crane MJCF?)",
                                  mju_type2Str(type), name));
   }
   return id;
@@ -38,7 +38,7 @@ ModelPtr LoadModel(const std::string& path, const PluginOverrides& overrides) {
 
 DataPtr MakeData(const mjModel* m) {
   mjData* d = mj_makeData(m);
-  if (!d) throw ModelError("mj_makeData failed (out of memory?)");
+  if (!d) throw InputError("mj_makeData failed (out of memory?)");
   return DataPtr(d);
 }
 
@@ -51,7 +51,7 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m) {
     const int b = Require(m, mjOBJ_BODY, body);
     const mjtNum* q = m->body_quat + 4 * b;
     if (q[0] != 1.0 || q[1] != 0.0 || q[2] != 0.0 || q[3] != 0.0) {
-      throw ModelError(fmt::format("body '{}' must not be rotated in its parent (Figure 7's frames)", body));
+      throw InputError(fmt::format("body '{}' must not be rotated in its parent (Figure 7's frames)", body));
     }
     return Eigen::Vector2d(m->body_pos[3 * b], m->body_pos[3 * b + 2]);
   };
@@ -63,14 +63,10 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m) {
   g.knuckle = knuckle.layout;
   g.knuckle_range = knuckle.range;
   // The strokes and x_t retracted as the telescope plugin reads them (plugins/plant_linkage.h).
-  try {
-    for (int i = 0; i < 4; ++i) {
-      g.telescope_strokes[i] = plugins::StageStroke(m, Require(m, mjOBJ_JOINT, fmt::format("tele{}", i + 1).c_str()));
-    }
-    g.telescope_retracted = plugins::TelescopeZero(m, Require(m, mjOBJ_BODY, "tele1"), "tip");
-  } catch (const plugins::ConfigError& e) {
-    throw ModelError(e.what());
+  for (int i = 0; i < 4; ++i) {
+    g.telescope_strokes[i] = plugins::StageStroke(m, Require(m, mjOBJ_JOINT, fmt::format("tele{}", i + 1).c_str()));
   }
+  g.telescope_retracted = plugins::TelescopeZero(m, Require(m, mjOBJ_BODY, "tele1"), "tip");
   return g;
 }
 
@@ -95,7 +91,7 @@ Crane::Crane(const mjModel* m) : geometry_(PlantGeometry(m)) {
     for (int i = 0; i < 3; ++i) {
       cylinder_sensors_[i] = Require(m, mjOBJ_SENSOR, sensors[i]);
       if (m->sensor_dim[cylinder_sensors_[i]] != 3) {
-        throw ModelError(fmt::format("sensor '{}' must be the plugin sensor of its circuit (3 values)", sensors[i]));
+        throw InputError(fmt::format("sensor '{}' must be the plugin sensor of its circuit (3 values)", sensors[i]));
       }
     }
   }
@@ -116,7 +112,7 @@ Crane::LinkageParts Crane::MakeParts(const mjModel* m, const char* name, const k
   auto mocap = [&](const char* part) {
     const std::string body = fmt::format("{}_{}", name, part);
     const int id = m->body_mocapid[Require(m, mjOBJ_BODY, body.c_str())];
-    if (id < 0) throw ModelError(fmt::format("body '{}' must be a mocap body (drawn, placed by the kinematics)", body));
+    if (id < 0) throw InputError(fmt::format("body '{}' must be a mocap body (drawn, placed by the kinematics)", body));
     return id;
   };
   LinkageParts p{};
@@ -132,7 +128,7 @@ Crane::LinkageParts Crane::MakeParts(const mjModel* m, const char* name, const k
   const double lo = range.reference_length + range.min_position, hi = range.reference_length + range.max_position;
   const auto l0 = kinematics::PinLengthExact(layout.lengths, 0.0, lo, hi);
   const auto a = l0 ? kinematics::Assemble(layout, *l0) : std::nullopt;
-  if (!a) throw ModelError(fmt::format("the {} linkage does not close at zero joint angle", name));
+  if (!a) throw InputError(fmt::format("the {} linkage does not close at zero joint angle", name));
   p.rocker_ref = Direction(a->R - a->O);
   p.coupler_ref = Direction(a->R - a->S);
   p.barrel_ref = Direction(a->R - a->P);
@@ -178,7 +174,7 @@ void Crane::PoseLinkages(const mjModel* m, mjData* d) const {
 void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex) const {
   auto boom_angle = [&](const kinematics::LinkageLayout& layout, double pin_length) {
     const auto p = kinematics::Assemble(layout, pin_length);
-    if (!p) throw ModelError(fmt::format("a linkage cannot close at pin length {} m", pin_length));
+    if (!p) throw InputError(fmt::format("a linkage cannot close at pin length {} m", pin_length));
     return p->joint_angle;
   };
   d->qpos[m->jnt_qposadr[main_.boom_joint]] = boom_angle(geometry_.main, kinematics::MainPinLength(geometry_, x.x_m));
@@ -205,7 +201,7 @@ void Crane::SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPosit
 
 Crane::CylinderReading Crane::Reading(const mjModel* m, const mjData* d, int circuit) const {
   const int s = cylinder_sensors_.at(circuit);
-  if (s < 0) throw ModelError("the model has no hydraulic sensors (is it crane_servo.xml?)");
+  if (s < 0) throw InputError("the model has no hydraulic sensors (is it crane_servo.xml?)");
   const mjtNum* v = d->sensordata + m->sensor_adr[s];
   return {v[0], v[1], v[2]};
 }
@@ -224,7 +220,7 @@ double Crane::PinMismatch(const mjModel*, const mjData* d) const {
 }
 
 void Crane::SetPayload(mjModel* m, mjData* d, double mass) const {
-  if (!(mass >= 0.0) || !std::isfinite(mass)) throw ModelError(fmt::format("payload mass {} kg is not >= 0", mass));
+  if (!(mass >= 0.0) || !std::isfinite(mass)) throw InputError(fmt::format("payload mass {} kg is not >= 0", mass));
   const double scale = nominal_payload_ > 0 ? mass / nominal_payload_ : 0.0;
   m->body_mass[payload_body_] = mass;
   for (int i = 0; i < 3; ++i) m->body_inertia[3 * payload_body_ + i] = nominal_inertia_[i] * scale;

@@ -17,10 +17,6 @@
 
 namespace crane::sim {
 
-// Bad input (missing or malformed MJCF, a model without the crane's parts) is
-// an InputError (exit code 2); the name stays for the throw sites in model.cc.
-using ModelError = InputError;
-
 struct ModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
 struct DataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
@@ -31,7 +27,7 @@ std::string DefaultModelPath();
 // The same structure with built-in position servos (mjcf/crane_servo.xml).
 std::string ServoModelPath();
 
-// Compiles an MJCF file; throws ModelError with the file name and MuJoCo's message.
+// Compiles an MJCF file; throws InputError with the file name and MuJoCo's message.
 ModelPtr LoadModel(const std::string& path);
 
 // The same with plugin attributes overridden (scenario/run_spec.h), through
@@ -46,7 +42,7 @@ DataPtr MakeData(const mjModel* m);
 // bodies (main_boom, knuckle_boom, telescope_carrier, tele1), the linkages from
 // the custom numerics (plugins/plant_linkage.h), the strokes from the stage
 // joints' ranges, x_t retracted from the tip site. Eq. 29's polynomials are the
-// controller's approximation and stay zero here. Throws ModelError.
+// controller's approximation and stay zero here. Throws InputError.
 kinematics::CraneGeometry PlantGeometry(const mjModel* m);
 
 // Names and indices of the crane's parts in a compiled model, the pose
@@ -54,7 +50,7 @@ kinematics::CraneGeometry PlantGeometry(const mjModel* m);
 // the plant's own geometry, never the controller's nominal one.
 class Crane {
  public:
-  // Throws ModelError naming the first missing joint, body, site, actuator or
+  // Throws InputError naming the first missing joint, body, site, actuator or
   // numeric.
   explicit Crane(const mjModel* m);
 
@@ -65,7 +61,7 @@ class Crane {
   // at `flex` [rad], rope hanging plumb, stages extended one after the other
   // from stage 1 (the order the out-stroke gives); zero velocities, valves
   // neutral (servo targets at the pose for crane_servo.xml). Draws the
-  // linkages and leaves the kinematics done. Throws ModelError if a linkage
+  // linkages and leaves the kinematics done. Throws InputError if a linkage
   // cannot close.
   void SetPose(const mjModel* m, mjData* d, const kinematics::CylinderPositions& x, double flex = 0.0) const;
 

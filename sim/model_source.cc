@@ -29,7 +29,7 @@ ModelSource::ModelSource(const std::string& path) : path_(path) {
   plugins::RegisterHydraulicPlugins();  // the parser checks the plugins' names
   char error[1024] = "";
   spec_ = mj_parseXML(path.c_str(), nullptr, error, sizeof(error));
-  if (!spec_) throw ModelError(fmt::format("{}: cannot load the model: {}", path, error));
+  if (!spec_) throw InputError(fmt::format("{}: cannot load the model: {}", path, error));
 }
 
 ModelSource::~ModelSource() { mj_deleteSpec(spec_); }
@@ -37,13 +37,13 @@ ModelSource::~ModelSource() { mj_deleteSpec(spec_); }
 void ModelSource::Check(const PluginOverrides& overrides) const {
   for (const auto& [instance, attributes] : overrides) {
     const mjsPlugin* p = FindInstance(spec_, instance);
-    if (!p) throw ModelError(fmt::format("{}: no plugin instance '{}' to override", path_, instance));
+    if (!p) throw InputError(fmt::format("{}: no plugin instance '{}' to override", path_, instance));
     const mjpPlugin* plugin = mjp_getPlugin(mjs_getString(p->plugin_name), nullptr);
     for (const auto& [attribute, value] : attributes) {
       const bool known = plugin && std::any_of(plugin->attributes, plugin->attributes + plugin->nattribute,
                                                [&](const char* a) { return attribute == a; });
       if (!known) {
-        throw ModelError(fmt::format("{}: plugin instance '{}' has no attribute '{}' to override", path_, instance,
+        throw InputError(fmt::format("{}: plugin instance '{}' has no attribute '{}' to override", path_, instance,
                                      attribute));
       }
     }
@@ -57,7 +57,7 @@ ModelPtr ModelSource::Compile(const PluginOverrides& overrides) const {
     std::lock_guard<std::mutex> lock(mutex_);
     s = mj_copySpec(spec_);
   }
-  if (!s) throw ModelError(fmt::format("{}: cannot copy the parsed model", path_));
+  if (!s) throw InputError(fmt::format("{}: cannot copy the parsed model", path_));
   for (const auto& [instance, attributes] : overrides) {
     for (const auto& [attribute, value] : attributes) {
       mjsNumeric* n = mjs_addNumeric(s);
@@ -69,7 +69,7 @@ ModelPtr ModelSource::Compile(const PluginOverrides& overrides) const {
   mjModel* m = mj_compile(s, nullptr);
   const std::string error = m ? "" : mjs_getError(s);
   mj_deleteSpec(s);
-  if (!m) throw ModelError(fmt::format("{}{}: cannot load the model: {}", path_, overrides.empty() ? "" : " (with overrides)", error));
+  if (!m) throw InputError(fmt::format("{}{}: cannot load the model: {}", path_, overrides.empty() ? "" : " (with overrides)", error));
   ++compiled;
   return ModelPtr(m);
 }

@@ -26,17 +26,17 @@ using plugins::OverrideNumericName;
 // One parsed MJCF file (its includes resolved at parse).
 class ModelSource {
  public:
-  // Throws ModelError with the file's name and MuJoCo's message.
+  // Throws InputError with the file's name and MuJoCo's message.
   explicit ModelSource(const std::string& path);
   ~ModelSource();
   ModelSource(const ModelSource&) = delete;
   ModelSource& operator=(const ModelSource&) = delete;
 
-  // Throws ModelError naming the file, the instance and the attribute when an
+  // Throws InputError naming the file, the instance and the attribute when an
   // override names a plugin instance the file does not have, or an attribute
   // its plugin does not declare.
   void Check(const PluginOverrides& overrides) const;
-  // The plant: a copy of the spec with the overrides added, compiled. Throws ModelError.
+  // The plant: a copy of the spec with the overrides added, compiled. Throws InputError.
   ModelPtr Compile(const PluginOverrides& overrides) const;
   const std::string& path() const { return path_; }
 
@@ -57,7 +57,7 @@ int ModelsCompiled();
 class ModelCache {
  public:
   using Shared = std::shared_ptr<const mjModel>;
-  // The file's parse (done once, here). Throws ModelError.
+  // The file's parse (done once, here). Throws InputError.
   const ModelSource& Source(const std::string& path);
   Shared Get(const std::string& path, const PluginOverrides& overrides);
   void Release(const std::string& path, const PluginOverrides& overrides);

@@ -286,7 +286,7 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
     const auto manifest = ordered_json::parse(ReadAll(d + "/manifest.json"), nullptr, false);
     if (manifest.is_discarded() || !manifest.is_object() || !manifest.contains("sweep") || !manifest.contains("cases") ||
         !manifest.contains("varied") || !manifest.contains("shard_cases")) {
-      throw ModelError(fmt::format("{}: no readable manifest.json (not a batch folder)", d));
+      throw InputError(fmt::format("{}: no readable manifest.json (not a batch folder)", d));
     }
     if (sweep.empty()) {
       sweep = manifest["sweep"].get<std::string>();
@@ -295,10 +295,10 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
       seed = manifest.value("seed", ordered_json(nullptr));
       spec = SpecFromJson(manifest.value("spec", ordered_json(nullptr)));
     } else if (manifest["sweep"] != sweep || manifest["cases"].get<size_t>() != total) {
-      throw ModelError(fmt::format("{}: holds sweep '{}' ({} cases), not '{}' ({} cases)", d,
+      throw InputError(fmt::format("{}: holds sweep '{}' ({} cases), not '{}' ({} cases)", d,
                                    manifest["sweep"].get<std::string>(), manifest["cases"].get<size_t>(), sweep, total));
     } else if (manifest.value("seed", ordered_json(nullptr)) != seed) {
-      throw ModelError(fmt::format("{}: holds sweep '{}' drawn with seed {}, not {}", d, sweep,
+      throw InputError(fmt::format("{}: holds sweep '{}' drawn with seed {}, not {}", d, sweep,
                                    manifest.value("seed", ordered_json(nullptr)).dump(), seed.dump()));
     }
     for (const auto& id : manifest["shard_cases"]) {

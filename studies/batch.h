@@ -13,45 +13,27 @@
 #include <vector>
 
 #include "scenario/scenario.h"
+#include "scenario/sweep.h"
 #include "studies/spec.h"
 
 namespace crane::studies {
 
-using scenario::LineOf;
 using scenario::LoadScenario;
 using scenario::ParseScenario;
 using scenario::Scenario;
-using scenario::ScenarioError;
 using scenario::ScenarioYaml;
+using scenario::SweepCase;
+using scenario::SweepOptions;
 
-struct SweepCase {
-  std::string id;                                            // "case-0007"
-  std::vector<std::pair<std::string, std::string>> varied;   // key path -> value as written
-  Scenario scenario;
+// A sweep (the cases, scenario/sweep.h) and its acceptance (`spec:`; default verdict: settled).
+struct Sweep : scenario::Sweep {
+  Spec spec;
 };
 
-struct Sweep {
-  std::string name, file;
-  std::vector<std::string> varied_keys;  // the product's, the zip's, then the random block's
-  std::vector<SweepCase> cases;
-  std::optional<uint64_t> seed;  // the random block's, if it has one
-  std::vector<std::pair<std::string, std::string>> random_keys;  // key -> "uniform [a, b]", in order
-  Spec spec;                     // the acceptance (`spec:`; default verdict: settled)
-};
-
-// What a command line changes in a sweep's random block (crane batch --only, --count).
-struct SweepOptions {
-  std::string only;  // draw this random key alone; every other keeps the base's value
-  size_t count = 0;  // the first `count` draws instead of the block's count (0: the block's)
-};
-
-// Reads, expands and validates every case before anything runs; throws
-// ScenarioError naming the file, line and key.
+// The sweep file's cases (scenario::LoadSweepCases) and its spec (studies/spec.h); throws InputError
+// naming the file, line and key.
 Sweep LoadSweep(const std::string& path, const SweepOptions& options = {});
-// The same from the sweep file's text; `path` names the file in messages and
-// its folder is where the base scenario is looked up. `max_cases` is the
-// limit (fuzz/sweep_fuzz.cc lowers it: under the sanitizers a case costs
-// about 1 ms to expand, so a 40-byte range of 100000 cases stalls the fuzzer).
+// The same from the sweep file's text (scenario::ParseSweepCases; `max_cases` as there).
 Sweep ParseSweep(const std::string& text, const std::string& path, size_t max_cases = 100000,
                  const SweepOptions& options = {});
 

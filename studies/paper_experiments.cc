@@ -1,6 +1,7 @@
 #include "studies/paper_experiments.h"
 
-#include "scenario/override_keys.h"
+#include "scenario/document.h"
+#include "scenario/keys.h"
 #include "scenario/scenario.h"
 
 #include <algorithm>
@@ -31,7 +32,6 @@ namespace crane::studies {
 
 using namespace crane::sim;  // the plant
 
-using scenario::ParseScenario;
 namespace {
 
 using nlohmann::ordered_json;
@@ -140,8 +140,8 @@ std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
 namespace {
 
 // The experiment's runs from its scenario files (scenarios/NAME/RUN.yaml),
-// with the command line's overrides put into the YAML before it is read, so
-// that they are validated like the file.
+// with the command line's values assigned over the file's through the key
+// table, so that they are validated like the file's.
 std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
   if (!o.scenario_file.empty()) {  // the references first, in the named experiments' order
     const RunSpec run = scenario::LoadScenario(o.scenario_file).run;
@@ -163,25 +163,36 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
   std::optional<double> mjcf_flex;  // the model's flexible joint stiffness [N m/rad], read once if needed
   for (const auto& run : runs) {
     const std::string file = fmt::format("{}/{}/{}.yaml", ScenarioDir(), o.name, run);
-    YAML::Node n;
+    scenario::Document doc;
     try {
-      n = YAML::LoadFile(file);
+      doc = scenario::ReadDocument(YAML::LoadFile(file), file);
     } catch (const YAML::Exception& e) {
       throw InputError(fmt::format("{}: cannot read the experiment's scenario: {}", file, e.what()));
     }
-    auto triple = [](const kinematics::CylinderPositions& x) {
-      YAML::Node v;
-      v.push_back(x.x_m);
-      v.push_back(x.x_k);
-      v.push_back(x.x_t);
-      return v;
+    // The command line's values, typed and checked by the key table as the file's are.
+    auto option = [&](const char* name, const std::string& key, scenario::Value v) {
+      try {
+        doc.Set(scenario::Assign(key, std::move(v), {file, 1, name}));
+      } catch (const scenario::ValueError& e) {
+        throw InputError(fmt::format("{}: {}: {}", name, e.key(), e.reason()), e.key());
+      }
     };
-    if (o.from) n["path"]["from"] = triple(*o.from);
-    if (o.to) n["path"]["to"] = triple(*o.to);
-    if (o.payload_kg && n["payload"].as<double>() > 0.0) n["payload"] = *o.payload_kg;
-    if (o.duration_s) n["duration"] = *o.duration_s;
-    RunSpec spec = ParseScenario(n, file, std::filesystem::path(file).parent_path().string()).run;
-    if (o.flex_scale) {  // an ordinary override of the typed run (scenario/override_keys.h)
+    auto triple = [](const kinematics::CylinderPositions& x) { return scenario::Triple{x.x_m, x.x_k, x.x_t}; };
+    if (o.from) option("--from", "path.from", triple(*o.from));
+    if (o.to) option("--to", "path.to", triple(*o.to));
+    const auto* payload = doc.Find("payload");  // the runs without one keep theirs
+    if (o.payload_kg && (payload ? std::get<double>(payload->value) : RunSpec{}.payload_kg) > 0.0) {
+      option("--payload", "payload", *o.payload_kg);
+    }
+    if (o.duration_s) option("--duration", "duration", *o.duration_s);
+    RunSpec spec;
+    try {
+      spec = scenario::Resolve(doc, std::filesystem::path(file).parent_path().string()).run;
+    } catch (const scenario::ValueError& e) {
+      if (e.where().label.empty()) throw;
+      throw InputError(fmt::format("{}: {}: {}", e.where().label, e.key(), e.reason()), e.key());
+    }
+    if (o.flex_scale) {  // an ordinary override of the typed run (scenario/keys.h)
       double base = 0.0;
       if (spec.overrides.flex_stiffness) {
         base = *spec.overrides.flex_stiffness;

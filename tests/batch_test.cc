@@ -20,7 +20,7 @@
 
 #include <fmt/format.h>
 
-#include "scenario/override_keys.h"
+#include "scenario/keys.h"
 #include <sys/wait.h>
 
 namespace crane::sim {
@@ -51,7 +51,7 @@ const char* kGood =
 std::string ErrorOf(const std::string& path) {
   try {
     LoadScenario(path);
-  } catch (const ScenarioError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";
@@ -181,7 +181,8 @@ TEST(Scenario, ApplyOverrideUsesTheTable) {
     }
     return std::string();
   };
-  EXPECT_NE(error("bulk", {1e9}).find("model_overrides.bulk: unknown key (known here: flex_stiffness"), std::string::npos);
+  EXPECT_NE(error("bulk", {1e9}).find("model_overrides.bulk: unknown key (known here: bulk_modulus, cylinder_friction"),
+            std::string::npos) << "the file reader's list";
   EXPECT_EQ(error("flex_stiffness", {0.0}), "model_overrides.flex_stiffness: 0 is outside (0, 1000000000] N m/rad");
   EXPECT_EQ(error("valve_flow", {1e-3}), "model_overrides.valve_flow: expected 3 number(s), found 1");
 }
@@ -221,7 +222,7 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
        ":7: impulses[0].colour: unknown key"},
       {with("payload: 581", "payload: 581\npayload: 300"), ":3: payload: given twice"},
       {with("payload: 581", "payload: ~"), ":2: payload: has no value"},
-      // An override key the table (scenario/override_keys.h) does not have.
+      // An override key the table (scenario/keys.h) does not have.
       {with("  flex_damping: 2.5e4\n", "  flex_damping: 2.5e4\n  oil_colour: 3\n"),
        ":14: model_overrides.oil_colour: unknown key (known here: bulk_modulus, cylinder_friction"},
       {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e9abc"), ":12: model_overrides.bulk_modulus: expected a number, found '1.5e9abc'"},
@@ -269,7 +270,7 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   auto error = [&](const std::string& text) {
     try {
       LoadSweep(Write(d, "s.yaml", text));
-    } catch (const ScenarioError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -280,7 +281,10 @@ TEST(Sweep, BadSweepsNameTheirKey) {
       << error("base: base.yaml\nproduct:\n  controller.kpp: [1]\n");
   EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1, step: 0}\n").find("step > 0"), std::string::npos);
   EXPECT_NE(error("base: none.yaml\n").find("cannot read the scenario"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [-1]\n").find("payload: -1 is outside"), std::string::npos);
+  // A bad value is blamed on the sweep's line alone, not on the base file's (issue 22 part 5).
+  const std::string negative = error("base: base.yaml\nproduct:\n  payload: [300, -1]\n");
+  EXPECT_EQ(negative, d + "/s.yaml:3: payload: case-0001: -1 is outside [0, 5000] kg");
+  EXPECT_EQ(negative.find("base.yaml"), std::string::npos) << negative;
   // Found in review: each was a crash, a wrong line or a silent acceptance.
   EXPECT_NE(error("base: base.yaml\nproduct:\n  \"\": [1, 2]\n").find(":3: : not a key path"), std::string::npos);
   EXPECT_NE(error("base: base.yaml\nproduct: {}\n").find(":2: product: is empty"), std::string::npos);
@@ -300,19 +304,19 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   try {
     LoadSweep(d + "/none.yaml");
     ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("none.yaml: cannot open the sweep file"), std::string::npos) << e.what();
   }
   try {
     LoadSweep(d + "/" + long_name + ".yaml");
     ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot open the sweep file"), std::string::npos) << e.what();
   }
   try {
     LoadScenario(d + "/" + long_name + ".yaml");
     ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot open the scenario file"), std::string::npos) << e.what();
   }
   // Found in review while fuzzing (fuzz/sweep_fuzz.cc checks it): the case count overflowed size_t, and four keys of
@@ -352,7 +356,7 @@ TEST(Sweep, SetFixesKeysForEveryCase) {
   auto error = [&](const std::string& text) {
     try {
       LoadSweep(Write(d, "bad.yaml", text));
-    } catch (const ScenarioError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -423,12 +427,18 @@ TEST(Sweep, RandomDrawsDependOnSeedKeyAndDrawOnly) {
   };
   const auto a = sweep("42", "");
   ASSERT_EQ(a.cases.size(), 3u);
-  // Python: the same words, '%.12g' of the values.
+  // Python: the same words, '%.12g' of the values. The case runs the draw itself (no text
+  // between: the shown value is its shortest form and reads back to it), not its 12 digits.
   const char* payload[] = {"420.102609948", "397.408483175", "310.227256268"};
   const char* damping[] = {"22297.2028632", "24049.0833985", "24416.5738657"};
   for (int r = 0; r < 3; ++r) {
-    EXPECT_EQ(a.cases[r].varied[0].second, payload[r]) << r;
-    EXPECT_EQ(a.cases[r].varied[1].second, damping[r]) << r;
+    const double p = std::stod(a.cases[r].varied[0].second), c = std::stod(a.cases[r].varied[1].second);
+    EXPECT_EQ(fmt::format("{:.12g}", p), payload[r]) << r;
+    EXPECT_EQ(fmt::format("{:.12g}", c), damping[r]) << r;
+    EXPECT_EQ(a.cases[r].scenario.run.payload_kg, p) << r;
+    EXPECT_EQ(*a.cases[r].scenario.run.overrides.flex_damping, c) << r;
+    EXPECT_NE(p, std::stod(payload[r])) << r << ": the draw is not its 12 digits";
+    EXPECT_NE(c, std::stod(damping[r])) << r;
   }
   const auto same = sweep("42", "");
   const auto crossed = sweep("42", "product:\n  duration: [10, 11]\n");
@@ -574,7 +584,7 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
   auto error = [&](const std::string& random) {
     try {
       LoadSweep(Write(d, "s.yaml", "base: base.yaml\nrandom:\n" + random));
-    } catch (const ScenarioError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -631,14 +641,14 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
   try {
     LoadSweep(Write(d, "s.yaml", "base: base.yaml\nproduct:\n  payload: [1, 2]\nrandom:\n  count: 2\n  seed: 1\n" + keys));
     ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(":8: payload: varied twice"), std::string::npos) << e.what();
   }
   try {
     LoadSweep(Write(d, "s.yaml", "base: base.yaml\nproduct:\n  duration: {from: 1, to: 1000, step: 1}\nrandom:\n  count: 101\n"
                                  "  seed: 1\n" + keys));
     ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(":1: (top level): 101000 cases, more than 100000"), std::string::npos) << e.what();
   }
 }
@@ -674,7 +684,7 @@ TEST(Sweep, RandomKeySetsAndOneKeyAtATime) {
   auto error = [&](const std::string& text, const studies::SweepOptions& o = {}) {
     try {
       LoadSweep(Write(d, "bad.yaml", text), o);
-    } catch (const ScenarioError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");
@@ -749,10 +759,10 @@ TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
     for (int c = 0; c < 50; ++c) EXPECT_EQ(owners[c], 1) << "case " << c << " of " << n << " shards";
   }
   EXPECT_EQ(ParseShard("2/5").index, 2);
-  EXPECT_THROW(ParseShard("6/5"), ScenarioError);
-  EXPECT_THROW(ParseShard("x"), ScenarioError);
-  EXPECT_THROW(ParseShard("2/5x"), ScenarioError) << "all of it a number";
-  EXPECT_THROW(ParseShard("1.5/5"), ScenarioError);
+  EXPECT_THROW(ParseShard("6/5"), InputError);
+  EXPECT_THROW(ParseShard("x"), InputError);
+  EXPECT_THROW(ParseShard("2/5x"), InputError) << "all of it a number";
+  EXPECT_THROW(ParseShard("1.5/5"), InputError);
   setenv("SLURM_ARRAY_TASK_ID", "3", 1);
   setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
   setenv("SLURM_ARRAY_TASK_MIN", "0", 1);
@@ -763,7 +773,7 @@ TEST(Sweep, ShardsCoverEveryCaseExactlyOnce) {
   auto error = [] {
     try {
       ParseShard("");
-    } catch (const ScenarioError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();
@@ -993,7 +1003,7 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   try {
     MergeBatches({d + "/s1", d + "/other"}, d + "/mixed");
     ADD_FAILURE() << "merged shards of two seeds";
-  } catch (const ModelError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("drawn with seed 2027, not 2026"), std::string::npos) << e.what();
   }
   // `crane batch-merge` prints the table and draws one histogram per metric (gnuplot is required here;

@@ -27,7 +27,7 @@ std::string ErrorOf(const std::string& text, const std::string& name) {
   const std::string path = test::Write(test::Dir("deploy_config_" + name), "s.yaml", text);
   try {
     scenario::LoadScenario(path);
-  } catch (const scenario::ScenarioError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";

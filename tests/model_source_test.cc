@@ -7,10 +7,15 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
+
+#include "core/number.h"
 #include "plugins/attributes.h"
 #include "plugins/hydraulic_plugins.h"
 #include "sim/model.h"
 #include "sim/model_source.h"
+#include "scenario/sweep.h"
+#include "tests/test_files.h"
 
 namespace crane::sim {
 namespace {
@@ -36,13 +41,30 @@ TEST(ModelSource, AnOverrideReachesThePluginAsTheSameDouble) {
   EXPECT_EQ(knuckle->fluid.bulk_liquid, 1.6e9);
 }
 
+// A sweep's draw of model_overrides.bulk_modulus, from the sweep file to the plugin: the same double
+// at every hop (no {:.12g} text between, which would round it).
+TEST(ModelSource, ASweepsDrawReachesThePluginUnrounded) {
+  const std::string d = test::Dir("model_source_sweep");
+  test::Write(d, "base.yaml", "name: base\npath:\n  from: [0.395, 0.6151, 3.288]\n");
+  const auto sweep = scenario::LoadSweepCases(test::Write(
+      d, "s.yaml", "base: base.yaml\nrandom:\n  count: 2\n  seed: 9\n  keys:\n    model_overrides.bulk_modulus: {uniform: [1e9, 1.6e9]}\n"));
+  const ModelSource source(DefaultModelPath());
+  for (const auto& c : sweep.cases) {
+    const double drawn = *ParseNumber(c.varied[0].second);
+    ASSERT_NE(*ParseNumber(fmt::format("{:.12g}", drawn)), drawn) << c.id << ": a draw of more than 12 digits";
+    const auto m = source.Compile(c.scenario.run.plugin_overrides);
+    auto data = MakeData(m.get());
+    EXPECT_EQ(MainCircuit(m.get(), data.get()).fluid.bulk_liquid, drawn) << c.id;
+  }
+}
+
 TEST(ModelSource, AnOverrideIsCheckedAgainstTheAttributesRange) {
   const plugins::Range range{1e7, 5e9, false, false, "Pa"};
   EXPECT_EQ(plugins::attribute::Checked("instance 'main'", "bulk_liquid", 1.2e9, range), 1.2e9);
   try {
     plugins::attribute::Checked("instance 'main'", "bulk_liquid", -1.0, range);
     ADD_FAILURE() << "accepted";
-  } catch (const plugins::ConfigError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("instance 'main': override of attribute 'bulk_liquid' = -1 is outside [1e+07, 5e+09] Pa"),
               std::string::npos) << e.what();
   }
@@ -53,7 +75,7 @@ TEST(ModelSource, AnUnknownInstanceOrAttributeNamesIt) {
   auto error = [&](const PluginOverrides& o) {
     try {
       source.Compile(o);
-    } catch (const ModelError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();

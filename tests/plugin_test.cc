@@ -334,7 +334,7 @@ class BadConfig : public ::testing::Test {
     try {
       auto model = LoadModel(path);
       auto data = MakeData(model.get());
-    } catch (const ModelError& e) {
+    } catch (const InputError& e) {
       return e.what();
     }
     return "";
@@ -367,7 +367,7 @@ TEST_F(BadConfig, EachKindOfBadAttributeIsNamed) {
 std::string AttributeError(const std::function<void()>& f) {
   try {
     f();
-  } catch (const plugins::ConfigError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";

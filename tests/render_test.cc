@@ -230,11 +230,11 @@ TEST_F(Render, SizeIsCheckedAgainstTheModelsOffscreenBuffer) {
   try {
     RenderExperiment(o);
     FAIL();
-  } catch (const sim::ModelError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("offscreen buffer 1920x1080"), std::string::npos) << e.what();
   }
   o.settings.width = 641;
-  EXPECT_THROW(RenderExperiment(o), sim::ModelError);
+  EXPECT_THROW(RenderExperiment(o), InputError);
 }
 
 }  // namespace

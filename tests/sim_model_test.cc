@@ -103,7 +103,7 @@ TEST(ModelLoading, MissingFileNamesIt) {
   try {
     LoadModel("/nonexistent/crane.xml");
     FAIL();
-  } catch (const ModelError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/crane.xml"), std::string::npos) << e.what();
   }
 }
@@ -114,7 +114,7 @@ TEST(ModelLoading, MalformedXmlGivesMujocosMessage) {
   try {
     LoadModel(path);
     FAIL();
-  } catch (const ModelError& e) {
+  } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(path), std::string::npos) << what;
     EXPECT_NE(what.find("cannot load the model:"), std::string::npos) << what;
@@ -129,13 +129,13 @@ TEST(ModelLoading, NotACraneNamesTheMissingPart) {
   try {
     Crane c(m.get());
     FAIL();
-  } catch (const ModelError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'column'"), std::string::npos) << e.what();
   }
 }
 
 TEST_F(CraneModel, NegativePayloadIsRejected) {
-  EXPECT_THROW(crane_->SetPayload(m(), d(), -1.0), ModelError);
+  EXPECT_THROW(crane_->SetPayload(m(), d(), -1.0), InputError);
 }
 
 // The plant is the MJCF's, the controller's crane its own: a copy of the

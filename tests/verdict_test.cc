@@ -147,7 +147,7 @@ TEST(Spec, ABadSpecIsAnErrorNamingTheLineAndKey) {
     try {
       LoadSweep(Write(d, "s.yaml", base + "product:\n  payload: [581]\n" + text));
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const scenario::ScenarioError& e) {
+    } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
     }
   }

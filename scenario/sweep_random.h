@@ -1,5 +1,5 @@
 // The random block of a sweep file (docs/scenario.md, "Sweeps"): its keys, their distributions and
-// the counter-based draws; internal to studies/sweep.cc.
+// the counter-based draws; internal to scenario/sweep.cc.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -8,21 +8,21 @@
 #include <string>
 #include <vector>
 
-#include "studies/batch.h"
+#include "scenario/sweep.h"
 
-namespace crane::studies::sweep_detail {
+namespace crane::scenario::sweep_detail {
 
 [[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& what);
-// A value as written, in flow style, 15 digits.
-std::string Text(const YAML::Node& v);
+// A node as the file writes it, in flow style (a list's value as it is shown in the tables).
+std::string NodeText(const YAML::Node& v);
 
 struct RandomKey {
   std::string key, kind;  // kind: uniform, normal or integer
   double a = 0, b = 0;    // [a, b], or mean and standard deviation
 };
 
-// Draw r of a random key, as written into the case's scenario (12 significant digits).
-std::string Draw(const RandomKey& k, uint64_t seed, uint64_t r);
+// Draw r of a random key: the value the case runs, as it is drawn (no rounding).
+double Draw(const RandomKey& k, uint64_t seed, uint64_t r);
 
 // The random block: {count: N, seed: S, keys_from: FILE, keys: {KEY: {uniform: [a, b]} |
 // {normal: [mean, sd]} | {integer: [a, b]}}}. keys_from names a file of such keys (a set shared
@@ -38,4 +38,4 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
 // --only KEY, --count N (crane batch) applied to the block.
 void ApplyOptions(const std::string& path, const SweepOptions& o, RandomBlock& b);
 
-}  // namespace crane::studies::sweep_detail
+}  // namespace crane::scenario::sweep_detail

@@ -10,17 +10,17 @@
 
 #include "core/number.h"
 #include "core/random.h"
-#include "studies/sweep_random.h"
+#include "scenario/sweep_random.h"
 
-namespace crane::studies::sweep_detail {
+namespace crane::scenario::sweep_detail {
 
 namespace fs = std::filesystem;
 
 [[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& what) {
-  throw ScenarioError(fmt::format("{}:{}: {}: {}", file, LineOf(at), key, what), key);
+  throw InputError::At(file, LineOf(at), key, what);
 }
 
-std::string Text(const YAML::Node& v) {
+std::string NodeText(const YAML::Node& v) {
   YAML::Emitter e;
   e.SetDoublePrecision(15);
   e << YAML::Flow << v;
@@ -43,26 +43,20 @@ uint64_t Word(uint64_t seed, const std::string& key, uint64_t draw, uint64_t j) 
 }
 
 
-// Draw r of a random key, as written into the case's scenario: 12 significant digits, like a
-// range's values. Uniform: a + (b - a) u with u = Unit53(word 0), in [a, b]. Normal: Box-Muller,
+// Draw r of a random key, the double the case runs (no text between). Uniform: a + (b - a) u with u = Unit53(word 0), in [a, b]. Normal: Box-Muller,
 // mean + sd sqrt(-2 ln u1) cos(2 pi u2) with u1 = 1 - Unit53(word 0) in (0, 1] and u2 = Unit53(word 1);
 // std::log, std::cos and std::sqrt are the only library functions (not the standard library's
 // distributions, whose algorithms differ between implementations).
 }  // namespace
 
-std::string Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
-  double x;
+double Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
   if (k.kind == "integer") {  // a + floor((b - a + 1) u): each whole number of [a, b] alike (a seed, say)
     const double n = k.b - k.a + 1.0;
-    return fmt::format("{:.0f}", std::min(k.b, k.a + std::floor(n * Unit53(Word(seed, k.key, r, 0)))));
+    return std::min(k.b, k.a + std::floor(n * Unit53(Word(seed, k.key, r, 0))));
   }
-  if (k.kind == "uniform") {
-    x = std::clamp(k.a + (k.b - k.a) * Unit53(Word(seed, k.key, r, 0)), k.a, k.b);
-  } else {
-    const double u1 = 1.0 - Unit53(Word(seed, k.key, r, 0)), u2 = Unit53(Word(seed, k.key, r, 1));
-    x = k.a + k.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-  }
-  return fmt::format("{:.12g}", x);
+  if (k.kind == "uniform") return std::clamp(k.a + (k.b - k.a) * Unit53(Word(seed, k.key, r, 0)), k.a, k.b);
+  const double u1 = 1.0 - Unit53(Word(seed, k.key, r, 0)), u2 = Unit53(Word(seed, k.key, r, 1));
+  return k.a + k.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
 
@@ -93,7 +87,7 @@ void ParseRandomKeys(const std::string& file, const YAML::Node& keys, const std:
     if (!v.IsSequence() || v.size() != 2) Fail(file, v, at + "." + rk.kind, "expected a list of 2 numbers " + what);
     for (int i = 0; i < 2; ++i) {
       const auto parsed = v[i].IsScalar() ? ParseNumber(v[i].Scalar()) : std::nullopt;  // core/number.h
-      if (!parsed) Fail(file, v[i], at + "." + rk.kind, fmt::format("expected a number, found '{}'", Text(v[i])));
+      if (!parsed) Fail(file, v[i], at + "." + rk.kind, fmt::format("expected a number, found '{}'", NodeText(v[i])));
       x[i] = *parsed;
     }
     rk.a = x[0];
@@ -129,7 +123,7 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     const std::string t = v.IsScalar() ? v.Scalar() : "";
     const auto parsed = ParseUnsigned(t);  // core/number.h: a seed takes all 64 bits
     if (!parsed) {
-      Fail(file, v, std::string("random.") + k, fmt::format("expected {}, found '{}'", what, v.IsScalar() ? t : Text(v)));
+      Fail(file, v, std::string("random.") + k, fmt::format("expected {}, found '{}'", what, v.IsScalar() ? t : NodeText(v)));
     }
     return static_cast<uint64_t>(*parsed);
   };
@@ -149,7 +143,7 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     try {
       keys = YAML::LoadFile(set);
     } catch (const YAML::Exception& e) {
-      throw ScenarioError(fmt::format("{}:{}: not valid YAML: {}", set, std::max(1, e.mark.line + 1), e.msg), "random.keys_from");
+      throw InputError(fmt::format("{}:{}: not valid YAML: {}", set, std::max(1, e.mark.line + 1), e.msg), "random.keys_from");
     }
     ParseRandomKeys(set, keys, "", b);
   }
@@ -172,9 +166,9 @@ void ApplyOptions(const std::string& path, const SweepOptions& o, RandomBlock& b
       }
       known += (known.empty() ? "" : ", ") + b.keys[i].key;
     }
-    if (!known.empty()) throw ScenarioError(fmt::format("{}: --only {}: not a random key of this sweep (its keys: {})", path, o.only, known));
+    if (!known.empty()) throw InputError(fmt::format("{}: --only {}: not a random key of this sweep (its keys: {})", path, o.only, known));
   }
   if (o.count) b.count = o.count;
 }
 
-}  // namespace crane::studies::sweep_detail
+}  // namespace crane::scenario::sweep_detail
