@@ -25,7 +25,7 @@ ALLOWED = {
     "controller": {"controller/io", "kinematics", "core"},
     "hydraulics": set(),
     "plugins": {"hydraulics", "kinematics", "core"},
-    "scenario": {"controller", "controller/io", "kinematics", "metrics", "core"},
+    "scenario": {"core"},  # layout-next.md: scenario -> core only (for now the exceptions in KNOWN)
     "sim": {"plugins", "hydraulics", "kinematics", "scenario", "controller/io", "metrics", "core"},
     "studies": {"sim", "plugins", "kinematics", "scenario", "controller", "controller/io", "metrics", "core"},
     "backends/can": {"controller/io", "core"},
@@ -59,7 +59,16 @@ NO_LIBS["backends/can"] = ["MuJoCo", "OpenGL", "ffmpeg"]
 NO_LIBS_TARGETS = {"crane-deploy": ["MuJoCo", "OpenGL", "ffmpeg"]}
 # Known violations, each with the issue that removes it. An entry that no
 # longer matches anything is itself an error (so the list cannot go stale).
-KNOWN = {}
+KNOWN = {
+    # Issue 21 part 5: the RunSpec is to hold plain controller parameters. Today it holds
+    # controller::ControllerConfig itself (with the paper's tables and Deadband), the scenario's
+    # path is planned with controller::Trajectory (PathFromMeasured) and the nominal strokes
+    # checked there, EstimatorFor loads the controller's estimator: moving them is its own change
+    # through sim, studies, deploy and ecu.
+    ("scenario", "controller"): "RunSpec holds controller::ControllerConfig; PathFromMeasured, EstimatorFor",
+    ("scenario", "kinematics"): "RunSpec's path ends are kinematics::CylinderPositions",
+    ("scenario", "metrics"): "RunSpec holds metrics::VerdictCriteria (verdict.band, verdict.window)",
+}
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 SOURCES = (".h", ".cc", ".c", ".hpp", ".cpp")
 
@@ -208,7 +217,7 @@ def check_links(root, errors):
                 errors.append(f"{rel}: {name} links {item}: name the targets, a variable hides them from the link rules")
             elif item in targets and d in ALLOWED:
                 g = targets[item]["folder"]
-                if g is not None and g != d and g not in ALLOWED[d]:
+                if g is not None and g != d and g not in ALLOWED[d] and (d, g) not in KNOWN:
                     errors.append(f"{rel}: {name} ({d}/) may not link {item} ({g}/); allowed: "
                                   f"{', '.join(sorted(ALLOWED[d])) or 'nothing'}")
             elif item not in targets and item.startswith("crane"):
