@@ -1,10 +1,10 @@
 #include "scenario/document.h"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fmt/format.h>
 #include <set>
 
 #include "core/number.h"
@@ -91,7 +91,9 @@ class Reader {
  private:
   double NumberAt(const YAML::Node& v, const std::string& key) const {
     const auto d = v.IsScalar() ? ParseNumber(v.Scalar()) : std::nullopt;  // core/number.h
-    if (!d) Fail(v, key, fmt::format("expected a number, found '{}'", v.IsScalar() ? v.Scalar() : std::string("a list or map")));
+    if (!d)
+      Fail(v, key,
+           fmt::format("expected a number, found '{}'", v.IsScalar() ? v.Scalar() : std::string("a list or map")));
     return *d;
   }
 
@@ -103,7 +105,8 @@ class Reader {
       case Kind::kBool: {
         bool b = false;
         if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
-          Fail(v, k.path, fmt::format("expected true or false, found '{}'", v.IsScalar() ? v.Scalar() : "a list or map"));
+          Fail(v, k.path,
+               fmt::format("expected true or false, found '{}'", v.IsScalar() ? v.Scalar() : "a list or map"));
         }
         return b;
       }
@@ -111,7 +114,8 @@ class Reader {
         if (!v.IsScalar()) Fail(v, k.path, "expected a string");
         return v.Scalar();
       case Kind::kTriple: {
-        if (!v.IsSequence() || v.size() != 3) Fail(v, k.path, "expected a list of 3 numbers [main, knuckle, telescope]");
+        if (!v.IsSequence() || v.size() != 3)
+          Fail(v, k.path, "expected a list of 3 numbers [main, knuckle, telescope]");
         Triple t{};
         for (int i = 0; i < 3; ++i) t[i] = NumberAt(v[i], fmt::format("{}[{}]", k.path, i));
         return t;
@@ -156,8 +160,7 @@ class Reader {
     try {
       Check(k, value);
     } catch (const KeyFault& f) {  // an element's fault at the element's line
-      const auto open = f.key.find('[', k.path.size());
-      const YAML::Node at = open != std::string::npos && v.IsSequence() ? v[std::stoul(f.key.substr(open + 1))] : v;
+      const YAML::Node at = f.element >= 0 && v.IsSequence() ? v[f.element] : v;
       Fail(at, f.key, f.reason);
     }
     doc_.Set({k.path, value, At(v)});
@@ -212,7 +215,8 @@ Scenario Resolve(const Document& doc, const std::string& base_dir) {
   };
   RunSpec& r = sc.run;
   if (!doc.Find("name")) throw ValueError(section(""), "name", "missing (required)");
-  if (!doc.sections.count("path") && !doc.Find("path.from")) throw ValueError(section(""), "path", "missing (required)");
+  if (!doc.sections.count("path") && !doc.Find("path.from"))
+    throw ValueError(section(""), "path", "missing (required)");
   if (!doc.Find("path.from")) throw ValueError(section("path"), "path.from", "missing (required)");
   if (!doc.Find("path.to")) r.to = r.from;
   if (!doc.Find("path.duration")) {  // derived: checked here, naming the key it came from
@@ -220,14 +224,16 @@ Scenario Resolve(const Document& doc, const std::string& base_dir) {
     if (!(r.path_duration <= kMaxDuration)) {
       const Assignment* f = doc.Find("path.speed_fraction");
       throw ValueError(f ? f->where : section("path"), "path.speed_fraction",
-                       fmt::format("{} gives a path duration of {:g} s, more than {} s", r.speed_fraction, r.path_duration, kMaxDuration));
+                       fmt::format("{} gives a path duration of {:g} s, more than {} s", r.speed_fraction,
+                                   r.path_duration, kMaxDuration));
     }
   }
   if (!doc.Find("duration")) {
     r.duration = r.path_start + r.path_duration + 20.0;
     if (!(r.duration <= kMaxDuration)) {
-      throw ValueError(section(""), "duration", fmt::format("not given, and path.start + path.duration + 20 s is {:g} s, more than {} s",
-                                                            r.duration, kMaxDuration));
+      throw ValueError(section(""), "duration",
+                       fmt::format("not given, and path.start + path.duration + 20 s is {:g} s, more than {} s",
+                                   r.duration, kMaxDuration));
     }
   }
   sc.model_path = ResolvePath(sc.model_path, base_dir);

@@ -14,10 +14,17 @@ namespace {
 
 constexpr const char* kCylinders[3] = {"main", "knuckle", "telescope"};
 
+// A key without its target yet.
+Key Row(std::string path, Kind kind, double lo, double hi, bool lo_open, std::string unit) {
+  Key k;
+  k.path = std::move(path), k.kind = kind, k.lo = lo, k.hi = hi, k.lo_open = lo_open, k.unit = std::move(unit);
+  return k;
+}
+
 // A key on a field `ref(scenario)` of type T, written back as it is.
 template <class T, class Ref>
 Key On(std::string path, Kind kind, double lo, double hi, std::string unit, Ref ref, bool lo_open = false) {
-  Key k{std::move(path), kind, lo, hi, lo_open, std::move(unit), nullptr, nullptr, nullptr};
+  Key k = Row(std::move(path), kind, lo, hi, lo_open, std::move(unit));
   k.set = [ref](Scenario& s, const Value& v) { ref(s) = std::get<T>(v); };
   k.get = [ref](const Scenario& s) { return std::optional<Value>(ref(const_cast<Scenario&>(s))); };
   return k;
@@ -37,18 +44,20 @@ Key Three(std::string path, double lo, double hi, std::string unit, Ref ref) {
 // A whole number kept in an integer field.
 template <class Ref>
 Key Whole(std::string path, double lo, double hi, std::string unit, Ref ref) {
-  Key k{std::move(path), Kind::kWhole, lo, hi, false, std::move(unit), nullptr, nullptr, nullptr};
+  Key k = Row(std::move(path), Kind::kWhole, lo, hi, false, std::move(unit));
   k.set = [ref](Scenario& s, const Value& v) {
     auto& field = ref(s);
     field = static_cast<std::remove_reference_t<decltype(field)>>(std::get<double>(v));
   };
-  k.get = [ref](const Scenario& s) { return std::optional<Value>(static_cast<double>(ref(const_cast<Scenario&>(s)))); };
+  k.get = [ref](const Scenario& s) {
+    return std::optional<Value>(static_cast<double>(ref(const_cast<Scenario&>(s))));
+  };
   return k;
 }
 
 // A path's end: within the nominal crane's strokes (the controller plans on it).
 Key Point(std::string path, kinematics::CylinderPositions RunSpec::*end) {
-  Key k{path, Kind::kTriple, -100.0, 100.0, false, "m", nullptr, nullptr, nullptr};
+  Key k = Row(path, Kind::kTriple, -100.0, 100.0, false, "m");
   k.set = [end](Scenario& s, const Value& v) {
     const auto& t = std::get<Triple>(v);
     s.run.*end = {t[0], t[1], t[2]};
@@ -70,7 +79,7 @@ Key Point(std::string path, kinematics::CylinderPositions RunSpec::*end) {
 // number i of a triple.
 Key ModelField(const char* name, double lo, double hi, std::string unit, std::optional<double> ModelOverrides::*field,
                bool lo_open = false) {
-  Key k{std::string("model_overrides.") + name, Kind::kNumber, lo, hi, lo_open, std::move(unit), nullptr, nullptr, nullptr};
+  Key k = Row(std::string("model_overrides.") + name, Kind::kNumber, lo, hi, lo_open, std::move(unit));
   k.set = [field](Scenario& s, const Value& v) { s.run.overrides.*field = std::get<double>(v); };
   k.get = [field](const Scenario& s) {
     const auto& x = s.run.overrides.*field;
@@ -80,8 +89,8 @@ Key ModelField(const char* name, double lo, double hi, std::string unit, std::op
 }
 Key PluginAttribute(const char* name, double lo, double hi, std::string unit, std::vector<std::string> instances,
                     std::string attribute, bool per_cylinder = false) {
-  Key k{std::string("model_overrides.") + name, per_cylinder ? Kind::kTriple : Kind::kNumber, lo, hi, false,
-        std::move(unit), nullptr, nullptr, nullptr};
+  Key k = Row(std::string("model_overrides.") + name, per_cylinder ? Kind::kTriple : Kind::kNumber, lo, hi, false,
+              std::move(unit));
   k.set = [=](Scenario& s, const Value& v) {
     for (size_t i = 0; i < instances.size(); ++i) {
       s.run.plugin_overrides[instances[i]][attribute] = per_cylinder ? std::get<Triple>(v)[i] : std::get<double>(v);
@@ -113,34 +122,42 @@ std::vector<Key> MakeKeys() {
     }
   };
   add(name);
-  add(Number("duration", 0.0, kMaxDuration, "s", [](S& s) -> double& { return s.run.duration; }, true));
+  add(Number(
+      "duration", 0.0, kMaxDuration, "s", [](S& s) -> double& { return s.run.duration; }, true));
   add(Number("payload", 0.0, 5000.0, "kg", [](S& s) -> double& { return s.run.payload_kg; }));
   // The model and the weights as written ("default": the shipped ones); Resolve makes them paths.
   for (auto [key, member] : {std::pair{"model", &S::model_path}, std::pair{"weights", &S::weights_path}}) {
     Key k = On<std::string>(key, Kind::kText, 0, 0, "", [member = member](S& s) -> std::string& { return s.*member; });
-    k.get = [member = member](const S& s) { return std::optional<Value>((s.*member).empty() ? "default" : s.*member); };
+    k.get = [member = member](const S& s) {
+      return std::optional<Value>((s.*member).empty() ? "default" : s.*member);
+    };
     add(k);
   }
   add(Point("path.from", &RunSpec::from));
   add(Point("path.to", &RunSpec::to));
   add(Number("path.start", 0.0, 36000.0, "s", [](S& s) -> double& { return s.run.path_start; }));
-  add(Number("path.duration", 0.0, kMaxDuration, "s", [](S& s) -> double& { return s.run.path_duration; }, true));
-  add(Number("path.speed_fraction", 0.0, 1.0, "(of 1/k_ff)", [](S& s) -> double& { return s.run.speed_fraction; }, true));
+  add(Number(
+      "path.duration", 0.0, kMaxDuration, "s", [](S& s) -> double& { return s.run.path_duration; }, true));
+  add(Number(
+      "path.speed_fraction", 0.0, 1.0, "(of 1/k_ff)", [](S& s) -> double& { return s.run.speed_fraction; }, true));
   add(On<std::vector<Impulse>>("impulses", Kind::kImpulses, 0, 0, "",
                                [](S& s) -> std::vector<Impulse>& { return s.run.impulses; }));
 
   // The controller: a preset first, the configuration the other keys start from.
-  Key preset{"controller.preset", Kind::kText, 0, 0, false, "", nullptr, nullptr, nullptr};
+  Key preset = Row("controller.preset", Kind::kText, 0, 0, false, "");
   preset.set = [](S& s, const Value& v) {
-    s.run.controller = std::get<std::string>(v) == "paper" ? controller::ControllerConfig::Paper() : controller::ControllerConfig{};
+    s.run.controller =
+        std::get<std::string>(v) == "paper" ? controller::ControllerConfig::Paper() : controller::ControllerConfig{};
   };
   preset.get = [](const S&) { return std::optional<Value>(); };  // written as the keys it sets
   preset.check = [](const Value& v) {
     const auto& p = std::get<std::string>(v);
-    if (p != "paper" && p != "recommended") throw KeyFault{"controller.preset", fmt::format("'{}' is not a preset (recommended, paper)", p)};
+    if (p != "paper" && p != "recommended")
+      throw KeyFault{"controller.preset", fmt::format("'{}' is not a preset (recommended, paper)", p)};
   };
   add(preset);
-#define CTL(field) [](S& s) -> auto& { return s.run.controller.field; }
+#define CTL(field) \
+  [](S & s) -> auto& { return s.run.controller.field; }
   add(Flag("controller.position_control", CTL(position_control)));
   add(Flag("controller.static_compensation", CTL(static_compensation)));
   add(Flag("controller.dynamic_compensation", CTL(dynamic_compensation)));
@@ -182,7 +199,8 @@ std::vector<Key> MakeKeys() {
   // The main and knuckle cylinders' Coulomb friction (the stages' is telescope_friction).
   add(PluginAttribute("cylinder_friction", 0.0, 1e5, "N", {"main", "knuckle"}, "coulomb"));
 
-#define SEN(field) [](S& s) -> auto& { return s.run.sensors.field; }
+#define SEN(field) \
+  [](S & s) -> auto& { return s.run.sensors.field; }
   add(Number("sensors.position_noise", 0.0, 0.01, "m", SEN(position_noise)));
   add(Number("sensors.position_resolution", 0.0, 0.01, "m", SEN(position_resolution)));
   add(Three("sensors.position_bias", -0.05, 0.05, "m", SEN(position_bias)));
@@ -203,25 +221,31 @@ std::vector<Key> MakeKeys() {
   add(Whole("sensors.seed", 0.0, 9007199254740992.0, "", SEN(seed)));
 #undef SEN
 
-  add(Number("verdict.band", 0.0, 1.0, "m", [](S& s) -> double& { return s.run.verdict.band; }, true));
-  add(Number("verdict.window", 0.0, 3600.0, "s", [](S& s) -> double& { return s.run.verdict.window; }, true));
+  add(Number(
+      "verdict.band", 0.0, 1.0, "m", [](S& s) -> double& { return s.run.verdict.band; }, true));
+  add(Number(
+      "verdict.window", 0.0, 3600.0, "s", [](S& s) -> double& { return s.run.verdict.window; }, true));
   add(Number("verdict.motion_from", 0.0, 36000.0, "s", [](S& s) -> double& { return s.run.verdict.motion_from; }));
   // The maxima (scenario.h) keep the start check and the watchdog on: they cannot be configured away.
   add(Number("deploy.start_tolerance", 0.0, DeploySafety::kMaxStartTolerance, "m",
              [](S& s) -> double& { return s.deploy.start_tolerance; }));
-  add(Number("deploy.tracking_error_limit", 0.0, DeploySafety::kMaxTrackingErrorLimit, "m",
-             [](S& s) -> double& { return s.deploy.tracking_error_limit; }, true));
+  add(Number(
+      "deploy.tracking_error_limit", 0.0, DeploySafety::kMaxTrackingErrorLimit, "m",
+      [](S& s) -> double& { return s.deploy.tracking_error_limit; }, true));
   add(Whole("deploy.tracking_error_cycles", 1.0, DeploySafety::kMaxTrackingErrorCycles, "cycles",
             [](S& s) -> int& { return s.deploy.tracking_error_cycles; }));
   return keys;
 }
 
-void CheckNumber(const Key& k, const std::string& key, double d) {
+void CheckNumber(const Key& k, const std::string& key, double d, int element = -1) {
   if (d < k.lo || d > k.hi || (k.lo_open && d == k.lo)) {
-    throw KeyFault{key, fmt::format("{} is outside {}{}, {}]{}{}", d, k.lo_open ? "(" : "[", k.lo, k.hi,
-                                    k.unit.empty() ? "" : " ", k.unit)};
+    throw KeyFault{key,
+                   fmt::format("{} is outside {}{}, {}]{}{}", d, k.lo_open ? "(" : "[", k.lo, k.hi,
+                               k.unit.empty() ? "" : " ", k.unit),
+                   element};
   }
-  if (k.kind == Kind::kWhole && d != std::floor(d)) throw KeyFault{key, fmt::format("{} is not a whole number", d)};
+  if (k.kind == Kind::kWhole && d != std::floor(d))
+    throw KeyFault{key, fmt::format("{} is not a whole number", d), element};
 }
 
 // An impulse's fields: {time, duration, force}, in time order and not overlapping.
@@ -231,14 +255,16 @@ void CheckImpulses(const std::vector<Impulse>& list) {
     auto in = [&](const char* field, double v, double lo, double hi, bool lo_open, const char* unit) {
       if (v < lo || v > hi || (lo_open && v == lo)) {
         throw KeyFault{fmt::format("impulses[{}].{}", i, field),
-                       fmt::format("{} is outside {}{}, {}] {}", v, lo_open ? "(" : "[", lo, hi, unit)};
+                       fmt::format("{} is outside {}{}, {}] {}", v, lo_open ? "(" : "[", lo, hi, unit),
+                       static_cast<int>(i)};
       }
     };
     in("time", p.time, 0.0, 36000.0, false, "s");
     in("duration", p.duration, 0.0, 10.0, true, "s");
     in("force", p.force, -1e5, 1e5, false, "N");
     if (i > 0 && p.time < list[i - 1].time + list[i - 1].duration) {
-      throw KeyFault{fmt::format("impulses[{}].time", i), "impulses must be in time order and not overlap"};
+      throw KeyFault{fmt::format("impulses[{}].time", i), "impulses must be in time order and not overlap",
+                     static_cast<int>(i)};
     }
   }
 }
@@ -279,21 +305,25 @@ void Check(const Key& k, const Value& v) {
   switch (k.kind) {
     case Kind::kNumber:
     case Kind::kWhole:
-      if (!std::holds_alternative<double>(v)) throw KeyFault{k.path, fmt::format("expected a number, found '{}'", Text(v))};
+      if (!std::holds_alternative<double>(v))
+        throw KeyFault{k.path, fmt::format("expected a number, found '{}'", Text(v))};
       CheckNumber(k, k.path, std::get<double>(v));
       break;
     case Kind::kBool:
-      if (!std::holds_alternative<bool>(v)) throw KeyFault{k.path, fmt::format("expected true or false, found '{}'", Text(v))};
+      if (!std::holds_alternative<bool>(v))
+        throw KeyFault{k.path, fmt::format("expected true or false, found '{}'", Text(v))};
       break;
     case Kind::kText:
       if (!std::holds_alternative<std::string>(v)) throw KeyFault{k.path, "expected a string"};
       break;
     case Kind::kTriple:
-      if (!std::holds_alternative<Triple>(v)) throw KeyFault{k.path, "expected a list of 3 numbers [main, knuckle, telescope]"};
-      for (int i = 0; i < 3; ++i) CheckNumber(k, fmt::format("{}[{}]", k.path, i), std::get<Triple>(v)[i]);
+      if (!std::holds_alternative<Triple>(v))
+        throw KeyFault{k.path, "expected a list of 3 numbers [main, knuckle, telescope]"};
+      for (int i = 0; i < 3; ++i) CheckNumber(k, fmt::format("{}[{}]", k.path, i), std::get<Triple>(v)[i], i);
       break;
     case Kind::kImpulses:
-      if (!std::holds_alternative<std::vector<Impulse>>(v)) throw KeyFault{k.path, "expected a list of {time, duration, force}"};
+      if (!std::holds_alternative<std::vector<Impulse>>(v))
+        throw KeyFault{k.path, "expected a list of {time, duration, force}"};
       CheckImpulses(std::get<std::vector<Impulse>>(v));
       break;
   }
@@ -309,7 +339,8 @@ std::string Text(const Value& v) {
     std::string operator()(const std::vector<Impulse>& list) const {
       std::string out;
       for (const auto& p : list) {
-        out += fmt::format("{}{{time: {}, duration: {}, force: {}}}", out.empty() ? "" : ", ", p.time, p.duration, p.force);
+        out += fmt::format("{}{{time: {}, duration: {}, force: {}}}", out.empty() ? "" : ", ", p.time, p.duration,
+                           p.force);
       }
       return "[" + out + "]";
     }
@@ -326,7 +357,8 @@ void ApplyOverride(RunSpec& run, const std::string& name, const std::vector<doub
     throw InputError(fmt::format("{}: unknown key (known here: {})", path, known), path);
   }
   const size_t n = k->kind == Kind::kTriple ? 3 : 1;
-  if (values.size() != n) throw InputError(fmt::format("{}: expected {} number(s), found {}", path, n, values.size()), path);
+  if (values.size() != n)
+    throw InputError(fmt::format("{}: expected {} number(s), found {}", path, n, values.size()), path);
   const Value v = n == 3 ? Value(Triple{values[0], values[1], values[2]}) : Value(values[0]);
   try {
     Check(*k, v);

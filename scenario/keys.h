@@ -37,13 +37,16 @@ struct Where {
 // element as KEY[i]) and the reason. Check throws it; the reader adds the place.
 struct KeyFault {
   std::string key, reason;
+  int element = -1;  // a list's element at fault (KEY[i]), else -1
 };
 
 // A value's fault with its place: "FILE:LINE: KEY: REASON" (InputError, exit 2).
 class ValueError : public InputError {
  public:
   ValueError(Where where, const std::string& key, std::string reason)
-      : InputError(InputError::At(where.file, where.line, key, reason)), where_(std::move(where)), reason_(std::move(reason)) {}
+      : InputError(InputError::At(where.file, where.line, key, reason)),
+        where_(std::move(where)),
+        reason_(std::move(reason)) {}
   const Where& where() const { return where_; }
   const std::string& reason() const { return reason_; }
 

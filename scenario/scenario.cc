@@ -30,7 +30,9 @@ std::optional<controller::DeflectionEstimator> EstimatorFor(const Scenario& s, c
 Scenario LoadScenario(const std::string& path) {
   YAML::Node n;
   std::error_code ec;  // the non-throwing overload: a name too long for the OS is "cannot open", not filesystem_error
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("{}: cannot open the scenario file", path));
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(fmt::format("{}: cannot open the scenario file", path));
+  }
   try {
     n = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {

@@ -30,8 +30,9 @@ void Emit(YAML::Emitter& e, const Value& v) {
   } else if (const auto* list = std::get_if<std::vector<Impulse>>(&v)) {
     e << YAML::BeginSeq;
     for (const auto& i : *list) {
-      e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << number(i.time) << YAML::Key << "duration"
-        << YAML::Value << number(i.duration) << YAML::Key << "force" << YAML::Value << number(i.force) << YAML::EndMap;
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "time" << YAML::Value << number(i.time) << YAML::Key
+        << "duration" << YAML::Value << number(i.duration) << YAML::Key << "force" << YAML::Value << number(i.force)
+        << YAML::EndMap;
     }
     e << YAML::EndSeq;
   } else if (const auto* b = std::get_if<bool>(&v)) {

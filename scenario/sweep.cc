@@ -3,12 +3,12 @@
 // before anything runs (scenario/sweep.h).
 #include "scenario/sweep.h"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -38,7 +38,8 @@ int Decimals(const std::string& text) {
   if (!exponent || std::abs(*exponent) > 400) return -1;
   const std::string mantissa = text.substr(0, e);
   const auto dot = mantissa.find('.');
-  const long long places = (dot == std::string::npos ? 0 : static_cast<long long>(mantissa.size() - dot - 1)) - *exponent;
+  const long long places =
+      (dot == std::string::npos ? 0 : static_cast<long long>(mantissa.size() - dot - 1)) - *exponent;
   return static_cast<int>(std::max(0LL, places));
 }
 
@@ -57,7 +58,8 @@ std::vector<Listed> Values(const std::string& file, const std::string& key, cons
   for (const auto& kv : v) {
     if (!kv.first.IsScalar()) Fail(file, kv.first, key, "a key must be a plain word");
     const auto k = kv.first.as<std::string>();
-    if (k != "from" && k != "to" && k != "step" && k != "end") Fail(file, kv.first, key + "." + k, "unknown key (from, to, step, end)");
+    if (k != "from" && k != "to" && k != "step" && k != "end")
+      Fail(file, kv.first, key + "." + k, "unknown key (from, to, step, end)");
   }
   auto num = [&](const char* k) {
     const auto d = v[k] && v[k].IsScalar() ? ParseNumber(v[k].Scalar()) : std::nullopt;
@@ -98,7 +100,8 @@ void CheckPath(const std::string& file, const YAML::Node& mark, const std::strin
   if (!IsKeyPath(key)) Fail(file, mark, label, "not a key path (words joined by dots)");
   for (size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', dot + 1)) {
     const std::string prefix = key.substr(0, dot);
-    if (FindKey(prefix) && !IsSection(prefix)) Fail(file, mark, label, "a part of this key path is not a mapping in the scenario");
+    if (FindKey(prefix) && !IsSection(prefix))
+      Fail(file, mark, label, "a part of this key path is not a mapping in the scenario");
   }
 }
 
@@ -108,7 +111,8 @@ struct Varied {
   Where where;  // the sweep's (or its key set's) file and line; label: the name it is blamed under
 };
 
-Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size_t max_cases, const SweepOptions& options) {
+Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size_t max_cases,
+                          const SweepOptions& options) {
   YAML::Node n;
   try {
     n = YAML::Load(text);
@@ -125,7 +129,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
     }
     if (!seen.insert(k).second) Fail(path, kv.first, k, "given twice");
   }
-  if (!n["base"] || !n["base"].IsScalar()) Fail(path, n["base"] ? n["base"] : n, "base", "missing (the base scenario file)");
+  if (!n["base"] || !n["base"].IsScalar())
+    Fail(path, n["base"] ? n["base"] : n, "base", "missing (the base scenario file)");
   const std::string dir = fs::path(path).parent_path().string();
   const std::string base_file = (fs::path(dir) / n["base"].Scalar()).lexically_normal().string();
   const std::string base_dir = fs::path(base_file).parent_path().string();
@@ -151,7 +156,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   // Keys every case fixes (`set:`), over the base's: a study of another base without another file.
   std::vector<std::pair<Varied, YAML::Node>> fixed;
   if (n["set"]) {
-    if (!n["set"].IsMap() || n["set"].size() == 0) Fail(path, n["set"], "set", "expected a mapping of key path -> value");
+    if (!n["set"].IsMap() || n["set"].size() == 0)
+      Fail(path, n["set"], "set", "expected a mapping of key path -> value");
     for (const auto& kv : n["set"]) {
       if (!kv.first.IsScalar()) Fail(path, kv.first, "set", "a key must be a scenario key path");
       const auto key = kv.first.as<std::string>();
@@ -163,7 +169,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   std::vector<Varied> varied;
   auto add_varied = [&](const std::string& file, const YAML::Node& mark, const std::string& key) {
     CheckPath(file, mark, key, key);
-    if (std::find(s.varied_keys.begin(), s.varied_keys.end(), key) != s.varied_keys.end()) Fail(file, mark, key, "varied twice");
+    if (std::find(s.varied_keys.begin(), s.varied_keys.end(), key) != s.varied_keys.end())
+      Fail(file, mark, key, "varied twice");
     for (const auto& [f, value] : fixed) {
       if (f.key == key) Fail(file, mark, key, fmt::format("varied and fixed by set: (line {})", f.where.line));
     }
@@ -180,13 +187,15 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
       if (!kv.first.IsScalar()) Fail(path, kv.first, part, "a key must be a scenario key path");
       const auto key = kv.first.as<std::string>();
       add_varied(path, kv.first, key);
-      (std::string(part) == "product" ? product : zip).push_back(Values(path, std::string(part) + "." + key, kv.second));
+      (std::string(part) == "product" ? product : zip)
+          .push_back(Values(path, std::string(part) + "." + key, kv.second));
     }
   }
   const size_t zip_n = zip.empty() ? 1 : zip.front().size();
   for (size_t i = 0; i < zip.size(); ++i) {
     if (zip[i].size() != zip_n) {
-      Fail(path, n["zip"], "zip." + varied[product.size() + i].key, fmt::format("has {} values, the first zip key {}", zip[i].size(), zip_n));
+      Fail(path, n["zip"], "zip." + varied[product.size() + i].key,
+           fmt::format("has {} values, the first zip key {}", zip[i].size(), zip_n));
     }
   }
   // Random keys, then: count draws, each crossed with every product x zip case.
@@ -196,7 +205,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
     ApplyOptions(path, options, random);
     for (size_t i = 0; i < random.keys.size(); ++i) add_varied(random.files[i], random.marks[i], random.keys[i].key);
     s.seed = random.seed;
-    for (const auto& rk : random.keys) s.random_keys.push_back({rk.key, fmt::format("{} [{}, {}]", rk.kind, rk.a, rk.b)});
+    for (const auto& rk : random.keys)
+      s.random_keys.push_back({rk.key, fmt::format("{} [{}, {}]", rk.kind, rk.a, rk.b)});
   } else if (!options.only.empty() || options.count) {
     throw InputError(fmt::format("{}: --only and --count need a random block, and this sweep has none", path));
   }
@@ -211,7 +221,8 @@ Sweep ParseSweepUnchecked(const std::string& text, const std::string& path, size
   // Counted in double: in size_t four keys of 65536 values made 2^64 = 0 cases.
   double count = static_cast<double>(zip_n) * static_cast<double>(random_n);
   for (const auto& p : product) count *= static_cast<double>(p.size());
-  if (count > static_cast<double>(max_cases)) Fail(path, n, "(top level)", fmt::format("{} cases, more than {}", count, max_cases));
+  if (count > static_cast<double>(max_cases))
+    Fail(path, n, "(top level)", fmt::format("{} cases, more than {}", count, max_cases));
   const size_t total = static_cast<size_t>(count);
   for (size_t c = 0; c < total; ++c) {
     SweepCase sc;
@@ -269,7 +280,8 @@ Sweep LoadSweepCases(const std::string& path, const SweepOptions& options) {
   return ParseSweepCases(text.str(), path, 100000, options);
 }
 
-Sweep ParseSweepCases(const std::string& text, const std::string& path, size_t max_cases, const SweepOptions& options) {
+Sweep ParseSweepCases(const std::string& text, const std::string& path, size_t max_cases,
+                      const SweepOptions& options) {
   try {
     return ParseSweepUnchecked(text, path, max_cases, options);
   } catch (const YAML::Exception& e) {  // a shape the checks did not foresee

@@ -18,7 +18,7 @@
 namespace crane::scenario {
 
 struct SweepCase {
-  std::string id;                                           // "case-0007"
+  std::string id;  // "case-0007"
   // Key path -> value: a listed value as the sweep writes it, a range's or a draw's in the
   // shortest form that reads back to the value the case runs.
   std::vector<std::pair<std::string, std::string>> varied;
@@ -29,7 +29,7 @@ struct Sweep {
   std::string name, file;
   std::vector<std::string> varied_keys;  // the product's, the zip's, then the random block's
   std::vector<SweepCase> cases;
-  std::optional<uint64_t> seed;  // the random block's, if it has one
+  std::optional<uint64_t> seed;                                  // the random block's, if it has one
   std::vector<std::pair<std::string, std::string>> random_keys;  // key -> "uniform [a, b]", in order
 };
 
@@ -46,6 +46,6 @@ Sweep LoadSweepCases(const std::string& path, const SweepOptions& options = {});
 // limit (fuzz/sweep_fuzz.cc lowers it: under the sanitizers a case costs
 // about 1 ms to expand, so a 40-byte range of 100000 cases stalls the fuzzer).
 Sweep ParseSweepCases(const std::string& text, const std::string& path, size_t max_cases = 100000,
-                 const SweepOptions& options = {});
+                      const SweepOptions& options = {});
 
 }  // namespace crane::scenario

@@ -1,3 +1,6 @@
+#include "scenario/sweep_random.h"
+
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -6,17 +9,16 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
 
 #include "core/number.h"
 #include "core/random.h"
-#include "scenario/sweep_random.h"
 
 namespace crane::scenario::sweep_detail {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key, const std::string& what) {
+[[noreturn]] void Fail(const std::string& file, const YAML::Node& at, const std::string& key,
+                       const std::string& what) {
   throw InputError::At(file, LineOf(at), key, what);
 }
 
@@ -42,10 +44,9 @@ uint64_t Word(uint64_t seed, const std::string& key, uint64_t draw, uint64_t j) 
   return SplitMix64(SplitMix64(SplitMix64(seed) ^ Fnv1a(key)) ^ SplitMix64(draw * 2 + j));
 }
 
-
-// Draw r of a random key, the double the case runs (no text between). Uniform: a + (b - a) u with u = Unit53(word 0), in [a, b]. Normal: Box-Muller,
-// mean + sd sqrt(-2 ln u1) cos(2 pi u2) with u1 = 1 - Unit53(word 0) in (0, 1] and u2 = Unit53(word 1);
-// std::log, std::cos and std::sqrt are the only library functions (not the standard library's
+// Draw r of a random key, the double the case runs (no text between). Uniform: a + (b - a) u with u = Unit53(word 0),
+// in [a, b]. Normal: Box-Muller, mean + sd sqrt(-2 ln u1) cos(2 pi u2) with u1 = 1 - Unit53(word 0) in (0, 1] and u2 =
+// Unit53(word 1); std::log, std::cos and std::sqrt are the only library functions (not the standard library's
 // distributions, whose algorithms differ between implementations).
 }  // namespace
 
@@ -59,23 +60,27 @@ double Draw(const RandomKey& k, uint64_t seed, uint64_t r) {
   return k.a + k.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-
 namespace {
 
 // The keys of one mapping KEY -> {distribution: [x, y]}, appended to b; `file` for messages.
 void ParseRandomKeys(const std::string& file, const YAML::Node& keys, const std::string& at_keys, RandomBlock& b) {
-  if (!keys.IsMap() || keys.size() == 0) Fail(file, keys, at_keys.empty() ? "(top level)" : at_keys, "expected a mapping of key path -> {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}");
+  if (!keys.IsMap() || keys.size() == 0)
+    Fail(file, keys, at_keys.empty() ? "(top level)" : at_keys,
+         "expected a mapping of key path -> {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}");
   for (const auto& kv : keys) {
-    if (!kv.first.IsScalar()) Fail(file, kv.first, at_keys.empty() ? "(top level)" : at_keys, "a key must be a scenario key path");
+    if (!kv.first.IsScalar())
+      Fail(file, kv.first, at_keys.empty() ? "(top level)" : at_keys, "a key must be a scenario key path");
     RandomKey rk;
     rk.key = kv.first.as<std::string>();
     const std::string at = at_keys.empty() ? rk.key : at_keys + "." + rk.key;
     for (size_t i = 0; i < b.keys.size(); ++i) {
-      if (b.keys[i].key == rk.key) Fail(file, kv.first, at, fmt::format("drawn twice (also {}:{})", b.files[i], LineOf(b.marks[i])));
+      if (b.keys[i].key == rk.key)
+        Fail(file, kv.first, at, fmt::format("drawn twice (also {}:{})", b.files[i], LineOf(b.marks[i])));
     }
     const YAML::Node& d = kv.second;
     if (!d.IsMap() || d.size() != 1 || !d.begin()->first.IsScalar()) {
-      Fail(file, d.IsDefined() ? d : kv.first, at, "expected {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}");
+      Fail(file, d.IsDefined() ? d : kv.first, at,
+           "expected {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}");
     }
     rk.kind = d.begin()->first.Scalar();
     const YAML::Node v = d.begin()->second;  // a copy: the iterator holding the pair is a temporary
@@ -92,11 +97,14 @@ void ParseRandomKeys(const std::string& file, const YAML::Node& keys, const std:
     }
     rk.a = x[0];
     rk.b = x[1];
-    if (rk.kind == "uniform" && !(rk.a < rk.b)) Fail(file, v, at + ".uniform", fmt::format("needs a < b, found [{}, {}]", rk.a, rk.b));
-    if (rk.kind == "normal" && !(rk.b >= 0)) Fail(file, v, at + ".normal", fmt::format("needs sd >= 0, found {}", rk.b));
-    if (rk.kind == "integer" && !(rk.a == std::floor(rk.a) && rk.b == std::floor(rk.b) && rk.a <= rk.b &&
-                                  rk.a >= 0 && rk.b <= 9007199254740992.0)) {
-      Fail(file, v, at + ".integer", fmt::format("needs whole numbers 0 <= a <= b <= 2^53, found [{}, {}]", rk.a, rk.b));
+    if (rk.kind == "uniform" && !(rk.a < rk.b))
+      Fail(file, v, at + ".uniform", fmt::format("needs a < b, found [{}, {}]", rk.a, rk.b));
+    if (rk.kind == "normal" && !(rk.b >= 0))
+      Fail(file, v, at + ".normal", fmt::format("needs sd >= 0, found {}", rk.b));
+    if (rk.kind == "integer" && !(rk.a == std::floor(rk.a) && rk.b == std::floor(rk.b) && rk.a <= rk.b && rk.a >= 0 &&
+                                  rk.b <= 9007199254740992.0)) {
+      Fail(file, v, at + ".integer",
+           fmt::format("needs whole numbers 0 <= a <= b <= 2^53, found [{}, {}]", rk.a, rk.b));
     }
     b.keys.push_back(rk);
     b.marks.push_back(kv.first);
@@ -123,7 +131,8 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     const std::string t = v.IsScalar() ? v.Scalar() : "";
     const auto parsed = ParseUnsigned(t);  // core/number.h: a seed takes all 64 bits
     if (!parsed) {
-      Fail(file, v, std::string("random.") + k, fmt::format("expected {}, found '{}'", what, v.IsScalar() ? t : NodeText(v)));
+      Fail(file, v, std::string("random.") + k,
+           fmt::format("expected {}, found '{}'", what, v.IsScalar() ? t : NodeText(v)));
     }
     return static_cast<uint64_t>(*parsed);
   };
@@ -143,7 +152,8 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
     try {
       keys = YAML::LoadFile(set);
     } catch (const YAML::Exception& e) {
-      throw InputError(fmt::format("{}:{}: not valid YAML: {}", set, std::max(1, e.mark.line + 1), e.msg), "random.keys_from");
+      throw InputError(fmt::format("{}:{}: not valid YAML: {}", set, std::max(1, e.mark.line + 1), e.msg),
+                       "random.keys_from");
     }
     ParseRandomKeys(set, keys, "", b);
   }
@@ -151,7 +161,6 @@ RandomBlock ParseRandom(const std::string& file, const YAML::Node& n, size_t max
   if (b.keys.empty()) Fail(file, n, "random.keys", "missing (the keys to draw and their distributions, or keys_from)");
   return b;
 }
-
 
 // --only KEY: that random key alone is drawn, every other stays at the base's value (one key at a
 // time); --count N: the first N draws (the same cranes as the whole study's first N).
@@ -166,7 +175,9 @@ void ApplyOptions(const std::string& path, const SweepOptions& o, RandomBlock& b
       }
       known += (known.empty() ? "" : ", ") + b.keys[i].key;
     }
-    if (!known.empty()) throw InputError(fmt::format("{}: --only {}: not a random key of this sweep (its keys: {})", path, o.only, known));
+    if (!known.empty())
+      throw InputError(
+          fmt::format("{}: --only {}: not a random key of this sweep (its keys: {})", path, o.only, known));
   }
   if (o.count) b.count = o.count;
 }

@@ -67,7 +67,9 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     if (!uses[plant]++) models.Source(plant.first).Check(plant.second);
     if (sc.run.controller.static_compensation) {
       const std::string w = sc.Weights();
-      if (!estimators.count(w)) estimators[w] = std::make_unique<controller::DeflectionEstimator>(controller::DeflectionEstimator::Load(w));
+      if (!estimators.count(w)) {
+        estimators[w] = std::make_unique<controller::DeflectionEstimator>(controller::DeflectionEstimator::Load(w));
+      }
     }
   }
   const int compiled_before = ModelsCompiled();
@@ -156,7 +158,8 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         for (const auto& [key, value] : c.varied) varied[key] = value;
         row["varied"] = varied;
         FillRow(row, r, sc.run, reference(m, sc, UnloadedReference(sc.run)),
-                Compensated(sc.run) ? std::optional<Reference>(reference(m, sc, UncompensatedReference(sc.run))) : std::nullopt);
+                Compensated(sc.run) ? std::optional<Reference>(reference(m, sc, UncompensatedReference(sc.run)))
+                                    : std::nullopt);
         const std::string spec_failures = CheckSpec(sweep.spec, row);
         row["in_spec"] = spec_failures.empty();
         row["spec_failures"] = spec_failures.empty() ? ordered_json(nullptr) : ordered_json(spec_failures);

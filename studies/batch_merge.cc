@@ -1,7 +1,8 @@
 // crane batch-merge: shard folders' case summaries joined into one table, checked against the
 // sweep's spec from the manifests.
-#include <filesystem>
 #include <fmt/format.h>
+
+#include <filesystem>
 #include <map>
 
 #include "studies/batch.h"
@@ -24,8 +25,8 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   Spec spec;          // the sweep's, from the first manifest: the statistics are checked on the merge
   for (const auto& d : dirs) {
     const auto manifest = ordered_json::parse(ReadText(d + "/manifest.json"), nullptr, false);
-    if (manifest.is_discarded() || !manifest.is_object() || !manifest.contains("sweep") || !manifest.contains("cases") ||
-        !manifest.contains("varied") || !manifest.contains("shard_cases")) {
+    if (manifest.is_discarded() || !manifest.is_object() || !manifest.contains("sweep") ||
+        !manifest.contains("cases") || !manifest.contains("varied") || !manifest.contains("shard_cases")) {
       throw InputError(fmt::format("{}: no readable manifest.json (not a batch folder)", d));
     }
     if (sweep.empty()) {
@@ -36,7 +37,8 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
       spec = SpecFromJson(manifest.value("spec", ordered_json(nullptr)));
     } else if (manifest["sweep"] != sweep || manifest["cases"].get<size_t>() != total) {
       throw InputError(fmt::format("{}: holds sweep '{}' ({} cases), not '{}' ({} cases)", d,
-                                   manifest["sweep"].get<std::string>(), manifest["cases"].get<size_t>(), sweep, total));
+                                   manifest["sweep"].get<std::string>(), manifest["cases"].get<size_t>(), sweep,
+                                   total));
     } else if (manifest.value("seed", ordered_json(nullptr)) != seed) {
       throw InputError(fmt::format("{}: holds sweep '{}' drawn with seed {}, not {}", d, sweep,
                                    manifest.value("seed", ordered_json(nullptr)).dump(), seed.dump()));
@@ -57,7 +59,10 @@ MergeReport MergeBatches(const std::vector<std::string>& dirs, const std::string
   }
   for (size_t i = 0; i < total; ++i) {
     const std::string c = fmt::format("case-{:04d}", i);
-    if (rows.count(c)) m.rows.push_back(rows[c]); else m.missing.push_back(c);
+    if (rows.count(c))
+      m.rows.push_back(rows[c]);
+    else
+      m.missing.push_back(c);
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);

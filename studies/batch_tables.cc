@@ -66,17 +66,19 @@ BatchTables WriteTables(const std::string& sweep, const ordered_json& rows, cons
     const std::string v = r.value("verdict", std::string("faulted"));
     t.verdicts[v] = t.verdicts.value(v, 0) + 1;
     if (!r.value("in_spec", false)) {
-      t.out_of_spec.push_back(fmt::format("{}: {}", r["case"].get<std::string>(), r.value("spec_failures", std::string("no spec result"))));
+      t.out_of_spec.push_back(fmt::format("{}: {}", r["case"].get<std::string>(),
+                                          r.value("spec_failures", std::string("no spec result"))));
     }
   }
   t.statistics = Statistics(rows);
   t.statistics_out_of_spec = CheckSpecStatistics(spec, t.statistics);
-  const ordered_json summary = {{"sweep", sweep},
-                                {"rows", rows},
-                                {"verdicts", t.verdicts},
-                                {"out_of_spec", {{"count", t.out_of_spec.size()}, {"cases", t.out_of_spec},
-                                                 {"statistics", t.statistics_out_of_spec}}},
-                                {"statistics", t.statistics}};
+  const ordered_json summary = {
+      {"sweep", sweep},
+      {"rows", rows},
+      {"verdicts", t.verdicts},
+      {"out_of_spec",
+       {{"count", t.out_of_spec.size()}, {"cases", t.out_of_spec}, {"statistics", t.statistics_out_of_spec}}},
+      {"statistics", t.statistics}};
   io::WriteFileAtomically(t.summary_json, summary.dump(2) + "\n");
   return t;
 }

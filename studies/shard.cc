@@ -1,6 +1,7 @@
 // --shard I/N and Slurm's array variables, read strictly (core/number.h).
-#include <cstdlib>
 #include <fmt/format.h>
+
+#include <cstdlib>
 
 #include "core/number.h"
 #include "studies/batch.h"
@@ -33,7 +34,8 @@ Shard ParseShard(const std::string& text) {
   const long long task = variable("SLURM_ARRAY_TASK_ID", 0), lo = variable("SLURM_ARRAY_TASK_MIN", 0),
                   n = variable("SLURM_ARRAY_TASK_COUNT", 1);
   if (n < 1 || task - lo < 0 || task - lo >= n) {
-    throw InputError(fmt::format("SLURM_ARRAY_TASK_ID {} does not fit SLURM_ARRAY_TASK_COUNT {} (min {})", task, n, lo));
+    throw InputError(
+        fmt::format("SLURM_ARRAY_TASK_ID {} does not fit SLURM_ARRAY_TASK_COUNT {} (min {})", task, n, lo));
   }
   return {static_cast<int>(task - lo + 1), static_cast<int>(n)};
 }

@@ -46,8 +46,9 @@ TEST(ModelSource, AnOverrideReachesThePluginAsTheSameDouble) {
 TEST(ModelSource, ASweepsDrawReachesThePluginUnrounded) {
   const std::string d = test::Dir("model_source_sweep");
   test::Write(d, "base.yaml", "name: base\npath:\n  from: [0.395, 0.6151, 3.288]\n");
-  const auto sweep = scenario::LoadSweepCases(test::Write(
-      d, "s.yaml", "base: base.yaml\nrandom:\n  count: 2\n  seed: 9\n  keys:\n    model_overrides.bulk_modulus: {uniform: [1e9, 1.6e9]}\n"));
+  const auto sweep = scenario::LoadSweepCases(test::Write(d, "s.yaml",
+                                                          "base: base.yaml\nrandom:\n  count: 2\n  seed: 9\n  keys:\n"
+                                                          "    model_overrides.bulk_modulus: {uniform: [1e9, 1.6e9]}\n"));
   const ModelSource source(DefaultModelPath());
   for (const auto& c : sweep.cases) {
     const double drawn = *ParseNumber(c.varied[0].second);

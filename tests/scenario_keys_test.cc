@@ -2,11 +2,11 @@
 // assignments for every key; values stay typed from the YAML to the run; a
 // sweep's bad value is blamed on the sweep's own line. Links crane::scenario
 // alone (no MuJoCo).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/number.h"
 #include "scenario/document.h"
@@ -28,7 +28,8 @@ const char* kBase =
 // where a number can have them (so that any text with fewer would change it).
 Value Sample(const Key& k) {
   auto number = [&](double share) {
-    if (k.kind == Kind::kWhole) return std::floor(k.lo + (k.hi - k.lo) * share) == k.lo ? k.lo + 1 : std::floor(k.lo + (k.hi - k.lo) * share);
+    if (k.kind == Kind::kWhole)
+      return std::floor(k.lo + (k.hi - k.lo) * share) == k.lo ? k.lo + 1 : std::floor(k.lo + (k.hi - k.lo) * share);
     return k.lo + (k.hi - k.lo) * share;
   };
   if (k.path == "name") return std::string("sample");
@@ -37,7 +38,8 @@ Value Sample(const Key& k) {
   if (k.path == "controller.preset") return std::string("paper");
   if (k.path == "path.from") return Triple{0.39512345678901234, 0.6151, 3.288};
   if (k.path == "path.to") return Triple{0.41234567890123456, 0.6123456789012345, 3.1234567890123457};
-  if (k.path == "impulses") return std::vector<Impulse>{{1.2345678901234567, 0.1, 1234.5678901234567}, {5, 0.25, -300}};
+  if (k.path == "impulses")
+    return std::vector<Impulse>{{1.2345678901234567, 0.1, 1234.5678901234567}, {5, 0.25, -300}};
   switch (k.kind) {
     case Kind::kNumber:
     case Kind::kWhole:
@@ -80,9 +82,10 @@ TEST(KeyTable, EveryKeyIsReadAndWrittenBackByTheSameTable) {
 // Numbers are written in their shortest exact form (issue 22 part 5), and a file's value reads as
 // the same double.
 TEST(KeyTable, ValuesAreWrittenAsWritten) {
-  const Scenario s = ParseScenario(YAML::Load(std::string(kBase) + "controller:\n  k_pl: 0.0123\n"
-                                              "model_overrides:\n  bulk_modulus: 1.2345678901234567e9\n"),
-                                   "a.yaml", "/");
+  const Scenario s =
+      ParseScenario(YAML::Load(std::string(kBase) + "controller:\n  k_pl: 0.0123\n"
+                                                    "model_overrides:\n  bulk_modulus: 1.2345678901234567e9\n"),
+                    "a.yaml", "/");
   const std::string yaml = ScenarioYaml(s);
   EXPECT_NE(yaml.find("from: [0.395, 0.6151, 3.288]"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("k_pl: 0.0123\n"), std::string::npos) << yaml;
@@ -112,9 +115,10 @@ class SweepTest : public ::testing::Test {
 // A range's and a draw's value reach the run as the double they are: through {:.12g} text each
 // of these would have changed.
 TEST_F(SweepTest, RangesAndDrawsReachTheRunUnrounded) {
-  const auto s = Load("base: base.yaml\nproduct:\n"
-                      "  model_overrides.bulk_modulus: {from: 1.00000000000001e9, to: 1.00000000200001e9, step: 1}\n"
-                      "random:\n  count: 3\n  seed: 5\n  keys:\n    model_overrides.flex_damping: {uniform: [1e4, 3e4]}\n");
+  const auto s = Load(
+      "base: base.yaml\nproduct:\n"
+      "  model_overrides.bulk_modulus: {from: 1.00000000000001e9, to: 1.00000000200001e9, step: 1}\n"
+      "random:\n  count: 3\n  seed: 5\n  keys:\n    model_overrides.flex_damping: {uniform: [1e4, 3e4]}\n");
   ASSERT_EQ(s.cases.size(), 3u * 3u);
   const double bulk[] = {1000000000.00001, 1000000001.00001, 1000000002.00001};
   for (size_t c = 0; c < s.cases.size(); ++c) {
@@ -137,10 +141,12 @@ TEST_F(SweepTest, RangesAndDrawsReachTheRunUnrounded) {
 // nothing else (issue 22 part 5); an error of the base's on the base's line.
 TEST_F(SweepTest, ABadValueNamesOnlyItsOwnLine) {
   const std::string s = dir_ + "/s.yaml";
-  EXPECT_EQ(Error("base: base.yaml\nproduct:\n  payload: [300, 7000]\n"), s + ":3: payload: case-0001: 7000 is outside [0, 5000] kg");
+  EXPECT_EQ(Error("base: base.yaml\nproduct:\n  payload: [300, 7000]\n"),
+            s + ":3: payload: case-0001: 7000 is outside [0, 5000] kg");
   EXPECT_EQ(Error("base: base.yaml\nset:\n  controller.kp: [1, 2, -3]\n"),
             s + ":3: set.controller.kp: case-0000: controller.kp[2]: -3 is outside [0, 1000] 1/m");
-  const std::string drawn = Error("base: base.yaml\nrandom:\n  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [-10, -5]}\n");
+  const std::string drawn =
+      Error("base: base.yaml\nrandom:\n  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [-10, -5]}\n");
   EXPECT_EQ(drawn.rfind(s + ":6: payload: case-0000: -", 0), 0u) << drawn;
   EXPECT_EQ(drawn.find("base.yaml"), std::string::npos) << drawn;
   // A derived value the sweep's key makes too long is blamed on that key.
