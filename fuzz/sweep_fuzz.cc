@@ -1,4 +1,4 @@
-// libFuzzer target: a sweep file's text into sim::ParseSweep, as if the file
+// libFuzzer target: a sweep file's text into studies::ParseSweep, as if the file
 // were in the repository's sweeps/ folder (so `base: ../scenarios/...` finds
 // the shipped scenarios). Bad input must throw InputError; anything else
 // escaping is a finding. Every case of a sweep that parses has its id and
