@@ -56,10 +56,12 @@ BEYOND_GUIDE = {
 KNOWN = {
     ("sim", "controller/io"): "the simulated crane (sim/sim_crane.h) implements the crane interface, which the guide "
                               "keeps in controller/: the interface only, the control law stays out of sim/",
-    ("scenario", "controller"): "run_spec.h holds the controller's configuration (controller_config.h); being removed "
-                                "on branch sweeps",
-    ("scenario", "kinematics"): "run_spec.h's path in kinematics::CylinderPositions; being removed on branch sweeps",
-    ("scenario", "metrics"): "run_spec.h's verdict criteria (metrics/verdict.h); being removed on branch sweeps",
+    # Issue 21 part 5 (not done): the RunSpec is to hold plain parameters, converted in one place.
+    ("scenario", "controller"): "run_spec.h holds controller::ControllerConfig; the path is planned with "
+                                "controller::Trajectory (PathFromMeasured), the strokes checked on the nominal "
+                                "crane, EstimatorFor loads the controller's estimator",
+    ("scenario", "kinematics"): "run_spec.h's path ends are kinematics::CylinderPositions",
+    ("scenario", "metrics"): "run_spec.h holds metrics::VerdictCriteria (verdict.band, verdict.window)",
 }
 # The plant: never an exception (the plant never depends on the controller).
 PLANT = {"plugins", "hydraulics", "mjcf"}
