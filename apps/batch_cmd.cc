@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -52,20 +53,33 @@ std::vector<std::string> ReportStatistics(const std::string& sweep, const nlohma
     fmt::print(json ? stderr : stdout, "gnuplot is not installed: no distribution plots (apt-get install gnuplot-nox)\n");
   } else {
     try {
-      plots = renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir);
+      renders::PlotSet drawn = renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir);
       // Over the varied keys, when there are one or two that form a grid.
-      for (const auto& png : renders::WriteSweepPlots(sweep, rows, dir)) plots.push_back(png);
+      const renders::PlotSet over_keys = renders::WriteSweepPlots(sweep, rows, dir);
+      drawn.written.insert(drawn.written.end(), over_keys.written.begin(), over_keys.written.end());
+      drawn.not_drawn.insert(drawn.not_drawn.end(), over_keys.not_drawn.begin(), over_keys.not_drawn.end());
+      plots = drawn.written;
+      for (const auto& why : drawn.not_drawn) fmt::print(json ? stderr : stdout, "{}\n", why);
     } catch (const renders::RenderError& e) {  // the tables are written: a plot that fails is reported, not fatal
       fmt::print(stderr, "crane batch: no distribution plots: {}\n", e.what());
     }
   }
   if (json) return plots;
   fmt::print("statistics ({} rows; p5, p95: percentiles by linear interpolation, type 7):\n", rows.size());
-  fmt::print("{:<22} {:>6} {:>13} {:>13} {:>13} {:>13} {:>13} {:>13}\n", "metric", "count", "mean", "min", "p5", "median",
-             "p95", "max");
+  // The metric column as wide as the longest name; each row's numbers to 4 significant digits of its
+  // largest value, with the same decimals, aligned on the point.
+  static constexpr const char* kColumns[] = {"mean", "min", "p5", "median", "p95", "max"};
+  size_t name_width = 6;
+  for (const auto& [metric, s] : stats.items()) name_width = std::max(name_width, metric.size());
+  fmt::print("{:<{}} {:>6}", "metric", name_width, "count");
+  for (const char* k : kColumns) fmt::print(" {:>13}", k);
+  fmt::print("\n");
   for (const auto& [metric, s] : stats.items()) {
-    fmt::print("{:<22} {:>6}", metric, s["count"].get<size_t>());
-    for (const char* k : {"mean", "min", "p5", "median", "p95", "max"}) fmt::print(" {:>13.6g}", s[k].get<double>());
+    std::vector<double> row;
+    for (const char* k : kColumns) row.push_back(s[k].get<double>());
+    const int decimals = renders::DecimalsFor(row);
+    fmt::print("{:<{}} {:>6}", metric, name_width, s["count"].get<size_t>());
+    for (double v : row) fmt::print(" {:>13.{}f}", v, decimals);
     fmt::print("\n");
   }
   for (const auto& png : plots) fmt::print("wrote {}\n", png);

@@ -205,19 +205,9 @@ int RunAndReport(const studies::ExperimentOptions& e, bool json, const std::stri
     if (!renders::GnuplotAvailable()) {
       fmt::print(stderr, "{}: gnuplot is not installed: no deflection plot (apt-get install gnuplot-nox)\n", program);
     } else {
-      std::vector<renders::PlotRun> runs;
-      for (const auto& run : r.summary["runs"]) {
-        const auto& m = run.value("motion_max_z_mm", nlohmann::ordered_json());
-        runs.push_back({run["name"].get<std::string>(), run["csv"].get<std::string>(),
-                        run["payload_kg"].get<double>() == 0.0,  // each configuration's unloaded run
-                        m.is_number() ? m.get<double>() : NAN});
-      }
-      renders::MotionWindow window = renders::kNoWindow;
-      if (r.summary.contains("motion")) {
-        window = {r.summary["motion"]["window_s"][0].get<double>(), r.summary["motion"]["window_s"][1].get<double>()};
-      }
       try {
-        plot = renders::WriteDeflectionPlot(e.name, runs, e.out_dir, window);
+        plot = renders::WriteDeflectionPlot(e.name, renders::PlotRunsOf(r.summary), e.out_dir,
+                                            renders::MotionWindowOf(r.summary));
       } catch (const renders::RenderError& err) {  // the CSVs are written: a plot that fails is reported
         fmt::print(stderr, "{}: no deflection plot: {}\n", program, err.what());
       }

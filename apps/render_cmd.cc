@@ -18,16 +18,11 @@ struct RenderArgs {
   std::string video, quality = "fast", layout = "ghost";
   int width = 640, height = 480;
   double fps = 30.0;
-  bool json = false, no_plots = false;
+  bool json = false, no_plots = false, no_close_up = false;
 };
 }  // namespace
 
 int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layout) {
-  if (!r.video.empty()) {
-    const auto slash = r.video.rfind('/');
-    const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : r.video.substr(0, slash);
-    if (access(dir.c_str(), W_OK) != 0) throw IoError(fmt::format("--video {}: {}", r.video, IoMessage(dir, "write into")));
-  }
   const bool tty = isatty(fileno(stderr));
   const auto start = std::chrono::steady_clock::now();
   r.progress = [&](int done, int total) {
@@ -68,7 +63,8 @@ int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layo
 Action AddRender(CLI::App& sub) {
   auto o = std::make_shared<RenderArgs>();
   AddExperimentArgs(sub, o->experiment);
-  sub.add_option("--video", o->video, "Video file (default: <out>/<experiment>.mp4)");
+  sub.add_option("--video", o->video,
+                 "Video file, .mp4, .mkv or .mov (H.264); its folder is created (default: <out>/<experiment>.mp4)");
   sub.add_option("--width", o->width, "Frame width [px], even")->capture_default_str();
   sub.add_option("--height", o->height, "Frame height [px], even")->capture_default_str();
   sub.add_option("--fps", o->fps, "Frames per second of simulated time [1/s] (range [1, 240])")->capture_default_str();
@@ -77,9 +73,10 @@ Action AddRender(CLI::App& sub) {
       ->check(CLI::IsMember({"fast", "best"}));
   sub.add_option("--layout", o->layout,
                  "ghost: the uncompensated run as a translucent ghost over the compensated; side-by-side: the two "
-                 "runs in two halves (either way with the close-up of the tips, bottom left)")
+                 "runs in two halves (either way with the close-up of the tips, bottom left, unless --no-close-up)")
       ->capture_default_str();
   sub.add_flag("--no-plots", o->no_plots, "Skip the PNG plots");
+  sub.add_flag("--no-close-up", o->no_close_up, "Without the tips' close-up (bottom left)");
   sub.add_flag("--json", o->json, "Print the summary as JSON");
   return [o]() -> int {
     renders::RenderOptions r;
@@ -90,6 +87,7 @@ Action AddRender(CLI::App& sub) {
     r.settings.fps = o->fps;
     r.settings.best = o->quality == "best";
     r.settings.layout = renders::ParseLayout(o->layout);  // InputError naming --layout: exit code 2
+    r.settings.close_up = !o->no_close_up;
     r.plots = !o->no_plots;
     return RenderAndReport(r, o->json, o->layout);
   };

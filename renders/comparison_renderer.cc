@@ -6,15 +6,14 @@
 
 #include "core/errors.h"
 #include "renders/gl_context.h"
+#include "renders/ticks.h"
 
 namespace crane::renders {
 namespace {
 
-// Colors nothing else in the scene has, so a frame can be read back for them.
+// The runs' colours are the palette's (renders/palette.h): hues nothing else in the scene has, so a
+// frame can be read back for them.
 constexpr float kGhost[4] = {0.8f, 0.8f, 0.85f, 0.3f};      // translucent grey crane
-constexpr float kSolidTrail[4] = {1.0f, 0.0f, 1.0f, 1.0f};  // magenta: compensated tip
-constexpr float kGhostTrail[4] = {0.0f, 1.0f, 1.0f, 1.0f};  // cyan: uncompensated tip
-constexpr float kReference[4] = {0.1f, 0.9f, 0.2f, 1.0f};   // green: the unloaded tip
 constexpr double kTrailSeconds = 10.0;  // how far back a trail reaches [s]
 constexpr int kTrailSegments = 100;
 constexpr double kMarkerY = -0.55;  // the tips' markers, in front of the crane (the reference's 0.15 m behind)
@@ -42,7 +41,39 @@ mjvCamera SideView(const mjModel* m, double aspect, double view_x_max, double vi
   return cam;
 }
 
+// A viewport's figure of tip z minus the reference in mm: a fixed range on round ticks
+// (renders/ticks.h), which mjr_figure spaces evenly, so each grid line is a round number.
+void SetAxis(mjvFigure& f, int axis, const Ticks& t) {
+  f.range[axis][0] = static_cast<float>(t.lo);
+  f.range[axis][1] = static_cast<float>(t.hi);
+  f.gridsize[axis] = t.Intervals() + 1;
+  std::snprintf(axis ? f.yformat : f.xformat, sizeof(f.xformat), "%%.%df", t.Decimals());
+}
+
+void DefaultFigure(mjvFigure& f) {
+  mjv_defaultFigure(&f);
+  f.flg_extend = 0;  // the range is ours: round ticks
+  f.figurergba[3] = 0.7f;
+  std::snprintf(f.minwidth, sizeof(f.minwidth), "-0.00");  // tick labels' room: the same every frame
+}
+
+void SetLine(mjvFigure& f, int l, const TipTrack& t, int n) {
+  f.linepnt[l] = n;
+  f.linergb[l][0] = t.colour.r, f.linergb[l][1] = t.colour.g, f.linergb[l][2] = t.colour.b;
+  std::snprintf(f.linename[l], sizeof(f.linename[l]), "%s", t.name.c_str());
+}
+
 }  // namespace
+
+mjrRect PlotRect(int width, int height) {
+  const mjrRect zoom = ZoomRect(width, height);
+  return mjrRect{zoom.left, zoom.height, zoom.width, height * 6 / 20};
+}
+
+mjrRect ZoomRect(int width, int height) {
+  const int w = width * 9 / 20;
+  return mjrRect{width - w, 0, w, height * 5 / 20};
+}
 
 Layout ParseLayout(const std::string& text) {
   if (text == "ghost") return Layout::kGhost;
@@ -97,13 +128,12 @@ ComparisonRenderer::ComparisonRenderer(const mjModel* m, const RenderSettings& s
   inset_cam_.distance = kInsetDistance;
   inset_cam_.azimuth = 90.0;
   inset_cam_.elevation = 0.0;
-  mjv_defaultFigure(&fig_);
-  fig_.flg_extend = 1;
-  fig_.gridsize[0] = 5;
-  fig_.gridsize[1] = 3;
-  fig_.figurergba[3] = 0.7f;
-  std::snprintf(fig_.title, sizeof(fig_.title), "tip z - reference [mm]");
-  std::snprintf(fig_.xlabel, sizeof(fig_.xlabel), "time [s]");
+  // No sites: the MJCF's 30 mm tip site would sit, magnified, behind the close-up's markers.
+  for (int g = 0; g < mjNGROUP; ++g) opt_.sitegroup[g] = 0;
+  DefaultFigure(fig_);  // no x label: room for its legend; the time axis is labelled below it
+  DefaultFigure(zoom_);
+  zoom_.flg_legend = 0;  // its title names its one run
+  std::snprintf(zoom_.xlabel, sizeof(zoom_.xlabel), "time [s]");
 }
 
 void ComparisonRenderer::SetSamples(const mjModel*, int samples) {
@@ -155,7 +185,8 @@ void ComparisonRenderer::Compose(const mjvCamera& cam, mjData* solid_d, mjData* 
     scn_.geoms[scn_.ngeom].emission = 0.6f;  // keeps its color whatever the light
     scn_.geoms[scn_.ngeom++].category = mjCAT_DECOR;
   };
-  marker(reference, 1.8 * marker_r, kMarkerY + 0.15, kReference);
+  const float ref_rgba[4] = {reference.colour.r, reference.colour.g, reference.colour.b, 1.0f};
+  marker(reference, 1.8 * marker_r, kMarkerY + 0.15, ref_rgba);
   for (const auto& t : tips) marker(*t.track, marker_r, kMarkerY, t.rgba);
 }
 
@@ -166,7 +197,8 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     mju_copy(d->qpos, d == solid_ ? solid_qpos : ghost_qpos, m_->nq);
     crane_->PoseLinkages(m_, d);  // kinematics, and the drawn linkages placed
   }
-  const Marked solid_m{&solid, kSolidTrail}, ghost_m{&ghost, kGhostTrail};
+  auto mark = [](const TipTrack& t) { return Marked{&t, {t.colour.r, t.colour.g, t.colour.b, 1.0f}}; };
+  const Marked solid_m = mark(solid), ghost_m = mark(ghost);
   const mjrRect full{0, 0, s_.width, s_.height};
   const double dz_solid = (solid.z[k] - reference.z[k]) * 1000.0, dz_ghost = (ghost.z[k] - reference.z[k]) * 1000.0;
   // The motion's largest |dz| so far (the summary's motion metric is the exact one, on every sample).
@@ -181,14 +213,15 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     }
     motion = fmt::format("\nmotion {:.1f}-{:.1f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, motion_most_ * 1000.0);
   }
+  const std::string ref_left = reference.name + " tip", ref_right = reference.colour.name;
   if (s_.layout == Layout::kGhost) {
     Compose(cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.05);
     mjr_render(full, &scn_, &con_);
     // Labels: time, runs, vertical tip error against the reference.
-    const std::string left = fmt::format("time\n{} (solid){}\n{} (ghost)\nreference tip", solid.name,
-                                         motion.empty() ? "" : "\n", ghost.name);
-    const std::string right =
-        fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta){}\ndz {:+.1f} mm (cyan)\ngreen", time, dz_solid, motion, dz_ghost);
+    const std::string left = fmt::format("time\n{} (solid){}\n{} (ghost)\n{}", solid.name, motion.empty() ? "" : "\n",
+                                         ghost.name, ref_left);
+    const std::string right = fmt::format("{:.2f} s\ndz {:+.1f} mm ({}){}\ndz {:+.1f} mm ({})\n{}", time, dz_solid,
+                                          solid.colour.name, motion, dz_ghost, ghost.colour.name, ref_right);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, full, left.c_str(), right.c_str(), &con_);
   } else {
     // The uncompensated run left, the compensated right, each on its own.
@@ -200,23 +233,50 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     Compose(cam_, solid_, nullptr, k, {solid_m}, reference, 0.1);
     mjr_render(right_r, &scn_, &con_);
     mjr_rectangle(mjrRect{half - 1, 0, 2, s_.height}, kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, left_r, fmt::format("{}\nreference tip", ghost.name).c_str(),
-                fmt::format("dz {:+.1f} mm (cyan)\ngreen", dz_ghost).c_str(), &con_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, left_r, fmt::format("{}\n{}", ghost.name, ref_left).c_str(),
+                fmt::format("dz {:+.1f} mm ({})\n{}", dz_ghost, ghost.colour.name, ref_right).c_str(), &con_);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, right_r, fmt::format("time\n{}{}", solid.name, motion.empty() ? "" : "\n").c_str(),
-                fmt::format("{:.2f} s\ndz {:+.1f} mm (magenta){}", time, dz_solid, motion).c_str(), &con_);
+                fmt::format("{:.2f} s\ndz {:+.1f} mm ({}){}", time, dz_solid, solid.colour.name, motion).c_str(), &con_);
   }
+  if (s_.close_up) DrawCloseUp(k, solid, ghost, reference, {ghost_m, solid_m});
+  DrawPlots(k, time, solid, ghost, reference);
+  rgb.resize(static_cast<size_t>(s_.width) * s_.height * 3);
+  mjr_readPixels(rgb.data(), nullptr, full, &con_);
+}
 
-  // The inset: both runs (the compensated solid, the uncompensated as the
-  // ghost) square on, following the middle of the two tips, at
-  // InsetPixelsPerMetre; a white border, a scale bar.
+void ComparisonRenderer::CullOutsideInset(double aspect) {
+  // Shadows and reflections come from outside the view too: then everything stays.
+  if (scn_.flags[mjRND_SHADOW] || scn_.flags[mjRND_REFLECTION]) return;
+  const double cam_y = inset_cam_.lookat[1] - kInsetDistance;  // azimuth 90: the camera looks along +y
+  const double tan_half = 0.5 * kInsetViewHeightM / kInsetDistance;
+  int kept = 0;
+  for (int i = 0; i < scn_.ngeom; ++i) {
+    const mjvGeom& g = scn_.geoms[i];
+    bool keep = g.objtype != mjOBJ_GEOM || g.objid < 0;  // markers, trails, tendons: few, and near the tips
+    if (!keep && g.type != mjGEOM_PLANE) {  // the floor is 2.6 m below the column base, never in view
+      const double r = m_->geom_rbound[g.objid], depth = g.pos[1] - cam_y;
+      const double half_h = 1.1 * tan_half * depth, half_w = half_h * aspect;  // 10% to spare
+      keep = depth + r > 0 && std::abs(g.pos[0] - inset_cam_.lookat[0]) <= half_w + r &&
+             std::abs(g.pos[2] - inset_cam_.lookat[2]) <= half_h + r;
+    }
+    if (keep) scn_.geoms[kept++] = g;
+  }
+  scn_.ngeom = kept;
+}
+
+void ComparisonRenderer::DrawCloseUp(int k, const TipTrack& solid, const TipTrack& ghost, const TipTrack& reference,
+                                     const std::vector<Marked>& tips) {
+  // Both runs (the compensated solid, the uncompensated as the ghost) square on, following the
+  // middle of the two tips, at InsetPixelsPerMetre; a white border, a scale bar.
   const mjrRect inset = InsetRect(s_.width, s_.height);
   inset_cam_.lookat[0] = 0.5 * (solid.x[k] + ghost.x[k]);
   inset_cam_.lookat[1] = kMarkerY;  // the scale is exact in the markers' plane
   inset_cam_.lookat[2] = 0.5 * (solid.z[k] + ghost.z[k]);
   const float fovy = m_->vis.global.fovy;
   m_->vis.global.fovy = static_cast<float>(2.0 * std::atan(0.5 * kInsetViewHeightM / kInsetDistance) * 180.0 / M_PI);
-  Compose(inset_cam_, solid_, ghost_, k, {ghost_m, solid_m}, reference, 0.004);
+  Compose(inset_cam_, solid_, ghost_, k, tips, reference, 0.004);
   m_->vis.global.fovy = fovy;
+  CullOutsideInset(static_cast<double>(inset.width) / inset.height);
   const int border = std::max(1, s_.height / 240);
   mjr_rectangle(mjrRect{inset.left - border, inset.bottom - border, inset.width + 2 * border, inset.height + 2 * border},
                 kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
@@ -229,28 +289,54 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
   mjr_rectangle(mjrRect{inset.left + pad, inset.bottom + 3 * pad + border, bar, std::max(2, border * 2)}, kInsetFrame[0],
                 kInsetFrame[1], kInsetFrame[2], 1.0f);
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, label, "tip close-up", nullptr, &con_);
+}
 
-  // Live plot of each run's tip z minus the reference, in mm.
+void ComparisonRenderer::DrawPlots(int k, double time, const TipTrack& solid, const TipTrack& ghost,
+                                   const TipTrack& reference) {
+  auto dz = [&](const TipTrack& t, int i) { return (t.z[i] - reference.z[i]) * 1000.0; };
+  // Every run from the start: time on ticks over the whole run, tip z minus the reference over what is drawn.
   const TipTrack* tracks[3] = {&solid, &ghost, &reference};
-  const float colors[3][3] = {{kSolidTrail[0], kSolidTrail[1], kSolidTrail[2]},
-                              {kGhostTrail[0], kGhostTrail[1], kGhostTrail[2]},
-                              {kReference[0], kReference[1], kReference[2]}};
   const int stride = std::max(1, (k + 1 + mjMAXLINEPNT - 2) / (mjMAXLINEPNT - 1));
+  double lo = 0.0, hi = 0.0;
   for (int l = 0; l < 3; ++l) {
     int n = 0;
     for (int i = 0; i <= k && n < mjMAXLINEPNT; i += stride, ++n) {
+      const double v = dz(*tracks[l], i);
       fig_.linedata[l][2 * n] = static_cast<float>(i / s_.fps);
-      fig_.linedata[l][2 * n + 1] = static_cast<float>((tracks[l]->z[i] - reference.z[i]) * 1000.0);
+      fig_.linedata[l][2 * n + 1] = static_cast<float>(v);
+      lo = std::min(lo, v), hi = std::max(hi, v);
     }
-    fig_.linepnt[l] = n;
-    for (int c = 0; c < 3; ++c) fig_.linergb[l][c] = colors[l][c];
-    std::snprintf(fig_.linename[l], sizeof(fig_.linename[l]), "%s", tracks[l]->name.c_str());
+    SetLine(fig_, l, *tracks[l], n);
   }
-  const int fw = s_.width * 9 / 20, fh = s_.height * 7 / 20;
-  mjr_figure(mjrRect{s_.width - fw, 0, fw, fh}, &fig_, &con_);
+  const double duration = std::max(1.0, (static_cast<double>(solid.z.size()) - 1.0) / s_.fps);
+  SetAxis(fig_, 0, RoundTicks(0.0, duration, 5));
+  SetAxis(fig_, 1, FigureYTicks(lo, hi));
+  std::snprintf(fig_.title, sizeof(fig_.title), "tip z - %s [mm]", reference.name.c_str());
+  mjr_figure(PlotRect(s_.width, s_.height), &fig_, &con_);
 
-  rgb.resize(static_cast<size_t>(s_.width) * s_.height * 3);
-  mjr_readPixels(rgb.data(), nullptr, full, &con_);
+  // The solid run over the last kZoomSeconds (a window that steps by its tick), symmetric about the reference.
+  const Ticks window = RoundTicks(0.0, kZoomSeconds, 5);
+  const double from = std::max(0.0, std::ceil((time - kZoomSeconds) / window.step - 1e-9) * window.step);
+  double most = kZoomHalfRangeMm;
+  int n = 0;
+  const int first = static_cast<int>(std::ceil(from * s_.fps - 1e-9));
+  const int zstride = std::max(1, (k - first + mjMAXLINEPNT - 1) / mjMAXLINEPNT);
+  // Once the motion's window has begun, its range is the motion's and after: the 2 s fade-in of the
+  // static compensation (up to 28 mm on the lab path) runs off its edge rather than hiding the rest.
+  const bool in_motion = std::isfinite(s_.motion_from) && time >= s_.motion_from;
+  for (int i = first; i <= k && n < mjMAXLINEPNT; i += zstride, ++n) {
+    zoom_.linedata[0][2 * n] = static_cast<float>(i / s_.fps);
+    zoom_.linedata[0][2 * n + 1] = static_cast<float>(dz(solid, i));
+    if (!in_motion || i / s_.fps >= s_.motion_from) most = std::max(most, std::abs(dz(solid, i)));
+  }
+  SetLine(zoom_, 0, solid, n);
+  zoom_.linedata[1][0] = static_cast<float>(from), zoom_.linedata[1][1] = 0.0f;  // the reference: 0
+  zoom_.linedata[1][2] = static_cast<float>(from + kZoomSeconds), zoom_.linedata[1][3] = 0.0f;
+  SetLine(zoom_, 1, reference, 2);
+  SetAxis(zoom_, 0, Ticks{from, from + kZoomSeconds, window.step});
+  SetAxis(zoom_, 1, FigureYTicks(-most, most, 2));  // three labels fit its height
+  std::snprintf(zoom_.title, sizeof(zoom_.title), "%s, last %.0f s [mm]", solid.name.c_str(), kZoomSeconds);
+  mjr_figure(ZoomRect(s_.width, s_.height), &zoom_, &con_);
 }
 
 }  // namespace crane::renders

@@ -5,8 +5,9 @@
 // of each tip, labels with the live numbers, a live plot of each run's tip z
 // minus the reference in mm, and an inset: a close-up that
 // follows the tips with both runs in it, at a fixed scale with a scale bar.
-// All drawn by MuJoCo (mjr_render, mjr_overlay, mjr_figure, mjr_rectangle)
-// into its offscreen buffer and read back.
+// Each run in its part's name and colour (renders/palette.h). All drawn by
+// MuJoCo (mjr_render, mjr_overlay, mjr_figure, mjr_rectangle) into its
+// offscreen buffer and read back.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "renders/palette.h"
 #include "sim/model.h"
 
 namespace crane::renders {
@@ -35,6 +37,7 @@ struct RenderSettings {
   // The motion's window [s] (studies::MotionWindow): the labels show the solid run's largest
   // |dz| in it so far. NaN: none.
   double motion_from = NAN, motion_to = NAN;
+  bool close_up = true;  // the tips' close-up, bottom left (render --no-close-up: without)
 };
 
 // The close-up of the tips (bottom left of every frame): its viewport in GL
@@ -48,9 +51,20 @@ mjrRect InsetRect(int width, int height);
 double InsetPixelsPerMetre(int width, int height);
 
 struct TipTrack {
-  std::string name;
+  std::string name;  // its label (RunLabel), or what the reference is
+  Colour colour;     // its part's (PartColour), or kStartColour
   std::vector<double> x, z;  // per frame [m]
 };
+
+// The live plots bottom right: every run's tip z minus the reference over the
+// run so far, and below it the solid run alone over the last kZoomSeconds,
+// its range symmetric about the reference and no narrower than
+// kZoomHalfRangeMm (the lab path's 0.5 mm residual, invisible on the upper
+// plot's 150 mm, fills half of it).
+constexpr double kZoomSeconds = 10.0;
+constexpr double kZoomHalfRangeMm = 0.5;
+mjrRect PlotRect(int width, int height);
+mjrRect ZoomRect(int width, int height);
 
 class ComparisonRenderer {
  public:
@@ -66,6 +80,8 @@ class ComparisonRenderer {
     scn_.flags[mjRND_REFLECTION] = reflections;
   }
   void SetSamples(const mjModel* m, int samples);
+  // With or without the tips' close-up from the next frame on (bench/render_bench.cc: its cost).
+  void SetCloseUp(bool on) { s_.close_up = on; }
 
   // Frame k: the solid and the ghost crane at their joint positions, the
   // tracks up to frame k. rgb: width*height*3, bottom row first.
@@ -75,7 +91,7 @@ class ComparisonRenderer {
  private:
   struct Marked {
     const TipTrack* track;
-    const float* rgba;
+    float rgba[4];
   };
   // The scene from `cam`: `solid_d` drawn as it is, `ghost_d` (if any) as the
   // translucent ghost, each marked tip's trail and marker, the reference's
@@ -83,6 +99,12 @@ class ComparisonRenderer {
   void Compose(const mjvCamera& cam, mjData* solid_d, mjData* ghost_d, int k, const std::vector<Marked>& tips,
                const TipTrack& reference, double marker_r);
   void AddTrail(const TipTrack& t, int k, const float rgba[4]);
+  // Drops the model's geoms the close-up cannot see (its view is 0.2 m wide): what it costs is
+  // mostly the geometry llvmpipe transforms, not its pixels.
+  void CullOutsideInset(double aspect);
+  void DrawCloseUp(int k, const TipTrack& solid, const TipTrack& ghost, const TipTrack& reference,
+                   const std::vector<Marked>& tips);
+  void DrawPlots(int k, double time, const TipTrack& solid, const TipTrack& ghost, const TipTrack& reference);
 
   mjModel* m_;
   mjData *solid_, *ghost_;
@@ -92,7 +114,7 @@ class ComparisonRenderer {
   mjrContext con_;
   mjvOption opt_;
   mjvCamera cam_, inset_cam_;
-  mjvFigure fig_;
+  mjvFigure fig_, zoom_;
   int motion_frames_ = 0;     // frames the motion's running max has seen
   double motion_most_ = 0.0;  // the solid run's largest |dz| in the motion window over them [m]
 };

@@ -1,6 +1,7 @@
-// Raw RGB frames piped to the ffmpeg program, encoded as H.264 in yuv420p.
-// The file is written under a temporary name and renamed by Finish, so a
-// failed or interrupted render leaves no broken video.
+// Raw RGB frames piped to the ffmpeg program, encoded as H.264 in yuv420p, in
+// the container the file's extension names (VideoContainers). The file is
+// written under a temporary name and renamed by Finish, so a failed or
+// interrupted render leaves no broken video.
 #pragma once
 
 #include <cstdio>
@@ -8,6 +9,11 @@
 #include <vector>
 
 namespace crane::renders {
+
+// The extensions a video may have, each a container H.264 goes into: ".mp4, .mkv or .mov".
+const char* VideoContainers();
+// Throws InputError naming `option` (--video), the value and VideoContainers unless `path` ends in one.
+void CheckVideoExtension(const std::string& path, const std::string& option);
 
 class FfmpegEncoder {
  public:

@@ -4,9 +4,13 @@
 #include <chrono>
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <tuple>
+
 #include "renders/ffmpeg_encoder.h"
 #include "renders/frame_recorder.h"
 #include "renders/gl_context.h"
+#include "renders/palette.h"
 #include "renders/plots.h"
 
 namespace crane::renders {
@@ -29,6 +33,14 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   if (!FfmpegEncoder::Available()) throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
   if (o.plots && !GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox)");
   if (o.experiment.out_dir.empty()) throw InputError("rendering needs an output folder");
+  const std::string video = o.video.empty() ? fmt::format("{}/{}.mp4", o.experiment.out_dir, o.experiment.name) : o.video;
+  if (!o.video.empty()) CheckVideoExtension(o.video, "--video");
+  // The video's folder, created as --out's is (studies::RunExperiment), before anything runs.
+  if (const auto dir = std::filesystem::path(video).parent_path(); !dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw IoError(fmt::format("--video {}: {}: cannot create the folder: {}", video, dir.string(), ec.message()));
+  }
 
   // Record every run at the frame times while the experiment runs.
   const auto specs = studies::ExperimentRuns(o.experiment);
@@ -50,9 +62,13 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   const int reference = specs[0].payload_kg == 0.0 ? 0 : -1;
   int frames = static_cast<int>(recorders[solid].frames().size());
   for (const auto& r : recorders) frames = std::min<int>(frames, r.frames().size());
-  auto track = [&](int run, const std::string& name) {
+  // Each run's name and colour are its part's (renders/palette.h).
+  auto track = [&](int run) {
     TipTrack t;
-    t.name = name;
+    const Part part = PartOf(specs[run].payload_kg, specs[run].controller.static_compensation,
+                             specs[run].controller.dynamic_compensation);
+    t.name = RunLabel(part, specs[run].name);
+    t.colour = PartColour(part);
     auto m = model.get();
     auto d = sim::MakeData(m);
     const sim::Crane crane(m);
@@ -65,10 +81,11 @@ RenderResult RenderExperiment(const RenderOptions& o) {
     }
     return t;
   };
-  const TipTrack solid_t = track(solid, specs[solid].name), ghost_t = track(ghost, specs[ghost].name);
-  TipTrack ref_t = reference >= 0 ? track(reference, "reference") : solid_t;
-  if (reference < 0) {
-    ref_t.name = "reference";
+  const TipTrack solid_t = track(solid), ghost_t = track(ghost);
+  TipTrack ref_t = reference >= 0 ? track(reference) : solid_t;
+  if (reference < 0) {  // where the solid tip starts, in grey: green is the unloaded run's
+    ref_t.name = "start";
+    ref_t.colour = kStartColour;
     std::fill(ref_t.x.begin(), ref_t.x.end(), solid_t.x.front());
     std::fill(ref_t.z.begin(), ref_t.z.end(), solid_t.z.front());
   }
@@ -81,11 +98,8 @@ RenderResult RenderExperiment(const RenderOptions& o) {
     }
 
   RenderSettings with_window = s;  // the motion's window, from the summary
-  if (out.report.summary.contains("motion")) {
-    with_window.motion_from = out.report.summary["motion"]["window_s"][0].get<double>();
-    with_window.motion_to = out.report.summary["motion"]["window_s"][1].get<double>();
-  }
-  out.video = o.video.empty() ? fmt::format("{}/{}.mp4", o.experiment.out_dir, o.experiment.name) : o.video;
+  std::tie(with_window.motion_from, with_window.motion_to) = MotionWindowOf(out.report.summary);
+  out.video = video;
   const auto start = std::chrono::steady_clock::now();
   {
     GlContext gl(s.width, s.height);
@@ -103,18 +117,8 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   out.render_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.frames = frames;
   if (o.plots) {
-    std::vector<PlotRun> runs;
-    const auto& summary_runs = out.report.summary["runs"];
-    for (size_t i = 0; i < specs.size(); ++i) {
-      const auto& m = summary_runs[i].value("motion_max_z_mm", nlohmann::ordered_json());
-      runs.push_back({specs[i].name, out.report.runs[i].csv, specs[i].payload_kg == 0.0,  // each configuration's own
-                      m.is_number() ? m.get<double>() : NAN});
-    }
-    MotionWindow window = kNoWindow;
-    if (out.report.summary.contains("motion")) {
-      window = {out.report.summary["motion"]["window_s"][0].get<double>(), out.report.summary["motion"]["window_s"][1].get<double>()};
-    }
-    out.plots = WritePlots(o.experiment.name, runs, o.experiment.out_dir, window);
+    out.plots = WritePlots(o.experiment.name, PlotRunsOf(out.report.summary), o.experiment.out_dir,
+                           MotionWindowOf(out.report.summary));
   }
   return out;
 }

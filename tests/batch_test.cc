@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -1005,18 +1006,32 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   while (std::fgets(buf, sizeof buf, p)) text += buf;
   EXPECT_EQ(pclose(p), 0) << text;
   EXPECT_NE(text.find("statistics (4 rows"), std::string::npos) << text;
-  EXPECT_NE(text.find("\nstatic_deflection_mm        4 "), std::string::npos) << text;
+  // The metric column as wide as the longest name: each row's count under "count".
+  size_t name_width = 6;
+  for (const auto& [metric, v] : st.items()) name_width = std::max(name_width, metric.size());
+  EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "metric", name_width, "count")), std::string::npos) << text;
+  EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "static_deflection_mm", name_width, 4)), std::string::npos) << text;
   EXPECT_EQ(ReadAll(d + "/cli/summary.json"), ReadAll(d + "/all/summary.json"));
   std::printf("[ figures  ] crane batch-merge:\n%s", text.c_str());
   EXPECT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
+  // A histogram per metric that varies; a constant one is said instead (and gnuplot says nothing).
+  int varying = 0;
   for (const auto& [metric, v] : st.items()) {
     const std::string png = ReadAll(d + "/cli/distribution_" + metric + ".png");
+    if (v["min"] == v["max"]) {
+      EXPECT_TRUE(png.empty()) << metric;
+      EXPECT_NE(text.find(metric + " is "), std::string::npos) << text;
+      EXPECT_NE(text.find("in all 4 cases: no " + d + "/cli/distribution_" + metric + ".png"), std::string::npos) << text;
+      continue;
+    }
+    ++varying;
     EXPECT_EQ(png.substr(0, 4), "\x89PNG") << metric;
-    EXPECT_NE(text.find("distribution_" + metric + ".png"), std::string::npos) << text;
+    EXPECT_NE(text.find("wrote " + d + "/cli/distribution_" + metric + ".png"), std::string::npos) << text;
   }
+  EXPECT_EQ(text.find("arning"), std::string::npos) << text;
   int pngs = 0;
   for (const auto& f : fs::directory_iterator(d + "/cli")) pngs += f.path().extension() == ".png";
-  EXPECT_EQ(pngs, static_cast<int>(st.size()));
+  EXPECT_EQ(pngs, varying);
   // Without gnuplot on the PATH: said, no plots, the tables written and exit code 0.
   p = popen(("env PATH=/nonexistent " + std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d +
              "/noplot 2>&1").c_str(), "r");

@@ -170,6 +170,27 @@ TEST(Cli, RenderBadInputIsExitCode2) {
   EXPECT_TRUE(IsUsageError(RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad"), "--width 641"));
   EXPECT_TRUE(IsUsageError(RunCrane("render impulse --layout diagonal --out " + ::testing::TempDir() + "/render_bad"),
                            {"--layout diagonal", "ghost or side-by-side"}));
+  // A container the extension does not name: refused before anything is written.
+  const std::string ext = ::testing::TempDir() + "/render_ext";
+  ASSERT_EQ(std::system(("rm -rf " + ext).c_str()), 0);
+  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --out " + ext + " --video " + ext + "/v/clip.avi"),
+                           {"--video " + ext + "/v/clip.avi", ".mp4, .mkv or .mov"}));
+  EXPECT_FALSE(std::ifstream(ext).good()) << "nothing written after bad input";
+}
+
+// --video in a folder that does not exist yet: created as --out's is; the container is the
+// extension's (Matroska for .mkv).
+TEST(Cli, RenderCreatesTheVideosFolderAndWritesTheContainerItsExtensionNames) {
+  const std::string d = ::testing::TempDir() + "/render_video_dir";
+  ASSERT_EQ(std::system(("rm -rf " + d).c_str()), 0);
+  const std::string video = d + "/new/sub/clip.mkv";
+  const auto r = RunCrane("render lab-path --duration 1 --fps 5 --no-plots --no-close-up --out " + d + "/out --video " + video);
+  EXPECT_NE(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("wrote " + video), std::string::npos) << r.out;
+  const Result probe = RunShell("ffprobe -v error -show_entries format=format_name -of default=noprint_wrappers=1 '" +
+                                video + "' 2>&1");
+  EXPECT_NE(probe.out.find("format_name=matroska"), std::string::npos) << probe.out;
+  EXPECT_FALSE(std::ifstream(video + ".tmp.mkv").good());
 }
 
 // An I/O failure: exit code 1, a message naming the path and the system's reason.

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "renders/palette.h"
 #include "renders/render_experiment.h"
 #include "studies/paper_experiments.h"
 
@@ -65,10 +66,32 @@ Box InsetBox(int w, int h) {
   return {r.left, h - r.bottom - r.height, r.left + r.width, h - r.bottom};
 }
 
-// The markers' colours after H.264 (renders/comparison_renderer.cc).
-bool IsGreen(const unsigned char* p) { return p[1] > 170 && p[0] < 110 && p[2] < 110; }
-bool IsMagenta(const unsigned char* p) { return p[0] > 170 && p[1] < 100 && p[2] > 170; }
-bool IsCyan(const unsigned char* p) { return p[0] < 100 && p[1] > 170 && p[2] > 170; }
+// A pixel of the colour's hue after lighting and H.264: saturated, not dark, within 20 degrees.
+double Hue(double r, double g, double b) {
+  const double hi = std::max({r, g, b}), lo = std::min({r, g, b}), c = hi - lo;
+  if (c <= 0) return 0.0;
+  const double h = hi == r ? std::fmod((g - b) / c + 6.0, 6.0) : hi == g ? (b - r) / c + 2.0 : (r - g) / c + 4.0;
+  return 60.0 * h;
+}
+bool HasHueOf(const unsigned char* p, const Colour& c) {
+  const double hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+  if (hi < 110 || (hi - lo) < 0.55 * hi) return false;
+  const double d = std::abs(Hue(p[0], p[1], p[2]) - Hue(c.r, c.g, c.b));
+  return std::min(d, 360.0 - d) < 20.0;
+}
+// The runs' colours are the palette's (renders/palette.h): the test reads the same definition.
+bool IsGreen(const unsigned char* p) { return HasHueOf(p, PartColour(Part::kUnloaded)); }
+bool IsMagenta(const unsigned char* p) { return HasHueOf(p, PartColour(Part::kCompensated)); }
+bool IsCyan(const unsigned char* p) { return HasHueOf(p, PartColour(Part::kUncompensated)); }
+bool IsRed(const unsigned char* p) { return HasHueOf(p, Colour{1.0f, 0.0f, 0.0f, "red"}); }
+bool IsWhite(const unsigned char* p) { return p[0] > 235 && p[1] > 235 && p[2] > 235; }
+
+// The live plots' viewports (their lines have the runs' colours), as image rows from the top.
+bool InPlots(int w, int h, int x, int y) {
+  for (const mjrRect r : {PlotRect(w, h), ZoomRect(w, h)})
+    if (x >= r.left && x < r.left + r.width && y >= h - r.bottom - r.height && y < h - r.bottom) return true;
+  return false;
+}
 
 struct Blob {
   double x = 0, y = 0;
@@ -128,9 +151,9 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   const auto px = DecodeFrame(r.video, 35.0, 640, 480);  // the trails have shrunk to the resting tips
   EXPECT_GT(Variance(px), 200.0);
   const Box inset = InsetBox(640, 480);
-  auto outside_inset = [&](int x, int y) { return !inset.Contains(x, y); };
+  auto outside_inset = [&](int x, int y) { return !inset.Contains(x, y) && !InPlots(640, 480, x, y); };
   // The reference marker (green), then the two tips' markers around it.
-  const auto green = Centroid(px, 640, {0, 0, 640, 300}, IsGreen, outside_inset);  // above the plot
+  const auto green = Centroid(px, 640, {0, 0, 640, 300}, IsGreen, outside_inset);  // outside the inset and the plots
   ASSERT_GT(green.n, 5);
   const Box around{int(green.x) - 30, int(green.y) - 30, int(green.x) + 30, int(green.y) + 30};
   const auto magenta = Centroid(px, 640, around, IsMagenta, outside_inset);
@@ -159,6 +182,8 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   EXPECT_GE(apart, 40.0);
   EXPECT_NEAR(apart, expected, std::max(3.0, 0.1 * expected));
   EXPECT_GT(cyan_in.y - magenta_in.y, 0.9 * apart) << "the uncompensated tip should be below the compensated";
+  // No MJCF tip site (a red disc, magnified) behind the markers.
+  EXPECT_EQ(Centroid(px, 640, inset, IsRed).n, 0) << "the tip site is drawn in the close-up";
 
   // Plots exist, have the size asked for and are not blank.
   ASSERT_EQ(r.plots.size(), 4u);
@@ -198,8 +223,8 @@ TEST_F(Render, SideBySideShowsEachRunInItsHalf) {
   EXPECT_EQ(r.frames, 11);
   const auto px = DecodeFrame(r.video, 1.0, 640, 480);
   const Box inset = InsetBox(640, 480);
-  auto outside_inset = [&](int x, int y) { return !inset.Contains(x, y); };
-  const Box left{0, 0, 320, 300}, right{320, 0, 640, 300};  // above the plot (its lines have the colours)
+  auto outside_inset = [&](int x, int y) { return !inset.Contains(x, y) && !InPlots(640, 480, x, y); };
+  const Box left{0, 0, 320, 300}, right{320, 0, 640, 300};  // upper half, outside the plots
   EXPECT_GT(Centroid(px, 640, left, IsCyan, outside_inset).n, 3);
   EXPECT_EQ(Centroid(px, 640, left, IsMagenta, outside_inset).n, 0);
   EXPECT_GT(Centroid(px, 640, right, IsMagenta, outside_inset).n, 3);
@@ -208,6 +233,33 @@ TEST_F(Render, SideBySideShowsEachRunInItsHalf) {
   EXPECT_GT(Centroid(px, 640, right, IsGreen, outside_inset).n, 3);
   EXPECT_GT(Centroid(px, 640, inset, IsMagenta).n, 20);
   EXPECT_GT(Centroid(px, 640, inset, IsCyan).n, 20);
+}
+
+// Without the close-up: the inset's white border and its magnified markers are gone, the full
+// view's markers stay.
+TEST_F(Render, WithoutTheCloseUpTheInsetIsNotDrawn) {
+  RenderOptions o;
+  o.experiment.name = "lab-path";
+  o.experiment.duration_s = 2.0;
+  o.experiment.out_dir = Dir("render_no_close_up");
+  o.plots = false;
+  int border[2] = {0, 0}, markers[2] = {0, 0};
+  for (const bool close_up : {true, false}) {
+    o.settings = {640, 480, 5.0, false};
+    o.settings.close_up = close_up;
+    const auto r = RenderExperiment(o);
+    const auto px = DecodeFrame(r.video, 1.0, 640, 480);
+    const Box inset = InsetBox(640, 480);
+    const Box top_edge{inset.x0, inset.y0 - 2, inset.x1, inset.y0};  // the white border above the inset
+    border[close_up] = Centroid(px, 640, top_edge, IsWhite).n;
+    markers[close_up] = Centroid(px, 640, inset, IsMagenta).n;
+    auto outside = [&](int x, int y) { return !inset.Contains(x, y) && !InPlots(640, 480, x, y); };
+    EXPECT_GT(Centroid(px, 640, {0, 0, 640, 300}, IsMagenta, outside).n, 3) << "the full view's marker, close-up " << close_up;
+  }
+  EXPECT_GT(border[1], 200);
+  EXPECT_EQ(border[0], 0);
+  EXPECT_GT(markers[1], 20);
+  EXPECT_EQ(markers[0], 0);
 }
 
 TEST(RenderLayout, ParsesItsNamesAndNamesTheOptionOtherwise) {
