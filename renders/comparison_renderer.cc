@@ -182,7 +182,7 @@ void ComparisonRenderer::Compose(const mjvCamera& cam, mjData* solid_d, mjData* 
     if (scn_.ngeom >= scn_.maxgeom) return;
     const mjtNum size[3] = {r, r, r}, pos[3] = {t.x[k], y, t.z[k]};
     mjv_initGeom(scn_.geoms + scn_.ngeom, mjGEOM_SPHERE, size, pos, nullptr, rgba);
-    scn_.geoms[scn_.ngeom].emission = 0.6f;  // keeps its color whatever the light
+    scn_.geoms[scn_.ngeom].emission = 1.0f;  // at least its palette colour whatever the light
     scn_.geoms[scn_.ngeom++].category = mjCAT_DECOR;
   };
   const float ref_rgba[4] = {reference.colour.r, reference.colour.g, reference.colour.b, 1.0f};

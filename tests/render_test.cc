@@ -75,7 +75,7 @@ double Hue(double r, double g, double b) {
 }
 bool HasHueOf(const unsigned char* p, const Colour& c) {
   const double hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
-  if (hi < 110 || (hi - lo) < 0.55 * hi) return false;
+  if (hi < 80 || (hi - lo) < 0.55 * hi) return false;  // the background is black, the crane brown and grey
   const double d = std::abs(Hue(p[0], p[1], p[2]) - Hue(c.r, c.g, c.b));
   return std::min(d, 360.0 - d) < 20.0;
 }
