@@ -46,13 +46,15 @@ int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layo
   // Video seconds per wall second of rendering and encoding.
   summary["render_realtime_factor"] = out.frames / r.settings.fps / out.render_wall_s;
   summary["layout"] = layout;
+  summary["close_up"] = r.settings.close_up;
   summary["plots"] = out.plots;
   if (json) {
     fmt::print("{}\n", summary.dump(2));
   } else {
     PrintExperimentTable(out.report.summary);
-    fmt::print("  rendered {} frames ({}x{}, {} fps, {}, {}) in {:.1f} s: {:.1f} frames/s, {:.2f}x real time\n",
+    fmt::print("  rendered {} frames ({}x{}, {} fps, {}, {}{}) in {:.1f} s: {:.1f} frames/s, {:.2f}x real time\n",
                out.frames, r.settings.width, r.settings.height, r.settings.fps, r.settings.best ? "best" : "fast", layout,
+               r.settings.close_up ? "" : ", no close-up",
                out.render_wall_s, out.frames / out.render_wall_s, out.frames / r.settings.fps / out.render_wall_s);
     fmt::print("  wrote {}\n", out.video);
     for (const auto& p : out.plots) fmt::print("  wrote {}\n", p);

@@ -18,7 +18,8 @@ namespace {
 // flat line, and gnuplot warns of the empty range); "" otherwise.
 std::string Constant(const std::string& metric, const std::vector<double>& values, const std::string& png) {
   if (values.empty() || std::any_of(values.begin(), values.end(), [&](double v) { return v != values[0]; })) return "";
-  return fmt::format("{} is {:.{}f} in all {} cases: no {}", metric, values[0], DecimalsFor(values), values.size(), png);
+  return fmt::format("{} is {:.{}f} in all {} cases: no {}", metric, values[0], DecimalsFor(values), values.size(),
+                     png);
 }
 
 }  // namespace

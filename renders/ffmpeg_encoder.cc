@@ -26,7 +26,8 @@ void CheckVideoExtension(const std::string& path, const std::string& option) {
 bool FfmpegEncoder::Available() { return std::system("command -v ffmpeg > /dev/null 2>&1") == 0; }
 
 FfmpegEncoder::FfmpegEncoder(const std::string& path, int width, int height, double fps, bool best)
-    : path_(path), tmp_(path + ".tmp" + std::filesystem::path(path).extension().string()), width_(width), height_(height),
+    : path_(path), tmp_(path + ".tmp" + std::filesystem::path(path).extension().string()), width_(width),
+      height_(height),
       flipped_(static_cast<size_t>(width) * height * 3) {
   if (!Available()) throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
   CheckVideoExtension(path, "video");
@@ -36,7 +37,8 @@ FfmpegEncoder::FfmpegEncoder(const std::string& path, int width, int height, dou
   const std::string cmd = fmt::format(
       "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s {}x{} -r {} -i - -c:v libx264 -preset {} -crf {} "
       "-pix_fmt yuv420p{} '{}'",
-      width, height, fps, best ? "slow" : "veryfast", best ? 18 : 23, ext == ".mkv" ? "" : " -movflags +faststart", tmp_);
+      width, height, fps, best ? "slow" : "veryfast", best ? 18 : 23, ext == ".mkv" ? "" : " -movflags +faststart",
+      tmp_);
   pipe_ = popen(cmd.c_str(), "w");
   if (!pipe_) throw RenderError("cannot start ffmpeg");
 }

@@ -15,7 +15,9 @@ namespace crane::renders {
 bool GnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
 
 void RequireGnuplot() {
-  if (!GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  if (!GnuplotAvailable()) {
+    throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox, or scripts/setup.sh)");
+  }
 }
 
 std::string Quoted(std::string s) {

@@ -89,7 +89,8 @@ PlotSet WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& 
                         int width = 800, int height = 500);
 
 // A metric's axis label with its unit, read from the name's suffix (the metrics' one naming rule,
-// studies/row_metrics.h): "static_deflection_mm" -> "static_deflection_mm [mm]", "damping_ratio" -> "damping_ratio [-]".
+// studies/row_metrics.h): "static_deflection_mm" -> "static_deflection_mm [mm]",
+// "damping_ratio" -> "damping_ratio [-]".
 std::string MetricAxisLabel(const std::string& metric);
 
 // The decimals that show `values` to 4 significant digits of the largest |value| (a table's

@@ -33,13 +33,16 @@ RenderResult RenderExperiment(const RenderOptions& o) {
   if (!FfmpegEncoder::Available()) throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
   if (o.plots && !GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox)");
   if (o.experiment.out_dir.empty()) throw InputError("rendering needs an output folder");
-  const std::string video = o.video.empty() ? fmt::format("{}/{}.mp4", o.experiment.out_dir, o.experiment.name) : o.video;
+  const std::string video =
+      o.video.empty() ? fmt::format("{}/{}.mp4", o.experiment.out_dir, o.experiment.name) : o.video;
   if (!o.video.empty()) CheckVideoExtension(o.video, "--video");
   // The video's folder, created as --out's is (studies::RunExperiment), before anything runs.
   if (const auto dir = std::filesystem::path(video).parent_path(); !dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw IoError(fmt::format("--video {}: {}: cannot create the folder: {}", video, dir.string(), ec.message()));
+    if (ec) {
+      throw IoError(fmt::format("--video {}: {}: cannot create the folder: {}", video, dir.string(), ec.message()));
+    }
   }
 
   // Record every run at the frame times while the experiment runs.

@@ -861,7 +861,10 @@ TEST(Batch, KilledBatchResumesAndLosesNothing) {
   EXPECT_EQ(pclose(p), 0) << text;
   EXPECT_NE(text.find(fmt::format("{} already complete", before)), std::string::npos) << text;
   EXPECT_NE(text.find("statistics (10 rows"), std::string::npos) << text;  // crane batch prints the table
-  EXPECT_NE(text.find("\nfinal_tip_z_m              10 "), std::string::npos) << text;
+  size_t name_width = 6;  // the metric column: as wide as the longest name
+  const auto resumed = nlohmann::json::parse(ReadAll(out + "/summary.json"));
+  for (const auto& [metric, v] : resumed["statistics"].items()) name_width = std::max(name_width, metric.size());
+  EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "final_tip_z_m", name_width, 10)), std::string::npos) << text;
   std::printf("[ figures  ] killed after %d of 10 cases; resumed: %s", before, text.substr(0, text.find('\n') + 1).c_str());
   for (int i = 0; i < 10; ++i) {
     const std::string c = fmt::format("/case-{:04d}/run.csv", i);
@@ -1010,7 +1013,8 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   size_t name_width = 6;
   for (const auto& [metric, v] : st.items()) name_width = std::max(name_width, metric.size());
   EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "metric", name_width, "count")), std::string::npos) << text;
-  EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "static_deflection_mm", name_width, 4)), std::string::npos) << text;
+  EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "static_deflection_mm", name_width, 4)), std::string::npos)
+      << text;
   EXPECT_EQ(ReadAll(d + "/cli/summary.json"), ReadAll(d + "/all/summary.json"));
   std::printf("[ figures  ] crane batch-merge:\n%s", text.c_str());
   EXPECT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
@@ -1021,7 +1025,8 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
     if (v["min"] == v["max"]) {
       EXPECT_TRUE(png.empty()) << metric;
       EXPECT_NE(text.find(metric + " is "), std::string::npos) << text;
-      EXPECT_NE(text.find("in all 4 cases: no " + d + "/cli/distribution_" + metric + ".png"), std::string::npos) << text;
+      EXPECT_NE(text.find("in all 4 cases: no " + d + "/cli/distribution_" + metric + ".png"), std::string::npos)
+          << text;
       continue;
     }
     ++varying;

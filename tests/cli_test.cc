@@ -184,7 +184,8 @@ TEST(Cli, RenderCreatesTheVideosFolderAndWritesTheContainerItsExtensionNames) {
   const std::string d = ::testing::TempDir() + "/render_video_dir";
   ASSERT_EQ(std::system(("rm -rf " + d).c_str()), 0);
   const std::string video = d + "/new/sub/clip.mkv";
-  const auto r = RunCrane("render lab-path --duration 1 --fps 5 --no-plots --no-close-up --out " + d + "/out --video " + video);
+  const auto r =
+      RunCrane("render lab-path --duration 1 --fps 5 --no-plots --no-close-up --out " + d + "/out --video " + video);
   EXPECT_NE(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("wrote " + video), std::string::npos) << r.out;
   const Result probe = RunShell("ffprobe -v error -show_entries format=format_name -of default=noprint_wrappers=1 '" +

@@ -254,7 +254,8 @@ TEST_F(Render, WithoutTheCloseUpTheInsetIsNotDrawn) {
     border[close_up] = Centroid(px, 640, top_edge, IsWhite).n;
     markers[close_up] = Centroid(px, 640, inset, IsMagenta).n;
     auto outside = [&](int x, int y) { return !inset.Contains(x, y) && !InPlots(640, 480, x, y); };
-    EXPECT_GT(Centroid(px, 640, {0, 0, 640, 300}, IsMagenta, outside).n, 3) << "the full view's marker, close-up " << close_up;
+    EXPECT_GT(Centroid(px, 640, {0, 0, 640, 300}, IsMagenta, outside).n, 3)
+        << "the full view's marker, close-up " << close_up;
   }
   EXPECT_GT(border[1], 200);
   EXPECT_EQ(border[0], 0);
