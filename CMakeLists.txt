@@ -14,6 +14,9 @@ option(CRANE_BUILD_FUZZ "Build the libFuzzer targets and their short runs (needs
 # A target's build (docs/can.md, "Building for a target"): crane-deploy and the libraries it links, no MuJoCo,
 # OSMesa, ffmpeg, tests or benchmarks; `cmake --install` puts them and their data under any prefix.
 option(CRANE_RUNTIME_ONLY "Build only crane-deploy (the crane computer's program) and its install rules" OFF)
+# The Python package's build (pyproject.toml, `pip install .`): the plugin library, the bindings and the libraries
+# they link, against the mujoco Python package's own libmujoco; no CLI, renders, bus, tests or benchmarks.
+option(CRANE_PYTHON_PACKAGE "Build only the Python package crane_mujoco (python/CMakeLists.txt)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
@@ -43,6 +46,13 @@ foreach(dir IN LISTS CRANE_SHARE_DIRS)
   file(CREATE_LINK "${CMAKE_SOURCE_DIR}/${dir}" "${CMAKE_BINARY_DIR}/share/crane/${dir}" SYMBOLIC)
 endforeach()
 set(CRANE_MJCF_DIR "${CMAKE_SOURCE_DIR}/mjcf")  # for the tests
+
+if(CRANE_PYTHON_PACKAGE)
+  foreach(dir core kinematics metrics controller scenario hydraulics plugins sim studies python)
+    add_subdirectory(${dir})
+  endforeach()
+  return()  # the package's files are installed by python/CMakeLists.txt, not cmake/Install.cmake
+endif()
 
 add_subdirectory(core)
 add_subdirectory(kinematics)

@@ -7,8 +7,41 @@
 file(READ "${CMAKE_SOURCE_DIR}/cmake/mujoco.version" CRANE_MUJOCO_PINNED)
 string(STRIP "${CRANE_MUJOCO_PINNED}" CRANE_MUJOCO_PINNED)
 
-set(MUJOCO_ROOT "${CMAKE_SOURCE_DIR}/.deps/mujoco-${CRANE_MUJOCO_PINNED}" CACHE PATH
-    "MuJoCo install: a folder with include/mujoco/mujoco.h and lib/libmujoco.so*")
+set(_crane_mujoco_default "${CMAKE_SOURCE_DIR}/.deps/mujoco-${CRANE_MUJOCO_PINNED}")
+if(CRANE_PYTHON_PACKAGE)
+  # The Python package links the libmujoco that `import mujoco` loads: the mujoco package's own folder (the
+  # official wheel has include/mujoco/*.h and libmujoco.so.<version> there), installed by pip as a build
+  # requirement of the pinned version (python/packaging/mujoco_pin.py).
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -c
+                          "import importlib.util as u; s = u.find_spec('mujoco'); print(s.submodule_search_locations[0])"
+                  OUTPUT_VARIABLE _crane_mujoco_package OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc ERROR_QUIET)
+  if(NOT _rc EQUAL 0)
+    message(FATAL_ERROR "${Python_EXECUTABLE} has no mujoco package: pip installs mujoco==${CRANE_MUJOCO_PINNED} "
+                        "as a build requirement (pyproject.toml)")
+  endif()
+  # pip's build environment is a new temporary folder each time: its files are copied under the build folder,
+  # only those that changed, so that a rebuild in the same build folder sees the same paths and dates.
+  function(crane_stage_files from to)
+    set(patterns ${ARGN})
+    list(TRANSFORM patterns PREPEND "${from}/")
+    file(GLOB_RECURSE files RELATIVE "${from}" ${patterns})
+    foreach(f IN LISTS files)
+      if(f MATCHES "__pycache__")
+        continue()
+      endif()
+      get_filename_component(dir "${to}/${f}" DIRECTORY)
+      file(MAKE_DIRECTORY "${dir}")
+      file(COPY_FILE "${from}/${f}" "${to}/${f}" ONLY_IF_DIFFERENT)
+    endforeach()
+  endfunction()
+  set(_crane_mujoco_default "${CMAKE_BINARY_DIR}/staged/mujoco")
+  crane_stage_files("${_crane_mujoco_package}" "${_crane_mujoco_default}" "include/mujoco/*.h" "libmujoco.so.*")
+  set(MUJOCO_ROOT "${_crane_mujoco_default}")
+else()
+  set(MUJOCO_ROOT "${_crane_mujoco_default}" CACHE PATH
+      "MuJoCo install: a folder with include/mujoco/mujoco.h and lib/libmujoco.so*")
+endif()
 
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h PATHS "${MUJOCO_ROOT}/include" NO_DEFAULT_PATH)
 find_library(MUJOCO_LIBRARY NAMES mujoco libmujoco.so.${CRANE_MUJOCO_PINNED}
@@ -29,11 +62,12 @@ string(REGEX REPLACE ".*mjVERSION_HEADER ([0-9]+).*" "\\1" MUJOCO_HEADER_VERSION
 
 # Ask the library itself: compile, link and run a probe against the found pair.
 set(_probe_dir "${CMAKE_BINARY_DIR}/mujoco_probe")
+get_filename_component(_probe_lib_dir "${MUJOCO_LIBRARY}" DIRECTORY)  # lib/ of a release, the package folder of a wheel
 file(WRITE "${_probe_dir}/probe.c"
   "#include <stdio.h>\n#include <mujoco/mujoco.h>\nint main(void){printf(\"%d\", mj_version());return 0;}\n")
 try_run(_run_rc _compile_ok "${_probe_dir}/build" "${_probe_dir}/probe.c"
         CMAKE_FLAGS "-DINCLUDE_DIRECTORIES=${MUJOCO_INCLUDE_DIR}"
-        LINK_LIBRARIES "${MUJOCO_LIBRARY}" -Wl,-rpath,${MUJOCO_ROOT}/lib
+        LINK_LIBRARIES "${MUJOCO_LIBRARY}" -Wl,-rpath,${_probe_lib_dir}
         COMPILE_OUTPUT_VARIABLE _compile_out RUN_OUTPUT_VARIABLE MUJOCO_LIBRARY_VERSION)
 if(NOT _compile_ok OR NOT _run_rc EQUAL 0)
   message(FATAL_ERROR "Could not build and run a MuJoCo probe against ${MUJOCO_LIBRARY}:\n${_compile_out}")
@@ -49,7 +83,10 @@ set(MUJOCO_VERSION "${_major}.${_minor}.${_patch}")
 if(_major LESS 3)
   message(FATAL_ERROR "MuJoCo ${MUJOCO_VERSION} at ${MUJOCO_ROOT}: version 3.x is required (plugin API).")
 endif()
-if(NOT MUJOCO_VERSION STREQUAL CRANE_MUJOCO_PINNED)
+if(NOT MUJOCO_VERSION STREQUAL CRANE_MUJOCO_PINNED AND CRANE_PYTHON_PACKAGE)
+  message(FATAL_ERROR "MuJoCo ${MUJOCO_VERSION} at ${MUJOCO_ROOT}: the Python package is built against the pinned "
+                      "${CRANE_MUJOCO_PINNED} (cmake/mujoco.version) only, the version its users' mujoco must have.")
+elseif(NOT MUJOCO_VERSION STREQUAL CRANE_MUJOCO_PINNED)
   message(WARNING "Using MuJoCo ${MUJOCO_VERSION}; the project is pinned to and tested with ${CRANE_MUJOCO_PINNED}.")
 endif()
 message(STATUS "MuJoCo ${MUJOCO_VERSION}: ${MUJOCO_LIBRARY}")

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <system_error>
+#include <utility>
 
 namespace crane::core {
 namespace {
@@ -15,9 +16,17 @@ std::string Resolved(const fs::path& p) {
   return (ec ? p.lexically_normal() : real).string();
 }
 
+std::string& Override() {
+  static std::string dir;  // "" : beside the program
+  return dir;
+}
+
 }  // namespace
 
+void SetShareDir(std::string dir) { Override() = Resolved(fs::path(std::move(dir))); }
+
 std::string ShareDir() {
+  if (!Override().empty()) return Override();
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   // Without /proc (never on Linux), relative to the working directory: a path that names itself in any error.

@@ -6,7 +6,9 @@
 //   build tree:  build/bin/crane        -> build/share/crane/..., links to the
 //                source tree's mjcf/, data/, scenarios/, sweeps/ (CMakeLists.txt)
 // A program elsewhere (a consumer's) passes the installed paths itself
-// (find_package(crane): crane_MJCF_DIR, crane_DATA_DIR, crane_SCENARIO_DIR).
+// (find_package(crane): crane_MJCF_DIR, crane_DATA_DIR, crane_SCENARIO_DIR); a library
+// loaded into another program (the Python package's bindings, whose program is python)
+// names its folder with SetShareDir.
 #pragma once
 
 #include <string>
@@ -16,6 +18,9 @@ namespace crane::core {
 
 // <the running program's folder>/../share/crane, without symbolic links when it exists.
 std::string ShareDir();
+
+// ShareDir() is `dir` from now on in this process (call it before any run starts).
+void SetShareDir(std::string dir);
 
 // ShareDir()/relative ("mjcf/crane.xml"), without symbolic links when it exists (so a
 // build-tree program names the source tree's file, an installed one the install's).
