@@ -179,8 +179,8 @@ if [ ! -f "$cantools_dir/.cantools-$cantools_version" ]; then
 fi
 
 # ---- The official mujoco Python package, the pinned version, in a venv ------
-# For python/crane_mujoco.py, scripts/view.sh and tests/python_test.sh: MuJoCo's own bindings and
-# viewer with this project's plugins loaded (docs/python.md).
+# For scripts/view.sh, which installs the package crane_mujoco into it (pip install .): MuJoCo's own bindings
+# and viewer with this project's plugins (docs/python.md). The tests make a fresh venv of their own.
 venv="$deps/venv"
 if [ ! -f "$venv/.mujoco-$version" ]; then
   say "installing mujoco==$version (Python) into $venv"

@@ -20,6 +20,7 @@ crane_test(oscillation_test crane::metrics fmt::fmt)
 crane_test(controller_test crane::controller)
 crane_test(controller_config_test crane::controller)
 crane_test(errors_test crane::core)
+crane_test(install_paths_test crane::core)
 crane_test(sim_model_test crane::sim)
 crane_test(model_source_test crane::sim crane::plugins)
 crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulics)
@@ -133,12 +134,27 @@ crane_test(stability_test crane::studies crane::sim crane::controller fmt::fmt n
 target_compile_definitions(stability_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
 add_dependencies(stability_test crane)
 
-# MuJoCo's own Python package (the pinned version, .deps/venv) with the plugin library, and its
-# viewer under Xvfb (tests/python_test.sh; docs/python.md).
-add_test(NAME Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt
-         COMMAND ${CMAKE_COMMAND} -E env "CRANE_PLUGIN_LIBRARY=$<TARGET_FILE:crane_plugins>"
-                 bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh ${PROJECT_SOURCE_DIR})
-set_tests_properties(Python.MujocoPackageLoadsTheCraneAndItsViewerShowsIt PROPERTIES TIMEOUT 180)
+# The Python package (pyproject.toml, python/; docs/python.md): `pip install .` of this checkout into a fresh venv,
+# BUILD/python-venv, which the other Python tests use (the fixture python_package; its scikit-build folder
+# BUILD/python-wheel is kept, so that a rerun compiles only what changed); then the package against the CLI, the
+# example script, and MuJoCo's viewer under Xvfb.
+set(CRANE_PYTHON_VENV "${CMAKE_BINARY_DIR}/python-venv")
+add_test(NAME Python.PackageInstallsInAFreshVenv
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(Python.PackageInstallsInAFreshVenv PROPERTIES TIMEOUT 1800 FIXTURES_SETUP python_package
+                     ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
+add_test(NAME Python.PackageRunsTheLabPathAsTheCliDoes
+         COMMAND ${CMAKE_COMMAND} -E env PYTHONDONTWRITEBYTECODE=1
+                 ${CRANE_PYTHON_VENV}/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/python_check.py ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:crane> ${CRANE_TEST_TMPDIR})
+set_tests_properties(Python.PackageRunsTheLabPathAsTheCliDoes PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED python_package)
+add_test(NAME Python.ExamplePlotsTheLabPath
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.sh ${PROJECT_SOURCE_DIR} ${CRANE_PYTHON_VENV}/bin/python)
+set_tests_properties(Python.ExamplePlotsTheLabPath PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED python_package
+                     ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
+add_test(NAME Python.ViewerShowsTheCrane
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_test.sh ${PROJECT_SOURCE_DIR} ${CRANE_PYTHON_VENV}/bin/python)
+set_tests_properties(Python.ViewerShowsTheCrane PROPERTIES TIMEOUT 180 FIXTURES_REQUIRED python_package)
 
 # The CMake package: this build installed into a temporary prefix, moved, and examples/consumer
 # configured, built and run against it (cmake/Install.cmake).

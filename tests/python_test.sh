@@ -1,17 +1,16 @@
 #!/usr/bin/env bash
-# MuJoCo's own Python package with this project's plugins (python/crane_mujoco.py), and its
-# interactive viewer (scripts/view.sh) under a virtual display: it starts, and a screenshot of it is
+# MuJoCo's interactive viewer with this project's plugins (scripts/view.sh: python -m crane_mujoco.view) under a
+# virtual display, from the package tests/python_package_test.sh installed: it starts, and a screenshot of it is
 # not blank. Waits for the window's pixels, bounded (no fixed sleeps).
-# Usage: tests/python_test.sh SOURCE_DIR [SCREENSHOT.png]
+# Usage: tests/python_test.sh SOURCE_DIR PYTHON [SCREENSHOT.png]
 set -euo pipefail
 root="$1"
-shot="${2:-}"
+python="$2"
+shot="${3:-}"
 source "$root/tests/lib.sh" python 1
-python="$root/.deps/venv/bin/python"
-[ -x "$python" ] || fail "$python missing: scripts/setup.sh installs the pinned mujoco package"
-
-PYTHONPATH="$root/python" "$python" "$root/tests/python_check.py" || fail "python_check.py"
-ok "the crane loads, steps and reads its transducers in mujoco $("$python" -c 'import mujoco; print(mujoco.__version__)')"
+[ -x "$python" ] || fail "$python missing: the test Python.PackageInstallsInAFreshVenv makes it"
+"$python" -c "import crane_mujoco" || fail "crane_mujoco is not installed for $python"
+export CRANE_PYTHON="$python"
 
 # The viewer on its own X server (Xvfb picks a free display and writes its number to fd 3).
 Xvfb -displayfd 3 -screen 0 1280x800x24 -nolisten tcp 3> "$t/display" 2> "$t/xvfb.log" &

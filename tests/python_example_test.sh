@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# examples/python/lab_path.py with the installed package: it runs the lab path and writes its plot, a PNG of the
+# size asked with the runs' colours on it (not a blank canvas); a bad scenario is exit code 2 with the message.
+# Usage: tests/python_example_test.sh SOURCE_DIR PYTHON
+set -euo pipefail
+root="$1"
+python="$2"
+source "$root/tests/lib.sh" python-example 1
+[ -x "$python" ] || fail "$python missing: the test Python.PackageInstallsInAFreshVenv makes it"
+cd "$t"  # the shipped scenario, found inside the package: nothing of the checkout is read
+PYTHONDONTWRITEBYTECODE=1 "$python" "$root/examples/python/lab_path.py" --out "$t/lab.png" > "$t/out.log" 2>&1 ||
+  fail "lab_path.py: $(tail -5 "$t/out.log")"
+grep -q "reduction 99\.[0-9]*%" "$t/out.log" || fail "lab_path.py printed no 99% reduction: $(cat "$t/out.log")"
+"$python" - "$t/lab.png" <<'PY' || fail "the plot is not the lab path's"
+import sys
+import matplotlib.image as img
+a = img.imread(sys.argv[1])
+assert a.shape[:2] == (450, 800), a.shape
+rgb = a[..., :3]
+# matplotlib's first two colours (the uncompensated and the compensated runs) each on more than 300 pixels.
+for name, c in (("C0 blue", (0.12, 0.47, 0.71)), ("C1 orange", (1.0, 0.50, 0.05))):
+    n = (abs(rgb - c).max(axis=-1) < 0.05).sum()
+    assert n > 300, (name, n)
+PY
+ok "lab_path.py: $(cat "$t/out.log")"
+printf 'name: x\npayload: [1\n' > "$t/bad.yaml"
+status=0
+PYTHONDONTWRITEBYTECODE=1 "$python" "$root/examples/python/lab_path.py" --scenario "$t/bad.yaml" --out "$t/bad.png" \
+  > "$t/bad.log" 2>&1 || status=$?
+[ "$status" = 2 ] || fail "a bad scenario: exit $status, not 2: $(cat "$t/bad.log")"
+grep -q "$t/bad.yaml" "$t/bad.log" || fail "the message does not name the file: $(cat "$t/bad.log")"
+[ ! -e "$t/bad.png" ] || fail "a bad scenario left a PNG"
+ok "a bad scenario: exit 2, $(cat "$t/bad.log")"
+echo "passed $passed"
