@@ -21,8 +21,13 @@ get_filename_component(_nb_package "${_nb_cmake_dir}" DIRECTORY)
 crane_stage_files("${_nb_package}" "${CMAKE_BINARY_DIR}/staged/nanobind" "*")
 find_package(nanobind CONFIG REQUIRED PATHS "${CMAKE_BINARY_DIR}/staged/nanobind/cmake" NO_DEFAULT_PATH)
 
+# One copy of the plugins in the process: here crane::plugins (crane_plugins_static, which sim links) is
+# libcrane_plugins.so, the library mujoco.mj_loadPluginLibrary loads, not a static copy of its code that would
+# register the plugins a second time and hold cylinders of instances it did not create.
+set_property(TARGET crane_plugins_static PROPERTY SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/bindings/no_plugins.cc")
+target_link_libraries(crane_plugins_static PUBLIC crane_plugins)
+
 nanobind_add_module(_core NB_STATIC bindings/core.cc)
-# The plugins through libcrane_plugins.so only (crane::plugins is that library here: plugins/CMakeLists.txt).
 target_link_libraries(_core PRIVATE crane::studies crane::sim crane::scenario crane::controller crane::core
                       nlohmann_json::nlohmann_json crane_warnings)
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN;$ORIGIN/../mujoco")

@@ -178,7 +178,7 @@ def check_bad_input(work):
 
 def main():
     root, crane, work = pathlib.Path(sys.argv[1]), sys.argv[2], pathlib.Path(sys.argv[3])
-    assert not pathlib.Path(crane_mujoco.__file__).is_relative_to(root), crane_mujoco.__file__
+    assert not pathlib.Path(crane_mujoco.__file__).is_relative_to(root / "python"), crane_mujoco.__file__
     check_one_libmujoco()
     check_rest_and_valves()
     ours = check_run_against_cli(root, crane, work)

@@ -28,7 +28,7 @@ status=0
 PYTHONDONTWRITEBYTECODE=1 "$python" "$root/examples/python/lab_path.py" --scenario "$t/bad.yaml" --out "$t/bad.png" \
   > "$t/bad.log" 2>&1 || status=$?
 [ "$status" = 2 ] || fail "a bad scenario: exit $status, not 2: $(cat "$t/bad.log")"
-grep -q "$t/bad.yaml" "$t/bad.log" || fail "the message does not name the file: $(cat "$t/bad.log")"
+grep -q "/bad\.yaml:3: " "$t/bad.log" || fail "the message does not name the file and line: $(cat "$t/bad.log")"
 [ ! -e "$t/bad.png" ] || fail "a bad scenario left a PNG"
 ok "a bad scenario: exit 2, $(cat "$t/bad.log")"
 echo "passed $passed"

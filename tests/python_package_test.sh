@@ -36,7 +36,8 @@ esac
 ok "mujoco $pin installed beside it"
 
 package=$("$py" -c "import importlib.util as u; print(u.find_spec('crane_mujoco').submodule_search_locations[0])")
-case "$package" in "$root"/*) fail "crane_mujoco is imported from the checkout ($package), not the venv" ;; esac
+[ "$package" = "$venv/lib/python3.$("$py" -c 'import sys; print(sys.version_info[1])')/site-packages/crane_mujoco" ] ||
+  fail "crane_mujoco is imported from $package, not the venv's site-packages"
 core=$(ls "$package"/_core.*.so)
 readelf -d "$core" | grep -q 'NEEDED.*\[libcrane_plugins.so\]' || fail "$core does not link libcrane_plugins.so"
 readelf -d "$core" | grep -q "RUNPATH.*\$ORIGIN/../mujoco" || fail "$core has no RUNPATH to the mujoco package"
