@@ -13,9 +13,10 @@ if(CRANE_PYTHON_PACKAGE)
   # official wheel has include/mujoco/*.h and libmujoco.so.<version> there), installed by pip as a build
   # requirement of the pinned version (python/packaging/mujoco_pin.py).
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-  execute_process(COMMAND "${Python_EXECUTABLE}" -c
-                          "import importlib.util as u; s = u.find_spec('mujoco'); print(s.submodule_search_locations[0])"
-                  OUTPUT_VARIABLE _crane_mujoco_package OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc ERROR_QUIET)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -c
+            "import importlib.util as u; print(u.find_spec('mujoco').submodule_search_locations[0])"
+    OUTPUT_VARIABLE _crane_mujoco_package OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE _rc ERROR_QUIET)
   if(NOT _rc EQUAL 0)
     message(FATAL_ERROR "${Python_EXECUTABLE} has no mujoco package: pip installs mujoco==${CRANE_MUJOCO_PINNED} "
                         "as a build requirement (pyproject.toml)")

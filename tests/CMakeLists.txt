@@ -149,7 +149,8 @@ add_test(NAME Python.PackageRunsTheLabPathAsTheCliDoes
                  $<TARGET_FILE:crane> ${CRANE_TEST_TMPDIR})
 set_tests_properties(Python.PackageRunsTheLabPathAsTheCliDoes PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED python_package)
 add_test(NAME Python.ExamplePlotsTheLabPath
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.sh ${PROJECT_SOURCE_DIR} ${CRANE_PYTHON_VENV}/bin/python)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CRANE_PYTHON_VENV}/bin/python)
 set_tests_properties(Python.ExamplePlotsTheLabPath PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED python_package
                      ENVIRONMENT "TMPDIR=${CRANE_TEST_TMPDIR}")
 add_test(NAME Python.ViewerShowsTheCrane

@@ -37,7 +37,8 @@ def check_rest_and_valves():
     unloaded_z = crane_mujoco.rest(model, data)
     mujoco.mj_step(model, data)
     t = crane_mujoco.transducers(model, data)
-    print("one step from rest:", {k: (round(v[0], 5), round(v[1] / 1e5, 1), round(v[2] / 1e5, 1)) for k, v in t.items()})
+    print("one step from rest [m, bar, bar]:",
+          {k: (round(v[0], 5), round(v[1] / 1e5, 1), round(v[2] / 1e5, 1)) for k, v in t.items()})
     # The booms hang on the oil: the main and knuckle a-chambers carry them, 50-250 bar, from the first step.
     for circuit in ("main", "knuckle"):
         bar = t[circuit][1] / 1e5

@@ -4,7 +4,7 @@
 # nanobind and the pinned mujoco from PyPI, CMake builds the plugin library and the bindings only
 # (CRANE_PYTHON_PACKAGE) in BUILD/python-wheel/, kept, so that a rerun rebuilds only what changed.
 # Checks: the package's dependency is the pin of cmake/mujoco.version; the bindings link libcrane_plugins.so and
-# carry no copy of the plugins; the checkout is left without __pycache__. Prints the install's time and the wheel's size.
+# carry no copy of the plugins; the checkout is left without __pycache__. Prints the install's time, the wheel's size.
 # Usage: tests/python_package_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 root="$1"
@@ -24,7 +24,8 @@ ms=$(( ($(date +%s%N) - start) / 1000000 ))
 size=$(sed -n 's/.*Created wheel for crane-mujoco: .*size=\([0-9]*\).*/\1/p' "$t/pip.log")
 [ -n "$size" ] || fail "pip's log names no crane-mujoco wheel: $(grep -i wheel "$t/pip.log" | tail -3)"
 compiled=$(grep -c "Building CXX object" "$t/pip.log" || true)
-ok "pip install . in a fresh venv: $((ms / 1000)).$(( ms % 1000 / 100 )) s ($compiled files compiled), the wheel $((size / 1024)) KiB"
+ok "pip install . in a fresh venv: $((ms / 1000)).$(( ms % 1000 / 100 )) s ($compiled files compiled)," \
+   "the wheel $((size / 1024)) KiB"
 
 py="$venv/bin/python"
 requires=$("$py" -c "import importlib.metadata as m; print(' '.join(m.requires('crane-mujoco')))")

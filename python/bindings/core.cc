@@ -90,7 +90,8 @@ class Controller {
  public:
   explicit Controller(const Scenario& sc, const std::string& weights)
       : spec_(sc.s.run), estimator_(scenario::EstimatorFor(sc.s, weights)),
-        ctrl_(std::make_unique<controller::DeflectionController>(spec_.controller, estimator_ ? &*estimator_ : nullptr)) {}
+        ctrl_(std::make_unique<controller::DeflectionController>(spec_.controller,
+                                                                 estimator_ ? &*estimator_ : nullptr)) {}
 
   void Start(const std::array<double, 3>& measured) {
     ctrl_->Reset();
@@ -144,8 +145,10 @@ NB_MODULE(_core, m) {
         "Runs a scenario file with its reference runs: (summary as JSON text, {run: {column: array}}).");
 
   nb::class_<Scenario>(m, "Scenario")
-      .def("__init__", [](Scenario* self, const std::string& file) { new (self) Scenario{crane::scenario::LoadScenario(file), file}; },
-           nb::arg("file"))
+      .def(
+          "__init__",
+          [](Scenario* self, const std::string& file) { new (self) Scenario{crane::scenario::LoadScenario(file), file}; },
+          nb::arg("file"))
       .def_prop_ro("file", [](const Scenario& s) { return s.file; })
       .def_prop_ro("name", [](const Scenario& s) { return s.s.run.name; })
       .def_prop_ro("payload_kg", [](const Scenario& s) { return s.s.run.payload_kg; })
