@@ -7,8 +7,10 @@ import csv
 import json
 import math
 import pathlib
+import shutil
 import subprocess
 import sys
+import tempfile
 
 import mujoco
 
@@ -178,7 +180,8 @@ def check_bad_input(work):
 
 
 def main():
-    root, crane, work = pathlib.Path(sys.argv[1]), sys.argv[2], pathlib.Path(sys.argv[3])
+    root, crane = pathlib.Path(sys.argv[1]), sys.argv[2]
+    work = pathlib.Path(tempfile.mkdtemp(prefix="crane-python-check.", dir=sys.argv[3]))
     assert not pathlib.Path(crane_mujoco.__file__).is_relative_to(root / "python"), crane_mujoco.__file__
     check_one_libmujoco()
     check_rest_and_valves()
@@ -186,6 +189,7 @@ def main():
     check_controller_loop(ours)
     check_bad_input(work)
     assert not math.isnan(ours.summary["metrics"]["static_deflection_mm"])
+    shutil.rmtree(work)  # kept when a check fails, to look at
     print("ok")
     return 0
 

@@ -41,7 +41,7 @@ def main():
     ax.set_ylabel("tip z - unloaded tip z [mm]")
     ax.set_title(f"{runs[-1]['name']}: static deflection {m['static_deflection_mm']:.2f} mm, "
                  f"reduction {m['reduction_pct']:.1f}%", fontsize=9)
-    ax.legend(loc="lower left")
+    ax.legend(loc="lower right")
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(args.out)
