@@ -27,7 +27,7 @@
 #include "scenario/scenario.h"
 #include "sim/model.h"
 #include "sim/plant.h"
-#include "studies/paper_experiments.h"
+#include "studies/experiments.h"
 
 namespace nb = nanobind;
 
@@ -164,7 +164,7 @@ NB_MODULE(_core, m) {
       "prepare_plant",
       [](std::uintptr_t model, std::uintptr_t data, const Scenario& sc) {
         mjModel* mm = ModelAt(model);
-        const crane::sim::Crane crane(mm);
+        const crane::sim::CraneModel crane(mm);
         return crane::sim::PreparePlant(mm, DataAt(data), crane, sc.s.run);
       },
       nb::arg("model_address"), nb::arg("data_address"), nb::arg("scenario"),
@@ -173,7 +173,7 @@ NB_MODULE(_core, m) {
   m.def(
       "tip",
       [](std::uintptr_t model, std::uintptr_t data) {
-        const crane::sim::Crane crane(ModelAt(model));
+        const crane::sim::CraneModel crane(ModelAt(model));
         const auto t = crane.Tip(DataAt(data));
         return std::make_tuple(t.x, t.z);
       },
