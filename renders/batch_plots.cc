@@ -9,6 +9,7 @@
 #include "renders/gl_context.h"
 #include "renders/plots.h"
 #include "renders/ticks.h"
+#include "scenario/keys.h"
 #include "studies/statistics.h"
 
 namespace crane::renders {
@@ -31,6 +32,11 @@ std::string MetricAxisLabel(const std::string& metric) {
   for (const auto& [suffix, unit] : kSuffixes)
     if (metric.ends_with(suffix)) return fmt::format("{} [{}]", metric, unit);
   return metric;
+}
+
+std::string KeyAxisLabel(const std::string& key) {
+  const scenario::Key* k = scenario::FindKey(key);
+  return k && !k->unit.empty() ? fmt::format("{} [{}]", key, k->unit) : key;
 }
 
 int DecimalsFor(const std::vector<double>& values) {
@@ -162,7 +168,8 @@ PlotSet WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& 
     out.written.push_back(png);
     const std::string head = fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\n"
                                          "set title '{}: {}'\nset xlabel '{}'\n{}",
-                                         width, height, Quoted(sweep), metric, Quoted(keys[0]), tics("x", axes[0]));
+                                         width, height, Quoted(sweep), metric, Quoted(KeyAxisLabel(keys[0])),
+                                         tics("x", axes[0]));
     auto value = [&](size_t r) { return rows[r].contains(metric) ? rows[r][metric] : nlohmann::ordered_json(nullptr); };
     if (keys.size() == 1) {
       std::vector<std::pair<double, double>> pts;
@@ -192,7 +199,7 @@ PlotSet WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& 
                                          "set style fill solid 1.0 noborder\nunset grid\nset autoscale fix\n"
                                          "plot $boxes using 1:2:3:4:5:6:7 with boxxyerror fc palette notitle, "
                                          "$boxes using 1:2:(sprintf('%.4g', $7)) with labels tc rgb '#ffffff' notitle\n",
-                                         Quoted(keys[1]), tics("y", axes[1]), MetricAxisLabel(metric)),
+                                         Quoted(KeyAxisLabel(keys[1])), tics("y", axes[1]), MetricAxisLabel(metric)),
               png);
     }
   }

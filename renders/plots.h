@@ -92,6 +92,9 @@ PlotSet WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& 
 // studies/row_metrics.h): "static_deflection_mm" -> "static_deflection_mm [mm]",
 // "damping_ratio" -> "damping_ratio [-]".
 std::string MetricAxisLabel(const std::string& metric);
+// A sweep key's axis label with the unit the scenario's key table gives it (scenario/keys.h):
+// "payload" -> "payload [kg]"; a key without a unit (or not in the table) as it is.
+std::string KeyAxisLabel(const std::string& key);
 
 // The decimals that show `values` to 4 significant digits of the largest |value| (a table's
 // column or a plot's key: 23.13, not 23.1258), at most 9.

@@ -170,6 +170,11 @@ TEST(Plots, HistogramsCountInWholeNumbersAndRoundTheirNumbers) {
   EXPECT_EQ(MetricAxisLabel("ringing_omega_rad_s"), "ringing_omega_rad_s [rad/s]");
   EXPECT_EQ(MetricAxisLabel("reduction_pct"), "reduction_pct [%]");
   EXPECT_EQ(MetricAxisLabel("damping_ratio"), "damping_ratio [-]");
+  // A sweep key's unit is the key table's (scenario/keys.h).
+  EXPECT_EQ(KeyAxisLabel("payload"), "payload [kg]");
+  EXPECT_EQ(KeyAxisLabel("controller.k_pl"), "controller.k_pl [1/bar]");
+  EXPECT_EQ(KeyAxisLabel("controller.dynamic_compensation"), "controller.dynamic_compensation");
+  EXPECT_EQ(KeyAxisLabel("no.such.key"), "no.such.key");
   EXPECT_EQ(DecimalsFor({23.1258, 1.0}), 2);
   EXPECT_EQ(DecimalsFor({0.001234}), 6);
   EXPECT_EQ(DecimalsFor({56000.0}), 0);
