@@ -38,6 +38,9 @@ Value Sample(const Key& k) {
   if (k.path == "controller.preset") return std::string("paper");
   if (k.path == "path.from") return Triple{0.39512345678901234, 0.6151, 3.288};
   if (k.path == "path.to") return Triple{0.41234567890123456, 0.6123456789012345, 3.1234567890123457};
+  // The CAN layer's ranges: each min below its max (Resolve checks it).
+  if (k.path == "deploy.position_min") return Triple{0.012345678901234567, 0.023456789012345678, 0.5};
+  if (k.path == "deploy.position_max") return Triple{0.91234567890123456, 0.9345678901234567, 9.5};
   if (k.path == "impulses")
     return std::vector<Impulse>{{1.2345678901234567, 0.1, 1234.5678901234567}, {5, 0.25, -300}};
   switch (k.kind) {

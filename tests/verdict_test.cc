@@ -63,11 +63,13 @@ TEST(Configurations, PayloadAdaptationWithoutTheDynamicCompensatorSettles) {
 
 // A real hunting crane: eq. 66 as a relay (u~ 0.001) over valves 30% narrower than the Table 6
 // it inverts, proportional loops (measured: the telescope hunts, tip x +-6 mm at 1.3 s). The
-// verdict must call it a limit cycle, with its amplitude and period.
+// verdict must call it a limit cycle, with its amplitude and period. 120 s: with the ensemble
+// estimator the compensated run still carries a slow decaying wave at 80 s (x0.83 per 10.65 s,
+// "not settled", rightly); its unloaded and uncompensated runs hunt at 80 s already.
 TEST(Configurations, ARelayOverANarrowerValveIsALimitCycle) {
   const RunResult r = RunConfiguration("{static_compensation: true, dynamic_compensation: true, ki: [0, 0, 0], "
                                        "transition: 0.001}",
-                                       581.0, "{model_overrides: {deadband_scale: 0.7}}");
+                                       581.0, "{model_overrides: {deadband_scale: 0.7}, duration: 120}");
   ASSERT_TRUE(r.completed) << r.failure;
   EXPECT_EQ(r.verdict.verdict, metrics::Verdict::kLimitCycle) << r.verdict.reason;
   EXPECT_GT(r.verdict.amplitude, 1e-3);
