@@ -18,6 +18,17 @@ option(CRANE_RUNTIME_ONLY "Build only crane-deploy (the crane computer's program
 # they link, against the mujoco Python package's own libmujoco; no CLI, renders, bus, tests or benchmarks.
 option(CRANE_PYTHON_PACKAGE "Build only the Python package crane_mujoco (python/CMakeLists.txt)" OFF)
 
+# ccache, when present and no launcher is set: a clean clone's build (CI, a helper's worktree, the wheel's build in
+# build/python-wheel) reuses what another checkout on this machine compiled. CCACHE_BASEDIR makes the cached
+# command lines relative to the source tree, so that the checkout's path does not enter the hash.
+option(CRANE_CCACHE "Compile through ccache when it is installed" ON)
+find_program(CRANE_CCACHE_PROGRAM ccache)
+if(CRANE_CCACHE AND CRANE_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(crane_launcher "${CMAKE_COMMAND};-E;env;CCACHE_BASEDIR=${CMAKE_SOURCE_DIR};CCACHE_NOHASHDIR=1;${CRANE_CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${crane_launcher}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${crane_launcher}")
+endif()
+
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)

@@ -20,7 +20,7 @@ namespace crane::apps {
 
 namespace {
 struct BatchArgs {
-  std::string sweep, out, shard, only;
+  std::string sweep, out, shard, only, calibrations;
   int jobs = 0;
   size_t count = 0;
   bool one_at_a_time = false, json = false;
@@ -142,6 +142,9 @@ Action AddBatch(CLI::App& sub) {
   sub.add_option("--shard", o->shard, "Run the I-th of N slices, I/N (default: from SLURM_ARRAY_TASK_ID, else all)");
   sub.add_option("--only", o->only, "Draw this random key alone; every other keeps the base scenario's value");
   sub.add_option("--count", o->count, "The random block's first N draws instead of its count")->check(CLI::PositiveNumber);
+  sub.add_option("--calibrations", o->calibrations,
+                 "Folder of the cases' self-calibrations (calibration.campaign), kept and reused\n"
+                 "(default: <out>/calibrations; another sweep over the same cranes can share it)");
   sub.add_flag("--one-at-a-time", o->one_at_a_time,
                "Sensitivity: a batch per random key drawn alone, then all together, into the output folder's\n"
                "<key>/ and all/; one table of each one's verdicts, cases out of spec and spec'd metrics\n"
@@ -156,6 +159,7 @@ Action AddBatch(CLI::App& sub) {
     studies::BatchOptions b;
     b.shard = studies::ParseShard(o->shard);
     b.jobs = o->jobs;
+    b.calibrations = o->calibrations;
     b.out_dir = o->out.empty() ? "out/batch/" + sweep.name + (o->only.empty() ? "" : "-only-" + o->only) : o->out;
     const bool tty = isatty(fileno(stderr));
     const auto start = std::chrono::steady_clock::now();

@@ -46,10 +46,6 @@ Action AddTrain(CLI::App& sub) {
   sub.add_option("--seed", o->seed, "Seed of the initial weights")->capture_default_str();
   sub.add_flag("--json", o->json, "Print the fit's errors as JSON");
   return [o]() -> int {
-    std::vector<controller::Sample> train, held_out;
-    const auto all = controller::DeflectionSamples(controller::ReadCampaign(o->campaign), o->payload, o->campaign);
-    controller::SplitHeldOut(all, o->held_out_every, train, held_out);
-    if (train.size() < 10) throw InputError(fmt::format("{}: {} training poses are too few", o->campaign, train.size()));
     controller::TrainingOptions t;
     t.method = o->method == "lm" ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
     t.lambda = o->lambda;
@@ -59,14 +55,11 @@ Action AddTrain(CLI::App& sub) {
     t.members = o->members;
     t.jobs = o->jobs;
     t.seed = o->seed;
-    t.payload_kg = o->payload;
+    const auto rows = controller::ReadCampaign(o->campaign);
     const auto start = std::chrono::steady_clock::now();
-    auto e = controller::Train(train, held_out, t);
+    const auto e = controller::TrainOnCampaign(rows, o->payload, o->campaign, t, o->held_out_every);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    auto info = e.info();
-    info.data = o->campaign;
-    info.payload_kg = o->payload;
-    e = e.WithInfo(info);
+    const auto& info = e.info();
     e.Save(o->out);
     if (o->json) {
       const nlohmann::ordered_json j = {{"method", info.method}, {"members", info.members}, {"training_points", info.training_points},

@@ -239,6 +239,25 @@ std::vector<Key> MakeKeys() {
             [](S& s) -> Triple& { return s.deploy.position_min; }));
   add(Three("deploy.position_max", 0.0, DeploySafety::kMaxPosition, "m",
             [](S& s) -> Triple& { return s.deploy.position_max; }));
+
+  // The estimator calibrated on this crane (scenario.h, Calibration): written only when it is on.
+  auto when_on = [](Key k) {
+    k.get = [get = k.get](const S& s) { return s.calibration.On() ? get(s) : std::optional<Value>(); };
+    return k;
+  };
+  Key campaign = when_on(On<std::string>("calibration.campaign", Kind::kText, 0, 0, "",
+                                         [](S& s) -> std::string& { return s.calibration.campaign; }));
+  campaign.check = [](const Value& v) {
+    const auto& c = std::get<std::string>(v);
+    if (c != "none" && c != "realistic" && c != "noise-free")
+      throw KeyFault{"calibration.campaign", fmt::format("'{}' is not a campaign (none, realistic, noise-free)", c)};
+  };
+  add(campaign);
+  add(when_on(Whole("calibration.points", 20.0, Calibration::kMaxPoints, "poses",
+                    [](S& s) -> int& { return s.calibration.points; })));
+  add(when_on(Number(
+      "calibration.settle_s", 0.0, 600.0, "s", [](S& s) -> double& { return s.calibration.settle_s; }, true)));
+  add(when_on(Number("calibration.read_s", 0.0, 60.0, "s", [](S& s) -> double& { return s.calibration.read_s; })));
   return keys;
 }
 

@@ -24,6 +24,13 @@ std::string Scenario::Weights() const { return weights_path.empty() ? DefaultWei
 
 std::optional<controller::DeflectionEstimator> EstimatorFor(const Scenario& s, const std::string& weights) {
   if (!s.run.controller.static_compensation) return std::nullopt;
+  // A calibration needs the simulated crane (studies/self_calibration.h): crane run and crane batch do it.
+  if (s.calibration.On() && weights.empty()) {
+    throw InputError(fmt::format("{}: key 'calibration.campaign': '{}' calibrates the simulated crane "
+                                 "(crane run, crane batch); here give the weights (--weights)",
+                                 s.run.name, s.calibration.campaign),
+                     "calibration.campaign");
+  }
   return controller::DeflectionEstimator::Load(weights.empty() ? s.Weights() : weights);
 }
 

@@ -50,9 +50,22 @@ struct DeploySafety {
   std::array<double, 3> position_max{0.78, 0.82, 8.96};
 };
 
+// The estimator calibrated on the scenario's own crane (issue 23 part 3; studies/self_calibration.h):
+// before the run, the virtual laboratory campaign on this plant (its overrides, its transducers),
+// then crane train's fit; the estimator replaces `weights`. Off by default (campaign "none").
+struct Calibration {
+  static constexpr int kMaxPoints = 2000;
+  std::string campaign = "none";  // none | realistic (driven, noisy, the tracker) | noise-free (placed, exact)
+  int points = 400;               // poses (Halton indices 1..points)
+  double settle_s = 10.0;         // realistic: the hold before each reading; noise-free: the rest [s]
+  double read_s = 5.0;            // realistic: each reading's averaging window [s]
+  bool On() const { return campaign != "none"; }
+};
+
 struct Scenario {
   RunSpec run;               // everything the lockstep run needs
   DeploySafety deploy;
+  Calibration calibration;   // the estimator from the crane itself (off: from `weights`)
   std::string model_path;    // resolved ("" : the shipped crane)
   std::string weights_path;  // resolved ("" : data/estimator_581kg.json)
   // The estimator weights this scenario's controller uses (weights_path or the project's).

@@ -18,6 +18,7 @@ say() { echo "setup: $*" >&2; }
 # ---- Debian packages -------------------------------------------------------
 packages=(
   build-essential cmake pkg-config python3 python3-pip
+  ccache  # a clean clone's build reuses what another checkout compiled (CMakeLists.txt, CRANE_CCACHE)
   libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev
   libosmesa6-dev ffmpeg gnuplot-nox libyaml-cpp-dev slurm-wlm libreaderwriterqueue-dev
@@ -90,7 +91,7 @@ fi
 # A package can be installed and its program still not found (a PATH without
 # /usr/sbin, a broken install): said here, naming the package, not later as a
 # confusing test failure.
-tools=(cmake:cmake g++:build-essential python3:python3 ffmpeg:ffmpeg gnuplot:gnuplot-nox
+tools=(cmake:cmake ccache:ccache g++:build-essential python3:python3 ffmpeg:ffmpeg gnuplot:gnuplot-nox
        clang:clang clang++:clang slurmctld:slurm-wlm slurmd:slurm-wlm sbatch:slurm-wlm squeue:slurm-wlm
        sinfo:slurm-wlm Xvfb:xvfb xwd:x11-apps aarch64-linux-gnu-g++:g++-aarch64-linux-gnu
        qemu-aarch64-static:qemu-user-static file:file qemu-system-x86_64:qemu-system-x86

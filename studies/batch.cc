@@ -18,6 +18,7 @@
 #include "studies/experiments.h"
 #include "studies/row_metrics.h"
 #include "studies/batch_tables.h"
+#include "studies/self_calibration.h"
 
 namespace crane::studies {
 
@@ -48,9 +49,18 @@ std::optional<ordered_json> CompletedRow(const std::string& summary_path, const 
 
 BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   BatchReport report;
+  // A shard owns whole cranes where the cases calibrate on their own crane (the cases of one
+  // calibration, however many configurations and paths, run where it is), else single cases.
   std::vector<int> mine;
-  for (int i = 0; i < static_cast<int>(sweep.cases.size()); ++i)
-    if (o.shard.Owns(i)) mine.push_back(i);
+  std::map<std::string, int> calibration_ordinal;
+  for (int i = 0; i < static_cast<int>(sweep.cases.size()); ++i) {
+    int group = i;
+    if (sweep.cases[i].scenario.calibration.On()) {
+      const std::string key = CalibrationKey(sweep.cases[i].scenario);
+      group = calibration_ordinal.emplace(key, static_cast<int>(calibration_ordinal.size())).first->second;
+    }
+    if (o.shard.Owns(group)) mine.push_back(i);
+  }
   report.total = static_cast<int>(mine.size());
 
   // One compiled model per distinct plant (file and plugin overrides), shared read-only by the
@@ -65,7 +75,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     const auto& sc = sweep.cases[i].scenario;
     const PlantKey plant = PlantOf(sc);
     if (!uses[plant]++) models.Source(plant.first).Check(plant.second);
-    if (sc.run.controller.static_compensation) {
+    if (sc.run.controller.static_compensation && !sc.calibration.On()) {
       const std::string w = sc.Weights();
       if (!estimators.count(w)) {
         estimators[w] = std::make_unique<controller::DeflectionEstimator>(controller::DeflectionEstimator::Load(w));
@@ -125,6 +135,37 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
     }
     return f.get();
   };
+  // Self-calibrations (studies/self_calibration.h) by their key, like the reference runs: each
+  // crane's campaign and training once, by the first worker that needs it, kept in
+  // OUT/calibrations/crane-HASH/ or --calibrations (the key, the campaign, the weights; a rerun, or
+  // another sweep over the same cranes, reads them back).
+  const std::string calibrations_dir = o.calibrations.empty() ? o.out_dir + "/calibrations" : o.calibrations;
+  std::mutex calibration_mutex;
+  std::map<std::string, std::shared_future<std::shared_ptr<const Calibrated>>> calibrations;
+  auto calibrated = [&](const mjModel* m, const Scenario& sc) {
+    const std::string key = CalibrationKey(sc);
+    std::promise<std::shared_ptr<const Calibrated>> mine;
+    std::shared_future<std::shared_ptr<const Calibrated>> f;
+    bool run_it = false;
+    {
+      std::lock_guard<std::mutex> lock(calibration_mutex);
+      auto it = calibrations.find(key);
+      if (it == calibrations.end()) {
+        f = calibrations.emplace(key, mine.get_future().share()).first->second;
+        run_it = true;
+      } else {
+        f = it->second;
+      }
+    }
+    if (run_it) {
+      try {
+        mine.set_value(std::make_shared<const Calibrated>(CalibrateInto(m, sc, key, calibrations_dir, 1)));
+      } catch (...) {
+        mine.set_exception(std::current_exception());
+      }
+    }
+    return f.get();
+  };
   // A case's own failure is its row's; a folder or file that cannot be written stops the batch
   // and keeps what is complete.
   try {
@@ -144,9 +185,15 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         const ModelCache::Shared model = models.Get(plant.first, plant.second);
         const mjModel* m = model.get();
         const controller::DeflectionEstimator* e = nullptr;
-        if (sc.run.controller.static_compensation) e = estimators.at(sc.Weights()).get();
+        std::shared_ptr<const Calibrated> cal;
         RunResult r;
         try {
+          if (sc.calibration.On()) {
+            cal = calibrated(m, sc);
+            e = &cal->estimator;
+          } else if (sc.run.controller.static_compensation) {
+            e = estimators.at(sc.Weights()).get();
+          }
           r = RunLockstep(m, sc.run, e, dir + "/run.csv");
         } catch (const std::exception& ex) {
           r.completed = false;
@@ -160,6 +207,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
         FillRow(row, r, sc.run, reference(m, sc, UnloadedReference(sc.run)),
                 Compensated(sc.run) ? std::optional<Reference>(reference(m, sc, UncompensatedReference(sc.run)))
                                     : std::nullopt);
+        if (cal) row["calibration"] = cal->row;
         const std::string spec_failures = CheckSpec(sweep.spec, row);
         row["in_spec"] = spec_failures.empty();
         row["spec_failures"] = spec_failures.empty() ? ordered_json(nullptr) : ordered_json(spec_failures);

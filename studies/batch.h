@@ -49,6 +49,9 @@ struct BatchOptions {
   std::string out_dir;
   int jobs = 0;  // 0: one per core
   Shard shard;
+  // Where the cases' self-calibrations are kept and looked up (studies/self_calibration.h);
+  // "": out_dir/calibrations. Two sweeps over the same cranes share them.
+  std::string calibrations;
   std::function<void(int done, int failed, int total)> progress;
 };
 

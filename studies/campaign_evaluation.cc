@@ -43,20 +43,6 @@ ordered_json Describe(const CampaignOptions& c) {
   return j;
 }
 
-// crane train's defaults: every 7th pose held out, Levenberg-Marquardt, the payload model.
-controller::DeflectionEstimator TrainLikeCraneTrain(const std::vector<controller::Measurement>& rows, double payload,
-                                                    const std::string& csv) {
-  std::vector<controller::Sample> train, held;
-  controller::SplitHeldOut(controller::DeflectionSamples(rows, payload, csv), 7, train, held);
-  controller::TrainingOptions t;
-  t.payload_kg = payload;
-  const auto e = controller::Train(train, held, t);
-  auto info = e.info();
-  info.data = csv;
-  info.payload_kg = payload;
-  return e.WithInfo(info);
-}
-
 }  // namespace
 
 std::string RealisticSensorsFile() { return scenario::ScenarioDir() + "/realistic/lab-path.yaml"; }
@@ -112,7 +98,8 @@ ordered_json EvaluateCampaigns(const EvaluationOptions& o, const std::function<v
     controller::WriteCampaign(c.csv, rows);
     wall[c.name + "_campaign_s"] = lap();
     say(fmt::format("training on the {} campaign", c.name));
-    c.estimator = TrainLikeCraneTrain(rows, co.payload_kg, c.csv);
+    // From the file as written, as `crane train --campaign` reads it: the same estimator to the last digit.
+    c.estimator = controller::TrainOnCampaign(controller::ReadCampaign(c.csv), co.payload_kg, c.csv);
     c.estimator->Save(c.weights);
     wall[c.name + "_training_s"] = lap();
     const auto err = controller::Evaluate(*c.estimator, truth);

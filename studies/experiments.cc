@@ -1,4 +1,5 @@
 #include "studies/experiments.h"
+#include "studies/self_calibration.h"
 #include "studies/run_metrics.h"
 
 #include "scenario/document.h"
@@ -123,6 +124,7 @@ ExperimentOptions ScenarioExperiment(const std::string& file, const std::string&
   o.scenario_file = file;
   o.model_path = sc.model_path;
   o.weights_path = sc.Weights();
+  o.calibration = sc.calibration;
   o.out_dir = out_dir;
   return o;
 }
@@ -221,7 +223,20 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   const bool needs_estimator =
       std::any_of(specs.begin(), specs.end(), [](const RunSpec& s) { return s.controller.static_compensation; });
   const std::string weights = o.weights_path.empty() ? DefaultWeightsPath() : o.weights_path;
-  if (needs_estimator) {
+  ModelCache models;  // the runs of one plant share its compiled model (an experiment's runs: one)
+  models.Source(model);
+  ordered_json calibration;
+  if (needs_estimator && o.calibration.On()) {
+    // The crane of the file's run (its overrides and transducers) calibrated on itself.
+    scenario::Scenario own;
+    own.run = specs.back();
+    own.model_path = model;
+    own.calibration = o.calibration;
+    const auto m = models.Get(model, own.run.plugin_overrides);
+    auto c = CalibrateInto(m.get(), own, CalibrationKey(own), o.out_dir.empty() ? "" : o.out_dir + "/calibrations", o.jobs);
+    estimator = std::move(c.estimator);
+    calibration = std::move(c.row);
+  } else if (needs_estimator) {
     estimator = controller::DeflectionEstimator::Load(weights);
     const bool adapt =
         std::any_of(specs.begin(), specs.end(), [](const RunSpec& s) { return s.controller.payload_adaptation; });
@@ -238,8 +253,6 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   }
   ExperimentReport report;
   report.runs.resize(specs.size());
-  ModelCache models;  // the runs of one plant share its compiled model (an experiment's runs: one)
-  models.Source(model);
   ParallelFor(static_cast<int>(specs.size()), o.jobs, [&](int i, int) {
     const std::string csv = o.out_dir.empty() ? "" : fmt::format("{}/{}_{}.csv", o.out_dir, o.name, specs[i].name);
     const auto m = models.Get(model, specs[i].plugin_overrides);
@@ -251,7 +264,11 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
   s["experiment"] = o.name;
   if (!o.scenario_file.empty()) s["scenario"] = o.scenario_file;
   s["model"] = model;
-  if (needs_estimator) s["weights"] = weights;
+  if (!calibration.is_null()) {
+    s["calibration"] = calibration;
+  } else if (needs_estimator) {
+    s["weights"] = weights;
+  }
   double simulated = 0.0;
   ordered_json runs = ordered_json::array();
   for (size_t i = 0; i < specs.size(); ++i) {

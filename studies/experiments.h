@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario/scenario.h"
 #include "studies/lockstep.h"
 
 namespace crane::studies {
@@ -31,6 +32,9 @@ struct ExperimentOptions {
   std::optional<bool> frequency_identification;
   std::string model_path;    // "" : the shipped crane
   std::string weights_path;  // "" : DefaultWeightsPath()
+  // On: the scenario file's run uses the estimator calibrated on its own crane
+  // (studies/self_calibration.h; its files in out_dir/calibrations/), not weights_path.
+  scenario::Calibration calibration;
   std::string out_dir;       // "" : no files
   int jobs = 0;              // runs in parallel; 0: one per core
 };

@@ -14,6 +14,7 @@
 #include "core/parallel.h"
 #include "sim/analysis.h"
 #include "sim/model.h"
+#include "sim/plant.h"
 #include "sim/sim_crane.h"
 #include "controller/io/control_period.h"
 
@@ -238,20 +239,29 @@ std::vector<kinematics::CylinderPositions> CampaignPoses(const CampaignOptions& 
 
 std::vector<controller::Measurement> RunCampaign(const std::string& model_path, const CampaignOptions& o,
                                                  const std::function<void(int, int)>& progress) {
+  const auto model = LoadModel(model_path);
+  return RunCampaign(model.get(), {}, o, progress);
+}
+
+std::vector<controller::Measurement> RunCampaign(const mjModel* base, const scenario::ModelOverrides& overrides,
+                                                 const CampaignOptions& o,
+                                                 const std::function<void(int, int)>& progress) {
   const auto poses = CampaignPoses(o);
   std::vector<controller::Measurement> rows(2 * poses.size());
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   const int n = static_cast<int>(poses.size());
-  // One model, data and crane per thread, made on the thread's first pose.
+  // One copy of the model (with the overrides), data and crane per thread, made on the thread's first pose.
   std::vector<Plant> plants(Workers(n, o.jobs));
   ParallelFor(n, o.jobs, [&](int i, int w) {
     Plant& p = plants[w];
     if (!p.model) {
-      p.model = LoadModel(model_path);
+      p.model.reset(mj_copyModel(nullptr, base));
+      if (!p.model) throw std::runtime_error("campaign: cannot copy the model");
+      p.crane = std::make_unique<CraneModel>(p.model.get());
+      ApplyModelOverrides(p.model.get(), *p.crane, overrides);
       p.data = MakeData(p.model.get());
       p.scratch = MakeData(p.model.get());
-      p.crane = std::make_unique<CraneModel>(p.model.get());
     }
     if (o.drive) {
       Driven(p, o, i, o.first + i, poses[i], &rows[2 * i]);

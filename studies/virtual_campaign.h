@@ -20,6 +20,7 @@
 #include "controller/estimator/campaign_file.h"
 #include "core/random.h"
 #include "kinematics/kinematics.h"
+#include <mujoco/mujoco.h>
 #include "scenario/run_spec.h"
 #include "controller/paper_parameters.h"
 
@@ -104,6 +105,11 @@ std::vector<kinematics::CylinderPositions> CampaignPoses(const CampaignOptions& 
 // called from the workers (serialized). Throws std::runtime_error if a
 // driven or read pose faults (the message names the pose).
 std::vector<controller::Measurement> RunCampaign(const std::string& model_path, const CampaignOptions& o,
+                                                 const std::function<void(int, int)>& progress = {});
+// The same on a compiled plant (its plugin overrides compiled in) with a run's model overrides on
+// each worker's copy: the crane a scenario describes (studies/self_calibration.h).
+std::vector<controller::Measurement> RunCampaign(const mjModel* base, const scenario::ModelOverrides& overrides,
+                                                 const CampaignOptions& o,
                                                  const std::function<void(int, int)>& progress = {});
 
 }  // namespace crane::studies

@@ -266,7 +266,14 @@ void ExpectWeightsRetrain(const std::vector<controller::Measurement>& committed,
   double worst = 0;
   for (const auto* set : {&train, &held})
     for (const auto& s : *set) worst = std::max(worst, (e.Estimate(s.x) - kept.Estimate(s.x)).norm());
-  EXPECT_LT(worst, 1e-12);  // the same training gives the same estimator
+  // The same training gives the same estimator: bit for bit on one machine, and within 1e-5 m
+  // (1% of its 0.8 mm held-out error) across machines, because glibc picks sin, cos and exp by the
+  // CPU's features (FMA, AVX2, AVX-512): an ulp apart, amplified by the fit. Measured: 6.9e-7 m on
+  // an AMD EPYC with AVX-512 against weights trained on another machine; 9.3e-7 m with its FMA and
+  // AVX2 variants switched off (GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2). Another seed moves the
+  // estimate by far more (Training.TheEnsembleRepeatsOverSeedsWhereOneNetworkDoesNot: 2% of the RMS).
+  std::printf("[ figures  ] largest difference from the committed estimate: %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-5);
 }
 
 // The committed data (data/) is what the project's commands produce:

@@ -36,6 +36,7 @@ Value Sample(const Key& k) {
   if (k.path == "model") return std::string("/elsewhere/crane.xml");
   if (k.path == "weights") return std::string("/elsewhere/weights.json");
   if (k.path == "controller.preset") return std::string("paper");
+  if (k.path == "calibration.campaign") return std::string("realistic");
   if (k.path == "path.from") return Triple{0.39512345678901234, 0.6151, 3.288};
   if (k.path == "path.to") return Triple{0.41234567890123456, 0.6123456789012345, 3.1234567890123457};
   // The CAN layer's ranges: each min below its max (Resolve checks it).
@@ -65,6 +66,9 @@ TEST(KeyTable, EveryKeyIsReadAndWrittenBackByTheSameTable) {
   for (const auto& k : Keys()) {
     const Value v = Sample(k);
     Document doc = base;
+    // The calibration's settings are written only when a campaign is on.
+    if (k.path.starts_with("calibration.") && k.path != "calibration.campaign")
+      doc.Set(Assign("calibration.campaign", std::string("noise-free"), {"sweep.yaml", 6, "calibration.campaign"}));
     doc.Set(Assign(k.path, v, {"sweep.yaml", 7, k.path}));
     const Scenario a = Resolve(doc, "/");
     const std::string yaml = ScenarioYaml(a);

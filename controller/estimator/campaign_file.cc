@@ -116,4 +116,17 @@ void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>
   for (size_t i = 0; i < all.size(); ++i) (every >= 2 && i % static_cast<size_t>(every) == static_cast<size_t>(every) - 1 ? held_out : train).push_back(all[i]);
 }
 
+DeflectionEstimator TrainOnCampaign(const std::vector<Measurement>& rows, double payload_kg, const std::string& source,
+                                    TrainingOptions t, int held_out_every) {
+  std::vector<Sample> train, held_out;
+  SplitHeldOut(DeflectionSamples(rows, payload_kg, source), held_out_every, train, held_out);
+  if (train.size() < 10) throw InputError(fmt::format("{}: {} training poses are too few", source, train.size()));
+  t.payload_kg = payload_kg;
+  const auto e = Train(train, held_out, t);
+  auto info = e.info();
+  info.data = source;
+  info.payload_kg = payload_kg;
+  return e.WithInfo(info);
+}
+
 }  // namespace crane::controller

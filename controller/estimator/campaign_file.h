@@ -39,4 +39,12 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
 // Every k-th sample (k >= 2) held out, the rest for training.
 void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train, std::vector<Sample>& held_out);
 
+// crane train's fit of a campaign: DeflectionSamples, every `held_out_every`-th pose held out,
+// Train with `t` (its payload model for `payload_kg`), the info naming `source`. The one path from
+// measurements to an estimator: crane train, crane calibrate --evaluate and the self-calibrated
+// studies (studies/self_calibration.h). Throws InputError naming `source` when fewer than 10
+// poses are left to train on.
+DeflectionEstimator TrainOnCampaign(const std::vector<Measurement>& rows, double payload_kg, const std::string& source,
+                                    TrainingOptions t = {}, int held_out_every = 7);
+
 }  // namespace crane::controller
