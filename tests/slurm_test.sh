@@ -78,9 +78,25 @@ for i in $(seq 240); do
 done
 [ -f "$t/cluster/merged/summary.csv" ] || { echo "FAIL: no merged table"; cat "$t"/cluster/slurm-*.out; exit 1; }
 "$crane" batch "$t/sweep.yaml" --out "$t/local" > /dev/null 2>&1
-if diff "$t/cluster/merged/summary.csv" "$t/local/summary.csv"; then
-  echo "1 passed, 0 failed: the Slurm array's merged table equals the local run ($(($(wc -l < "$t/local/summary.csv") - 1)) cases)"
-else
-  echo "FAIL: the merged table differs from the local run"
-  exit 1
-fi
+diff "$t/cluster/merged/summary.csv" "$t/local/summary.csv" ||
+  { echo "FAIL: the merged table differs from the local run"; exit 1; }
+echo "the Slurm array's merged table equals the local run ($(($(wc -l < "$t/local/summary.csv") - 1)) cases)"
+
+# Each crane calibrated on itself (sweeps/calibrated.yaml's form, a short noise-free campaign):
+# two cranes under two presets in two tasks sharing one calibrations folder; each task calibrates
+# the crane it owns, once; the merged table equals the local run's.
+printf 'base: %s\nset:\n  calibration.campaign: noise-free\n  calibration.points: 24\n  calibration.settle_s: 0.5\nproduct:\n  controller.preset: [recommended, paper]\nrandom:\n  count: 2\n  seed: 5\n  keys:\n    model_overrides.flex_stiffness: {uniform: [1.45e6, 1.75e6]}\n' \
+  "$src/scenarios/lab-path/compensated.yaml" > "$t/calibrated.yaml"
+CRANE_CALIBRATIONS="$t/calibrations" bash "$src/scripts/slurm_sweep.sh" "$t/calibrated.yaml" "$t/cluster-cal" 2 --partition=test
+for i in $(seq 480); do
+  if [ -z "$(squeue -h 2> /dev/null)" ] && [ -f "$t/cluster-cal/merged/summary.csv" ]; then break; fi
+  sleep 0.5
+done
+[ -f "$t/cluster-cal/merged/summary.csv" ] || { echo "FAIL: no merged table of the calibrated sweep"; cat "$t"/cluster-cal/slurm-*.out; exit 1; }
+cranes=$(find "$t/calibrations" -name estimator.json | wc -l)
+[ "$cranes" -eq 2 ] || { echo "FAIL: $cranes calibrations in the shared folder, not 2"; exit 1; }
+"$crane" batch "$t/calibrated.yaml" --out "$t/local-cal" > /dev/null 2>&1
+diff "$t/cluster-cal/merged/summary.csv" "$t/local-cal/summary.csv" ||
+  { echo "FAIL: the calibrated sweep's merged table differs from the local run"; exit 1; }
+echo "2 passed, 0 failed: the calibrated sweep's two tasks calibrated $cranes cranes into one folder;" \
+     "its merged table equals the local run ($(($(wc -l < "$t/local-cal/summary.csv") - 1)) cases)"
