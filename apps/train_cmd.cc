@@ -35,9 +35,13 @@ Action AddTrain(CLI::App& sub) {
   sub.add_option("--lambda", o->lambda, "L2 regularization (eq. 50) [-]")->capture_default_str()->check(CLI::Range(0.0, 1e3));
   sub.add_option("--eta", o->eta, "Learning rate (backprop) [-]")->capture_default_str()->check(CLI::Range(1e-9, 1e3));
   sub.add_option("--iterations", o->iterations, "0: 400 (lm) or 300000 (backprop)")->check(CLI::NonNegativeNumber);
-  sub.add_option("--members", o->members, "Networks in the ensemble, each from its own initial weights (1: the paper's single network)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, controller::DeflectionEstimator::kMaxMembers));
+  // The paper's backpropagation is its single network: 32 members of 300000 iterations would be
+  // about 11 minutes of CPU, so with --method backprop the default is 1.
+  auto* members = sub.add_option("--members", o->members,
+                                 "Networks in the ensemble, each from its own initial weights (1: the paper's single "
+                                 "network; the default with --method backprop)")
+                      ->capture_default_str()
+                      ->check(CLI::Range(1, controller::DeflectionEstimator::kMaxMembers));
   sub.add_option("--restarts", o->restarts, "Initial weights tried per member, the best by its cost (lm)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
@@ -45,7 +49,8 @@ Action AddTrain(CLI::App& sub) {
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--seed", o->seed, "Seed of the initial weights")->capture_default_str();
   sub.add_flag("--json", o->json, "Print the fit's errors as JSON");
-  return [o]() -> int {
+  return [o, members]() -> int {
+    if (o->method == "backprop" && members->count() == 0) o->members = 1;
     controller::TrainingOptions t;
     t.method = o->method == "lm" ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
     t.lambda = o->lambda;
