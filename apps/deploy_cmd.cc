@@ -211,6 +211,7 @@ Action AddCanProxy(CLI::App& sub) {
     double rate[4] = {0, 0, 0, 0};
     double delay_ms = 50.0, idle = 30.0;
     uint64_t seed = 1;
+    bool json = false;
   };
   auto o = std::make_shared<ProxyArgs>();
   sub.add_option("--controller", o->controller, "Transport facing the controller: udp:LOCAL:CONTROLLER_PORT")->required();
@@ -226,6 +227,7 @@ Action AddCanProxy(CLI::App& sub) {
   sub.add_option("--seed", o->seed, "Seed of the random schedule")->capture_default_str();
   sub.add_option("--delay-ms", o->delay_ms, "How long a delayed frame is held [ms]")->capture_default_str()->check(CLI::Range(0.0, 10000.0));
   sub.add_option("--idle", o->idle, "End after this long without a frame [s]")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  sub.add_flag("--json", o->json, "Print the counts as JSON");
   return [o]() -> int {
     can::ProxyOptions p;
     p.controller_side = o->controller;
@@ -240,6 +242,15 @@ Action AddCanProxy(CLI::App& sub) {
       p.stop = stop;
       return can::RunProxy(p);
     });
+    if (o->json) {
+      nlohmann::ordered_json injected;
+      const char* kinds[can::kInjectionKinds] = {"drop", "delay", "duplicate", "corrupt", "bus-off", "error-passive"};
+      for (int i = 0; i < can::kInjectionKinds; ++i) injected[kinds[i]] = r.injected[i];
+      const nlohmann::ordered_json j = {
+          {"to_ecu", r.to_ecu}, {"to_controller", r.to_controller}, {"injected", injected}, {"ended", r.ended}};
+      fmt::print("{}\n", j.dump(2));
+      return 0;
+    }
     fmt::print("can-proxy: {} frames to the ECU, {} to the controller; injected {} drop, {} delay, {} duplicate, {} corrupt, "
                "{} bus-off, {} error-passive; ended: {}\n",
                r.to_ecu, r.to_controller, r.injected[0], r.injected[1], r.injected[2], r.injected[3], r.injected[4],

@@ -148,6 +148,26 @@ TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
   EXPECT_TRUE(mj["missing"].empty());
 }
 
+// Every subcommand that prints results has --json (the completion script is no result); the bus's
+// test equipment too: can-proxy, left idle, prints its counts as one JSON object and nothing else.
+TEST(CliConventions, EverySubcommandThatPrintsResultsHasJson) {
+  const auto subs = Subcommands();
+  ASSERT_GE(subs.size(), 15u);
+  for (const auto& sub : subs) {
+    if (sub == "completion") continue;
+    const auto r = RunCrane(sub + " --help");
+    EXPECT_NE(r.out.find("\n  --json"), std::string::npos) << sub << " has no --json:\n" << r.out;
+  }
+  const auto p = RunShell(std::string(CRANE_BIN) +
+                          " can-proxy --controller udp:47311:47312 --ecu udp:47313:47314 --idle 0.2 --json 2>/dev/null");
+  ASSERT_EQ(p.code, 0) << p.out;
+  const auto j = nlohmann::ordered_json::parse(p.out);
+  EXPECT_EQ(j["to_ecu"], 0);
+  EXPECT_EQ(j["to_controller"], 0);
+  EXPECT_EQ(j["injected"].size(), 6u) << j;
+  EXPECT_TRUE(j["ended"].is_string()) << j;
+}
+
 // One help format over every subcommand: the option column is the name and its type (or its
 // choices), never CLI11's "=DEFAULT" or ":RANGE"; a default is written "(default: X)", a range
 // "(range [a, b])"; every real-valued option names its unit in brackets ("[-]": none).
