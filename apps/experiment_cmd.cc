@@ -55,7 +55,7 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
   const std::string what = s.contains("scenario") ? "scenario " + s["scenario"].get<std::string>()
                                                   : "experiment " + s["experiment"].get<std::string>();
   fmt::print("{}: {} -> {}, path {:.1f} s\n", what, s["from"].dump(), s["to"].dump(), s["path_duration_s"].get<double>());
-  size_t width = 12;  // the longest run name: a scenario's references are NAME-uncompensated
+  size_t width = 13;  // the longest run name: uncompensated (-paper)
   for (const auto& r : s["runs"]) width = std::max(width, r["name"].get<std::string>().size());
   for (const auto& r : s["runs"]) {
     fmt::print("  run {:{}} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  adaptation {:3}  {}\n",

@@ -145,8 +145,11 @@ namespace {
 // table, so that they are validated like the file's.
 std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
   if (!o.scenario_file.empty()) {  // the references first, in the named experiments' order
-    const RunSpec run = scenario::LoadScenario(o.scenario_file).run;
+    RunSpec run = scenario::LoadScenario(o.scenario_file).run;
     std::vector<RunSpec> specs{UnloadedReference(run)};
+    // Named for what it is beside its references (its CSV NAME_compensated.csv); an unloaded run
+    // without a compensator is its reference's twin and keeps the scenario's name.
+    if (RunPartName(run) != specs[0].name) run.name = RunPartName(run);
     if (Compensated(run)) specs.push_back(UncompensatedReference(run));
     specs.push_back(run);
     return specs;
@@ -154,7 +157,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
   std::vector<std::string> runs;
   if (o.name == "lab-path" || o.name == "sim-path") {
     // Ours, then the same three in the paper's configuration (ControllerConfig::Paper).
-    runs = {"no-payload", "payload", "compensated", "no-payload-paper", "payload-paper", "compensated-paper"};
+    runs = {"unloaded", "uncompensated", "compensated", "unloaded-paper", "uncompensated-paper", "compensated-paper"};
   } else if (o.name == "impulse") {
     runs = {"dynamic-off", "dynamic-on"};
   } else {

@@ -19,14 +19,36 @@ using namespace crane::sim;  // the plant
 
 namespace {
 
-// The CSV's columns, one row per controller step. Units in the names.
-constexpr const char* kHeader =
-    "time_s,ref_main_m,ref_knuckle_m,ref_telescope_m,modref_main_m,modref_knuckle_m,modref_telescope_m,"
-    "x_main_m,x_knuckle_m,x_telescope_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa,p_a_knuckle_pa,p_b_knuckle_pa,"
-    "p_a_telescope_pa,p_b_telescope_pa,u_ff_main,u_ff_knuckle,u_ff_telescope,u_fb_main,u_fb_knuckle,"
-    "u_fb_telescope,u_comp,u_main,u_knuckle,u_telescope,payload_estimate_kg\n";
+// One CSV row into one buffer (no allocation per value).
+void PrintRow(io::AtomicFile& csv, const std::vector<TraceColumn>& columns, const std::vector<double>& row) {
+  fmt::memory_buffer b;
+  for (size_t i = 0; i < row.size(); ++i) {
+    if (i) b.push_back(',');
+    if (columns[i].fixed) {
+      fmt::format_to(std::back_inserter(b), "{:.{}f}", row[i], columns[i].digits);
+    } else {
+      fmt::format_to(std::back_inserter(b), "{:.{}g}", row[i], columns[i].digits);
+    }
+  }
+  b.push_back('\n');
+  csv.Write(std::string_view(b.data(), b.size()));
+}
 
 }  // namespace
+
+const std::vector<TraceColumn>& TraceColumns() {
+  // 9 significant digits; the time on its 10 ms grid; the payload estimate's kg to 6.
+  static const std::vector<TraceColumn> columns{
+      {"time_s", 2, true},        {"ref_main_m", 9},         {"ref_knuckle_m", 9},      {"ref_telescope_m", 9},
+      {"modref_main_m", 9},        {"modref_knuckle_m", 9},   {"modref_telescope_m", 9}, {"x_main_m", 9},
+      {"x_knuckle_m", 9},          {"x_telescope_m", 9},      {"tip_x_m", 9},            {"tip_z_m", 9},
+      {"p_a_main_pa", 9},          {"p_b_main_pa", 9},        {"p_a_knuckle_pa", 9},     {"p_b_knuckle_pa", 9},
+      {"p_a_telescope_pa", 9},     {"p_b_telescope_pa", 9},   {"u_ff_main", 9},          {"u_ff_knuckle", 9},
+      {"u_ff_telescope", 9},       {"u_fb_main", 9},          {"u_fb_knuckle", 9},       {"u_fb_telescope", 9},
+      {"u_comp", 9},               {"u_main", 9},             {"u_knuckle", 9},          {"u_telescope", 9},
+      {"payload_estimate_kg", 6}};
+  return columns;
+}
 
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const controller::DeflectionEstimator* estimator, const std::string& csv_path,
@@ -57,7 +79,14 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   r.unloaded_tip_z = unloaded_tip_z;
   io::AtomicFile csv(csv_path);  // a failed run leaves no CSV
   csv.OpenOrThrow();
-  csv.Write(kHeader);
+  const auto& columns = TraceColumns();
+  {
+    std::string header;
+    for (const auto& c : columns) header += (header.empty() ? "" : ",") + std::string(c.name);
+    csv.Write(header + "\n");
+  }
+  r.columns.resize(columns.size());
+  std::vector<double> row(columns.size());
   const double ts = controller::kControlPeriod;
   const long ticks = std::lround(spec.duration / ts);
   controller::CraneState state;
@@ -86,16 +115,19 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     r.u_comp.push_back(o.u_comp);
     r.omega_f.push_back(o.omega_f);
     r.frequency_updates = o.frequency_updates;
-    if (csv.get()) {
-      csv.Print("{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-                "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
-                "{:.9g},{:.9g},{:.9g},{:.6g}\n",
-                t, o.reference[0], o.reference[1], o.reference[2], o.modified_reference[0], o.modified_reference[1],
-                o.modified_reference[2], state.position[0], state.position[1], state.position[2], tip.x, tip.z,
-                state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1], state.p_a[2], state.p_b[2], o.u_ff[0],
-                o.u_ff[1], o.u_ff[2], o.u_fb[0], o.u_fb[1], o.u_fb[2], o.u_comp, o.command.u[0], o.command.u[1],
-                o.command.u[2], o.payload_kg);
-    }
+    row = {t,
+           o.reference[0], o.reference[1], o.reference[2],
+           o.modified_reference[0], o.modified_reference[1], o.modified_reference[2],
+           state.position[0], state.position[1], state.position[2],
+           tip.x, tip.z,
+           state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1], state.p_a[2], state.p_b[2],
+           o.u_ff[0], o.u_ff[1], o.u_ff[2],
+           o.u_fb[0], o.u_fb[1], o.u_fb[2],
+           o.u_comp,
+           o.command.u[0], o.command.u[1], o.command.u[2],
+           o.payload_kg};
+    for (size_t i = 0; i < row.size(); ++i) r.columns[i].push_back(row[i]);
+    if (csv.get()) PrintRow(csv, columns, row);
   }
   r.simulated_s = std::round(d->time * 1e6) / 1e6;  // the sum of 1 ms steps, to the microsecond
   r.window = spec.verdict.window;
@@ -108,11 +140,24 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
   return r;
 }
 
+namespace {
+
+std::string PaperSuffixed(const char* part, const std::string& name) {
+  return std::string(part) + (name.ends_with("-paper") ? "-paper" : "");
+}
+
+}  // namespace
+
+std::string RunPartName(const RunSpec& run) {
+  const char* part = run.payload_kg == 0.0 ? "unloaded" : Compensated(run) ? "compensated" : "uncompensated";
+  return PaperSuffixed(part, run.name);
+}
+
 bool Compensated(const RunSpec& run) { return run.controller.static_compensation || run.controller.dynamic_compensation; }
 
 RunSpec UncompensatedReference(const RunSpec& run) {
   RunSpec r = run;
-  r.name = run.name + "-uncompensated";
+  r.name = PaperSuffixed("uncompensated", run.name);
   auto& c = r.controller;
   c.static_compensation = c.dynamic_compensation = c.payload_adaptation = false;
   // What only the compensators read takes its default, so that cases differing only there share
@@ -134,7 +179,7 @@ RunSpec UncompensatedReference(const RunSpec& run) {
 
 RunSpec UnloadedReference(const RunSpec& run) {
   RunSpec r = UncompensatedReference(run);
-  r.name = run.name + "-unloaded";
+  r.name = PaperSuffixed("unloaded", run.name);
   r.payload_kg = 0.0;
   // No payload, nothing for a load impulse to push: 4000 N on the empty hook rings the tip by far
   // more than the loaded crane, and the reference is for the static deflection alone.

@@ -22,6 +22,16 @@ using scenario::ModelOverrides;
 using scenario::PathDuration;
 using scenario::RunSpec;
 
+// The trace's columns, one row per controller step, units in the names: the CSV's header and, in
+// this order, RunResult::columns. The CSV prints each with `digits` significant digits (%.Ng),
+// or `digits` decimals when `fixed` (%.Nf: the time).
+struct TraceColumn {
+  const char* name;
+  int digits;
+  bool fixed = false;
+};
+const std::vector<TraceColumn>& TraceColumns();
+
 struct RunResult {
   std::string name;
   double unloaded_tip_z = NAN;        // static tip z without payload at the path's end [m]
@@ -29,6 +39,9 @@ struct RunResult {
   std::vector<double> time, tip_x, tip_z;  // 100 Hz [s, m]
   std::vector<double> u_comp;
   std::vector<double> omega_f;        // the bandpass centre [rad/s]
+  // Every column of the CSV (TraceColumns()'s order), unrounded: the CSV prints these numbers. The
+  // vectors above are the ones the metrics read, kept apart so that no caller indexes columns.
+  std::vector<std::vector<double>> columns;
   int frequency_updates = 0;          // accepted periods of the frequency identification, at the end
   double simulated_s = 0.0;
   bool completed = true;              // ran to its end (no divergence, no fault)
@@ -54,10 +67,15 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
                       const ControllerHook& after_step = {});
 
 // The reference runs a run's metrics need: the same plant, path and gains with no payload, no
-// compensator and no load impulse (the paper's "no payload" run), and with the payload and its
-// impulses but no compensator.
+// compensator and no load impulse (named "unloaded"), and with the payload and its impulses but no
+// compensator ("uncompensated"); "-paper" added for a run of the paper's configuration.
 RunSpec UnloadedReference(const RunSpec& run);
 RunSpec UncompensatedReference(const RunSpec& run);
 bool Compensated(const RunSpec& run);
+
+// A comparison's runs are named for what they are, the names the palette shows (renders/palette.h):
+// "unloaded" (no payload), "compensated" (a compensator on), else "uncompensated"; with "-paper"
+// when `name` is a run of the paper's configuration (ends in "-paper").
+std::string RunPartName(const RunSpec& run);
 
 }  // namespace crane::studies

@@ -73,7 +73,7 @@ if grep -rlaF -e "$src" -e "$tree" "$stage"; then fail "the staged files above n
 ok "defaults beside the program: the staged install's found, the program alone names $t/alone/share/crane/...; no staged file names $src"
 
 # 3. The lab path's three runs, native and arm64, each against a fresh x86 ECU (synchronous mode).
-# The arm64 runs: no-payload and payload with the staged scenarios and weights named by flags; the
+# The arm64 runs: unloaded and uncompensated with the staged scenarios and weights named by flags; the
 # compensated one with neither flag (the installed defaults).
 sync_pair() {  # ecu-scenario tag program deploy-args... -> leaves $t/TAG.*
   local scenario="$1" tag="$2" program="$3" a=$port b=$((port + 1)) status=0
@@ -88,11 +88,11 @@ sync_pair() {  # ecu-scenario tag program deploy-args... -> leaves $t/TAG.*
 }
 final_z() { sed -n 's/.*final tip z \([-0-9.]*\) m.*/\1/p' "$t/$1.ecu.out"; }
 reduction() {
-  awk -v a="$(final_z "$1-no-payload")" -v b="$(final_z "$1-payload")" -v c="$(final_z "$1-compensated")" \
+  awk -v a="$(final_z "$1-unloaded")" -v b="$(final_z "$1-uncompensated")" -v c="$(final_z "$1-compensated")" \
     'BEGIN { u = b - a; k = c - a; if (k < 0) k = -k; if (u < 0) u = -u; printf "%.3f", 100 * (1 - k / u) }'
 }
 start=$SECONDS
-for run in no-payload payload compensated; do
+for run in unloaded uncompensated compensated; do
   if [ "$run" = compensated ]; then
     sync_pair "$lab/$run.yaml" "arm-$run" on_arm
   else
@@ -101,12 +101,12 @@ for run in no-payload payload compensated; do
   sync_pair "$lab/$run.yaml" "x86-$run" "$native" --scenario "$lab/$run.yaml"
 done
 r_arm=$(reduction arm); r_x86=$(reduction x86)
-echo "lab path, synchronous: arm64 under qemu ${r_arm}% (tip z $(final_z arm-no-payload), $(final_z arm-payload), $(final_z arm-compensated) m);" \
-  "x86 ${r_x86}% (tip z $(final_z x86-no-payload), $(final_z x86-payload), $(final_z x86-compensated) m); $((SECONDS - start)) s"
+echo "lab path, synchronous: arm64 under qemu ${r_arm}% (tip z $(final_z arm-unloaded), $(final_z arm-uncompensated), $(final_z arm-compensated) m);" \
+  "x86 ${r_x86}% (tip z $(final_z x86-unloaded), $(final_z x86-uncompensated), $(final_z x86-compensated) m); $((SECONDS - start)) s"
 
 # The bus carries the valve commands quantized to 1/32767; the two builds' commands differ by far
 # less (below), so the frames, and with them the plant's every row, are the same.
-for run in no-payload payload compensated; do
+for run in unloaded uncompensated compensated; do
   cmp -s "$t/arm-$run.ecu.csv" "$t/x86-$run.ecu.csv" || fail "$run: the ECU's CSV differs between arm64 and x86"
 done
 [ "$r_arm" = "$r_x86" ] || fail "the reduction is $r_arm% with arm64, $r_x86% with x86"
@@ -122,7 +122,7 @@ ok "lab path reduction $r_arm% with arm64 and with x86; the ECU's CSVs byte-iden
 # instruction set; C++'s default is -ffp-contract=fast even with -std=c++20) and x86-64 without -mfma
 # has none; and glibc's libm on x86-64 picks FMA variants of exp, sin and the rest at run time
 # (docs/can.md, "Building for a target").
-for run in no-payload payload compensated; do
+for run in unloaded uncompensated compensated; do
   [ "$(wc -l < "$t/arm-$run.deploy.csv")" -eq "$(wc -l < "$t/x86-$run.deploy.csv")" ] || fail "$run: row counts differ"
   paste -d, "$t/arm-$run.deploy.csv" "$t/x86-$run.deploy.csv" | awk -F, -v run="$run" '
     NR == 1 { n = NF / 2; next }

@@ -228,7 +228,7 @@ TEST(Cli, DiskFullWhileWritingIsExitCode1AndLeavesNothing) {
 TEST(Cli, BadSweepIsExitCode2AndWritesNothing) {
   const std::string dir = ::testing::TempDir() + "/cli_bad_sweep";
   ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
-  std::ofstream(dir + "/s.yaml") << "base: " << CRANE_SOURCE_DIR << "/scenarios/lab-path/payload.yaml\nproduct:\n  payload: [300, -1]\n";
+  std::ofstream(dir + "/s.yaml") << "base: " << CRANE_SOURCE_DIR << "/scenarios/lab-path/uncompensated.yaml\nproduct:\n  payload: [300, -1]\n";
   EXPECT_TRUE(IsUsageError(RunCrane("batch " + dir + "/s.yaml --out " + dir + "/out"), dir + "/s.yaml:3: payload: case-0001"));
   EXPECT_NE(std::system(("test -e " + dir + "/out").c_str()), 0) << "nothing written";
 }

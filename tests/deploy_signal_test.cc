@@ -92,7 +92,7 @@ class Waits : public ::testing::Test {
     }
     ASSERT_TRUE(ecu_.bus) << "no free loopback port";
     d_.can = fmt::format("udp:{}:{}", port_, port_ + 1);
-    d_.scenario = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/payload.yaml");
+    d_.scenario = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/uncompensated.yaml");
     d_.stop = &stop_;
     d_.signals = &signals_;
   }

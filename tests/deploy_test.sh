@@ -40,8 +40,8 @@ sync_pair() {  # scenario tag [deploy program] -> leaves $t/TAG.*
 final_z() { sed -n 's/.*final tip z \([-0-9.]*\) m.*/\1/p' "$t/$1.ecu.out"; }
 
 # 1. Synchronous mode: the reduction over the bus beside lockstep.
-for run in no-payload payload compensated; do sync_pair "$lab/$run.yaml" "$run"; done
-z0=$(final_z no-payload); z1=$(final_z payload); z2=$(final_z compensated)
+for run in unloaded uncompensated compensated; do sync_pair "$lab/$run.yaml" "$run"; done
+z0=$(final_z unloaded); z1=$(final_z uncompensated); z2=$(final_z compensated)
 deployed=$(awk -v a="$z0" -v b="$z1" -v c="$z2" 'BEGIN { u = b - a; k = c - a; if (k < 0) k = -k; if (u < 0) u = -u; printf "%.3f", 100 * (1 - k / u) }')
 lockstep=$("$crane" experiment lab-path --json --out "$t/lockstep" | sed -n 's/^  "reduction_pct": \([-0-9.e]*\),*$/\1/p')
 echo "sync over UDP: reduction ${deployed}% (tip z $z0, $z1, $z2 m); lockstep: ${lockstep}%"
@@ -53,7 +53,7 @@ ok "sync mode: lab-path reduction $deployed% over the bus, $lockstep% in lockste
 
 # 1b. The plant over the bus is the lockstep's plant: a soft crane (model override) with two impulses
 # ends where the lockstep run of the same scenario ends (crane batch, one case).
-{ cat "$lab/payload.yaml"; printf 'impulses:\n  - {time: 22, duration: 0.1, force: 4000}\n  - {time: 30, duration: 0.1, force: -3000}\n'
+{ cat "$lab/uncompensated.yaml"; printf 'impulses:\n  - {time: 22, duration: 0.1, force: 4000}\n  - {time: 30, duration: 0.1, force: -3000}\n'
   printf 'model_overrides:\n  flex_stiffness: 1.3e6\n'; } > "$t/soft.yaml"
 # The soft crane still rings 10 s after its second impulse: not settled, which the spec allows here.
 printf 'base: soft.yaml\nname: soft\nspec:\n  verdict: [settled, not_settled]\n' > "$t/soft-sweep.yaml"
@@ -104,9 +104,9 @@ ok "replay --json: $(python3 -c 'import json,sys; j=json.load(open(sys.argv[1]))
 
 # 4. Real time: the ECU killed mid-run -> fault at once, neutral from then on, exit 1.
 a=$port; b=$((port + 1)); port=$((port + 2))
-"$crane" ecu-sim --can "udp:$b:$a" --scenario "$lab/payload.yaml" > /dev/null 2>&1 &
+"$crane" ecu-sim --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > /dev/null 2>&1 &
 ecu=$!; pids+=("$ecu")
-"$crane" deploy --can "udp:$a:$b" --scenario "$lab/payload.yaml" --csv "$t/killed.csv" > "$t/killed.out" 2> "$t/killed.err" &
+"$crane" deploy --can "udp:$a:$b" --scenario "$lab/uncompensated.yaml" --csv "$t/killed.csv" > "$t/killed.out" 2> "$t/killed.err" &
 dep=$!; pids+=("$dep")
 wait_for "$t/killed.err" "crane ECU ready"
 sleep 0.5
@@ -147,9 +147,9 @@ grep -q "ended: the controller stopped" "$t/sigint.ecu.out" || fail "the ECU did
 ok "SIGINT: $(cat "$t/sigint.out")"
 
 # 5b. The tracking watchdog: a limit no real motion keeps (0.1 mm for 5 cycles) trips, neutral at once, exit 1.
-printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/payload.yaml" - > "$t/watchdog.yaml"
+printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/uncompensated.yaml" - > "$t/watchdog.yaml"
 a=$port; b=$((port + 1)); port=$((port + 2))
-"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > /dev/null 2>&1 &
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > /dev/null 2>&1 &
 ecu=$!; pids+=("$ecu")
 status=0
 "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/watchdog.yaml" --csv "$t/watchdog.csv" > "$t/watchdog.out" 2> /dev/null || status=$?
@@ -162,7 +162,7 @@ awk -F, 'NR > 1 && $2 == 2 { f = 1 } f && ($11 != 0 || $12 != 0 || $13 != 0) { b
 ok "tracking watchdog: $(cat "$t/watchdog.out")"
 # The same run with --json: one object on stdout, the fault and the verdict in it, the same exit code.
 a=$port; b=$((port + 1)); port=$((port + 2))
-"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > /dev/null 2>&1 &
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > /dev/null 2>&1 &
 ecu=$!; pids+=("$ecu")
 status=0
 "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/watchdog.yaml" --json > "$t/watchdog.json" 2> /dev/null || status=$?
@@ -187,10 +187,10 @@ awk -v x="$took" 'BEGIN { exit !(x < 10) }' || fail "deploy with no ECU took $to
 ok "no ECU: exit 1 after $took s: $(cat "$t/none.out")"
 
 # 7. The scenario's start 30 mm off the crane's pose: refused (exit 2) naming both poses; 5 mm off: starts there, gently.
-sed 's/from: \[0.395,/from: [0.425,/' "$lab/payload.yaml" > "$t/off30.yaml"
-sed 's/from: \[0.395,/from: [0.400,/' "$lab/payload.yaml" > "$t/off5.yaml"
+sed 's/from: \[0.395,/from: [0.425,/' "$lab/uncompensated.yaml" > "$t/off30.yaml"
+sed 's/from: \[0.395,/from: [0.400,/' "$lab/uncompensated.yaml" > "$t/off5.yaml"
 a=$port; b=$((port + 1)); port=$((port + 2))
-"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/off30.ecu.out" 2>&1 &
+"$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > "$t/off30.ecu.out" 2>&1 &
 ecu=$!; pids+=("$ecu")
 status=0
 "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/off30.yaml" > "$t/off30.out" 2> "$t/off30.err" || status=$?
@@ -202,7 +202,7 @@ grep -q "ended: the controller stopped" "$t/off30.ecu.out" || fail "the ECU was 
 ok "30 mm off: exit 2: $(grep 'not started' "$t/off30.err")"
 a=$port; b=$((port + 1)); port=$((port + 2))
 sync_pair_mixed() {
-  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/off5.ecu.out" 2>&1 &
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > "$t/off5.ecu.out" 2>&1 &
   local ecu=$!; pids+=("$ecu")
   "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/off5.yaml" --csv "$t/off5.csv" > "$t/off5.out" 2> "$t/off5.err" \
     || fail "deploy 5 mm off: $(cat "$t/off5.err")"
@@ -211,7 +211,7 @@ sync_pair_mixed() {
 sync_pair_mixed
 # Before the path's start (0.5 s) the commands are those of the run that named the crane's pose exactly: no step.
 maxu() { awk -F, 'NR > 1 && $1 < 0.5 { for (i = 11; i <= 12; i++) { u = $i < 0 ? -$i : $i; if (u > m) m = u } } END { printf "%.4f", m }' "$1"; }
-m5=$(maxu "$t/off5.csv"); m0=$(maxu "$t/payload.deploy.csv")
+m5=$(maxu "$t/off5.csv"); m0=$(maxu "$t/uncompensated.deploy.csv")
 awk -v a="$m5" -v b="$m0" 'BEGIN { d = a - b; exit !(d < 1e-3 && d > -1e-3) }' \
   || fail "5 mm off, max |u| before the path is $m5, with the exact start $m0: a valve stepped at start-up"
 ok "5 mm off: started from the measured pose; max |u| before the path $m5 (exact start: $m0)"
@@ -223,7 +223,7 @@ hold() {  # tag main-offset-m [extra yaml]
   printf 'name: %s\npayload: 581\nduration: 6\npath:\n  from: [%s, 0.6151, 4.168]\n  to: [%s, 0.6151, 4.168]\n%b' \
     "$1" "$2" "$2" "${3:-}" > "$t/$1.yaml"
   a=$port; b=$((port + 1)); port=$((port + 2))
-  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/$1.ecu.out" 2>&1 &
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > "$t/$1.ecu.out" 2>&1 &
   local ecu=$!; pids+=("$ecu")
   "$crane" deploy --sync --can "udp:$a:$b" --scenario "$t/$1.yaml" --csv "$t/$1.csv" > "$t/$1.out" 2> "$t/$1.err" \
     || fail "deploy $1: $(cat "$t/$1.out" "$t/$1.err")"
@@ -240,7 +240,7 @@ echo "start steps: hold 9 mm off: first cycle max |du| $first9, before the path 
 awk -v a="$first9" -v b="$pre9" -v c="$first50" -v d="$pre50" 'BEGIN { exit !(a < 0.01 && c < 0.01 && b < 0.01 && d < 0.01) }' \
   || fail "a valve stepped at start: first cycle $first9 / $first50, before the path $pre9 / $pre50"
 ok "no step at start: hold 9 mm off, first-cycle |du| $first9 (before the path $pre9); 50 mm off, $first50 ($pre50)"
-printf 'deploy:\n  start_tolerance: 0.3\n' | cat "$lab/payload.yaml" - > "$t/tol.yaml"
+printf 'deploy:\n  start_tolerance: 0.3\n' | cat "$lab/uncompensated.yaml" - > "$t/tol.yaml"
 status=0; "$crane" deploy --sync --can "udp:$port:$((port + 1))" --scenario "$t/tol.yaml" > /dev/null 2> "$t/tol.err" || status=$?
 [ "$status" -eq 2 ] && grep -q "tol.yaml:[0-9]*: deploy.start_tolerance: 0.3 is outside \[0, 0.05\] m" "$t/tol.err" \
   || fail "start_tolerance 0.3 was not refused (exit $status): $(cat "$t/tol.err")"

@@ -223,7 +223,7 @@ TEST(Experiment, ByteIdenticalCsvForOneAndTwoJobs) {
     ASSERT_TRUE(r.ok);
     dirs.push_back(dir);
   }
-  for (const char* run : {"no-payload", "payload", "compensated"}) {
+  for (const char* run : {"unloaded", "uncompensated", "compensated"}) {
     const std::string name = std::string("sim-path_") + run + ".csv";
     const std::string a = ReadAll(dirs[0] + "/" + name), b = ReadAll(dirs[1] + "/" + name);
     EXPECT_GT(a.size(), 100000u) << name;

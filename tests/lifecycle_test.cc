@@ -176,7 +176,7 @@ TEST(Lifecycle, AFaultLatchesUntilResetAndEveryCommandIsNeutral) {
 
 // The simulated crane: a refused Read does not step the physics; the valves open only while active.
 TEST(Lifecycle, SimulatedCraneStepsAndDrivesOnlyWhenAllowed) {
-  const auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/payload.yaml");
+  const auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/uncompensated.yaml");
   auto model = sim::LoadModel(sim::DefaultModelPath());
   auto data = sim::MakeData(model.get());
   const sim::CraneModel crane(model.get());

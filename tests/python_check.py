@@ -109,17 +109,29 @@ def check_run_against_cli(root, crane, work):
           f"(static deflection {m['static_deflection_mm']!r} mm, reduction {m['reduction_pct']!r}%, "
           f"motion max |dz| {m['motion_max_z_mm']!r} mm)")
     assert compared > 20, compared
-    # Each run's trace against the CLI's CSV, at the CSV's precision (studies/experiment.cc: %.2f, %.9g).
+    # Each run's trace against the CLI's CSV: every column, under the CSV's name and in its order, each number
+    # printed at the CSV's precision the CSV's text (studies/lockstep.cc: %.2f for the time, %.6g for the
+    # payload estimate, else %.9g). The runs are named for what they are, the CSV files too.
+    assert list(ours.traces) == ["unloaded", "uncompensated", "compensated"], list(ours.traces)
+    assert [r["name"] for r in ours.summary["runs"]] == list(ours.traces), ours.summary["runs"]
+    numbers = 0
     for name, trace in ours.traces.items():
         with open(out / f"compensated_{name}.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
-        assert len(rows) == len(trace["tip_z_m"]), (name, len(rows), len(trace["tip_z_m"]))
-        for column, fmt in (("time_s", ".2f"), ("tip_x_m", ".9g"), ("tip_z_m", ".9g"), ("u_comp", ".9g")):
-            text = [format(v, fmt) for v in trace[column]]
-            bad = [i for i, (a, b) in enumerate(zip(text, (r[column] for r in rows))) if a != b]
-            assert not bad, (name, column, bad[:3], text[bad[0]], rows[bad[0]][column])
-    print(f"the traces of {', '.join(ours.traces)}: time_s, tip_x_m, tip_z_m, u_comp the CSVs' to the digit "
-          f"({len(rows)} rows each)")
+            reader = csv.reader(f)
+            header = next(reader)
+            rows = list(reader)
+        assert list(crane_mujoco.TRACE_COLUMNS) == header, (crane_mujoco.TRACE_COLUMNS, header)
+        assert list(trace) == header + ["omega_f_rad_s"], (name, list(trace))
+        for i, column in enumerate(header):
+            values = trace[column]
+            assert values.dtype.name == "float64" and values.shape == (len(rows),), (name, column, values.shape)
+            fmt = ".2f" if column == "time_s" else ".6g" if column == "payload_estimate_kg" else ".9g"
+            text = [format(v, fmt) for v in values]
+            bad = [k for k, (a, row) in enumerate(zip(text, rows)) if a != row[i]]
+            assert not bad, (name, column, bad[:3], text[bad[0]], rows[bad[0]][i])
+            numbers += len(values)
+    print(f"the traces of {', '.join(ours.traces)}: all {len(header)} columns of the CSVs, each number the "
+          f"CSV's to the digit ({numbers} numbers, {len(rows)} rows per run)")
     return ours
 
 

@@ -204,7 +204,7 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   studies::ExperimentOptions plain = o.experiment;
   plain.out_dir = Dir("render_plain");
   studies::RunExperiment(plain);
-  for (const char* run : {"no-payload", "payload", "compensated"}) {
+  for (const char* run : {"unloaded", "uncompensated", "compensated"}) {
     const std::string name = std::string("/lab-path_") + run + ".csv";
     EXPECT_TRUE(ReadAll(o.experiment.out_dir + name) == ReadAll(plain.out_dir + name)) << name;
   }

@@ -49,7 +49,7 @@ std::string StallLog(const std::string& name, int cycles, const std::map<int, in
 }
 
 ReplayResult ReplayOf(const std::string& log) {
-  const auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/payload.yaml");
+  const auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/lab-path/uncompensated.yaml");
   return Replay(log, sc, nullptr, log + ".csv");
 }
 

@@ -61,13 +61,16 @@ TEST(Run, ScenarioFileReportsTheBatchRowsMetricsAndWritesTheExperimentsFiles) {
   EXPECT_EQ(j["scenario"], file);
   // The references first (the named experiments' order), then the scenario's run.
   ASSERT_EQ(j["runs"].size(), 3u) << r.out;
-  EXPECT_EQ(j["runs"][0]["name"], "short-unloaded");
+  EXPECT_EQ(j["runs"][0]["name"], "unloaded");
   EXPECT_EQ(j["runs"][0]["payload_kg"], 0.0);
-  EXPECT_EQ(j["runs"][1]["name"], "short-uncompensated");
+  EXPECT_EQ(j["runs"][1]["name"], "uncompensated");
   EXPECT_EQ(j["runs"][1]["dynamic_compensation"], false);
-  EXPECT_EQ(j["runs"][2]["name"], "short");
+  EXPECT_EQ(j["runs"][2]["name"], "compensated");  // each run named for what it is, as the palette shows it
   EXPECT_EQ(r.code, j["runs"][2]["ok"].get<bool>() ? 0 : 1) << "the exit code is the scenario's run's verdict";
-  for (const auto& run : j["runs"]) EXPECT_TRUE(std::filesystem::exists(run["csv"].get<std::string>())) << run;
+  for (const auto& run : j["runs"]) {
+    EXPECT_EQ(run["csv"], d + "/out/short_" + run["name"].get<std::string>() + ".csv");
+    EXPECT_TRUE(std::filesystem::exists(run["csv"].get<std::string>())) << run;
+  }
   EXPECT_TRUE(std::filesystem::exists(d + "/out/short_summary.json"));
   EXPECT_EQ(nlohmann::ordered_json::parse(ReadAll(d + "/out/short_summary.json"))["metrics"], j["metrics"]);
 
@@ -100,7 +103,7 @@ TEST(Run, UncompensatedScenarioHasOneReferenceAndNoReduction) {
   ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
   const auto j = nlohmann::ordered_json::parse(r.out);
   ASSERT_EQ(j["runs"].size(), 2u);
-  EXPECT_EQ(j["runs"][0]["name"], "short-unloaded");
+  EXPECT_EQ(j["runs"][0]["name"], "unloaded");
   EXPECT_TRUE(j["metrics"]["reduction_pct"].is_null());
   EXPECT_TRUE(j["metrics"]["static_deflection_mm"].is_number()) << j["null_reasons"];
   EXPECT_TRUE(j["metrics"]["motion_max_z_mm"].is_number()) << j["null_reasons"];

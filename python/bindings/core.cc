@@ -47,13 +47,12 @@ Array ToArray(std::vector<double> v) {
 mjModel* ModelAt(std::uintptr_t address) { return reinterpret_cast<mjModel*>(address); }
 mjData* DataAt(std::uintptr_t address) { return reinterpret_cast<mjData*>(address); }
 
-// One run's traces at 100 Hz, named as the CSV's columns (studies/experiment.cc).
+// One run's traces at 100 Hz: every column of its CSV under the CSV's name (studies::TraceColumns), the
+// unrounded numbers the CSV prints, and the bandpass centre the CSV does not have.
 nb::dict Traces(studies::RunResult& r) {
   nb::dict t;
-  t["time_s"] = ToArray(std::move(r.time));
-  t["tip_x_m"] = ToArray(std::move(r.tip_x));
-  t["tip_z_m"] = ToArray(std::move(r.tip_z));
-  t["u_comp"] = ToArray(std::move(r.u_comp));
+  const auto& columns = studies::TraceColumns();
+  for (size_t i = 0; i < columns.size() && i < r.columns.size(); ++i) t[columns[i].name] = ToArray(std::move(r.columns[i]));
   t["omega_f_rad_s"] = ToArray(std::move(r.omega_f));
   return t;
 }
@@ -141,6 +140,11 @@ NB_MODULE(_core, m) {
         "Where the shipped mjcf/, data/, scenarios/ and sweeps/ are (the package's folder).");
   m.def("share_dir", &core::ShareDir);
   m.def("mujoco_version", [] { return std::string(mj_versionString()); }, "The linked libmujoco's version.");
+  m.def("trace_columns", [] {
+    std::vector<std::string> names;
+    for (const auto& c : crane::studies::TraceColumns()) names.emplace_back(c.name);
+    return names;
+  }, "The CSV's columns, in its order: the keys of each run's traces (with omega_f_rad_s).");
   m.def("run", &Run, nb::arg("file"), nb::arg("out_dir") = "", nb::arg("jobs") = 0,
         "Runs a scenario file with its reference runs: (summary as JSON text, {run: {column: array}}).");
 

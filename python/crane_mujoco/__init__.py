@@ -44,6 +44,7 @@ from . import _core  # noqa: E402  (after the plugins: it links the library just
 from ._core import Controller, InputError, IoError, Scenario  # noqa: E402,F401
 
 _core.set_share_dir(str(HERE))
+TRACE_COLUMNS = tuple(_core.trace_columns())  # the CSV's header, in its order
 
 
 def shipped(relative):
@@ -99,7 +100,10 @@ def tip(model, data):
 @dataclass
 class Result:
     """A scenario's runs: the summary `crane run --json` prints, and each run's traces at 100 Hz as NumPy arrays
-    ({run name: {"time_s", "tip_x_m", "tip_z_m", "u_comp", "omega_f_rad_s"}})."""
+    ({run name: {column: array}}): every column of the run's CSV under its name (TRACE_COLUMNS, the numbers the
+    CSV prints before its rounding), and "omega_f_rad_s", the bandpass centre. The runs are named "unloaded",
+    "uncompensated" (when the scenario has a compensator) and the scenario's own run by what it is, "compensated"
+    (or "uncompensated" without a compensator)."""
     summary: dict
     traces: dict
 

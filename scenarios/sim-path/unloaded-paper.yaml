@@ -1,7 +1,7 @@
 # Section 6, the simulation path ([1.38, 1.8, 4] -> [1.43, 1.85, 2] pin-to-pin),
-# run "payload", with the load impulse at t = 20 s.
-name: payload
-payload: 581  # kg
+# run "unloaded", with the load impulse at t = 20 s.
+name: unloaded-paper
+payload: 0  # kg
 duration: 40       # s
 path:
   from: [0.395, 0.615, 4.0]
@@ -14,3 +14,4 @@ controller:
   position_control: true
   static_compensation: false
   dynamic_compensation: false
+  preset: paper                  # proportional loops, eq. 66 with u~ 0.01, no payload adaptation

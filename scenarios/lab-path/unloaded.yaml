@@ -1,6 +1,6 @@
-# Section 7, the laboratory path, run "payload" (docs/scenario.md for every key).
-name: payload
-payload: 581  # kg
+# Section 7, the laboratory path, run "unloaded" (docs/scenario.md for every key).
+name: unloaded
+payload: 0  # kg
 path:
   from: [0.395, 0.6151, 4.168]   # x_m, x_k, x_t [m], sensor coordinates
   to: [0.4869, 0.6161, 2.015]

@@ -1,5 +1,5 @@
-# Section 7, the laboratory path, run "no-payload" in the paper's configuration (docs/scenario.md for every key).
-name: no-payload-paper
+# Section 7, the laboratory path, run "unloaded" in the paper's configuration (docs/scenario.md for every key).
+name: unloaded-paper
 payload: 0  # kg
 path:
   from: [0.395, 0.6151, 4.168]   # x_m, x_k, x_t [m], sensor coordinates

@@ -1,6 +1,6 @@
-# Section 7, the laboratory path, run "no-payload" (docs/scenario.md for every key).
-name: no-payload
-payload: 0  # kg
+# Section 7, the laboratory path, run "uncompensated" (docs/scenario.md for every key).
+name: uncompensated
+payload: 581  # kg
 path:
   from: [0.395, 0.6151, 4.168]   # x_m, x_k, x_t [m], sensor coordinates
   to: [0.4869, 0.6161, 2.015]

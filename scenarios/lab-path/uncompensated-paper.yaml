@@ -1,5 +1,5 @@
-# Section 7, the laboratory path, run "payload" in the paper's configuration (docs/scenario.md for every key).
-name: payload-paper
+# Section 7, the laboratory path, run "uncompensated" in the paper's configuration (docs/scenario.md for every key).
+name: uncompensated-paper
 payload: 581  # kg
 path:
   from: [0.395, 0.6151, 4.168]   # x_m, x_k, x_t [m], sensor coordinates
