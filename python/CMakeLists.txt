@@ -27,9 +27,9 @@ find_package(nanobind CONFIG REQUIRED PATHS "${CMAKE_BINARY_DIR}/staged/nanobind
 set_property(TARGET crane_plugins_static PROPERTY SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/bindings/no_plugins.cc")
 target_link_libraries(crane_plugins_static PUBLIC crane_plugins)
 
-nanobind_add_module(_core NB_STATIC bindings/core.cc)
+nanobind_add_module(_core NB_STATIC bindings/core.cc "${PROJECT_SOURCE_DIR}/renders/palette.cc")  # the palette only: no renderer
 target_link_libraries(_core PRIVATE crane::studies crane::sim crane::scenario crane::controller crane::core
-                      nlohmann_json::nlohmann_json crane_warnings)
+                      nlohmann_json::nlohmann_json fmt::fmt crane_warnings)
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN;$ORIGIN/../mujoco")
 set_target_properties(crane_plugins PROPERTIES INSTALL_RPATH "$ORIGIN/../mujoco")
 

@@ -159,7 +159,7 @@ std::vector<RunSpec> ExperimentRunsAsSpecified(const ExperimentOptions& o) {
     // Ours, then the same three in the paper's configuration (ControllerConfig::Paper).
     runs = {"unloaded", "uncompensated", "compensated", "unloaded-paper", "uncompensated-paper", "compensated-paper"};
   } else if (o.name == "impulse") {
-    runs = {"dynamic-off", "dynamic-on"};
+    runs = {"uncompensated", "compensated"};  // the dynamic compensator off, on
   } else {
     throw InputError(fmt::format("unknown experiment '{}' (one of lab-path, sim-path, impulse)", o.name));
   }

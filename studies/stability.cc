@@ -153,7 +153,7 @@ StabilityReport RunStability(const StabilityOptions& o) {
   });
 
   if (o.time_domain) {
-    // Figure 29's run (scenarios/impulse/dynamic-on.yaml) at each pose: the
+    // Figure 29's run (scenarios/impulse/compensated.yaml) at each pose: the
     // shipped k_pL with its impulse, and `below`, `above` times the margin
     // with the smaller check impulse.
     const auto base = LoadModel(report.model);

@@ -158,7 +158,7 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
   png.read(magic.data(), 4);
   EXPECT_EQ(magic.substr(1, 3), "PNG");
   EXPECT_FALSE(std::ifstream(out + "/impulse_deflection.png.tmp").good());
-  for (const char* run : {"dynamic-off", "dynamic-on"}) {
+  for (const char* run : {"uncompensated", "compensated"}) {
     std::ifstream f(out + "/impulse_" + run + ".csv");
     std::string header;
     ASSERT_TRUE(std::getline(f, header)) << run;

@@ -11,16 +11,25 @@ cd "$t"  # the shipped scenario, found inside the package: nothing of the checko
 PYTHONDONTWRITEBYTECODE=1 "$python" "$root/examples/python/lab_path.py" --out "$t/lab.png" > "$t/out.log" 2>&1 ||
   fail "lab_path.py: $(tail -5 "$t/out.log")"
 grep -q "reduction 99\.[0-9]*%" "$t/out.log" || fail "lab_path.py printed no 99% reduction: $(cat "$t/out.log")"
-"$python" - "$t/lab.png" <<'PY' || fail "the plot is not the lab path's"
+"$python" - "$t/lab.png" <<'PY' || fail "the plot is not the lab path's in the one palette"
 import sys
 import matplotlib.image as img
+import crane_mujoco
 a = img.imread(sys.argv[1])
 assert a.shape[:2] == (450, 800), a.shape
 rgb = a[..., :3]
-# matplotlib's first two colours (the uncompensated and the compensated runs) each on more than 300 pixels.
-for name, c in (("C0 blue", (0.12, 0.47, 0.71)), ("C1 orange", (1.0, 0.50, 0.05))):
-    n = (abs(rgb - c).max(axis=-1) < 0.05).sum()
-    assert n > 300, (name, n)
+def pixels(hex_colour):
+    c = tuple(int(hex_colour[i:i + 2], 16) / 255 for i in (1, 3, 5))
+    return int((abs(rgb - c).max(axis=-1) < 0.05).sum())
+# The uncompensated and compensated runs in the palette's colours (the video's, the CLI's PNGs'), each on more
+# than 300 pixels; matplotlib's own first two colours nowhere.
+assert crane_mujoco.PALETTE == {"unloaded": "#21b040", "uncompensated": "#00a8c7", "compensated": "#d121d1"}, \
+    crane_mujoco.PALETTE
+for part in ("uncompensated", "compensated"):
+    n = pixels(crane_mujoco.PALETTE[part])
+    assert n > 300, (part, n)
+for name, c in (("C0 blue", "#1f77b4"), ("C1 orange", "#ff7f0e")):
+    assert pixels(c) < 20, (name, pixels(c))
 PY
 ok "lab_path.py: $(cat "$t/out.log")"
 printf 'name: x\npayload: [1\n' > "$t/bad.yaml"

@@ -69,7 +69,7 @@ done
 sinfo -h -o %t | grep -q idle || { echo "FAIL: the node never came up"; tail -5 "$t"/*.log; exit 1; }
 
 # A 4-case sweep of short impulse runs.
-sed 's/^duration: 20/duration: 6/' "$src/scenarios/impulse/dynamic-on.yaml" > "$t/base.yaml"
+sed 's/^duration: 20/duration: 6/' "$src/scenarios/impulse/compensated.yaml" > "$t/base.yaml"
 printf 'base: base.yaml\nproduct:\n  payload: [300, 400, 500, 581]\n' > "$t/sweep.yaml"
 bash "$src/scripts/slurm_sweep.sh" "$t/sweep.yaml" "$t/cluster" 2 --partition=test
 for i in $(seq 240); do

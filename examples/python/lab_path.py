@@ -32,11 +32,12 @@ def main():
     for run in runs[1:]:
         trace = result.traces[run["name"]]
         dz_mm = (trace["tip_z_m"] - unloaded["tip_z_m"]) * 1e3
-        ax.plot(trace["time_s"], dz_mm, label=run["name"])
+        # Named and coloured as in the video and the CLI's PNGs (crane_mujoco.PALETTE).
+        ax.plot(trace["time_s"], dz_mm, label=crane_mujoco.part(run), color=crane_mujoco.colour(run))
     m = result.summary["metrics"]
     window = result.summary["motion"]["window_s"]
     ax.axvspan(window[0], window[1], color="0.92", label="the motion")
-    ax.axhline(0.0, color="0.4", linewidth=0.8)
+    ax.axhline(0.0, color=crane_mujoco.PALETTE["unloaded"], linewidth=0.8, label="unloaded")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("tip z - unloaded tip z [mm]")
     ax.set_title(f"{runs[-1]['name']}: static deflection {m['static_deflection_mm']:.2f} mm, "

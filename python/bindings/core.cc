@@ -24,6 +24,7 @@
 #include "controller/deflection_controller.h"
 #include "core/errors.h"
 #include "core/install_paths.h"
+#include "renders/palette.h"
 #include "scenario/scenario.h"
 #include "sim/model.h"
 #include "sim/plant.h"
@@ -140,6 +141,17 @@ NB_MODULE(_core, m) {
         "Where the shipped mjcf/, data/, scenarios/ and sweeps/ are (the package's folder).");
   m.def("share_dir", &core::ShareDir);
   m.def("mujoco_version", [] { return std::string(mj_versionString()); }, "The linked libmujoco's version.");
+  // The one palette (renders/palette.h, compiled into this module: no renderer), for plots of one's own.
+  m.def("palette", [] {
+    nb::dict d;
+    for (auto p : {crane::renders::Part::kUnloaded, crane::renders::Part::kUncompensated, crane::renders::Part::kCompensated})
+      d[crane::renders::PartName(p)] = crane::renders::PartColour(p).Hex();
+    return d;
+  }, "Each run's part and its colour, as in the video and every PNG: {\"unloaded\": \"#21b040\", ...}.");
+  m.def("part_of", [](double payload_kg, bool static_compensation, bool dynamic_compensation) {
+    return std::string(crane::renders::PartName(crane::renders::PartOf(payload_kg, static_compensation, dynamic_compensation)));
+  }, nb::arg("payload_kg"), nb::arg("static_compensation"), nb::arg("dynamic_compensation"),
+     "A run's part from its payload and compensators: unloaded, uncompensated or compensated.");
   m.def("trace_columns", [] {
     std::vector<std::string> names;
     for (const auto& c : crane::studies::TraceColumns()) names.emplace_back(c.name);

@@ -45,6 +45,17 @@ from ._core import Controller, InputError, IoError, Scenario  # noqa: E402,F401
 
 _core.set_share_dir(str(HERE))
 TRACE_COLUMNS = tuple(_core.trace_columns())  # the CSV's header, in its order
+PALETTE = _core.palette()  # {"unloaded": "#21b040", "uncompensated": ..., "compensated": ...}: the video's, the PNGs'
+
+
+def part(run):
+    """A run of a summary's "runs" (its payload and compensators): "unloaded", "uncompensated" or "compensated"."""
+    return _core.part_of(run["payload_kg"], run["static_compensation"], run["dynamic_compensation"])
+
+
+def colour(run):
+    """A run's colour in the one palette (renders/palette.h), for plots of one's own: PALETTE[part(run)]."""
+    return PALETTE[part(run)]
 
 
 def shipped(relative):

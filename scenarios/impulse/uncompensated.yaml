@@ -1,6 +1,6 @@
-# Figure 29: position control off, only the dynamic compensator (dynamic-on), at
+# Figure 29: position control off, no compensator (run "uncompensated"; the summary's "off"), at
 # Figure 15's pose (x_t 3.288 m); the load lifted at t = 2 s.
-name: dynamic-on
+name: uncompensated
 payload: 581
 duration: 25   # s: 23 s after the impulse, so that the uncompensated ringing settles within the 2 mm band
 path:
@@ -10,4 +10,4 @@ impulses:
 controller:
   position_control: false
   static_compensation: false
-  dynamic_compensation: true
+  dynamic_compensation: false
