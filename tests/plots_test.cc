@@ -11,6 +11,7 @@
 #include "renders/palette.h"
 #include "renders/plots.h"
 #include "renders/ticks.h"
+#include "studies/lockstep.h"
 
 namespace crane::renders {
 namespace {
@@ -113,6 +114,31 @@ TEST(Palette, EachPartHasOneNameAndOneColour) {
   EXPECT_EQ(PartOf(581.0, false, false), Part::kUncompensated);
   EXPECT_EQ(PartOf(581.0, false, true), Part::kCompensated);
   EXPECT_EQ(RunLabel(Part::kUncompensated, "payload-paper"), "uncompensated (paper)");
+}
+
+// The runs' names (studies::RunPartName: the CSVs, the summary) are the palette's parts, the rule
+// renders::PartOf applies to a summary's runs: one name per run wherever a reader meets it.
+TEST(Palette, TheRunsNamesAreTheirParts) {
+  for (double payload : {0.0, 581.0}) {
+    for (bool st : {false, true}) {
+      for (bool dyn : {false, true}) {
+        for (const char* name : {"mine", "mine-paper"}) {
+          crane::scenario::RunSpec spec;
+          spec.name = name;
+          spec.payload_kg = payload;
+          spec.controller.static_compensation = st;
+          spec.controller.dynamic_compensation = dyn;
+          const std::string part = PartName(PartOf(payload, st, dyn));
+          const std::string paper = PaperConfiguration(name) ? "-paper" : "";
+          EXPECT_EQ(crane::studies::RunPartName(spec), part + paper) << payload << st << dyn << name;
+          if (payload > 0.0) {
+            EXPECT_EQ(crane::studies::UnloadedReference(spec).name, "unloaded" + paper);
+            EXPECT_EQ(crane::studies::UncompensatedReference(spec).name, "uncompensated" + paper);
+          }
+        }
+      }
+    }
+  }
 }
 
 // The lab path's six runs as its summary lists them: each named and coloured by its part in every
