@@ -1,8 +1,8 @@
 // The one palette: each run of a comparison has one name and one colour,
 // the same in the video (markers, trails, labels, live plot) and in every
 // PNG (gnuplot's `lc rgb`). A run's part is read from its spec (payload,
-// compensators), not from its file name: the lab path's "payload" run is
-// the uncompensated one.
+// compensators), not from its file name; the runs are named so too
+// (studies::RunPartName, Palette.TheRunsNamesAreTheirParts).
 #pragma once
 
 #include <string>
