@@ -29,7 +29,7 @@ wait_for() {
 sync_pair() {  # scenario tag [deploy program] -> leaves $t/TAG.*
   local scenario="$1" tag="$2" program="${3:-$crane}" a=$port b=$((port + 1)) status=0
   port=$((port + 2))
-  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$scenario" --csv "$t/$tag.ecu.csv" > "$t/$tag.ecu.out" 2>&1 &
+  "$crane" ecu-sim --sync --can "udp:$b:$a" --scenario "$scenario" --csv "$t/$tag.ecu.csv" --json > "$t/$tag.ecu.json" 2> "$t/$tag.ecu.out" &
   local ecu=$!
   pids+=("$ecu")
   "$program" deploy --sync --can "udp:$a:$b" --scenario "$scenario" --csv "$t/$tag.deploy.csv" --candump "$t/$tag.log" \
@@ -37,7 +37,11 @@ sync_pair() {  # scenario tag [deploy program] -> leaves $t/TAG.*
   wait "$ecu" || true
   [ "$status" -eq 0 ] && grep -q "no fault" "$t/$tag.deploy.out" || fail "$tag deploy exited $status: $(cat "$t/$tag.deploy.out" "$t/$tag.deploy.err")"
 }
-final_z() { sed -n 's/.*final tip z \([-0-9.]*\) m.*/\1/p' "$t/$1.ecu.out"; }
+# The ECU's result as its --json prints it: one object, the final tip z to the text line's 6 decimals.
+final_z() {
+  python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); assert r["fault"] is None, r; print("%.6f" % r["final_tip_z_m"])' \
+    "$t/$1.ecu.json" || fail "$1: the ECU's --json: $(cat "$t/$1.ecu.json" "$t/$1.ecu.out")"
+}
 
 # 1. Synchronous mode: the reduction over the bus beside lockstep.
 for run in unloaded uncompensated compensated; do sync_pair "$lab/$run.yaml" "$run"; done
