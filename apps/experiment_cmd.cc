@@ -128,8 +128,16 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
 
 void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
   auto* o = &a;
+  // A scenario file where a name is expected: say which subcommand runs it (before the choices' check).
+  const CLI::Validator scenario_file(
+      [](std::string& v) -> std::string {
+        if (!v.ends_with(".yaml") && !v.ends_with(".yml")) return "";
+        return fmt::format("{} is a scenario file: `crane run {}` runs it (add --render for the video)", v, v);
+      },
+      "");
   sub.add_option("name", o->name, "lab-path (section 7), sim-path (section 6), impulse (Figure 29)")
       ->required()
+      ->check(scenario_file)
       ->check(CLI::IsMember(studies::ExperimentNames()));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");

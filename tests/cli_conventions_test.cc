@@ -148,6 +148,16 @@ TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
   EXPECT_TRUE(mj["missing"].empty());
 }
 
+// A scenario file given to experiment or render (which take a name) is pointed at `crane run`.
+TEST(CliConventions, AScenarioFileForAnExperimentNamesCraneRun) {
+  for (const char* sub : {"experiment", "render"}) {
+    const auto r = RunCrane(std::string(sub) + " mine.yaml");
+    EXPECT_EQ(r.code, 2) << sub << ": " << r.out;
+    EXPECT_NE(r.out.find("mine.yaml is a scenario file: `crane run mine.yaml` runs it"), std::string::npos) << r.out;
+  }
+  EXPECT_NE(RunCrane("experiment --help").out.find("{lab-path,sim-path,impulse}"), std::string::npos);
+}
+
 // Every subcommand that prints results has --json (the completion script is no result); the bus's
 // test equipment too: can-proxy, left idle, prints its counts as one JSON object and nothing else.
 TEST(CliConventions, EverySubcommandThatPrintsResultsHasJson) {
