@@ -55,7 +55,7 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
   const std::string what = s.contains("scenario") ? "scenario " + s["scenario"].get<std::string>()
                                                   : "experiment " + s["experiment"].get<std::string>();
   fmt::print("{}: {} -> {}, path {:.1f} s\n", what, s["from"].dump(), s["to"].dump(), s["path_duration_s"].get<double>());
-  size_t width = 12;  // the longest run name: a scenario's references are NAME-uncompensated
+  size_t width = 13;  // the longest run name: uncompensated (-paper)
   for (const auto& r : s["runs"]) width = std::max(width, r["name"].get<std::string>().size());
   for (const auto& r : s["runs"]) {
     fmt::print("  run {:{}} payload {:5.0f} kg  position {:3}  static {:3}  dynamic {:3}  adaptation {:3}  {}\n",
@@ -128,8 +128,16 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
 
 void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
   auto* o = &a;
+  // A scenario file where a name is expected: say which subcommand runs it (before the choices' check).
+  const CLI::Validator scenario_file(
+      [](std::string& v) -> std::string {
+        if (!v.ends_with(".yaml") && !v.ends_with(".yml")) return "";
+        return fmt::format("{} is a scenario file: `crane run {}` runs it (add --render for the video)", v, v);
+      },
+      "");
   sub.add_option("name", o->name, "lab-path (section 7), sim-path (section 6), impulse (Figure 29)")
       ->required()
+      ->check(scenario_file)
       ->check(CLI::IsMember(studies::ExperimentNames()));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");

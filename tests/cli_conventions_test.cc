@@ -148,6 +148,36 @@ TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
   EXPECT_TRUE(mj["missing"].empty());
 }
 
+// A scenario file given to experiment or render (which take a name) is pointed at `crane run`.
+TEST(CliConventions, AScenarioFileForAnExperimentNamesCraneRun) {
+  for (const char* sub : {"experiment", "render"}) {
+    const auto r = RunCrane(std::string(sub) + " mine.yaml");
+    EXPECT_EQ(r.code, 2) << sub << ": " << r.out;
+    EXPECT_NE(r.out.find("mine.yaml is a scenario file: `crane run mine.yaml` runs it"), std::string::npos) << r.out;
+  }
+  EXPECT_NE(RunCrane("experiment --help").out.find("{lab-path,sim-path,impulse}"), std::string::npos);
+}
+
+// Every subcommand that prints results has --json (the completion script is no result); the bus's
+// test equipment too: can-proxy, left idle, prints its counts as one JSON object and nothing else.
+TEST(CliConventions, EverySubcommandThatPrintsResultsHasJson) {
+  const auto subs = Subcommands();
+  ASSERT_GE(subs.size(), 15u);
+  for (const auto& sub : subs) {
+    if (sub == "completion") continue;
+    const auto r = RunCrane(sub + " --help");
+    EXPECT_NE(r.out.find("\n  --json"), std::string::npos) << sub << " has no --json:\n" << r.out;
+  }
+  const auto p = RunShell(std::string(CRANE_BIN) +
+                          " can-proxy --controller udp:47311:47312 --ecu udp:47313:47314 --idle 0.2 --json 2>/dev/null");
+  ASSERT_EQ(p.code, 0) << p.out;
+  const auto j = nlohmann::ordered_json::parse(p.out);
+  EXPECT_EQ(j["to_ecu"], 0);
+  EXPECT_EQ(j["to_controller"], 0);
+  EXPECT_EQ(j["injected"].size(), 6u) << j;
+  EXPECT_TRUE(j["ended"].is_string()) << j;
+}
+
 // One help format over every subcommand: the option column is the name and its type (or its
 // choices), never CLI11's "=DEFAULT" or ":RANGE"; a default is written "(default: X)", a range
 // "(range [a, b])"; every real-valued option names its unit in brackets ("[-]": none).

@@ -24,6 +24,7 @@
 #include "controller/deflection_controller.h"
 #include "core/errors.h"
 #include "core/install_paths.h"
+#include "renders/palette.h"
 #include "scenario/scenario.h"
 #include "sim/model.h"
 #include "sim/plant.h"
@@ -47,13 +48,12 @@ Array ToArray(std::vector<double> v) {
 mjModel* ModelAt(std::uintptr_t address) { return reinterpret_cast<mjModel*>(address); }
 mjData* DataAt(std::uintptr_t address) { return reinterpret_cast<mjData*>(address); }
 
-// One run's traces at 100 Hz, named as the CSV's columns (studies/experiment.cc).
+// One run's traces at 100 Hz: every column of its CSV under the CSV's name (studies::TraceColumns), the
+// unrounded numbers the CSV prints, and the bandpass centre the CSV does not have.
 nb::dict Traces(studies::RunResult& r) {
   nb::dict t;
-  t["time_s"] = ToArray(std::move(r.time));
-  t["tip_x_m"] = ToArray(std::move(r.tip_x));
-  t["tip_z_m"] = ToArray(std::move(r.tip_z));
-  t["u_comp"] = ToArray(std::move(r.u_comp));
+  const auto& columns = studies::TraceColumns();
+  for (size_t i = 0; i < columns.size() && i < r.columns.size(); ++i) t[columns[i].name] = ToArray(std::move(r.columns[i]));
   t["omega_f_rad_s"] = ToArray(std::move(r.omega_f));
   return t;
 }
@@ -141,6 +141,22 @@ NB_MODULE(_core, m) {
         "Where the shipped mjcf/, data/, scenarios/ and sweeps/ are (the package's folder).");
   m.def("share_dir", &core::ShareDir);
   m.def("mujoco_version", [] { return std::string(mj_versionString()); }, "The linked libmujoco's version.");
+  // The one palette (renders/palette.h, compiled into this module: no renderer), for plots of one's own.
+  m.def("palette", [] {
+    nb::dict d;
+    for (auto p : {crane::renders::Part::kUnloaded, crane::renders::Part::kUncompensated, crane::renders::Part::kCompensated})
+      d[crane::renders::PartName(p)] = crane::renders::PartColour(p).Hex();
+    return d;
+  }, "Each run's part and its colour, as in the video and every PNG: {\"unloaded\": \"#21b040\", ...}.");
+  m.def("part_of", [](double payload_kg, bool static_compensation, bool dynamic_compensation) {
+    return std::string(crane::renders::PartName(crane::renders::PartOf(payload_kg, static_compensation, dynamic_compensation)));
+  }, nb::arg("payload_kg"), nb::arg("static_compensation"), nb::arg("dynamic_compensation"),
+     "A run's part from its payload and compensators: unloaded, uncompensated or compensated.");
+  m.def("trace_columns", [] {
+    std::vector<std::string> names;
+    for (const auto& c : crane::studies::TraceColumns()) names.emplace_back(c.name);
+    return names;
+  }, "The CSV's columns, in its order: the keys of each run's traces (with omega_f_rad_s).");
   m.def("run", &Run, nb::arg("file"), nb::arg("out_dir") = "", nb::arg("jobs") = 0,
         "Runs a scenario file with its reference runs: (summary as JSON text, {run: {column: array}}).");
 

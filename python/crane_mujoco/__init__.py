@@ -44,6 +44,18 @@ from . import _core  # noqa: E402  (after the plugins: it links the library just
 from ._core import Controller, InputError, IoError, Scenario  # noqa: E402,F401
 
 _core.set_share_dir(str(HERE))
+TRACE_COLUMNS = tuple(_core.trace_columns())  # the CSV's header, in its order
+PALETTE = _core.palette()  # {"unloaded": "#21b040", "uncompensated": ..., "compensated": ...}: the video's, the PNGs'
+
+
+def part(run):
+    """A run of a summary's "runs" (its payload and compensators): "unloaded", "uncompensated" or "compensated"."""
+    return _core.part_of(run["payload_kg"], run["static_compensation"], run["dynamic_compensation"])
+
+
+def colour(run):
+    """A run's colour in the one palette (renders/palette.h), for plots of one's own: PALETTE[part(run)]."""
+    return PALETTE[part(run)]
 
 
 def shipped(relative):
@@ -99,7 +111,10 @@ def tip(model, data):
 @dataclass
 class Result:
     """A scenario's runs: the summary `crane run --json` prints, and each run's traces at 100 Hz as NumPy arrays
-    ({run name: {"time_s", "tip_x_m", "tip_z_m", "u_comp", "omega_f_rad_s"}})."""
+    ({run name: {column: array}}): every column of the run's CSV under its name (TRACE_COLUMNS, the numbers the
+    CSV prints before its rounding), and "omega_f_rad_s", the bandpass centre. The runs are named "unloaded",
+    "uncompensated" (when the scenario has a compensator) and the scenario's own run by what it is, "compensated"
+    (or "uncompensated" without a compensator)."""
     summary: dict
     traces: dict
 
