@@ -174,15 +174,16 @@ Action AddBatch(CLI::App& sub) {
     if (o->json) {
       nlohmann::ordered_json j = {{"sweep", sweep.name}, {"shard", fmt::format("{}/{}", b.shard.index, b.shard.count)},
                                   {"cases", r.total}, {"ran", r.ran}, {"skipped", r.skipped}, {"not_settled", r.failed},
-                                  {"models_compiled", r.models_compiled}};  // one per distinct plant
+                                  {"plants", r.plants}, {"models_compiled", r.models_compiled}};  // one per plant
       j.update(ReportJson(r.verdicts, r.out_of_spec, r.statistics_out_of_spec, r.statistics, r.summary_csv, r.summary_json,
                           ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, true)));
       fmt::print("{}\n", j.dump(2));
       return r.out_of_spec.empty() && r.statistics_out_of_spec.empty() ? 0 : 1;
     }
-    fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} not settled\nwrote {}\nwrote {}\n",
-               sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.summary_csv,
-               r.summary_json);
+    fmt::print("sweep {} (shard {}/{}): {} cases, {} run, {} already complete, {} not settled\n"
+               "models compiled: {} ({} distinct plants: MJCF file and plugin overrides)\nwrote {}\nwrote {}\n",
+               sweep.name, b.shard.index, b.shard.count, r.total, r.ran, r.skipped, r.failed, r.models_compiled,
+               r.plants, r.summary_csv, r.summary_json);
     ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, false);
     ReportVerdicts(r.verdicts, r.rows.size(), r.out_of_spec, r.statistics_out_of_spec);
     return r.out_of_spec.empty() && r.statistics_out_of_spec.empty() ? 0 : 1;

@@ -72,6 +72,7 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
       }
     }
   }
+  report.plants = static_cast<int>(uses.size());
   const int compiled_before = ModelsCompiled();
 
   // Everything is loaded: now the output folder, and what it holds.

@@ -64,7 +64,8 @@ struct BatchTables {
 struct BatchReport : BatchTables {
   int total = 0, ran = 0, skipped = 0;
   int failed = 0;       // cases whose verdict is not settled
-  int models_compiled = 0;  // one per distinct plant (file and plugin overrides) the shard ran
+  int plants = 0;           // distinct plants (file and plugin overrides) among the shard's cases
+  int models_compiled = 0;  // one per distinct plant the shard ran (not one per resumed plant)
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();  // one per case of the shard
 };
 
