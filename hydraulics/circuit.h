@@ -46,7 +46,7 @@
 // the valves' flow derivatives (FlowJacobian: metering edge with supply and
 // compensator, meter-out edge, counterbalance valve and its pilot,
 // recirculation path) scaled by beta / V, plus beta'(p) / V (Q - dV/dt) on
-// the diagonal. tests/hydraulics_test.cc checks J against central differences.
+// the diagonal. tests/circuit_test.cc checks J against central differences.
 // References: the lumped-volume pressure equation (Watton, "Fluid Power
 // Systems", 1989), as in Chrono's ChHydraulicActuator; docs/model.md,
 // "Hydraulics", for every value.

@@ -15,9 +15,13 @@ endfunction()
 
 crane_test(kinematics_test crane::kinematics crane::controller)
 crane_test(hydraulics_test crane::hydraulics)
+crane_test(circuit_test crane::hydraulics)
 crane_test(metrics_test crane::metrics)
 crane_test(oscillation_test crane::metrics fmt::fmt)
 crane_test(controller_test crane::controller)
+crane_test(path_test crane::controller)
+crane_test(filter_test crane::controller)
+crane_test(estimator_test crane::controller)
 crane_test(training_test crane::controller crane::core)
 crane_test(controller_config_test crane::controller)
 crane_test(errors_test crane::core)
@@ -25,6 +29,7 @@ crane_test(install_paths_test crane::core)
 crane_test(sim_model_test crane::sim)
 crane_test(model_source_test crane::sim crane::plugins)
 crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulics)
+crane_test(plugin_attributes_test crane::sim crane::plugins)
 crane_test(experiment_test crane::studies crane::sim crane::controller)
 crane_test(slow_motion_test crane::studies crane::sim crane::controller)
 crane_test(sensors_test crane::studies crane::sim crane::plugins yaml-cpp)
@@ -33,6 +38,11 @@ crane_test(campaign_test crane::studies crane::sim crane::controller)
 crane_test(render_test crane::renders)
 crane_test(scenario_keys_test crane::scenario yaml-cpp fmt::fmt)
 crane_test(plots_test crane::renders)
+crane_test(scenario_file_test crane::scenario fmt::fmt)
+crane_test(sweep_test crane::studies crane::sim fmt::fmt)
+target_compile_definitions(sweep_test PRIVATE CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+crane_test(sweep_random_test crane::studies crane::sim fmt::fmt)
+crane_test(statistics_test crane::studies)
 crane_test(batch_test crane::studies crane::sim fmt::fmt)
 target_compile_definitions(batch_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(batch_test crane)
@@ -51,6 +61,9 @@ crane_test(cli_test crane::controller crane::can crane::runtime fmt::fmt nlohman
 target_compile_definitions(cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>" MUJOCO_VERSION="${MUJOCO_VERSION}"
                            CRANE_MJCF_DIR="${CRANE_MJCF_DIR}" CRANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test crane)
+crane_test(replay_cli_test crane::controller crane::can crane::runtime fmt::fmt)
+target_compile_definitions(replay_cli_test PRIVATE CRANE_BIN="$<TARGET_FILE:crane>")
+add_dependencies(replay_cli_test crane)
 
 # The shared plugin library, loaded the way MuJoCo's tools load it.
 add_executable(plugin_library_test plugin_library_test.cc)
@@ -79,6 +92,7 @@ add_test(NAME CanCodec.CantoolsReadsTheFrames
 
 # The frame decoder under libFuzzer: fuzz/CMakeLists.txt, with the other fuzz targets.
 crane_test(can_crane_test crane::can crane::runtime fmt::fmt)
+crane_test(can_faults_test crane::can crane::runtime fmt::fmt)
 crane_test(can_transport_test crane::can crane::runtime)
 
 # Deployment end to end: deploy and ecu-sim as two processes over UDP on
