@@ -1,8 +1,8 @@
 # Hydraulic actuator plugins: a static library for the CLI and tests (which
 # call RegisterHydraulicPlugins) and a shared library for mj_loadPluginLibrary
 # (in the Python package's build, crane::plugins is the shared one: python/CMakeLists.txt).
-set(CRANE_PLUGIN_SOURCES attributes.cc hydraulic_config.cc plant_linkage.cc cylinder_plugin.cc telescope_plugin.cc
-                         hydraulic_plugins.cc)
+set(CRANE_PLUGIN_SOURCES attributes.cc hydraulic_config.cc plant_linkage.cc actuator_plugin.cc cylinder_plugin.cc
+                         telescope_plugin.cc hydraulic_plugins.cc)
 
 add_library(crane_plugins_static STATIC ${CRANE_PLUGIN_SOURCES})
 add_library(crane::plugins ALIAS crane_plugins_static)

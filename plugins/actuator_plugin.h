@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
-#include <fmt/format.h>
 #include <string>
 #include <vector>
 
@@ -38,44 +37,21 @@ inline double Command(const mjData* d, int actuator) {
   return std::isfinite(u) ? std::clamp(u, -1.0, 1.0) : 0.0;  // a NaN command is treated as neutral
 }
 
-inline std::string ActuatorName(const mjModel* m, int a) {
-  const char* n = m->names + m->name_actuatoradr[a];
-  return *n ? fmt::format("'{}'", n) : fmt::format("{}", a);
-}
+// The actuator's name for messages ('main'), or its index when it has none.
+std::string ActuatorName(const mjModel* m, int a);
 
 // The actuators and sensors that reference a plugin instance.
 struct Users {
   std::vector<int> actuators, sensors;
 };
-inline Users FindUsers(const mjModel* m, int instance) {
-  Users u;
-  for (int i = 0; i < m->nu; ++i)
-    if (m->actuator_plugin[i] == instance) u.actuators.push_back(i);
-  for (int i = 0; i < m->nsensor; ++i)
-    if (m->sensor_plugin[i] == instance) u.sensors.push_back(i);
-  return u;
-}
+Users FindUsers(const mjModel* m, int instance);
 
-// Slide or hinge joint driven by an actuator, checked.
-inline int DrivenJoint(const Attributes& a, const mjModel* m, int actuator, int type) {
-  if (m->actuator_trntype[actuator] != mjTRN_JOINT) {
-    a.Fail(fmt::format("actuator {} must act on a joint", ActuatorName(m, actuator)));
-  }
-  const int j = m->actuator_trnid[2 * actuator];
-  if (m->jnt_type[j] != type) {
-    a.Fail(fmt::format("actuator {} must act on a {} joint", ActuatorName(m, actuator),
-                       type == mjJNT_HINGE ? "hinge" : "slide"));
-  }
-  if (m->actuator_gear[6 * actuator] != 1.0) a.Fail(fmt::format("actuator {} needs gear 1", ActuatorName(m, actuator)));
-  return j;
-}
+// The slide or hinge joint (`type`) an actuator drives, checked (a joint transmission, gear 1):
+// a.Fail naming the actuator otherwise.
+int DrivenJoint(const Attributes& a, const mjModel* m, int actuator, int type);
 
-inline void CheckActdim(const Attributes& a, const mjModel* m, int actuator, int expected) {
-  if (m->actuator_actnum[actuator] != expected) {
-    a.Fail(fmt::format("actuator {} needs actdim=\"{}\" (has {})", ActuatorName(m, actuator), expected,
-                       m->actuator_actnum[actuator]));
-  }
-}
+// a.Fail unless the actuator has `expected` activations.
+void CheckActdim(const Attributes& a, const mjModel* m, int actuator, int expected);
 
 // The attributes both circuits have: fluid, supply, valve, counterbalance valve, sub-steps.
 template <class Circuit>
