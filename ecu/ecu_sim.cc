@@ -194,7 +194,7 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   r.final_tip_z = metrics::FinalValue(times, tips, spec.verdict.window);
   r.verdict = !r.fault.empty() ? metrics::Failed(metrics::Verdict::kFaulted, r.fault)
                                : metrics::Judge(times, {{"tip z", &tips}, {"tip x", &tips_x}}, scenario::QuietFrom(spec),
-                                                spec.verdict);
+                                                {spec.verdict.band, spec.verdict.window});
   r.rejected_frames = dec.rejected();
   r.log_error = csv.WriteError();
   return r;

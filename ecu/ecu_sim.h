@@ -8,6 +8,7 @@
 #include <atomic>
 #include <string>
 
+#include "metrics/verdict.h"
 #include "scenario/scenario.h"
 
 namespace crane::ecu {

@@ -27,13 +27,11 @@ const char* VerdictName(Verdict v);  // "settled", "limit_cycle", ...
 // The verdict of a name as VerdictName writes it; false for another word.
 bool ParseVerdict(const std::string& name, Verdict& out);
 
-// The criteria, scenario keys verdict.band and verdict.window; the defaults are the one place.
+// The criteria: a scenario's verdict.band and verdict.window, whose defaults are the schema's
+// (scenario::VerdictSpec); plain numbers here, so that metrics/ needs no scenario.
 struct VerdictCriteria {
-  double band = 2e-3;   // half-width about the final mean [m]; also the settling time's band
-  double window = 5.0;  // the last seconds judged, and the window of every final value [s]
-  // The motion's metrics run from this time to the path's end [s]: the default leaves out the
-  // static compensation's 2 s fade-in (the loaded crane lifted from rest) and 1 s after it.
-  double motion_from = 3.0;
+  double band;    // half-width about the final mean [m]; also the settling time's band
+  double window;  // the last seconds judged, and the window of every final value [s]
 };
 
 struct RunVerdict {

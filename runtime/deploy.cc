@@ -294,7 +294,7 @@ DeployResult RunDeploy(const DeployOptions& o) {
     }
     // Quiet after the path the crane drove (from its measured pose: maybe longer than the scenario's).
     r.verdict = metrics::Judge(at, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
-                               std::max(scenario::QuietFrom(spec), path.end()), spec.verdict);
+                               std::max(scenario::QuietFrom(spec), path.end()), {spec.verdict.band, spec.verdict.window});
   }
   return r;
 }

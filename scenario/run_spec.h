@@ -15,7 +15,6 @@
 
 #include "controller/deflection_controller.h"
 #include "kinematics/kinematics.h"
-#include "metrics/verdict.h"
 
 namespace crane::scenario {
 
@@ -69,6 +68,16 @@ struct SensorSpec {
   }
 };
 
+// How a run is judged (metrics/verdict.h takes band and window as metrics::VerdictCriteria):
+// keys verdict.band, verdict.window, verdict.motion_from; their defaults are here, once.
+struct VerdictSpec {
+  double band = 2e-3;   // half-width about the final mean [m]; also the settling time's band
+  double window = 5.0;  // the last seconds judged, and the window of every final value [s]
+  // The motion's metrics run from this time to the path's end [s]: the default leaves out the
+  // static compensation's 2 s fade-in (the loaded crane lifted from rest) and 1 s after it.
+  double motion_from = 3.0;
+};
+
 struct RunSpec {
   std::string name;
   ModelOverrides overrides;
@@ -87,7 +96,7 @@ struct RunSpec {
   // checks it): what a plant built from this spec gets; the first is the one
   // the damping is measured after.
   std::vector<Impulse> impulses;
-  metrics::VerdictCriteria verdict;    // how the run is judged (verdict.band, verdict.window)
+  VerdictSpec verdict;               // how the run is judged (verdict.band, verdict.window)
 };
 
 // Shortest path duration [s] with every cylinder's peak velocity within

@@ -7,5 +7,5 @@ target_include_directories(crane_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_D
 # crane::interface, not crane::controller: sim implements the interface and never uses the controller
 # (the include rules' layering, checked on the link graph too by tests/include_rules.py); the
 # controller's settings in a run's spec come with crane::scenario.
-target_link_libraries(crane_sim PUBLIC crane::kinematics crane::interface crane::scenario crane::plugins mujoco::mujoco
-                      Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:crane_warnings>)
+target_link_libraries(crane_sim PUBLIC crane::kinematics crane::interface crane::scenario crane::metrics crane::plugins
+                      mujoco::mujoco Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:crane_warnings>)

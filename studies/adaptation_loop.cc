@@ -130,7 +130,7 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
     if (time[i] >= release && std::abs(scale[i] - rep.check_final_scale) > 1e-3) rep.converged_s = time[i] - release;
   }
   const std::vector<metrics::JudgedSignal> tip{{"tip z", &run.tip_z}, {"tip x", &run.tip_x}};
-  rep.check_verdict = run.completed ? metrics::Judge(run.time, tip, release, spec.verdict)
+  rep.check_verdict = run.completed ? metrics::Judge(run.time, tip, release, {spec.verdict.band, spec.verdict.window})
                                     : metrics::Failed(metrics::Verdict::kDiverged, run.failure);
   return rep;
 }

@@ -33,7 +33,7 @@ struct RunResult {
   double simulated_s = 0.0;
   bool completed = true;              // ran to its end (no divergence, no fault)
   std::string failure;                // why not completed
-  double window = metrics::VerdictCriteria{}.window;  // the spec's verdict.window: every final value's [s]
+  double window = scenario::VerdictSpec{}.window;  // the spec's verdict.window: every final value's [s]
   metrics::RunVerdict verdict;        // settled, limit_cycle, ... (metrics/verdict.h); ok() = settled
 };
 

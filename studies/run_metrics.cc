@@ -19,7 +19,8 @@ double FinalTipRangeMm(const RunResult& r) {
 }
 
 metrics::RunVerdict JudgeRun(const RunResult& r, const RunSpec& spec) {
-  return metrics::Judge(r.time, {{"tip z", &r.tip_z}, {"tip x", &r.tip_x}}, QuietFrom(spec), spec.verdict);
+  return metrics::Judge(r.time, {{"tip z", &r.tip_z}, {"tip x", &r.tip_x}}, QuietFrom(spec),
+                        {spec.verdict.band, spec.verdict.window});
 }
 
 double StaticDeflectionMm(double z_run, double z_unloaded) { return metrics::DeflectionMm(z_run, z_unloaded); }

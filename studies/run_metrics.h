@@ -19,7 +19,7 @@ namespace crane::studies {
 
 // The one set of static metrics (the paper's section 7), for experiments and batches alike.
 // A run's final tip z: the mean over its last window (verdict.window, 5 s by default) [m].
-inline constexpr double kSettleWindow = metrics::VerdictCriteria{}.window;  // the default window [s]
+inline constexpr double kSettleWindow = scenario::VerdictSpec{}.window;  // the default window [s]
 double FinalTipZ(const RunResult& r);
 // How much the tip still moves at the end: its range (max - min) over the
 // same window [mm]. A mean hides a crane that hunts about its reference.

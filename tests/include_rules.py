@@ -56,12 +56,12 @@ BEYOND_GUIDE = {
 KNOWN = {
     ("sim", "controller/io"): "the simulated crane (sim/sim_crane.h) implements the crane interface, which the guide "
                               "keeps in controller/: the interface only, the control law stays out of sim/",
-    # Issue 21 part 5 (not done): the RunSpec is to hold plain parameters, converted in one place.
+    # Issue 21 part 5 (the rest): the RunSpec is to hold plain controller parameters and path ends, converted in
+    # one place (the verdict criteria are plain already: scenario::VerdictSpec, no scenario -> metrics).
     ("scenario", "controller"): "run_spec.h holds controller::ControllerConfig; the path is planned with "
                                 "controller::Trajectory (PathFromMeasured), the strokes checked on the nominal "
                                 "crane, EstimatorFor loads the controller's estimator",
     ("scenario", "kinematics"): "run_spec.h's path ends are kinematics::CylinderPositions",
-    ("scenario", "metrics"): "run_spec.h holds metrics::VerdictCriteria (verdict.band, verdict.window)",
 }
 # The plant: never an exception (the plant never depends on the controller).
 PLANT = {"plugins", "hydraulics", "mjcf"}

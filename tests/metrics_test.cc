@@ -289,7 +289,10 @@ Signal Swing(double a, double period, double growth, double end, double noise = 
   return s;
 }
 
-RunVerdict JudgeZ(const Signal& s, double quiet_from, VerdictCriteria c = {}) {
+// A scenario's defaults (scenario::VerdictSpec): a 2 mm band over the last 5 s.
+constexpr VerdictCriteria kDefaults{2e-3, 5.0};
+
+RunVerdict JudgeZ(const Signal& s, double quiet_from, VerdictCriteria c = kDefaults) {
   return Judge(s.t, {{"tip z", &s.y}}, quiet_from, c);
 }
 
@@ -338,10 +341,10 @@ TEST(Verdict, ARunShorterThanItsWindowAfterItsLastEventIsNotSettled) {
 
 TEST(Verdict, TheWorstSignalDecidesAndTheBandIsAKey) {
   const Signal still = Swing(0.0, 1.0, 1.0, 30.0), swing = Swing(3e-3, 1.3, 1.0, 30.0);
-  RunVerdict v = Judge(still.t, {{"tip z", &still.y}, {"tip x", &swing.y}}, 10.0, {});
+  RunVerdict v = Judge(still.t, {{"tip z", &still.y}, {"tip x", &swing.y}}, 10.0, kDefaults);
   EXPECT_EQ(v.verdict, Verdict::kLimitCycle);
   EXPECT_NE(v.reason.find("tip x"), std::string::npos) << v.reason;
-  VerdictCriteria wide;
+  VerdictCriteria wide = kDefaults;
   wide.band = 5e-3;
   v = Judge(still.t, {{"tip z", &still.y}, {"tip x", &swing.y}}, 10.0, wide);
   EXPECT_EQ(v.verdict, Verdict::kSettled) << v.reason;
