@@ -56,8 +56,9 @@ Action AddModelCheck(CLI::App& sub) {
     const auto geo = sim::CheckGeometry(m, d, crane, controller::NominalGeometry(), 6);
     const double inverse_err = kinematics::PolynomialInverseMaxError(controller::NominalGeometry(), 200);
 
-    // Hydraulics: 1/k_ff within 5% (main, knuckle) and 15% (telescope, each
-    // pair of stages); the sequence the circuit gives.
+    // Hydraulics: 1/k_ff within 5%, the telescope's over its full stroke (its four stages move in
+    // sequence at two speeds and k_ff is one number: docs/model.md, "1/k_ff for the telescope");
+    // each pair of stages is reported beside it, bounded at 15% (the circuit's stage dependence).
     nlohmann::ordered_json feedforward, sequence;
     bool ok_ff = true;
     if (crane.hydraulic()) {
@@ -65,23 +66,35 @@ Action AddModelCheck(CLI::App& sub) {
         const std::string name = f.name;
         const std::string circuit = f.circuit == 0 ? "main" : f.circuit == 1 ? "knuckle" : "telescope";
         const char* dir = f.command > 0 ? "out" : "in";
-        const double tol = f.circuit == 2 ? 15.0 : 5.0;
-        ok_ff = ok_ff && std::abs(f.error_pct) <= tol;
         auto& e = feedforward[circuit][dir];
-        if (name == "telescope stages 3-4") {
-          e["stages_3_4_m_s"] = f.model_m_s;
-          e["stages_3_4_error_pct"] = f.error_pct;
+        if (f.circuit == 2) {
+          ok_ff = ok_ff && std::abs(f.error_pct) <= 15.0;
+          const std::string pair = name == "telescope stages 3-4" ? "stages_3_4" : "stages_1_2";
+          e[pair + "_m_s"] = f.model_m_s;
+          e[pair + "_error_pct"] = f.error_pct;
+          e["stages_tolerance_pct"] = 15.0;
         } else {
+          ok_ff = ok_ff && std::abs(f.error_pct) <= 5.0;
           e["model_m_s"] = f.model_m_s;
           e["paper_m_s"] = f.paper_m_s;
           e["error_pct"] = f.error_pct;
-          if (f.circuit == 2) e["model_is"] = "stages 1-2 moving";
+          e["tolerance_pct"] = 5.0;
         }
-        e["tolerance_pct"] = tol;
       }
       for (double u : {1.0, -1.0}) {
         const auto t = studies::MeasureTelescopeSequence(m, d, crane, u);
-        sequence[u > 0 ? "out" : "in"] = {{"order", t.order}, {"start_s", t.start_s}, {"end_s", t.end_s}};
+        const char* dir = u > 0 ? "out" : "in";
+        sequence[dir] = {{"order", t.order}, {"start_s", t.start_s}, {"end_s", t.end_s}};
+        const auto paper = studies::PaperFeedforwardVelocity(2);
+        const double p = u > 0 ? paper.out : paper.in;
+        const double err = 100.0 * (t.stroke_mean_m_s - p) / p;
+        ok_ff = ok_ff && std::abs(err) <= 5.0;  // false for NaN too: the stroke did not finish
+        auto& e = feedforward["telescope"][dir];
+        e["model_m_s"] = t.stroke_mean_m_s;
+        e["paper_m_s"] = p;
+        e["error_pct"] = err;
+        e["tolerance_pct"] = 5.0;
+        e["model_is"] = "full stroke mean";
       }
     }
 
@@ -137,10 +150,12 @@ Action AddModelCheck(CLI::App& sub) {
             fmt::print("  {:9}  {:4}   {:9.4f}    {:9.4f}   {:+5.1f}%  (tolerance {}%)\n", name, dir,
                        e["model_m_s"].get<double>(), e["paper_m_s"].get<double>(), e["error_pct"].get<double>(),
                        e["tolerance_pct"].get<double>());
-            if (e.contains("stages_3_4_m_s")) {
-              fmt::print("  {:9}  {:4}   {:9.4f}    {:9.4f}   {:+5.1f}%  (stages 3-4 moving)\n", "", "",
-                         e["stages_3_4_m_s"].get<double>(), e["paper_m_s"].get<double>(),
-                         e["stages_3_4_error_pct"].get<double>());
+            for (const char* pair : {"stages_1_2", "stages_3_4"}) {
+              if (!e.contains(std::string(pair) + "_m_s")) continue;
+              fmt::print("  {:9}  {:4}   {:9.4f}    {:9.4f}   {:+5.1f}%  ({} moving, tolerance {}%)\n", "", "",
+                         e[std::string(pair) + "_m_s"].get<double>(), e["paper_m_s"].get<double>(),
+                         e[std::string(pair) + "_error_pct"].get<double>(), pair[7] == '1' ? "stages 1-2" : "stages 3-4",
+                         e["stages_tolerance_pct"].get<double>());
             }
           }
         }

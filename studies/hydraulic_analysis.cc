@@ -91,9 +91,16 @@ TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const Cran
   for (int i = 0; i < 4; ++i) s0[i] = d->qpos[StageQpos(m, c, i)];
   const double t0 = d->time;
   for (int i = 2; i < 6; ++i) d->ctrl[c.actuators()[i]] = u;
+  mj_forward(m, d);
+  const double x0 = c.Reading(m, d, 2).position;
+  const double x_far = u > 0 ? g.TelescopeMax() : g.telescope_retracted;
+  double t_leave = NAN, t_arrive = NAN;
   while (d->time - t0 < t_max) {
     mj_step(m, d);
-    bool all_done = true;
+    const double x = c.Reading(m, d, 2).position;  // as the step left it (the sensor's reading)
+    if (std::isnan(t_leave) && std::abs(x - x0) > 0.01) t_leave = d->time;
+    if (std::isnan(t_arrive) && std::abs(x - x_far) < 0.01) t_arrive = d->time;
+    bool all_done = !std::isnan(t_arrive);
     for (int i = 0; i < 4; ++i) {
       const double s = d->qpos[StageQpos(m, c, i)];
       const double far = u > 0 ? g.telescope_strokes[i] : 0.0;
@@ -110,6 +117,7 @@ TelescopeMotion MeasureTelescopeSequence(const mjModel* m, mjData* d, const Cran
     return ta < tb;
   });
   for (int i = 0; i < 4; ++i) r.order[i] = idx[i] + 1;
+  if (!std::isnan(t_arrive)) r.stroke_mean_m_s = (std::abs(x_far - x0) - 0.02) / (t_arrive - t_leave);
   return r;
 }
 

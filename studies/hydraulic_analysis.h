@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "sim/model.h"
@@ -39,6 +40,10 @@ struct TelescopeMotion {
   std::array<double, 4> start_s;  // when each stage has moved 10 mm [s]; NaN if it never did
   std::array<double, 4> end_s;    // when it came within 10 mm of its far stop [s]; NaN if never
   std::array<int, 4> order;       // stage numbers (1-4) by start time
+  // x_t's mean velocity over the full stroke [m/s] (NaN if it did not finish): the distance from
+  // 10 mm past its start to 10 mm short of its far end over the time between. The one figure a
+  // single k_ff can match for a cylinder whose stages move in sequence at different speeds.
+  double stroke_mean_m_s = NAN;
 };
 
 // Full telescope command u (+1 out from retracted, -1 in from fully out) for

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <iterator>
@@ -92,7 +93,14 @@ TEST(Cli, ModelCheckJsonIsComputedAndPasses) {
     for (const char* dir : {"out", "in"}) {
       const auto& e = j["feedforward_velocity"][c][dir];
       EXPECT_TRUE(e.contains("model_m_s") && e.contains("paper_m_s")) << c << " " << dir;
+      EXPECT_LE(std::abs(e["error_pct"].get<double>()), 5.0) << c << " " << dir;
     }
+  // The telescope's is its full stroke's mean; each pair of stages is beside it.
+  for (const char* dir : {"out", "in"}) {
+    const auto& e = j["feedforward_velocity"]["telescope"][dir];
+    EXPECT_EQ(e["model_is"], "full stroke mean") << dir;
+    EXPECT_TRUE(e.contains("stages_1_2_m_s") && e.contains("stages_3_4_m_s")) << dir;
+  }
   EXPECT_EQ(j["telescope_sequence"]["out"]["order"][0], 1);
   EXPECT_EQ(j["telescope_sequence"]["out"]["order"].size(), 4u);
   EXPECT_TRUE(j["pass"].get<bool>());

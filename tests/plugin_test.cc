@@ -152,6 +152,29 @@ TEST_F(Hydraulic, TelescopeSequenceIsTheCircuits) {
   EXPECT_LT(v34, 1.35 * v12);
 }
 
+// 5b. Table 7's k_ff for the telescope is one number for a cylinder whose stage pairs move at two
+// speeds: the model's mean velocity over the full stroke is the figure it matches (within 5% both
+// ways), and that mean lies between the two pairs' steady velocities (docs/model.md).
+TEST_F(Hydraulic, TelescopeFullStrokeMeanIsTable7) {
+  const auto& g = crane_->geometry();
+  const double stages12 = g.telescope_retracted + g.telescope_strokes[0] + g.telescope_strokes[1];
+  const auto paper = PaperFeedforwardVelocity(2);
+  for (double u : {1.0, -1.0}) {
+    const auto run = MeasureTelescopeSequence(m(), d(), *crane_, u);
+    ASSERT_TRUE(std::isfinite(run.stroke_mean_m_s)) << "u " << u << ": the stroke did not finish";
+    const double v12 = std::abs(
+        SteadyVelocity(m(), d(), *crane_, 2, u, {kLabStart.x_m, kLabStart.x_k, u > 0 ? g.telescope_retracted : stages12}));
+    const double v34 = std::abs(
+        SteadyVelocity(m(), d(), *crane_, 2, u, {kLabStart.x_m, kLabStart.x_k, u > 0 ? stages12 : g.TelescopeMax()}));
+    const double p = u > 0 ? paper.out : paper.in;
+    std::printf("[ figures  ] u %+.0f: full-stroke mean %.4f m/s (paper %.4f, %+.1f%%), stages 1-2 %.4f, 3-4 %.4f\n", u,
+                run.stroke_mean_m_s, p, 100.0 * (run.stroke_mean_m_s - p) / p, v12, v34);
+    EXPECT_NEAR(run.stroke_mean_m_s, p, 0.05 * p) << "u " << u;
+    EXPECT_GT(run.stroke_mean_m_s, std::min(v12, v34)) << "u " << u;
+    EXPECT_LT(run.stroke_mean_m_s, std::max(v12, v34)) << "u " << u;
+  }
+}
+
 // 6. State lives in mjData: copies step identically, reset restores it.
 TEST_F(Hydraulic, CopyDataStepsIdenticallyAndResetRestores) {
   auto fresh = MakeData(m());
