@@ -15,6 +15,7 @@ add_library(crane_controller STATIC
   estimator/training.cc
   estimator/campaign_file.cc
   compensator/static_compensator.cc
+  compensator/stiffness_adaptation.cc
   controller_config.cc
   deflection_controller.cc)
 add_library(crane::controller ALIAS crane_controller)

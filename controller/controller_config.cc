@@ -52,6 +52,18 @@ void ControllerConfig::Validate() const {
   Check("controller.payload_quiet_band", payload_quiet_band, 0.0, 1000.0, "bar");
   Check("controller.payload_rate", payload_rate, 0.0, 100.0, "1/s");
   Check("controller.static_fade_in_s", static_fade_in_s, 0.0, 600.0, "s");
+  const StiffnessAdaptationConfig& k = stiffness;
+  Check("controller.stiffness_window", k.window_s, 0.0, 600.0, "s", true);
+  Check("controller.stiffness_pulse", k.pulse, -1.0, 1.0, "");
+  Check("controller.stiffness.pulse_start_s", k.pulse_start_s, 0.0, k.window_s, "s");
+  Check("controller.stiffness.pulse_s", k.pulse_s, 0.0, k.window_s, "s");
+  Check("controller.stiffness_reference_ratio", k.reference_ratio, 0.5, 2.0, "", true);
+  Check("controller.stiffness_structure_mass", k.structure_mass_kg, 0.0, 1e5, "kg");
+  Check("controller.stiffness_static_share", k.static_share, 0.0, 1.0, "", true);
+  Check("controller.stiffness.skip_periods", k.skip_periods, 0.0, 1000.0, "");
+  Check("controller.stiffness.min_periods", k.min_periods, 1.0, 1000.0, "");
+  Check("controller.stiffness.min_scale", k.min_scale, 0.0, 1.0, "", true);
+  Check("controller.stiffness.max_scale", k.max_scale, 1.0, 10.0, "");
   const FrequencyIdentifierConfig& id = identification;
   Check("controller.identification.min_ratio", id.min_ratio, 0.0, 1.0, "", true);
   Check("controller.identification.max_ratio", id.max_ratio, 1.0, 10.0, "");

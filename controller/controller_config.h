@@ -6,6 +6,7 @@
 #include <array>
 
 #include "controller/compensator/static_compensator.h"
+#include "controller/compensator/stiffness_adaptation.h"
 #include "controller/filter/frequency_identifier.h"
 #include "controller/io/control_period.h"
 #include "controller/paper_parameters.h"
@@ -122,6 +123,12 @@ struct ControllerConfig {
   // loaded crane at rest does not see a step of its references, and no valve
   // steps open, when the controller starts [s].
   double static_fade_in_s = 2.0;
+  // Not in the paper, and off by default: the static compensation scaled by the compliance the
+  // crane has now, from its first mode identified in an excitation window at the start
+  // (controller/compensator/stiffness_adaptation.h; docs/controller.md, "Drift after
+  // calibration"). On, the static compensation fades in after the window, and the path must start
+  // after that.
+  StiffnessAdaptationConfig stiffness;
   InverseActuator inverse = InverseActuator::kTable;
 
   // Throws InputError naming the first value out of its range by its scenario key

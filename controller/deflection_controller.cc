@@ -12,7 +12,7 @@ namespace crane::controller {
 DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                                            const DeflectionEstimator* estimator)
     : config_(config), geometry_(geometry), bandpass_(kControlPeriod), dynamic_bandpass_(kControlPeriod),
-      identifier_(kControlPeriod, config.identification),
+      identifier_(kControlPeriod, config.identification), stiffness_(config.stiffness),
       estimator_(estimator) {
   config_.Validate();  // whoever built the configuration (a file, an option, a study)
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
@@ -30,6 +30,7 @@ void DeflectionController::Reset() {
   has_model_pose_ = false;
   model_pressure_ = 0.0;
   identifier_.Reset();
+  stiffness_.Reset();
   has_previous_ = false;
   p_load_primed_ = false;
   payload_scale_primed_ = false;
@@ -49,6 +50,11 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   out_.modified_reference = ref.position;
   std::array<double, 3> velocity = ref.velocity;
   if (std::isnan(first_time_)) first_time_ = s.time;
+  const double since_start = s.time - first_time_;
+  // The stiffness adaptation's excitation window: it identifies the mode, the compensators wait.
+  // It scales the static compensation, so without that it does nothing at all.
+  const bool adapting = c.stiffness.enabled && c.static_compensation && estimator_;
+  const bool window = adapting && stiffness_.InWindow(since_start);
 
   // Load pressure (eq. 52) and the bandpass (eq. 54-62) on it: the dynamic compensator's
   // input, and what the payload adaptation takes out.
@@ -85,15 +91,24 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   }
   const double scale = c.payload_adaptation && payload_scale_primed_ ? payload_scale_ : 1.0;
   out_.payload_scale = scale;
+  if (adapting) {
+    // The payload the mode carries now, as the controller believes it (the estimator's without adaptation).
+    const auto& pm = estimator_->payload_model();
+    const double m0 = pm ? pm->payload_kg : NAN;
+    stiffness_.Step(since_start, out_.p_load_bar, out_.omega_eq54, scale * m0, m0);
+  }
+  out_.stiffness_scale = stiffness_.scale();
 
   // Static compensator: modified main and knuckle references.
   out_.delta.setZero();
   if (c.static_compensation && compensator_) {
-    const auto r = compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]}, scale);
+    const auto r = compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]}, scale * out_.stiffness_scale);
     out_.delta = r.delta;
     if (r.ok) {
       const double lim = c.reference_change_limit;
-      const double tau = c.static_fade_in_s > 0 ? std::clamp((s.time - first_time_) / c.static_fade_in_s, 0.0, 1.0) : 1.0;
+      const double from = adapting ? c.stiffness.window_s : 0.0;  // after the excitation window
+      const double tau = c.static_fade_in_s > 0 ? std::clamp((since_start - from) / c.static_fade_in_s, 0.0, 1.0)
+                                                : (since_start >= from ? 1.0 : 0.0);
       const double fade = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));  // minimum jerk, 0 -> 1
       out_.modified_reference[0] = ref.position[0] + fade * std::clamp(r.modified.x_m - ref.position[0], -lim, lim);
       out_.modified_reference[1] = ref.position[1] + fade * std::clamp(r.modified.x_k - ref.position[1], -lim, lim);
@@ -153,8 +168,9 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     has_model_pose_ = true;
     dynamic_band = dynamic_bandpass_.Step(out_.p_load_bar - model_pressure_, out_.omega_f);
   }
-  out_.u_comp = c.dynamic_compensation ? std::clamp(-c.k_pl * dynamic_band, -c.u_comp_limit, c.u_comp_limit) : 0.0;
-  u[kMain] += out_.u_comp;
+  out_.u_comp = c.dynamic_compensation && !window ? std::clamp(-c.k_pl * dynamic_band, -c.u_comp_limit, c.u_comp_limit)
+                                                  : 0.0;
+  u[kMain] += out_.u_comp + (adapting ? stiffness_.Pulse(since_start) : 0.0);
 
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);

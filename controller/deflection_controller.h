@@ -14,6 +14,7 @@
 #include <optional>
 
 #include "controller/compensator/static_compensator.h"
+#include "controller/compensator/stiffness_adaptation.h"
 #include "controller/controller_config.h"
 #include "controller/estimator/estimator.h"
 #include "controller/filter/bandpass.h"
@@ -42,6 +43,7 @@ struct ControllerOutput {
   double payload_kg = NAN;                     // estimated payload (payload adaptation) [kg]
   double payload_target = NAN;                 // payload_kg over the estimator's payload, clamped [-]
   double payload_scale = 1.0;                  // the scale applied to the static compensation [-]
+  double stiffness_scale = 1.0;                // the compliance now over the calibration's (stiffness adaptation) [-]
   ValveCommand command;                        // after deadband compensation, in [-1, 1]
 };
 
@@ -66,6 +68,8 @@ class DeflectionController {
   const ControllerConfig& config() const { return config_; }
   ControllerConfig& config() { return config_; }
 
+  const StiffnessAdaptation& stiffness() const { return stiffness_; }
+
   // Opens the payload adaptation's loop: the scale is held at `scale` whatever the estimate
   // says; NaN adapts again from there. For the loop's analysis (studies/adaptation_loop.h).
   void HoldPayloadScale(double scale) { held_scale_ = scale; }
@@ -81,6 +85,7 @@ class DeflectionController {
   bool has_model_pose_ = false;
   double model_pressure_ = 0.0;  // the model's static load pressure's change since the first step [bar]
   FrequencyIdentifier identifier_;
+  StiffnessAdaptation stiffness_;
   ControllerOutput out_;
   const DeflectionEstimator* estimator_;
   std::array<double, 3> previous_modified_{};

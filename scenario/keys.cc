@@ -184,6 +184,12 @@ std::vector<Key> MakeKeys() {
   add(Flag("controller.frequency_identification", CTL(frequency_identification)));
   add(Flag("controller.dynamic_pressure_model", CTL(dynamic_pressure_model)));
   add(Flag("controller.integral_in_slow_motion", CTL(integral_in_slow_motion)));
+  add(Flag("controller.stiffness_adaptation", CTL(stiffness.enabled)));
+  add(Number("controller.stiffness_window", 0.0, 600.0, "s", CTL(stiffness.window_s), true));
+  add(Number("controller.stiffness_pulse", -1.0, 1.0, "", CTL(stiffness.pulse)));
+  add(Number("controller.stiffness_reference_ratio", 0.5, 2.0, "", CTL(stiffness.reference_ratio), true));
+  add(Number("controller.stiffness_structure_mass", 0.0, 1e5, "kg", CTL(stiffness.structure_mass_kg)));
+  add(Number("controller.stiffness_static_share", 0.0, 1.0, "", CTL(stiffness.static_share), true));
 #undef CTL
 
   // The plant: a field of the compiled model set on the run's own copy (no compile), or a plugin

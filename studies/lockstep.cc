@@ -86,6 +86,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     r.u_comp.push_back(o.u_comp);
     r.omega_f.push_back(o.omega_f);
     r.frequency_updates = o.frequency_updates;
+    r.stiffness_scale = o.stiffness_scale;
+    r.stiffness_ratio = ctrl.stiffness().ratio();
     if (csv.get()) {
       csv.Print("{:.2f},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
                 "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},"
@@ -129,6 +131,7 @@ RunSpec UncompensatedReference(const RunSpec& run) {
   c.static_fade_in_s = defaults.static_fade_in_s;
   c.inverse = defaults.inverse;
   c.dynamic_pressure_model = defaults.dynamic_pressure_model;
+  c.stiffness = defaults.stiffness;  // no excitation pulse in the references
   return r;
 }
 

@@ -30,6 +30,8 @@ struct RunResult {
   std::vector<double> u_comp;
   std::vector<double> omega_f;        // the bandpass centre [rad/s]
   int frequency_updates = 0;          // accepted periods of the frequency identification, at the end
+  double stiffness_scale = 1.0;       // the stiffness adaptation's scale of the static compensation, at the end
+  double stiffness_ratio = NAN;       // the first mode over eq. 54 it identified in its window (NaN: none)
   double simulated_s = 0.0;
   bool completed = true;              // ran to its end (no divergence, no fault)
   std::string failure;                // why not completed

@@ -78,6 +78,12 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   // controller ended with (eq. 54, or identified online): how well the identification found the mode.
   put("ringing_omega_rad_s", decay.omega_d, impulse ? "no damped mode in the response" : "");
   put("bandpass_omega_rad_s", r.omega_f.empty() ? NAN : r.omega_f.back(), "");
+  // The stiffness adaptation (controller/compensator/stiffness_adaptation.h): the scale it put on
+  // the static compensation, and the first mode over eq. 54 it identified in its window.
+  put("stiffness_scale", r.stiffness_scale, "");
+  put("stiffness_ratio", r.stiffness_ratio, spec.controller.stiffness.enabled && spec.controller.static_compensation
+                                                 ? "no period accepted in the excitation window"
+                                                 : "");
   put("limit_cycle_amplitude_mm", r.verdict.amplitude * 1e3, "");
   put("limit_cycle_period_s", r.verdict.period, "");
   row["simulated_s"] = r.simulated_s;

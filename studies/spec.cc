@@ -39,7 +39,8 @@ const std::vector<std::string>& RowMetrics() {
       "final_tip_z_m",       "final_tip_range_mm",   "static_deflection_mm",     "reduction_pct",
       "motion_max_z_mm",     "motion_rms_z_mm",      "motion_max_x_mm",          "motion_rms_x_mm",
       "damping_ratio",       "uncompensated_damping_ratio", "damping_gain",      "damping_gain_lower_bound",
-      "settling_time_s",     "ringing_omega_rad_s",  "bandpass_omega_rad_s",     "limit_cycle_amplitude_mm",
+      "settling_time_s",     "ringing_omega_rad_s",  "bandpass_omega_rad_s",     "stiffness_scale",
+      "stiffness_ratio",     "limit_cycle_amplitude_mm",
       "limit_cycle_period_s", "simulated_s"};
   return m;
 }

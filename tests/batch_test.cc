@@ -981,8 +981,10 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   EXPECT_FALSE(st.contains("reduction_pct")) << st.dump();
   EXPECT_EQ(st["final_tip_range_mm"]["count"], 4);
   // final_tip_z_m, its range, static_deflection_mm, damping, the uncompensated damping, the gain and
-  // its lower bound, settling, the ringing's and the bandpass's frequencies, simulated_s.
-  EXPECT_EQ(st.size(), 11u) << st.dump();
+  // its lower bound, settling, the ringing's and the bandpass's frequencies, the stiffness
+  // adaptation's scale (1: off), simulated_s.
+  EXPECT_EQ(st.size(), 12u) << st.dump();
+  EXPECT_EQ(st["stiffness_scale"]["max"], 1.0);
   // Every gain a damping gain can be: no alias's zeta of 6e-11 (AFitThatWalksOffToAnAliasIsNotAMode).
   EXPECT_LT(st["damping_gain"]["max"].get<double>(), 100.0) << st.dump();
   for (const auto& row : summary["rows"]) {

@@ -679,6 +679,72 @@ TEST(Controller, HoldPayloadScaleOpensTheAdaptationLoop) {
   EXPECT_NEAR(step().payload_scale, 1.0, 1e-9);
 }
 
+// The stiffness adaptation (beyond the paper, docs/controller.md "Drift after calibration"): a
+// load pressure ringing in the excitation window at a frequency whose square is 1 / 1.1 of the
+// calibration's (the mode's compliance +10%, half of which is static: static_share 0.5) scales the
+// static compensation's estimate by (1.1 - 0.5) / 0.5 = 1.2; the same
+// frequency shift from a heavier payload (the mode's mass, not its compliance) scales it by 1; no
+// ringing leaves the estimator as trained. Within the window nothing else acts: the static
+// compensation is not faded in, u_comp is 0, and the main valve gets its pulse.
+TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) {
+  const DeflectionEstimator e(SmallNetwork(), {}, FlatPayloadModel());
+  const kinematics::CylinderPositions x{0.4869, 0.6161, 2.015};
+  const double prior = EstimatedTipFrequency(x.x_t);
+  ControllerConfig cfg;
+  cfg.static_compensation = true;
+  cfg.dynamic_compensation = true;
+  cfg.stiffness.enabled = true;
+  cfg.stiffness.reference_ratio = 0.97;  // the calibrated crane rang at 0.97 x eq. 54
+  cfg.stiffness.structure_mass_kg = 1000.0;
+  cfg.stiffness.static_share = 0.5;
+  ControllerConfig plain = cfg;
+  plain.stiffness.enabled = false;
+  // Runs `adapted` and `plain` side by side for 9 s on p_L = 100 + 30 m / 581 bar (FlatPayloadModel)
+  // plus, from 1 s, a ringing of 8 bar at omega (zeta 0.03; none if omega is 0). Returns the
+  // adapted controller's last output; `ratio` the plain one's estimate over the adapted one's.
+  auto run = [&](double payload, double omega, double& ratio) {
+    DeflectionController a(cfg, controller::NominalGeometry(), &e), b(plain, controller::NominalGeometry(), &e);
+    a.SetPath(Trajectory({x.x_m, x.x_k, x.x_t}, {x.x_m, x.x_k, x.x_t}, 20.0, 1.0));
+    b.SetPath(Trajectory({x.x_m, x.x_k, x.x_t}, {x.x_m, x.x_k, x.x_t}, 20.0, 1.0));
+    CraneState s;
+    s.position = {x.x_m, x.x_k, x.x_t};
+    s.p_b = {10e5, 10e5, 10e5};
+    ControllerOutput out;
+    for (int k = 0; k < 900; ++k) {
+      s.time = k * 0.01;
+      const double t = s.time - 1.0;
+      const double ring = omega > 0 && t > 0 ? 8.0 * std::exp(-0.03 * omega * t) * std::sin(omega * t) : 0.0;
+      s.p_a = {(100.0 + 30.0 * payload / 581.0 + ring) * 1e5 + 0.609375 * 10e5, 116e5, 1e5};
+      out = a.Step(s);
+      const auto& o = b.Step(s);
+      if (s.time < cfg.stiffness.window_s) {
+        EXPECT_EQ(out.u_comp, 0.0) << s.time;
+        EXPECT_EQ(out.modified_reference[0], out.reference[0]) << s.time;
+        EXPECT_EQ(out.stiffness_scale, 1.0) << s.time;
+      }
+      if (s.time >= 0.5 && s.time < 0.6) EXPECT_GT(out.command.u[0], 0.5) << "the pulse";
+      ratio = out.delta.y() / o.delta.y();
+    }
+    std::printf("[ figures  ] payload %.0f kg, omega %.4f: ratio %.5f (%d periods), scale %.5f\n", payload, omega,
+                a.stiffness().ratio(), a.stiffness().periods(), out.stiffness_scale);
+    return out;
+  };
+  double ratio = 0.0;
+  // The mode's compliance +10% at the estimator's payload: omega^2 / 1.1.
+  auto o = run(581.0, 0.97 * prior / std::sqrt(1.1), ratio);
+  EXPECT_NEAR(o.stiffness_scale, 1.2, 0.01);
+  EXPECT_NEAR(ratio, o.stiffness_scale, 1e-9) << "the estimate, as applied, carries the scale";
+  EXPECT_NE(o.modified_reference[0], o.reference[0]) << "faded in after the window";
+  // 700 kg on the calibrated compliance: omega^2 (1000 + 581) / (1000 + 700).
+  o = run(700.0, 0.97 * prior * std::sqrt(1581.0 / 1700.0), ratio);
+  EXPECT_NEAR(o.stiffness_scale, 1.0, 0.005);
+  EXPECT_NEAR(o.payload_scale, 700.0 / 581.0, 1e-3);
+  // Nothing rings: the estimator as trained, exactly.
+  o = run(581.0, 0.0, ratio);
+  EXPECT_EQ(o.stiffness_scale, 1.0);
+  EXPECT_NEAR(ratio, 1.0, 1e-12);
+}
+
 // The dynamic compensator during a motion (beyond the paper, docs/controller.md "During the motion"):
 // the load pressure follows the payload model's static load pressure as the telescope retracts, a
 // ramp of r = -2 bar/s, plus a ringing at the bandpass centre. The paper's bandpass turns the ramp
