@@ -115,6 +115,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
     r.u_comp.push_back(o.u_comp);
     r.omega_f.push_back(o.omega_f);
     r.frequency_updates = o.frequency_updates;
+    r.stiffness_scale = o.stiffness_scale;
+    r.stiffness_ratio = ctrl.stiffness().ratio();
     row = {t,
            o.reference[0], o.reference[1], o.reference[2],
            o.modified_reference[0], o.modified_reference[1], o.modified_reference[2],
@@ -174,6 +176,7 @@ RunSpec UncompensatedReference(const RunSpec& run) {
   c.static_fade_in_s = defaults.static_fade_in_s;
   c.inverse = defaults.inverse;
   c.dynamic_pressure_model = defaults.dynamic_pressure_model;
+  c.stiffness = defaults.stiffness;  // no excitation pulse in the references
   return r;
 }
 

@@ -43,6 +43,8 @@ struct RunResult {
   // vectors above are the ones the metrics read, kept apart so that no caller indexes columns.
   std::vector<std::vector<double>> columns;
   int frequency_updates = 0;          // accepted periods of the frequency identification, at the end
+  double stiffness_scale = 1.0;       // the stiffness adaptation's scale of the static compensation, at the end
+  double stiffness_ratio = NAN;       // the first mode over eq. 54 it identified in its window (NaN: none)
   double simulated_s = 0.0;
   bool completed = true;              // ran to its end (no divergence, no fault)
   std::string failure;                // why not completed
