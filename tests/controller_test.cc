@@ -10,6 +10,7 @@
 #include "controller/compensator/static_compensator.h"
 #include "controller/deflection_controller.h"
 #include "controller/estimator/estimator.h"
+#include "controller/filter/tip_frequency.h"
 #include "controller/kinematics/paper_paths.h"
 
 #include "tests/alloc_counter.h"
