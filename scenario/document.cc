@@ -236,6 +236,21 @@ Scenario Resolve(const Document& doc, const std::string& base_dir) {
                                    r.duration, kMaxDuration));
     }
   }
+  // The stiffness adaptation rings the crane in its window and fades the static compensation in
+  // after it (controller/compensator/stiffness_adaptation.h): a path that starts sooner moves the
+  // crane while it is being identified, and the scale it fixes is wrong (on the lab path from
+  // 0.5 s: 1.11 on the calibrated crane, 88.7% where 99.2% without it). Refused, not run.
+  const auto& ctl = r.controller;
+  if (ctl.stiffness.enabled && ctl.static_compensation &&
+      r.path_start < ctl.stiffness.window_s + ctl.static_fade_in_s - 1e-9) {
+    const Assignment* a = doc.Find("path.start");
+    if (!a) a = doc.Find("controller.stiffness_adaptation");
+    throw ValueError(a ? a->where : section("path"), a ? a->key : "path.start",
+                     fmt::format("path.start {:g} s is inside the stiffness adaptation's window and fade-in "
+                                 "({:g} + {:g} s): start the path at {:g} s or later",
+                                 r.path_start, ctl.stiffness.window_s, ctl.static_fade_in_s,
+                                 ctl.stiffness.window_s + ctl.static_fade_in_s));
+  }
   constexpr const char* kNames[3] = {"main", "knuckle", "telescope"};
   for (int i = 0; i < 3; ++i) {
     const auto& d = sc.deploy;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <thread>
 
+#include "core/once_by_key.h"
 #include "core/parallel.h"
 #include "core/atomic_file.h"
 #include "sim/model.h"
@@ -104,68 +105,32 @@ BatchReport RunBatch(const Sweep& sweep, const BatchOptions& o) {
   // Reference runs (no payload, no compensator) by their resolved spec: each is run once, by the
   // first worker that needs it; the others wait for its final tip z, its verdict and, after an
   // impulse, the damping ratio of its decay.
-  std::mutex reference_mutex;
-  std::map<std::string, std::shared_future<Reference>> references;
+  OnceByKey<Reference> references;
   auto reference = [&](const mjModel* m, const Scenario& sc, const RunSpec& spec) {
     Scenario key_scenario;  // the plant (its file and overrides are in the YAML) and the run
     key_scenario.run = spec;
     key_scenario.model_path = PlantOf(sc).first;
-    const std::string key = ScenarioYaml(key_scenario);
-    std::promise<Reference> mine;
-    std::shared_future<Reference> f;
-    bool run_it = false;
-    {
-      std::lock_guard<std::mutex> lock(reference_mutex);
-      auto it = references.find(key);
-      if (it == references.end()) {
-        f = references.emplace(key, mine.get_future().share()).first->second;
-        run_it = true;
-      } else {
-        f = it->second;
-      }
-    }
-    if (run_it) {
+    return references.Get(ScenarioYaml(key_scenario), [&] {
       try {
-        const RunResult r = RunLockstep(m, spec, nullptr, "");
-        mine.set_value(ReferenceOf(r, spec));
+        return ReferenceOf(RunLockstep(m, spec, nullptr, ""), spec);
       } catch (const std::exception& e) {
-        Reference ref;
+        Reference ref;  // a reference that cannot run: the metrics are null
         ref.verdict = metrics::Failed(metrics::Verdict::kFaulted, e.what());
-        mine.set_value(ref);  // a reference that cannot run: the metrics are null
+        return ref;
       }
-    }
-    return f.get();
+    });
   };
   // Self-calibrations (studies/self_calibration.h) by their key, like the reference runs: each
   // crane's campaign and training once, by the first worker that needs it, kept in
   // OUT/calibrations/crane-HASH/ or --calibrations (the key, the campaign, the weights; a rerun, or
-  // another sweep over the same cranes, reads them back).
+  // another sweep over the same cranes, reads them back). A calibration that fails fails each of its cases.
   const std::string calibrations_dir = o.calibrations.empty() ? o.out_dir + "/calibrations" : o.calibrations;
-  std::mutex calibration_mutex;
-  std::map<std::string, std::shared_future<std::shared_ptr<const Calibrated>>> calibrations;
+  OnceByKey<std::shared_ptr<const Calibrated>> calibrations;
   auto calibrated = [&](const mjModel* m, const Scenario& sc) {
     const std::string key = CalibrationKey(sc);
-    std::promise<std::shared_ptr<const Calibrated>> mine;
-    std::shared_future<std::shared_ptr<const Calibrated>> f;
-    bool run_it = false;
-    {
-      std::lock_guard<std::mutex> lock(calibration_mutex);
-      auto it = calibrations.find(key);
-      if (it == calibrations.end()) {
-        f = calibrations.emplace(key, mine.get_future().share()).first->second;
-        run_it = true;
-      } else {
-        f = it->second;
-      }
-    }
-    if (run_it) {
-      try {
-        mine.set_value(std::make_shared<const Calibrated>(CalibrateInto(m, sc, key, calibrations_dir, 1)));
-      } catch (...) {
-        mine.set_exception(std::current_exception());
-      }
-    }
-    return f.get();
+    return calibrations.Get(key, [&] {
+      return std::make_shared<const Calibrated>(CalibrateInto(m, sc, key, calibrations_dir, 1));
+    });
   };
   // A case's own failure is its row's; a folder or file that cannot be written stops the batch
   // and keeps what is complete.

@@ -30,7 +30,7 @@ start() {
   local a=$port b=$((port + 1)) flag=""
   port=$((port + 2))
   [ "$mode" = sync ] && flag=--sync
-  "$crane" ecu-sim $flag --can "udp:$b:$a" --scenario "$lab/payload.yaml" > "$t/$tag.ecu.out" 2>&1 &
+  "$crane" ecu-sim $flag --can "udp:$b:$a" --scenario "$lab/uncompensated.yaml" > "$t/$tag.ecu.out" 2>&1 &
   ecu=$!; pids+=("$ecu")
   "$crane" deploy $flag --can "udp:$a:$b" --scenario "$sc" --csv "$t/$tag.csv" --candump "$t/$tag.log" "$@" \
     > "$t/$tag.out" 2> "$t/$tag.err" &
@@ -63,25 +63,25 @@ compare() {
 }
 
 # 1. Real time: the ECU killed; stopped for 0.5 s; silent for 50 ms (stopped, then continued).
-start killed rt "$lab/payload.yaml"; wait_for "$t/killed.err" "crane ECU ready"; sleep 0.5
-kill -9 "$ecu"; finish; compare killed "$lab/payload.yaml" 1
-start paused rt "$lab/payload.yaml"; wait_for "$t/paused.err" "crane ECU ready"; sleep 0.5
-kill -STOP "$ecu"; sleep 0.5; kill -CONT "$ecu"; finish; compare paused "$lab/payload.yaml" 1
-start silence rt "$lab/payload.yaml"; wait_for "$t/silence.err" "crane ECU ready"; sleep 0.5
-kill -STOP "$ecu"; sleep 0.05; kill -CONT "$ecu"; finish; compare silence "$lab/payload.yaml" 1
-start stall rt "$lab/payload.yaml"; wait_for "$t/stall.err" "crane ECU ready"; sleep 0.5
-kill -STOP "$dep"; sleep 0.5; kill -CONT "$dep"; finish; compare stall "$lab/payload.yaml" 1
+start killed rt "$lab/uncompensated.yaml"; wait_for "$t/killed.err" "crane ECU ready"; sleep 0.5
+kill -9 "$ecu"; finish; compare killed "$lab/uncompensated.yaml" 1
+start paused rt "$lab/uncompensated.yaml"; wait_for "$t/paused.err" "crane ECU ready"; sleep 0.5
+kill -STOP "$ecu"; sleep 0.5; kill -CONT "$ecu"; finish; compare paused "$lab/uncompensated.yaml" 1
+start silence rt "$lab/uncompensated.yaml"; wait_for "$t/silence.err" "crane ECU ready"; sleep 0.5
+kill -STOP "$ecu"; sleep 0.05; kill -CONT "$ecu"; finish; compare silence "$lab/uncompensated.yaml" 1
+start stall rt "$lab/uncompensated.yaml"; wait_for "$t/stall.err" "crane ECU ready"; sleep 0.5
+kill -STOP "$dep"; sleep 0.5; kill -CONT "$dep"; finish; compare stall "$lab/uncompensated.yaml" 1
 grep -q "FAULT t = .*: the control loop stalled: cycle [0-9]* began [0-9]* ms late (more than 3 cycles of 10 ms" "$t/stall.out" \
   || fail "not a stall of the loop: $(cat "$t/stall.out")"
 head -1 "$t/stall.log" | grep -q ', time_scale 1$' || fail "no time scale in the real-time header: $(head -1 "$t/stall.log")"
 
 # 2. Synchronous mode: a sync timeout (the ECU stopped), the tracking watchdog, SIGINT mid-run, a completed run.
-start timeout sync "$lab/payload.yaml" --sync-timeout 0.5; wait_for "$t/timeout.err" "crane ECU ready"; sleep 0.3
-kill -STOP "$ecu"; finish; compare timeout "$lab/payload.yaml" 1
+start timeout sync "$lab/uncompensated.yaml" --sync-timeout 0.5; wait_for "$t/timeout.err" "crane ECU ready"; sleep 0.3
+kill -STOP "$ecu"; finish; compare timeout "$lab/uncompensated.yaml" 1
 grep -q "FAULT t = .*: sync: no sensor set for cycle [0-9]* within 0.5 s" "$t/timeout.out" || fail "not a sync timeout: $(cat "$t/timeout.out")"
-printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/payload.yaml" - > "$t/watchdog.yaml"
+printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/uncompensated.yaml" - > "$t/watchdog.yaml"
 start watchdog sync "$t/watchdog.yaml"; finish; compare watchdog "$t/watchdog.yaml" 1
-sed 's/^name: payload/name: payload\nduration: 3600/' "$lab/payload.yaml" > "$t/long.yaml"
+sed 's/^name: payload/name: payload\nduration: 3600/' "$lab/uncompensated.yaml" > "$t/long.yaml"
 start sigint sync "$t/long.yaml"; wait_for "$t/sigint.err" "crane ECU ready"; sleep 0.5
 kill -INT "$dep"; finish; compare sigint "$t/long.yaml" 1
 # The oscillation watchdog: k_pL twice the dynamic compensator's margin that crane stability reports over the
@@ -94,7 +94,7 @@ grep -q "k_pl: $kpl" "$t/kpl.yaml" || fail "no k_pl in $t/kpl.yaml"
 echo "k_pL = $kpl /bar: twice crane stability's largest margin over x_t 2.0-4.4 m"
 start swing sync "$t/kpl.yaml"; finish; compare swing "$t/kpl.yaml" 1
 grep -q "FAULT t = .*: oscillation: tip [xz] (from the cylinders) swings" "$t/swing.out" || fail "not the oscillation watchdog: $(cat "$t/swing.out")"
-sed 's/^name: payload/name: payload\nduration: 3/' "$lab/payload.yaml" > "$t/short.yaml"
+sed 's/^name: payload/name: payload\nduration: 3/' "$lab/uncompensated.yaml" > "$t/short.yaml"
 start completed sync "$t/short.yaml"; finish; compare completed "$t/short.yaml" 0
 
 # 2b. The completed run's log damaged as a crash or a full ring would: replayed up to its last complete cycle
@@ -149,13 +149,13 @@ ok "SIGTERM in the sync wait: exit 1 $took s after the signal (of a 15 s wait)"
 # 4. SIGKILL of deploy (real time, 1x): what a crash leaves. The logs are NAME.tmp, ending on a complete line, and
 # hold every cycle up to about the kill (the writers flush every 100 ms); the candump log replays to its last
 # complete cycle (exit 3, saying where it was cut), with the commands the deployment sent.
-start crash rt "$lab/payload.yaml"; wait_for "$t/crash.err" "crane ECU ready"; ready=$(now); sleep 1.5
+start crash rt "$lab/uncompensated.yaml"; wait_for "$t/crash.err" "crane ECU ready"; ready=$(now); sleep 1.5
 kill -9 "$dep"; at=$(since "$ready"); finish
 [ -f "$t/crash.csv.tmp" ] && [ -f "$t/crash.log.tmp" ] && [ ! -e "$t/crash.csv" ] && [ ! -e "$t/crash.log" ] \
   || fail "a crashed run's logs: $(ls "$t" | grep crash)"
 for f in crash.csv.tmp crash.log.tmp; do [ "$(tail -c 1 "$t/$f" | od -An -c | tr -d ' ')" = '\n' ] || fail "$f ends mid-line"; done
 last_csv=$(tail -1 "$t/crash.csv.tmp" | cut -d, -f1)
-rstatus=0; "$crane" replay "$t/crash.log.tmp" --scenario "$lab/payload.yaml" --csv "$t/crash.replay.csv" > "$t/crash.replay.out" 2>&1 || rstatus=$?
+rstatus=0; "$crane" replay "$t/crash.log.tmp" --scenario "$lab/uncompensated.yaml" --csv "$t/crash.replay.csv" > "$t/crash.replay.out" 2>&1 || rstatus=$?
 [ "$rstatus" -eq 3 ] || fail "the crashed log's replay exited $rstatus: $(cat "$t/crash.replay.out")"
 grep -q "the log is cut: .*crash.log.tmp:[0-9]*: no end line: the deployment did not finish its log" "$t/crash.replay.out" \
   || fail "the replay does not say where the log was cut: $(cat "$t/crash.replay.out")"

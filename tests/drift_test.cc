@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <yaml-cpp/yaml.h>
+
+#include "core/errors.h"
 
 #include "controller/kinematics/paper_paths.h"
 #include "scenario/scenario.h"
@@ -63,6 +66,26 @@ TEST(Drift, StiffnessAdaptationHalvesTheResidualOfASofterOrStifferJoint) {
     EXPECT_GT(std::abs(compliance - 1.0), 0.05) << "a 10% joint is more than 5% of the compliance";
     EXPECT_EQ(a.stiffness_scale, 1.0);
   }
+}
+
+// A path that starts inside the adaptation's window and fade-in is refused, naming the line: run,
+// it "settles" with a wrong scale (1.11 on the calibrated crane, 88.7% where 99.2% without it).
+TEST(Drift, APathInsideTheAdaptationsWindowIsRefused) {
+  const std::string text =
+      "name: x\npath:\n  from: [0.395, 0.6151, 4.168]\n  to: [0.4869, 0.6161, 2.015]\n  start: 0.5\n"
+      "controller:\n  static_compensation: true\n  stiffness_adaptation: true\n";
+  try {
+    scenario::ParseScenario(YAML::Load(text), "a.yaml", "/");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("a.yaml:5: path.start: path.start 0.5 s is inside the stiffness adaptation's "
+                                         "window and fade-in (6 + 2 s): start the path at 8 s or later"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(scenario::ParseScenario(YAML::Load(text.substr(0, text.find("  start: 0.5")) + "  start: 8\n" +
+                                                     text.substr(text.find("controller:"))),
+                                          "b.yaml", "/"));
 }
 
 }  // namespace

@@ -266,14 +266,18 @@ void ExpectWeightsRetrain(const std::vector<controller::Measurement>& committed,
   double worst = 0;
   for (const auto* set : {&train, &held})
     for (const auto& s : *set) worst = std::max(worst, (e.Estimate(s.x) - kept.Estimate(s.x)).norm());
-  // The same training gives the same estimator: bit for bit on one machine, and within 1e-5 m
-  // (1% of its 0.8 mm held-out error) across machines, because glibc picks sin, cos and exp by the
-  // CPU's features (FMA, AVX2, AVX-512): an ulp apart, amplified by the fit. Measured: 6.9e-7 m on
-  // an AMD EPYC with AVX-512 against weights trained on another machine; 9.3e-7 m with its FMA and
-  // AVX2 variants switched off (GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2). Another seed moves the
-  // estimate by far more (Training.TheEnsembleRepeatsOverSeedsWhereOneNetworkDoesNot: 2% of the RMS).
-  std::printf("[ figures  ] largest difference from the committed estimate: %.3g m\n", worst);
-  EXPECT_LT(worst, 1e-5);
+  // The same training gives the same estimator bit for bit on one machine, but not across machines:
+  // glibc picks sin, cos and exp by the CPU's features (FMA, AVX2, AVX-512), an ulp apart, and
+  // Levenberg-Marquardt from 32 initial weights amplifies that as a change of seed would: a member
+  // may end in another minimum. Measured against weights trained on another machine, on an AMD
+  // EPYC with AVX-512: the noise-free campaign's estimate moves by 6.9e-7 m, the realistic one's
+  // by 9.5e-5 m (held-out RMS 0.805 against 0.808 mm). So the check is the training's own
+  // resolution: held-out RMS within 2% and no estimate farther than a quarter of it.
+  const double rms = kept.info().held_out_rms_mm;
+  std::printf("[ figures  ] largest difference from the committed estimate: %.3g m (%.1f%% of its held-out RMS)\n",
+              worst, 100.0 * worst * 1e3 / rms);
+  EXPECT_NEAR(e.info().held_out_rms_mm, rms, 0.02 * rms);
+  EXPECT_LT(worst * 1e3, 0.25 * rms);
 }
 
 // The committed data (data/) is what the project's commands produce:
