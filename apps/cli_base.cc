@@ -46,21 +46,6 @@ size_t Distance(const std::string& a, const std::string& b) {  // Levenshtein's
   return row[b.size()];
 }
 
-// " (did you mean X or Y?)": the names nearest `word` (a third of its letters wrong at most, or
-// names it begins), "" when none is near.
-std::string Nearest(const std::string& word, const std::vector<std::string>& names) {
-  size_t best = std::max<size_t>(2, word.size() / 3) + 1;
-  std::vector<std::string> nearest;
-  for (const auto& n : names) {
-    const size_t d = n.rfind(word, 0) == 0 && word.size() >= 3 ? 1 : Distance(word, n);
-    if (d < best) best = d, nearest.clear();
-    if (d == best) nearest.push_back(n);
-  }
-  if (nearest.empty()) return "";
-  std::string s;
-  for (size_t i = 0; i < nearest.size(); ++i) s += (i == 0 ? "" : i + 1 == nearest.size() ? " or " : ", ") + nearest[i];
-  return " (did you mean " + s + "?)";
-}
 
 // `hidden`: also the options --help does not show (an old spelling, DeprecatedOption's).
 std::vector<std::string> LongOptions(const CLI::App& app, bool hidden = true) {
@@ -182,6 +167,22 @@ void UseHelpFormat(CLI::App& app) {
 }
 
 }  // namespace
+
+// " (did you mean X or Y?)": the names nearest `word` (a third of its letters wrong at most, or
+// names it begins), "" when none is near.
+std::string Nearest(const std::string& word, const std::vector<std::string>& names) {
+  size_t best = std::max<size_t>(2, word.size() / 3) + 1;
+  std::vector<std::string> nearest;
+  for (const auto& n : names) {
+    const size_t d = n.rfind(word, 0) == 0 && word.size() >= 3 ? 1 : Distance(word, n);
+    if (d < best) best = d, nearest.clear();
+    if (d == best) nearest.push_back(n);
+  }
+  if (nearest.empty()) return "";
+  std::string s;
+  for (size_t i = 0; i < nearest.size(); ++i) s += (i == 0 ? "" : i + 1 == nearest.size() ? " or " : ", ") + nearest[i];
+  return " (did you mean " + s + "?)";
+}
 
 void DeprecatedOption(CLI::App& sub, const std::string& old_name, const std::string& current, std::string& target) {
   const std::string where = sub.get_name();

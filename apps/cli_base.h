@@ -32,6 +32,10 @@ void DeprecatedOption(CLI::App& sub, const std::string& old_name, const std::str
 std::string BashCompletion(const CLI::App& app, const std::string& program);
 
 // Parses "a,b,c" into exactly n numbers; throws InputError naming the option.
+// " (did you mean X or Y?)": the names nearest `word`, "" when none is near (unknown subcommands,
+// options and names).
+std::string Nearest(const std::string& word, const std::vector<std::string>& names);
+
 std::vector<double> ParseList(const std::string& option, const std::string& text, std::size_t n);
 
 // The bus subcommands (apps/deploy_cmd.cc), in both programs.

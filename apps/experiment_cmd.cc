@@ -1,6 +1,7 @@
 // crane experiment NAME: the paper's experiments on the simulated crane, the
 // controller in lockstep at 100 Hz; CSVs and a summary beside the paper's figures.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -138,7 +139,13 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
   sub.add_option("name", o->name, "lab-path (section 7), sim-path (section 6), impulse (Figure 29)")
       ->required()
       ->check(scenario_file)
-      ->check(CLI::IsMember(studies::ExperimentNames()));
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            const auto& names = studies::ExperimentNames();
+            if (std::find(names.begin(), names.end(), v) != names.end()) return "";
+            return fmt::format("'{}' is not an experiment ({}){}", v, fmt::join(names, ", "), Nearest(v, names));
+          },
+          fmt::format("{{{}}}", fmt::join(studies::ExperimentNames(), ","))));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
   sub.add_option("--payload", o->payload, fmt::format("Payload [kg] (range [0, {}]) (default: the scenario's, {:g})", kMaxPayload,

@@ -55,6 +55,11 @@ TEST(CliConventions, AMisspeltNameIsExitCode2NamingTheNearest) {
   EXPECT_NE(r.out.find("crane experiment: unknown option '--duraton' (did you mean --duration?)"), std::string::npos) << r.out;
   r = RunCrane("batch s.yaml --jsno");
   EXPECT_NE(r.out.find("unknown option '--jsno' (did you mean --json?)"), std::string::npos) << r.out;
+  r = RunCrane("render lab-pat");  // a name, not an option: the same
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("'lab-pat' is not an experiment (lab-path, sim-path, impulse) (did you mean lab-path?)"),
+            std::string::npos)
+      << r.out;
   r = RunCrane("qqqqqqqqqq");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unknown subcommand 'qqqqqqqqqq'; `crane --help` lists them"), std::string::npos) << r.out;
