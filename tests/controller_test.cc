@@ -201,7 +201,9 @@ TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) 
         EXPECT_EQ(out.modified_reference[0], out.reference[0]) << s.time;
         EXPECT_EQ(out.stiffness_scale, 1.0) << s.time;
       }
-      if (s.time >= 0.5 && s.time < 0.6) EXPECT_GT(out.command.u[0], 0.5) << "the pulse";
+      if (s.time >= 0.5 && s.time < 0.6) {
+        EXPECT_GT(out.command.u[0], 0.5) << "the pulse";
+      }
       ratio = out.delta.y() / o.delta.y();
     }
     std::printf("[ figures  ] payload %.0f kg, omega %.4f: ratio %.5f (%d periods), scale %.5f\n", payload, omega,
