@@ -52,8 +52,9 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   if (std::isnan(first_time_)) first_time_ = s.time;
   const double since_start = s.time - first_time_;
   // The stiffness adaptation's excitation window: it identifies the mode, the compensators wait.
-  // It scales the static compensation, so without that it does nothing at all.
-  const bool adapting = c.stiffness.enabled && c.static_compensation && estimator_;
+  // It scales the static compensation, which acts through the position loops: without either it
+  // does nothing at all (a pulse with no loop to bring the boom back would move it for good).
+  const bool adapting = c.stiffness.enabled && c.static_compensation && c.position_control && estimator_;
   const bool window = adapting && stiffness_.InWindow(since_start);
 
   // Load pressure (eq. 52) and the bandpass (eq. 54-62) on it: the dynamic compensator's

@@ -196,13 +196,17 @@ TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) 
       s.p_a = {(100.0 + 30.0 * payload / 581.0 + ring) * 1e5 + 0.609375 * 10e5, 116e5, 1e5};
       out = a.Step(s);
       const auto& o = b.Step(s);
-      if (s.time < cfg.stiffness.window_s) {
+      if (cfg.position_control && s.time < cfg.stiffness.window_s) {
         EXPECT_EQ(out.u_comp, 0.0) << s.time;
         EXPECT_EQ(out.modified_reference[0], out.reference[0]) << s.time;
         EXPECT_EQ(out.stiffness_scale, 1.0) << s.time;
       }
       if (s.time >= 0.5 && s.time < 0.6) {
-        EXPECT_GT(out.command.u[0], 0.5) << "the pulse";
+        if (cfg.position_control) {
+          EXPECT_GT(out.command.u[0], 0.5) << "the pulse";
+        } else {
+          EXPECT_EQ(out.command.u[0], 0.0) << "no pulse without the position loops";
+        }
       }
       ratio = out.delta.y() / o.delta.y();
     }
@@ -222,6 +226,12 @@ TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) 
   EXPECT_NEAR(o.payload_scale, 700.0 / 581.0, 1e-3);
   // Nothing rings: the estimator as trained, exactly.
   o = run(581.0, 0.0, ratio);
+  EXPECT_EQ(o.stiffness_scale, 1.0);
+  EXPECT_NEAR(ratio, 1.0, 1e-12);
+  // Without the position loops the static compensation does nothing, so neither does the
+  // adaptation: no pulse (it would move an open-loop boom for good), no scale, no window.
+  cfg.position_control = plain.position_control = false;
+  o = run(581.0, 0.97 * prior / std::sqrt(1.1), ratio);
   EXPECT_EQ(o.stiffness_scale, 1.0);
   EXPECT_NEAR(ratio, 1.0, 1e-12);
 }
