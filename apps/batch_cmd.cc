@@ -50,7 +50,8 @@ std::vector<std::string> ReportStatistics(const std::string& sweep, const nlohma
                                           const nlohmann::ordered_json& stats, const std::string& dir, bool json) {
   std::vector<std::string> plots;
   if (!renders::GnuplotAvailable()) {
-    fmt::print(json ? stderr : stdout, "gnuplot is not installed: no distribution plots (apt-get install gnuplot-nox)\n");
+    fmt::print(json ? stderr : stdout,
+               "gnuplot is not installed: no distribution plots (apt-get install gnuplot-nox)\n");
   } else {
     try {
       renders::PlotSet drawn = renders::WriteDistributionPlots(sweep, studies::MetricValues(rows), dir);
@@ -91,9 +92,13 @@ nlohmann::ordered_json ReportJson(const nlohmann::ordered_json& verdicts, const 
                                   const std::vector<std::string>& statistics_out_of_spec,
                                   const nlohmann::ordered_json& stats, const std::string& csv, const std::string& json,
                                   const std::vector<std::string>& plots) {
-  return {{"verdicts", verdicts},
-          {"out_of_spec", {{"count", out_of_spec.size()}, {"cases", out_of_spec}, {"statistics", statistics_out_of_spec}}},
-          {"statistics", stats}, {"summary_csv", csv}, {"summary_json", json}, {"plots", plots}};
+  return {
+      {"verdicts", verdicts},
+      {"out_of_spec", {{"count", out_of_spec.size()}, {"cases", out_of_spec}, {"statistics", statistics_out_of_spec}}},
+      {"statistics", stats},
+      {"summary_csv", csv},
+      {"summary_json", json},
+      {"plots", plots}};
 }
 
 std::string ReadFile(const std::string& path) {
@@ -118,10 +123,11 @@ int RunOneAtATime(const BatchArgs& a) {
     fmt::print("{}\n", nlohmann::ordered_json::parse(ReadFile(r.json)).dump(2));
     return 0;
   }
-  fmt::print("sensitivity of {} one key at a time ({} cases each):\n", r.sweep, r.rows.empty() ? 0 : r.rows.back().cases);
+  fmt::print("sensitivity of {} one key at a time ({} cases each):\n", r.sweep,
+             r.rows.empty() ? 0 : r.rows.back().cases);
   for (const auto& row : r.rows) {
-    fmt::print("{:<34} {:<30} out of spec {:>4}/{:<4} settled {:>4}", row.key, row.distribution, row.out_of_spec, row.cases,
-               row.verdicts.value("settled", 0));
+    fmt::print("{:<34} {:<30} out of spec {:>4}/{:<4} settled {:>4}", row.key, row.distribution, row.out_of_spec,
+               row.cases, row.verdicts.value("settled", 0));
     for (const auto& [metric, d] : row.metrics.items()) {
       fmt::print("  {} p5/median/p95 {:.4g}/{:.4g}/{:.4g}", metric, d["p5"].get<double>(), d["median"].get<double>(),
                  d["p95"].get<double>());
@@ -141,7 +147,8 @@ Action AddBatch(CLI::App& sub) {
   sub.add_option("--jobs", o->jobs, "Cases in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
   sub.add_option("--shard", o->shard, "Run the I-th of N slices, I/N (default: from SLURM_ARRAY_TASK_ID, else all)");
   sub.add_option("--only", o->only, "Draw this random key alone; every other keeps the base scenario's value");
-  sub.add_option("--count", o->count, "The random block's first N draws instead of its count")->check(CLI::PositiveNumber);
+  sub.add_option("--count", o->count, "The random block's first N draws instead of its count")
+      ->check(CLI::PositiveNumber);
   sub.add_option("--calibrations", o->calibrations,
                  "Folder of the cases' self-calibrations (calibration.campaign), kept and reused\n"
                  "(default: <out>/calibrations; another sweep over the same cranes can share it)");
@@ -179,8 +186,8 @@ Action AddBatch(CLI::App& sub) {
       nlohmann::ordered_json j = {{"sweep", sweep.name}, {"shard", fmt::format("{}/{}", b.shard.index, b.shard.count)},
                                   {"cases", r.total}, {"ran", r.ran}, {"skipped", r.skipped}, {"not_settled", r.failed},
                                   {"plants", r.plants}, {"models_compiled", r.models_compiled}};  // one per plant
-      j.update(ReportJson(r.verdicts, r.out_of_spec, r.statistics_out_of_spec, r.statistics, r.summary_csv, r.summary_json,
-                          ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, true)));
+      j.update(ReportJson(r.verdicts, r.out_of_spec, r.statistics_out_of_spec, r.statistics, r.summary_csv,
+                          r.summary_json, ReportStatistics(sweep.name, r.rows, r.statistics, b.out_dir, true)));
       fmt::print("{}\n", j.dump(2));
       return r.out_of_spec.empty() && r.statistics_out_of_spec.empty() ? 0 : 1;
     }
@@ -198,15 +205,17 @@ Action AddBatchMerge(CLI::App& sub) {
   auto o = std::make_shared<MergeArgs>();
   sub.add_option("dirs", o->dirs, "Batch output folders (shards of one sweep)")->required();
   sub.add_option("--out", o->out, "Folder for the merged summary")->required();
-  sub.add_flag("--json", o->json, "Print the report (missing and duplicate cases, verdicts, statistics, files) as JSON");
+  sub.add_flag("--json", o->json,
+               "Print the report (missing and duplicate cases, verdicts, statistics, files) as JSON");
   return [o]() -> int {
     const auto m = studies::MergeBatches(o->dirs, o->out);
-    const bool ok = m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() && m.statistics_out_of_spec.empty();
+    const bool ok =
+        m.missing.empty() && m.duplicates.empty() && m.out_of_spec.empty() && m.statistics_out_of_spec.empty();
     if (o->json) {
       nlohmann::ordered_json j = {{"sweep", m.sweep}, {"cases", m.rows.size()}, {"folders", o->dirs.size()},
                                   {"missing", m.missing}, {"duplicates", m.duplicates}};
-      j.update(ReportJson(m.verdicts, m.out_of_spec, m.statistics_out_of_spec, m.statistics, m.summary_csv, m.summary_json,
-                          ReportStatistics(m.sweep, m.rows, m.statistics, o->out, true)));
+      j.update(ReportJson(m.verdicts, m.out_of_spec, m.statistics_out_of_spec, m.statistics, m.summary_csv,
+                          m.summary_json, ReportStatistics(m.sweep, m.rows, m.statistics, o->out, true)));
       fmt::print("{}\n", j.dump(2));
       return ok ? 0 : 1;
     }

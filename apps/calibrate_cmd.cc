@@ -82,12 +82,16 @@ Action AddCalibrate(CLI::App& sub) {
   auto o = std::make_shared<Options>();
   sub.add_option("--csv", o->out, "Campaign CSV to write")->capture_default_str();
   DeprecatedOption(sub, "--out", "--csv", o->out);
-  sub.add_option("--points", o->points, "Poses over the workspace")->capture_default_str()->check(CLI::Range(4, 100000));
+  sub.add_option("--points", o->points, "Poses over the workspace")
+      ->capture_default_str()
+      ->check(CLI::Range(4, 100000));
   sub.add_option("--first", o->first, "Halton index of the first pose (another range: a held-out set)")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000000));
   sub.add_option("--payload", o->payload, "Payload [kg]")->capture_default_str()->check(CLI::Range(1.0, 5000.0));
-  sub.add_option("--settle", o->settle, "Rest before each reading, placed at rest [s]")->capture_default_str()->check(CLI::Range(0.0, 600.0));
+  sub.add_option("--settle", o->settle, "Rest before each reading, placed at rest [s]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 600.0));
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--jobs", o->jobs, "Worker threads (default: one per core)")->check(CLI::NonNegativeNumber);
   sub.add_flag("--realistic", o->realistic,
@@ -108,10 +112,13 @@ Action AddCalibrate(CLI::App& sub) {
   given("--drive-settle", o->drive_settle, o->has_drive_settle, "Driven: hold before each reading [s] (default: 10)");
   given("--load-ramp", o->load_ramp, o->has_load_ramp, "Driven: the payload lifted over this long [s] (default: 2)");
   sub.add_option("--seed", o->seed, "Seed of the transducer and tracker noise")->capture_default_str();
-  sub.add_option("--evaluate", o->evaluate,
-                 "Compare estimators trained on the noise-free and the realistic campaign (held-out poses, the lab "
-                 "path ideal and realistic); writes campaigns, held-out set, weights and evaluation.json into this folder");
-  sub.add_option("--held-out", o->held_out, "--evaluate: held-out poses")->capture_default_str()->check(CLI::Range(4, 100000));
+  sub.add_option(
+      "--evaluate", o->evaluate,
+      "Compare estimators trained on the noise-free and the realistic campaign (held-out poses, the lab "
+      "path ideal and realistic); writes campaigns, held-out set, weights and evaluation.json into this folder");
+  sub.add_option("--held-out", o->held_out, "--evaluate: held-out poses")
+      ->capture_default_str()
+      ->check(CLI::Range(4, 100000));
   sub.add_option("--held-out-first", o->held_out_first, "--evaluate: their first Halton index")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000000));

@@ -69,8 +69,8 @@ std::string UnknownName(const CLI::App& app, int argc, char** argv, const char* 
     if (s->get_name() == first) sub = s;
   }
   if (!sub) {
-    return fmt::format("{}: unknown subcommand '{}'{}; `{} --help` lists them", program, first, Nearest(first, subcommands),
-                       program);
+    return fmt::format("{}: unknown subcommand '{}'{}; `{} --help` lists them", program, first,
+                       Nearest(first, subcommands), program);
   }
   const std::vector<std::string> options = LongOptions(*sub);
   for (int i = 2; i < argc; ++i) {
@@ -134,7 +134,8 @@ class HelpFormatter : public CLI::Formatter {
     std::string d = opt->get_description();
     const Type t = Split(opt->get_type_name());
     if (!t.range.empty() && d.find("(range") == std::string::npos) d += " (range " + t.range + ")";
-    if (!opt->get_default_str().empty() && d.find("(default") == std::string::npos && d.find(" (default)") == std::string::npos)
+    if (!opt->get_default_str().empty() && d.find("(default") == std::string::npos &&
+        d.find(" (default)") == std::string::npos)
       d += " (default: " + opt->get_default_str() + ")";
     return d;
   }
@@ -210,10 +211,11 @@ std::string BashCompletion(const CLI::App& app, const std::string& program) {
       if (o->get_lnames().empty() || open == std::string::npos || close == std::string::npos || close < open) continue;
       std::string words = type.substr(open + 1, close - open - 1);
       std::replace(words.begin(), words.end(), ',', ' ');
-      values += fmt::format("        --{}) COMPREPLY=($(compgen -W \"{}\" -- \"$cur\")); return ;;\n", o->get_lnames()[0], words);
+      values += fmt::format("        --{}) COMPREPLY=($(compgen -W \"{}\" -- \"$cur\")); return ;;\n",
+                            o->get_lnames()[0], words);
     }
-    cases += fmt::format("    {})\n      case \"$prev\" in\n{}      esac\n      opts=\"{}\" ;;\n", s->get_name(), values,
-                         options.empty() ? options : options.substr(0, options.size() - 1));
+    cases += fmt::format("    {})\n      case \"$prev\" in\n{}      esac\n      opts=\"{}\" ;;\n", s->get_name(),
+                         values, options.empty() ? options : options.substr(0, options.size() - 1));
   }
   std::string top;
   for (const auto& o : LongOptions(app, false)) top += " " + o;

@@ -140,21 +140,26 @@ Action AddDeploy(CLI::App& sub) {
     });
     if (!r.priority_warning.empty()) fmt::print(stderr, "crane: deploy: warning: {}\n", r.priority_warning);
     if (r.log_dropped > 0) {
-      fmt::print(stderr, "crane: deploy: log incomplete: {} records dropped (the disk did not keep up; marked in the logs)\n",
+      fmt::print(stderr,
+                 "crane: deploy: log incomplete: {} records dropped (the disk did not keep up; marked in the logs)\n",
                  r.log_dropped);
     }
     if (r.log_not_written > 0) {
-      fmt::print(stderr, "crane: deploy: log incomplete: {} records not written (a signal cut the final flush)\n", r.log_not_written);
+      fmt::print(stderr, "crane: deploy: log incomplete: {} records not written (a signal cut the final flush)\n",
+                 r.log_not_written);
     }
     if (!r.log_error.empty()) fmt::print(stderr, "crane: deploy: log incomplete: {}\n", r.log_error);
-    if (!r.refused.empty()) throw InputError(fmt::format("deploy: {}: not started: {}", o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
+    if (!r.refused.empty())
+      throw InputError(fmt::format("deploy: {}: not started: {}",
+                                   o->scenario.empty() ? "the default scenario" : o->scenario, r.refused));
     if (o->json) {
       fmt::print("{}\n", DeployJson(r, *o).dump(2));
       return runtime::ExitCode(r);
     }
-    const std::string outcome = !r.fault.empty()        ? "FAULT " + r.fault
-                                : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
-                                                        : std::string("no fault");
+    const std::string outcome = !r.fault.empty() ? "FAULT " + r.fault
+                                : !r.stopped_by.empty()
+                                    ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
+                                    : std::string("no fault");
     if (r.cycles == 0) {
       fmt::print("deploy: not started; {}\n", outcome);
     } else if (o->sync) {
@@ -173,7 +178,8 @@ Action AddDeploy(CLI::App& sub) {
 Action AddReplay(CLI::App& sub) {
   auto o = std::make_shared<Args>();
   sub.add_option("log", o->log, "A candump log (crane deploy --candump, or a real bus's)")->required();
-  sub.add_option("--scenario", o->scenario, "Scenario file of the controller (default: scenarios/lab-path/compensated.yaml)");
+  sub.add_option("--scenario", o->scenario,
+                 "Scenario file of the controller (default: scenarios/lab-path/compensated.yaml)");
   sub.add_option("--weights", o->weights, "Estimator weights (default: the scenario's)");
   sub.add_option("--csv", o->out, "CSV of what the controller would have commanded")->capture_default_str();
   DeprecatedOption(sub, "--out", "--csv", o->out);
@@ -188,17 +194,21 @@ Action AddReplay(CLI::App& sub) {
       fmt::print("{}\n", ReplayJson(r, *o, code).dump(2));
       return code;
     }
-    const std::string end = !r.refused.empty() ? "refused: " + r.refused
-                            : !r.fault.empty() ? fmt::format("FAULT {} ({})", r.fault, r.fault_from_log
-                                                                                      ? "as the deployment logged it: no frame shows it"
-                                                                                      : "found by the replay")
-                            : !r.stopped_by.empty() ? "stopped by " + r.stopped_by + " (as the deployment logged it)"
-                                                    : std::string("no fault");
+    const std::string end =
+        !r.refused.empty() ? "refused: " + r.refused
+        : !r.fault.empty()
+            ? fmt::format("FAULT {} ({})", r.fault,
+                          r.fault_from_log ? "as the deployment logged it: no frame shows it" : "found by the replay")
+        : !r.stopped_by.empty() ? "stopped by " + r.stopped_by + " (as the deployment logged it)"
+                                : std::string("no fault");
     fmt::print("replay: {} cycles from {} (to t = {:.2f} s); {}\n", r.cycles, o->log, r.end_time, end);
     if (!r.logged_end.empty()) {
-      fmt::print("replay: the deployment's end: {}; the replay ends {}\n", r.logged_end, r.same_end ? "the same" : "differently");
+      fmt::print("replay: the deployment's end: {}; the replay ends {}\n", r.logged_end,
+                 r.same_end ? "the same" : "differently");
     }
-    if (!r.cut.empty()) fmt::print("replay: the log is cut: {}; replayed up to its last complete cycle, t = {:.2f} s\n", r.cut, r.end_time);
+    if (!r.cut.empty())
+      fmt::print("replay: the log is cut: {}; replayed up to its last complete cycle, t = {:.2f} s\n", r.cut,
+                 r.end_time);
     fmt::print("wrote {}\n", o->out);
     return code;
   };
@@ -214,7 +224,8 @@ Action AddCanProxy(CLI::App& sub) {
     bool json = false;
   };
   auto o = std::make_shared<ProxyArgs>();
-  sub.add_option("--controller", o->controller, "Transport facing the controller: udp:LOCAL:CONTROLLER_PORT")->required();
+  sub.add_option("--controller", o->controller, "Transport facing the controller: udp:LOCAL:CONTROLLER_PORT")
+      ->required();
   sub.add_option("--ecu", o->ecu, "Transport facing the crane ECU: udp:LOCAL:ECU_PORT")->required();
   sub.add_option("--inject", o->inject,
                  "KIND@N (the N-th frame toward the controller) or KIND@ecu:N (toward the ECU); KIND is drop, delay, "
@@ -222,11 +233,16 @@ Action AddCanProxy(CLI::App& sub) {
                  "controller). Repeatable");
   const char* kinds[4] = {"--drop", "--delay", "--duplicate", "--corrupt"};
   for (int i = 0; i < 4; ++i) {
-    sub.add_option(kinds[i], o->rate[i], "Random: probability per frame, both directions [-]")->check(CLI::Range(0.0, 1.0));
+    sub.add_option(kinds[i], o->rate[i], "Random: probability per frame, both directions [-]")
+        ->check(CLI::Range(0.0, 1.0));
   }
   sub.add_option("--seed", o->seed, "Seed of the random schedule")->capture_default_str();
-  sub.add_option("--delay-ms", o->delay_ms, "How long a delayed frame is held [ms]")->capture_default_str()->check(CLI::Range(0.0, 10000.0));
-  sub.add_option("--idle", o->idle, "End after this long without a frame [s]")->capture_default_str()->check(CLI::Range(0.1, 3600.0));
+  sub.add_option("--delay-ms", o->delay_ms, "How long a delayed frame is held [ms]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10000.0));
+  sub.add_option("--idle", o->idle, "End after this long without a frame [s]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
   sub.add_flag("--json", o->json, "Print the counts as JSON");
   return [o]() -> int {
     can::ProxyOptions p;
@@ -251,10 +267,11 @@ Action AddCanProxy(CLI::App& sub) {
       fmt::print("{}\n", j.dump(2));
       return 0;
     }
-    fmt::print("can-proxy: {} frames to the ECU, {} to the controller; injected {} drop, {} delay, {} duplicate, {} corrupt, "
-               "{} bus-off, {} error-passive; ended: {}\n",
-               r.to_ecu, r.to_controller, r.injected[0], r.injected[1], r.injected[2], r.injected[3], r.injected[4],
-               r.injected[5], r.ended);
+    fmt::print(
+        "can-proxy: {} frames to the ECU, {} to the controller; injected {} drop, {} delay, {} duplicate, {} corrupt, "
+        "{} bus-off, {} error-passive; ended: {}\n",
+        r.to_ecu, r.to_controller, r.injected[0], r.injected[1], r.injected[2], r.injected[3], r.injected[4],
+        r.injected[5], r.ended);
     return 0;
   };
 }

@@ -55,7 +55,8 @@ void PrintScenarioMetrics(const nlohmann::ordered_json& s) {
 void PrintExperimentTable(const nlohmann::ordered_json& s) {
   const std::string what = s.contains("scenario") ? "scenario " + s["scenario"].get<std::string>()
                                                   : "experiment " + s["experiment"].get<std::string>();
-  fmt::print("{}: {} -> {}, path {:.1f} s\n", what, s["from"].dump(), s["to"].dump(), s["path_duration_s"].get<double>());
+  fmt::print("{}: {} -> {}, path {:.1f} s\n", what, s["from"].dump(), s["to"].dump(),
+             s["path_duration_s"].get<double>());
   size_t width = 13;  // the longest run name: uncompensated (-paper)
   for (const auto& r : s["runs"]) width = std::max(width, r["name"].get<std::string>().size());
   for (const auto& r : s["runs"]) {
@@ -70,20 +71,25 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
     const auto& p = s["paper"];
     const bool paper = p.contains("static_deflection_mm");
     const auto& pc = s["paper_configuration"];
-    fmt::print("\n  static deflection at the path's end   model [mm]   model, the paper's configuration [mm]   paper [mm]\n");
-    fmt::print("    uncompensated                       {}   {}                            {}\n", Mm(d["uncompensated"]),
-               Mm(pc["static_deflection_mm"]["uncompensated"]), paper ? Mm(p["static_deflection_mm"]["uncompensated"]) : Mm(nullptr));
+    fmt::print(
+        "\n  static deflection at the path's end   model [mm]   model, the paper's configuration [mm]   paper [mm]\n");
+    fmt::print("    uncompensated                       {}   {}                            {}\n",
+               Mm(d["uncompensated"]), Mm(pc["static_deflection_mm"]["uncompensated"]),
+               paper ? Mm(p["static_deflection_mm"]["uncompensated"]) : Mm(nullptr));
     fmt::print("    compensated                         {}   {}                            {}\n", Mm(d["compensated"]),
-               Mm(pc["static_deflection_mm"]["compensated"]), paper ? Mm(p["static_deflection_mm"]["compensated"]) : Mm(nullptr));
-    fmt::print("    reduction [%]                       {}   {}                            {}\n", Mm(s["reduction_pct"]),
-               Mm(pc["reduction_pct"]), paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
+               Mm(pc["static_deflection_mm"]["compensated"]),
+               paper ? Mm(p["static_deflection_mm"]["compensated"]) : Mm(nullptr));
+    fmt::print("    reduction [%]                       {}   {}                            {}\n",
+               Mm(s["reduction_pct"]), Mm(pc["reduction_pct"]), paper ? Mm(p["reduction_pct"]) : Mm(nullptr));
   }
   if (s.contains("metrics")) PrintScenarioMetrics(s);
   if (s.contains("motion") && s["motion"].contains("compensated")) {
     const auto& m = s["motion"];
     const auto& pm = s["paper_configuration"]["motion"];
-    fmt::print("\n  during the motion ({:.1f}-{:.1f} s), tip against the unloaded run   model [mm]   model, the paper's configuration [mm]\n",
-               m["window_s"][0].get<double>(), m["window_s"][1].get<double>());
+    fmt::print(
+        "\n  during the motion ({:.1f}-{:.1f} s), tip against the unloaded run   model [mm]   model, the paper's "
+        "configuration [mm]\n",
+        m["window_s"][0].get<double>(), m["window_s"][1].get<double>());
     for (const char* run : {"uncompensated", "compensated"}) {
       fmt::print("    {:13} max |dz| {}   RMS dz {}   max |dx| {}   |  {}  {}  {}\n", run, Mm(m[run]["max_z_mm"]),
                  Mm(m[run]["rms_z_mm"]), Mm(m[run]["max_x_mm"]), Mm(pm[run]["max_z_mm"]), Mm(pm[run]["rms_z_mm"]),
@@ -95,10 +101,12 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
     auto z = [](const nlohmann::ordered_json& v) {
       return v.is_number() ? fmt::format("{:8.3f}", v.get<double>()) : std::string("       -");
     };
-    fmt::print("    damping ratio                     {}  {}\n", z(s["damping_ratio"]["off"]), z(s["damping_ratio"]["on"]));
-    fmt::print("    oscillation [rad/s]               {}  {}\n", z(s["oscillation_rad_s"]["off"]), z(s["oscillation_rad_s"]["on"]));
-    fmt::print("    settling time to {:.0f} mm [s]         {}  {}\n", s["settling_time_s"]["band_mm"].get<double>(), Mm(s["settling_time_s"]["off"]),
-               Mm(s["settling_time_s"]["on"]));
+    fmt::print("    damping ratio                     {}  {}\n", z(s["damping_ratio"]["off"]),
+               z(s["damping_ratio"]["on"]));
+    fmt::print("    oscillation [rad/s]               {}  {}\n", z(s["oscillation_rad_s"]["off"]),
+               z(s["oscillation_rad_s"]["on"]));
+    fmt::print("    settling time to {:.0f} mm [s]         {}  {}\n", s["settling_time_s"]["band_mm"].get<double>(),
+               Mm(s["settling_time_s"]["off"]), Mm(s["settling_time_s"]["on"]));
   }
   if (s.contains("first_mode")) {
     const auto& f = s["first_mode"];
@@ -111,9 +119,9 @@ void PrintExperimentTable(const nlohmann::ordered_json& s) {
     fmt::print("    eq. 54                            {}  ({:+.1f}%)\n", w(f["eq54_rad_s"]),
                f["eq54_error_pct"].get<double>());
     if (f.contains("identified_rad_s")) {
-      fmt::print("    identified, run off / on          {}  {}  ({:+.1f}% / {:+.1f}%)\n", w(f["identified_rad_s"]["off"]),
-                 w(f["identified_rad_s"]["on"]), f["identified_error_pct"]["off"].get<double>(),
-                 f["identified_error_pct"]["on"].get<double>());
+      fmt::print("    identified, run off / on          {}  {}  ({:+.1f}% / {:+.1f}%)\n",
+                 w(f["identified_rad_s"]["off"]), w(f["identified_rad_s"]["on"]),
+                 f["identified_error_pct"]["off"].get<double>(), f["identified_error_pct"]["on"].get<double>());
     }
   }
   if (s.contains("null_reasons") && !s["null_reasons"].empty()) {
@@ -148,21 +156,27 @@ void AddExperimentArgs(CLI::App& sub, ExperimentArgs& a) {
           fmt::format("{{{}}}", fmt::join(studies::ExperimentNames(), ","))));
   sub.add_option("--from", o->from, "Path start X_M,X_K,X_T [m] (impulse: the pose)");
   sub.add_option("--to", o->to, "Path end X_M,X_K,X_T [m]");
-  sub.add_option("--payload", o->payload, fmt::format("Payload [kg] (range [0, {}]) (default: the scenario's, {:g})", kMaxPayload,
-                                                  controller::kNominalPayloadKg));
-  sub.add_option("--duration", o->duration,
-                 fmt::format("Simulated time of each run [s] (range (0, {}]) (default: the scenario's, the path's end + 20)",
-                             scenario::kMaxDuration));
-  sub.add_option("--transition", o->transition,
-                 fmt::format("Eq. 66's transition region [-] (range (0, {}]) (default: 0.01, the paper's; the runs in the "
-                             "paper's configuration keep it)", kMaxTransition));
+  sub.add_option("--payload", o->payload,
+                 fmt::format("Payload [kg] (range [0, {}]) (default: the scenario's, {:g})", kMaxPayload,
+                             controller::kNominalPayloadKg));
+  sub.add_option(
+      "--duration", o->duration,
+      fmt::format("Simulated time of each run [s] (range (0, {}]) (default: the scenario's, the path's end + 20)",
+                  scenario::kMaxDuration));
+  sub.add_option(
+      "--transition", o->transition,
+      fmt::format("Eq. 66's transition region [-] (range (0, {}]) (default: 0.01, the paper's; the runs in the "
+                  "paper's configuration keep it)",
+                  kMaxTransition));
   sub.add_option("--payload-adaptation", o->payload_adaptation,
                  "on (default): scale the static compensation by the payload estimated from the load pressure while "
                  "the crane is quiet; off: the paper's compensator (the runs in the paper's configuration keep it off)")
       ->check(CLI::IsMember({"on", "off"}));
-  sub.add_option("--flex-scale", o->flex_scale,
-                 fmt::format("Scale the flexible joint's stiffness (the scenario's, else the MJCF's) by this factor [-]: a "
-                             "plant eq. 54 does not describe (range (0, {}]) (default: 1)", kMaxFlexScale));
+  sub.add_option(
+      "--flex-scale", o->flex_scale,
+      fmt::format("Scale the flexible joint's stiffness (the scenario's, else the MJCF's) by this factor [-]: a "
+                  "plant eq. 54 does not describe (range (0, {}]) (default: 1)",
+                  kMaxFlexScale));
   sub.add_option("--identify", o->identify,
                  "on: the bandpass centre identified online from the load pressure (not in the paper); off "
                  "(default): eq. 54")

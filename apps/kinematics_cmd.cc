@@ -61,7 +61,8 @@ Action AddKinematics(CLI::App& sub) {
     if (!q) throw InputError("the linkages cannot close at these positions");
     const auto tip = kinematics::ForwardKinematics(g.dh, q->theta_m, q->theta_k, q->x_t);
     out["coordinates"] = "sensor: pin-to-pin length minus reference length";
-    out["length_m"] = {{"main", kinematics::MainPinLength(g, x.x_m)}, {"knuckle", kinematics::KnucklePinLength(g, x.x_k)}};
+    out["length_m"] = {{"main", kinematics::MainPinLength(g, x.x_m)},
+                       {"knuckle", kinematics::KnucklePinLength(g, x.x_k)}};
     out["theta_m_rad"] = q->theta_m;
     out["theta_k_rad"] = q->theta_k;
     out["tip_x_m"] = tip.x;
@@ -69,7 +70,8 @@ Action AddKinematics(CLI::App& sub) {
     if (o->json) {
       fmt::print("{}\n", out.dump(2));
     } else {
-      if (!o->tip.empty()) fmt::print("cylinders (sensor)  x_m {:.6f}  x_k {:.6f}  x_t {:.6f} m\n", x.x_m, x.x_k, x.x_t);
+      if (!o->tip.empty())
+        fmt::print("cylinders (sensor)  x_m {:.6f}  x_k {:.6f}  x_t {:.6f} m\n", x.x_m, x.x_k, x.x_t);
       fmt::print("pin-to-pin length   main {:.6f}  knuckle {:.6f} m\n", out["length_m"]["main"].get<double>(),
                  out["length_m"]["knuckle"].get<double>());
       fmt::print("joint angles        theta_m {:.6f}  theta_k {:.6f} rad\n", q->theta_m, q->theta_k);

@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
   add("can-proxy", "Test equipment: relay CAN frames between deploy and ecu-sim, injecting faults", AddCanProxy);
   add("calibrate", "The virtual laser-tracker campaign: tip with and without payload over the workspace", AddCalibrate);
   add("train", "Fit the deflection estimator to a campaign and write its weights", AddTrain);
-  CLI::App* completion = app.add_subcommand("completion", "Print the bash completion script (generated from these options)");
+  CLI::App* completion =
+      app.add_subcommand("completion", "Print the bash completion script (generated from these options)");
   actions[completion] = [&app] {
     fmt::print("{}", BashCompletion(app, "crane"));
     return 0;

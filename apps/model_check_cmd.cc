@@ -154,8 +154,8 @@ Action AddModelCheck(CLI::App& sub) {
               if (!e.contains(std::string(pair) + "_m_s")) continue;
               fmt::print("  {:9}  {:4}   {:9.4f}    {:9.4f}   {:+5.1f}%  ({} moving, tolerance {}%)\n", "", "",
                          e[std::string(pair) + "_m_s"].get<double>(), e["paper_m_s"].get<double>(),
-                         e[std::string(pair) + "_error_pct"].get<double>(), pair[7] == '1' ? "stages 1-2" : "stages 3-4",
-                         e["stages_tolerance_pct"].get<double>());
+                         e[std::string(pair) + "_error_pct"].get<double>(),
+                         pair[7] == '1' ? "stages 1-2" : "stages 3-4", e["stages_tolerance_pct"].get<double>());
             }
           }
         }

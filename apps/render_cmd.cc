@@ -53,9 +53,9 @@ int RenderAndReport(renders::RenderOptions r, bool json, const std::string& layo
   } else {
     PrintExperimentTable(out.report.summary);
     fmt::print("  rendered {} frames ({}x{}, {} fps, {}, {}{}) in {:.1f} s: {:.1f} frames/s, {:.2f}x real time\n",
-               out.frames, r.settings.width, r.settings.height, r.settings.fps, r.settings.best ? "best" : "fast", layout,
-               r.settings.close_up ? "" : ", no close-up",
-               out.render_wall_s, out.frames / out.render_wall_s, out.frames / r.settings.fps / out.render_wall_s);
+               out.frames, r.settings.width, r.settings.height, r.settings.fps, r.settings.best ? "best" : "fast",
+               layout, r.settings.close_up ? "" : ", no close-up", out.render_wall_s, out.frames / out.render_wall_s,
+               out.frames / r.settings.fps / out.render_wall_s);
     fmt::print("  wrote {}\n", out.video);
     for (const auto& p : out.plots) fmt::print("  wrote {}\n", p);
   }

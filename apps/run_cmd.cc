@@ -24,7 +24,8 @@ Action AddRun(CLI::App& sub) {
   sub.add_option("scenario", o->file,
                  "Scenario file (docs/scenario.md), or an experiment's name: lab-path, sim-path, impulse")
       ->required();
-  sub.add_option("--out", o->out, "Output folder for the CSVs, summary, plots (and video) (default: out/<scenario's name>)");
+  sub.add_option("--out", o->out,
+                 "Output folder for the CSVs, summary, plots (and video) (default: out/<scenario's name>)");
   sub.add_flag("--render", o->render, "Also render the comparison video and the plots, as `crane render` does");
   sub.add_flag("--json", o->json, "Print the summary as JSON");
   sub.add_option("--jobs", o->jobs, "Runs in parallel (default: one per core)")->check(CLI::NonNegativeNumber);

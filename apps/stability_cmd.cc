@@ -63,9 +63,10 @@ ordered_json ReportJson(const studies::StabilityReport& r, const studies::Stabil
                                               {"damping_ratio", Num(row.shipped_mode.damping_ratio)}}}};
     nlohmann::ordered_json modes = nlohmann::ordered_json::array();
     for (const auto& m : row.shipped_modes) {
-      modes.push_back({{"omega_rad_s", Num(m.omega)},
-                       {"damped_rad_s", Num(m.omega * std::sqrt(std::max(0.0, 1.0 - m.damping_ratio * m.damping_ratio)))},
-                       {"damping_ratio", Num(m.damping_ratio)}});
+      modes.push_back(
+          {{"omega_rad_s", Num(m.omega)},
+           {"damped_rad_s", Num(m.omega * std::sqrt(std::max(0.0, 1.0 - m.damping_ratio * m.damping_ratio)))},
+           {"damping_ratio", Num(m.damping_ratio)}});
     }
     j["closed_loop_modes_shipped"] = modes;
     if (row.ran_time_domain) {
@@ -124,7 +125,8 @@ void PrintTable(const studies::StabilityReport& r, const studies::StabilityOptio
   fmt::print("linear: the plant by mjd_transitionFD at rest, 10 steps per 10 ms period, closed with the bandpass\n"
              "and k_pL; nonlinear: lockstep impulse runs of {} s, the envelope of p_L after the impulse\n\n",
              o.duration_s);
-  const std::string below = fmt::format("{:.2f} x k_pL max", o.below), above = fmt::format("{:.2f} x k_pL max", o.above);
+  const std::string below = fmt::format("{:.2f} x k_pL max", o.below),
+                    above = fmt::format("{:.2f} x k_pL max", o.above);
   fmt::print("{:>5} {:>7} {:>8} {:>7} | {:>6} {:>6} {:>6} | {:>22} {:>22}\n", "x_t", "w_eq54", "k_pL max", "w_cross",
              "zeta", "zeta", "zeta", below, above);
   fmt::print("{:>5} {:>7} {:>8} {:>7} | {:>6} {:>6} {:>6} | {:>22} {:>22}\n", "[m]", "[rad/s]", "[1/bar]", "[rad/s]",
@@ -157,8 +159,10 @@ Action AddStability(CLI::App& sub) {
   sub.add_option("--xt-to", o->xt_to, "Last x_t [m]")->capture_default_str();
   sub.add_option("--xt-step", o->xt_step, "Step of x_t [m]")->capture_default_str();
   sub.add_option("--payload", o->payload, "Payload [kg]")->capture_default_str();
-  sub.add_option("--below", o->below, "Time-domain run below the margin: this times k_pL max [-]")->capture_default_str();
-  sub.add_option("--above", o->above, "Time-domain run above the margin: this times k_pL max [-]")->capture_default_str();
+  sub.add_option("--below", o->below, "Time-domain run below the margin: this times k_pL max [-]")
+      ->capture_default_str();
+  sub.add_option("--above", o->above, "Time-domain run above the margin: this times k_pL max [-]")
+      ->capture_default_str();
   sub.add_option("--check-impulse", o->check_force,
                  "Upward force on the payload for 0.1 s in the runs beside the margin [N]")
       ->capture_default_str();
@@ -174,7 +178,8 @@ Action AddStability(CLI::App& sub) {
   sub.add_option("--model", o->model, "MJCF file of the crane (default: the shipped one)");
   sub.add_option("--out", o->out, "Output folder for stability.csv, stability.json and stability.png")
       ->capture_default_str();
-  sub.add_option("--jobs", o->jobs, "Poses and runs in parallel (default: one per core)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--jobs", o->jobs, "Poses and runs in parallel (default: one per core)")
+      ->check(CLI::NonNegativeNumber);
   sub.add_flag("--no-plots", o->no_plot, "Do not draw stability.png (as render's --no-plots)");
   sub.add_flag("--no-plot", o->no_plot)->group("");  // the old spelling, hidden
   sub.add_flag("--json", o->json, "Print the report as JSON");
@@ -198,7 +203,8 @@ Action AddStability(CLI::App& sub) {
       throw InputError(fmt::format("--payload {}: must be in [0, 5000] kg", o->payload));
     }
     if (!(o->below > 0.0 && o->below < 1.0)) throw InputError(fmt::format("--below {}: must be in (0, 1)", o->below));
-    if (!(o->above > 1.0 && o->above <= 10.0)) throw InputError(fmt::format("--above {}: must be in (1, 10]", o->above));
+    if (!(o->above > 1.0 && o->above <= 10.0))
+      throw InputError(fmt::format("--above {}: must be in (1, 10]", o->above));
     if (!(o->duration >= 5.0 && o->duration <= 3600.0)) {
       throw InputError(fmt::format("--duration {}: must be in [5, 3600] s (the impulse is at 2 s)", o->duration));
     }

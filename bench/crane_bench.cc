@@ -224,13 +224,15 @@ BENCHMARK(BM_ControllerStep);
 // pose held out): Levenberg-Marquardt (arg 0, the default) against the
 // paper's backpropagation, 3e5 iterations (arg 1).
 void BM_TrainEstimator(benchmark::State& state) {
-  const std::string path = std::string(scenario::DefaultWeightsPath()).replace(scenario::DefaultWeightsPath().rfind('/'),
-                                                                         std::string::npos, "/campaign_581kg.csv");
+  const std::string path =
+      std::string(scenario::DefaultWeightsPath())
+          .replace(scenario::DefaultWeightsPath().rfind('/'), std::string::npos, "/campaign_581kg.csv");
   const auto all = controller::DeflectionSamples(controller::ReadCampaign(path), controller::kNominalPayloadKg, path);
   std::vector<controller::Sample> train, held;
   controller::SplitHeldOut(all, 7, train, held);
   controller::TrainingOptions o;
-  o.method = state.range(0) == 0 ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
+  o.method =
+      state.range(0) == 0 ? controller::TrainingMethod::kLevenbergMarquardt : controller::TrainingMethod::kBackprop;
   double rms = 0;
   for (auto _ : state) rms = controller::Train(train, held, o).info().held_out_rms_mm;
   state.SetLabel(state.range(0) == 0 ? "levenberg-marquardt" : "backprop (paper)");

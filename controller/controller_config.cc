@@ -15,7 +15,8 @@ namespace {
 void Check(const std::string& key, double v, double lo, double hi, const char* unit, bool lo_open = false) {
   if (std::isfinite(v) && v >= lo && v <= hi && !(lo_open && v == lo)) return;
   const char* space = *unit ? " " : "";
-  throw InputError(fmt::format("{}: {} is outside {}{}, {}]{}{}", key, v, lo_open ? "(" : "[", lo, hi, space, unit), key);
+  throw InputError(fmt::format("{}: {} is outside {}{}, {}]{}{}", key, v, lo_open ? "(" : "[", lo, hi, space, unit),
+                   key);
 }
 
 void CheckTriple(const std::string& key, const std::array<double, 3>& v, double lo, double hi, const char* unit) {
@@ -41,7 +42,8 @@ void ControllerConfig::Validate() const {
     Check(fmt::format("controller.deadband[{}].out", i), deadband[i].out, 0.0, 0.99, "");
     Check(fmt::format("controller.deadband[{}].in", i), deadband[i].in, -0.99, 0.0, "");
     // The scenario's one transition sets all three (SetTransition); the first is checked by its key.
-    const std::string transition = i == 0 ? "controller.transition" : fmt::format("controller.deadband[{}].transition", i);
+    const std::string transition =
+        i == 0 ? "controller.transition" : fmt::format("controller.deadband[{}].transition", i);
     Check(transition, deadband[i].transition, 0.0, 0.1, "", true);
   }
   Check("controller.deadband_scale", deadband_scale, 0.5, 1.5, "");

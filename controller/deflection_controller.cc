@@ -103,7 +103,8 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   // Static compensator: modified main and knuckle references.
   out_.delta.setZero();
   if (c.static_compensation && compensator_) {
-    const auto r = compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]}, scale * out_.stiffness_scale);
+    const auto r =
+        compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]}, scale * out_.stiffness_scale);
     out_.delta = r.delta;
     if (r.ok) {
       const double lim = c.reference_change_limit;

@@ -71,7 +71,8 @@ class AtomicFile {
     if (write_errno_) {
       std::fclose(f_);
       f_ = nullptr;
-      if (keep_partial_ && std::rename(tmp_.c_str(), path_.c_str()) == 0) return WriteError();  // what was written stays
+      if (keep_partial_ && std::rename(tmp_.c_str(), path_.c_str()) == 0)
+        return WriteError();  // what was written stays
       std::remove(tmp_.c_str());
       return WriteError();
     }

@@ -50,7 +50,9 @@ std::string Pacer::Stall(long k, double late, int max_cycles, double wall_period
 }
 
 int64_t Pacer::LateUs(double late, double time_scale) { return std::llround(late * time_scale * 1e6); }
-double Pacer::LateFromUs(int64_t late_us, double time_scale) { return static_cast<double>(late_us) * 1e-6 / time_scale; }
+double Pacer::LateFromUs(int64_t late_us, double time_scale) {
+  return static_cast<double>(late_us) * 1e-6 / time_scale;
+}
 
 Pacer::Stats Pacer::Statistics() const {
   Stats s;
@@ -74,13 +76,15 @@ std::string TryRealtimePriority() {
   sched_param p{};
   p.sched_priority = 50;
   if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    return fmt::format("no real-time priority (SCHED_FIFO 50: {}); running with normal scheduling", std::strerror(errno));
+    return fmt::format("no real-time priority (SCHED_FIFO 50: {}); running with normal scheduling",
+                       std::strerror(errno));
   }
   return "";
 }
 
 std::string TryLockMemory() {
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) return fmt::format("mlockall: {}; pages may fault in the loop", std::strerror(errno));
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    return fmt::format("mlockall: {}; pages may fault in the loop", std::strerror(errno));
   return "";
 }
 

@@ -55,7 +55,8 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
     bus->Send(enc.Positions(state.position[0], state.position[1], state.position[2]));
     bus->Send(enc.PressuresMainKnuckle(state.p_a[0], state.p_b[0], state.p_a[1], state.p_b[1]));
     bus->Send(enc.PressuresTelescope(state.p_a[2], state.p_b[2]));
-    bus->Send(fault_code ? enc.EcuStatus(can::Ecu::kFault, fault_code, cycle) : enc.EcuStatus(can::Ecu::kReady, 0, cycle));
+    bus->Send(fault_code ? enc.EcuStatus(can::Ecu::kFault, fault_code, cycle)
+                         : enc.EcuStatus(can::Ecu::kReady, 0, cycle));
   };
   // A controller frame that fails its checks (checksum, counter, length, range) is an ECU fault:
   // code 2, reported in every EcuStatus from then on, valves neutral.
@@ -71,7 +72,8 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
       if (e == can::Error::kNone && f.id == can::kValveCommand[v]) got_valve[v] = true;
     // A Running heartbeat closes the cycle's command set: all three valves must have come with it.
     if (e == can::Error::kNone && f.id == can::kHeartbeat) {
-      if (in.controller == can::Controller::kRunning && !(got_valve[0] && got_valve[1] && got_valve[2]) && !fault_code) {
+      if (in.controller == can::Controller::kRunning && !(got_valve[0] && got_valve[1] && got_valve[2]) &&
+          !fault_code) {
         fault_code = 2;
         r.fault = "a Running heartbeat without its three valve commands";
       }
@@ -193,8 +195,8 @@ EcuSimResult RunEcuSim(const EcuSimOptions& o) {
   }
   r.final_tip_z = metrics::FinalValue(times, tips, spec.verdict.window);
   r.verdict = !r.fault.empty() ? metrics::Failed(metrics::Verdict::kFaulted, r.fault)
-                               : metrics::Judge(times, {{"tip z", &tips}, {"tip x", &tips_x}}, scenario::QuietFrom(spec),
-                                                {spec.verdict.band, spec.verdict.window});
+                               : metrics::Judge(times, {{"tip z", &tips}, {"tip x", &tips_x}},
+                                                scenario::QuietFrom(spec), {spec.verdict.band, spec.verdict.window});
   r.rejected_frames = dec.rejected();
   r.log_error = csv.WriteError();
   return r;

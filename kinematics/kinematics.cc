@@ -44,8 +44,11 @@ std::string CheckStroke(const CraneGeometry& g, const CylinderPositions& x) {
     if (std::isfinite(v) && v >= lo && v <= hi) return {};
     return fmt::format("{} = {} m is outside the {} stroke [{:.3f}, {:.3f}] m", name, v, what, lo, hi);
   };
-  if (auto e = check("x_m", "main cylinder's", x.x_m, g.main_range.min_position, g.main_range.max_position); !e.empty()) return e;
-  if (auto e = check("x_k", "knuckle cylinder's", x.x_k, g.knuckle_range.min_position, g.knuckle_range.max_position); !e.empty()) return e;
+  if (auto e = check("x_m", "main cylinder's", x.x_m, g.main_range.min_position, g.main_range.max_position); !e.empty())
+    return e;
+  if (auto e = check("x_k", "knuckle cylinder's", x.x_k, g.knuckle_range.min_position, g.knuckle_range.max_position);
+      !e.empty())
+    return e;
   return check("x_t", "telescope's", x.x_t, g.telescope_retracted, g.TelescopeMax());
 }
 

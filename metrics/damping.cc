@@ -372,7 +372,8 @@ DampingFit FitDampedMode(const std::vector<double>& t, const std::vector<double>
   const double gain = static_cast<double>(n) * std::log(one.proj.cost / proj2.cost);
   const double penalty = 6.0 * std::log(static_cast<double>(n));
   if (!(gain > penalty)) {
-    f.second_reason = fmt::format("a second mode does not pay for its parameters (BIC gain {:.1f} < {:.1f})", gain, penalty);
+    f.second_reason =
+        fmt::format("a second mode does not pay for its parameters (BIC gain {:.1f} < {:.1f})", gain, penalty);
     return f;
   }
   const Candidate two = Describe(s, theta2, std::move(proj2));

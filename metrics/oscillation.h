@@ -82,9 +82,10 @@ class OscillationWatchdog {
     const double ratio = std::exp(slope * period);
     if (!(ratio >= kSustained)) return false;
     const double amplitude = 0.5 * (peak_[(n_ - 1) % kRing] + peak_[(n_ - 2) % kRing]);
-    why = fmt::format("oscillation: {} swings +-{:.2f} mm with a period of {:.2f} s (x{:.2f} per period over {} half-cycles), "
-                      "beyond the {:.2f} mm band",
-                      name_, amplitude * 1e3, period, ratio, kHalfCycles, kBand * 1e3);
+    why = fmt::format(
+        "oscillation: {} swings +-{:.2f} mm with a period of {:.2f} s (x{:.2f} per period over {} half-cycles), "
+        "beyond the {:.2f} mm band",
+        name_, amplitude * 1e3, period, ratio, kHalfCycles, kBand * 1e3);
     return true;
   }
 

@@ -103,12 +103,15 @@ RunVerdict JudgeOne(const std::vector<double>& t, const std::vector<double>& y, 
     }
     if (ratio >= kSustained) {
       v.verdict = Verdict::kLimitCycle;
-      v.reason = fmt::format("{} swings +-{:.2f} mm with a period of {:.2f} s (x{:.2f} per period over {} half-cycles), "
-                             "beyond the {:.2f} mm band", name, v.amplitude * 1e3, v.period, ratio, h, c.band * 1e3);
+      v.reason = fmt::format(
+          "{} swings +-{:.2f} mm with a period of {:.2f} s (x{:.2f} per period over {} half-cycles), "
+          "beyond the {:.2f} mm band",
+          name, v.amplitude * 1e3, v.period, ratio, h, c.band * 1e3);
       return v;
     }
-    v.reason = fmt::format("{} still decays at the end (x{:.2f} per period of {:.2f} s; {:.2f} mm off its mean in the last {:.2f} s)",
-                           name, ratio, v.period, dev * 1e3, c.window);
+    v.reason = fmt::format(
+        "{} still decays at the end (x{:.2f} per period of {:.2f} s; {:.2f} mm off its mean in the last {:.2f} s)",
+        name, ratio, v.period, dev * 1e3, c.window);
     v.amplitude = v.period = NAN;
     return v;
   }

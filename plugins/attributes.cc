@@ -32,7 +32,9 @@ std::string Describe(const Range& r) {
 
 namespace attribute {
 namespace {
-[[noreturn]] void Fail(const std::string& where, const std::string& message) { throw InputError(where + ": " + message); }
+[[noreturn]] void Fail(const std::string& where, const std::string& message) {
+  throw InputError(where + ": " + message);
+}
 }  // namespace
 
 std::optional<std::string_view> AttributeText(const char* value) {
@@ -78,7 +80,8 @@ std::vector<double> List(const std::string& where, const char* key, std::optiona
     out.push_back(*v);
     rest = cut == std::string_view::npos ? std::string_view() : Trim(rest.substr(cut));
   }
-  if (out.size() != n) Fail(where, fmt::format("attribute '{}' = '{}' needs {} numbers, has {}", key, *raw, n, out.size()));
+  if (out.size() != n)
+    Fail(where, fmt::format("attribute '{}' = '{}' needs {} numbers, has {}", key, *raw, n, out.size()));
   return out;
 }
 
@@ -91,7 +94,8 @@ int Integer(const std::string& where, const char* key, std::optional<std::string
   const std::string_view t = Trim(*raw);
   int v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size()) Fail(where, fmt::format("attribute '{}' = '{}' is not an integer", key, *raw));
+  if (ec != std::errc() || end != t.data() + t.size())
+    Fail(where, fmt::format("attribute '{}' = '{}' is not an integer", key, *raw));
   if (v < lo || v > hi) Fail(where, fmt::format("attribute '{}' = '{}' is outside [{}, {}]", key, *raw, lo, hi));
   return v;
 }

@@ -5,9 +5,9 @@
 namespace crane::plugins {
 
 std::vector<const char*> SharedHydraulicAttributes() {
-  return {"bulk_liquid",  "air_fraction", "supply_margin", "supply_max",     "rated_flow",  "metering_dp",
-          "return_dp",    "deadband_out", "deadband_in",   "deadband_scale",   "spool_omega",    "spool_zeta",  "crack_pressure",
-          "pilot_ratio",  "cbv_flow",     "cbv_dp",        "cbv_band",       "substeps"};
+  return {"bulk_liquid",    "air_fraction", "supply_margin", "supply_max",     "rated_flow",  "metering_dp",
+          "return_dp",      "deadband_out", "deadband_in",   "deadband_scale", "spool_omega", "spool_zeta",
+          "crack_pressure", "pilot_ratio",  "cbv_flow",      "cbv_dp",         "cbv_band",    "substeps"};
 }
 
 hydraulics::Fluid ReadFluid(const Attributes& a) {

@@ -37,7 +37,8 @@ class TelescopePlugin {
     const auto viscous = a.Numbers<4>("viscous", NonNegative("N s/m", 1e8));
     for (int i = 0; i < 4; ++i) {
       if (!(rod[i] < bore[i])) {
-        a.Fail(fmt::format("cylinder {}: rod diameter {} m must be smaller than the bore {} m", i + 1, rod[i], bore[i]));
+        a.Fail(
+            fmt::format("cylinder {}: rod diameter {} m must be smaller than the bore {} m", i + 1, rod[i], bore[i]));
       }
       auto& c = p.cylinders[i];
       c.bore = bore[i];
@@ -83,7 +84,8 @@ class TelescopePlugin {
   void Compute(const mjModel* m, mjData* d, int capability) const {
     const CircuitState x = ReadState(d, act_);
     if (capability & mjPLUGIN_ACTUATOR) {
-      for (int i = 0; i < 4; ++i) d->actuator_force[acts_[i]] = hydraulics::TelescopeForce(params_, x, i, d->qvel[dofs_[i]]);
+      for (int i = 0; i < 4; ++i)
+        d->actuator_force[acts_[i]] = hydraulics::TelescopeForce(params_, x, i, d->qvel[dofs_[i]]);
     }
     if (capability & mjPLUGIN_SENSOR) {
       double x_t = retracted_;

@@ -60,7 +60,8 @@ std::string HistogramScript(const std::string& sweep, const std::string& metric,
   for (int i = 0; i < bins; ++i) data += fmt::format("{:.17g} {}\n", lo + (i + 0.5) * w, counts[i]);
   data += "EOD\n";
   auto mark = [&](double x, const char* colour) {
-    return fmt::format("set arrow from {:.17g}, graph 0 to {:.17g}, graph 1 nohead front lw 2 lc rgb '{}'\n", x, x, colour);
+    return fmt::format("set arrow from {:.17g}, graph 0 to {:.17g}, graph 1 nohead front lw 2 lc rgb '{}'\n", x, x,
+                       colour);
   };
   // Counts: whole-number ticks, room above the tallest bar for the key.
   const Ticks count = RoundTicks(0.0, 1.35 * *std::max_element(counts.begin(), counts.end()), 5, 1.0);
@@ -136,7 +137,8 @@ PlotSet WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& 
     std::sort(sorted.begin(), sorted.end());
     for (double x : a.at) {
       const size_t j = std::lower_bound(sorted.begin(), sorted.end(), x) - sorted.begin();
-      const double lo = j > 0 ? (sorted[j] - sorted[j - 1]) / 2 : (sorted.size() > 1 ? (sorted[1] - sorted[0]) / 2 : 0.5);
+      const double lo =
+          j > 0 ? (sorted[j] - sorted[j - 1]) / 2 : (sorted.size() > 1 ? (sorted[1] - sorted[0]) / 2 : 0.5);
       const double hi = j + 1 < sorted.size() ? (sorted[j + 1] - sorted[j]) / 2 : lo;
       a.cell.emplace_back(x - lo, x + hi);
     }
@@ -195,11 +197,13 @@ PlotSet WriteSweepPlots(const std::string& sweep, const nlohmann::ordered_json& 
                              v.is_number() ? fmt::format("{:.17g}", v.get<double>()) : "NaN");
       }
       boxes += "EOD\n";
-      Gnuplot(head + boxes + fmt::format("set ylabel '{}'\n{}set cblabel '{}'\nset palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
-                                         "set style fill solid 1.0 noborder\nunset grid\nset autoscale fix\n"
-                                         "plot $boxes using 1:2:3:4:5:6:7 with boxxyerror fc palette notitle, "
-                                         "$boxes using 1:2:(sprintf('%.4g', $7)) with labels tc rgb '#ffffff' notitle\n",
-                                         Quoted(KeyAxisLabel(keys[1])), tics("y", axes[1]), MetricAxisLabel(metric)),
+      Gnuplot(head + boxes +
+                  fmt::format("set ylabel '{}'\n{}set cblabel '{}'\nset palette defined (0 '#440154', 0.25 '#3b528b', "
+                              "0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
+                              "set style fill solid 1.0 noborder\nunset grid\nset autoscale fix\n"
+                              "plot $boxes using 1:2:3:4:5:6:7 with boxxyerror fc palette notitle, "
+                              "$boxes using 1:2:(sprintf('%.4g', $7)) with labels tc rgb '#ffffff' notitle\n",
+                              Quoted(KeyAxisLabel(keys[1])), tics("y", axes[1]), MetricAxisLabel(metric)),
               png);
     }
   }

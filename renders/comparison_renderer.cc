@@ -211,7 +211,8 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
         motion_most_ = std::max(motion_most_, std::abs(solid.z[motion_frames_] - reference.z[motion_frames_]));
       }
     }
-    motion = fmt::format("\nmotion {:.1f}-{:.1f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to, motion_most_ * 1000.0);
+    motion = fmt::format("\nmotion {:.1f}-{:.1f} s: max |dz| {:.1f} mm", s_.motion_from, s_.motion_to,
+                         motion_most_ * 1000.0);
   }
   const std::string ref_left = reference.name + " tip", ref_right = reference.colour.name;
   if (s_.layout == Layout::kGhost) {
@@ -235,8 +236,10 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
     mjr_rectangle(mjrRect{half - 1, 0, 2, s_.height}, kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, left_r, fmt::format("{}\n{}", ghost.name, ref_left).c_str(),
                 fmt::format("dz {:+.1f} mm ({})\n{}", dz_ghost, ghost.colour.name, ref_right).c_str(), &con_);
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, right_r, fmt::format("time\n{}{}", solid.name, motion.empty() ? "" : "\n").c_str(),
-                fmt::format("{:.2f} s\ndz {:+.1f} mm ({}){}", time, dz_solid, solid.colour.name, motion).c_str(), &con_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, right_r,
+                fmt::format("time\n{}{}", solid.name, motion.empty() ? "" : "\n").c_str(),
+                fmt::format("{:.2f} s\ndz {:+.1f} mm ({}){}", time, dz_solid, solid.colour.name, motion).c_str(),
+                &con_);
   }
   if (s_.close_up) DrawCloseUp(k, solid, ghost, reference, {ghost_m, solid_m});
   DrawPlots(k, time, solid, ghost, reference);
@@ -278,16 +281,17 @@ void ComparisonRenderer::DrawCloseUp(int k, const TipTrack& solid, const TipTrac
   m_->vis.global.fovy = fovy;
   CullOutsideInset(static_cast<double>(inset.width) / inset.height);
   const int border = std::max(1, s_.height / 240);
-  mjr_rectangle(mjrRect{inset.left - border, inset.bottom - border, inset.width + 2 * border, inset.height + 2 * border},
-                kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
+  mjr_rectangle(
+      mjrRect{inset.left - border, inset.bottom - border, inset.width + 2 * border, inset.height + 2 * border},
+      kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
   mjr_render(inset, &scn_, &con_);
   const double ppm = InsetPixelsPerMetre(s_.width, s_.height);
   const int bar = static_cast<int>(std::lround(kInsetScaleBarM * ppm)), pad = std::max(6, s_.height / 60);
   const mjrRect label{inset.left, inset.bottom, inset.width, inset.height};
   mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, label, fmt::format("{:.0f} mm", kInsetScaleBarM * 1000.0).c_str(),
               nullptr, &con_);
-  mjr_rectangle(mjrRect{inset.left + pad, inset.bottom + 3 * pad + border, bar, std::max(2, border * 2)}, kInsetFrame[0],
-                kInsetFrame[1], kInsetFrame[2], 1.0f);
+  mjr_rectangle(mjrRect{inset.left + pad, inset.bottom + 3 * pad + border, bar, std::max(2, border * 2)},
+                kInsetFrame[0], kInsetFrame[1], kInsetFrame[2], 1.0f);
   mjr_overlay(mjFONT_NORMAL, mjGRID_TOPRIGHT, label, "tip close-up", nullptr, &con_);
 }
 

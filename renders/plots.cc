@@ -200,14 +200,16 @@ std::string DeflectionScript(const std::string& experiment, const std::vector<Pl
   // The motion's window, where its metrics are measured (studies::MotionWindow), shaded.
   const std::string shade =
       std::isfinite(window.first) && window.second > window.first
-          ? fmt::format("set object 1 rect from {:.3f}, graph 0 to {:.3f}, graph 1 fc rgb '#ececec' fs solid noborder behind\n"
-                        "set label 1 'motion window {:.1f}-{:.1f} s' at {:.3f}, graph 0.96 offset 0.5,0\n",
-                        window.first, window.second, window.first, window.second, window.first)
+          ? fmt::format(
+                "set object 1 rect from {:.3f}, graph 0 to {:.3f}, graph 1 fc rgb '#ececec' fs solid noborder behind\n"
+                "set label 1 'motion window {:.1f}-{:.1f} s' at {:.3f}, graph 0.96 offset 0.5,0\n",
+                window.first, window.second, window.first, window.second, window.first)
           : std::string();
-  return fmt::format("set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below font 'sans,10'\n{}{}"
-                     "set title '{}: dz, the tip z minus {} (the deflection is -dz)'\nset xlabel 'time [s]'\n"
-                     "set ylabel 'dz = tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
-                     width, height, shade, data, Quoted(experiment), Quoted(reference), plot);
+  return fmt::format(
+      "set terminal pngcairo noenhanced size {},{} font 'sans,12'\nset grid\nset key below font 'sans,10'\n{}{}"
+      "set title '{}: dz, the tip z minus {} (the deflection is -dz)'\nset xlabel 'time [s]'\n"
+      "set ylabel 'dz = tip z - reference [mm]'\nplot {}, 0 with lines lw 1 lc rgb '#222222' notitle\n",
+      width, height, shade, data, Quoted(experiment), Quoted(reference), plot);
 }
 
 }  // namespace crane::renders

@@ -30,7 +30,8 @@ RenderResult RenderExperiment(const RenderOptions& o) {
                                       model_path));
   }
   if (!(s.fps >= 1.0 && s.fps <= 240.0)) throw InputError(fmt::format("--fps {}: must be in [1, 240]", s.fps));
-  if (!FfmpegEncoder::Available()) throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
+  if (!FfmpegEncoder::Available())
+    throw RenderError("ffmpeg is not installed (apt-get install ffmpeg, or scripts/setup.sh)");
   if (o.plots && !GnuplotAvailable()) throw RenderError("gnuplot is not installed (apt-get install gnuplot-nox)");
   if (o.experiment.out_dir.empty()) throw InputError("rendering needs an output folder");
   const std::string video =

@@ -37,7 +37,10 @@ class AsyncLog {
   // records are allocated here, once. `hold` (tests: a disk that stalls for the whole run): the
   // writer takes nothing from the ring until Close.
   AsyncLog(io::AtomicFile* file, size_t capacity, Format format, bool hold = false)
-      : file_(file && file->get() ? file : nullptr), format_(std::move(format)), ring_(file_ ? capacity : 1), hold_(hold) {
+      : file_(file && file->get() ? file : nullptr),
+        format_(std::move(format)),
+        ring_(file_ ? capacity : 1),
+        hold_(hold) {
     // The file should be unbuffered (io::KeptLog): each Write is then one write(2) of whole lines.
     if (file_) writer_ = std::thread([this] { Drain(); });
   }
@@ -74,7 +77,8 @@ class AsyncLog {
     long dropped_before = 0;  // records the full ring refused just before this one
   };
   void Marker(long n) {
-    fmt::format_to(std::back_inserter(buffer_), "# {} records dropped here: the log's ring was full (the disk did not keep up)\n", n);
+    fmt::format_to(std::back_inserter(buffer_),
+                   "# {} records dropped here: the log's ring was full (the disk did not keep up)\n", n);
   }
   void Flush() {
     if (buffer_.size() == 0) return;

@@ -51,8 +51,9 @@ struct Row {
 };
 
 void WriteRow(fmt::memory_buffer& f, const Row& r) {
-  fmt::format_to(std::back_inserter(f), "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", r.t, r.status,
-             r.x[0], r.x[1], r.x[2], r.p_a, r.p_b, r.u_ff, r.u_fb, r.u_comp, r.sent[0], r.sent[1], r.sent[2]);
+  fmt::format_to(
+      std::back_inserter(f), "{:.2f},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n",
+      r.t, r.status, r.x[0], r.x[1], r.x[2], r.p_a, r.p_b, r.u_ff, r.u_fb, r.u_comp, r.sent[0], r.sent[1], r.sent[2]);
 }
 
 // Records kept in the rings: 60 s of the loop at 100 Hz (CSV) and of 16 frames a cycle (candump),
@@ -87,10 +88,11 @@ void CheckDerived(const DeployOptions& o) {
 
 // How the run ended, as the candump log's end line and crane replay say it.
 std::string Outcome(const DeployResult& r, bool ran) {
-  const std::string end = !r.fault.empty()        ? "FAULT " + r.fault
-                          : !r.stopped_by.empty() ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
-                          : !r.refused.empty()    ? "refused: " + r.refused
-                                                  : "completed";
+  const std::string end = !r.fault.empty() ? "FAULT " + r.fault
+                          : !r.stopped_by.empty()
+                              ? fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time)
+                          : !r.refused.empty() ? "refused: " + r.refused
+                                               : "completed";
   return ran ? fmt::format("{}; {} cycles", end, r.cycles) : "not started; " + end;
 }
 
@@ -118,11 +120,14 @@ DeployResult RunDeploy(const DeployOptions& o) {
   Log candump(o.candump), csv(o.csv);
   csv.Write(kDeployHeader);
   const can::SafetyConfig checks = CanSafety(o.scenario.deploy);
-  candump.Write(LogHeaderLine({o.sync, o.sync_timeout_s, kPeriod, checks.max_missed_cycles, o.time_scale}) + "\n");  // before any frame
+  candump.Write(LogHeaderLine({o.sync, o.sync_timeout_s, kPeriod, checks.max_missed_cycles, o.time_scale}) +
+                "\n");  // before any frame
   const std::string iface = o.can;
   AsyncLog<can::FrameRecord> frames(
       &candump, o.test_log_ring ? o.test_log_ring : kFrameRing,
-      [iface](fmt::memory_buffer& f, const can::FrameRecord& r) { fmt::format_to(std::back_inserter(f), "{}\n", can::CandumpRecord(iface, r)); },
+      [iface](fmt::memory_buffer& f, const can::FrameRecord& r) {
+        fmt::format_to(std::back_inserter(f), "{}\n", can::CandumpRecord(iface, r));
+      },
       o.test_hold_log_writers);
   can::CanCraneOptions co;
   co.period = kPeriod;
@@ -157,7 +162,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
     if (crane.lifecycle() == controller::Lifecycle::kActive) crane.Deactivate(stop_time);
     crane.Shutdown(stop_time);
     for (int i = 0; i < 2; ++i) crane.Write(stop_time, kPeriod, {});
-    if (!r.stopped_by.empty()) say(fmt::format("deploy: stopped by {} at t = {:.2f} s; valves neutral", r.stopped_by, stop_time));
+    if (!r.stopped_by.empty())
+      say(fmt::format("deploy: stopped by {} at t = {:.2f} s; valves neutral", r.stopped_by, stop_time));
     r.fault = crane.fault();
     r.rejected_frames = crane.decoder().rejected();
     r.frames_heard = crane.frames_heard();
@@ -178,7 +184,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
   say(fmt::format("deploy: waiting up to {:g} s for the crane ECU's status and sensor frames on {}{}",
                   o.connect_timeout_s, o.can, o.sync ? " (synchronous mode)" : ""));
   controller::CraneState state;
-  if (crane.Configure(0.0) != controller::IoStatus::kOk || crane.Read(0.0, kPeriod, state) != controller::IoStatus::kOk) {
+  if (crane.Configure(0.0) != controller::IoStatus::kOk ||
+      crane.Read(0.0, kPeriod, state) != controller::IoStatus::kOk) {
     if (crane.stopped()) {
       r.stopped_by = SignalName(crane.stopped());
     } else if (crane.fault().empty()) {
@@ -208,7 +215,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
   ctrl.SetPath(path);
   controller::TrackingWatchdog watchdog(safety.tracking_error_limit, safety.tracking_error_cycles);
   // The limit-cycle detector in causal form on the tip the measured cylinders give (what the verdict judges).
-  metrics::OscillationWatchdog swing_z("tip z (from the cylinders)", kPeriod), swing_x("tip x (from the cylinders)", kPeriod);
+  metrics::OscillationWatchdog swing_z("tip z (from the cylinders)", kPeriod),
+      swing_x("tip x (from the cylinders)", kPeriod);
   crane.Activate(0.0);
 
   const long ticks = std::lround(spec.duration / kPeriod);
@@ -284,7 +292,8 @@ DeployResult RunDeploy(const DeployOptions& o) {
   if (!r.fault.empty()) {
     r.verdict = metrics::Failed(metrics::Verdict::kFaulted, r.fault);
   } else if (!r.stopped_by.empty()) {
-    r.verdict = metrics::Failed(metrics::Verdict::kNotSettled, fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time));
+    r.verdict = metrics::Failed(metrics::Verdict::kNotSettled,
+                                fmt::format("stopped by {} at t = {:.2f} s", r.stopped_by, r.stop_time));
   } else {
     std::vector<double> at, tip_x, tip_z;  // a pose the kinematics cannot close is left out
     for (size_t i = 0; i < measured.size(); ++i) {
@@ -293,8 +302,9 @@ DeployResult RunDeploy(const DeployOptions& o) {
       }
     }
     // Quiet after the path the crane drove (from its measured pose: maybe longer than the scenario's).
-    r.verdict = metrics::Judge(at, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
-                               std::max(scenario::QuietFrom(spec), path.end()), {spec.verdict.band, spec.verdict.window});
+    r.verdict =
+        metrics::Judge(at, {{"tip z (from the cylinders)", &tip_z}, {"tip x (from the cylinders)", &tip_x}},
+                       std::max(scenario::QuietFrom(spec), path.end()), {spec.verdict.band, spec.verdict.window});
   }
   return r;
 }

@@ -79,7 +79,8 @@ constexpr std::size_t kMaxFrames = 5000000;  // crane frames kept (an hour at 10
 
 LogContent ReadLog(const std::string& log) {
   std::error_code ec;
-  if (std::filesystem::is_directory(log, ec)) throw InputError(fmt::format("{}: is a directory, not a candump log", log));
+  if (std::filesystem::is_directory(log, ec))
+    throw InputError(fmt::format("{}: is a directory, not a candump log", log));
   std::ifstream in(log, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the log: {}", log, std::strerror(errno)));
   LogContent c;
@@ -116,7 +117,8 @@ LogContent ReadLog(const std::string& log) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.rfind(kLogHeader, 0) == 0) {
       LogMode m;
-      if (n != 1 || !ParseLogHeader(line, m, why)) throw bad(n != 1 ? "a crane deploy header after the first line" : why);
+      if (n != 1 || !ParseLogHeader(line, m, why))
+        throw bad(n != 1 ? "a crane deploy header after the first line" : why);
       c.mode = m;
       continue;
     }
@@ -124,7 +126,8 @@ LogContent ReadLog(const std::string& log) {
       c.end = line.substr(std::strlen(kLogEnd));
       continue;
     }
-    if (line.find(" records dropped here") != std::string::npos || line.find(" records not written") != std::string::npos) {
+    if (line.find(" records dropped here") != std::string::npos ||
+        line.find(" records not written") != std::string::npos) {
       c.cut = fmt::format("{}:{}: {}", log, n, line.substr(2));  // a gap: nothing after it is the same run's sequence
       break;
     }
@@ -136,13 +139,15 @@ LogContent ReadLog(const std::string& log) {
     if (t0 < 0) t0 = previous = previous_ctrl = t;
     const bool stamped_at_start = c.mode && !c.mode->sync && IsControllerFrame(f);
     int64_t& before = stamped_at_start ? previous_ctrl : previous;
-    if (t < before) throw bad(fmt::format("the timestamp goes backwards ({:.6f} after {:.6f})", t * 1e-6, before * 1e-6));
+    if (t < before)
+      throw bad(fmt::format("the timestamp goes backwards ({:.6f} after {:.6f})", t * 1e-6, before * 1e-6));
     const int64_t latest = std::max(previous, previous_ctrl);
     if (t - latest > kMaxJump) {
       throw bad(fmt::format("the timestamp jumps {:.3f} s ({:.6f} after {:.6f}; at most {} s between lines)",
                             (t - latest) * 1e-6, t * 1e-6, latest * 1e-6, kMaxJump / 1000000));
     }
-    if (t - t0 > kMaxDuration) throw bad(fmt::format("the log is longer than {} s, replay's bound", kMaxDuration / 1000000));
+    if (t - t0 > kMaxDuration)
+      throw bad(fmt::format("the log is longer than {} s, replay's bound", kMaxDuration / 1000000));
     before = t;
     c.iface = iface;
     if (IsControllerFrame(f)) {
@@ -166,7 +171,8 @@ LogContent ReadLog(const std::string& log) {
     if (c.crane.size() == kMaxFrames) throw bad(fmt::format("more than {} crane frames, replay's bound", kMaxFrames));
     c.crane.push_back({t - t0, f});
   }
-  if (c.mode && !c.end && c.cut.empty()) c.cut = fmt::format("{}:{}: no end line: the deployment did not finish its log (killed or crashed)", log, n);
+  if (c.mode && !c.end && c.cut.empty())
+    c.cut = fmt::format("{}:{}: no end line: the deployment did not finish its log (killed or crashed)", log, n);
   return c;
 }
 
@@ -252,7 +258,8 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
       u_comp = o.u_comp;
       std::string why;
       if (watchdog.Update(o.modified_reference, state.position, why)) crane.Fail(why, t);
-      if (const auto tip = kinematics::TipOf(controller::NominalGeometry(), {state.position[0], state.position[1], state.position[2]})) {
+      if (const auto tip = kinematics::TipOf(controller::NominalGeometry(),
+                                             {state.position[0], state.position[1], state.position[2]})) {
         if (swing_z.Update(t, tip->z, why) || swing_x.Update(t, tip->x, why)) crane.Fail(why, t);
       }
       if (crane.faulted()) cmd = {}, u_comp = 0;  // the cycle's write is neutral, as deploy's
@@ -267,7 +274,8 @@ ReplayResult Replay(const std::string& log, const scenario::Scenario& scenario,
   r.fault = crane.fault();
   const std::string logged = LoggedFault(r.logged_end);
   if (r.fault.empty() && r.refused.empty() && !logged.empty()) {
-    r.fault = logged;  // a fault no frame of the log shows (a failing socket; a stall in a log older than the cycle stamps): the deployment's word
+    r.fault = logged;  // a fault no frame of the log shows (a failing socket; a stall in a log older than the cycle
+                       // stamps): the deployment's word
     r.fault_from_log = true;
   }
   if (const auto at = r.logged_end.find("stopped by "); at != std::string::npos) {

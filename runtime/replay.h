@@ -26,7 +26,7 @@ struct ReplayResult {
   std::string stopped_by;     // the deployment's end line names a signal ("SIGINT at t = 1.23 s")
   std::string logged_end;     // the deployment's end line ("" : a log without one)
   bool same_end = false;      // the replay ended as the deployment's end line says
-  std::string cut;            // "FILE:LINE: why" when the log is cut (a crashed run's): replayed to its last complete cycle
+  std::string cut;  // "FILE:LINE: why" when the log is cut (a crashed run's): replayed to its last complete cycle
 };
 
 // Throws InputError (exit code 2) naming the log's file and line for a malformed log:

@@ -23,9 +23,10 @@ controller::Trajectory PathFromMeasured(const RunSpec& run, const controller::Ve
   const double planned = run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to, run.speed_fraction);
   const double own = PathDuration({measured[0], measured[1], measured[2]}, run.to, run.speed_fraction);
   if (!(own <= 36000.0)) {  // scenario.h's kMaxDuration; a derived value, checked where it is computed
-    throw InputError(fmt::format("path.speed_fraction: {} gives the path from the measured pose [{:.4f}, {:.4f}, {:.4f}] m "
-                                 "a duration of {:g} s, more than 36000 s",
-                                 run.speed_fraction, measured[0], measured[1], measured[2], own));
+    throw InputError(
+        fmt::format("path.speed_fraction: {} gives the path from the measured pose [{:.4f}, {:.4f}, {:.4f}] m "
+                    "a duration of {:g} s, more than 36000 s",
+                    run.speed_fraction, measured[0], measured[1], measured[2], own));
   }
   return controller::Trajectory(measured, {run.to.x_m, run.to.x_k, run.to.x_t}, run.path_start, std::max(planned, own));
 }
@@ -34,7 +35,8 @@ std::string DefaultWeightsPath() { return core::SharePath("data/estimator_581kg.
 std::string ScenarioDir() { return core::SharePath("scenarios"); }
 
 double PathEnd(const RunSpec& run) {
-  return run.path_start + (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to, run.speed_fraction));
+  return run.path_start +
+         (run.path_duration > 0 ? run.path_duration : PathDuration(run.from, run.to, run.speed_fraction));
 }
 
 double QuietFrom(const RunSpec& run) {

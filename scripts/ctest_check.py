@@ -42,7 +42,8 @@ def main():
     for e in errors:
         print(f"ctest_check: {e} ({path})")
     if not_run:
-        print(f"ctest_check: {len(not_run)} of {len(cases)} tests did not run (a missing tool is a failure, not a skip):")
+        print(f"ctest_check: {len(not_run)} of {len(cases)} tests did not run "
+              "(a missing tool is a failure, not a skip):")
         for n in not_run:
             print(f"  {n}")
     if failed:

@@ -69,7 +69,9 @@ ModelPtr ModelSource::Compile(const PluginOverrides& overrides) const {
   mjModel* m = mj_compile(s, nullptr);
   const std::string error = m ? "" : mjs_getError(s);
   mj_deleteSpec(s);
-  if (!m) throw InputError(fmt::format("{}{}: cannot load the model: {}", path_, overrides.empty() ? "" : " (with overrides)", error));
+  if (!m)
+    throw InputError(
+        fmt::format("{}{}: cannot load the model: {}", path_, overrides.empty() ? "" : " (with overrides)", error));
   ++compiled;
   return ModelPtr(m);
 }

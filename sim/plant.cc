@@ -8,7 +8,8 @@ void ApplyModelOverrides(mjModel* m, const CraneModel& crane, const ModelOverrid
   if (ov.flex_stiffness) m->jnt_stiffness[m->dof_jntid[crane.flex_dof()]] = *ov.flex_stiffness;
   if (ov.flex_damping) m->dof_damping[crane.flex_dof()] = *ov.flex_damping;
   if (ov.telescope_friction) {
-    for (int i = 2; i < 6; ++i) m->dof_frictionloss[m->jnt_dofadr[m->actuator_trnid[2 * crane.actuators()[i]]]] = *ov.telescope_friction;
+    for (int i = 2; i < 6; ++i)
+      m->dof_frictionloss[m->jnt_dofadr[m->actuator_trnid[2 * crane.actuators()[i]]]] = *ov.telescope_friction;
   }
 }
 

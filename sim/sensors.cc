@@ -33,8 +33,10 @@ void Sensors::Measure(controller::CraneState& out) {
   for (int i = 0; i < 3; ++i) {
     out.position[i] = Quantize(out.position[i] + spec_.position_bias[i] + spec_.position_noise * normal_(),
                                spec_.position_resolution);
-    out.p_a[i] = Quantize(out.p_a[i] + spec_.pressure_bias.a[i] + spec_.pressure_noise * normal_(), spec_.pressure_resolution);
-    out.p_b[i] = Quantize(out.p_b[i] + spec_.pressure_bias.b[i] + spec_.pressure_noise * normal_(), spec_.pressure_resolution);
+    out.p_a[i] =
+        Quantize(out.p_a[i] + spec_.pressure_bias.a[i] + spec_.pressure_noise * normal_(), spec_.pressure_resolution);
+    out.p_b[i] =
+        Quantize(out.p_b[i] + spec_.pressure_bias.b[i] + spec_.pressure_noise * normal_(), spec_.pressure_resolution);
   }
 }
 

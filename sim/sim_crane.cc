@@ -95,8 +95,8 @@ bool SimulatedCrane::Exact(double time, controller::CraneState& state) {
     }
     // A cylinder pressed 5 mm or more past its stop: the simulation is not to be trusted.
     if (state.position[i] < lo[i] - 5e-3 || state.position[i] > hi[i] + 5e-3) {
-      Fail(fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], state.position[i], lo[i],
-                       hi[i], d_->time),
+      Fail(fmt::format("{} cylinder at {:.4f} m, past its stop [{}, {}] at t = {:.3f} s", names[i], state.position[i],
+                       lo[i], hi[i], d_->time),
            time);
       return false;
     }

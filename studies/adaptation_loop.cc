@@ -95,10 +95,12 @@ AdaptationLoopReport AnalyseAdaptationLoop(const mjModel* model, const RunSpec& 
       const RunResult r = RunLockstep(model, driven, &estimator, "", {},
                   [&](double t, const controller::ControllerOutput& out, controller::DeflectionController& ctrl) {
                     if (t < open_at - 0.5 * ts) return;
-                    if (t >= start && t < step_at + cycles * period - 0.5 * ts) samples.push_back({t - step_at, out.payload_target});
+                    if (t >= start && t < step_at + cycles * period - 0.5 * ts)
+                      samples.push_back({t - step_at, out.payload_target});
                     // What is held now is the next step's scale: s(tau) = s0 + a sin(w tau) from the step on.
                     const double next = t + ts - step_at;
-                    ctrl.HoldPayloadScale(rep.settled_scale + (next >= -0.5 * ts ? p.amplitude * std::sin(p.omega * next) : 0.0));
+                    ctrl.HoldPayloadScale(rep.settled_scale +
+                                          (next >= -0.5 * ts ? p.amplitude * std::sin(p.omega * next) : 0.0));
                   });
       if (!r.completed && rep.failure.empty()) rep.failure = "a describing-function run failed: " + r.failure;
       for (const auto& [tau, v] : samples) mean += v, ++n;

@@ -7,12 +7,11 @@
 //
 // Opening the loop (DeflectionController::HoldPayloadScale) and stepping s by ds gives that
 // response, h(t) = (T_stepped(t) - T_held(t)) / ds, on the transducers without noise and
-// quantization (the loop's own dynamics; their offsets and delay stay). Its total variation, sum |h_k - h_{k-1}|, is the l1 norm of
-// the loop's impulse response: it bounds the loop's gain at every frequency and the incremental
-// gain of the rate-limited loop, so below 1 the loop is stable whatever its phase (small-gain
-// theorem; Desoer & Vidyasagar, Feedback Systems, 1975, ch. III). Its final value is the
-// quasi-static gain dT/ds; the adaptation ends at the fixed point s* = T(s*), which the
-// time-domain check (the loop closed from a wrong scale) must reach.
+// quantization (the loop's own dynamics; their offsets and delay stay). Its total variation, sum |h_k - h_{k-1}|, is
+// the l1 norm of the loop's impulse response: it bounds the loop's gain at every frequency and the incremental gain of
+// the rate-limited loop, so below 1 the loop is stable whatever its phase (small-gain theorem; Desoer & Vidyasagar,
+// Feedback Systems, 1975, ch. III). Its final value is the quasi-static gain dT/ds; the adaptation ends at the fixed
+// point s* = T(s*), which the time-domain check (the loop closed from a wrong scale) must reach.
 #pragma once
 
 #include <string>

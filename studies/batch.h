@@ -1,8 +1,8 @@
 // Headless batches: a sweep file names a base scenario and the keys to vary
 // (lists, ranges, cartesian product, zip, random draws); every case runs in parallel on
-// the compiled model of its plant, compiled once per distinct plant (each worker its own copy and state), each output is
-// written atomically, a case already complete in the output folder is
-// skipped, and --shard slices a sweep deterministically for Slurm arrays.
+// the compiled model of its plant, compiled once per distinct plant (each worker its own copy and state), each output
+// is written atomically, a case already complete in the output folder is skipped, and --shard slices a sweep
+// deterministically for Slurm arrays.
 #pragma once
 
 #include <cstdint>

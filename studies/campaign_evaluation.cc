@@ -38,7 +38,8 @@ ordered_json Describe(const CampaignOptions& c) {
                   {"pressure_bias_a_pa", c.sensors.pressure_bias.a},
                   {"pressure_bias_b_pa", c.sensors.pressure_bias.b},
                   {"delay_s", c.sensors.delay}};
-  j["tracker"] = {{"noise_m", c.tracker.noise}, {"noise_per_m", c.tracker.noise_per_m}, {"station_m", c.tracker.station}};
+  j["tracker"] = {
+      {"noise_m", c.tracker.noise}, {"noise_per_m", c.tracker.noise_per_m}, {"station_m", c.tracker.station}};
   j["seed"] = c.seed;
   return j;
 }
@@ -143,10 +144,11 @@ ordered_json EvaluateCampaigns(const EvaluationOptions& o, const std::function<v
   const double unc = StaticDeflectionMm(FinalTipZ(runs[1]), FinalTipZ(runs[0]));
   for (size_t i = 0; i < candidates.size(); ++i) {
     const double comp = StaticDeflectionMm(FinalTipZ(runs[2 + i]), FinalTipZ(runs[0]));
-    estimators[i]["lab_path_realistic"] = {{"reduction_pct", Number(ReductionPct(comp, unc))},
-                                           {"residual_mm", Number(comp)},
-                                           {"uncompensated_mm", Number(unc)},
-                                           {"ok", runs[0].verdict.ok() && runs[1].verdict.ok() && runs[2 + i].verdict.ok()}};
+    estimators[i]["lab_path_realistic"] = {
+        {"reduction_pct", Number(ReductionPct(comp, unc))},
+        {"residual_mm", Number(comp)},
+        {"uncompensated_mm", Number(unc)},
+        {"ok", runs[0].verdict.ok() && runs[1].verdict.ok() && runs[2 + i].verdict.ok()}};
   }
   wall["lab_path_realistic_s"] = lap();
 
@@ -158,7 +160,8 @@ ordered_json EvaluateCampaigns(const EvaluationOptions& o, const std::function<v
   std::vector<std::string> worse;
   if (get(1, "held_out_rms_mm") > get(0, "held_out_rms_mm")) worse.push_back("held-out RMS");
   if (get(1, "held_out_max_mm") > get(0, "held_out_max_mm")) worse.push_back("held-out max");
-  if (!(get(1, "lab_path", "reduction_pct") >= get(0, "lab_path", "reduction_pct"))) worse.push_back("lab path (ideal)");
+  if (!(get(1, "lab_path", "reduction_pct") >= get(0, "lab_path", "reduction_pct")))
+    worse.push_back("lab path (ideal)");
   if (!(get(1, "lab_path_realistic", "reduction_pct") >= get(0, "lab_path_realistic", "reduction_pct")))
     worse.push_back("lab path (realistic)");
   std::string verdict;
@@ -181,7 +184,8 @@ ordered_json EvaluateCampaigns(const EvaluationOptions& o, const std::function<v
                        {"met", meets}};
 
   ordered_json out;
-  out["held_out"] = {{"points", h.points}, {"first", h.first}, {"csv", held_csv}, {"truth", "placed at rest, read exactly"}};
+  out["held_out"] = {
+      {"points", h.points}, {"first", h.first}, {"csv", held_csv}, {"truth", "placed at rest, read exactly"}};
   out["lab_path_realistic_scenario"] = RealisticSensorsFile();
   out["estimators"] = estimators;
   out["worse"] = worse;

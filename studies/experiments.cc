@@ -103,7 +103,8 @@ void ScenarioMetrics(const std::vector<RunSpec>& specs, const std::vector<RunRes
   s["motion"] = {{"window_s", {from, to}}};
   s["runs"][n - 1]["motion_max_z_mm"] = row["motion_max_z_mm"];
   if (n == 3) {
-    const MotionDeviation m = CompareMotion(Trace(runs[1], "run " + runs[1].name), Trace(runs[0], "run " + runs[0].name), from, to);
+    const MotionDeviation m =
+        CompareMotion(Trace(runs[1], "run " + runs[1].name), Trace(runs[0], "run " + runs[0].name), from, to);
     s["runs"][1]["motion_max_z_mm"] = Number(m.max_z_mm);
   }
   s["metrics"] = row;
@@ -134,7 +135,8 @@ std::vector<RunSpec> ExperimentRuns(const ExperimentOptions& o) {
   for (auto& r : runs) {
     if (r.name.ends_with("-paper")) continue;  // the paper's configuration stays the paper's
     if (o.transition) r.controller.SetTransition(*o.transition);
-    if (o.payload_adaptation) r.controller.payload_adaptation = r.controller.static_compensation && *o.payload_adaptation;
+    if (o.payload_adaptation)
+      r.controller.payload_adaptation = r.controller.static_compensation && *o.payload_adaptation;
     if (o.frequency_identification) r.controller.frequency_identification = *o.frequency_identification;
   }
   return runs;
@@ -236,7 +238,8 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     own.model_path = model;
     own.calibration = o.calibration;
     const auto m = models.Get(model, own.run.plugin_overrides);
-    auto c = CalibrateInto(m.get(), own, CalibrationKey(own), o.out_dir.empty() ? "" : o.out_dir + "/calibrations", o.jobs);
+    auto c =
+        CalibrateInto(m.get(), own, CalibrationKey(own), o.out_dir.empty() ? "" : o.out_dir + "/calibrations", o.jobs);
     estimator = std::move(c.estimator);
     calibration = std::move(c.row);
   } else if (needs_estimator) {
@@ -322,8 +325,9 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
       if (!unc.deflection_null.empty()) nulls[prefix + "static_deflection_mm.uncompensated"] = unc.deflection_null;
       if (!comp.deflection_null.empty()) nulls[prefix + "static_deflection_mm.compensated"] = comp.deflection_null;
       if (!comp.reduction_null.empty()) nulls[prefix + "reduction_pct"] = comp.reduction_null;
-      return std::make_pair(ordered_json{{"uncompensated", Number(unc.deflection_mm)}, {"compensated", Number(comp.deflection_mm)}},
-                            Number(comp.reduction_pct));
+      return std::make_pair(
+          ordered_json{{"uncompensated", Number(unc.deflection_mm)}, {"compensated", Number(comp.deflection_mm)}},
+          Number(comp.reduction_pct));
     };
     const auto ours = compare(0, 1, 2, "");
     s["static_deflection_mm"] = ours.first;
@@ -331,8 +335,9 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     // During the motion, each loaded run against its own configuration's unloaded run.
     const auto [from, to] = MotionWindow(specs[0]);
     auto motion = [&](int unloaded, int run, const std::string& key) {
-      const MotionDeviation m = CompareMotion(Trace(report.runs[run], "run " + report.runs[run].name),
-                                              Trace(report.runs[unloaded], "run " + report.runs[unloaded].name), from, to);
+      const MotionDeviation m =
+          CompareMotion(Trace(report.runs[run], "run " + report.runs[run].name),
+                        Trace(report.runs[unloaded], "run " + report.runs[unloaded].name), from, to);
       if (!m.null.empty()) nulls[key] = m.null;
       s["runs"][run]["motion_max_z_mm"] = Number(m.max_z_mm);  // for the deflection plot
       return ordered_json{{"max_z_mm", Number(m.max_z_mm)}, {"rms_z_mm", Number(m.rms_z_mm)},
@@ -365,13 +370,18 @@ ExperimentReport RunExperiment(const ExperimentOptions& o, const std::vector<Ste
     reason("settling_time_s", "off", f_off.settling_reason);
     reason("settling_time_s", "on", f_on.settling_reason);
     s["impulse"] = {{"time_s", imp.time}, {"duration_s", imp.duration}, {"force_n", imp.force}};
-    s["damping_ratio"] = {{"off", Number(f_off.damping_ratio)}, {"on", Number(f_on.damping_ratio)},
-                          {"method", "the dominant of one or two damped modes with offset and drift fitted to the whole "
-                                     "decay (metrics/damping.h)"}};
+    s["damping_ratio"] = {{"off", Number(f_off.damping_ratio)},
+                          {"on", Number(f_on.damping_ratio)},
+                          {"method",
+                           "the dominant of one or two damped modes with offset and drift fitted to the whole "
+                           "decay (metrics/damping.h)"}};
     // The second mode, where the fit justifies one (a residual ringing beside the dominant decay).
-    s["second_mode"] = {{"off", {{"damping_ratio", Number(f_off.second_damping_ratio)}, {"omega_d_rad_s", Number(f_off.second_omega_d)}}},
-                        {"on", {{"damping_ratio", Number(f_on.second_damping_ratio)}, {"omega_d_rad_s", Number(f_on.second_omega_d)}}}};
-    s["settling_time_s"] = {{"off", Number(Round(f_off.settling_time_s, 2))}, {"on", Number(Round(f_on.settling_time_s, 2))},
+    s["second_mode"] = {
+        {"off",
+         {{"damping_ratio", Number(f_off.second_damping_ratio)}, {"omega_d_rad_s", Number(f_off.second_omega_d)}}},
+        {"on", {{"damping_ratio", Number(f_on.second_damping_ratio)}, {"omega_d_rad_s", Number(f_on.second_omega_d)}}}};
+    s["settling_time_s"] = {{"off", Number(Round(f_off.settling_time_s, 2))},
+                            {"on", Number(Round(f_on.settling_time_s, 2))},
                             {"band_mm", specs[off].verdict.band * 1e3}};
     s["oscillation_rad_s"] = {{"off", Number(f_off.omega_d)}, {"on", Number(f_on.omega_d)}};
   }

@@ -68,7 +68,8 @@ LinearPlant LinearizePlant(const std::string& model_path, const kinematics::Cyli
   p.sample_time = sample_time;
   p.steps = static_cast<int>(std::lround(sample_time / h));
   if (p.steps < 1 || std::abs(p.steps * h - sample_time) > 1e-9) {
-    throw InputError(fmt::format("the control period {} s is not a whole number of physics steps ({} s)", sample_time, h));
+    throw InputError(
+        fmt::format("the control period {} s is not a whole number of physics steps ({} s)", sample_time, h));
   }
   p.nv = nv;
   p.na = na;

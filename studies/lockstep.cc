@@ -155,7 +155,9 @@ std::string RunPartName(const RunSpec& run) {
   return PaperSuffixed(part, run.name);
 }
 
-bool Compensated(const RunSpec& run) { return run.controller.static_compensation || run.controller.dynamic_compensation; }
+bool Compensated(const RunSpec& run) {
+  return run.controller.static_compensation || run.controller.dynamic_compensation;
+}
 
 RunSpec UncompensatedReference(const RunSpec& run) {
   RunSpec r = run;

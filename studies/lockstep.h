@@ -61,7 +61,8 @@ RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,
                       const std::function<void(const mjModel*, const mjData*)>& observer = {});
 // What a study may do after each control step, with the step's output and the controller
 // (studies/adaptation_loop.h opens the payload adaptation's loop with it).
-using ControllerHook = std::function<void(double t, const controller::ControllerOutput&, controller::DeflectionController&)>;
+using ControllerHook =
+    std::function<void(double t, const controller::ControllerOutput&, controller::DeflectionController&)>;
 // The same on a copy of an already compiled model (shared by a batch's workers).
 RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller::DeflectionEstimator* estimator,
                       const std::string& csv_path,

@@ -38,8 +38,9 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   const Judged unc_judged = uncompensated ? Judged{"the uncompensated reference run", uncompensated->final_z,
                                                    uncompensated->verdict}
                                            : Judged{};
-  const StaticComparison st = CompareStatic({"this run", zf, r.verdict}, {"the unloaded reference run", unloaded.final_z, unloaded.verdict},
-                                            uncompensated ? &unc_judged : nullptr, spec.verdict.band);
+  const StaticComparison st =
+      CompareStatic({"this run", zf, r.verdict}, {"the unloaded reference run", unloaded.final_z, unloaded.verdict},
+                    uncompensated ? &unc_judged : nullptr, spec.verdict.band);
   put("static_deflection_mm", st.deflection_mm, st.deflection_null);
   if (uncompensated) {
     put("reduction_pct", st.reduction_pct, st.reduction_null);
@@ -62,7 +63,9 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   const double unc_zeta = uncompensated ? uncompensated->decay.damping_ratio : NAN;
   put("uncompensated_damping_ratio", unc_zeta, impulse && uncompensated ? uncompensated->decay.damping_reason : "");
   std::string gwhy;
-  if (impulse && uncompensated) gwhy = !decay.damping_reason.empty() ? "damping_ratio is null" : (!std::isfinite(unc_zeta) ? "uncompensated_damping_ratio is null" : "");
+  if (impulse && uncompensated)
+    gwhy = !decay.damping_reason.empty() ? "damping_ratio is null"
+                                         : (!std::isfinite(unc_zeta) ? "uncompensated_damping_ratio is null" : "");
   put("damping_gain", decay.damping_ratio / unc_zeta, gwhy);
   // What the data determine of the gain: the gain itself, or, when the compensated decay is
   // aperiodic (zeta >= max_zeta), max_zeta over the uncompensated zeta; null otherwise.

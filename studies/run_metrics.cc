@@ -27,8 +27,9 @@ double StaticDeflectionMm(double z_run, double z_unloaded) { return metrics::Def
 
 StaticComparison CompareStatic(const Judged& run, const Judged& unloaded, const Judged* uncompensated, double band) {
   auto unsettled = [](const Judged& j) {
-    return j.verdict.ok() ? std::string()
-                          : fmt::format("{} is {}: {}", j.role, metrics::VerdictName(j.verdict.verdict), j.verdict.reason);
+    return j.verdict.ok()
+               ? std::string()
+               : fmt::format("{} is {}: {}", j.role, metrics::VerdictName(j.verdict.verdict), j.verdict.reason);
   };
   StaticComparison c;
   c.deflection_null = unsettled(run);
@@ -81,7 +82,8 @@ MotionDeviation CompareMotion(const TipTrace& run, const TipTrace& unloaded, dou
       m.null = fmt::format("the runs' samples differ at {:.4f} s / {:.4f} s: not on one grid", t[i], tu[i]);
       return m;
     }
-    const double dz = ((*run.tip_z)[i] - (*unloaded.tip_z)[i]) * 1e3, dx = ((*run.tip_x)[i] - (*unloaded.tip_x)[i]) * 1e3;
+    const double dz = ((*run.tip_z)[i] - (*unloaded.tip_z)[i]) * 1e3,
+                 dx = ((*run.tip_x)[i] - (*unloaded.tip_x)[i]) * 1e3;
     if (std::abs(dz) > m.max_z_mm) m.max_z_mm = std::abs(dz), m.max_z_at_s = t[i], m.signed_max_z_mm = dz;
     m.max_x_mm = std::max(m.max_x_mm, std::abs(dx));
     sz += dz * dz, sx += dx * dx, ++n;
@@ -109,7 +111,9 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
   const metrics::DampingFit fit = metrics::FitDampedMode(tt, zz, from);
   f.damping_ratio = fit.damping_ratio;
   f.damping_reason = fit.reason;
-  f.zeta_lower_bound = fit.determined() ? fit.damping_ratio : fit.aperiodic ? metrics::DampingFitOptions{}.max_zeta : NAN;
+  f.zeta_lower_bound = fit.determined() ? fit.damping_ratio
+                       : fit.aperiodic  ? metrics::DampingFitOptions{}.max_zeta
+                                        : NAN;
   if (fit.has_second) f.second_damping_ratio = fit.second.damping_ratio, f.second_omega_d = fit.second.omega_d;
   // The frequency the fit found, when it found a mode (even one too poorly determined for zeta).
   if (fit.explained >= metrics::DampingFitOptions{}.min_explained) f.omega_d = fit.omega_d;
@@ -122,8 +126,9 @@ DecayFit FitDecay(const std::vector<double>& t, const std::vector<double>& z, do
     if (tt[i] >= from && std::abs(zz[i] - z_final) > band) last_out = tt[i];
   const double end = tt.empty() ? from : tt.back();
   if (last_out > end - window) {
-    f.settling_reason = fmt::format("still outside +-{:.2f} mm at t = {:.2f} s, within the last {:.2f} s before {:.2f} s",
-                                    band * 1e3, last_out, window, end);
+    f.settling_reason =
+        fmt::format("still outside +-{:.2f} mm at t = {:.2f} s, within the last {:.2f} s before {:.2f} s", band * 1e3,
+                    last_out, window, end);
   } else {
     f.settling_time_s = last_out - from;
   }

@@ -48,8 +48,9 @@ struct Calibrated {
 };
 // Calibrates sc's crane (`m` compiled with its plugin overrides; `key` = CalibrationKey(sc)) into
 // folder/crane-HASH/: key.yaml, campaign.csv, then estimator.json (last: marks it complete). A
-// folder that holds the same key's complete calibration is read back, not rerun. folder "": no files. `jobs`: the campaign's poses and the training's members in parallel (the
-// result does not depend on it; a batch passes 1, its cases being parallel already).
+// folder that holds the same key's complete calibration is read back, not rerun. folder "": no files. `jobs`: the
+// campaign's poses and the training's members in parallel (the result does not depend on it; a batch passes 1, its
+// cases being parallel already).
 Calibrated CalibrateInto(const mjModel* m, const scenario::Scenario& sc, const std::string& key,
                          const std::string& folder, int jobs);
 

@@ -23,7 +23,8 @@ SensitivityRow Summarize(const std::string& key, const std::string& distribution
     row.metrics[b.metric] = r.statistics[b.metric];
     if (b.min) {
       size_t below = 0;
-      for (const auto& c : r.rows) below += c.contains(b.metric) && c[b.metric].is_number() && c[b.metric].get<double>() < *b.min;
+      for (const auto& c : r.rows)
+        below += c.contains(b.metric) && c[b.metric].is_number() && c[b.metric].get<double>() < *b.min;
       row.below_min_share[b.metric] = static_cast<double>(below) / r.statistics[b.metric]["count"].get<double>();
     }
   }
@@ -45,12 +46,14 @@ SensitivityReport RunSensitivity(const std::string& sweep_path, size_t count, co
   for (const auto& [key, dist] : all.random_keys) run(LoadSweep(sweep_path, {key, count}), key, dist, key);
   run(all, "(all)", "", "all");
 
-  ordered_json j = {{"sweep", rep.sweep}, {"file", sweep_path}, {"spec", SpecJson(all.spec)}, {"rows", ordered_json::array()}};
+  ordered_json j = {
+      {"sweep", rep.sweep}, {"file", sweep_path}, {"spec", SpecJson(all.spec)}, {"rows", ordered_json::array()}};
   std::string csv = "key,distribution,cases,out_of_spec,settled,not_settled,limit_cycle,diverged,faulted";
   for (const auto& b : all.spec.bounds) csv += fmt::format(",{0}_p5,{0}_median,{0}_p95,{0}_below_min_share", b.metric);
   csv += "\n";
   for (const auto& r : rep.rows) {
-    ordered_json jr = {{"key", r.key}, {"distribution", r.distribution}, {"cases", r.cases}, {"out_of_spec", r.out_of_spec},
+    ordered_json jr = {{"key", r.key},           {"distribution", r.distribution},
+                       {"cases", r.cases},       {"out_of_spec", r.out_of_spec},
                        {"verdicts", r.verdicts}, {"metrics", ordered_json::object()}};
     csv += fmt::format("{},\"{}\",{},{}", r.key, r.distribution, r.cases, r.out_of_spec);
     for (const char* v : {"settled", "not_settled", "limit_cycle", "diverged", "faulted"}) {
@@ -64,7 +67,8 @@ SensitivityReport RunSensitivity(const std::string& sweep_path, size_t count, co
       }
       const auto& d = r.metrics[b.metric];
       jr["metrics"][b.metric] = {{"count", d["count"]}, {"p5", d["p5"]}, {"median", d["median"]}, {"p95", d["p95"]}};
-      csv += fmt::format(",{:.6g},{:.6g},{:.6g},", d["p5"].get<double>(), d["median"].get<double>(), d["p95"].get<double>());
+      csv += fmt::format(",{:.6g},{:.6g},{:.6g},", d["p5"].get<double>(), d["median"].get<double>(),
+                         d["p95"].get<double>());
       if (below != r.below_min_share.end()) {
         jr["metrics"][b.metric]["below_min_share"] = below->second;
         csv += fmt::format("{:.6g}", below->second);

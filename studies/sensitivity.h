@@ -18,7 +18,8 @@ struct SensitivityRow {
   std::string distribution;  // "uniform [0.9, 1.1]"; "" for (all)
   int cases = 0, out_of_spec = 0;
   nlohmann::ordered_json verdicts;                 // {verdict: cases}, the batch's summary.json's
-  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();  // each metric the spec bounds: the batch's statistics
+  nlohmann::ordered_json metrics =
+      nlohmann::ordered_json::object();            // each metric the spec bounds: the batch's statistics
   std::map<std::string, double> below_min_share;   // share of the metric's values below the spec's min
 };
 

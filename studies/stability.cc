@@ -107,13 +107,15 @@ EnvelopeFit FitEnvelope(const std::vector<double>& t, const std::vector<double>&
 
 std::vector<double> StabilityGrid(const StabilityOptions& o) {
   if (!(o.xt_step > 0.0)) throw InputError(fmt::format("x_t step {} m: must be positive", o.xt_step));
-  if (!(o.xt_to >= o.xt_from)) throw InputError(fmt::format("x_t from {} m to {} m: an empty range", o.xt_from, o.xt_to));
+  if (!(o.xt_to >= o.xt_from))
+    throw InputError(fmt::format("x_t from {} m to {} m: an empty range", o.xt_from, o.xt_to));
   std::vector<double> xs;
   for (int i = 0;; ++i) {
     const double x = o.xt_from + i * o.xt_step;
     if (x > o.xt_to + 1e-9) break;
     xs.push_back(std::round(x * 1e9) / 1e9);
-    if (xs.size() > 200) throw InputError(fmt::format("x_t from {} to {} by {} m: more than 200 poses", o.xt_from, o.xt_to, o.xt_step));
+    if (xs.size() > 200)
+      throw InputError(fmt::format("x_t from {} to {} by {} m: more than 200 poses", o.xt_from, o.xt_to, o.xt_step));
   }
   if (xs.back() < o.xt_to - 1e-9) xs.push_back(o.xt_to);  // the range's end, off the step's grid
   return xs;
@@ -196,10 +198,11 @@ StabilityReport RunStability(const StabilityOptions& o) {
       tr.t.reserve(static_cast<size_t>(o.duration_s / base->opt.timestep) + 2);
       tr.p_load_bar.reserve(tr.t.capacity());
       const bool linear = o.linear_valve && jobs[j].which > 0;
-      results[j] = RunLockstep(linear ? linear_base.get() : base.get(), jobs[j].spec, nullptr, "", [&](const mjModel*, const mjData* d) {
-        tr.t.push_back(d->time);
-        tr.p_load_bar.push_back(controller::LoadPressureBar(d->act[main_act + 2], d->act[main_act + 3], ratio));
-      });
+      results[j] = RunLockstep(
+          linear ? linear_base.get() : base.get(), jobs[j].spec, nullptr, "", [&](const mjModel*, const mjData* d) {
+            tr.t.push_back(d->time);
+            tr.p_load_bar.push_back(controller::LoadPressureBar(d->act[main_act + 2], d->act[main_act + 3], ratio));
+          });
     });
     for (size_t j = 0; j < jobs.size(); ++j) {
       StabilityRow& r = report.rows[jobs[j].row];

@@ -195,7 +195,8 @@ void Driven(Plant& p, const CampaignOptions& o, int i, int index, const kinemati
     if (io.Read(t, ts, state) != controller::IoStatus::kOk) {
       throw std::runtime_error(fmt::format("campaign pose {} (Halton index {}): {}", i, index, io.fault()));
     }
-    if (k == 0) ctrl.SetPath(controller::Trajectory(state.position, {pose.x_m, pose.x_k, pose.x_t}, kPathStart, path_s));
+    if (k == 0)
+      ctrl.SetPath(controller::Trajectory(state.position, {pose.x_m, pose.x_k, pose.x_t}, kPathStart, path_s));
     const auto& out = ctrl.Step(state);
     if (io.Write(t, ts, out.command) != controller::IoStatus::kOk) {
       throw std::runtime_error(fmt::format("campaign pose {} (Halton index {}): {}", i, index, io.fault()));

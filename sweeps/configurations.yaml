@@ -2,7 +2,7 @@
 # both shipped paths, with a load impulse after the path (issue 19 part 4):
 # 2 paths x 4 payloads x 2^7 switches = 1024 cases. Each must settle: a
 # configuration the CLI offers that swings, diverges or does not settle by the
-# end is out of spec (crane batch exits 1 and lists it). About 28 minutes here
+# end is out of spec (crane batch exits 1 and lists it). About 5.5 minutes here
 # with --jobs 2 (docs/controller.md, "Every configuration"). payload_adaptation has no effect without static compensation
 # (those pairs are the same run twice: kept, so the product stays a grid).
 base: ../scenarios/configurations/base.yaml

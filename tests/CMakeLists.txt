@@ -130,6 +130,8 @@ set_tests_properties(CI.CtestCheckNamesEveryTestThatDidNotRun PROPERTIES TIMEOUT
 
 # The layers' include and link rules (docs/layout.md, "Include rules"), and the check itself catching each kind of violation.
 add_test(NAME Layout.IncludeRules COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules.py ${PROJECT_SOURCE_DIR})
+# The shape of every source file: lines <= 120 characters, files <= 420 lines (the guide's "about 400").
+add_test(NAME Layout.SourceShape COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/source_shape.py ${PROJECT_SOURCE_DIR})
 add_test(NAME Layout.IncludeRulesCatchEachViolation
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.py ${PROJECT_SOURCE_DIR})
 

@@ -22,7 +22,8 @@ TEST(AdaptationLoop, TotalVariationOfKnownResponses) {
   for (int k = 1; k <= 400000; ++k) {
     const double t = k * dt;
     first.push_back(0.7 * (1.0 - std::exp(-t / 1.5)));
-    second.push_back(1.0 - std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
+    second.push_back(1.0 - std::exp(-zeta * w * t) *
+                               (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
   }
   EXPECT_NEAR(TotalVariation(first), 0.7, 1e-6);
   const double q = std::exp(-M_PI * zeta / std::sqrt(1 - zeta * zeta));
@@ -85,10 +86,11 @@ TEST(AdaptationLoop, TheDescribingFunctionFindsTheLimitCycleTheNotchRemoved) {
   c.payload_notch = true;
   const auto with = AnalyseAdaptationLoop(model.get(), sc.run, *est, o);
   EXPECT_LT(with.describing_max.gain, 0.3);
-  std::printf("[ figures  ] lab path, old loops, no notch: limit cycle %.2f mm at %.3f rad/s; |N| max %.3f at %.3f rad/s "
-              "(a %.4f); with the notch %.3f\n",
-              run.verdict.amplitude * 1e3, w, without.describing_max.gain, without.describing_max.omega,
-              without.describing_max.amplitude, with.describing_max.gain);
+  std::printf(
+      "[ figures  ] lab path, old loops, no notch: limit cycle %.2f mm at %.3f rad/s; |N| max %.3f at %.3f rad/s "
+      "(a %.4f); with the notch %.3f\n",
+      run.verdict.amplitude * 1e3, w, without.describing_max.gain, without.describing_max.omega,
+      without.describing_max.amplitude, with.describing_max.gain);
 }
 
 }  // namespace

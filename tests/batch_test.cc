@@ -52,7 +52,8 @@ TEST(Batch, SameOutputsForOneAndTwoJobs) {
   EXPECT_EQ(ra.models_compiled, 1) << "four payloads, one plant";
   EXPECT_EQ(rb.models_compiled, 1);
   for (const auto& c : sweep.cases) {
-    const std::string x = ReadAll(a.out_dir + "/" + c.id + "/run.csv"), y = ReadAll(b.out_dir + "/" + c.id + "/run.csv");
+    const std::string x = ReadAll(a.out_dir + "/" + c.id + "/run.csv"),
+                      y = ReadAll(b.out_dir + "/" + c.id + "/run.csv");
     EXPECT_GT(x.size(), 10000u);
     EXPECT_TRUE(x == y) << c.id;
   }
@@ -88,7 +89,8 @@ TEST(Batch, KilledBatchResumesAndLosesNothing) {
   const std::string out = d + "/killed";
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(CRANE_BIN, CRANE_BIN, "batch", sweep.c_str(), "--out", out.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
+    execl(CRANE_BIN, CRANE_BIN, "batch", sweep.c_str(), "--out", out.c_str(), "--jobs", "1",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   ASSERT_GT(pid, 0);
@@ -119,7 +121,8 @@ TEST(Batch, KilledBatchResumesAndLosesNothing) {
   const auto resumed = nlohmann::json::parse(ReadAll(out + "/summary.json"));
   for (const auto& [metric, v] : resumed["statistics"].items()) name_width = std::max(name_width, metric.size());
   EXPECT_NE(text.find(fmt::format("\n{:<{}} {:>6} ", "final_tip_z_m", name_width, 10)), std::string::npos) << text;
-  std::printf("[ figures  ] killed after %d of 10 cases; resumed: %s", before, text.substr(0, text.find('\n') + 1).c_str());
+  std::printf("[ figures  ] killed after %d of 10 cases; resumed: %s", before,
+              text.substr(0, text.find('\n') + 1).c_str());
   for (int i = 0; i < 10; ++i) {
     const std::string c = fmt::format("/case-{:04d}/run.csv", i);
     EXPECT_TRUE(ReadAll(ref.out_dir + c) == ReadAll(out + c)) << c;
@@ -150,14 +153,16 @@ TEST(Batch, ShardsMergeToTheLocalTable) {
 // grid of two (docs/scenario.md); a zip of two keys is not a grid and gets none.
 TEST(Batch, ProductSweepsDrawTheirMetricsOverTheKeys) {
   // gnuplot is a tool the suite needs (scripts/setup.sh installs it): without it this fails, never skips.
-  ASSERT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
+  ASSERT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0)
+      << "gnuplot is not on the PATH (package gnuplot-nox)";
   const std::string d = Dir("batch_sweep_plots");
   std::string base = kGood;
   base.replace(base.find("duration: 12"), 12, "duration: 9");  // settled: 5 s judged after the ringing
   Write(d, "base.yaml", base);
   auto run = [&](const std::string& name, const std::string& sweep) {
     const std::string file = Write(d, name + ".yaml", "base: base.yaml\n" + sweep);
-    FILE* p = popen((std::string(CRANE_BIN) + " batch " + file + " --jobs 2 --out " + d + "/" + name + " 2>&1").c_str(), "r");
+    FILE* p =
+        popen((std::string(CRANE_BIN) + " batch " + file + " --jobs 2 --out " + d + "/" + name + " 2>&1").c_str(), "r");
     std::string text;
     char buf[512];
     while (p && std::fgets(buf, sizeof buf, p)) text += buf;
@@ -259,8 +264,9 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   EXPECT_LT(st["damping_gain"]["max"].get<double>(), 100.0) << st.dump();
   for (const auto& row : summary["rows"]) {
     EXPECT_EQ(row["verdict"], "settled") << row.dump();
-    EXPECT_NE(row["null_reasons"]["reduction_pct"].get<std::string>().find("the uncompensated reference run is not_settled"),
-              std::string::npos);
+    EXPECT_NE(
+        row["null_reasons"]["reduction_pct"].get<std::string>().find("the uncompensated reference run is not_settled"),
+        std::string::npos);
     const double zeta = row["damping_ratio"], zeta0 = row["uncompensated_damping_ratio"];
     EXPECT_GT(zeta0, 0.0);
     EXPECT_GT(zeta, zeta0) << "the dynamic compensator damps";
@@ -284,7 +290,8 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
   }
   // `crane batch-merge` prints the table and draws one histogram per metric (gnuplot is required here;
   // its absence is checked below with a PATH that has none).
-  FILE* p = popen((std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d + "/cli 2>&1").c_str(), "r");
+  FILE* p =
+      popen((std::string(CRANE_BIN) + " batch-merge " + d + "/s1 " + d + "/s2 --out " + d + "/cli 2>&1").c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string text;
   char buf[512];
@@ -299,7 +306,8 @@ TEST(Batch, RandomSweepIsTheSameForJobsAndShards) {
       << text;
   EXPECT_EQ(ReadAll(d + "/cli/summary.json"), ReadAll(d + "/all/summary.json"));
   std::printf("[ figures  ] crane batch-merge:\n%s", text.c_str());
-  EXPECT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0) << "gnuplot is not on the PATH (package gnuplot-nox)";
+  EXPECT_EQ(std::system("command -v gnuplot > /dev/null 2>&1"), 0)
+      << "gnuplot is not on the PATH (package gnuplot-nox)";
   // A histogram per metric that varies; a constant one is said instead (and gnuplot says nothing).
   int varying = 0;
   for (const auto& [metric, v] : st.items()) {
@@ -352,7 +360,8 @@ TEST(Batch, DivergingRunsAreRecordedAndTheBatchGoesOn) {
     EXPECT_FALSE(row["ok"].get<bool>());
     EXPECT_EQ(row["verdict"], "diverged") << row.dump();
     const std::string why = row["failure"].get<std::string>();
-    EXPECT_TRUE(why.find("past its stop") != std::string::npos || why.find("MuJoCo warning") != std::string::npos) << why;
+    EXPECT_TRUE(why.find("past its stop") != std::string::npos || why.find("MuJoCo warning") != std::string::npos)
+        << why;
     EXPECT_FALSE(fs::exists(d + "/out/" + row["case"].get<std::string>() + "/run.csv")) << "no CSV of a failed run";
   }
   // The good crane in the same folder structure still runs.

@@ -47,7 +47,8 @@ TEST(Campaign, DefaultsAreTodaysCampaign) {
     EXPECT_EQ(a.point, b.point);
     EXPECT_EQ(a.payload_kg, b.payload_kg);
     // The CSV keeps 9 decimals of a metre and 0.1 Pa: equal to its last digit.
-    for (auto [x, y] : {std::pair{a.x_m, b.x_m}, {a.x_k, b.x_k}, {a.x_t, b.x_t}, {a.tip_x, b.tip_x}, {a.tip_z, b.tip_z}})
+    for (auto [x, y] :
+         {std::pair{a.x_m, b.x_m}, {a.x_k, b.x_k}, {a.x_t, b.x_t}, {a.tip_x, b.tip_x}, {a.tip_z, b.tip_z}})
       EXPECT_NEAR(x, y, 1.5e-9) << "row " << i;
     EXPECT_NEAR(a.p_a_main, b.p_a_main, 0.1) << "row " << i;
     EXPECT_NEAR(a.p_b_main, b.p_b_main, 0.1) << "row " << i;

@@ -180,7 +180,9 @@ TEST(CanCodec, CandumpLinesOfEveryKindReadBack) {
   bad.dlc = 13;
   bad.len = 8;
   const std::string line = CandumpLine(2, "can0", bad);
-  EXPECT_EQ(line, "# (2.000000) can0 malformed: length field 13 exceeds 8; id 0CFF1013, length field 13, data 0000000000000000");
+  EXPECT_EQ(
+      line,
+      "# (2.000000) can0 malformed: length field 13 exceeds 8; id 0CFF1013, length field 13, data 0000000000000000");
   EXPECT_FALSE(IsCandumpComment(line));
   EXPECT_TRUE(IsCandumpComment("# rejected: checksum mismatch"));
   double t = 0;

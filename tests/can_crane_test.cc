@@ -143,7 +143,8 @@ TEST(Transport, BadSpecsAndMissingCanAreClearErrors) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("nocrane7"), std::string::npos) << what;
-    EXPECT_TRUE(what.find("no such CAN interface") != std::string::npos || what.find("SocketCAN socket") != std::string::npos)
+    EXPECT_TRUE(what.find("no such CAN interface") != std::string::npos ||
+                what.find("SocketCAN socket") != std::string::npos)
         << what;
     std::printf("[ figures  ] SocketCAN here: %s\n", what.c_str());
   }

@@ -168,13 +168,15 @@ TEST_F(Bus, RejectedFramesAreLoggedAsReceivedWithTheReason) {
   EXPECT_NE(text.find(fmt::format("(0.010000) {} 0CFF1213#{}\n# rejected: wrong length\n", iface, hex(six, 6))),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find(fmt::format("# (0.010000) {} malformed: length field 255 exceeds 8; id 0CFF1313, length field 255, "
-                                  "data {}\n",
-                                  iface, hex(longer, 8))),
-            std::string::npos)
+  EXPECT_NE(
+      text.find(fmt::format("# (0.010000) {} malformed: length field 255 exceeds 8; id 0CFF1313, length field 255, "
+                            "data {}\n",
+                            iface, hex(longer, 8))),
+      std::string::npos)
       << text;
-  EXPECT_NE(text.find(fmt::format("(0.010000) {} 20000040#0000000000000000\n# rejected: error frame: bus-off\n", iface)),
-            std::string::npos)
+  EXPECT_NE(
+      text.find(fmt::format("(0.010000) {} 20000040#0000000000000000\n# rejected: error frame: bus-off\n", iface)),
+      std::string::npos)
       << text;
   for (const auto& l : lines) {
     EXPECT_LT(l.size(), 160u) << l;

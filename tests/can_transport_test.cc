@@ -116,7 +116,8 @@ TEST_F(Pair, LengthsAboveEightAndShortOrLongReadsAreMalformed) {
     EXPECT_EQ(f.received, n);
     EXPECT_EQ(f.len, n > 8 ? n - 8 : 0) << "only the data bytes that arrived";
     EXPECT_EQ(d.Decode(f, s), Error::kMalformed);
-    EXPECT_NE(DescribeMalformed(f).find("a " + std::to_string(n) + "-byte read"), std::string::npos) << DescribeMalformed(f);
+    EXPECT_NE(DescribeMalformed(f).find("a " + std::to_string(n) + "-byte read"), std::string::npos)
+        << DescribeMalformed(f);
   }
   Inject(bytes, 24);  // a longer message (a CAN FD frame, say) is one malformed frame, not cut to 16
   const Frame longer = Next();
@@ -249,7 +250,8 @@ TEST_F(Pair, CanCraneFaultsOnTheFirstErrorFrame) {
   char buf[256];
   while (std::fgets(buf, sizeof buf, log)) text += buf;
   std::fclose(log);
-  EXPECT_NE(text.find("(0.010000) pair0 20000040#0000000000000000\n# rejected: error frame: bus-off\n"), std::string::npos)
+  EXPECT_NE(text.find("(0.010000) pair0 20000040#0000000000000000\n# rejected: error frame: bus-off\n"),
+            std::string::npos)
       << text;
 }
 
@@ -274,7 +276,8 @@ TEST_F(Pair, AFullQueueIsAnErrorAfterTheBoundNotAHang) {
   }
   EXPECT_GT(sent, 0);
   EXPECT_LT(sent, 1000000) << "a million frames into a socketpair nobody reads";
-  EXPECT_NE(error.find("pair0: send failed: the socket's queue stayed full for 2 ms (EAGAIN"), std::string::npos) << error;
+  EXPECT_NE(error.find("pair0: send failed: the socket's queue stayed full for 2 ms (EAGAIN"), std::string::npos)
+      << error;
   can_frame w{};
   ASSERT_EQ(read(peer_, &w, sizeof w), 16);
   EXPECT_NO_THROW(bus_->Send(e.Positions(0.4, 0.6, 3.0))) << "room for one frame again";

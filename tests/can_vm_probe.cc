@@ -40,8 +40,8 @@ int Open() {
   Frame got;
   if (!b->Receive(got, 1.0)) return Fail("open", "a frame sent on vcan0 did not arrive within 1 s");
   if (got.kind != Kind::kData || got.id != sent.id || got.data != sent.data || got.len != 8) {
-    return Fail("open", fmt::format("sent {:08X}, got kind {} id {:08X} len {}", sent.id, static_cast<int>(got.kind), got.id,
-                                    got.len));
+    return Fail("open", fmt::format("sent {:08X}, got kind {} id {:08X} len {}", sent.id, static_cast<int>(got.kind),
+                                    got.id, got.len));
   }
   for (const Injection i : {Injection::kBusOff, Injection::kErrorPassive}) {
     a->Send(InjectedErrorFrame(i));
@@ -92,10 +92,11 @@ int Enobufs(int queue) {
   auto bus = OpenTransport("vcan0");
   const Outcome o = WriteUntilFault(*bus, 100);
   const int expect = queue / 4;  // frames 0 .. queue-1 fit; frame `queue` is in cycle queue / 4
-  if (o.cycle != expect) return Fail("enobufs", fmt::format("expected a fault in cycle {}, got {} ({})", expect, o.cycle, o.fault));
+  if (o.cycle != expect)
+    return Fail("enobufs", fmt::format("expected a fault in cycle {}, got {} ({})", expect, o.cycle, o.fault));
   if (o.fault.find("No buffer space available") == std::string::npos) return Fail("enobufs", o.fault);
-  fmt::print("probe: enobufs ok: txqueuelen {}: fault in cycle {}: {}; longest write {:.3f} ms\n", queue, o.cycle, o.fault,
-             o.longest_write * 1e3);
+  fmt::print("probe: enobufs ok: txqueuelen {}: fault in cycle {}: {}; longest write {:.3f} ms\n", queue, o.cycle,
+             o.fault, o.longest_write * 1e3);
   return 0;
 }
 
@@ -107,10 +108,11 @@ int Eagain() {
   if (o.cycle < 0) return Fail("eagain", "100000 cycles written into a plugged queue without a fault");
   if (o.fault.find("EAGAIN") == std::string::npos) return Fail("eagain", o.fault);
   // Bounds, not a timing figure: the faulting write waited at least the bound, and did not hang.
-  if (o.longest_write < kSendTimeoutS) return Fail("eagain", fmt::format("gave up after {:.3f} ms", o.longest_write * 1e3));
+  if (o.longest_write < kSendTimeoutS)
+    return Fail("eagain", fmt::format("gave up after {:.3f} ms", o.longest_write * 1e3));
   if (o.longest_write > 1.0) return Fail("eagain", fmt::format("a write took {:.3f} s", o.longest_write));
-  fmt::print("probe: eagain ok: fault in cycle {} ({} frames queued): {}; longest write {:.3f} ms\n", o.cycle, 4 * o.cycle,
-             o.fault, o.longest_write * 1e3);
+  fmt::print("probe: eagain ok: fault in cycle {} ({} frames queued): {}; longest write {:.3f} ms\n", o.cycle,
+             4 * o.cycle, o.fault, o.longest_write * 1e3);
   return 0;
 }
 

@@ -83,7 +83,8 @@ bool NearCorner(const CounterbalanceParams& cbv, const LoadSensingSupply& s, dou
   const double tol = 20.0;
   if (std::abs(p_b) < tol) return true;  // the pilot's max(p, 0)
   const double drive = p_a + cbv.pilot_ratio * std::max(p_b, 0.0) - cbv.crack_pressure;
-  if (std::abs(drive) < tol * (1.0 + cbv.pilot_ratio) || std::abs(drive - cbv.opening_band) < tol * (1.0 + cbv.pilot_ratio))
+  if (std::abs(drive) < tol * (1.0 + cbv.pilot_ratio) ||
+      std::abs(drive - cbv.opening_band) < tol * (1.0 + cbv.pilot_ratio))
     return true;  // smoothstep's ends
   for (double load : {p_a, p_b}) {
     if (std::abs(load) < tol) return true;  // the supply's max(p, 0)
@@ -111,9 +112,9 @@ std::vector<std::pair<double, double>> PressurePairs(const CounterbalanceParams&
     }
   }
   // Meter-in near the cut-off: supply corner, compensator corner, last of the drop (either side fed).
-  for (double load : {s.max_pressure - s.margin - 1e5, s.max_pressure - s.margin + 1.5e5, s.max_pressure - metering_dp - 1e5,
-                      s.max_pressure - metering_dp + 0.5e5, s.max_pressure - 3e5, s.max_pressure - 0.5e5,
-                      s.max_pressure + 1e5}) {
+  for (double load :
+       {s.max_pressure - s.margin - 1e5, s.max_pressure - s.margin + 1.5e5, s.max_pressure - metering_dp - 1e5,
+        s.max_pressure - metering_dp + 0.5e5, s.max_pressure - 3e5, s.max_pressure - 0.5e5, s.max_pressure + 1e5}) {
     out.emplace_back(load, 10e5);
     out.emplace_back(30e5, load);
   }
@@ -130,8 +131,14 @@ TEST(PressureJacobian, AnalyticMatchesCentralDifferences) {
   const std::vector<double> main_spools = {0.0,  vm.deadband_out + 1e-3, vm.deadband_out + 0.02, 0.6, 1.0,
                                            vm.deadband_in - 1e-3, vm.deadband_in - 0.05, -0.6, -1.0};
   // Telescope: also the recirculation path's ramp (opening < 0.05).
-  const std::vector<double> tele_spools = {0.0, vt.deadband_out + 1e-3, vt.deadband_out + 0.02 * (1.0 - vt.deadband_out),
-                                           0.6, 1.0, vt.deadband_in - 1e-3, -0.6, -1.0};
+  const std::vector<double> tele_spools = {0.0,
+                                           vt.deadband_out + 1e-3,
+                                           vt.deadband_out + 0.02 * (1.0 - vt.deadband_out),
+                                           0.6,
+                                           1.0,
+                                           vt.deadband_in - 1e-3,
+                                           -0.6,
+                                           -1.0};
   // A low supply margin (11 bar, near the metering drop) puts the cut-off's
   // corner inside the compensator's: the supply's own slope then matters.
   const CylinderCircuitParams low_margin = [&] {
@@ -145,8 +152,8 @@ TEST(PressureJacobian, AnalyticMatchesCentralDifferences) {
       for (double spool : main_spools) {
         for (auto [pa, pb] : PressurePairs(c->counterbalance, c->supply, vm.metering_dp)) {
           if (NearCorner(c->counterbalance, c->supply, vm.metering_dp, pa, pb)) continue;
-          CheckJacobian([&](double u, double a, double b) { return CylinderPressureRates(*c, u, a, b, 0.3, v); },
-                        spool, pa, pb, sm, "main, v " + std::to_string(v) + ", margin " + std::to_string(c->supply.margin));
+          CheckJacobian([&](double u, double a, double b) { return CylinderPressureRates(*c, u, a, b, 0.3, v); }, spool,
+                        pa, pb, sm, "main, v " + std::to_string(v) + ", margin " + std::to_string(c->supply.margin));
         }
       }
     }

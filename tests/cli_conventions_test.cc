@@ -42,7 +42,8 @@ std::vector<std::string> Subcommands() {
 TEST(CliConventions, VersionNamesTheProjectItsCommitAndMuJoCo) {
   const auto r = RunCrane("--version");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("^crane " CRANE_VERSION " \\(commit [0-9a-f]{12}(-dirty)?\\), MuJoCo " MUJOCO_VERSION "\n$")))
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("^crane " CRANE_VERSION " \\(commit [0-9a-f]{12}(-dirty)?\\), MuJoCo " MUJOCO_VERSION "\n$")))
       << r.out;
 }
 
@@ -52,7 +53,8 @@ TEST(CliConventions, AMisspeltNameIsExitCode2NamingTheNearest) {
   EXPECT_NE(r.out.find("crane: unknown subcommand 'rendr' (did you mean render?)"), std::string::npos) << r.out;
   r = RunCrane("experiment lab-path --duraton 4");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("crane experiment: unknown option '--duraton' (did you mean --duration?)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("crane experiment: unknown option '--duraton' (did you mean --duration?)"), std::string::npos)
+      << r.out;
   r = RunCrane("batch s.yaml --jsno");
   EXPECT_NE(r.out.find("unknown option '--jsno' (did you mean --json?)"), std::string::npos) << r.out;
   r = RunCrane("render lab-pat");  // a name, not an option: the same
@@ -80,8 +82,10 @@ TEST(CliConventions, OutIsAFolderAndTheOldFileSpellingsStillWork) {
   const std::string bad = crane::test::Write(d, "bad.csv", "x_m_m,x_k_m\n0.4,x\n");
   const auto r = RunCrane("train " + bad + " --out " + d + "/w.json");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("train: --out FILE is deprecated (everywhere else --out is a folder): use --weights-out " + d + "/w.json"),
-            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("train: --out FILE is deprecated (everywhere else --out is a folder): use --weights-out " + d +
+                       "/w.json"),
+            std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find(bad), std::string::npos) << "the old spelling reached the action: " << r.out;
   for (const char* sub : {"calibrate", "train", "replay"}) {
     const std::string help = RunCrane(std::string(sub) + " --help").out;
@@ -96,7 +100,8 @@ TEST(CliConventions, TheBashCompletionIsGeneratedFromEveryOption) {
   ASSERT_EQ(RunShell("bash -n " + d + "/crane.bash 2>&1").code, 0);
   // Completes as bash would: the words so far, the function's answer.
   auto complete = [&](const std::string& words) {
-    const std::string script = "source " + d + "/crane.bash; COMP_WORDS=(" + words + "); COMP_CWORD=$((${#COMP_WORDS[@]}-1)); "
+    const std::string script = "source " + d + "/crane.bash; COMP_WORDS=(" + words +
+                               "); COMP_CWORD=$((${#COMP_WORDS[@]}-1)); "
                                "_crane; echo \"${COMPREPLY[*]}\"";
     return RunShell("bash -c '" + script + "' 2>&1").out;
   };
@@ -125,7 +130,8 @@ TEST(CliConventions, TheBashCompletionIsGeneratedFromEveryOption) {
       // The option's own row: "  --name ..." at the start of a line.
       const size_t line = help.rfind('\n', at);
       if (help.find_first_not_of(' ', line + 1) != at && help.compare(line + 1, 2, "  ") != 0) continue;
-      if (help.find_first_not_of(' ', line + 1) == at) EXPECT_TRUE(words.count(o)) << sub << ": " << o << " not offered";
+      if (help.find_first_not_of(' ', line + 1) == at)
+        EXPECT_TRUE(words.count(o)) << sub << ": " << o << " not offered";
     }
   }
 }
@@ -136,7 +142,8 @@ TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
   const std::string d = crane::test::Dir("cli_batch_json");
   crane::test::Write(d, "tiny.yaml", "name: tiny\nduration: 8\npath:\n  from: [0.395, 0.6151, 3.288]\n");
   crane::test::Write(d, "s.yaml", "base: tiny.yaml\nproduct:\n  payload: [200, 300]\n");
-  const auto r = RunShell(std::string(CRANE_BIN) + " batch " + d + "/s.yaml --jobs 2 --json --out " + d + "/out 2>/dev/null");
+  const auto r =
+      RunShell(std::string(CRANE_BIN) + " batch " + d + "/s.yaml --jobs 2 --json --out " + d + "/out 2>/dev/null");
   ASSERT_TRUE(r.code == 0 || r.code == 1) << r.out;
   const auto j = nlohmann::ordered_json::parse(r.out);
   EXPECT_EQ(j["sweep"], "s");
@@ -146,7 +153,8 @@ TEST(CliConventions, BatchAndMergePrintTheirReportAsJson) {
   EXPECT_EQ(j["statistics"], summary["statistics"]);
   EXPECT_EQ(j["verdicts"], summary["verdicts"]);
   EXPECT_EQ(r.code, j["out_of_spec"]["count"].get<int>() == 0 ? 0 : 1);
-  const auto m = RunShell(std::string(CRANE_BIN) + " batch-merge " + d + "/out --json --out " + d + "/merged 2>/dev/null");
+  const auto m =
+      RunShell(std::string(CRANE_BIN) + " batch-merge " + d + "/out --json --out " + d + "/merged 2>/dev/null");
   const auto mj = nlohmann::ordered_json::parse(m.out);
   EXPECT_EQ(mj["cases"], 2);
   EXPECT_EQ(mj["statistics"], summary["statistics"]);
@@ -173,8 +181,9 @@ TEST(CliConventions, EverySubcommandThatPrintsResultsHasJson) {
     const auto r = RunCrane(sub + " --help");
     EXPECT_NE(r.out.find("\n  --json"), std::string::npos) << sub << " has no --json:\n" << r.out;
   }
-  const auto p = RunShell(std::string(CRANE_BIN) +
-                          " can-proxy --controller udp:47311:47312 --ecu udp:47313:47314 --idle 0.2 --json 2>/dev/null");
+  const auto p =
+      RunShell(std::string(CRANE_BIN) +
+               " can-proxy --controller udp:47311:47312 --ecu udp:47313:47314 --idle 0.2 --json 2>/dev/null");
   ASSERT_EQ(p.code, 0) << p.out;
   const auto j = nlohmann::ordered_json::parse(p.out);
   EXPECT_EQ(j["to_ecu"], 0);
@@ -219,10 +228,12 @@ TEST(CliConventions, EverySubcommandsHelpHasOneFormat) {
   EXPECT_GE(floats, 20);
   // Ranges and defaults, from the validators and from the options' own words.
   const std::string calibrate = RunCrane("calibrate --help").out;
-  EXPECT_NE(calibrate.find("Poses over the workspace (range [4, 100000]) (default: 400)"), std::string::npos) << calibrate;
+  EXPECT_NE(calibrate.find("Poses over the workspace (range [4, 100000]) (default: 400)"), std::string::npos)
+      << calibrate;
   EXPECT_NE(calibrate.find("--jobs INT"), std::string::npos) << calibrate;
   const std::string experiment = RunCrane("experiment --help").out;
-  EXPECT_NE(experiment.find("Payload [kg] (range [0, 5000]) (default: the scenario's, 581)"), std::string::npos) << experiment;
+  EXPECT_NE(experiment.find("Payload [kg] (range [0, 5000]) (default: the scenario's, 581)"), std::string::npos)
+      << experiment;
   EXPECT_NE(experiment.find("Simulated time of each run [s] (range (0, 36000])"), std::string::npos) << experiment;
   const std::string render = RunCrane("render --help").out;
   EXPECT_NE(render.find("--quality {fast,best}"), std::string::npos) << render;

@@ -37,7 +37,8 @@ TEST(Cli, KinematicsJsonMatchesTheLibrary) {
 
 TEST(Cli, KinematicsInverseReturnsToTheTip) {
   const auto fwd = nlohmann::json::parse(RunCrane("kinematics --xm 0.45 --xk 0.6 --xt 3 --json").out);
-  const std::string tip = std::to_string(fwd["tip_x_m"].get<double>()) + "," + std::to_string(fwd["tip_z_m"].get<double>());
+  const std::string tip =
+      std::to_string(fwd["tip_x_m"].get<double>()) + "," + std::to_string(fwd["tip_z_m"].get<double>());
   const auto r = RunCrane("kinematics --tip " + tip + " --xt 3 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
@@ -111,12 +112,15 @@ TEST(Cli, ExperimentBadInputIsExitCode2NamingTheValue) {
   EXPECT_TRUE(IsUsageError(RunCrane("experiment no-such-experiment")));
   const std::string out = ::testing::TempDir() + "/cli_experiment_bad";
   ASSERT_EQ(std::system(("rm -rf " + out).c_str()), 0);
-  EXPECT_TRUE(IsUsageError(RunCrane("experiment lab-path --weights /nonexistent/w.json --out " + out), "/nonexistent/w.json"));
+  EXPECT_TRUE(
+      IsUsageError(RunCrane("experiment lab-path --weights /nonexistent/w.json --out " + out), "/nonexistent/w.json"));
   EXPECT_FALSE(std::ifstream(out + "/lab-path_summary.json").good()) << "no output after bad input";
   EXPECT_NE(std::system(("test -d " + out).c_str()), 0) << "not even the folder";
   const std::string bad = ::testing::TempDir() + "/bad_campaign.csv";
-  std::ofstream(bad) << "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa\n0,0,0.4,x,3,7,1,1,1\n";
-  EXPECT_TRUE(IsUsageError(RunCrane("train " + bad + " --weights-out " + ::testing::TempDir() + "/w.json"), bad + ":2: column 'x_k_m': 'x'"));
+  std::ofstream(bad)
+      << "point,payload_kg,x_m_m,x_k_m,x_t_m,tip_x_m,tip_z_m,p_a_main_pa,p_b_main_pa\n0,0,0.4,x,3,7,1,1,1\n";
+  EXPECT_TRUE(IsUsageError(RunCrane("train " + bad + " --weights-out " + ::testing::TempDir() + "/w.json"),
+                           bad + ":2: column 'x_k_m': 'x'"));
 }
 
 TEST(Cli, CalibrateBadInputIsExitCode2NamingTheOption) {
@@ -131,7 +135,8 @@ TEST(Cli, CalibrateBadInputIsExitCode2NamingTheOption) {
   EXPECT_TRUE(IsUsageError(RunCrane("calibrate --realistic --sensors /nonexistent/s.yaml" + o), "/nonexistent/s.yaml"));
   EXPECT_TRUE(IsUsageError(RunCrane("calibrate --seed abc" + o), "--seed"));
   EXPECT_TRUE(IsUsageError(RunCrane("calibrate --first 0" + o), "--first"));
-  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --evaluate " + ::testing::TempDir() + "/cli_eval_bad --held-out 2"), "--held-out"));
+  EXPECT_TRUE(IsUsageError(RunCrane("calibrate --evaluate " + ::testing::TempDir() + "/cli_eval_bad --held-out 2"),
+                           "--held-out"));
   EXPECT_FALSE(std::ifstream(out).good()) << "no campaign after bad input";
 }
 
@@ -161,7 +166,8 @@ TEST(Cli, ImpulseExperimentWritesCsvsAndJson) {
 
 TEST(Cli, RenderBadInputIsExitCode2) {
   EXPECT_TRUE(IsUsageError(RunCrane("render no-such-experiment")));
-  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad"), "--width 641"));
+  EXPECT_TRUE(IsUsageError(RunCrane("render impulse --width 641 --out " + ::testing::TempDir() + "/render_bad"),
+                           "--width 641"));
   EXPECT_TRUE(IsUsageError(RunCrane("render impulse --layout diagonal --out " + ::testing::TempDir() + "/render_bad"),
                            {"--layout diagonal", "ghost or side-by-side"}));
   // A container the extension does not name: refused before anything is written.
@@ -191,9 +197,11 @@ TEST(Cli, RenderCreatesTheVideosFolderAndWritesTheContainerItsExtensionNames) {
 TEST(Cli, OutputTheSystemWillNotWriteIsExitCode1NamingPathAndReason) {
   EXPECT_TRUE(IsIoError(RunCrane("render impulse --video /proc/no/such/dir/clip.mp4"), "/proc/no/such/dir",
                         "No such file or directory"));
-  EXPECT_TRUE(IsIoError(RunCrane("render impulse --out /proc/forbidden/out"), "/proc/forbidden/out", "No such file or directory"));
-  EXPECT_TRUE(IsIoError(RunCrane(std::string("batch ") + CRANE_SOURCE_DIR + "/sweeps/payload-and-gain.yaml --out /proc/forbidden/b"),
-                        "/proc/forbidden/b", "No such file or directory"));
+  EXPECT_TRUE(IsIoError(RunCrane("render impulse --out /proc/forbidden/out"), "/proc/forbidden/out",
+                        "No such file or directory"));
+  EXPECT_TRUE(IsIoError(
+      RunCrane(std::string("batch ") + CRANE_SOURCE_DIR + "/sweeps/payload-and-gain.yaml --out /proc/forbidden/b"),
+      "/proc/forbidden/b", "No such file or directory"));
 }
 
 // A disk that fills up while a CSV is written (here a file-size limit, with
@@ -213,8 +221,10 @@ TEST(Cli, DiskFullWhileWritingIsExitCode1AndLeavesNothing) {
 TEST(Cli, BadSweepIsExitCode2AndWritesNothing) {
   const std::string dir = ::testing::TempDir() + "/cli_bad_sweep";
   ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
-  std::ofstream(dir + "/s.yaml") << "base: " << CRANE_SOURCE_DIR << "/scenarios/lab-path/uncompensated.yaml\nproduct:\n  payload: [300, -1]\n";
-  EXPECT_TRUE(IsUsageError(RunCrane("batch " + dir + "/s.yaml --out " + dir + "/out"), dir + "/s.yaml:3: payload: case-0001"));
+  std::ofstream(dir + "/s.yaml") << "base: " << CRANE_SOURCE_DIR
+                                 << "/scenarios/lab-path/uncompensated.yaml\nproduct:\n  payload: [300, -1]\n";
+  EXPECT_TRUE(
+      IsUsageError(RunCrane("batch " + dir + "/s.yaml --out " + dir + "/out"), dir + "/s.yaml:3: payload: case-0001"));
   EXPECT_NE(std::system(("test -e " + dir + "/out").c_str()), 0) << "nothing written";
 }
 

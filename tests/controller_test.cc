@@ -60,7 +60,9 @@ double SettledError(const std::array<double, 3>& ki, double plant_scale) {
   for (int k = 0; k < 2500; ++k) {  // 3 s of path, 22 s of rest
     s.time = k * 0.01;
     const double u = c.Step(s).command.u[0];
-    const double open = u > plant.out ? (u - plant.out) / (1 - plant.out) : u < plant.in ? (u - plant.in) / (1 + plant.in) : 0.0;
+    const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
+                        : u < plant.in ? (u - plant.in) / (1 + plant.in)
+                                       : 0.0;
     s.position[0] += v_max * open * 0.01;
   }
   return target - s.position[0];

@@ -43,7 +43,8 @@ TEST(DeployConfig, SafetyBoundsHaveMaxima) {
       {"deploy:\n  start_tolerance: 0.3\n", ":5: deploy.start_tolerance: 0.3 is outside [0, 0.05] m"},
       {"deploy:\n  start_tolerance: 1.0\n", ":5: deploy.start_tolerance: 1 is outside [0, 0.05] m"},
       {"deploy:\n  tracking_error_limit: 1\n", ":5: deploy.tracking_error_limit: 1 is outside (0, 0.1] m"},
-      {"deploy:\n  tracking_error_cycles: 100000\n", ":5: deploy.tracking_error_cycles: 100000 is outside [1, 100] cycles"},
+      {"deploy:\n  tracking_error_cycles: 100000\n",
+       ":5: deploy.tracking_error_cycles: 100000 is outside [1, 100] cycles"},
       {"deploy:\n  tracking_error_cycles: 101\n", ":5: deploy.tracking_error_cycles: 101 is outside [1, 100] cycles"},
   };
   int n = 0;
@@ -115,8 +116,9 @@ TEST(DeployConfig, DerivedDurationsAreCheckedNamingTheirKey) {
   EXPECT_NE(e.find("more than 36000 s"), std::string::npos) << e;
   // The run's duration derived from path.start + path.duration + 20 s.
   e = ErrorOf("name: late\npath:\n  from: [0.395, 0.6151, 4.168]\n  start: 35990\n", "late");
-  EXPECT_NE(e.find("s.yaml:1: duration: not given, and path.start + path.duration + 20 s is 36010 s, more than 36000 s"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("s.yaml:1: duration: not given, and path.start + path.duration + 20 s is 36010 s, more than 36000 s"),
+      std::string::npos)
       << e;
   // The path from the measured pose derives its own duration: checked too (it throws, deploy refuses: exit 2).
   scenario::RunSpec run;
@@ -126,7 +128,8 @@ TEST(DeployConfig, DerivedDurationsAreCheckedNamingTheirKey) {
     scenario::PathFromMeasured(run, {0.40, 0.6151, 4.168});
     ADD_FAILURE() << "a path of about 3e8 s was planned";
   } catch (const InputError& x) {
-    EXPECT_NE(std::string(x.what()).find("path.speed_fraction: 1e-09 gives the path from the measured pose"), std::string::npos)
+    EXPECT_NE(std::string(x.what()).find("path.speed_fraction: 1e-09 gives the path from the measured pose"),
+              std::string::npos)
         << x.what();
   }
 }

@@ -158,7 +158,8 @@ TEST(DeployLoop, DroppedLogRecordsAreMarkedAndMakeTheExitCodeOne) {
     if (line.rfind("# ", 0) == 0) marker = line; else ++rows;
   }
   EXPECT_EQ(rows, static_cast<long>(kRing));
-  EXPECT_EQ(marker, fmt::format("# {} records dropped here: the log's ring was full (the disk did not keep up)", 102 - kRing));
+  EXPECT_EQ(marker,
+            fmt::format("# {} records dropped here: the log's ring was full (the disk did not keep up)", 102 - kRing));
   // The candump log: the same marker, then the end line (written by the program, not through the ring).
   std::ifstream can(p.candump);
   long frames = 0, dropped = 0;
@@ -172,8 +173,8 @@ TEST(DeployLoop, DroppedLogRecordsAreMarkedAndMakeTheExitCodeOne) {
   EXPECT_GT(dropped, 0);
   EXPECT_EQ(r.log_dropped, dropped + static_cast<long>(102 - kRing));
   EXPECT_EQ(last.rfind("# crane deploy end: completed; 101 cycles", 0), 0u) << last;
-  std::printf("[ figures  ] rings of %zu: %ld records dropped (%ld CSV rows, %ld frame lines kept), exit code %d\n", kRing,
-              r.log_dropped, rows, frames, ExitCode(r));
+  std::printf("[ figures  ] rings of %zu: %ld records dropped (%ld CSV rows, %ld frame lines kept), exit code %d\n",
+              kRing, r.log_dropped, rows, frames, ExitCode(r));
   std::filesystem::remove_all(p.dir);
 }
 
@@ -219,7 +220,8 @@ TEST(Pacer, StallBound) {
   const core::Pacer p(0.01, 0.5, 10);  // 20 ms of wall time a cycle
   EXPECT_EQ(p.Stall(5, 0.060, 3), "");
   EXPECT_EQ(p.Stall(5, 0.059, 3), "");
-  EXPECT_EQ(p.Stall(5, 0.0601, 3), "the control loop stalled: cycle 5 began 60 ms late (more than 3 cycles of 20 ms; 0 overruns so far)");
+  EXPECT_EQ(p.Stall(5, 0.0601, 3),
+            "the control loop stalled: cycle 5 began 60 ms late (more than 3 cycles of 20 ms; 0 overruns so far)");
 }
 
 }  // namespace

@@ -63,7 +63,8 @@ struct FakeEcu {
       if (s.controller == can::Controller::kRunning && first_running == 0.0) first_running = Now();
       valves = 0;
       const int cycle = s.controller_cycle;
-      if (answer == Answer::kEveryHeartbeat && s.controller != can::Controller::kStopping) Set(static_cast<uint16_t>(cycle));
+      if (answer == Answer::kEveryHeartbeat && s.controller != can::Controller::kStopping)
+        Set(static_cast<uint16_t>(cycle));
       if (answer == Answer::kNotReady && s.controller == can::Controller::kInit) Set(0, can::Ecu::kInit);
       if (answer == Answer::kSync) {
         // The handshake's Init of cycle 0 gets cycle 0's set; a Running heartbeat of cycle k the next one.
@@ -168,15 +169,17 @@ TEST_F(Waits, TheHandshakesFailureCountsTheFramesHeard) {
   ecu.join();
   ASSERT_GE(r.frames_heard, 8) << r.fault;  // 4 a hello, a hello every 50 ms
   EXPECT_NE(r.fault.find(fmt::format("no crane ECU on {}: waited 0.5 s", d_.can)), std::string::npos) << r.fault;
-  EXPECT_NE(r.fault.find(fmt::format("; {} frames heard, {} of them valid frames of ours", r.frames_heard, r.frames_heard)),
-            std::string::npos)
+  EXPECT_NE(
+      r.fault.find(fmt::format("; {} frames heard, {} of them valid frames of ours", r.frames_heard, r.frames_heard)),
+      std::string::npos)
       << r.fault;
 }
 
 TEST(AsyncLogWriter, CompleteLinesReachTheFileWithinItsFlushPeriod) {
   const std::string path = test::Dir("async_flush") + "/log.txt";
   io::KeptLog file(path);
-  AsyncLog<int> log(&file, 100, [](fmt::memory_buffer& b, const int& v) { fmt::format_to(std::back_inserter(b), "{}\n", v); });
+  AsyncLog<int> log(&file, 100,
+                    [](fmt::memory_buffer& b, const int& v) { fmt::format_to(std::back_inserter(b), "{}\n", v); });
   const double start = Now();
   double seen = -1;
   for (int i = 0; i < 50; ++i) log.Push(i);  // and then nothing: the writer must not wait for more
@@ -226,7 +229,8 @@ TEST(AsyncLogWriter, DroppedRecordsLeaveAMarkerWhereTheyWereLost) {
   EXPECT_EQ(previous + 1 + pending, 100) << "the last records' marker";
   EXPECT_EQ(marked, log.dropped());
   EXPECT_EQ(lines + marked, 100);
-  std::printf("[ figures  ] ring of 8 behind a 300 ms stall: %ld of 100 records written, %ld marked dropped\n", lines, marked);
+  std::printf("[ figures  ] ring of 8 behind a 300 ms stall: %ld of 100 records written, %ld marked dropped\n", lines,
+              marked);
 }
 
 TEST(AsyncLogWriter, ASignalCutsTheFinalFlushShort) {

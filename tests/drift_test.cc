@@ -55,7 +55,8 @@ TEST(Drift, StiffnessAdaptationHalvesTheResidualOfASofterOrStifferJoint) {
     const auto b = RunLockstep(model.get(), on, &estimator, "");
     ASSERT_TRUE(unloaded.verdict.ok() && a.verdict.ok() && b.verdict.ok()) << k;
     // The residual deflection [mm], positive below the unloaded run (the paper's metric).
-    const double before = (FinalTipZ(unloaded) - FinalTipZ(a)) * 1e3, after = (FinalTipZ(unloaded) - FinalTipZ(b)) * 1e3;
+    const double before = (FinalTipZ(unloaded) - FinalTipZ(a)) * 1e3,
+                 after = (FinalTipZ(unloaded) - FinalTipZ(b)) * 1e3;
     std::printf("[ figures  ] stiffness x%.1f: residual %+.2f mm as trained, %+.2f mm adapted (scale %.4f, plant's "
                 "C / C0 %.4f, mode over eq. 54 %.4f)\n", k, before, after, b.stiffness_scale, compliance,
                 b.stiffness_ratio);

@@ -184,7 +184,8 @@ TEST_F(Files, BadWeightsNameWhatIsWrong) {
 // exception (or, for the count, was undefined behaviour) instead of an
 // InputError; version 4294967297 was read as version 1.
 TEST_F(Files, FuzzFindingsAreInputErrors) {
-  const std::string good = DeflectionEstimator(SmallNetwork(), {"lm", "c.csv", 581, 300, 60, 0.9, 2.1, 0.5, 40}).ToJson();
+  const std::string good =
+      DeflectionEstimator(SmallNetwork(), {"lm", "c.csv", 581, 300, 60, 0.9, 2.1, 0.5, 40}).ToJson();
   auto with = [&](const std::string& from, const std::string& to) {
     std::string s = good;
     const auto at = s.find(from);
@@ -199,7 +200,8 @@ TEST_F(Files, FuzzFindingsAreInputErrors) {
     }
     return std::string();
   };
-  EXPECT_NE(error(with("\"payload_kg\": 581", "\"payload_kg\": 5e400")).find("w.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(error(with("\"payload_kg\": 581", "\"payload_kg\": 5e400")).find("w.json: not valid JSON"),
+            std::string::npos);
   EXPECT_NE(error(with("\"method\": \"lm\"", "\"method\": 7")).find("training: key 'method': expected a string"),
             std::string::npos);
   EXPECT_NE(error(with("\"payload_kg\": 581.0", "\"payload_kg\": \"heavy\"")).find("training: key 'payload_kg'"),
@@ -256,8 +258,10 @@ TEST_F(Files, EnsembleRoundTripsAndVersionOneLoads) {
 }
 
 TEST_F(Files, CampaignRoundTripAndBadRowsNamed) {
-  std::vector<Measurement> rows{{0, 0, 0.4, 0.6, 3.0, 7.0, 1.0, 100e5, 10e5}, {0, 581, 0.4, 0.6, 3.0, 6.99, 0.95, 150e5, 10e5},
-                                {1, 0, 0.5, 0.6, 2.0, 6.0, 2.0, 90e5, 5e5}, {1, 581, 0.5, 0.6, 2.0, 5.995, 1.96, 130e5, 5e5}};
+  std::vector<Measurement> rows{{0, 0, 0.4, 0.6, 3.0, 7.0, 1.0, 100e5, 10e5},
+                                {0, 581, 0.4, 0.6, 3.0, 6.99, 0.95, 150e5, 10e5},
+                                {1, 0, 0.5, 0.6, 2.0, 6.0, 2.0, 90e5, 5e5},
+                                {1, 581, 0.5, 0.6, 2.0, 5.995, 1.96, 130e5, 5e5}};
   const auto p = Path("c.csv");
   WriteCampaign(p, rows);
   const auto back = ReadCampaign(p);
@@ -277,7 +281,8 @@ TEST_F(Files, CampaignRoundTripAndBadRowsNamed) {
   };
   const std::string h = std::string(kCampaignHeader) + "\n";
   EXPECT_NE(error(Write("h.csv", "a,b\n")).find(":1: expected the header"), std::string::npos);
-  EXPECT_NE(error(Write("n.csv", h + "0,0,0.4,0.6,3.0,7.0,1.0,1,1\n0,581,0.4,abc,3.0,7.0,1.0,1,1\n")).find(":3: column 'x_k_m': 'abc'"),
+  EXPECT_NE(error(Write("n.csv", h + "0,0,0.4,0.6,3.0,7.0,1.0,1,1\n0,581,0.4,abc,3.0,7.0,1.0,1,1\n"))
+                .find(":3: column 'x_k_m': 'abc'"),
             std::string::npos);
   EXPECT_NE(error(Write("m.csv", h + "0,0,0.4,0.6,3.0,7.0\n")).find(":2: expected 9 columns"), std::string::npos);
   EXPECT_NE(error(Write("p.csv", h + "0,0,0.4,0.6,3.0,7.0,1.0,1,1\n")).find("pose 0 lacks its measurement with 581 kg"),

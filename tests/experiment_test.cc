@@ -79,7 +79,8 @@ TEST(Metrics, MotionDeviationOnKnownSignals) {
   EXPECT_NE(cut.null.find("this run ended at 9.99 s"), std::string::npos) << cut.null;
   RunResult shifted = unloaded;
   for (double& t : shifted.time) t += 0.005;
-  EXPECT_NE(CompareMotion(Trace(run, "r"), Trace(shifted, "u"), 3.0, 13.0).null.find("not on one grid"), std::string::npos);
+  EXPECT_NE(CompareMotion(Trace(run, "r"), Trace(shifted, "u"), 3.0, 13.0).null.find("not on one grid"),
+            std::string::npos);
 }
 
 TEST(Experiment, LabPathDeflectionReducedByAtLeast97Percent) {

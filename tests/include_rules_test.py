@@ -47,7 +47,8 @@ VIOLATIONS = {
     "runtime including the simulation": (
         "runtime/deploy.cc", '#include "sim/model.h"\n', 'runtime/deploy.cc:{n}: runtime/ may not include sim/'),
     "the scenario including the metrics": (
-        "scenario/run_spec.h", '#include "metrics/verdict.h"\n', 'scenario/run_spec.h:{n}: scenario/ may not include metrics/'),
+        "scenario/run_spec.h", '#include "metrics/verdict.h"\n',
+         'scenario/run_spec.h:{n}: scenario/ may not include metrics/'),
     "the ECU including the studies": (
         "ecu/ecu_sim.cc", '#include "studies/lockstep.h"\n', 'ecu/ecu_sim.cc:{n}: ecu/ may not include studies/'),
     "a relative include into an allowed folder": (

@@ -157,7 +157,8 @@ Signal Modes(const std::vector<ModeSpec>& modes, double span, double noise, doub
     double y = 2.5 + 1e-4 * t;
     for (const ModeSpec& m : modes) {
       if (tau >= 0)
-        y += m.amplitude * std::exp(-m.zeta * m.wn * tau) * std::sin(m.wn * std::sqrt(1 - m.zeta * m.zeta) * tau + m.phase);
+        y += m.amplitude * std::exp(-m.zeta * m.wn * tau) *
+             std::sin(m.wn * std::sqrt(1 - m.zeta * m.zeta) * tau + m.phase);
     }
     y = step * std::round((y + noise * n(rng)) / step);
     s.t.push_back(t);
@@ -203,8 +204,10 @@ TEST(DampingFit, RecoversBothModesOfADominantDecayWithALightRinging) {
         const DampingFit f = FitDampedMode(s.t, s.y, 1.0);
         ASSERT_TRUE(f.determined()) << f.reason;
         ASSERT_TRUE(f.has_second) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.second_reason;
-        const double e1 = std::abs(f.damping_ratio - 0.55) / 0.55, e2 = std::abs(f.second.damping_ratio - zeta2) / zeta2;
-        const double ew = std::max(std::abs(f.omega_d / Wd(0.55, 3.0) - 1), std::abs(f.second.omega_d / Wd(zeta2, 7.0) - 1));
+        const double e1 = std::abs(f.damping_ratio - 0.55) / 0.55,
+                     e2 = std::abs(f.second.damping_ratio - zeta2) / zeta2;
+        const double ew =
+            std::max(std::abs(f.omega_d / Wd(0.55, 3.0) - 1), std::abs(f.second.omega_d / Wd(zeta2, 7.0) - 1));
         worst1 = std::max(worst1, e1), worst2 = std::max(worst2, e2), worst_w = std::max(worst_w, ew);
         EXPECT_LE(e1, 0.05) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.damping_ratio;
         EXPECT_LE(e2, 0.05) << "zeta2 " << zeta2 << " a2 " << a2 << " seed " << seed << ": " << f.second.damping_ratio;
@@ -284,7 +287,8 @@ Signal Swing(double a, double period, double growth, double end, double noise = 
   for (int k = 0; k <= static_cast<int>(end * 100); ++k) {
     const double t = k * 0.01;
     s.t.push_back(t);
-    s.y.push_back(3.0 + a * std::sin(2 * M_PI * t / period) * std::pow(growth, t / period) + (noise > 0 ? n(rng) : 0.0));
+    s.y.push_back(3.0 + a * std::sin(2 * M_PI * t / period) * std::pow(growth, t / period) +
+                  (noise > 0 ? n(rng) : 0.0));
   }
   return s;
 }
@@ -351,7 +355,8 @@ TEST(Verdict, TheWorstSignalDecidesAndTheBandIsAKey) {
 }
 
 TEST(Verdict, NamesRoundTrip) {
-  for (Verdict v : {Verdict::kSettled, Verdict::kLimitCycle, Verdict::kDiverged, Verdict::kNotSettled, Verdict::kFaulted}) {
+  for (Verdict v :
+       {Verdict::kSettled, Verdict::kLimitCycle, Verdict::kDiverged, Verdict::kNotSettled, Verdict::kFaulted}) {
     Verdict back;
     ASSERT_TRUE(ParseVerdict(VerdictName(v), back));
     EXPECT_EQ(back, v);

@@ -46,9 +46,10 @@ TEST(ModelSource, AnOverrideReachesThePluginAsTheSameDouble) {
 TEST(ModelSource, ASweepsDrawReachesThePluginUnrounded) {
   const std::string d = test::Dir("model_source_sweep");
   test::Write(d, "base.yaml", "name: base\npath:\n  from: [0.395, 0.6151, 3.288]\n");
-  const auto sweep = scenario::LoadSweepCases(test::Write(d, "s.yaml",
-                                                          "base: base.yaml\nrandom:\n  count: 2\n  seed: 9\n  keys:\n"
-                                                          "    model_overrides.bulk_modulus: {uniform: [1e9, 1.6e9]}\n"));
+  const auto sweep =
+      scenario::LoadSweepCases(test::Write(d, "s.yaml",
+                                           "base: base.yaml\nrandom:\n  count: 2\n  seed: 9\n  keys:\n"
+                                           "    model_overrides.bulk_modulus: {uniform: [1e9, 1.6e9]}\n"));
   const ModelSource source(DefaultModelPath());
   for (const auto& c : sweep.cases) {
     const double drawn = *ParseNumber(c.varied[0].second);
@@ -66,8 +67,10 @@ TEST(ModelSource, AnOverrideIsCheckedAgainstTheAttributesRange) {
     plugins::attribute::Checked("instance 'main'", "bulk_liquid", -1.0, range);
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("instance 'main': override of attribute 'bulk_liquid' = -1 is outside [1e+07, 5e+09] Pa"),
-              std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "instance 'main': override of attribute 'bulk_liquid' = -1 is outside [1e+07, 5e+09] Pa"),
+              std::string::npos)
+        << e.what();
   }
 }
 

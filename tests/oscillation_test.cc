@@ -43,7 +43,9 @@ TEST(OscillationWatchdog, AGrowingSwingTrips) {
   ASSERT_GT(at, 0) << "a growing swing did not trip";
   // The crossings of a growing swing shift with its amplitude: the period is estimated, within 0.15 s.
   double amplitude = 0, period = 0, ratio = 0;
-  ASSERT_EQ(std::sscanf(why.c_str(), "oscillation: tip z swings +-%lf mm with a period of %lf s (x%lf", &amplitude, &period, &ratio), 3)
+  ASSERT_EQ(std::sscanf(why.c_str(), "oscillation: tip z swings +-%lf mm with a period of %lf s (x%lf", &amplitude,
+                        &period, &ratio),
+            3)
       << why;
   EXPECT_NEAR(period, 3.6, 0.15) << why;
   EXPECT_NEAR(ratio, std::exp(0.2 * 3.6), 0.1) << why;  // x2.05 per period
@@ -52,8 +54,11 @@ TEST(OscillationWatchdog, AGrowingSwingTrips) {
 TEST(OscillationWatchdog, ADecayingRingAPathAndASmallSwingDoNot) {
   std::string why;
   // A load impulse's ring: 50 mm, x0.8 per period of 1.5 s (the crane damps it).
-  EXPECT_LT(TripTime([](double t) { return t < 10 ? 0.0 : 0.05 * std::pow(0.8, (t - 10) / 1.5) * std::sin(2 * kPi * (t - 10) / 1.5); },
-                     60, why),
+  EXPECT_LT(TripTime(
+                [](double t) {
+                  return t < 10 ? 0.0 : 0.05 * std::pow(0.8, (t - 10) / 1.5) * std::sin(2 * kPi * (t - 10) / 1.5);
+                },
+                60, why),
             0)
       << why;
   // A minimum-jerk path of 2 m over 20 s, then rest.

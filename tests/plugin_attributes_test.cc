@@ -53,15 +53,23 @@ class BadConfig : public ::testing::Test {
 TEST_F(BadConfig, EachKindOfBadAttributeIsNamed) {
   struct Case { std::string from, to, expect; };
   const Case cases[] = {
-      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="4.0abc"/>)", "'bore' = '4.0abc' is not a number"},
-      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="0.160"/><config key="colour" value="red"/>)", "colour"},
+      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="4.0abc"/>)",
+       "'bore' = '4.0abc' is not a number"},
+      {R"(<config key="bore" value="0.160"/>)",
+       R"(<config key="bore" value="0.160"/><config key="colour" value="red"/>)", "colour"},
       {R"(<config key="bore" value="0.160"/>)", "", "missing required attribute 'bore'"},
-      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="-0.16"/>)", "'bore' = '-0.16' is outside (0, 2] m"},
-      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="0.09"/>)", "rod diameter 0.1 m must be smaller than the bore 0.09 m"},
-      {R"(<config key="deadband_out" value="0.24"/>)", R"(<config key="deadband_out" value="1.2"/>)", "'deadband_out' = '1.2' is outside [0, 1)"},
-      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="mian"/>)", "linkage 'mian': the model has no joint named 'mian'"},
-      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="ma in"/>)", "'linkage' = 'ma in' is not a name"},
-      {R"(<config key="rod" value="0.055 0.055 0.050 0.050"/>)", R"(<config key="rod" value="0.055 0.055 0.050"/>)", "'rod' = '0.055 0.055 0.050' needs 4 numbers, has 3"},
+      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="-0.16"/>)",
+       "'bore' = '-0.16' is outside (0, 2] m"},
+      {R"(<config key="bore" value="0.160"/>)", R"(<config key="bore" value="0.09"/>)",
+       "rod diameter 0.1 m must be smaller than the bore 0.09 m"},
+      {R"(<config key="deadband_out" value="0.24"/>)", R"(<config key="deadband_out" value="1.2"/>)",
+       "'deadband_out' = '1.2' is outside [0, 1)"},
+      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="mian"/>)",
+       "linkage 'mian': the model has no joint named 'mian'"},
+      {R"(<config key="linkage" value="main"/>)", R"(<config key="linkage" value="ma in"/>)",
+       "'linkage' = 'ma in' is not a name"},
+      {R"(<config key="rod" value="0.055 0.055 0.050 0.050"/>)", R"(<config key="rod" value="0.055 0.055 0.050"/>)",
+       "'rod' = '0.055 0.055 0.050' needs 4 numbers, has 3"},
   };
   for (const auto& k : cases) {
     const std::string error = LoadError(k.from, k.to);
@@ -97,13 +105,16 @@ TEST(AttributeText, NumbersListsIntegersAndChoices) {
             "plugin 'p' instance 'i': attribute 'k' = '4.0abc' is not a number");
   EXPECT_EQ(AttributeError([&] { a::Number(w, "k", "-0.16", plugins::Positive("m", 2), std::nullopt); }),
             "plugin 'p' instance 'i': attribute 'k' = '-0.16' is outside (0, 2] m");
-  EXPECT_NE(AttributeError([&] { a::Number(w, "k", "1e999", any, std::nullopt); }).find("is not a number"), std::string::npos);
+  EXPECT_NE(AttributeError([&] { a::Number(w, "k", "1e999", any, std::nullopt); }).find("is not a number"),
+            std::string::npos);
   EXPECT_EQ(a::List(w, "k", " 1\t2\n 3 ", 3, any, std::nullopt), (std::vector<double>{1, 2, 3}));
   EXPECT_EQ(AttributeError([&] { a::List(w, "k", "1 2", 3, any, std::nullopt); }),
             "plugin 'p' instance 'i': attribute 'k' = '1 2' needs 3 numbers, has 2");
   EXPECT_EQ(a::Integer(w, "k", " -12 ", -100, 100, std::nullopt), -12);
-  EXPECT_NE(AttributeError([&] { a::Integer(w, "k", "4.5", 0, 10, std::nullopt); }).find("is not an integer"), std::string::npos);
-  EXPECT_NE(AttributeError([&] { a::Integer(w, "k", "11", 0, 10, std::nullopt); }).find("is outside [0, 10]"), std::string::npos);
+  EXPECT_NE(AttributeError([&] { a::Integer(w, "k", "4.5", 0, 10, std::nullopt); }).find("is not an integer"),
+            std::string::npos);
+  EXPECT_NE(AttributeError([&] { a::Integer(w, "k", "11", 0, 10, std::nullopt); }).find("is outside [0, 10]"),
+            std::string::npos);
   EXPECT_EQ(a::Choice(w, "k", " main ", {"main", "knuckle"}), "main");
   EXPECT_EQ(AttributeError([&] { a::Choice(w, "k", "mian", {"main", "knuckle"}); }),
             "plugin 'p' instance 'i': attribute 'k' = 'mian' is not one of 'main', 'knuckle'");
@@ -119,7 +130,9 @@ TEST(AttributeText, PlusMinusIsNotANumber) {
   EXPECT_EQ(plugins::ParseNumber("-5"), -5.0);
   EXPECT_NE(AttributeError([] { a::Number("w", "k", "+-5", {-10, 10}, std::nullopt); }).find("is not a number"),
             std::string::npos);
-  EXPECT_NE(AttributeError([] { a::List("w", "k", "1 +-2", 2, {-10, 10}, std::nullopt); }).find("'+-2' is not a number"),
+  EXPECT_NE(AttributeError([] {
+              a::List("w", "k", "1 +-2", 2, {-10, 10}, std::nullopt);
+            }).find("'+-2' is not a number"),
             std::string::npos);
 }
 

@@ -229,9 +229,11 @@ TEST(InlineCylinder, BadConfigIsNamed) {
       {R"(<config key="rod" value="0.100"/>)", "", "missing required attribute 'rod'"},
       {R"(actdim="4")", R"(actdim="3")", "needs actdim=\"4\" (has 3)"},
       {R"(type="hinge")", R"(type="slide")", "hinge"},
-      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060")", "<numeric name=\"main_cylinder\"> has 2 values, needs 3"},
+      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060")",
+       "<numeric name=\"main_cylinder\"> has 2 values, needs 3"},
       {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.760 0.060")", "the retracted stop below the extended one"},
-      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060 2.5")", "the main linkage cannot close at pin length 3.485 m"},
+      {R"(data="0.985 0.060 0.760")", R"(data="0.985 0.060 2.5")",
+       "the main linkage cannot close at pin length 3.485 m"},
       {R"(data="1.473 1.514 0.143 0.490)", R"(data="1.473 1.514 0 0.490)", "length 3 = 0 m is not > 0"},
       {R"(<numeric name="main_linkage_base" data="-1.48353"/>)", "", "no <numeric name=\"main_linkage_base\">"},
       // Every plant number is the MJCF's: none has a fallback in C++.
@@ -242,7 +244,8 @@ TEST(InlineCylinder, BadConfigIsNamed) {
   };
   for (const auto& k : cases) {
     std::string error;
-    const std::string xml = Replace(Replace(kCylinder, k.from, k.to), R"(<key name="raised" qpos="0.3" act="0 0 60e5 20e5"/>)", "");
+    const std::string xml =
+        Replace(Replace(kCylinder, k.from, k.to), R"(<key name="raised" qpos="0.3" act="0 0 60e5 20e5"/>)", "");
     Model m = Load(xml, &error);
     EXPECT_FALSE(m) << k.to;
     EXPECT_NE(error.find(k.expect), std::string::npos) << "expected '" << k.expect << "' in: " << error;
@@ -285,11 +288,15 @@ TEST(InlineTelescope, StrokesAndZeroComeFromTheStructure) {
     std::string from, to, expect;
   };
   const Case cases[] = {
-      {R"(<joint name="j3" range="0 2"/>)", R"(<joint name="j3"/>)", "instance 't': joint 'j3' needs range=\"0 stroke\""},
+      {R"(<joint name="j3" range="0 2"/>)", R"(<joint name="j3"/>)",
+       "instance 't': joint 'j3' needs range=\"0 stroke\""},
       {R"(<site name="tip" pos="2.5 0 0"/>)", "", "instance 't': the model has no site named 'tip'"},
-      {R"(<site name="tip" pos="2.5 0 0"/>)", R"(<site name="tip" pos="2.5 0 0.1"/>)", "site 'tip' must lie on the telescope's axis"},
-      {R"(<config key="recirculation_dp" value="10e5"/>)", "", "instance 't': missing required attribute 'recirculation_dp'"},
-      {R"(<config key="line_volume_b" value="1.0e-3"/>)", "", "instance 't': missing required attribute 'line_volume_b'"},
+      {R"(<site name="tip" pos="2.5 0 0"/>)", R"(<site name="tip" pos="2.5 0 0.1"/>)",
+       "site 'tip' must lie on the telescope's axis"},
+      {R"(<config key="recirculation_dp" value="10e5"/>)", "",
+       "instance 't': missing required attribute 'recirculation_dp'"},
+      {R"(<config key="line_volume_b" value="1.0e-3"/>)", "",
+       "instance 't': missing required attribute 'line_volume_b'"},
   };
   for (const auto& k : cases) {
     std::string error;

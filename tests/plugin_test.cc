@@ -75,7 +75,8 @@ TEST_F(Hydraulic, NoMotionInsideTheDeadband) {
   for (const auto& k : cases) {
     const CylinderPositions x = k.circuit == 2 ? CylinderPositions{kLabStart.x_m, kLabStart.x_k, 3.0} : kLabStart;
     const double inside = std::abs(SteadyVelocity(m(), d(), *crane_, k.circuit, 0.95 * k.deadband, x, 0.5, 3.0));
-    const double outside = std::abs(SteadyVelocity(m(), d(), *crane_, k.circuit, k.deadband + std::copysign(0.1, k.deadband), x, 0.5, 3.0));
+    const double outside = std::abs(
+        SteadyVelocity(m(), d(), *crane_, k.circuit, k.deadband + std::copysign(0.1, k.deadband), x, 0.5, 3.0));
     std::printf("[ figures  ] circuit %d, deadband %+.2f: |v| %.2e m/s at 0.95x, %.4f m/s at +0.1 past it\n", k.circuit,
                 k.deadband, inside, outside);
     EXPECT_LT(inside, 2e-5) << "circuit " << k.circuit << " deadband " << k.deadband;  // < 0.05 mm in 2.5 s
@@ -162,8 +163,8 @@ TEST_F(Hydraulic, TelescopeFullStrokeMeanIsTable7) {
   for (double u : {1.0, -1.0}) {
     const auto run = MeasureTelescopeSequence(m(), d(), *crane_, u);
     ASSERT_TRUE(std::isfinite(run.stroke_mean_m_s)) << "u " << u << ": the stroke did not finish";
-    const double v12 = std::abs(
-        SteadyVelocity(m(), d(), *crane_, 2, u, {kLabStart.x_m, kLabStart.x_k, u > 0 ? g.telescope_retracted : stages12}));
+    const double v12 = std::abs(SteadyVelocity(
+        m(), d(), *crane_, 2, u, {kLabStart.x_m, kLabStart.x_k, u > 0 ? g.telescope_retracted : stages12}));
     const double v34 = std::abs(
         SteadyVelocity(m(), d(), *crane_, 2, u, {kLabStart.x_m, kLabStart.x_k, u > 0 ? stages12 : g.TelescopeMax()}));
     const double p = u > 0 ? paper.out : paper.in;

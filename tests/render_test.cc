@@ -160,8 +160,10 @@ TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   const auto cyan = Centroid(px, 640, around, IsCyan, outside_inset);
   ASSERT_GT(magenta.n, 3);
   ASSERT_GT(cyan.n, 3);
-  std::printf("[ figures  ] full view: reference at (%.1f, %.1f) px; compensated tip row %.1f, uncompensated %.1f "
-              "(%.1f px apart)\n", green.x, green.y, magenta.y, cyan.y, std::hypot(cyan.x - magenta.x, cyan.y - magenta.y));
+  std::printf(
+      "[ figures  ] full view: reference at (%.1f, %.1f) px; compensated tip row %.1f, uncompensated %.1f "
+      "(%.1f px apart)\n",
+      green.x, green.y, magenta.y, cyan.y, std::hypot(cyan.x - magenta.x, cyan.y - magenta.y));
   EXPECT_GT(cyan.y - magenta.y, 1.5) << "the uncompensated tip should be drawn lower";
 
   // The inset: the same two tips at InsetPixelsPerMetre, at least 40 px apart

@@ -25,8 +25,9 @@ std::vector<std::string> CraneLog(int cycles, double t0 = 1700000000.0) {
   std::vector<std::string> lines;
   for (int k = 0; k < cycles; ++k) {
     const double t = t0 + k * 0.01;
-    for (const auto& f : {e.Positions(0.4, 0.6, 3.0), e.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5),
-                          e.PressuresTelescope(20e5, 22e5), e.EcuStatus(crane::can::Ecu::kReady, 0, static_cast<uint16_t>(k))}) {
+    for (const auto& f :
+         {e.Positions(0.4, 0.6, 3.0), e.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5),
+          e.PressuresTelescope(20e5, 22e5), e.EcuStatus(crane::can::Ecu::kReady, 0, static_cast<uint16_t>(k))}) {
       lines.push_back(crane::can::CandumpLine(t, "can0", f));
     }
   }
@@ -87,7 +88,8 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   }
   const auto cut = RunCrane("replay " + log + " --csv " + log + ".csv");
   EXPECT_EQ(cut.code, 3) << cut.out;
-  EXPECT_NE(cut.out.find("the log is cut: " + at(log, last) + " the last line has no end of line"), std::string::npos) << cut.out;
+  EXPECT_NE(cut.out.find("the log is cut: " + at(log, last) + " the last line has no end of line"), std::string::npos)
+      << cut.out;
   // --out onto its own input, or onto the input through the CSV's temporary (a crashed run's NAME.tmp): refused.
   EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --csv " + log), {"--csv " + log + " would overwrite the log"}));
   const std::string crashed = WriteLog("crashed.log.tmp", good);
@@ -107,7 +109,8 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   log = WriteLog("long.log", with(7, std::string(4000, 'A')));
   ExpectBadLog(log, at(log, 7), "line longer than 512 characters");
   std::vector<std::string> hours;  // one frame every 4.9 s: each step allowed, the whole too long
-  for (int i = 0; i < 800; ++i) hours.push_back(fmt::format("({:.6f}) can0 0CFF1313#0100000000000000", 1700000000.0 + 4.9 * i));
+  for (int i = 0; i < 800; ++i)
+    hours.push_back(fmt::format("({:.6f}) can0 0CFF1313#0100000000000000", 1700000000.0 + 4.9 * i));
   log = WriteLog("hours.log", hours);
   ExpectBadLog(log, at(log, 736), "the log is longer than 3600 s");
   log = WriteLog("empty.log", {});
@@ -176,8 +179,9 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
       crane.Activate(0.0);
       Encoder ecu;
       for (int k = 0; k < 40; ++k) {
-        for (const auto& f : {ecu.Positions(0.4, 0.6, 3.0), ecu.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5),
-                              ecu.PressuresTelescope(20e5, 22e5), ecu.EcuStatus(Ecu::kReady, 0, static_cast<uint16_t>(k))}) {
+        for (const auto& f :
+             {ecu.Positions(0.4, 0.6, 3.0), ecu.PressuresMainKnuckle(130e5, 10e5, 116e5, 10e5),
+              ecu.PressuresTelescope(20e5, 22e5), ecu.EcuStatus(Ecu::kReady, 0, static_cast<uint16_t>(k))}) {
           bus.q.push_back(f);
         }
         if (k == 12) {  // foreign traffic (no fault), then the incident

@@ -55,8 +55,10 @@ ReplayResult ReplayOf(const std::string& log) {
 
 TEST(ReplayStall, ACycleFourPeriodsLateIsTheStallFoundByTheReplay) {
   // Cycle 10 two periods late (an overrun), cycle 20 four: deploy's fault, message and cycle.
-  const std::string why = "the control loop stalled: cycle 20 began 40 ms late (more than 3 cycles of 10 ms; 2 overruns so far)";
-  const auto r = ReplayOf(StallLog("four", 30, {{10, 20000}, {20, 40000}}, 1.0, 20, "FAULT t = 0.20 s: " + why + "; 21 cycles"));
+  const std::string why =
+      "the control loop stalled: cycle 20 began 40 ms late (more than 3 cycles of 10 ms; 2 overruns so far)";
+  const auto r =
+      ReplayOf(StallLog("four", 30, {{10, 20000}, {20, 40000}}, 1.0, 20, "FAULT t = 0.20 s: " + why + "; 21 cycles"));
   EXPECT_EQ(r.fault, "t = 0.20 s: " + why);
   EXPECT_FALSE(r.fault_from_log) << "the replay found it itself";
   EXPECT_TRUE(r.same_end) << r.logged_end;
@@ -75,7 +77,9 @@ TEST(ReplayStall, ACycleTwoPeriodsLateIsNoFault) {
 // (controller) time, 160 ms of wall time.
 TEST(ReplayStall, TheBoundFollowsTheLoggedTimeScale) {
   const auto r = ReplayOf(StallLog("scaled", 30, {{12, 40000}}, 0.25, 12, "FAULT t = 0.12 s: ...; 13 cycles"));
-  EXPECT_EQ(r.fault, "t = 0.12 s: the control loop stalled: cycle 12 began 160 ms late (more than 3 cycles of 40 ms; 1 overruns so far)");
+  EXPECT_EQ(r.fault,
+            "t = 0.12 s: the control loop stalled: cycle 12 began 160 ms late (more than 3 cycles of 40 ms; 1 overruns "
+            "so far)");
   EXPECT_FALSE(r.fault_from_log);
   const auto just = ReplayOf(StallLog("scaled_in", 30, {{12, 30000}}, 0.25, 1 << 30, "completed; 30 cycles"));
   EXPECT_EQ(just.fault, "") << "3 periods late is within the bound";
@@ -85,13 +89,18 @@ TEST(ReplayStall, TheBoundFollowsTheLoggedTimeScale) {
 TEST(ReplayStall, AHeaderWithoutTimeScaleIsOneAndSyncHasNone) {
   LogMode m;
   std::string why;
-  ASSERT_TRUE(ParseLogHeader("# crane deploy: mode realtime, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3", m, why)) << why;
+  ASSERT_TRUE(
+      ParseLogHeader("# crane deploy: mode realtime, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3", m, why))
+      << why;
   EXPECT_EQ(m.time_scale, 1.0);
   ASSERT_TRUE(ParseLogHeader(LogHeaderLine({false, 5.0, 0.01, 3, 0.3}), m, why)) << why;
   EXPECT_EQ(m.time_scale, 0.3);
-  EXPECT_EQ(LogHeaderLine({true, 5.0, 0.01, 3, 0.3}), "# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3");
-  EXPECT_FALSE(ParseLogHeader("# crane deploy: mode realtime, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3, time_scale 0", m, why));
-  EXPECT_FALSE(ParseLogHeader("# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3, time_scale 1", m, why));
+  EXPECT_EQ(LogHeaderLine({true, 5.0, 0.01, 3, 0.3}),
+            "# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3");
+  EXPECT_FALSE(ParseLogHeader(
+      "# crane deploy: mode realtime, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3, time_scale 0", m, why));
+  EXPECT_FALSE(ParseLogHeader(
+      "# crane deploy: mode sync, sync_timeout_s 5, period_s 0.01, max_missed_cycles 3, time_scale 1", m, why));
 }
 
 }  // namespace

@@ -88,7 +88,8 @@ TEST(Scenario, SensorsAndPlantImperfectionsRoundTrip) {
   EXPECT_EQ(a.run.sensors.seed, 17u);
   EXPECT_EQ(a.run.plugin_overrides.at("telescope").at("deadband_scale"), 1.2);
   EXPECT_EQ(a.run.plugin_overrides.at("knuckle").at("coulomb"), 3000.0);
-  EXPECT_EQ(a.run.plugin_overrides.at("telescope").count("coulomb"), 0u) << "the stages' friction is telescope_friction";
+  EXPECT_EQ(a.run.plugin_overrides.at("telescope").count("coulomb"), 0u)
+      << "the stages' friction is telescope_friction";
   const Scenario b = LoadScenario(Write(d, "b.yaml", ScenarioYaml(a)));
   EXPECT_EQ(ScenarioYaml(a), ScenarioYaml(b));
   EXPECT_EQ(b.run.sensors.seed, 17u);
@@ -100,7 +101,8 @@ TEST(Scenario, SensorsAndPlantImperfectionsRoundTrip) {
   const Case cases[] = {
       {"  delay: 0.002", "  delay: 1", ":21: sensors.delay: 1 is outside [0, 0.2] s"},
       {"  seed: 17", "  seed: 1.5", ":22: sensors.seed: 1.5 is not a whole number"},
-      {"  position_bias: [4e-5, -4e-5, 0]", "  position_bias: 4e-5", ":18: sensors.position_bias: expected a list of 3"},
+      {"  position_bias: [4e-5, -4e-5, 0]", "  position_bias: 4e-5",
+       ":18: sensors.position_bias: expected a list of 3"},
       {"  deadband_scale: 1.2", "  deadband_scale: 3", ":14: model_overrides.deadband_scale: 3 is outside [0, 2.5]"},
       {"  seed: 17", "  seed: 17\n  drift: 1", ":23: sensors.drift: unknown key"},
   };
@@ -133,14 +135,17 @@ TEST(Scenario, PressureBiasIsOneNumberOrOnePerTransducer) {
   bad = each;
   bad.replace(bad.find("-2e5"), 4, "-9e6");
   msg = ErrorOf(Write(d, "bad2.yaml", bad));
-  EXPECT_NE(msg.find(":17: sensors.pressure_bias.main_b: -9000000 is outside [-5000000, 5000000] Pa"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(":17: sensors.pressure_bias.main_b: -9000000 is outside [-5000000, 5000000] Pa"),
+            std::string::npos)
+      << msg;
 }
 
 // A command line's override takes the scenario file's path: the same table, the same checks.
 TEST(Scenario, ApplyOverrideUsesTheTable) {
   RunSpec r;
   scenario::ApplyOverride(r, "bulk_modulus", {1.25e9});
-  for (const char* i : {"main", "knuckle", "telescope"}) EXPECT_EQ(r.plugin_overrides.at(i).at("bulk_liquid"), 1.25e9) << i;
+  for (const char* i : {"main", "knuckle", "telescope"})
+    EXPECT_EQ(r.plugin_overrides.at(i).at("bulk_liquid"), 1.25e9) << i;
   scenario::ApplyOverride(r, "flex_stiffness", {1.2832e6});
   EXPECT_EQ(*r.overrides.flex_stiffness, 1.2832e6);
   auto error = [&](const std::string& key, const std::vector<double>& v) {
@@ -171,17 +176,21 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
   };
   const Case cases[] = {
       {good + "colour: red\n", ":14: colour: unknown key"},
-      {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e12"), ":12: model_overrides.bulk_modulus: 1500000000000 is outside [10000000, 5000000000] Pa"},
-      {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  kpp: 3\n"), ":11: controller.kpp: unknown key"},
+      {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e12"),
+       ":12: model_overrides.bulk_modulus: 1500000000000 is outside [10000000, 5000000000] Pa"},
+      {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  kpp: 3\n"),
+       ":11: controller.kpp: unknown key"},
       {with("payload: 581", "payload: heavy"), ":2: payload: expected a number, found 'heavy'"},
       {with("payload: 581", "payload: -5"), ":2: payload: -5 is outside [0, 5000] kg"},
       {with("name: test\n", ""), ":1: name: missing (required)"},
       {with("path:\n  from: [0.395, 0.6151, 3.288]\n", ""), "path: missing (required)"},
       {with("[0.395, 0.6151, 3.288]", "[0.395, 0.6151]"), ":5: path.from: expected a list of 3 numbers"},
       {with("[0.395, 0.6151, 3.288]", "[1.38, 0.6151, 3.288]"), ":5: path.from: x_m = 1.38"},
-      {with("position_control: false", "position_control: maybe"), ":9: controller.position_control: expected true or false"},
+      {with("position_control: false", "position_control: maybe"),
+       ":9: controller.position_control: expected true or false"},
       {with("  - {time: 2, duration: 0.1, force: 4000}\n", "  force: 4000\n"), ":7: impulses: expected a list"},
-      {with("  - {time: 2, duration: 0.1, force: 4000}\n", "  - {time: 2, duration: 0.1, force: 4000}\n  - {time: 1, force: 10}\n"),
+      {with("  - {time: 2, duration: 0.1, force: 4000}\n",
+            "  - {time: 2, duration: 0.1, force: 4000}\n  - {time: 1, force: 10}\n"),
        ":8: impulses[1].time: impulses must be in time order"},
       {with("  dynamic_compensation: true\n", "  dynamic_compensation: true\n  preset: fancy\n"),
        "controller.preset: 'fancy' is not a preset (recommended, paper)"},
@@ -195,7 +204,8 @@ TEST(Scenario, EachKindOfBadFileNamesFileLineAndKey) {
       // An override key the table (scenario/keys.h) does not have.
       {with("  flex_damping: 2.5e4\n", "  flex_damping: 2.5e4\n  oil_colour: 3\n"),
        ":14: model_overrides.oil_colour: unknown key (known here: bulk_modulus, cylinder_friction"},
-      {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e9abc"), ":12: model_overrides.bulk_modulus: expected a number, found '1.5e9abc'"},
+      {with("  bulk_modulus: 1.5e9", "  bulk_modulus: 1.5e9abc"),
+       ":12: model_overrides.bulk_modulus: expected a number, found '1.5e9abc'"},
   };
   int n = 0;
   for (const auto& k : cases) {

@@ -152,7 +152,8 @@ TEST(SensorsInARun, DeadbandScaleIsThePlantsNotTheControllers) {
   const std::string base = "name: deadband\npayload: 581\npath:\n  from: [0.395, 0.6151, 4.168]\n"
                            "  to: [0.4869, 0.6161, 2.015]\n";
   const auto plain = scenario::ParseScenario(YAML::Load(base), "deadband.yaml", dir);
-  const auto wide = scenario::ParseScenario(YAML::Load(base + "model_overrides:\n  deadband_scale: 1.5\n"), "deadband.yaml", dir);
+  const auto wide =
+      scenario::ParseScenario(YAML::Load(base + "model_overrides:\n  deadband_scale: 1.5\n"), "deadband.yaml", dir);
   struct Deadbands {
     double out[3], in[3];
   };

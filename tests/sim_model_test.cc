@@ -201,8 +201,10 @@ TEST(PlantApartFromController, ShippedPlantIsTheNominalCrane) {
   const double dh_n[] = {n.dh.l1, n.dh.l2, n.dh.l3, n.dh.l4, n.dh.l5, n.dh.l6};
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(dh_p[i], dh_n[i], 1e-12) << "l" << i + 1;
   for (const auto& [a, b] : {std::pair{p.main, n.main}, std::pair{p.knuckle, n.knuckle}}) {
-    const double la[] = {a.lengths.la, a.lengths.lb, a.lengths.lc, a.lengths.ld, a.lengths.lf, a.lengths.lg, a.lengths.offset};
-    const double lb[] = {b.lengths.la, b.lengths.lb, b.lengths.lc, b.lengths.ld, b.lengths.lf, b.lengths.lg, b.lengths.offset};
+    const double la[] = {a.lengths.la, a.lengths.lb, a.lengths.lc,    a.lengths.ld,
+                         a.lengths.lf, a.lengths.lg, a.lengths.offset};
+    const double lb[] = {b.lengths.la, b.lengths.lb, b.lengths.lc,    b.lengths.ld,
+                         b.lengths.lf, b.lengths.lg, b.lengths.offset};
     for (int i = 0; i < 7; ++i) EXPECT_EQ(la[i], lb[i]) << i;
     EXPECT_NEAR(a.joint.x(), b.joint.x(), 1e-12);
     EXPECT_NEAR(a.joint.y(), b.joint.y(), 1e-12);

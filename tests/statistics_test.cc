@@ -36,7 +36,8 @@ TEST(Statistics, PercentilesAreType7AndTheSummaryIsOfKnownData) {
   // Rows: numbers are metrics, nulls skipped and counted out; bools, strings, the case and its varied values are not.
   const auto rows = nlohmann::ordered_json::parse(R"([
     {"case": "case-0000", "varied": {"payload": "300"}, "ok": true, "failure": null, "x": 3, "y": null, "z": -1.5},
-    {"case": "case-0001", "varied": {"payload": "400"}, "ok": false, "failure": "diverged", "x": 1, "y": null, "z": null},
+    {"case": "case-0001", "varied": {"payload": "400"}, "ok": false, "failure": "diverged",
+     "x": 1, "y": null, "z": null},
     {"case": "case-0002", "varied": {"payload": "500"}, "ok": true, "failure": null, "x": 2, "y": null, "z": 0.5}])");
   const auto st = Statistics(rows);
   ASSERT_EQ(st.size(), 2u) << st.dump();
@@ -51,8 +52,11 @@ TEST(Statistics, PercentilesAreType7AndTheSummaryIsOfKnownData) {
   EXPECT_DOUBLE_EQ(st["z"]["p95"].get<double>(), 0.4);   // -1.5, 0.5: h = 0.95
   EXPECT_DOUBLE_EQ(st["z"]["min"].get<double>(), -1.5);
   EXPECT_DOUBLE_EQ(st["z"]["max"].get<double>(), 0.5);
-  EXPECT_EQ(std::vector<std::string>({"mean", "min", "p5", "median", "p95", "max", "count"}),
-            [&] { std::vector<std::string> k; for (const auto& [key, v] : st["x"].items()) k.push_back(key); return k; }());
+  EXPECT_EQ(std::vector<std::string>({"mean", "min", "p5", "median", "p95", "max", "count"}), [&] {
+    std::vector<std::string> k;
+    for (const auto& [key, v] : st["x"].items()) k.push_back(key);
+    return k;
+  }());
   EXPECT_TRUE(Statistics(nlohmann::ordered_json::array()).empty());
 }
 

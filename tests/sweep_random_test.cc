@@ -42,7 +42,8 @@ TEST(Sweep, RandomDrawsAreCrossedWithProductAndZip) {
                                  "    model_overrides.flex_damping: {normal: [2.5e4, 2e3]}\n"
                                  "    controller.k_pl: {uniform: [0.01, 0.03]}\n"));
   ASSERT_EQ(s.cases.size(), 2u * 2u * 3u);
-  EXPECT_EQ(s.varied_keys, (std::vector<std::string>{"payload", "duration", "model_overrides.flex_damping", "controller.k_pl"}));
+  EXPECT_EQ(s.varied_keys,
+            (std::vector<std::string>{"payload", "duration", "model_overrides.flex_damping", "controller.k_pl"}));
   ASSERT_TRUE(s.seed.has_value());
   EXPECT_EQ(*s.seed, 42u);
   for (size_t c = 0; c < s.cases.size(); ++c) {
@@ -147,7 +148,8 @@ TEST(Sweep, RandomUniformAndNormalDrawsHaveTheirMoments) {
   // Uniform on [300, 700]: mean 500, sd 400 / sqrt(12) = 115.47.
   const double usd = 400 / std::sqrt(12.0);
   EXPECT_NEAR(mean(u), 500, 4 * usd / std::sqrt(n));
-  EXPECT_NEAR(sd(u), usd, 4 * usd * std::sqrt(0.2 / n));  // a uniform's sample sd has sd sqrt((mu4 - sd^4) / (4 sd^2 n))
+  EXPECT_NEAR(sd(u), usd,
+              4 * usd * std::sqrt(0.2 / n));  // a uniform's sample sd has sd sqrt((mu4 - sd^4) / (4 sd^2 n))
   // Each tenth of [300, 700] holds 200 +- 4 sqrt(200 * 0.9).
   std::vector<int> tenth(10, 0);
   for (double v : u) ++tenth[std::min(9, static_cast<int>((v - 300) / 40))];
@@ -211,26 +213,40 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
       {"  count: 2\n  seed: 1\n  colour: 3\n" + keys, ":5: random.colour: unknown key (count, seed, keys_from, keys)"},
       {"  count: 2\n  seed: 1\n", ":3: random.keys: missing"},
       {"  count: 2\n  seed: 1\n  keys: {}\n", ":5: random.keys: expected a mapping"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [5, 5]}\n", ":6: random.keys.payload.uniform: needs a < b, found [5, 5]"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [7, 5]}\n", ":6: random.keys.payload.uniform: needs a < b"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: [500, -1]}\n", ":6: random.keys.payload.normal: needs sd >= 0, found -1"},
-      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {integer: [1.5, 9]}\n", ":6: random.keys.sensors.seed.integer: needs whole numbers 0 <= a <= b <= 2^53, found [1.5, 9]"},
-      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {integer: [9, 3]}\n", ":6: random.keys.sensors.seed.integer: needs whole numbers"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [5, 5]}\n",
+       ":6: random.keys.payload.uniform: needs a < b, found [5, 5]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [7, 5]}\n",
+       ":6: random.keys.payload.uniform: needs a < b"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: [500, -1]}\n",
+       ":6: random.keys.payload.normal: needs sd >= 0, found -1"},
+      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {integer: [1.5, 9]}\n",
+       ":6: random.keys.sensors.seed.integer: needs whole numbers 0 <= a <= b <= 2^53, found [1.5, 9]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {integer: [9, 3]}\n",
+       ":6: random.keys.sensors.seed.integer: needs whole numbers"},
       {"  count: 2\n  seed: 1\n  keys:\n    sensors.seed: {uniform: [1, 9]}\n", ":6: sensors.seed: case-0000: "},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [300]}\n", ":6: random.keys.payload.uniform: expected a list of 2 numbers [a, b]"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: 5}\n", ":6: random.keys.payload.normal: expected a list of 2 numbers [mean, sd]"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [x, 5]}\n", ":6: random.keys.payload.uniform: expected a number, found 'x'"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [.nan, 5]}\n", ":6: random.keys.payload.uniform: expected a number"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {beta: [1, 2]}\n", ":6: random.keys.payload.beta: unknown distribution (uniform, normal, integer)"},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [1, 2], normal: [1, 2]}\n", ":6: random.keys.payload: expected {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [300]}\n",
+       ":6: random.keys.payload.uniform: expected a list of 2 numbers [a, b]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {normal: 5}\n",
+       ":6: random.keys.payload.normal: expected a list of 2 numbers [mean, sd]"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [x, 5]}\n",
+       ":6: random.keys.payload.uniform: expected a number, found 'x'"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [.nan, 5]}\n",
+       ":6: random.keys.payload.uniform: expected a number"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {beta: [1, 2]}\n",
+       ":6: random.keys.payload.beta: unknown distribution (uniform, normal, integer)"},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [1, 2], normal: [1, 2]}\n",
+       ":6: random.keys.payload: expected {uniform: [a, b]}, {normal: [mean, sd]} or {integer: [a, b]}"},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: [1, 2]\n", ":6: random.keys.payload: expected {uniform"},
       // Keys go the way of product's and zip's: the scenario's own checks, pointed at the sweep's line.
       {"  count: 2\n  seed: 1\n  keys:\n    controller.kpp: {uniform: [1, 2]}\n", ":6: controller.kpp: case-0000: "},
       {"  count: 2\n  seed: 1\n  keys:\n    payload: {uniform: [-10, -5]}\n", ":6: payload: case-0000: "},
       {"  count: 2\n  seed: 1\n  keys:\n    controller.kp: {uniform: [1, 2]}\n", ":6: controller.kp: case-0000: "},
-      {"  count: 2\n  seed: 1\n  keys:\n    controller.position_control: {uniform: [0, 1]}\n", ":6: controller.position_control: case-0000: "},
-      {"  count: 2\n  seed: 1\n  keys:\n    deploy.tracking_error_cycles: {uniform: [10, 20]}\n", ":6: deploy.tracking_error_cycles: case-0000: "},
-      {"  count: 2\n  seed: 1\n  keys:\n    payload.x: {uniform: [1, 2]}\n", ":6: payload.x: a part of this key path is not a mapping"},
+      {"  count: 2\n  seed: 1\n  keys:\n    controller.position_control: {uniform: [0, 1]}\n",
+       ":6: controller.position_control: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    deploy.tracking_error_cycles: {uniform: [10, 20]}\n",
+       ":6: deploy.tracking_error_cycles: case-0000: "},
+      {"  count: 2\n  seed: 1\n  keys:\n    payload.x: {uniform: [1, 2]}\n",
+       ":6: payload.x: a part of this key path is not a mapping"},
       {"  count: 2\n  seed: 1\n  keys:\n    a..b: {uniform: [1, 2]}\n", ":6: a..b: not a key path"},
       {"  [1, 2]\n", ":3: random: expected a mapping {count, seed, keys_from, keys}"},
   };
@@ -247,17 +263,21 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
   // Varied twice, and more cases than the limit counting the draws.
   EXPECT_NE(error("  count: 2\n  seed: 1\n" + keys).find("no error"), std::string::npos);
   try {
-    LoadSweep(Write(d, "s.yaml", "base: base.yaml\nproduct:\n  payload: [1, 2]\nrandom:\n  count: 2\n  seed: 1\n" + keys));
+    LoadSweep(
+        Write(d, "s.yaml", "base: base.yaml\nproduct:\n  payload: [1, 2]\nrandom:\n  count: 2\n  seed: 1\n" + keys));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(":8: payload: varied twice"), std::string::npos) << e.what();
   }
   try {
-    LoadSweep(Write(d, "s.yaml", "base: base.yaml\nproduct:\n  duration: {from: 1, to: 1000, step: 1}\nrandom:\n  count: 101\n"
-                                 "  seed: 1\n" + keys));
+    LoadSweep(Write(d, "s.yaml",
+                    "base: base.yaml\nproduct:\n  duration: {from: 1, to: 1000, step: 1}\nrandom:\n  count: 101\n"
+                    "  seed: 1\n" +
+                        keys));
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(":1: (top level): 101000 cases, more than 100000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(":1: (top level): 101000 cases, more than 100000"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -267,7 +287,8 @@ TEST(Sweep, BadRandomBlocksNameFileLineAndKey) {
 TEST(Sweep, RandomKeySetsAndOneKeyAtATime) {
   const std::string d = Dir("sweep_random_set");
   Write(d, "base.yaml", kGood);
-  Write(d, "set.yaml", "model_overrides.flex_damping: {uniform: [1e4, 3e4]}\ncontroller.k_pl: {uniform: [0.01, 0.03]}\n");
+  Write(d, "set.yaml",
+        "model_overrides.flex_damping: {uniform: [1e4, 3e4]}\ncontroller.k_pl: {uniform: [0.01, 0.03]}\n");
   const std::string head = "base: base.yaml\nrandom:\n  count: 6\n  seed: 7\n  keys_from: set.yaml\n";
   const std::string sweep = Write(d, "s.yaml", head + "  keys:\n    payload: {uniform: [300, 581]}\n");
   const Sweep all = LoadSweep(sweep);
@@ -299,18 +320,23 @@ TEST(Sweep, RandomKeySetsAndOneKeyAtATime) {
   };
   const std::string bad = d + "/bad.yaml";
   std::string e = error(head + "  keys:\n    controller.k_pl: {uniform: [0, 1]}\n");
-  EXPECT_NE(e.find(bad + ":7: random.keys.controller.k_pl: drawn twice (also " + d + "/set.yaml:2)"), std::string::npos) << e;
+  EXPECT_NE(e.find(bad + ":7: random.keys.controller.k_pl: drawn twice (also " + d + "/set.yaml:2)"), std::string::npos)
+      << e;
   e = error("base: base.yaml\nrandom:\n  count: 2\n  seed: 7\n  keys_from: none.yaml\n");
   EXPECT_NE(e.find(bad + ":5: random.keys_from: cannot read '" + d + "/none.yaml'"), std::string::npos) << e;
-  Write(d, "set2.yaml", "payload: {uniform: [300, 581]}\npayload.kg: {uniform: [1, 2]}\nsensors.seed: {beta: [1, 2]}\n");
+  Write(d, "set2.yaml",
+        "payload: {uniform: [300, 581]}\npayload.kg: {uniform: [1, 2]}\nsensors.seed: {beta: [1, 2]}\n");
   e = error("base: base.yaml\nrandom:\n  count: 2\n  seed: 7\n  keys_from: set2.yaml\n");
   EXPECT_NE(e.find(d + "/set2.yaml:3: sensors.seed.beta: unknown distribution"), std::string::npos) << e;
   Write(d, "set3.yaml", "payload.kg: {uniform: [1, 2]}\n");
   e = error("base: base.yaml\nrandom:\n  count: 2\n  seed: 7\n  keys_from: set3.yaml\n");
   EXPECT_NE(e.find(d + "/set3.yaml:1: payload.kg: a part of this key path is not a mapping"), std::string::npos) << e;
   e = error(head, {"payload", 0});
-  EXPECT_NE(e.find("--only payload: not a random key of this sweep (its keys: model_overrides.flex_damping, controller.k_pl)"),
-            std::string::npos) << e;
+  EXPECT_NE(
+      e.find(
+          "--only payload: not a random key of this sweep (its keys: model_overrides.flex_damping, controller.k_pl)"),
+      std::string::npos)
+      << e;
   e = error("base: base.yaml\nproduct:\n  payload: [300, 400]\n", {"", 3});
   EXPECT_NE(e.find("--only and --count need a random block"), std::string::npos) << e;
 }

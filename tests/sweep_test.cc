@@ -41,7 +41,9 @@ TEST(Sweep, ExpandsProductsZipsAndRanges) {
   EXPECT_DOUBLE_EQ(s.cases[9].scenario.run.controller.k_pl, 0.03);  // inclusive end
   EXPECT_EQ(s.cases[12].scenario.run.payload_kg, 581.0);
   EXPECT_EQ(s.cases[23].id, "case-0023");
-  const auto x = LoadSweep(Write(d, "x.yaml", "base: base.yaml\nproduct:\n  controller.k_pl: {from: 0.0, to: 0.03, step: 0.01, end: exclusive}\n"));
+  const auto x = LoadSweep(
+      Write(d, "x.yaml",
+            "base: base.yaml\nproduct:\n  controller.k_pl: {from: 0.0, to: 0.03, step: 0.01, end: exclusive}\n"));
   EXPECT_EQ(x.cases.size(), 3u);
   const auto one = LoadSweep(Write(d, "one.yaml", "base: base.yaml\n"));
   EXPECT_EQ(one.cases.size(), 1u);
@@ -59,10 +61,13 @@ TEST(Sweep, BadSweepsNameTheirKey) {
     return std::string();
   };
   EXPECT_NE(error("base: base.yaml\nvary: {}\n").find(":2: vary: unknown key"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nzip:\n  payload: [1, 2]\n  duration: [10]\n").find("zip.duration: has 1 values"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  controller.kpp: [1]\n").find(":3: controller.kpp: case-0000"), std::string::npos)
+  EXPECT_NE(error("base: base.yaml\nzip:\n  payload: [1, 2]\n  duration: [10]\n").find("zip.duration: has 1 values"),
+            std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  controller.kpp: [1]\n").find(":3: controller.kpp: case-0000"),
+            std::string::npos)
       << error("base: base.yaml\nproduct:\n  controller.kpp: [1]\n");
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1, step: 0}\n").find("step > 0"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1, step: 0}\n").find("step > 0"),
+            std::string::npos);
   EXPECT_NE(error("base: none.yaml\n").find("cannot read the scenario"), std::string::npos);
   // A bad value is blamed on the sweep's line alone, not on the base file's (issue 22 part 5).
   const std::string negative = error("base: base.yaml\nproduct:\n  payload: [300, -1]\n");
@@ -72,13 +77,16 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   EXPECT_NE(error("base: base.yaml\nproduct:\n  \"\": [1, 2]\n").find(":3: : not a key path"), std::string::npos);
   EXPECT_NE(error("base: base.yaml\nproduct: {}\n").find(":2: product: is empty"), std::string::npos);
   EXPECT_NE(error("base: base.yaml\nname: ../x\n").find(":2: name: '../x' must be one word"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload.x: [1]\n").find(":3: payload.x: a part of this key path is not a mapping"),
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload.x: [1]\n")
+                .find(":3: payload.x: a part of this key path is not a mapping"),
             std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [300]\n  p: [1]\n").find(":4: p: case-0000"), std::string::npos)
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [300]\n  p: [1]\n").find(":4: p: case-0000"),
+            std::string::npos)
       << "the error is the unknown key's, not payload's";
   EXPECT_NE(error("base: base.yaml\nbase: base.yaml\n").find(":2: base: given twice"), std::string::npos);
   EXPECT_NE(error("").find(":1: (top level)"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1e300, step: 1e-300}\n").find("more than 100000 values"),
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: {from: 0, to: 1e300, step: 1e-300}\n")
+                .find("more than 100000 values"),
             std::string::npos);
   // Found by fuzz/sweep_fuzz.cc: a base whose name is too long for the OS escaped as std::filesystem_error.
   const std::string long_name(300, 'x');
@@ -108,7 +116,8 @@ TEST(Sweep, BadSweepsNameTheirKey) {
   EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: " + big + "\n  duration: " + big + "\n  path.start: " + big +
                   "\n  controller.k_pl: " + big + "\n").find("1.8446744073709552e+19 cases, more than 100000"),
             std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [1, 2, 3]\n  duration: " + big + "\n").find(":1: (top level): 196608 cases"),
+  EXPECT_NE(error("base: base.yaml\nproduct:\n  payload: [1, 2, 3]\n  duration: " + big + "\n")
+                .find(":1: (top level): 196608 cases"),
             std::string::npos);
 }
 
@@ -147,13 +156,17 @@ TEST(Sweep, SetFixesKeysForEveryCase) {
   const std::string bad = d + "/bad.yaml";
   EXPECT_NE(error("base: base.yaml\nset:\n  payload: -1\n").find(bad + ":3: set.payload: case-0000"), std::string::npos)
       << error("base: base.yaml\nset:\n  payload: -1\n");
-  EXPECT_NE(error("base: base.yaml\nset:\n  controller.kpp: 1\n").find(":3: set.controller.kpp: case-0000"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nset:\n  payload: 300\nproduct:\n  payload: [1, 2]\n").find(":5: payload: varied and fixed by set: (line 3)"),
+  EXPECT_NE(error("base: base.yaml\nset:\n  controller.kpp: 1\n").find(":3: set.controller.kpp: case-0000"),
+            std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nset:\n  payload: 300\nproduct:\n  payload: [1, 2]\n")
+                .find(":5: payload: varied and fixed by set: (line 3)"),
             std::string::npos);
   EXPECT_NE(error("base: base.yaml\nset: [payload]\n").find(":2: set: expected a mapping"), std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nset:\n  payload.x: 1\n").find(":3: set.payload.x: a part of this key path is not a mapping"),
+  EXPECT_NE(error("base: base.yaml\nset:\n  payload.x: 1\n")
+                .find(":3: set.payload.x: a part of this key path is not a mapping"),
             std::string::npos);
-  EXPECT_NE(error("base: base.yaml\nfix: {}\n").find("unknown key (base, name, set, product, zip, random, spec)"), std::string::npos);
+  EXPECT_NE(error("base: base.yaml\nfix: {}\n").find("unknown key (base, name, set, product, zip, random, spec)"),
+            std::string::npos);
 }
 
 // Every shipped sweep loads; the three robustness studies are 200 cranes each, the same cranes

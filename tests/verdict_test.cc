@@ -54,7 +54,8 @@ TEST(Configurations, PayloadAdaptationWithoutTheDynamicCompensatorSettles) {
       e << YAML::Flow << both;
       const RunResult r = RunConfiguration(e.c_str(), payload);
       ASSERT_TRUE(r.completed) << r.failure;
-      EXPECT_EQ(r.verdict.verdict, metrics::Verdict::kSettled) << payload << " kg, " << loops << ": " << r.verdict.reason;
+      EXPECT_EQ(r.verdict.verdict, metrics::Verdict::kSettled)
+          << payload << " kg, " << loops << ": " << r.verdict.reason;
       std::printf("[ figures  ] %.0f kg %s: %s, tip range %.3f mm\n", payload, loops,
                   metrics::VerdictName(r.verdict.verdict), FinalTipRangeMm(r));
     }
@@ -110,7 +111,9 @@ TEST(Spec, CasesOutOfSpecAreListedAndTheBatchExitsOne) {
                                   "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n"
                                   "spec:\n  reduction_pct: {min: 50}\n"
                                   "product:\n  controller.preset: [recommended, paper]\n");
-  EXPECT_EQ(WEXITSTATUS(std::system(fmt::format("{} batch {} --out {}/out2 --jobs 2 >/dev/null 2>&1", CRANE_BIN, loose, d).c_str())), 0);
+  EXPECT_EQ(WEXITSTATUS(std::system(
+                fmt::format("{} batch {} --out {}/out2 --jobs 2 >/dev/null 2>&1", CRANE_BIN, loose, d).c_str())),
+            0);
   // A bound on the batch's statistics: every case meets its own bound, the median does not (the
   // paper's configuration's 61% beside ours' 99%: a median of about 80%), and the batch exits 1.
   const std::string median = Write(d, "m.yaml",
@@ -128,7 +131,9 @@ TEST(Spec, CasesOutOfSpecAreListedAndTheBatchExitsOne) {
   const auto ms = nlohmann::json::parse(ReadAll(d + "/out3/summary.json"));
   ASSERT_EQ(ms["out_of_spec"]["statistics"].size(), 1u) << ms["out_of_spec"].dump();
   // A merge of the batch's folder checks the statistics with the sweep's spec, from its manifest.
-  EXPECT_EQ(WEXITSTATUS(std::system(fmt::format("{} batch-merge {}/out3 --out {}/merged >/dev/null 2>&1", CRANE_BIN, d, d).c_str())), 1);
+  EXPECT_EQ(WEXITSTATUS(std::system(
+                fmt::format("{} batch-merge {}/out3 --out {}/merged >/dev/null 2>&1", CRANE_BIN, d, d).c_str())),
+            1);
   const auto merged = nlohmann::json::parse(ReadAll(d + "/merged/summary.json"));
   EXPECT_EQ(merged["out_of_spec"]["statistics"], ms["out_of_spec"]["statistics"]);
 }
@@ -138,7 +143,8 @@ TEST(Spec, ABadSpecIsAnErrorNamingTheLineAndKey) {
   const std::string base = "base: " + ScenarioDir() + "/lab-path/compensated.yaml\n";
   const std::pair<std::string, std::string> cases[] = {
       {"spec:\n  reduction: {min: 90}\n", ":5: spec.reduction: unknown metric"},
-      {"spec:\n  reduction_pct: {least: 90}\n", ":5: spec.reduction_pct.least: unknown key (min, max, or a statistic: p5, median, p95, mean)"},
+      {"spec:\n  reduction_pct: {least: 90}\n",
+       ":5: spec.reduction_pct.least: unknown key (min, max, or a statistic: p5, median, p95, mean)"},
       {"spec:\n  reduction_pct: {p95: {most: 90}}\n", ":5: spec.reduction_pct.p95.most: unknown key (min, max)"},
       {"spec:\n  reduction_pct: {p95: 90}\n", ":5: spec.reduction_pct.p95: expected {min: X, max: Y}"},
       {"spec:\n  reduction_pct: {median: {min: 95, max: 90}}\n", ":5: spec.reduction_pct.median: min is above max"},

@@ -145,7 +145,8 @@ bool ParseCandumpLine(const std::string& line, int64_t& time_us, std::string& if
   if (!data.empty() && data[0] == 'R' && f.kind == Kind::kData) {
     f.kind = Kind::kRemote;
     if (data.size() == 1) return true;
-    if (data.size() != 2 || data[1] < '0' || data[1] > '8') return why = "remote frame '" + data.substr(0, 20) + "': expected R or R0-R8", false;
+    if (data.size() != 2 || data[1] < '0' || data[1] > '8')
+      return why = "remote frame '" + data.substr(0, 20) + "': expected R or R0-R8", false;
     f.len = static_cast<uint8_t>(data[1] - '0');
     return true;
   }

@@ -44,7 +44,8 @@ uint8_t Checksum(const uint8_t* data, uint8_t data_id) {
   uint8_t crc = 0xFF;
   auto feed = [&](uint8_t byte) {
     crc ^= byte;
-    for (int b = 0; b < 8; ++b) crc = (crc & 0x80) ? static_cast<uint8_t>((crc << 1) ^ 0x1D) : static_cast<uint8_t>(crc << 1);
+    for (int b = 0; b < 8; ++b)
+      crc = (crc & 0x80) ? static_cast<uint8_t>((crc << 1) ^ 0x1D) : static_cast<uint8_t>(crc << 1);
   };
   for (int i = 0; i < 7; ++i) feed(data[i]);
   feed(data_id);

@@ -54,7 +54,8 @@ struct ProxyResult {
   std::string ended;
 };
 
-// "drop@400", "corrupt@ecu:12", "bus-off@400", "error-passive@400", ...; throws InputError naming the text when malformed.
+// "drop@400", "corrupt@ecu:12", "bus-off@400", "error-passive@400", ...; throws InputError naming the text when
+// malformed.
 ScheduledInjection ParseInjection(const std::string& text);
 
 // Relays until the controller's Stopping or Fault heartbeat has passed and 0.5 s more, the idle

@@ -48,9 +48,10 @@ void StiffnessAdaptation::Step(double t, double p_load_bar, double omega_eq54, d
   mean_ratio_ = sum_ratio_ / periods_;
   const double r = c_.reference_ratio / mean_ratio_;
   // The mode's mass at the tip with the payload now over at the calibration.
-  const double mass = std::isfinite(payload_kg) && std::isfinite(estimator_payload_kg)
-                          ? (c_.structure_mass_kg + std::max(payload_kg, 0.0)) / (c_.structure_mass_kg + estimator_payload_kg)
-                          : 1.0;
+  const double mass =
+      std::isfinite(payload_kg) && std::isfinite(estimator_payload_kg)
+          ? (c_.structure_mass_kg + std::max(payload_kg, 0.0)) / (c_.structure_mass_kg + estimator_payload_kg)
+          : 1.0;
   const double dynamic = r * r / mass;  // C_d / C_d0: omega^2 m_eff = 1 / C_d
   scale_ = std::clamp((dynamic - (1.0 - c_.static_share)) / c_.static_share, c_.min_scale, c_.max_scale);
 }

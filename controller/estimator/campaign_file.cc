@@ -36,9 +36,12 @@ std::vector<Measurement> ReadCampaign(const std::string& path) {
     std::string item;
     int col = 0;
     while (std::getline(s, item, ',')) {
-      if (col >= static_cast<int>(kColumns)) throw InputError(fmt::format("{}:{}: more than {} columns", path, n, kColumns));
+      if (col >= static_cast<int>(kColumns))
+        throw InputError(fmt::format("{}:{}: more than {} columns", path, n, kColumns));
       const auto d = ParseNumber(item);
-      if (!d) throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item), names[col]);
+      if (!d)
+        throw InputError(fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, names[col], item),
+                         names[col]);
       v.push_back(*d);
       ++col;
     }
@@ -75,7 +78,8 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
       if (p.first) throw InputError(fmt::format("{}: pose {} is measured twice without payload", where, r.point));
       p.first = &r;
     } else if (r.payload_kg == payload_kg) {
-      if (p.second) throw InputError(fmt::format("{}: pose {} is measured twice with {} kg", where, r.point, payload_kg));
+      if (p.second)
+        throw InputError(fmt::format("{}: pose {} is measured twice with {} kg", where, r.point, payload_kg));
       p.second = &r;
     }
   }
@@ -110,10 +114,13 @@ std::vector<Sample> DeflectionSamples(const std::vector<Measurement>& rows, doub
   return out;
 }
 
-void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train, std::vector<Sample>& held_out) {
+void SplitHeldOut(const std::vector<Sample>& all, int every, std::vector<Sample>& train,
+                  std::vector<Sample>& held_out) {
   train.clear();
   held_out.clear();
-  for (size_t i = 0; i < all.size(); ++i) (every >= 2 && i % static_cast<size_t>(every) == static_cast<size_t>(every) - 1 ? held_out : train).push_back(all[i]);
+  for (size_t i = 0; i < all.size(); ++i)
+    (every >= 2 && i % static_cast<size_t>(every) == static_cast<size_t>(every) - 1 ? held_out : train)
+        .push_back(all[i]);
 }
 
 DeflectionEstimator TrainOnCampaign(const std::vector<Measurement>& rows, double payload_kg, const std::string& source,

@@ -117,7 +117,8 @@ class Reader {
     }
     if (!v.is_array() || v.size() != R) Fail(key, fmt::format("expected {} rows of {} numbers", R, C));
     for (int r = 0; r < R; ++r) {
-      if (!v[r].is_array() || v[r].size() != C) Fail(fmt::format("{}[{}]", key, r), fmt::format("expected {} numbers", C));
+      if (!v[r].is_array() || v[r].size() != C)
+        Fail(fmt::format("{}[{}]", key, r), fmt::format("expected {} numbers", C));
       for (int c = 0; c < C; ++c) m(r, c) = Number(v[r][c], fmt::format("{}[{}][{}]", key, r, c));
     }
     return m;
@@ -183,8 +184,10 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
   const Reader r(j, where);
   if (r.At("format") != "crane-deflection-estimator") r.Fail("format", "expected \"crane-deflection-estimator\"");
   const json& version = r.At("version");
-  if (!version.is_number_integer() || (version != 1 && version != kFormatVersion)) {  // compared as JSON: 4294967297 is not 1
-    r.Fail("version", fmt::format("this build reads versions 1 and {}, the file has {}", kFormatVersion, version.dump()));
+  if (!version.is_number_integer() ||
+      (version != 1 && version != kFormatVersion)) {  // compared as JSON: 4294967297 is not 1
+    r.Fail("version",
+           fmt::format("this build reads versions 1 and {}, the file has {}", kFormatVersion, version.dump()));
   }
   const json& hidden = r.At("hidden");
   if (!hidden.is_number_integer() || hidden != kHidden) {
@@ -215,7 +218,8 @@ DeflectionEstimator DeflectionEstimator::FromJson(const std::string& text, const
     if (!list.is_array() || list.empty() || list.size() > static_cast<size_t>(kMaxMembers)) {
       r.Fail("members", fmt::format("expected a list of 1 to {} networks", kMaxMembers));
     }
-    for (size_t i = 0; i < list.size(); ++i) members.push_back(weights(Reader(list[i], fmt::format("{}: members[{}]", where, i))));
+    for (size_t i = 0; i < list.size(); ++i)
+      members.push_back(weights(Reader(list[i], fmt::format("{}: members[{}]", where, i))));
   }
   std::optional<PayloadModel> payload;
   if (j.contains("payload_model")) {

@@ -91,7 +91,8 @@ class DeflectionEstimator {
       : DeflectionEstimator(std::vector<Network>{std::move(n)}, std::move(info), std::move(payload)) {}
   // Members share the scaling of eq. 31-32 and 42-43 (std::invalid_argument otherwise, or when there are
   // none or more than kMaxMembers).
-  DeflectionEstimator(std::vector<Network> members, TrainingInfo info, std::optional<PayloadModel> payload = std::nullopt);
+  DeflectionEstimator(std::vector<Network> members, TrainingInfo info,
+                      std::optional<PayloadModel> payload = std::nullopt);
 
   // Estimated deflection [m] (x, z) at cylinder positions x [m]: the members' mean.
   Eigen::Vector2d Estimate(const Eigen::Vector3d& x) const {

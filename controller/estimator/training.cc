@@ -183,7 +183,8 @@ DeflectionEstimator Train(const std::vector<Sample>& train, const std::vector<Sa
                           const TrainingOptions& o) {
   if (train.size() < 2) throw std::invalid_argument("training needs at least two points");
   if (o.members < 1 || o.members > DeflectionEstimator::kMaxMembers) {
-    throw std::invalid_argument(fmt::format("members: {} is not in [1, {}]", o.members, DeflectionEstimator::kMaxMembers));
+    throw std::invalid_argument(
+        fmt::format("members: {} is not in [1, {}]", o.members, DeflectionEstimator::kMaxMembers));
   }
   Network base;
   SetScaling(base, train);

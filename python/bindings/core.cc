@@ -53,7 +53,8 @@ mjData* DataAt(std::uintptr_t address) { return reinterpret_cast<mjData*>(addres
 nb::dict Traces(studies::RunResult& r) {
   nb::dict t;
   const auto& columns = studies::TraceColumns();
-  for (size_t i = 0; i < columns.size() && i < r.columns.size(); ++i) t[columns[i].name] = ToArray(std::move(r.columns[i]));
+  for (size_t i = 0; i < columns.size() && i < r.columns.size(); ++i)
+    t[columns[i].name] = ToArray(std::move(r.columns[i]));
   t["omega_f_rad_s"] = ToArray(std::move(r.omega_f));
   return t;
 }
@@ -144,14 +145,19 @@ NB_MODULE(_core, m) {
   // The one palette (renders/palette.h, compiled into this module: no renderer), for plots of one's own.
   m.def("palette", [] {
     nb::dict d;
-    for (auto p : {crane::renders::Part::kUnloaded, crane::renders::Part::kUncompensated, crane::renders::Part::kCompensated})
+    for (auto p :
+         {crane::renders::Part::kUnloaded, crane::renders::Part::kUncompensated, crane::renders::Part::kCompensated})
       d[crane::renders::PartName(p)] = crane::renders::PartColour(p).Hex();
     return d;
   }, "Each run's part and its colour, as in the video and every PNG: {\"unloaded\": \"#21b040\", ...}.");
-  m.def("part_of", [](double payload_kg, bool static_compensation, bool dynamic_compensation) {
-    return std::string(crane::renders::PartName(crane::renders::PartOf(payload_kg, static_compensation, dynamic_compensation)));
-  }, nb::arg("payload_kg"), nb::arg("static_compensation"), nb::arg("dynamic_compensation"),
-     "A run's part from its payload and compensators: unloaded, uncompensated or compensated.");
+  m.def(
+      "part_of",
+      [](double payload_kg, bool static_compensation, bool dynamic_compensation) {
+        return std::string(
+            crane::renders::PartName(crane::renders::PartOf(payload_kg, static_compensation, dynamic_compensation)));
+      },
+      nb::arg("payload_kg"), nb::arg("static_compensation"), nb::arg("dynamic_compensation"),
+      "A run's part from its payload and compensators: unloaded, uncompensated or compensated.");
   m.def("trace_columns", [] {
     std::vector<std::string> names;
     for (const auto& c : crane::studies::TraceColumns()) names.emplace_back(c.name);
@@ -163,7 +169,9 @@ NB_MODULE(_core, m) {
   nb::class_<Scenario>(m, "Scenario")
       .def(
           "__init__",
-          [](Scenario* self, const std::string& file) { new (self) Scenario{crane::scenario::LoadScenario(file), file}; },
+          [](Scenario* self, const std::string& file) {
+            new (self) Scenario{crane::scenario::LoadScenario(file), file};
+          },
           nb::arg("file"))
       .def_prop_ro("file", [](const Scenario& s) { return s.file; })
       .def_prop_ro("name", [](const Scenario& s) { return s.s.run.name; })
@@ -173,8 +181,9 @@ NB_MODULE(_core, m) {
       .def_prop_ro("path_to", [](const Scenario& s) { return Triple(s.s.run.to); })
       .def_prop_ro("model_path", [](const Scenario& s) { return s.s.model_path; })
       .def_prop_ro("weights_path", [](const Scenario& s) { return s.s.Weights(); })
-      .def("yaml", [](const Scenario& s) { return crane::scenario::ScenarioYaml(s.s); },
-           "The resolved scenario, every key with its value.");
+      .def(
+          "yaml", [](const Scenario& s) { return crane::scenario::ScenarioYaml(s.s); },
+          "The resolved scenario, every key with its value.");
 
   m.def(
       "prepare_plant",
