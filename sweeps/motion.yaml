@@ -2,7 +2,7 @@
 # transducers (scenarios/realistic/lab-path.yaml), on section 7's path and section 6's, the tip
 # during the motion (verdict.motion_from, 3 s, to the path's end) within 5 mm of the unloaded run's
 # at every sample and within 2 mm RMS, with the settled reduction kept. Not met yet: crane batch
-# exits 1 and lists both cases (lab path 10.1 / 4.5 mm, sim path 6.2 / 3.5 mm).
+# exits 1 and lists both cases (lab path 9.14 / 3.83 mm, sim path 5.17 / 2.83 mm on 2026-12-24).
 base: ../scenarios/realistic/lab-path.yaml
 spec:
   verdict: settled
