@@ -9,6 +9,7 @@ target_link_libraries(crane_interface PUBLIC crane::core fmt::fmt PRIVATE $<BUIL
 add_library(crane_controller STATIC
   kinematics/nominal.cc
   path/trajectory.cc
+  path/oil_compression.cc
   filter/bandpass.cc
   filter/frequency_identifier.cc
   estimator/estimator.cc

@@ -7,6 +7,7 @@
 
 #include "controller/compensator/static_compensator.h"
 #include "controller/compensator/stiffness_adaptation.h"
+#include "controller/path/oil_compression.h"
 #include "controller/filter/frequency_identifier.h"
 #include "controller/io/control_period.h"
 #include "controller/paper_parameters.h"
@@ -129,6 +130,9 @@ struct ControllerConfig {
   // calibration"). On, the static compensation fades in after the window, and the path must start
   // after that.
   StiffnessAdaptationConfig stiffness;
+  // Beyond the paper, off by default: the feedforward knows of the oil columns' compression
+  // (controller/path/oil_compression.h).
+  OilCompressionConfig compression;
   InverseActuator inverse = InverseActuator::kTable;
 
   // Throws InputError naming the first value out of its range by its scenario key

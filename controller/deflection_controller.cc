@@ -13,6 +13,7 @@ DeflectionController::DeflectionController(const ControllerConfig& config, const
                                            const DeflectionEstimator* estimator)
     : config_(config), geometry_(geometry), bandpass_(kControlPeriod), dynamic_bandpass_(kControlPeriod),
       identifier_(kControlPeriod, config.identification), stiffness_(config.stiffness),
+      compression_(kControlPeriod, config.compression),
       estimator_(estimator) {
   config_.Validate();  // whoever built the configuration (a file, an option, a study)
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
@@ -31,6 +32,7 @@ void DeflectionController::Reset() {
   model_pressure_ = 0.0;
   identifier_.Reset();
   stiffness_.Reset();
+  compression_.Reset();
   has_previous_ = false;
   p_load_primed_ = false;
   payload_scale_primed_ = false;
@@ -123,7 +125,10 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   previous_modified_ = out_.modified_reference;
   has_previous_ = true;
 
-  // Path control: feedback (with the optional integral) plus direction-dependent feedforward.
+  // Path control: feedback (with the optional integral) plus direction-dependent feedforward; the
+  // feedforward less what the oil's compression moves the cylinder by itself (beyond the paper).
+  std::array<double, 2> oil{};
+  if (c.compression.enabled && c.position_control) oil = compression_.Step(s.position, s.p_a, s.p_b, velocity);
   std::array<double, 3> u{};
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
@@ -143,7 +148,8 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
         integral_[i] = 0.0;  // a moving reference: the proportional loop and the feedforward track it
       }
       out_.u_fb[i] = c.kp[i] * e + integral_[i];
-      out_.u_ff[i] = (velocity[i] >= 0.0 ? c.kff_out[i] : c.kff_in[i]) * velocity[i];
+      const double metered = velocity[i] - (i < 2 ? oil[i] : 0.0);
+      out_.u_ff[i] = (velocity[i] >= 0.0 ? c.kff_out[i] : c.kff_in[i]) * metered;
     } else {
       out_.u_fb[i] = out_.u_ff[i] = 0.0;
     }

@@ -86,6 +86,7 @@ class DeflectionController {
   double model_pressure_ = 0.0;  // the model's static load pressure's change since the first step [bar]
   FrequencyIdentifier identifier_;
   StiffnessAdaptation stiffness_;
+  OilCompression compression_;
   ControllerOutput out_;
   const DeflectionEstimator* estimator_;
   std::array<double, 3> previous_modified_{};

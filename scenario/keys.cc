@@ -184,6 +184,8 @@ std::vector<Key> MakeKeys() {
   add(Flag("controller.frequency_identification", CTL(frequency_identification)));
   add(Flag("controller.dynamic_pressure_model", CTL(dynamic_pressure_model)));
   add(Flag("controller.integral_in_slow_motion", CTL(integral_in_slow_motion)));
+  add(Flag("controller.compression_feedforward", CTL(compression.enabled)));
+  add(Number("controller.compression_bulk_modulus", 1e7, 1e10, "Pa", CTL(compression.bulk_modulus), true));
   add(Flag("controller.stiffness_adaptation", CTL(stiffness.enabled)));
   add(Number("controller.stiffness_window", 0.0, 600.0, "s", CTL(stiffness.window_s), true));
   add(Number("controller.stiffness_pulse", -1.0, 1.0, "", CTL(stiffness.pulse)));

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "controller/path/deadband.h"
+#include "controller/path/oil_compression.h"
 #include "controller/path/trajectory.h"
 
 namespace crane::controller {
@@ -51,6 +52,46 @@ TEST(Trajectory, SmoothSynchronizedQuintic) {
   }
   // The telescope (largest stroke over speed) sets the duration.
   EXPECT_NEAR(1.875 * 2.153 / T, 0.75 / 3.7, 1e-12);
+}
+
+// The oil columns' compression (beyond the paper) on pressures whose answer is known: a ramp of
+// the metered chamber's pressure gives -V / (beta A) times its rate once the two low-pass stages
+// have followed it; the other chamber, a cylinder at rest and a constant pressure give none; the
+// first sample is not a step.
+TEST(OilCompression, ARampOfTheMeteredChambersPressureGivesMinusVOverBetaATimesItsRate) {
+  OilCompressionConfig c;
+  c.enabled = true;
+  OilCompression oil(0.01, c);
+  const OilColumn& m = kNominalOilColumns[0];
+  const std::array<double, 3> x{0.45, 0.62, 3.0};
+  const double rate = -2e5;  // -2 bar/s on main's a side
+  std::array<double, 2> v{};
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = k * 0.01;
+    v = oil.Step(x, {130e5 + rate * t, 116e5, 1e5}, {10e5, 10e5, 10e5}, {0.005, 0.0, -0.1});
+    if (k == 0) {
+      EXPECT_EQ(v[0], 0.0) << "from rest, no step";
+    }
+  }
+  const double volume = m.dead_a + m.area_a * (x[0] - m.min_position);
+  EXPECT_NEAR(v[0], -volume / (c.bulk_modulus * m.area_a) * rate, 1e-3 * std::abs(v[0]));
+  EXPECT_GT(v[0], 0.0) << "the pressure falls: the oil expands and the piston runs ahead";
+  // By hand: 8.34 l / (1.6e9 Pa x 0.0201 m^2) x 2 bar/s = 5.19e-5 m/s, 0.8 mm over the lab path's 16 s.
+  EXPECT_NEAR(v[0], 5.19e-5, 0.01e-5);
+  EXPECT_EQ(v[1], 0.0) << "the knuckle is at rest";
+  // Moving in, the b side is metered: a's ramp does not count, b's does (with the opposite sign).
+  OilCompression in(0.01, c);
+  for (int k = 0; k <= 1000; ++k) {
+    v = in.Step(x, {130e5 + rate * k * 0.01, 116e5, 1e5}, {10e5 + 1e5 * k * 0.01, 10e5, 10e5}, {-0.005, 0, 0});
+  }
+  const double stroke = m.max_position - m.min_position;
+  const double volume_b = m.dead_b + m.area_b * (stroke - (x[0] - m.min_position));
+  EXPECT_NEAR(v[0], volume_b / (c.bulk_modulus * m.area_b) * 1e5, 1e-3 * std::abs(v[0]));
+  // A constant pressure: nothing, whichever way.
+  OilCompression flat(0.01, c);
+  for (int k = 0; k <= 100; ++k) v = flat.Step(x, {130e5, 116e5, 1e5}, {10e5, 10e5, 10e5}, {0.005, -0.005, 0});
+  EXPECT_EQ(v[0], 0.0);
+  EXPECT_EQ(v[1], 0.0);
 }
 
 }  // namespace

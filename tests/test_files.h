@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -11,8 +12,17 @@
 
 namespace crane::test {
 
+// A fresh folder for the running test: `name` and the test's own name, so that two tests of one
+// fixture, which ctest runs as two processes side by side, never remove each other's files.
 inline std::string Dir(const std::string& name) {
-  const auto d = std::filesystem::path(::testing::TempDir()) / name;
+  std::string folder = name;
+  if (const auto* t = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    folder += std::string("-") + t->test_suite_name() + "." + t->name();
+  }
+  for (char& c : folder) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '.' && c != '_') c = '_';
+  }
+  const auto d = std::filesystem::path(::testing::TempDir()) / folder;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d.string();

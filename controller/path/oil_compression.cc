@@ -1,0 +1,53 @@
+#include "controller/path/oil_compression.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "controller/kinematics/nominal.h"
+
+namespace crane::controller {
+namespace {
+
+constexpr double Area(double d) { return std::numbers::pi / 4.0 * d * d; }
+
+}  // namespace
+
+const std::array<OilColumn, 2> kNominalOilColumns{{
+    {Area(0.160), Area(0.160) - Area(0.100), 0.5e-3, 0.5e-3, kMainCylinder.min_position, kMainCylinder.max_position},
+    {Area(0.150), Area(0.150) - Area(0.100), 0.5e-3, 0.5e-3, kKnuckleCylinder.min_position,
+     kKnuckleCylinder.max_position},
+}};
+
+OilCompression::OilCompression(double period, const OilCompressionConfig& c) : period_(period), c_(c) {}
+
+void OilCompression::Reset() { primed_ = false; }
+
+std::array<double, 2> OilCompression::Step(const std::array<double, 3>& position, const std::array<double, 3>& p_a,
+                                           const std::array<double, 3>& p_b, const std::array<double, 3>& velocity) {
+  const double k = period_ / (c_.filter_s + period_);
+  std::array<double, 2> v{};
+  for (int i = 0; i < 2; ++i) {
+    const std::array<double, 2> p{p_a[i], p_b[i]};
+    std::array<double, 2> rate{};
+    for (int side = 0; side < 2; ++side) {
+      if (!primed_) stage1_[i][side] = stage2_[i][side] = p[side];  // from rest: no step
+      stage1_[i][side] += k * (p[side] - stage1_[i][side]);
+      const double before = stage2_[i][side];
+      stage2_[i][side] += k * (stage1_[i][side] - stage2_[i][side]);
+      rate[side] = (stage2_[i][side] - before) / period_;
+    }
+    const OilColumn& o = kNominalOilColumns[i];
+    const double s = std::clamp(position[i] - o.min_position, 0.0, o.max_position - o.min_position);
+    if (velocity[i] >= c_.moving_velocity) {  // metered into a: its oil expands as p_a falls
+      v[i] = -(o.dead_a + o.area_a * s) / (c_.bulk_modulus * o.area_a) * rate[0];
+    } else if (velocity[i] <= -c_.moving_velocity) {  // metered into b
+      const double stroke = o.max_position - o.min_position;
+      v[i] = (o.dead_b + o.area_b * (stroke - s)) / (c_.bulk_modulus * o.area_b) * rate[1];
+    }
+  }
+  primed_ = true;
+  return v;
+}
+
+}  // namespace crane::controller
