@@ -139,6 +139,10 @@ struct ControllerConfig {
   // ("controller.kp[1]: -1 is outside [0, 1000] 1/m"; a field no scenario sets by its name).
   // Every path that builds a controller calls it (the controller's constructor included), so
   // no configuration from a file, an option or a study reaches the loop unchecked.
+  // Whether the stiffness adaptation acts: it scales the static compensation, which acts through
+  // the position loops; without either there is no window, no pulse and no scale.
+  bool AdaptsStiffness() const { return stiffness.enabled && static_compensation && position_control; }
+
   void Validate() const;
 };
 

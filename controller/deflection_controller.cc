@@ -54,9 +54,8 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   if (std::isnan(first_time_)) first_time_ = s.time;
   const double since_start = s.time - first_time_;
   // The stiffness adaptation's excitation window: it identifies the mode, the compensators wait.
-  // It scales the static compensation, which acts through the position loops: without either it
-  // does nothing at all (a pulse with no loop to bring the boom back would move it for good).
-  const bool adapting = c.stiffness.enabled && c.static_compensation && c.position_control && estimator_;
+  // Without the position loops a pulse would move the boom for good (ControllerConfig::AdaptsStiffness).
+  const bool adapting = c.AdaptsStiffness() && estimator_;
   const bool window = adapting && stiffness_.InWindow(since_start);
 
   // Load pressure (eq. 52) and the bandpass (eq. 54-62) on it: the dynamic compensator's

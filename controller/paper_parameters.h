@@ -17,7 +17,12 @@ inline constexpr double kPressureGain = 0.02;                                   
 // for (data/estimator_581kg.json) and every run, campaign and study defaults to [kg].
 inline constexpr double kNominalPayloadKg = 581.0;
 
-// A_b / A_a of the main cylinder for eq. 52: 160 mm bore, 100 mm rod (docs/model.md).
-inline constexpr double kMainAreaRatio = 1.0 - (0.100 * 0.100) / (0.160 * 0.160);
+// Bore and rod diameters [m] of main and knuckle as the controller assumes them: standard pairs
+// that give Table 7's area ratios and velocities (docs/model.md, "Sizes from Table 7").
+inline constexpr double kMainBore = 0.160, kMainRod = 0.100;
+inline constexpr double kKnuckleBore = 0.150, kKnuckleRod = 0.100;
+
+// A_b / A_a of the main cylinder for eq. 52.
+inline constexpr double kMainAreaRatio = 1.0 - (kMainRod * kMainRod) / (kMainBore * kMainBore);
 
 }  // namespace crane::controller

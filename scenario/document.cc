@@ -241,8 +241,7 @@ Scenario Resolve(const Document& doc, const std::string& base_dir) {
   // crane while it is being identified, and the scale it fixes is wrong (on the lab path from
   // 0.5 s: 1.11 on the calibrated crane, 88.7% where 99.2% without it). Refused, not run.
   const auto& ctl = r.controller;
-  if (ctl.stiffness.enabled && ctl.static_compensation &&
-      r.path_start < ctl.stiffness.window_s + ctl.static_fade_in_s - 1e-9) {
+  if (ctl.AdaptsStiffness() && r.path_start < ctl.stiffness.window_s + ctl.static_fade_in_s - 1e-9) {
     const Assignment* a = doc.Find("path.start");
     if (!a) a = doc.Find("controller.stiffness_adaptation");
     throw ValueError(a ? a->where : section("path"), a ? a->key : "path.start",

@@ -84,9 +84,8 @@ void FillRow(ordered_json& row, const RunResult& r, const RunSpec& spec, const R
   // The stiffness adaptation (controller/compensator/stiffness_adaptation.h): the scale it put on
   // the static compensation, and the first mode over eq. 54 it identified in its window.
   put("stiffness_scale", r.stiffness_scale, "");
-  put("stiffness_ratio", r.stiffness_ratio, spec.controller.stiffness.enabled && spec.controller.static_compensation
-                                                 ? "no period accepted in the excitation window"
-                                                 : "");
+  put("stiffness_ratio", r.stiffness_ratio,
+      spec.controller.AdaptsStiffness() ? "no period accepted in the excitation window" : "");
   put("limit_cycle_amplitude_mm", r.verdict.amplitude * 1e3, "");
   put("limit_cycle_period_s", r.verdict.period, "");
   row["simulated_s"] = r.simulated_s;

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "controller/kinematics/nominal.h"
+#include "controller/paper_parameters.h"
 
 namespace crane::controller {
 namespace {
@@ -14,8 +15,9 @@ constexpr double Area(double d) { return std::numbers::pi / 4.0 * d * d; }
 }  // namespace
 
 const std::array<OilColumn, 2> kNominalOilColumns{{
-    {Area(0.160), Area(0.160) - Area(0.100), 0.5e-3, 0.5e-3, kMainCylinder.min_position, kMainCylinder.max_position},
-    {Area(0.150), Area(0.150) - Area(0.100), 0.5e-3, 0.5e-3, kKnuckleCylinder.min_position,
+    {Area(kMainBore), Area(kMainBore) - Area(kMainRod), 0.5e-3, 0.5e-3, kMainCylinder.min_position,
+     kMainCylinder.max_position},
+    {Area(kKnuckleBore), Area(kKnuckleBore) - Area(kKnuckleRod), 0.5e-3, 0.5e-3, kKnuckleCylinder.min_position,
      kKnuckleCylinder.max_position},
 }};
 
