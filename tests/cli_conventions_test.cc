@@ -11,7 +11,10 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
+#include <unistd.h>
 #include <vector>
 
 #include "tests/run_shell.h"
@@ -181,10 +184,30 @@ TEST(CliConventions, EverySubcommandThatPrintsResultsHasJson) {
     const auto r = RunCrane(sub + " --help");
     EXPECT_NE(r.out.find("\n  --json"), std::string::npos) << sub << " has no --json:\n" << r.out;
   }
-  const auto p =
-      RunShell(std::string(CRANE_BIN) +
-               " can-proxy --controller udp:47311:47312 --ecu udp:47313:47314 --idle 0.2 --json 2>/dev/null");
-  ASSERT_EQ(p.code, 0) << p.out;
+  // Ports the system has free now (fixed ones could be another test's, run beside this one).
+  auto free_port = [] {
+    const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t n = sizeof(a);
+    const bool ok = fd >= 0 && bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0 &&
+                    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) == 0;
+    if (fd >= 0) close(fd);
+    return ok ? static_cast<int>(ntohs(a.sin_port)) : 0;
+  };
+  std::array<int, 4> port{};
+  std::set<int> taken;
+  for (int& q : port) {
+    for (int tries = 0; tries < 20 && (q == 0 || taken.count(q)); ++tries) q = free_port();
+    ASSERT_TRUE(q != 0 && !taken.count(q)) << "no free UDP port";
+    taken.insert(q);
+  }
+  const std::string err = crane::test::Dir("cli_proxy_json") + "/proxy.err";
+  const auto p = RunShell(std::string(CRANE_BIN) + " can-proxy --controller udp:" + std::to_string(port[0]) + ":" +
+                          std::to_string(port[1]) + " --ecu udp:" + std::to_string(port[2]) + ":" +
+                          std::to_string(port[3]) + " --idle 0.2 --json 2>" + err);
+  ASSERT_EQ(p.code, 0) << p.out << crane::test::ReadAll(err);
   const auto j = nlohmann::ordered_json::parse(p.out);
   EXPECT_EQ(j["to_ecu"], 0);
   EXPECT_EQ(j["to_controller"], 0);

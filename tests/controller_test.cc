@@ -182,7 +182,7 @@ TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) 
   plain.stiffness.enabled = false;
   // Runs `adapted` and `plain` side by side for 9 s on p_L = 100 + 30 m / 581 bar (FlatPayloadModel)
   // plus, from 1 s, a ringing of 8 bar at omega (zeta 0.03; none if omega is 0). Returns the
-  // adapted controller's last output; `ratio` the plain one's estimate over the adapted one's.
+  // adapted controller's last output; `ratio` the adapted one's estimate over the plain one's.
   auto run = [&](double payload, double omega, double& ratio) {
     DeflectionController a(cfg, controller::NominalGeometry(), &e), b(plain, controller::NominalGeometry(), &e);
     a.SetPath(Trajectory({x.x_m, x.x_k, x.x_t}, {x.x_m, x.x_k, x.x_t}, 20.0, 1.0));
@@ -202,6 +202,10 @@ TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) 
         EXPECT_EQ(out.u_comp, 0.0) << s.time;
         EXPECT_EQ(out.modified_reference[0], out.reference[0]) << s.time;
         EXPECT_EQ(out.stiffness_scale, 1.0) << s.time;
+      }
+      if (!cfg.position_control) {  // the adaptation inert: step for step the plain controller
+        EXPECT_EQ(out.modified_reference, o.modified_reference) << s.time;
+        EXPECT_EQ(out.command.u, o.command.u) << s.time;
       }
       if (s.time >= 0.5 && s.time < 0.6) {
         if (cfg.position_control) {
@@ -231,7 +235,8 @@ TEST(Controller, StiffnessAdaptationScalesTheEstimateByTheIdentifiedCompliance) 
   EXPECT_EQ(o.stiffness_scale, 1.0);
   EXPECT_NEAR(ratio, 1.0, 1e-12);
   // Without the position loops the static compensation does nothing, so neither does the
-  // adaptation: no pulse (it would move an open-loop boom for good), no scale, no window.
+  // adaptation: no pulse (it would move an open-loop boom for good), no scale, no window: every step
+  // the plain controller's.
   cfg.position_control = plain.position_control = false;
   o = run(581.0, 0.97 * prior / std::sqrt(1.1), ratio);
   EXPECT_EQ(o.stiffness_scale, 1.0);

@@ -81,7 +81,9 @@ kill -STOP "$ecu"; finish; compare timeout "$lab/uncompensated.yaml" 1
 grep -q "FAULT t = .*: sync: no sensor set for cycle [0-9]* within 0.5 s" "$t/timeout.out" || fail "not a sync timeout: $(cat "$t/timeout.out")"
 printf 'deploy:\n  tracking_error_limit: 0.0001\n  tracking_error_cycles: 5\n' | cat "$lab/uncompensated.yaml" - > "$t/watchdog.yaml"
 start watchdog sync "$t/watchdog.yaml"; finish; compare watchdog "$t/watchdog.yaml" 1
-sed 's/^name: payload/name: payload\nduration: 3600/' "$lab/uncompensated.yaml" > "$t/long.yaml"
+# The lab scenario sets no duration (path end + 20 s): the key is added, and checked to be there.
+printf 'duration: 3600\n' | cat "$lab/uncompensated.yaml" - > "$t/long.yaml"
+[ "$(grep -c '^duration:' "$t/long.yaml")" -eq 1 ] || fail "long.yaml: not one duration key"
 start sigint sync "$t/long.yaml"; wait_for "$t/sigint.err" "crane ECU ready"; sleep 0.5
 kill -INT "$dep"; finish; compare sigint "$t/long.yaml" 1
 # The oscillation watchdog: k_pL twice the dynamic compensator's margin that crane stability reports over the
@@ -94,7 +96,8 @@ grep -q "k_pl: $kpl" "$t/kpl.yaml" || fail "no k_pl in $t/kpl.yaml"
 echo "k_pL = $kpl /bar: twice crane stability's largest margin over x_t 2.0-4.4 m"
 start swing sync "$t/kpl.yaml"; finish; compare swing "$t/kpl.yaml" 1
 grep -q "FAULT t = .*: oscillation: tip [xz] (from the cylinders) swings" "$t/swing.out" || fail "not the oscillation watchdog: $(cat "$t/swing.out")"
-sed 's/^name: payload/name: payload\nduration: 3/' "$lab/uncompensated.yaml" > "$t/short.yaml"
+printf 'duration: 3\n' | cat "$lab/uncompensated.yaml" - > "$t/short.yaml"
+[ "$(grep -c '^duration: 3$' "$t/short.yaml")" -eq 1 ] || fail "short.yaml: not one duration: 3"
 start completed sync "$t/short.yaml"; finish; compare completed "$t/short.yaml" 0
 
 # 2b. The completed run's log damaged as a crash or a full ring would: replayed up to its last complete cycle

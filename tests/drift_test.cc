@@ -20,8 +20,6 @@
 namespace crane::studies {
 namespace {
 
-constexpr double kMjcfStiffness = 1.604e6;  // N m/rad, the calibrated crane's (mjcf/crane.xml)
-
 RunSpec LabPath(double stiffness, bool adapt, double payload = 581.0) {
   RunSpec s;
   s.name = adapt ? "adapted" : "as-trained";
@@ -39,6 +37,10 @@ RunSpec LabPath(double stiffness, bool adapt, double payload = 581.0) {
 TEST(Drift, StiffnessAdaptationHalvesTheResidualOfASofterOrStifferJoint) {
   const auto model = sim::LoadModel(sim::DefaultModelPath(), {});
   const auto estimator = controller::DeflectionEstimator::Load(scenario::DefaultWeightsPath());
+  // The calibrated crane's joint stiffness, as the shipped MJCF has it [N m/rad].
+  const int flex = mj_name2id(model.get(), mjOBJ_JOINT, "flex");
+  ASSERT_GE(flex, 0) << "no joint 'flex' in the shipped MJCF";
+  const double mjcf_stiffness = model->jnt_stiffness[flex];
   // The plant's own deflection by the payload, uncompensated [m]: what the compliance is.
   auto deflection = [&](const RunSpec& s) {
     const auto unloaded = RunLockstep(model.get(), UnloadedReference(s), nullptr, "");
@@ -46,9 +48,9 @@ TEST(Drift, StiffnessAdaptationHalvesTheResidualOfASofterOrStifferJoint) {
     EXPECT_TRUE(unloaded.verdict.ok() && loaded.verdict.ok());
     return FinalTipZ(unloaded) - FinalTipZ(loaded);
   };
-  const double nominal = deflection(LabPath(kMjcfStiffness, false));
+  const double nominal = deflection(LabPath(mjcf_stiffness, false));
   for (double k : {0.9, 1.1}) {
-    const RunSpec off = LabPath(k * kMjcfStiffness, false), on = LabPath(k * kMjcfStiffness, true);
+    const RunSpec off = LabPath(k * mjcf_stiffness, false), on = LabPath(k * mjcf_stiffness, true);
     const double compliance = deflection(off) / nominal;  // C / C0 of the drifted crane
     const auto unloaded = RunLockstep(model.get(), UnloadedReference(off), nullptr, "");
     const auto a = RunLockstep(model.get(), off, &estimator, "");

@@ -117,11 +117,15 @@ TEST(SelfCalibration, EachCraneIsCalibratedOnceInTheShardThatRunsIt) {
   all.out_dir = d + "/all";
   all.calibrations = d + "/shard-1/calibrations";
   const auto r = RunBatch(sweep, all);
+  ASSERT_EQ(r.rows.size(), 4u);
+  int resumed = 0;
   for (const auto& row : r.rows) {
     const bool from_shard_1 = row["calibration"]["id"] == shard_1_crane;
     EXPECT_EQ(row["calibration"]["resumed"].get<bool>(), from_shard_1) << row["case"];
-    EXPECT_EQ(row["reduction_pct"].get<double>(), reduction[row["case"]]) << row["case"];
+    resumed += from_shard_1;
+    EXPECT_EQ(row["reduction_pct"].get<double>(), reduction.at(row["case"].get<std::string>())) << row["case"];
   }
+  EXPECT_EQ(resumed, 2) << "shard 1's crane, under both presets";
   EXPECT_EQ(Folders(d + "/shard-1/calibrations").size(), 2u);  // the crane shard 1 had not calibrated, added
 }
 

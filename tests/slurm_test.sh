@@ -68,8 +68,10 @@ for i in $(seq 60); do
 done
 sinfo -h -o %t | grep -q idle || { echo "FAIL: the node never came up"; tail -5 "$t"/*.log; exit 1; }
 
-# A 4-case sweep of short impulse runs.
-sed 's/^duration: 20/duration: 6/' "$src/scenarios/impulse/compensated.yaml" > "$t/base.yaml"
+# A 4-case sweep of short impulse runs (10 s: 8 s after the impulse, which the compensated crane
+# settles in; 6 s would leave every case not_settled and the batch exiting 1).
+sed 's/^duration: 25 /duration: 10 /' "$src/scenarios/impulse/compensated.yaml" > "$t/base.yaml"
+grep -q '^duration: 10 ' "$t/base.yaml" || { echo "FAIL: base.yaml: the duration was not shortened"; exit 1; }
 printf 'base: base.yaml\nproduct:\n  payload: [300, 400, 500, 581]\n' > "$t/sweep.yaml"
 bash "$src/scripts/slurm_sweep.sh" "$t/sweep.yaml" "$t/cluster" 2 --partition=test
 for i in $(seq 240); do
@@ -77,7 +79,8 @@ for i in $(seq 240); do
   sleep 0.5
 done
 [ -f "$t/cluster/merged/summary.csv" ] || { echo "FAIL: no merged table"; cat "$t"/cluster/slurm-*.out; exit 1; }
-"$crane" batch "$t/sweep.yaml" --out "$t/local" > /dev/null 2>&1
+"$crane" batch "$t/sweep.yaml" --out "$t/local" > "$t/local.log" 2>&1 ||
+  { echo "FAIL: the local batch exits $?"; tail -5 "$t/local.log"; exit 1; }
 diff "$t/cluster/merged/summary.csv" "$t/local/summary.csv" ||
   { echo "FAIL: the merged table differs from the local run"; exit 1; }
 echo "the Slurm array's merged table equals the local run ($(($(wc -l < "$t/local/summary.csv") - 1)) cases)"
