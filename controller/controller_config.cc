@@ -35,6 +35,7 @@ void ControllerConfig::Validate() const {
   Check("controller.integral_band", integral_band, 0.0, 1.0, "m", true);
   Check("controller.integral_limit", integral_limit, 0.0, 1.0, "");
   Check("controller.integral_deadzone", integral_deadzone, 0.0, 0.01, "m");
+  Check("controller.integral_preload", integral_preload, 0.0, 1.0, "");
   Check("controller.compression_bulk_modulus", compression.bulk_modulus, 1e7, 1e10, "Pa", true);
   Check("controller.compression.filter_s", compression.filter_s, 0.01, 100.0, "s");
   Check("controller.compression.moving_velocity", compression.moving_velocity, 0.0, 1.0, "m/s");

@@ -29,6 +29,8 @@ struct ControllerConfig {
     c.SetTransition(0.01);
     c.payload_adaptation = false;
     c.dynamic_pressure_model = false;
+    c.integral_in_slow_motion = false;
+    c.compression.enabled = false;
     return c;
   }
   // No period of its own: every block steps at kControlPeriod (controller/io/control_period.h).
@@ -49,18 +51,23 @@ struct ControllerConfig {
   // stick while the integral winds and then jump 2-3 mm past the reference,
   // again and again (tip x hunting by 2 mm; sweeps/configurations.yaml).
   std::array<double, 3> ki{15.0, 20.0, 0.5};
-  // Not in the paper either, and off by default: the integral also runs while the reference moves
-  // slower than 1 mm/s (the static compensation's change of the knuckle's reference through a
-  // motion, 0.05-0.3 mm/s, is slower than any valve beyond eq. 66's transition moves its cylinder:
-  // 0.01 / k_ff, 0.7 mm/s), and there a crossing does not reset it; it is reset when it pushes
-  // against the reference's direction. Off, the integral is reset at every crossing and such a
-  // reference is followed by stick and slip (0.25 mm of knuckle, 5-7 mm of tip). On, the motion's
-  // deviation falls (realistic lab path 10.1 -> 6.1 mm) but the cylinders come to rest at the
-  // path's end off their references, and the crane is still settling in the last 5 s (ideal lab
-  // path: tip range 0.28 -> 0.87 mm, reduction 99.16 -> 98.92%): docs/controller.md, "During the
-  // motion". At rest (below integral_rest_velocity) the crossing reset holds as before.
-  bool integral_in_slow_motion = false;
+  // Not in the paper either (off in its preset): while the path moves, the integral also runs where
+  // a cylinder's reference moves slower than 1 mm/s (the static compensation's change of the
+  // knuckle's reference through a motion, 0.05-0.3 mm/s, is slower than any valve beyond eq. 66's
+  // transition moves its cylinder: 0.01 / k_ff, 0.7 mm/s), and there a crossing does not reset it;
+  // it is reset when it pushes against the reference's direction. Off, the integral is reset at
+  // every crossing and such a reference is followed by stick and slip (0.25 mm of knuckle, 5-7 mm
+  // of tip). Before and after the path the rule at rest holds (the modified reference still steps
+  // there with the payload scale), and integral_preload starts it at the path's end:
+  // docs/controller.md, "During the motion".
+  bool integral_in_slow_motion = true;
   double integral_rest_velocity = 1e-5;  // [m/s]
+  // Not in the paper: at the path's end a cylinder off its reference (by more than the deadzone)
+  // has its integral set once to this share of the valve's opening edge (eq. 66's u~, or the
+  // deadband itself without eq. 66) less its proportional part, in the error's direction: from zero
+  // it would take u~ / (k_i e) to get there, 14 s at 50 um of main cylinder. 0.9: the narrowest
+  // valve the imperfection set has (Table 6 x 0.9) does not open on it. 0: off.
+  double integral_preload = 0.9;    // [-]
   double integral_band = 0.02;      // [m]
   double integral_limit = 0.3;      // [-], of the valve command
   double integral_deadzone = 1e-5;  // [m]
@@ -130,7 +137,7 @@ struct ControllerConfig {
   // calibration"). On, the static compensation fades in after the window, and the path must start
   // after that.
   StiffnessAdaptationConfig stiffness;
-  // Beyond the paper, off by default: the feedforward knows of the oil columns' compression
+  // Beyond the paper (off in its preset): the feedforward knows of the oil columns' compression
   // (controller/path/oil_compression.h).
   OilCompressionConfig compression;
   InverseActuator inverse = InverseActuator::kTable;

@@ -40,6 +40,7 @@ void DeflectionController::Reset() {
   held_scale_ = NAN;
   first_time_ = NAN;
   integral_ = {};
+  was_moving_ = false;
   out_ = ControllerOutput{};
 }
 
@@ -129,10 +130,25 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   std::array<double, 2> oil{};
   if (c.compression.enabled && c.position_control) oil = compression_.Step(s.position, s.p_a, s.p_b, velocity);
   std::array<double, 3> u{};
+  // Slow motion is a cylinder's during the path only: before and after it the modified reference
+  // still moves a little (the payload adaptation's scale at rest), and the cylinders are at rest.
+  const bool path_moves = s.time > path_.start() && s.time < path_.end();
+  const bool path_ends = !path_moves && was_moving_;  // the first step after it
+  was_moving_ = path_moves;
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
-      const bool rests = !c.integral_in_slow_motion || std::abs(velocity[i]) < c.integral_rest_velocity;
+      const bool rests =
+          !c.integral_in_slow_motion || !path_moves || std::abs(velocity[i]) < c.integral_rest_velocity;
+      if (path_ends && c.ki[i] > 0.0 && std::abs(e) > c.integral_deadzone && std::abs(e) < c.integral_band) {
+        // The path has ended with the cylinder off its reference: from zero the integral would need
+        // ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near the edge instead.
+        // Once: a crossing resets it to zero as at any rest. Never less than what it already pushes.
+        const Deadband& d = c.deadband[i];
+        const double edge = c.deadband_compensation ? d.transition : c.deadband_scale * (e > 0 ? d.out : -d.in);
+        const double push = std::clamp(c.integral_preload * edge - c.kp[i] * std::abs(e), 0.0, c.integral_limit);
+        if (integral_[i] * e <= 0.0 || std::abs(integral_[i]) < push) integral_[i] = std::copysign(push, e);
+      }
       if (c.ki[i] > 0.0 && std::abs(velocity[i]) < 1e-3 && std::abs(e) < c.integral_band) {
         if (rests ? e * integral_[i] < 0.0 : integral_[i] * velocity[i] < 0.0) {
           // At rest, the cylinder crossed its reference: what the integral holds pushes it further

@@ -14,6 +14,7 @@
 
 #include <unistd.h>
 
+#include "scenario/scenario.h"
 #include "sim/model.h"
 #include "studies/lockstep.h"
 
@@ -74,6 +75,50 @@ TEST(SlowMotion, IntegralHoldsTheValveAtItsEdgeInsteadOfStickAndSlip) {
   EXPECT_GT(before, 0.15) << "stick and slip: the integral thrown away at every crossing";
   EXPECT_LT(after, 0.06);
   std::filesystem::remove_all(dir);
+}
+
+// The largest |modified reference - position| of the knuckle [mm] over [from, to] s of a run.
+double KnuckleErrorMm(const RunResult& r, double from, double to) {
+  const auto& names = TraceColumns();
+  int x = -1, m = -1;
+  for (int i = 0; i < static_cast<int>(names.size()); ++i) {
+    if (std::string(names[i].name) == "x_knuckle_m") x = i;
+    if (std::string(names[i].name) == "modref_knuckle_m") m = i;
+  }
+  EXPECT_TRUE(x >= 0 && m >= 0);
+  double worst = 0.0;
+  for (size_t k = 0; k < r.time.size(); ++k) {
+    if (r.time[k] < from || r.time[k] > to) continue;
+    worst = std::max(worst, std::abs(r.columns[m][k] - r.columns[x][k]) * 1e3);
+  }
+  return worst;
+}
+
+// After the path the cylinders are at rest although the knuckle's modified reference still moves:
+// the payload adaptation's scale steps at rest, its reference by ~4 um at a time (0.4 mm/s for one
+// step), faster than integral_rest_velocity. Taken for slow motion, the integral was reset at
+// every step against its push and the knuckle stayed 0.15 mm off its reference for the last 19 s
+// (section 6's path, realistic transducers). At rest after the path the crossing reset holds.
+TEST(SlowMotion, AfterThePathTheIntegralClosesTheErrorWhileThePayloadScaleMoves) {
+  auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/realistic/lab-path.yaml");
+  const auto est = scenario::EstimatorFor(sc);
+  ASSERT_TRUE(est && est->payload_model());
+  sc.run.from = {0.395, 0.615, 4.0};  // section 6's path
+  sc.run.to = {0.445, 0.665, 2.0};
+  sc.run.path_duration = 0.0;
+  auto& c = sc.run.controller;
+  ASSERT_TRUE(c.static_compensation && c.payload_adaptation);
+  c.integral_in_slow_motion = true;
+  c.compression.enabled = true;
+  sc.run.duration = 34.0;
+  const auto model = sim::LoadModel(sim::DefaultModelPath(), sc.run.plugin_overrides);
+  const RunResult r = RunLockstep(model.get(), sc.run, &*est, "");
+  ASSERT_TRUE(r.completed) << r.failure;
+  const double end = sc.run.path_start + PathDuration(sc.run.from, sc.run.to, sc.run.speed_fraction);
+  const double after = KnuckleErrorMm(r, end + 5.0, sc.run.duration);
+  std::printf("[ figures  ] section 6's path, realistic: knuckle within %.3f mm of its reference from 5 s after the "
+              "path's end (%.1f s)\n", after, end);
+  EXPECT_LT(after, 0.05);
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ struct OilColumn {
 extern const std::array<OilColumn, 2> kNominalOilColumns;
 
 struct OilCompressionConfig {
-  bool enabled = false;          // off by default: measured, docs/controller.md "During the motion"
+  bool enabled = true;           // beyond the paper (off in its preset): docs/controller.md "During the motion"
   double bulk_modulus = 1.6e9;   // the oil's, hoses included, as the controller assumes it [Pa]
   double filter_s = 0.5;         // time constant of each of the two low-pass stages on the pressures [s]
   double moving_velocity = 1e-3; // below this reference velocity [m/s] the cylinder is at rest: none

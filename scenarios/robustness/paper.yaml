@@ -11,12 +11,10 @@ path:
   start: 0.5                     # s
   speed_fraction: 0.75
 controller:
+  preset: paper                  # ki [0, 0, 0], transition 0.01, no payload adaptation, none of what is beyond it
   position_control: true
   static_compensation: true
   dynamic_compensation: true
-  payload_adaptation: false
-  transition: 0.01
-  ki: [0, 0, 0]
   deadband_scale: 1.0
 # The transducers of scenarios/realistic/lab-path.yaml (docs/model.md, "Sensors"); the sweep
 # draws each case's noise seed and pressure offset.
