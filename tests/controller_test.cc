@@ -117,6 +117,51 @@ TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
   EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3 - 15.0 * 0.5e-3 * 0.01, 1e-12);
 }
 
+// At the path's end a cylinder 50 um short has its integral set once to integral_preload of eq.
+// 66's u~ less its proportional part; then it integrates as at any rest. Closed loop on a valve
+// with the deadband the controller assumes, the last 50 um take about 1 s instead of ~13
+// (u~ / (k_i e) from zero).
+double SecondsToClose(double preload, double* first_u_fb = nullptr) {
+  ControllerConfig cfg;  // k_p 15, k_i 15, u~ 0.01 on the main cylinder
+  cfg.integral_preload = preload;
+  DeflectionController c(cfg, nullptr);
+  const double target = 0.45, v_max = 1.0 / 30.16;
+  c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
+  const Deadband plant = cfg.deadband[0];
+  CraneState s;
+  for (int k = 0; k < 3000; ++k) {
+    s.time = k * 0.01;
+    if (k < 300) {  // on the path, then 50 um short at its end
+      s.position = c.Step(s).reference;
+      continue;
+    }
+    if (k == 300) s.position = {target - 50e-6, 0.6151, 3.0};
+    const auto& out = c.Step(s);
+    if (k == 300 && first_u_fb) *first_u_fb = out.u_fb[0];
+    if (std::abs(target - s.position[0]) < 1e-5) return s.time - 3.0;
+    const double u = out.command.u[0];
+    const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
+                        : u < plant.in ? (u - plant.in) / (1 + plant.in)
+                                       : 0.0;
+    s.position[0] += v_max * open * 0.01;
+  }
+  return INFINITY;
+}
+
+TEST(Controller, AtThePathsEndTheIntegralStartsNearTheValvesEdge) {
+  double u_preload = 0, u_none = 0;
+  const double with = SecondsToClose(0.9, &u_preload), without = SecondsToClose(0.0, &u_none);
+  std::printf("[ figures  ] 50 um at the path's end closed in %.2f s with the preload, %.2f s without\n", with,
+              without);
+  // The step after the end: k_p e + (0.9 u~ - k_p e) + k_i e dt; without, k_p e + k_i e dt and the
+  // little the slow final approach left (the cylinder a step behind its reference: 1.6e-6).
+  EXPECT_NEAR(u_preload, 0.9 * 0.01 + 15.0 * 50e-6 * 0.01, 1e-9);
+  EXPECT_NEAR(u_none, 15.0 * 50e-6 + 15.0 * 50e-6 * 0.01, 1e-5);
+  // To the valve's edge: 0.1 u~ / (k_i e) = 1.3 s against u~ / (k_i e) = 13.3 s, then the creep.
+  EXPECT_GT(without, 13.3);
+  EXPECT_LT(with, without - 10.0);
+}
+
 // A payload model with p0 = 100 bar and p1 = 130 bar everywhere (581 kg).
 PayloadModel FlatPayloadModel() {
   PayloadModel pm;
