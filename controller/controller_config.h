@@ -62,11 +62,12 @@ struct ControllerConfig {
   // docs/controller.md, "During the motion".
   bool integral_in_slow_motion = true;
   double integral_rest_velocity = 1e-5;  // [m/s]
-  // Not in the paper: at the path's end a cylinder off its reference (by more than the deadzone)
-  // has its integral set once to this share of the valve's opening edge (eq. 66's u~, or the
-  // deadband itself without eq. 66) less its proportional part, in the error's direction: from zero
-  // it would take u~ / (k_i e) to get there, 14 s at 50 um of main cylinder. 0.9: the narrowest
-  // valve the imperfection set has (Table 6 x 0.9) does not open on it. 0: off.
+  // Not in the paper: at the path's end, and at the end of the static compensation's fade-in, a
+  // cylinder off its reference (by more than the deadzone) has its integral set once to this share
+  // of the valve's opening edge (eq. 66's u~, or the deadband itself without eq. 66) less its
+  // proportional part, in the error's direction: from zero it would take u~ / (k_i e) to get there,
+  // 14 s at 50 um of main cylinder. 0.9: the narrowest valve the imperfection set has (Table 6 x
+  // 0.9) does not open on it. 0: off.
   double integral_preload = 0.9;    // [-]
   double integral_band = 0.02;      // [m]
   double integral_limit = 0.3;      // [-], of the valve command

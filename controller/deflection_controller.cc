@@ -41,6 +41,7 @@ void DeflectionController::Reset() {
   first_time_ = NAN;
   integral_ = {};
   was_moving_ = false;
+  fade_ended_ = false;
   out_ = ControllerOutput{};
 }
 
@@ -135,15 +136,22 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const bool path_moves = s.time > path_.start() && s.time < path_.end();
   const bool path_ends = !path_moves && was_moving_;  // the first step after it
   was_moving_ = path_moves;
+  // The static compensation's fade-in has ended (7 mm of knuckle in 2 s on the lab path): the other
+  // moment a reference stops a fast change, with the cylinder past it.
+  const double fade_end = (adapting ? c.stiffness.window_s : 0.0) + c.static_fade_in_s;
+  const bool fade_ends = c.static_compensation && compensator_ && !fade_ended_ && since_start >= fade_end;
+  if (fade_ends) fade_ended_ = true;
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
       const bool rests =
           !c.integral_in_slow_motion || !path_moves || std::abs(velocity[i]) < c.integral_rest_velocity;
-      if (path_ends && c.ki[i] > 0.0 && std::abs(e) > c.integral_deadzone && std::abs(e) < c.integral_band) {
-        // The path has ended with the cylinder off its reference: from zero the integral would need
-        // ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near the edge instead.
-        // Once: a crossing resets it to zero as at any rest. Never less than what it already pushes.
+      const bool off = std::abs(e) > c.integral_deadzone && std::abs(e) < c.integral_band;
+      if ((path_ends || fade_ends) && c.ki[i] > 0.0 && off) {
+        // The path (or the fade-in) has ended with the cylinder off its reference: from zero the
+        // integral would need ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near
+        // the edge instead. Once; then the usual rules (a crossing at rest, a push against the
+        // reference's direction in slow motion, resets it). Never less than what it already pushes.
         const Deadband& d = c.deadband[i];
         const double edge = c.deadband_compensation ? d.transition : c.deadband_scale * (e > 0 ? d.out : -d.in);
         const double push = std::clamp(c.integral_preload * edge - c.kp[i] * std::abs(e), 0.0, c.integral_limit);

@@ -93,6 +93,7 @@ class DeflectionController {
   std::array<double, 3> integral_{};  // ki times the integrated error [-]
   bool has_previous_ = false;
   bool was_moving_ = false;  // the path moved at the last step
+  bool fade_ended_ = false;  // the static compensation's fade-in has ended
   double p_load_filtered_ = 0.0;  // [bar]
   bool p_load_primed_ = false;
   double payload_scale_ = 1.0;    // the scale applied (payload adaptation) [-]

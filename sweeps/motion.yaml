@@ -1,9 +1,9 @@
 # Issue 24's targets for the motion (docs/controller.md, "During the motion"): with realistic
 # transducers (scenarios/realistic/lab-path.yaml), on section 7's path and section 6's, the tip
 # during the motion (verdict.motion_from, 3 s, to the path's end) within 5 mm of the unloaded run's
-# at every sample and within 2 mm RMS, with the settled reduction kept. Met on the sim path, not on
-# the lab path: crane batch exits 1 and lists it (on 2026-12-25: lab 5.40 / 1.69 mm, sim 4.23 / 1.10;
-# lab 9.35 / 3.84 and sim 5.16 / 2.82 before the defaults of that day; docs/controller.md).
+# at every sample and within 2 mm RMS, with the settled reduction kept. Met on both (exit 0) on
+# 2026-12-25: lab 3.16 / 1.23 mm, sim 4.22 / 1.10;
+# lab 9.35 / 3.84 and sim 5.16 / 2.82 before the defaults of that day (docs/controller.md).
 base: ../scenarios/realistic/lab-path.yaml
 spec:
   verdict: settled

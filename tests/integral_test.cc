@@ -1,0 +1,173 @@
+// The cylinder loops' integral action (not in the paper) against hand-computed cases, no MuJoCo: what
+// it closes, its deadzone and crossing reset, its preload at the path's and the fade-in's end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "controller/deflection_controller.h"
+#include "controller/estimator/estimator.h"
+
+#include "tests/small_network.h"
+
+namespace crane::controller {
+namespace {
+
+using test::SmallNetwork;
+
+// A cylinder behind a valve whose deadband is wider than the Table 6 value
+// eq. 66 inverts: velocity = v_max * (the opening beyond the plant's
+// deadband). The proportional loop stops short of its reference, by at most
+// the error whose eq. 66 command just reaches the plant's deadband,
+// (1.1 - 1) 0.24 / (1 - 0.24) / k_p = 2.1 mm; the integral action (not in
+// the paper) closes the gap.
+double SettledError(const std::array<double, 3>& ki, double plant_scale) {
+  ControllerConfig cfg;
+  cfg.ki = ki;
+  DeflectionController c(cfg, nullptr);
+  const double target = 0.45, v_max = 1.0 / 30.16;  // main cylinder, 1/k_ff of Table 7 [m/s]
+  c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
+  const Deadband plant{cfg.deadband[0].out * plant_scale, cfg.deadband[0].in * plant_scale, 0.0};
+  CraneState s;
+  s.position = {0.40, 0.6151, 3.0};
+  for (int k = 0; k < 2500; ++k) {  // 3 s of path, 22 s of rest
+    s.time = k * 0.01;
+    const double u = c.Step(s).command.u[0];
+    const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
+                        : u < plant.in ? (u - plant.in) / (1 + plant.in)
+                                       : 0.0;
+    s.position[0] += v_max * open * 0.01;
+  }
+  return target - s.position[0];
+}
+
+TEST(Controller, IntegralActionClosesTheGapAWiderDeadbandLeaves) {
+  const double p_only = SettledError({0, 0, 0}, 1.1);
+  const double with_i = SettledError({7.5, 10, 1}, 1.1);
+  EXPECT_GT(p_only, 0.3e-3) << "a gap the proportional loop cannot close";
+  EXPECT_LT(p_only, 0.1 * 0.24 / 0.76 / 15.0 + 1e-6);
+  // The integral creeps (its rate is k_i times the error): after 22 s of rest
+  // it has closed most of the gap, here 0.73 -> 0.11 mm.
+  EXPECT_LT(std::abs(with_i), 0.2 * p_only) << "p only " << p_only;
+  // With the deadband the controller assumes, both settle on the reference.
+  EXPECT_LT(std::abs(SettledError({0, 0, 0}, 1.0)), 0.1e-3);
+  EXPECT_LT(std::abs(SettledError({7.5, 10, 1}, 1.0)), 0.1e-3);
+}
+
+// The integral holds within its dead zone, and is reset when the cylinder
+// crosses its reference: a valve opens sharply past its deadband, and an
+// integral wound up while the cylinder crept would carry it on past.
+TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
+  ControllerConfig cfg;
+  cfg.ki = {15, 20, 2};
+  cfg.integral_deadzone = 1e-5;
+  DeflectionController c(cfg, nullptr);
+  const std::array<double, 3> at{0.45, 0.6151, 3.0};
+  c.SetPath(Trajectory(at, at, 0.0, 1.0));  // resting reference
+  CraneState s;
+  s.position = at;
+  s.position[0] = at[0] - 1e-3;  // 1 mm short
+  double u_fb = 0;
+  for (int k = 0; k < 100; ++k) {
+    s.time = k * 0.01;
+    u_fb = c.Step(s).u_fb[0];
+  }
+  // 1 s of a 1 mm error: k_p e + k_i e t = 15e-3 + 15e-3 (the first step integrates too).
+  EXPECT_NEAR(u_fb, 15.0 * 1e-3 + 15.0 * 1e-3 * 1.0, 1e-9);
+  // Within the dead zone the integral holds what it has.
+  s.position[0] = at[0] - 5e-6;
+  s.time = 1.00;
+  const double held = c.Step(s).u_fb[0] - 15.0 * 5e-6;
+  s.time = 1.01;
+  EXPECT_NEAR(c.Step(s).u_fb[0] - 15.0 * 5e-6, held, 1e-12);
+  EXPECT_NEAR(held, 15e-3, 1e-9);
+  // Past the reference: the integral is gone, only the proportional term is left.
+  s.position[0] = at[0] + 0.5e-3;
+  s.time = 1.02;
+  EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3, 1e-12);
+  // And it integrates again from zero, the other way.
+  s.time = 1.03;
+  EXPECT_NEAR(c.Step(s).u_fb[0], -15.0 * 0.5e-3 - 15.0 * 0.5e-3 * 0.01, 1e-12);
+}
+
+// At the path's end a cylinder 50 um short has its integral set once to integral_preload of eq.
+// 66's u~ less its proportional part; then it integrates as at any rest. Closed loop on a valve
+// with the deadband the controller assumes, the last 50 um take about 1 s instead of ~13
+// (u~ / (k_i e) from zero).
+double SecondsToClose(double preload, double* first_u_fb = nullptr) {
+  ControllerConfig cfg;  // k_p 15, k_i 15, u~ 0.01 on the main cylinder
+  cfg.integral_preload = preload;
+  DeflectionController c(cfg, nullptr);
+  const double target = 0.45, v_max = 1.0 / 30.16;
+  c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
+  const Deadband plant = cfg.deadband[0];
+  CraneState s;
+  for (int k = 0; k < 3000; ++k) {
+    s.time = k * 0.01;
+    if (k < 300) {  // on the path, then 50 um short at its end
+      s.position = c.Step(s).reference;
+      continue;
+    }
+    if (k == 300) s.position = {target - 50e-6, 0.6151, 3.0};
+    const auto& out = c.Step(s);
+    if (k == 300 && first_u_fb) *first_u_fb = out.u_fb[0];
+    if (std::abs(target - s.position[0]) < 1e-5) return s.time - 3.0;
+    const double u = out.command.u[0];
+    const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
+                        : u < plant.in ? (u - plant.in) / (1 + plant.in)
+                                       : 0.0;
+    s.position[0] += v_max * open * 0.01;
+  }
+  return INFINITY;
+}
+
+TEST(Controller, AtThePathsEndTheIntegralStartsNearTheValvesEdge) {
+  double u_preload = 0, u_none = 0;
+  const double with = SecondsToClose(0.9, &u_preload), without = SecondsToClose(0.0, &u_none);
+  std::printf("[ figures  ] 50 um at the path's end closed in %.2f s with the preload, %.2f s without\n", with,
+              without);
+  // The step after the end: k_p e + (0.9 u~ - k_p e) + k_i e dt; without, k_p e + k_i e dt and the
+  // little the slow final approach left (the cylinder a step behind its reference: 1.6e-6).
+  EXPECT_NEAR(u_preload, 0.9 * 0.01 + 15.0 * 50e-6 * 0.01, 1e-9);
+  EXPECT_NEAR(u_none, 15.0 * 50e-6 + 15.0 * 50e-6 * 0.01, 1e-5);
+  // To the valve's edge: 0.1 u~ / (k_i e) = 1.3 s against u~ / (k_i e) = 13.3 s, then the creep.
+  EXPECT_GT(without, 13.3);
+  EXPECT_LT(with, without - 10.0);
+}
+
+// The static compensation's fade-in (2 s) moves the knuckle's reference by millimetres; a knuckle it
+// leaves 0.1 mm past has its integral set once near the valve's edge, as at the path's end.
+double KnuckleFeedbackAfterTheFadeIn(double preload) {
+  const DeflectionEstimator e(SmallNetwork(), {}, std::nullopt);
+  ControllerConfig cfg;
+  cfg.static_compensation = true;
+  cfg.dynamic_compensation = cfg.payload_adaptation = false;
+  cfg.integral_preload = preload;
+  DeflectionController c(cfg, controller::NominalGeometry(), &e);
+  const std::array<double, 3> at{0.4869, 0.6161, 2.015};
+  c.SetPath(Trajectory(at, at, 0.5, 30.0));  // a hold: the path "moves" until 30.5 s
+  CraneState s;
+  s.position = at;
+  double u_fb = NAN;
+  for (int k = 0; k <= 200; ++k) {
+    s.time = k * 0.01;
+    const auto& out = c.Step(s);
+    u_fb = out.u_fb[1];
+    s.position = out.modified_reference;  // on the reference at every step until the fade's end ...
+    if (k == 199) s.position[1] += 1e-4;  // ... which it passes by 0.1 mm
+  }
+  return u_fb;
+}
+
+TEST(Controller, AtTheFadeInsEndTheIntegralStartsNearTheValvesEdge) {
+  const double e = -1e-4, kp = 20.0, ki = 20.0;
+  // The step at 2 s: k_p e + (-(0.9 u~ - k_p |e|)) + k_i e dt (e within 1e-10 m of -0.1 mm: the
+  // fade's last step).
+  EXPECT_NEAR(KnuckleFeedbackAfterTheFadeIn(0.9), -0.9 * 0.01 + ki * e * 0.01, 1e-8);
+  // Without: the proportional part and what the steps before left (the reference a step ahead).
+  EXPECT_NEAR(KnuckleFeedbackAfterTheFadeIn(0.0), kp * e, 5e-4);
+}
+
+}  // namespace
+}  // namespace crane::controller
