@@ -38,7 +38,6 @@ void ControllerConfig::Validate() const {
   Check("controller.integral_preload", integral_preload, 0.0, 1.0, "");
   Check("controller.compression_bulk_modulus", compression.bulk_modulus, 1e7, 1e10, "Pa", true);
   Check("controller.compression.filter_s", compression.filter_s, 0.01, 100.0, "s");
-  Check("controller.compression.moving_velocity", compression.moving_velocity, 0.0, 1.0, "m/s");
   Check("controller.integral_rest_velocity", integral_rest_velocity, 0.0, 1e-3, "m/s");
   Check("controller.k_pl", k_pl, 0.0, 1.0, "1/bar");
   for (int i = 0; i < 3; ++i) {

@@ -143,14 +143,22 @@ struct ControllerConfig {
   OilCompressionConfig compression;
   InverseActuator inverse = InverseActuator::kTable;
 
-  // Throws InputError naming the first value out of its range by its scenario key
-  // ("controller.kp[1]: -1 is outside [0, 1000] 1/m"; a field no scenario sets by its name).
-  // Every path that builds a controller calls it (the controller's constructor included), so
-  // no configuration from a file, an option or a study reaches the loop unchecked.
   // Whether the stiffness adaptation acts: it scales the static compensation, which acts through
   // the position loops; without either there is no window, no pulse and no scale.
   bool AdaptsStiffness() const { return stiffness.enabled && static_compensation && position_control; }
 
+  // Valve i's deadband as the controller believes it: Table 6's scaled by deadband_scale.
+  Deadband ValveDeadband(int i) const {
+    Deadband d = deadband[i];
+    d.out *= deadband_scale;
+    d.in *= deadband_scale;
+    return d;
+  }
+
+  // Throws InputError naming the first value out of its range by its scenario key
+  // ("controller.kp[1]: -1 is outside [0, 1000] 1/m"; a field no scenario sets by its name).
+  // Every path that builds a controller calls it (the controller's constructor included), so
+  // no configuration from a file, an option or a study reaches the loop unchecked.
   void Validate() const;
 };
 

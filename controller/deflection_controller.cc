@@ -13,7 +13,7 @@ DeflectionController::DeflectionController(const ControllerConfig& config, const
                                            const DeflectionEstimator* estimator)
     : config_(config), geometry_(geometry), bandpass_(kControlPeriod), dynamic_bandpass_(kControlPeriod),
       identifier_(kControlPeriod, config.identification), stiffness_(config.stiffness),
-      compression_(kControlPeriod, config.compression),
+      p_load_filter_(kControlPeriod, config.payload_filter_s), compression_(kControlPeriod, config.compression),
       estimator_(estimator) {
   config_.Validate();  // whoever built the configuration (a file, an option, a study)
   if (estimator) compensator_.emplace(geometry, *estimator, config.inverse);
@@ -34,7 +34,7 @@ void DeflectionController::Reset() {
   stiffness_.Reset();
   compression_.Reset();
   has_previous_ = false;
-  p_load_primed_ = false;
+  p_load_filter_.Reset();
   payload_scale_primed_ = false;
   payload_scale_ = 1.0;
   held_scale_ = NAN;
@@ -70,18 +70,15 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const double band = bandpass_.Step(out_.p_load_bar, out_.omega_f);             // eq. 59-62
   // For the payload estimate: the load pressure less its bandpassed part (a notch at the first
   // mode: the bandpass has gain 1 and no phase at omega_f), low-passed.
-  const double k = kControlPeriod / (c.payload_filter_s + kControlPeriod);
-  const double p_static = out_.p_load_bar - (c.payload_notch ? band : 0.0);
-  p_load_filtered_ = p_load_primed_ ? p_load_filtered_ + k * (p_static - p_load_filtered_) : p_static;
-  p_load_primed_ = true;
+  const double p_load_filtered = p_load_filter_.Step(out_.p_load_bar - (c.payload_notch ? band : 0.0));
   out_.payload_kg = out_.payload_target = NAN;
   if (c.payload_adaptation && estimator_ && estimator_->payload_model()) {
     const auto& pm = *estimator_->payload_model();
-    out_.payload_kg = pm.Payload(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]), p_load_filtered_);
+    out_.payload_kg = pm.Payload(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]), p_load_filtered);
     const double target = std::clamp(out_.payload_kg / pm.payload_kg, 0.0, 1.5);
     out_.payload_target = target;
-    const bool resting = std::abs(ref.velocity[0]) < 1e-3 && std::abs(ref.velocity[1]) < 1e-3 &&
-                         std::abs(ref.velocity[2]) < 1e-3;
+    const bool resting = std::abs(ref.velocity[0]) < kMovingReference &&
+                         std::abs(ref.velocity[1]) < kMovingReference && std::abs(ref.velocity[2]) < kMovingReference;
     if (std::isfinite(held_scale_)) {
       payload_scale_ = held_scale_;  // the loop opened
       payload_scale_primed_ = true;
@@ -131,8 +128,6 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   std::array<double, 2> oil{};
   if (c.compression.enabled && c.position_control) oil = compression_.Step(s.position, s.p_a, s.p_b, velocity);
   std::array<double, 3> u{};
-  // Slow motion is a cylinder's during the path only: before and after it the modified reference
-  // still moves a little (the payload adaptation's scale at rest), and the cylinders are at rest.
   const bool path_moves = s.time > path_.start() && s.time < path_.end();
   const bool path_ends = !path_moves && was_moving_;  // the first step after it
   was_moving_ = path_moves;
@@ -144,32 +139,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
-      const bool rests =
-          !c.integral_in_slow_motion || !path_moves || std::abs(velocity[i]) < c.integral_rest_velocity;
-      const bool off = std::abs(e) > c.integral_deadzone && std::abs(e) < c.integral_band;
-      if ((path_ends || fade_ends) && c.ki[i] > 0.0 && off) {
-        // The path (or the fade-in) has ended with the cylinder off its reference: from zero the
-        // integral would need ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near
-        // the edge instead. Once; then the usual rules (a crossing at rest, a push against the
-        // reference's direction in slow motion, resets it). Never less than what it already pushes.
-        const Deadband& d = c.deadband[i];
-        const double edge = c.deadband_compensation ? d.transition : c.deadband_scale * (e > 0 ? d.out : -d.in);
-        const double push = std::clamp(c.integral_preload * edge - c.kp[i] * std::abs(e), 0.0, c.integral_limit);
-        if (integral_[i] * e <= 0.0 || std::abs(integral_[i]) < push) integral_[i] = std::copysign(push, e);
-      }
-      if (c.ki[i] > 0.0 && std::abs(velocity[i]) < 1e-3 && std::abs(e) < c.integral_band) {
-        if (rests ? e * integral_[i] < 0.0 : integral_[i] * velocity[i] < 0.0) {
-          // At rest, the cylinder crossed its reference: what the integral holds pushes it further
-          // on (a valve opens sharply past its deadband, the integral winds up while it creeps).
-          // In slow motion it holds the valve at its opening edge in the direction of motion, and
-          // a crossing is the cylinder catching up; pushing the other way, it is stale.
-          integral_[i] = 0.0;
-        } else if (std::abs(e) > c.integral_deadzone) {
-          integral_[i] = std::clamp(integral_[i] + c.ki[i] * e * kControlPeriod, -c.integral_limit, c.integral_limit);
-        }
-      } else if (std::abs(velocity[i]) >= 1e-3) {
-        integral_[i] = 0.0;  // a moving reference: the proportional loop and the feedforward track it
-      }
+      if (c.ki[i] > 0.0) StepIntegral(i, e, velocity[i], path_moves, path_ends || fade_ends);
       out_.u_fb[i] = c.kp[i] * e + integral_[i];
       const double metered = velocity[i] - (i < 2 ? oil[i] : 0.0);
       out_.u_ff[i] = (velocity[i] >= 0.0 ? c.kff_out[i] : c.kff_in[i]) * metered;
@@ -205,12 +175,40 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);
-    Deadband d = c.deadband[i];
-    d.out *= c.deadband_scale;
-    d.in *= c.deadband_scale;
-    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(d, v) : v, -1.0, 1.0);
+    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(c.ValveDeadband(i), v) : v, -1.0, 1.0);
   }
   return out_;
+}
+
+void DeflectionController::StepIntegral(int i, double e, double velocity, bool path_moves, bool settles) {
+  const auto& c = config_;
+  double& integral = integral_[i];
+  if (std::abs(velocity) >= kMovingReference) {
+    integral = 0.0;  // a moving reference: the proportional loop and the feedforward track it
+    return;
+  }
+  if (std::abs(e) >= c.integral_band) return;
+  if (settles && std::abs(e) > c.integral_deadzone) {
+    // The path (or the fade-in) has ended with the cylinder off its reference: from zero the
+    // integral would need ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near
+    // the edge instead. Once; then the usual rules (a crossing at rest, a push against the
+    // reference's direction in slow motion, resets it). Never less than what it already pushes.
+    const double edge = OpeningCommand(c.ValveDeadband(i), c.deadband_compensation, e);
+    const double push = std::clamp(c.integral_preload * edge - c.kp[i] * std::abs(e), 0.0, c.integral_limit);
+    if (integral * e <= 0.0 || std::abs(integral) < push) integral = std::copysign(push, e);
+  }
+  // Slow motion is a cylinder's during the path only: before and after it the modified reference
+  // still moves a little (the payload adaptation's scale at rest), and the cylinders are at rest.
+  const bool rests = !c.integral_in_slow_motion || !path_moves || std::abs(velocity) < c.integral_rest_velocity;
+  if (rests ? e * integral < 0.0 : integral * velocity < 0.0) {
+    // At rest, the cylinder crossed its reference: what the integral holds pushes it further on (a
+    // valve opens sharply past its deadband, the integral winds up while it creeps). In slow
+    // motion it holds the valve at its opening edge in the direction of motion, and a crossing is
+    // the cylinder catching up; pushing the other way, it is stale.
+    integral = 0.0;
+  } else if (std::abs(e) > c.integral_deadzone) {
+    integral = std::clamp(integral + c.ki[i] * e * kControlPeriod, -c.integral_limit, c.integral_limit);
+  }
 }
 
 }  // namespace crane::controller

@@ -19,6 +19,7 @@
 #include "controller/estimator/estimator.h"
 #include "controller/filter/bandpass.h"
 #include "controller/filter/frequency_identifier.h"
+#include "controller/filter/low_pass.h"
 #include "controller/io/crane_io.h"
 #include "controller/kinematics/nominal.h"
 #include "controller/paper_parameters.h"
@@ -66,7 +67,6 @@ class DeflectionController {
   const ControllerOutput& Step(const CraneState& state);
 
   const ControllerConfig& config() const { return config_; }
-  ControllerConfig& config() { return config_; }
 
   const StiffnessAdaptation& stiffness() const { return stiffness_; }
 
@@ -75,6 +75,10 @@ class DeflectionController {
   void HoldPayloadScale(double scale) { held_scale_ = scale; }
 
  private:
+  // Cylinder i's integral for one step at error e [m] and reference velocity [m/s]; `settles`: the
+  // path or the static compensation's fade-in has just ended (integral_preload).
+  void StepIntegral(int i, double e, double velocity, bool path_moves, bool settles);
+
   ControllerConfig config_;
   kinematics::CraneGeometry geometry_;
   std::optional<StaticCompensator> compensator_;
@@ -86,6 +90,7 @@ class DeflectionController {
   double model_pressure_ = 0.0;  // the model's static load pressure's change since the first step [bar]
   FrequencyIdentifier identifier_;
   StiffnessAdaptation stiffness_;
+  LowPass p_load_filter_;  // the payload estimate's load pressure [bar]
   OilCompression compression_;
   ControllerOutput out_;
   const DeflectionEstimator* estimator_;
@@ -94,8 +99,6 @@ class DeflectionController {
   bool has_previous_ = false;
   bool was_moving_ = false;  // the path moved at the last step
   bool fade_ended_ = false;  // the static compensation's fade-in has ended
-  double p_load_filtered_ = 0.0;  // [bar]
-  bool p_load_primed_ = false;
   double payload_scale_ = 1.0;    // the scale applied (payload adaptation) [-]
   bool payload_scale_primed_ = false;
   double held_scale_ = NAN;       // HoldPayloadScale's, NaN: not held

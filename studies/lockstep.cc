@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <stdexcept>
 
 #include "core/atomic_file.h"
 #include "sim/analysis.h"
@@ -48,6 +49,14 @@ const std::vector<TraceColumn>& TraceColumns() {
       {"u_comp", 9},               {"u_main", 9},             {"u_knuckle", 9},          {"u_telescope", 9},
       {"payload_estimate_kg", 6}};
   return columns;
+}
+
+const std::vector<double>& Column(const RunResult& r, std::string_view name) {
+  const auto& columns = TraceColumns();
+  for (size_t i = 0; i < columns.size() && i < r.columns.size(); ++i) {
+    if (name == columns[i].name) return r.columns[i];
+  }
+  throw std::out_of_range(fmt::format("the run's trace has no column '{}'", name));
 }
 
 RunResult RunLockstep(const std::string& model_path, const RunSpec& spec,

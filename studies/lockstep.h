@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "controller/deflection_controller.h"
@@ -51,6 +52,10 @@ struct RunResult {
   double window = scenario::VerdictSpec{}.window;  // the spec's verdict.window: every final value's [s]
   metrics::RunVerdict verdict;        // settled, limit_cycle, ... (metrics/verdict.h); ok() = settled
 };
+
+// The trace's column `name` (TraceColumns()) of a run, unrounded; std::out_of_range for a name the
+// trace has not.
+const std::vector<double>& Column(const RunResult& r, std::string_view name);
 
 // Runs one spec on its own copy of the model at `model_path`, writing the
 // CSV to `csv_path` ("" to skip). Throws InputError for a bad model.

@@ -18,6 +18,10 @@ pids+=($!)
 for _ in $(seq 1 100); do [ -s "$t/display" ] && break; sleep 0.1; done
 [ -s "$t/display" ] || fail "Xvfb did not start: $(cat "$t/xvfb.log")"
 export DISPLAY=":$(head -1 "$t/display")"
+# The server answers before the viewer starts (bounded): a viewer that cannot open the display is then
+# the viewer's failure, and one whose server died says so with the server's log.
+for _ in $(seq 1 100); do xwd -root -silent > /dev/null 2>&1 && break; sleep 0.1; done
+xwd -root -silent > /dev/null 2>&1 || fail "Xvfb on $DISPLAY does not answer: $(tail -5 "$t/xvfb.log")"
 LIBGL_ALWAYS_SOFTWARE=1 bash "$root/scripts/view.sh" --seconds 120 > "$t/view.log" 2>&1 &
 pids+=($!)
 # Screenshots until one shows the crane: its booms' orange (r > 150, g 60-170, b < 90) on more than
@@ -25,7 +29,10 @@ pids+=($!)
 # frames are slow on a loaded machine).
 orange=0
 for i in $(seq 1 90); do
-  if ! kill -0 "${pids[-1]}" 2> /dev/null; then fail "the viewer exited: $(tail -5 "$t/view.log")"; fi
+  if ! kill -0 "${pids[-1]}" 2> /dev/null; then
+    server=$(kill -0 "${pids[0]}" 2> /dev/null && echo running || echo gone)
+    fail "the viewer exited: $(tail -5 "$t/view.log"); Xvfb on $DISPLAY, $server: $(tail -5 "$t/xvfb.log")"
+  fi
   if xwd -root -silent > "$t/shot.xwd" 2> /dev/null &&
      ffmpeg -loglevel error -y -f xwd_pipe -i "$t/shot.xwd" -f rawvideo -pix_fmt rgb24 "$t/shot.rgb" 2> /dev/null; then
     orange=$("$python" -c "import sys, numpy as np; a = np.fromfile(sys.argv[1], np.uint8).reshape(-1, 3).astype(int); \

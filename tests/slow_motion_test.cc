@@ -4,15 +4,10 @@
 // the transition 0.01), on the simulated crane, ideal sensors, no compensators.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
-#include <vector>
-
-#include <unistd.h>
+#include <stdexcept>
 
 #include "scenario/scenario.h"
 #include "sim/model.h"
@@ -21,37 +16,23 @@
 namespace crane::studies {
 namespace {
 
-// Largest |x_knuckle - ref_knuckle| [mm] over [from, to] s of a run's CSV.
-double KnuckleLagMm(const std::string& csv, double from, double to) {
-  std::ifstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  for (std::stringstream h(line); std::getline(h, line, ',');) names.push_back(line);
-  int t = -1, x = -1, r = -1;
-  for (int i = 0; i < static_cast<int>(names.size()); ++i) {
-    if (names[i] == "time_s") t = i;
-    if (names[i] == "x_knuckle_m") x = i;
-    if (names[i] == "ref_knuckle_m") r = i;
-  }
-  EXPECT_TRUE(t >= 0 && x >= 0 && r >= 0) << csv;
+// Largest |x_knuckle - reference| [mm] over [from, to] s of a run, the reference one of its trace's
+// columns (ref_knuckle_m, modref_knuckle_m).
+double KnuckleErrorMm(const RunResult& r, const char* reference, double from, double to) {
+  const auto &x = Column(r, "x_knuckle_m"), &ref = Column(r, reference);
   double worst = 0.0;
   int rows = 0;
-  while (std::getline(in, line)) {
-    std::vector<double> v;
-    for (std::stringstream s(line); std::getline(s, line, ',');) v.push_back(std::stod(line));
-    if (v[t] < from || v[t] > to) continue;
-    worst = std::max(worst, std::abs(v[x] - v[r]) * 1e3);
+  for (size_t k = 0; k < r.time.size(); ++k) {
+    if (r.time[k] < from || r.time[k] > to) continue;
+    worst = std::max(worst, std::abs(x[k] - ref[k]) * 1e3);
     ++rows;
   }
-  EXPECT_GT(rows, 100) << csv;
+  EXPECT_GT(rows, 100) << r.name;
   return worst;
 }
 
 TEST(SlowMotion, IntegralHoldsTheValveAtItsEdgeInsteadOfStickAndSlip) {
   const auto model = sim::LoadModel(sim::DefaultModelPath(), {});
-  const auto dir = std::filesystem::temp_directory_path() / ("crane-slow-motion-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
   auto lag = [&](bool slow) {
     RunSpec s;
     s.name = slow ? "slow" : "rest-only";
@@ -63,35 +44,17 @@ TEST(SlowMotion, IntegralHoldsTheValveAtItsEdgeInsteadOfStickAndSlip) {
     s.duration = 22.0;
     s.controller.static_compensation = s.controller.dynamic_compensation = false;
     s.controller.integral_in_slow_motion = slow;
-    const std::string csv = (dir / (s.name + ".csv")).string();
-    const auto r = RunLockstep(model.get(), s, nullptr, csv);
+    const auto r = RunLockstep(model.get(), s, nullptr, "");
     EXPECT_TRUE(r.completed) << r.failure;
+    EXPECT_THROW(Column(r, "x_knuckle"), std::out_of_range) << "a column the trace has not";
     // From 8 s: the integral has found the valve's edge once (the first 0.2 mm are the same).
-    return KnuckleLagMm(csv, 8.0, 14.0);
+    return KnuckleErrorMm(r, "ref_knuckle_m", 8.0, 14.0);
   };
   const double before = lag(false), after = lag(true);
   std::printf("[ figures  ] knuckle at 0.2 mm/s, 8-14 s: lag up to %.3f mm reset at every crossing, %.3f mm with "
               "the integral in slow motion\n", before, after);
   EXPECT_GT(before, 0.15) << "stick and slip: the integral thrown away at every crossing";
   EXPECT_LT(after, 0.06);
-  std::filesystem::remove_all(dir);
-}
-
-// The largest |modified reference - position| of the knuckle [mm] over [from, to] s of a run.
-double KnuckleErrorMm(const RunResult& r, double from, double to) {
-  const auto& names = TraceColumns();
-  int x = -1, m = -1;
-  for (int i = 0; i < static_cast<int>(names.size()); ++i) {
-    if (std::string(names[i].name) == "x_knuckle_m") x = i;
-    if (std::string(names[i].name) == "modref_knuckle_m") m = i;
-  }
-  EXPECT_TRUE(x >= 0 && m >= 0);
-  double worst = 0.0;
-  for (size_t k = 0; k < r.time.size(); ++k) {
-    if (r.time[k] < from || r.time[k] > to) continue;
-    worst = std::max(worst, std::abs(r.columns[m][k] - r.columns[x][k]) * 1e3);
-  }
-  return worst;
 }
 
 // After the path the cylinders are at rest although the knuckle's modified reference still moves:
@@ -115,7 +78,7 @@ TEST(SlowMotion, AfterThePathTheIntegralClosesTheErrorWhileThePayloadScaleMoves)
   const RunResult r = RunLockstep(model.get(), sc.run, &*est, "");
   ASSERT_TRUE(r.completed) << r.failure;
   const double end = sc.run.path_start + PathDuration(sc.run.from, sc.run.to, sc.run.speed_fraction);
-  const double after = KnuckleErrorMm(r, end + 5.0, sc.run.duration);
+  const double after = KnuckleErrorMm(r, "modref_knuckle_m", end + 5.0, sc.run.duration);
   std::printf("[ figures  ] section 6's path, realistic: knuckle within %.3f mm of its reference from 5 s after the "
               "path's end (%.1f s)\n", after, end);
   EXPECT_LT(after, 0.05);

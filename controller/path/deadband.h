@@ -22,6 +22,13 @@ constexpr Deadband WithTransition(Deadband d, double transition) {
   return d;
 }
 
+// The command at which the valve `d` describes begins to open in the direction of `sign` (> 0: out):
+// through eq. 66, its transition u~ (eq. 66 maps u~ onto the deadband's edge); without it, the
+// deadband itself.
+inline double OpeningCommand(const Deadband& d, bool through_eq66, double sign) {
+  return through_eq66 ? d.transition : (sign > 0 ? d.out : -d.in);
+}
+
 // u -> u-hat, eq. 66 (continuous; 0 at 0).
 inline double CompensateDeadband(const Deadband& d, double u) {
   if (u > 0) return std::min(d.out + (1.0 - d.out) * u, d.out / d.transition * u);

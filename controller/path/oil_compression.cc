@@ -6,6 +6,7 @@
 
 #include "controller/kinematics/nominal.h"
 #include "controller/paper_parameters.h"
+#include "controller/path/trajectory.h"
 
 namespace crane::controller {
 namespace {
@@ -21,34 +22,42 @@ const std::array<OilColumn, 2> kNominalOilColumns{{
      kKnuckleCylinder.max_position},
 }};
 
-OilCompression::OilCompression(double period, const OilCompressionConfig& c) : period_(period), c_(c) {}
+OilCompression::OilCompression(double period, const OilCompressionConfig& c)
+    : period_(period), c_(c), stages_([&] {
+        const Stages s{LowPass(period, c.filter_s), LowPass(period, c.filter_s)};
+        return std::array<std::array<Stages, 2>, 2>{{{s, s}, {s, s}}};
+      }()) {}
 
-void OilCompression::Reset() { primed_ = false; }
+void OilCompression::Reset() {
+  for (auto& cylinder : stages_) {
+    for (auto& side : cylinder) {
+      side.first.Reset();
+      side.second.Reset();
+    }
+  }
+}
 
 std::array<double, 2> OilCompression::Step(const std::array<double, 3>& position, const std::array<double, 3>& p_a,
                                            const std::array<double, 3>& p_b, const std::array<double, 3>& velocity) {
-  const double k = period_ / (c_.filter_s + period_);
   std::array<double, 2> v{};
   for (int i = 0; i < 2; ++i) {
     const std::array<double, 2> p{p_a[i], p_b[i]};
     std::array<double, 2> rate{};
     for (int side = 0; side < 2; ++side) {
-      if (!primed_) stage1_[i][side] = stage2_[i][side] = p[side];  // from rest: no step
-      stage1_[i][side] += k * (p[side] - stage1_[i][side]);
-      const double before = stage2_[i][side];
-      stage2_[i][side] += k * (stage1_[i][side] - stage2_[i][side]);
-      rate[side] = (stage2_[i][side] - before) / period_;
+      Stages& f = stages_[i][side];
+      const double first = f.first.Step(p[side]);
+      const double before = f.second.primed() ? f.second.value() : first;  // from rest: no step
+      rate[side] = (f.second.Step(first) - before) / period_;
     }
     const OilColumn& o = kNominalOilColumns[i];
     const double s = std::clamp(position[i] - o.min_position, 0.0, o.max_position - o.min_position);
-    if (velocity[i] >= c_.moving_velocity) {  // metered into a: its oil expands as p_a falls
+    if (velocity[i] >= kMovingReference) {  // metered into a: its oil expands as p_a falls
       v[i] = -(o.dead_a + o.area_a * s) / (c_.bulk_modulus * o.area_a) * rate[0];
-    } else if (velocity[i] <= -c_.moving_velocity) {  // metered into b
+    } else if (velocity[i] <= -kMovingReference) {  // metered into b
       const double stroke = o.max_position - o.min_position;
       v[i] = (o.dead_b + o.area_b * (stroke - s)) / (c_.bulk_modulus * o.area_b) * rate[1];
     }
   }
-  primed_ = true;
   return v;
 }
 

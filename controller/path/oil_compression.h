@@ -11,6 +11,8 @@
 
 #include <array>
 
+#include "controller/filter/low_pass.h"
+
 namespace crane::controller {
 
 // One cylinder's oil columns as the controller assumes them.
@@ -30,7 +32,6 @@ struct OilCompressionConfig {
   bool enabled = true;           // beyond the paper (off in its preset): docs/controller.md "During the motion"
   double bulk_modulus = 1.6e9;   // the oil's, hoses included, as the controller assumes it [Pa]
   double filter_s = 0.5;         // time constant of each of the two low-pass stages on the pressures [s]
-  double moving_velocity = 1e-3; // below this reference velocity [m/s] the cylinder is at rest: none
 };
 
 class OilCompression {
@@ -38,16 +39,18 @@ class OilCompression {
   OilCompression(double period, const OilCompressionConfig& c);
   void Reset();
   // The velocity [m/s] the oil adds to main's and knuckle's metered flow at `position` [m] with
-  // chamber pressures p_a, p_b [Pa], moving as the reference's `velocity` says.
+  // chamber pressures p_a, p_b [Pa], moving as the reference's `velocity` says (none slower than
+  // kMovingReference, controller/path/trajectory.h).
   std::array<double, 2> Step(const std::array<double, 3>& position, const std::array<double, 3>& p_a,
                              const std::array<double, 3>& p_b, const std::array<double, 3>& velocity);
 
  private:
+  struct Stages {
+    LowPass first, second;
+  };
   double period_;
   OilCompressionConfig c_;
-  bool primed_ = false;
-  // Per cylinder and side (a, b): the two low-pass stages.
-  std::array<std::array<double, 2>, 2> stage1_{}, stage2_{};
+  std::array<std::array<Stages, 2>, 2> stages_;  // per cylinder and side (a, b)
 };
 
 }  // namespace crane::controller

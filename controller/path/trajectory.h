@@ -10,6 +10,10 @@ namespace crane::controller {
 
 using Vec3 = std::array<double, 3>;  // main, knuckle, telescope
 
+// A cylinder's reference slower than this [m/s] is not moving for the blocks that ask (the
+// integral action, the payload adaptation's gate, the compression feedforward): 1 mm/s.
+inline constexpr double kMovingReference = 1e-3;
+
 struct PathSample {
   Vec3 position{};  // [m]
   Vec3 velocity{};  // [m/s]
