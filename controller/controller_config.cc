@@ -36,6 +36,8 @@ void ControllerConfig::Validate() const {
   Check("controller.integral_limit", integral_limit, 0.0, 1.0, "");
   Check("controller.integral_deadzone", integral_deadzone, 0.0, 0.01, "m");
   Check("controller.integral_preload", integral_preload, 0.0, 1.0, "");
+  CheckTriple("controller.integral_settle_time", integral_settle_time, 0.0, 1000.0, "s");
+  Check("controller.integral_settle_window", integral_settle_window, 0.0, 1000.0, "s");
   Check("controller.compression_bulk_modulus", compression.bulk_modulus, 1e7, 1e10, "Pa", true);
   Check("controller.compression.filter_s", compression.filter_s, 0.01, 100.0, "s");
   Check("controller.integral_rest_velocity", integral_rest_velocity, 0.0, 1e-3, "m/s");

@@ -69,6 +69,16 @@ struct ControllerConfig {
   // 14 s at 50 um of main cylinder. 0.9: the narrowest valve the imperfection set has (Table 6 x
   // 0.9) does not open on it. 0: off.
   double integral_preload = 0.9;    // [-]
+  // Not in the paper: for integral_settle_window after the path's end, at rest and beyond the
+  // deadzone, the integral grows at least at the valve's opening edge (as integral_preload) per this
+  // time, whatever k_i e is. A crossing at the path's end (the cylinders are still settling) resets
+  // the integral, and from zero k_i e needs 27 s at 25 um: the cylinders of the realistic sim path
+  // sat 25 um off for the last 20 s. 3 s: with 1 the loaded crane's loops hunt without the dynamic
+  // compensator (+-1.6 mm of tip at 0.94 s); the window: without it the loops of the robustness
+  // study's cranes keep moving at rest (one stops settling). The telescope's 0, as its k_i: its
+  // stages stick on Coulomb friction and jump. 0: off (docs/controller.md, "After the path").
+  std::array<double, 3> integral_settle_time{3.0, 3.0, 0.0};  // [s]
+  double integral_settle_window = 10.0;                        // [s]
   double integral_band = 0.02;      // [m]
   double integral_limit = 0.3;      // [-], of the valve command
   double integral_deadzone = 1e-5;  // [m]

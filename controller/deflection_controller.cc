@@ -131,6 +131,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const bool path_moves = s.time > path_.start() && s.time < path_.end();
   const bool path_ends = !path_moves && was_moving_;  // the first step after it
   was_moving_ = path_moves;
+  const bool after_path = s.time >= path_.end() && s.time < path_.end() + c.integral_settle_window;  // settling
   // The static compensation's fade-in has ended (7 mm of knuckle in 2 s on the lab path): the other
   // moment a reference stops a fast change, with the cylinder past it.
   const double fade_end = (adapting ? c.stiffness.window_s : 0.0) + c.static_fade_in_s;
@@ -139,7 +140,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
       const double e = out_.modified_reference[i] - s.position[i];
-      if (c.ki[i] > 0.0) StepIntegral(i, e, velocity[i], path_moves, path_ends || fade_ends);
+      if (c.ki[i] > 0.0) StepIntegral(i, e, velocity[i], path_moves, after_path, path_ends || fade_ends);
       out_.u_fb[i] = c.kp[i] * e + integral_[i];
       const double metered = velocity[i] - (i < 2 ? oil[i] : 0.0);
       out_.u_ff[i] = (velocity[i] >= 0.0 ? c.kff_out[i] : c.kff_in[i]) * metered;
@@ -180,7 +181,8 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   return out_;
 }
 
-void DeflectionController::StepIntegral(int i, double e, double velocity, bool path_moves, bool settles) {
+void DeflectionController::StepIntegral(int i, double e, double velocity, bool path_moves, bool after_path,
+                                        bool settles) {
   const auto& c = config_;
   double& integral = integral_[i];
   if (std::abs(velocity) >= kMovingReference) {
@@ -207,7 +209,13 @@ void DeflectionController::StepIntegral(int i, double e, double velocity, bool p
     // the cylinder catching up; pushing the other way, it is stale.
     integral = 0.0;
   } else if (std::abs(e) > c.integral_deadzone) {
-    integral = std::clamp(integral + c.ki[i] * e * kControlPeriod, -c.integral_limit, c.integral_limit);
+    double rate = c.ki[i] * e;
+    if (after_path && c.integral_settle_time[i] > 0.0) {
+      // Settling after the path: to the valve's edge within integral_settle_time from wherever.
+      const double least = OpeningCommand(c.ValveDeadband(i), c.deadband_compensation, e) / c.integral_settle_time[i];
+      if (std::abs(rate) < least) rate = std::copysign(least, e);
+    }
+    integral = std::clamp(integral + rate * kControlPeriod, -c.integral_limit, c.integral_limit);
   }
 }
 

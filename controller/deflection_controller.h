@@ -75,9 +75,10 @@ class DeflectionController {
   void HoldPayloadScale(double scale) { held_scale_ = scale; }
 
  private:
-  // Cylinder i's integral for one step at error e [m] and reference velocity [m/s]; `settles`: the
-  // path or the static compensation's fade-in has just ended (integral_preload).
-  void StepIntegral(int i, double e, double velocity, bool path_moves, bool settles);
+  // Cylinder i's integral for one step at error e [m] and reference velocity [m/s]; `after_path`:
+  // within integral_settle_window of the path's end; `settles`: the path or the static
+  // compensation's fade-in has just ended (integral_preload).
+  void StepIntegral(int i, double e, double velocity, bool path_moves, bool after_path, bool settles);
 
   ControllerConfig config_;
   kinematics::CraneGeometry geometry_;

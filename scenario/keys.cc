@@ -169,6 +169,8 @@ std::vector<Key> MakeKeys() {
   add(Number("controller.integral_limit", 0.0, 1.0, "", CTL(integral_limit)));
   add(Number("controller.integral_deadzone", 0.0, 0.01, "m", CTL(integral_deadzone)));
   add(Number("controller.integral_preload", 0.0, 1.0, "", CTL(integral_preload)));
+  add(Three("controller.integral_settle_time", 0.0, 1000.0, "s", CTL(integral_settle_time)));
+  add(Number("controller.integral_settle_window", 0.0, 1000.0, "s", CTL(integral_settle_window)));
   add(Three("controller.kff_out", 0.0, 1000.0, "s/m", CTL(kff_out)));
   add(Three("controller.kff_in", 0.0, 1000.0, "s/m", CTL(kff_in)));
   add(Number("controller.k_pl", 0.0, 1.0, "1/bar", CTL(k_pl)));

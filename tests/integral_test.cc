@@ -1,5 +1,6 @@
 // The cylinder loops' integral action (not in the paper) against hand-computed cases, no MuJoCo: what
-// it closes, its deadzone and crossing reset, its preload at the path's and the fade-in's end.
+// it closes, its deadzone and crossing reset, its preload at the path's and the fade-in's end, its
+// settling rate after the path.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,10 +95,8 @@ TEST(Controller, IntegralHoldsInItsDeadzoneAndResetsWhenTheCylinderCrosses) {
 // At the path's end a cylinder 50 um short has its integral set once to integral_preload of eq.
 // 66's u~ less its proportional part; then it integrates as at any rest. Closed loop on a valve
 // with the deadband the controller assumes, the last 50 um take about 1 s instead of ~13
-// (u~ / (k_i e) from zero).
-double SecondsToClose(double preload, double* first_u_fb = nullptr) {
-  ControllerConfig cfg;  // k_p 15, k_i 15, u~ 0.01 on the main cylinder
-  cfg.integral_preload = preload;
+// (u~ / (k_i e) from zero). The settling rate (integral_settle_time) off, to see the preload alone.
+double SecondsToClose(ControllerConfig cfg, double short_by, double* first_u_fb = nullptr) {
   DeflectionController c(cfg, nullptr);
   const double target = 0.45, v_max = 1.0 / 30.16;
   c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
@@ -105,11 +104,11 @@ double SecondsToClose(double preload, double* first_u_fb = nullptr) {
   CraneState s;
   for (int k = 0; k < 3000; ++k) {
     s.time = k * 0.01;
-    if (k < 300) {  // on the path, then 50 um short at its end
+    if (k < 300) {  // on the path, then short of its end
       s.position = c.Step(s).reference;
       continue;
     }
-    if (k == 300) s.position = {target - 50e-6, 0.6151, 3.0};
+    if (k == 300) s.position = {target - short_by, 0.6151, 3.0};
     const auto& out = c.Step(s);
     if (k == 300 && first_u_fb) *first_u_fb = out.u_fb[0];
     if (std::abs(target - s.position[0]) < 1e-5) return s.time - 3.0;
@@ -122,9 +121,17 @@ double SecondsToClose(double preload, double* first_u_fb = nullptr) {
   return INFINITY;
 }
 
+ControllerConfig Preload(double preload, double settle_time) {
+  ControllerConfig cfg;  // k_p 15, k_i 15, u~ 0.01 on the main cylinder
+  cfg.integral_preload = preload;
+  cfg.integral_settle_time = {settle_time, settle_time, 0.0};
+  return cfg;
+}
+
 TEST(Controller, AtThePathsEndTheIntegralStartsNearTheValvesEdge) {
   double u_preload = 0, u_none = 0;
-  const double with = SecondsToClose(0.9, &u_preload), without = SecondsToClose(0.0, &u_none);
+  const double with = SecondsToClose(Preload(0.9, 0.0), 50e-6, &u_preload);
+  const double without = SecondsToClose(Preload(0.0, 0.0), 50e-6, &u_none);
   std::printf("[ figures  ] 50 um at the path's end closed in %.2f s with the preload, %.2f s without\n", with,
               without);
   // The step after the end: k_p e + (0.9 u~ - k_p e) + k_i e dt; without, k_p e + k_i e dt and the
@@ -134,6 +141,39 @@ TEST(Controller, AtThePathsEndTheIntegralStartsNearTheValvesEdge) {
   // To the valve's edge: 0.1 u~ / (k_i e) = 1.3 s against u~ / (k_i e) = 13.3 s, then the creep.
   EXPECT_GT(without, 13.3);
   EXPECT_LT(with, without - 10.0);
+}
+
+// After the path's end the integral grows at least at u~ / integral_settle_time (3 s), whatever k_i e:
+// a cylinder 25 um short with its integral at zero (a crossing reset it, or no preload) reaches the
+// valve's edge in (u~ - k_p e) / (u~ / 3 s) = 2.9 s, not (u~ - k_p e) / (k_i e) = 25.7 s.
+TEST(Controller, AfterThePathTheIntegralReachesTheValvesEdgeWithinTheSettlingTime) {
+  double u_first = 0;
+  const double settling = SecondsToClose(Preload(0.0, 3.0), 25e-6, &u_first);
+  const double plain = SecondsToClose(Preload(0.0, 0.0), 25e-6);
+  std::printf("[ figures  ] 25 um after the path's end closed in %.2f s at the settling rate, %.2f s without\n",
+              settling, plain);
+  EXPECT_NEAR(u_first, 15.0 * 25e-6 + 0.01 / 3.0 * 0.01, 1e-5);  // k_p e + (u~ / 3 s) dt
+  EXPECT_GT(settling, 2.8);
+  EXPECT_LT(settling, 4.0);
+  EXPECT_GT(plain, 25.0);
+  // Beyond the settling window (10 s after the path's end) the plain rate again: a cylinder knocked
+  // 25 um off there.
+  ControllerConfig cfg = Preload(0.0, 3.0);
+  DeflectionController c(cfg, nullptr);
+  const std::array<double, 3> at{0.45, 0.6151, 3.0};
+  c.SetPath(Trajectory(at, at, 0.0, 1.0));  // ends at 1 s
+  CraneState s;
+  s.position = at;
+  s.position[0] -= 25e-6;
+  std::array<double, 2> step{};
+  for (const double t : {5.0, 12.0}) {  // within the window, beyond it
+    s.time = t;
+    const double before = c.Step(s).u_fb[0];
+    s.time = t + 0.01;
+    step[t > 11.0] = c.Step(s).u_fb[0] - before;
+  }
+  EXPECT_NEAR(step[0], 0.01 / 3.0 * 0.01, 1e-12);
+  EXPECT_NEAR(step[1], 15.0 * 25e-6 * 0.01, 1e-12);
 }
 
 // The static compensation's fade-in (2 s) moves the knuckle's reference by millimetres; a knuckle it
