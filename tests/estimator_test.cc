@@ -14,6 +14,7 @@
 #include "controller/estimator/estimator.h"
 #include "controller/estimator/training.h"
 #include "tests/small_network.h"
+#include "tests/test_files.h"
 
 namespace crane::controller {
 namespace {
@@ -121,15 +122,10 @@ TEST(Training, BothMethodsFitASmoothField) {
 
 class Files : public ::testing::Test {
  protected:
-  std::string Path(const std::string& name) {
-    const auto dir = std::filesystem::path(::testing::TempDir()) / "controller_files";
-    std::filesystem::create_directories(dir);
-    return (dir / name).string();
-  }
-  std::string Write(const std::string& name, const std::string& text) {
-    const auto p = Path(name);
-    std::ofstream(p) << text;
-    return p;
+  void SetUp() override { dir_ = crane::test::Dir("controller_files"); }
+  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string Write(const std::string& name, const std::string& text) const {
+    return crane::test::Write(dir_, name, text);
   }
   static std::string ErrorOf(const std::string& path) {
     try {
@@ -139,6 +135,7 @@ class Files : public ::testing::Test {
     }
     return "";
   }
+  std::string dir_;
 };
 
 TEST_F(Files, WeightsRoundTripExactly) {

@@ -12,16 +12,12 @@
 #include "renders/plots.h"
 #include "renders/ticks.h"
 #include "studies/lockstep.h"
+#include "tests/test_files.h"
 
 namespace crane::renders {
 namespace {
 
-std::string Dir(const std::string& name) {
-  const auto d = std::filesystem::path(::testing::TempDir()) / name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d.string();
-}
+using test::Dir;
 
 // A run's CSV as the plots read it: time in column 1, tip z in column 12.
 std::string WriteRun(const std::string& dir, const std::string& name, double z0, double dz) {

@@ -16,6 +16,7 @@
 #include "renders/palette.h"
 #include "renders/render_experiment.h"
 #include "studies/experiments.h"
+#include "tests/test_files.h"
 
 namespace crane::renders {
 namespace {
@@ -113,12 +114,7 @@ Blob Centroid(const std::vector<unsigned char>& px, int w, Box box, bool (*is)(c
 
 class Render : public ::testing::Test {
  protected:
-  static std::string Dir(const std::string& name) {
-    const auto d = std::filesystem::path(::testing::TempDir()) / name;
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    return d.string();
-  }
+  static std::string Dir(const std::string& name) { return test::Dir(name); }
 };
 
 TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {

@@ -6,13 +6,13 @@
 #include <deque>
 #include <fmt/format.h>
 #include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "backends/can/can_crane.h"
 #include "tests/can_safety.h"
 #include "tests/cli_expect.h"
+#include "tests/test_files.h"
 
 namespace {
 
@@ -34,17 +34,26 @@ std::vector<std::string> CraneLog(int cycles, double t0 = 1700000000.0) {
   return lines;
 }
 
+// The running test's own folder (crane::test::Dir, made once per test).
+std::string Folder() {
+  static std::string test, dir;
+  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string name = t ? std::string(t->test_suite_name()) + "." + t->name() : "";
+  if (dir.empty() || name != test) {
+    test = name;
+    dir = crane::test::Dir("replay");
+  }
+  return dir;
+}
+
 std::string WriteLog(const std::string& name, const std::vector<std::string>& lines, const std::string& eol = "\n") {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = Folder() + "/" + name;
   std::ofstream f(path, std::ios::binary);
   for (const auto& l : lines) f << l << eol;
   return path;
 }
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
+using crane::test::ReadAll;
 
 // Bad input: exit code 2 naming FILE:LINE and why, and no CSV written.
 void ExpectBadLog(const std::string& log, const std::string& where, const std::string& why) {
@@ -80,7 +89,7 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   log = WriteLog("reversed.log", reversed);
   ExpectBadLog(log, at(log, 5), "the timestamp goes backwards");
   // Cut by a crash: the last line without its end is not refused; the log replays up to it (exit 3).
-  log = ::testing::TempDir() + "/truncated.log";
+  log = Folder() + "/truncated.log";
   {
     std::ofstream f(log, std::ios::binary);
     for (int i = 0; i + 1 < last; ++i) f << good[i] << "\n";
@@ -93,7 +102,7 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   // --out onto its own input, or onto the input through the CSV's temporary (a crashed run's NAME.tmp): refused.
   EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --csv " + log), {"--csv " + log + " would overwrite the log"}));
   const std::string crashed = WriteLog("crashed.log.tmp", good);
-  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --csv " + ::testing::TempDir() + "/crashed.log"),
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --csv " + Folder() + "/crashed.log"),
                            {"would overwrite the log " + crashed}));
   EXPECT_EQ(ReadAll(crashed).size(), ReadAll(WriteLog("crashed.copy", good)).size()) << "the log was touched";
   log = WriteLog("id30.log", with(2, "(1700000000.000000) can0 4CFF1113#0000000000000000"));
@@ -115,10 +124,10 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   ExpectBadLog(log, at(log, 736), "the log is longer than 3600 s");
   log = WriteLog("empty.log", {});
   ExpectBadLog(log, log, "no crane frames in the log");
-  const std::string dir = ::testing::TempDir() + "/replay_dir.log";
+  const std::string dir = Folder() + "/replay_dir.log";
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
   ExpectBadLog(dir, dir, "is a directory, not a candump log");
-  ExpectBadLog(::testing::TempDir() + "/no/such.log", "/no/such.log", "cannot open the log");
+  ExpectBadLog(Folder() + "/no/such.log", "/no/such.log", "cannot open the log");
 }
 
 TEST(Cli, ReplayReadsCrlfExactlyLikeLfAndExitsOneOnAFault) {
@@ -168,7 +177,7 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
     return f;
   };
   for (int which = 0; which < 3; ++which) {
-    const std::string log = ::testing::TempDir() + "/deployed" + std::to_string(which) + ".log";
+    const std::string log = Folder() + "/deployed" + std::to_string(which) + ".log";
     std::string fault;
     {
       std::FILE* file = std::fopen(log.c_str(), "w");
