@@ -1,7 +1,7 @@
-# The motion's three additions (issue 24: the integral's preload, the slow-motion integral, the compression
-# feedforward), each on and off, across the switches they meet: eq. 66 on and off, the plant's valves 0.9-1.1 x
-# Table 6, static compensation on and off, 0 / 581 / 700 kg, both paths, the impulse at 25 s: 576 cases, every one
-# must settle (docs/controller.md, "During the motion"; 4 min 30 s here).
+# The motion's four additions (issue 24: the integral's preload, the slow-motion integral, the compression
+# feedforward, the integral's settling rate after the path), each on and off, across the switches they meet: eq. 66
+# on and off, the plant's valves 0.9-1.1 x Table 6, static compensation on and off, 0 / 581 / 700 kg, both paths,
+# the impulse at 25 s: 1152 cases, every one must settle (docs/controller.md, "During the motion"; 10 min here).
 base: ../scenarios/configurations/base.yaml
 spec:
   verdict: settled
@@ -16,3 +16,4 @@ product:
   controller.integral_preload: [0, 0.9]
   controller.integral_in_slow_motion: [false, true]
   controller.compression_feedforward: [false, true]
+  controller.integral_settle_time: [[0, 0, 0], [3, 3, 0]]
