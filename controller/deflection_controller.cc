@@ -190,12 +190,13 @@ void DeflectionController::StepIntegral(int i, double e, double velocity, bool p
     return;
   }
   if (std::abs(e) >= c.integral_band) return;
+  // Where the believed valve opens in the error's direction: the preload's and the settling rate's unit.
+  const double edge = OpeningCommand(c.ValveDeadband(i), c.deadband_compensation, e);
   if (settles && std::abs(e) > c.integral_deadzone) {
     // The path (or the fade-in) has ended with the cylinder off its reference: from zero the
     // integral would need ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near
     // the edge instead. Once; then the usual rules (a crossing at rest, a push against the
     // reference's direction in slow motion, resets it). Never less than what it already pushes.
-    const double edge = OpeningCommand(c.ValveDeadband(i), c.deadband_compensation, e);
     const double push = std::clamp(c.integral_preload * edge - c.kp[i] * std::abs(e), 0.0, c.integral_limit);
     if (integral * e <= 0.0 || std::abs(integral) < push) integral = std::copysign(push, e);
   }
@@ -212,7 +213,7 @@ void DeflectionController::StepIntegral(int i, double e, double velocity, bool p
     double rate = c.ki[i] * e;
     if (after_path && c.integral_settle_time[i] > 0.0) {
       // Settling after the path: to the valve's edge within integral_settle_time from wherever.
-      const double least = OpeningCommand(c.ValveDeadband(i), c.deadband_compensation, e) / c.integral_settle_time[i];
+      const double least = edge / c.integral_settle_time[i];
       if (std::abs(rate) < least) rate = std::copysign(least, e);
     }
     integral = std::clamp(integral + rate * kControlPeriod, -c.integral_limit, c.integral_limit);

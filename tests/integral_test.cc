@@ -46,10 +46,13 @@ double SettledError(const std::array<double, 3>& ki, double plant_scale) {
 TEST(Controller, IntegralActionClosesTheGapAWiderDeadbandLeaves) {
   const double p_only = SettledError({0, 0, 0}, 1.1);
   const double with_i = SettledError({7.5, 10, 1}, 1.1);
+  std::printf("[ figures  ] valve 1.1 x Table 6: %.3f mm left by the proportional loop, %.3f mm with the integral\n",
+              p_only * 1e3, with_i * 1e3);
   EXPECT_GT(p_only, 0.3e-3) << "a gap the proportional loop cannot close";
   EXPECT_LT(p_only, 0.1 * 0.24 / 0.76 / 15.0 + 1e-6);
-  // The integral creeps (its rate is k_i times the error): after 22 s of rest
-  // it has closed most of the gap, here 0.73 -> 0.11 mm.
+  // The integral creeps (its rate is k_i times the error, here 0.73 -> 0.11 mm in 22 s of rest);
+  // for the first 10 s after the path its settling rate takes it to the valve's edge within 3 s
+  // (integral_settle_time, below): 0.73 -> 0.00 mm.
   EXPECT_LT(std::abs(with_i), 0.2 * p_only) << "p only " << p_only;
   // With the deadband the controller assumes, both settle on the reference.
   EXPECT_LT(std::abs(SettledError({0, 0, 0}, 1.0)), 0.1e-3);

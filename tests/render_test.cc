@@ -112,10 +112,9 @@ Blob Centroid(const std::vector<unsigned char>& px, int w, Box box, bool (*is)(c
   return b;
 }
 
-class Render : public ::testing::Test {
- protected:
-  static std::string Dir(const std::string& name) { return test::Dir(name); }
-};
+using test::Dir;
+
+class Render : public ::testing::Test {};
 
 TEST_F(Render, ClipHasTheRequestedFormatAndShowsBothCranesApart) {
   RenderOptions o;

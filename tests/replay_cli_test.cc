@@ -34,20 +34,9 @@ std::vector<std::string> CraneLog(int cycles, double t0 = 1700000000.0) {
   return lines;
 }
 
-// The running test's own folder (crane::test::Dir, made once per test).
-std::string Folder() {
-  static std::string test, dir;
-  const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::string name = t ? std::string(t->test_suite_name()) + "." + t->name() : "";
-  if (dir.empty() || name != test) {
-    test = name;
-    dir = crane::test::Dir("replay");
-  }
-  return dir;
-}
-
-std::string WriteLog(const std::string& name, const std::vector<std::string>& lines, const std::string& eol = "\n") {
-  const std::string path = Folder() + "/" + name;
+std::string WriteLog(const std::string& dir, const std::string& name, const std::vector<std::string>& lines,
+                     const std::string& eol = "\n") {
+  const std::string path = dir + "/" + name;
   std::ofstream f(path, std::ios::binary);
   for (const auto& l : lines) f << l << eol;
   return path;
@@ -65,6 +54,7 @@ void ExpectBadLog(const std::string& log, const std::string& where, const std::s
 }
 
 TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
+  const std::string dir = crane::test::Dir("replay");
   const auto good = CraneLog(50);  // 200 lines
   const int last = static_cast<int>(good.size());
   auto with = [&](int line, const std::string& text) {  // line 1-based
@@ -74,22 +64,22 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
   };
   auto at = [](const std::string& log, int line) { return log + ":" + std::to_string(line) + ":"; };
   std::string log;
-  log = WriteLog("inf.log", with(last, "(inf) can0 0CFF1313#0100000000000000"));
+  log = WriteLog(dir, "inf.log", with(last, "(inf) can0 0CFF1313#0100000000000000"));
   ExpectBadLog(log, at(log, last), "'inf' is not a timestamp");
-  log = WriteLog("nan.log", with(3, "(nan) can0 0CFF1213#0100000000000000"));
+  log = WriteLog(dir, "nan.log", with(3, "(nan) can0 0CFF1213#0100000000000000"));
   ExpectBadLog(log, at(log, 3), "'nan' is not a timestamp");
-  log = WriteLog("future.log", with(last, "(1700086400.000000) can0 0CFF1313#0100000000000000"));
+  log = WriteLog(dir, "future.log", with(last, "(1700086400.000000) can0 0CFF1313#0100000000000000"));
   ExpectBadLog(log, at(log, last), "the timestamp jumps");
   auto swapped = good;
   std::swap(swapped[3], swapped[4]);  // cycle 1's first frame before cycle 0's last
-  log = WriteLog("backwards.log", swapped);
+  log = WriteLog(dir, "backwards.log", swapped);
   ExpectBadLog(log, at(log, 5), "the timestamp goes backwards");
   auto reversed = good;
   std::reverse(reversed.begin(), reversed.end());
-  log = WriteLog("reversed.log", reversed);
+  log = WriteLog(dir, "reversed.log", reversed);
   ExpectBadLog(log, at(log, 5), "the timestamp goes backwards");
   // Cut by a crash: the last line without its end is not refused; the log replays up to it (exit 3).
-  log = Folder() + "/truncated.log";
+  log = dir + "/truncated.log";
   {
     std::ofstream f(log, std::ios::binary);
     for (int i = 0; i + 1 < last; ++i) f << good[i] << "\n";
@@ -101,38 +91,39 @@ TEST(Cli, ReplayRejectsDamagedLogsNamingFileAndLine) {
       << cut.out;
   // --out onto its own input, or onto the input through the CSV's temporary (a crashed run's NAME.tmp): refused.
   EXPECT_TRUE(IsUsageError(RunCrane("replay " + log + " --csv " + log), {"--csv " + log + " would overwrite the log"}));
-  const std::string crashed = WriteLog("crashed.log.tmp", good);
-  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --csv " + Folder() + "/crashed.log"),
+  const std::string crashed = WriteLog(dir, "crashed.log.tmp", good);
+  EXPECT_TRUE(IsUsageError(RunCrane("replay " + crashed + " --csv " + dir + "/crashed.log"),
                            {"would overwrite the log " + crashed}));
-  EXPECT_EQ(ReadAll(crashed).size(), ReadAll(WriteLog("crashed.copy", good)).size()) << "the log was touched";
-  log = WriteLog("id30.log", with(2, "(1700000000.000000) can0 4CFF1113#0000000000000000"));
+  EXPECT_EQ(ReadAll(crashed).size(), ReadAll(WriteLog(dir, "crashed.copy", good)).size()) << "the log was touched";
+  log = WriteLog(dir, "id30.log", with(2, "(1700000000.000000) can0 4CFF1113#0000000000000000"));
   ExpectBadLog(log, at(log, 2), "exceeds 29 bits");
-  log = WriteLog("id9.log", with(2, "(1700000000.000000) can0 00CFF1113#0000000000000000"));
+  log = WriteLog(dir, "id9.log", with(2, "(1700000000.000000) can0 00CFF1113#0000000000000000"));
   ExpectBadLog(log, at(log, 2), "is not an identifier");
-  log = WriteLog("hex.log", with(2, "(1700000000.000000) can0 0CFF1113#00000000000000XY"));
+  log = WriteLog(dir, "hex.log", with(2, "(1700000000.000000) can0 0CFF1113#00000000000000XY"));
   ExpectBadLog(log, at(log, 2), "is not hexadecimal data");
-  log = WriteLog("len9.log", with(2, "(1700000000.000000) can0 0CFF1113#000000000000000000"));
+  log = WriteLog(dir, "len9.log", with(2, "(1700000000.000000) can0 0CFF1113#000000000000000000"));
   ExpectBadLog(log, at(log, 2), "data must be 0-8 bytes");
-  log = WriteLog("odd.log", with(2, "(1700000000.000000) can0 0CFF1113#000"));
+  log = WriteLog(dir, "odd.log", with(2, "(1700000000.000000) can0 0CFF1113#000"));
   ExpectBadLog(log, at(log, 2), "data must be 0-8 bytes");
-  log = WriteLog("long.log", with(7, std::string(4000, 'A')));
+  log = WriteLog(dir, "long.log", with(7, std::string(4000, 'A')));
   ExpectBadLog(log, at(log, 7), "line longer than 512 characters");
   std::vector<std::string> hours;  // one frame every 4.9 s: each step allowed, the whole too long
   for (int i = 0; i < 800; ++i)
     hours.push_back(fmt::format("({:.6f}) can0 0CFF1313#0100000000000000", 1700000000.0 + 4.9 * i));
-  log = WriteLog("hours.log", hours);
+  log = WriteLog(dir, "hours.log", hours);
   ExpectBadLog(log, at(log, 736), "the log is longer than 3600 s");
-  log = WriteLog("empty.log", {});
+  log = WriteLog(dir, "empty.log", {});
   ExpectBadLog(log, log, "no crane frames in the log");
-  const std::string dir = Folder() + "/replay_dir.log";
-  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  ExpectBadLog(dir, dir, "is a directory, not a candump log");
-  ExpectBadLog(Folder() + "/no/such.log", "/no/such.log", "cannot open the log");
+  const std::string folder = dir + "/replay_dir.log";
+  ASSERT_EQ(std::system(("mkdir -p " + folder).c_str()), 0);
+  ExpectBadLog(folder, folder, "is a directory, not a candump log");
+  ExpectBadLog(dir + "/no/such.log", "/no/such.log", "cannot open the log");
 }
 
 TEST(Cli, ReplayReadsCrlfExactlyLikeLfAndExitsOneOnAFault) {
+  const std::string dir = crane::test::Dir("replay");
   const auto good = CraneLog(50);
-  const std::string lf = WriteLog("lf.log", good), crlf = WriteLog("crlf.log", good, "\r\n");
+  const std::string lf = WriteLog(dir, "lf.log", good), crlf = WriteLog(dir, "crlf.log", good, "\r\n");
   const auto a = RunCrane("replay " + lf + " --csv " + lf + ".csv");
   ASSERT_EQ(a.code, 0) << a.out;
   EXPECT_NE(a.out.find("no fault"), std::string::npos) << a.out;
@@ -144,7 +135,7 @@ TEST(Cli, ReplayReadsCrlfExactlyLikeLfAndExitsOneOnAFault) {
   // in the cycle it would have live (last frames at 0.19 s; more than 3 cycles missed at 0.23 s).
   auto gap = good;
   gap.erase(gap.begin() + 4 * 20, gap.begin() + 4 * 25);
-  const std::string log = WriteLog("gap.log", gap);
+  const std::string log = WriteLog(dir, "gap.log", gap);
   const auto r = RunCrane("replay " + log + " --csv " + log + ".csv");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("FAULT t = 0.23 s: no sensor frame for more than 3 cycles"), std::string::npos) << r.out;
@@ -155,6 +146,7 @@ TEST(Cli, ReplayReadsCrlfExactlyLikeLfAndExitsOneOnAFault) {
 // CanCrane, as crane deploy --candump writes it) replays cleanly: every line
 // reads, and the replay faults where the deployment did, with the same message.
 TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
+  const std::string dir = crane::test::Dir("replay");
   using namespace crane::can;
   struct Queue : Transport {
     std::deque<Frame> q;
@@ -177,7 +169,7 @@ TEST(Cli, ReplayOfALogWithRejectedFramesWrittenByCanCrane) {
     return f;
   };
   for (int which = 0; which < 3; ++which) {
-    const std::string log = Folder() + "/deployed" + std::to_string(which) + ".log";
+    const std::string log = dir + "/deployed" + std::to_string(which) + ".log";
     std::string fault;
     {
       std::FILE* file = std::fopen(log.c_str(), "w");
