@@ -31,6 +31,7 @@ struct ControllerConfig {
     c.dynamic_pressure_model = false;
     c.integral_in_slow_motion = false;
     c.compression.enabled = false;
+    c.deadband_adaptation_rate = {0.0, 0.0, 0.0};
     return c;
   }
   // No period of its own: every block steps at kControlPeriod (controller/io/control_period.h).
@@ -97,6 +98,20 @@ struct ControllerConfig {
   // Table 6's, which the integral action (ki) then closes; above the plant's
   // it over-opens, and the loop hunts (docs/controller.md). 1 = the paper's.
   double deadband_scale = 1.0;  // [-]
+  // Not in the paper: the deadbands eq. 66 inverts, learned on the path. While the path moves
+  // (after the static compensation's fade-in), a cylinder whose valve is commanded open in its
+  // moving reference's direction widens them where it lags and narrows them where it leads, at this
+  // rate per metre of error beyond the deadzone, as a share of that valve's deadband that way, by at
+  // most the limit. One widening for the three valves and both directions (as deadband_scale): the
+  // main valve's out-stroke teaches the knuckle's in-edge before the knuckle needs it. A valve
+  // wider than believed otherwise leaves a moving cylinder a lag of (its extra deadband) /
+  // ((1 - u+) k_p), 1.3 mm of main cylinder at 8%, which the integral, reset while the reference
+  // moves, does not close; a narrower one hunts. Only with eq. 66; 0: that valve teaches nothing
+  // (the telescope's: its stages' friction, not its valve, sets its lag). docs/controller.md,
+  // "The valves' edges".
+  std::array<double, 3> deadband_adaptation_rate{5.0, 5.0, 0.0};  // [1/(m s)]
+  double deadband_adaptation_limit = 0.2;                          // [-]
+  double deadband_adaptation_deadzone = 2e-4;                      // [m]
   // Main cylinder's area ratio A_b / A_a for eq. 52.
   double main_area_ratio = kMainAreaRatio;
   // Blocks.

@@ -40,6 +40,7 @@ void DeflectionController::Reset() {
   held_scale_ = NAN;
   first_time_ = NAN;
   integral_ = {};
+  edge_scale_ = 0.0;
   was_moving_ = false;
   fade_ended_ = false;
   out_ = ControllerOutput{};
@@ -174,11 +175,39 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
                                                   : 0.0;
   u[kMain] += out_.u_comp + (adapting ? stiffness_.Pulse(since_start) : 0.0);
 
+  // The valves' edges are learned on the path's own motion: the fade-in's is the static
+  // compensation's, fast, and only the loaded crane's.
+  const bool learns = path_moves && (!(c.static_compensation && compensator_) || since_start >= fade_end);
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);
-    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(c.ValveDeadband(i), v) : v, -1.0, 1.0);
+    if (c.position_control && learns) StepEdge(i, out_.modified_reference[i] - s.position[i], velocity[i], v);
+    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v) : v, -1.0, 1.0);
   }
+  out_.edge_scale = edge_scale_;
   return out_;
+}
+
+Deadband DeflectionController::BelievedDeadband(int i) const {
+  Deadband d = config_.ValveDeadband(i);
+  d.out *= 1.0 + edge_scale_;
+  d.in *= 1.0 + edge_scale_;
+  return d;
+}
+
+void DeflectionController::StepEdge(int i, double e, double velocity, double v) {
+  const auto& c = config_;
+  const double rate = c.deadband_adaptation_rate[i];
+  if (!c.deadband_compensation || rate <= 0.0 || std::abs(velocity) < c.integral_rest_velocity) return;
+  if (std::abs(e) >= c.integral_band || std::abs(e) <= c.deadband_adaptation_deadzone) return;
+  const double sign = velocity > 0.0 ? 1.0 : -1.0;
+  const Deadband d = c.ValveDeadband(i);
+  // Only a valve commanded open in the reference's direction says where that edge is.
+  if (v * sign <= d.transition) return;
+  const double width = sign > 0.0 ? d.out : -d.in;
+  if (width <= 0.0) return;
+  const double beyond = e - std::copysign(c.deadband_adaptation_deadzone, e);
+  edge_scale_ = std::clamp(edge_scale_ + rate * sign * beyond * kControlPeriod / width, -c.deadband_adaptation_limit,
+                           c.deadband_adaptation_limit);
 }
 
 void DeflectionController::StepIntegral(int i, double e, double velocity, bool path_moves, bool after_path,
@@ -191,7 +220,7 @@ void DeflectionController::StepIntegral(int i, double e, double velocity, bool p
   }
   if (std::abs(e) >= c.integral_band) return;
   // Where the believed valve opens in the error's direction: the preload's and the settling rate's unit.
-  const double edge = OpeningCommand(c.ValveDeadband(i), c.deadband_compensation, e);
+  const double edge = OpeningCommand(BelievedDeadband(i), c.deadband_compensation, e);
   if (settles && std::abs(e) > c.integral_deadzone) {
     // The path (or the fade-in) has ended with the cylinder off its reference: from zero the
     // integral would need ~u~ / (k_i e) to reach the valve's edge (14 s at 50 um); it starts near

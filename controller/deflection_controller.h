@@ -45,6 +45,7 @@ struct ControllerOutput {
   double payload_target = NAN;                 // payload_kg over the estimator's payload, clamped [-]
   double payload_scale = 1.0;                  // the scale applied to the static compensation [-]
   double stiffness_scale = 1.0;                // the compliance now over the calibration's (stiffness adaptation) [-]
+  double edge_scale = 0.0;                     // the valves' learned widening of Table 6 (both ways) [-]
   ValveCommand command;                        // after deadband compensation, in [-1, 1]
 };
 
@@ -79,6 +80,11 @@ class DeflectionController {
   // within integral_settle_window of the path's end; `settles`: the path or the static
   // compensation's fade-in has just ended (integral_preload).
   void StepIntegral(int i, double e, double velocity, bool path_moves, bool after_path, bool settles);
+  // Valve i's deadband as the controller believes it now: the configuration's with the learned edges.
+  Deadband BelievedDeadband(int i) const;
+  // The valves' widening from one step of valve i: its cylinder's error e [m], its reference's
+  // velocity [m/s] and its command v before eq. 66 (deadband_adaptation_rate).
+  void StepEdge(int i, double e, double velocity, double v);
 
   ControllerConfig config_;
   kinematics::CraneGeometry geometry_;
@@ -97,6 +103,7 @@ class DeflectionController {
   const DeflectionEstimator* estimator_;
   std::array<double, 3> previous_modified_{};
   std::array<double, 3> integral_{};  // ki times the integrated error [-]
+  double edge_scale_ = 0.0;  // the valves' learned widening of their deadbands [-]
   bool has_previous_ = false;
   bool was_moving_ = false;  // the path moved at the last step
   bool fade_ended_ = false;  // the static compensation's fade-in has ended

@@ -178,6 +178,9 @@ std::vector<Key> MakeKeys() {
   transition.set = [](S& s, const Value& v) { s.run.controller.SetTransition(std::get<double>(v)); };  // every valve's
   add(transition);
   add(Number("controller.deadband_scale", 0.5, 1.5, "", CTL(deadband_scale)));
+  add(Three("controller.deadband_adaptation_rate", 0.0, 1000.0, "1/(m s)", CTL(deadband_adaptation_rate)));
+  add(Number("controller.deadband_adaptation_limit", 0.0, 0.9, "", CTL(deadband_adaptation_limit)));
+  add(Number("controller.deadband_adaptation_deadzone", 0.0, 0.01, "m", CTL(deadband_adaptation_deadzone)));
   add(Number("controller.u_comp_limit", 0.0, 1.0, "", CTL(u_comp_limit)));
   add(Number("controller.reference_change_limit", 0.0, 0.5, "m", CTL(reference_change_limit)));
   add(Number("controller.payload_filter", 0.0, 100.0, "s", CTL(payload_filter_s), true));

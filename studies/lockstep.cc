@@ -38,7 +38,8 @@ void PrintRow(io::AtomicFile& csv, const std::vector<TraceColumn>& columns, cons
 }  // namespace
 
 const std::vector<TraceColumn>& TraceColumns() {
-  // 9 significant digits; the time on its 10 ms grid; the payload estimate's kg to 6.
+  // 9 significant digits; the time on its 10 ms grid; the payload estimate's kg and the valves'
+  // learned widening to 6.
   static const std::vector<TraceColumn> columns{
       {"time_s", 2, true},        {"ref_main_m", 9},         {"ref_knuckle_m", 9},      {"ref_telescope_m", 9},
       {"modref_main_m", 9},        {"modref_knuckle_m", 9},   {"modref_telescope_m", 9}, {"x_main_m", 9},
@@ -47,7 +48,7 @@ const std::vector<TraceColumn>& TraceColumns() {
       {"p_a_telescope_pa", 9},     {"p_b_telescope_pa", 9},   {"u_ff_main", 9},          {"u_ff_knuckle", 9},
       {"u_ff_telescope", 9},       {"u_fb_main", 9},          {"u_fb_knuckle", 9},       {"u_fb_telescope", 9},
       {"u_comp", 9},               {"u_main", 9},             {"u_knuckle", 9},          {"u_telescope", 9},
-      {"payload_estimate_kg", 6}};
+      {"payload_estimate_kg", 6}, {"edge_scale", 6}};
   return columns;
 }
 
@@ -136,7 +137,8 @@ RunResult RunLockstep(const mjModel* base, const RunSpec& spec, const controller
            o.u_fb[0], o.u_fb[1], o.u_fb[2],
            o.u_comp,
            o.command.u[0], o.command.u[1], o.command.u[2],
-           o.payload_kg};
+           o.payload_kg,
+           o.edge_scale};
     for (size_t i = 0; i < row.size(); ++i) r.columns[i].push_back(row[i]);
     if (csv.get()) PrintRow(csv, columns, row);
   }

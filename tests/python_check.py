@@ -125,7 +125,8 @@ def check_run_against_cli(root, crane, work):
         for i, column in enumerate(header):
             values = trace[column]
             assert values.dtype.name == "float64" and values.shape == (len(rows),), (name, column, values.shape)
-            fmt = ".2f" if column == "time_s" else ".6g" if column == "payload_estimate_kg" else ".9g"
+            six = column in ("payload_estimate_kg", "edge_scale")
+            fmt = ".2f" if column == "time_s" else ".6g" if six else ".9g"
             text = [format(v, fmt) for v in values]
             bad = [k for k, (a, row) in enumerate(zip(text, rows)) if a != row[i]]
             assert not bad, (name, column, bad[:3], text[bad[0]], rows[bad[0]][i])

@@ -1,0 +1,92 @@
+// The valves' learned opening edges (controller.deadband_adaptation_rate, not in the paper) on a
+// cylinder behind a valve whose deadband is not the one eq. 66 inverts, no MuJoCo: a moving
+// reference followed without the lag the wrong edge leaves, the edge learned one way serving the
+// other, and nothing learned from a valve that is as believed.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "controller/deflection_controller.h"
+
+namespace crane::controller {
+namespace {
+
+struct Following {
+  double lag_mm = 0.0;   // largest |reference - position| over the last part of each stroke [mm]
+  double scale = 0.0;    // the main valve's learned widening at the end [-]
+};
+
+// The main cylinder out 60 mm in 12 s, and (if `back`) in again in the next 12 s, behind a valve
+// whose deadband is plant_scale x Table 6's: velocity = 1/k_ff x (the opening beyond the plant's
+// deadband), as integral_test's with Table 7's k_ff each way. The lag is measured over 6-10 s of
+// each stroke, where the minimum-jerk reference moves at 7.5-2 mm/s.
+Following Follow(double rate, double plant_scale, bool back) {
+  ControllerConfig cfg;
+  cfg.deadband_adaptation_rate = {rate, 0.0, 0.0};
+  DeflectionController c(cfg, nullptr);
+  const std::array<double, 3> a{0.40, 0.6151, 3.0}, b{0.46, 0.6151, 3.0};
+  const double v_out = 1.0 / cfg.kff_out[0], v_in = 1.0 / cfg.kff_in[0];  // Table 7's 1/k_ff [m/s]
+  const Deadband plant{cfg.deadband[0].out * plant_scale, cfg.deadband[0].in * plant_scale, 0.0};
+  CraneState s;
+  s.position = a;
+  Following f;
+  for (int leg = 0; leg < (back ? 2 : 1); ++leg) {
+    const double t0 = 12.0 * leg;
+    c.SetPath(Trajectory(leg == 0 ? a : b, leg == 0 ? b : a, t0, 12.0));
+    for (int k = 0; k < 1200; ++k) {
+      s.time = t0 + k * 0.01;
+      const auto& out = c.Step(s);
+      const double u = out.command.u[0];
+      const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
+                          : u < plant.in ? (u - plant.in) / (1 + plant.in)
+                                         : 0.0;
+      s.position[0] += (open > 0 ? v_out : v_in) * open * 0.01;
+      if ((leg == 1 || !back) && k >= 600 && k <= 1000) {
+        f.lag_mm = std::max(f.lag_mm, std::abs(out.reference[0] - s.position[0]) * 1e3);
+      }
+      f.scale = out.edge_scale;
+    }
+  }
+  return f;
+}
+
+TEST(ValveEdges, AMovingCylinderFollowsWithoutTheLagAWiderValveLeaves) {
+  const Following off = Follow(0.0, 1.1, false), on = Follow(5.0, 1.1, false);
+  std::printf("[ figures  ] valve 1.1 x Table 6, first out-stroke: lag %.3f mm fixed, %.3f mm learned "
+              "(widening %.4f)\n", off.lag_mm, on.lag_mm, on.scale);
+  // The wrong edge costs up to (0.1 x 0.24) / (1 - 0.24) / k_p = 2.1 mm. Learning at 5 / (m s), the
+  // edge's error decays with (1 - u+) k_p / 5 = 2.3 s: within the first stroke the lag is halved at
+  // least, and the widening is the plant's at its end.
+  EXPECT_GT(off.lag_mm, 1.5);
+  EXPECT_LT(on.lag_mm, 0.5 * off.lag_mm);
+  EXPECT_NEAR(on.scale, 0.1, 0.03) << "the plant's widening";
+}
+
+TEST(ValveEdges, TheEdgeLearnedOneWayServesTheOther) {
+  // Back in after the out-stroke: the in-edge (Table 6's -0.22) widened by what the out-stroke taught.
+  const Following off = Follow(0.0, 1.1, true), on = Follow(5.0, 1.1, true);
+  std::printf("[ figures  ] valve 1.1 x Table 6, in-stroke after the out-stroke: lag %.3f mm fixed, %.3f mm "
+              "learned\n", off.lag_mm, on.lag_mm);
+  EXPECT_GT(off.lag_mm, 1.5);
+  EXPECT_LT(on.lag_mm, 0.2 * off.lag_mm);
+}
+
+TEST(ValveEdges, ANarrowerValveNarrowsItsEdgeAndAnExactOneIsLeftAlone) {
+  const Following narrow = Follow(5.0, 0.9, true), exact = Follow(5.0, 1.0, true);
+  std::printf("[ figures  ] widening learned: %.4f (valve 0.9 x Table 6), %.4f (exact); lag %.3f / %.3f mm\n",
+              narrow.scale, exact.scale, narrow.lag_mm, exact.lag_mm);
+  EXPECT_NEAR(narrow.scale, -0.1, 0.03);
+  EXPECT_LT(std::abs(exact.scale), 0.02);
+  EXPECT_LT(exact.lag_mm, 0.3);
+  EXPECT_LT(narrow.lag_mm, 0.4);
+}
+
+TEST(ValveEdges, TheLearnedWideningIsBoundedAndOffInThePapersConfiguration) {
+  EXPECT_NEAR(Follow(5.0, 1.5, false).scale, ControllerConfig{}.deadband_adaptation_limit, 1e-12);
+  for (double r : ControllerConfig::Paper().deadband_adaptation_rate) EXPECT_EQ(r, 0.0);
+}
+
+}  // namespace
+}  // namespace crane::controller
