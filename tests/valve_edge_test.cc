@@ -9,6 +9,9 @@
 #include <cstdio>
 
 #include "controller/deflection_controller.h"
+#include "controller/estimator/estimator.h"
+
+#include "tests/small_network.h"
 
 namespace crane::controller {
 namespace {
@@ -17,6 +20,12 @@ struct Following {
   double lag_mm = 0.0;   // largest |reference - position| over the last part of each stroke [mm]
   double scale = 0.0;    // the main valve's learned widening at the end [-]
 };
+
+// A valve whose deadband is `scale` x `d` (Table 6's): the share of its opening beyond it.
+double Opening(const Deadband& d, double scale, double u) {
+  const double out = d.out * scale, in = d.in * scale;
+  return u > out ? (u - out) / (1 - out) : u < in ? (u - in) / (1 + in) : 0.0;
+}
 
 // The main cylinder out 60 mm in 12 s, and (if `back`) in again in the next 12 s, behind a valve
 // whose deadband is plant_scale x Table 6's: velocity = 1/k_ff x (the opening beyond the plant's
@@ -28,7 +37,6 @@ Following Follow(double rate, double plant_scale, bool back) {
   DeflectionController c(cfg, nullptr);
   const std::array<double, 3> a{0.40, 0.6151, 3.0}, b{0.46, 0.6151, 3.0};
   const double v_out = 1.0 / cfg.kff_out[0], v_in = 1.0 / cfg.kff_in[0];  // Table 7's 1/k_ff [m/s]
-  const Deadband plant{cfg.deadband[0].out * plant_scale, cfg.deadband[0].in * plant_scale, 0.0};
   CraneState s;
   s.position = a;
   Following f;
@@ -39,9 +47,7 @@ Following Follow(double rate, double plant_scale, bool back) {
       s.time = t0 + k * 0.01;
       const auto& out = c.Step(s);
       const double u = out.command.u[0];
-      const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
-                          : u < plant.in ? (u - plant.in) / (1 + plant.in)
-                                         : 0.0;
+      const double open = Opening(cfg.deadband[0], plant_scale, u);
       s.position[0] += (open > 0 ? v_out : v_in) * open * 0.01;
       if ((leg == 1 || !back) && k >= 600 && k <= 1000) {
         f.lag_mm = std::max(f.lag_mm, std::abs(out.reference[0] - s.position[0]) * 1e3);
@@ -86,6 +92,42 @@ TEST(ValveEdges, ANarrowerValveNarrowsItsEdgeAndAnExactOneIsLeftAlone) {
 TEST(ValveEdges, TheLearnedWideningIsBoundedAndOffInThePapersConfiguration) {
   EXPECT_NEAR(Follow(5.0, 1.5, false).scale, ControllerConfig{}.deadband_adaptation_limit, 1e-12);
   for (double r : ControllerConfig::Paper().deadband_adaptation_rate) EXPECT_EQ(r, 0.0);
+}
+
+// With static compensation its fade-in changes the loaded crane's references fast (the unloaded
+// crane's not at all): main and knuckle lag it behind valves 1.1 x Table 6, and nothing is learned
+// until it has ended; then the path's own motion teaches.
+TEST(ValveEdges, NothingIsLearnedInTheStaticCompensationsFadeIn) {
+  const DeflectionEstimator estimator(test::SmallNetwork(), {}, std::nullopt);
+  ControllerConfig cfg;
+  cfg.static_compensation = true;
+  cfg.dynamic_compensation = cfg.payload_adaptation = false;
+  DeflectionController c(cfg, controller::NominalGeometry(), &estimator);
+  const std::array<double, 3> a{0.40, 0.60, 3.0}, b{0.46, 0.60, 3.0};
+  c.SetPath(Trajectory(a, b, 0.5, 12.0));
+  CraneState s;
+  s.position = a;
+  double taught_in_fade = 0.0, worst_in_fade = 0.0, after = 0.0;
+  for (int k = 0; k < 1200; ++k) {
+    s.time = k * 0.01;
+    const auto& out = c.Step(s);
+    for (int i = 0; i < 2; ++i) {
+      const double open = Opening(cfg.deadband[i], 1.1, out.command.u[i]);
+      s.position[i] += open / (open > 0 ? cfg.kff_out[i] : cfg.kff_in[i]) * 0.01;
+    }
+    if (s.time < cfg.static_fade_in_s) {
+      taught_in_fade = std::max(taught_in_fade, std::abs(out.edge_scale));
+      for (int i = 0; i < 2; ++i) {
+        worst_in_fade = std::max(worst_in_fade, std::abs(out.modified_reference[i] - s.position[i]));
+      }
+    }
+    after = out.edge_scale;
+  }
+  std::printf("[ figures  ] in the fade-in: error up to %.3f mm, widening %.4f; at 12 s %.4f\n",
+              worst_in_fade * 1e3, taught_in_fade, after);
+  EXPECT_GT(worst_in_fade, 2.0 * cfg.deadband_adaptation_deadzone) << "the fade-in has something to teach";
+  EXPECT_EQ(taught_in_fade, 0.0);
+  EXPECT_GT(after, 0.05) << "the path teaches";
 }
 
 }  // namespace
