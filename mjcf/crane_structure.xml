@@ -34,7 +34,8 @@
   <default>
     <joint axis="0 -1 0" solreflimit="0.004 1" />
     <default class="stage">
-      <joint type="slide" axis="1 0 0" frictionloss="10000" solimpfriction="0.9999 0.9999 0.001" />
+      <!-- Coulomb friction as a stiff soft constraint: docs/model.md, "The telescopic circuit". -->
+      <joint type="slide" axis="1 0 0" frictionloss="10000" solimpfriction="0.9999 0.9999 0.001" solreffriction="0.002 1" />
     </default>
     <geom contype="0" conaffinity="0" group="1" />
     <default class="boom">
