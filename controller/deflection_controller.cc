@@ -177,7 +177,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   // The valves' edges are learned on the path's own motion: the fade-in's is the static
   // compensation's, fast, and only the loaded crane's.
-  const bool learns = path_moves && (!(c.static_compensation && compensator_) || since_start >= fade_end);
+  const bool learns = path_moves && (fade_ended_ || !(c.static_compensation && compensator_));
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);
     if (c.position_control && learns) StepEdge(i, out_.modified_reference[i] - s.position[i], velocity[i], v);

@@ -11,6 +11,7 @@
 #include "controller/estimator/estimator.h"
 
 #include "tests/small_network.h"
+#include "tests/valve_plant.h"
 
 namespace crane::controller {
 namespace {
@@ -29,16 +30,12 @@ double SettledError(const std::array<double, 3>& ki, double plant_scale) {
   DeflectionController c(cfg, nullptr);
   const double target = 0.45, v_max = 1.0 / 30.16;  // main cylinder, 1/k_ff of Table 7 [m/s]
   c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
-  const Deadband plant{cfg.deadband[0].out * plant_scale, cfg.deadband[0].in * plant_scale, 0.0};
   CraneState s;
   s.position = {0.40, 0.6151, 3.0};
   for (int k = 0; k < 2500; ++k) {  // 3 s of path, 22 s of rest
     s.time = k * 0.01;
     const double u = c.Step(s).command.u[0];
-    const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
-                        : u < plant.in ? (u - plant.in) / (1 + plant.in)
-                                       : 0.0;
-    s.position[0] += v_max * open * 0.01;
+    s.position[0] += v_max * test::ValveOpening(cfg.deadband[0], plant_scale, u) * 0.01;
   }
   return target - s.position[0];
 }
@@ -103,7 +100,6 @@ double SecondsToClose(ControllerConfig cfg, double short_by, double* first_u_fb 
   DeflectionController c(cfg, nullptr);
   const double target = 0.45, v_max = 1.0 / 30.16;
   c.SetPath(Trajectory({0.40, 0.6151, 3.0}, {target, 0.6151, 3.0}, 0.0, 3.0));
-  const Deadband plant = cfg.deadband[0];
   CraneState s;
   for (int k = 0; k < 3000; ++k) {
     s.time = k * 0.01;
@@ -115,11 +111,7 @@ double SecondsToClose(ControllerConfig cfg, double short_by, double* first_u_fb 
     const auto& out = c.Step(s);
     if (k == 300 && first_u_fb) *first_u_fb = out.u_fb[0];
     if (std::abs(target - s.position[0]) < 1e-5) return s.time - 3.0;
-    const double u = out.command.u[0];
-    const double open = u > plant.out  ? (u - plant.out) / (1 - plant.out)
-                        : u < plant.in ? (u - plant.in) / (1 + plant.in)
-                                       : 0.0;
-    s.position[0] += v_max * open * 0.01;
+    s.position[0] += v_max * test::ValveOpening(cfg.deadband[0], 1.0, out.command.u[0]) * 0.01;
   }
   return INFINITY;
 }

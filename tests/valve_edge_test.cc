@@ -12,6 +12,7 @@
 #include "controller/estimator/estimator.h"
 
 #include "tests/small_network.h"
+#include "tests/valve_plant.h"
 
 namespace crane::controller {
 namespace {
@@ -20,12 +21,6 @@ struct Following {
   double lag_mm = 0.0;   // largest |reference - position| over the last part of each stroke [mm]
   double scale = 0.0;    // the main valve's learned widening at the end [-]
 };
-
-// A valve whose deadband is `scale` x `d` (Table 6's): the share of its opening beyond it.
-double Opening(const Deadband& d, double scale, double u) {
-  const double out = d.out * scale, in = d.in * scale;
-  return u > out ? (u - out) / (1 - out) : u < in ? (u - in) / (1 + in) : 0.0;
-}
 
 // The main cylinder out 60 mm in 12 s, and (if `back`) in again in the next 12 s, behind a valve
 // whose deadband is plant_scale x Table 6's: velocity = 1/k_ff x (the opening beyond the plant's
@@ -47,7 +42,7 @@ Following Follow(double rate, double plant_scale, bool back) {
       s.time = t0 + k * 0.01;
       const auto& out = c.Step(s);
       const double u = out.command.u[0];
-      const double open = Opening(cfg.deadband[0], plant_scale, u);
+      const double open = test::ValveOpening(cfg.deadband[0], plant_scale, u);
       s.position[0] += (open > 0 ? v_out : v_in) * open * 0.01;
       if ((leg == 1 || !back) && k >= 600 && k <= 1000) {
         f.lag_mm = std::max(f.lag_mm, std::abs(out.reference[0] - s.position[0]) * 1e3);
@@ -112,7 +107,7 @@ TEST(ValveEdges, NothingIsLearnedInTheStaticCompensationsFadeIn) {
     s.time = k * 0.01;
     const auto& out = c.Step(s);
     for (int i = 0; i < 2; ++i) {
-      const double open = Opening(cfg.deadband[i], 1.1, out.command.u[i]);
+      const double open = test::ValveOpening(cfg.deadband[i], 1.1, out.command.u[i]);
       s.position[i] += open / (open > 0 ? cfg.kff_out[i] : cfg.kff_in[i]) * 0.01;
     }
     if (s.time < cfg.static_fade_in_s) {

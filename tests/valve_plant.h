@@ -1,0 +1,15 @@
+// A valve for the controller's tests without MuJoCo: the share of its opening past a deadband
+// (Table 6's scaled), linear beyond it, as the plant's valve without its dynamics.
+#pragma once
+
+#include "controller/path/deadband.h"
+
+namespace crane::controller::test {
+
+// The opening [-1, 1] of a valve whose deadband is `scale` x `d` at command u.
+inline double ValveOpening(const Deadband& d, double scale, double u) {
+  const double out = d.out * scale, in = d.in * scale;
+  return u > out ? (u - out) / (1 - out) : u < in ? (u - in) / (1 + in) : 0.0;
+}
+
+}  // namespace crane::controller::test
