@@ -32,6 +32,7 @@ struct ControllerConfig {
     c.integral_in_slow_motion = false;
     c.compression.enabled = false;
     c.deadband_adaptation_rate = {0.0, 0.0, 0.0};
+    c.deadband_fade_in_rate = {0.0, 0.0, 0.0};
     return c;
   }
   // No period of its own: every block steps at kControlPeriod (controller/io/control_period.h).
@@ -112,6 +113,13 @@ struct ControllerConfig {
   std::array<double, 3> deadband_adaptation_rate{5.0, 5.0, 0.0};  // [1/(m s)]
   double deadband_adaptation_limit = 0.2;                          // [-]
   double deadband_adaptation_deadzone = 2e-4;                      // [m]
+  // Not in the paper: in the static compensation's fade-in (the loaded crane's alone: 3.7 mm of
+  // knuckle in 2 s on the lab path) a cylinder lagging beyond the deadzone widens them at this
+  // rate, as above; it never narrows them there. A wider knuckle valve lags 0.5-0.6 mm through the
+  // fade-in and after it, which learning from the fade-in's end closes only by 5-9 s (k_p / rate,
+  // 4 s); 20 = the knuckle's k_p: a time constant of 1 s, half the fade-in. A lead there is no
+  // narrower valve's sign: Table 6's knuckle leads by 0.17 mm as the minimum-jerk fade-in stops.
+  std::array<double, 3> deadband_fade_in_rate{0.0, 20.0, 0.0};  // [1/(m s)]
   // Main cylinder's area ratio A_b / A_a for eq. 52.
   double main_area_ratio = kMainAreaRatio;
   // Blocks.

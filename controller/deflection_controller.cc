@@ -175,12 +175,16 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
                                                   : 0.0;
   u[kMain] += out_.u_comp + (adapting ? stiffness_.Pulse(since_start) : 0.0);
 
-  // The valves' edges are learned on the path's own motion: the fade-in's is the static
-  // compensation's, fast, and only the loaded crane's.
-  const bool learns = path_moves && (fade_ended_ || !(c.static_compensation && compensator_));
+  // The valves' edges are learned on the path's own motion; in the static compensation's fade-in
+  // (fast, and the loaded crane's alone) a lag only widens them (ControllerConfig).
+  const bool compensates = c.static_compensation && compensator_;
+  const bool learns = path_moves && (fade_ended_ || !compensates);
+  const bool fading = compensates && !fade_ended_ && since_start >= fade_end - c.static_fade_in_s;
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);
-    if (c.position_control && learns) StepEdge(i, out_.modified_reference[i] - s.position[i], velocity[i], v);
+    const double e = out_.modified_reference[i] - s.position[i];
+    if (c.position_control && learns) StepEdge(i, e, velocity[i], v, c.deadband_adaptation_rate[i], false);
+    if (c.position_control && fading) StepEdge(i, e, velocity[i], v, c.deadband_fade_in_rate[i], true);
     out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v) : v, -1.0, 1.0);
   }
   out_.edge_scale = edge_scale_;
@@ -194,9 +198,8 @@ Deadband DeflectionController::BelievedDeadband(int i) const {
   return d;
 }
 
-void DeflectionController::StepEdge(int i, double e, double velocity, double v) {
+void DeflectionController::StepEdge(int i, double e, double velocity, double v, double rate, bool widen_only) {
   const auto& c = config_;
-  const double rate = c.deadband_adaptation_rate[i];
   if (!c.deadband_compensation || rate <= 0.0 || std::abs(velocity) < c.integral_rest_velocity) return;
   if (std::abs(e) >= c.integral_band || std::abs(e) <= c.deadband_adaptation_deadzone) return;
   const double sign = velocity > 0.0 ? 1.0 : -1.0;
@@ -206,6 +209,7 @@ void DeflectionController::StepEdge(int i, double e, double velocity, double v) 
   const double width = sign > 0.0 ? d.out : -d.in;
   if (width <= 0.0) return;
   const double beyond = e - std::copysign(c.deadband_adaptation_deadzone, e);
+  if (widen_only && sign * beyond < 0.0) return;
   edge_scale_ = std::clamp(edge_scale_ + rate * sign * beyond * kControlPeriod / width, -c.deadband_adaptation_limit,
                            c.deadband_adaptation_limit);
 }

@@ -1,7 +1,8 @@
 // The valves' learned opening edges (controller.deadband_adaptation_rate, not in the paper) on a
 // cylinder behind a valve whose deadband is not the one eq. 66 inverts, no MuJoCo: a moving
 // reference followed without the lag the wrong edge leaves, the edge learned one way serving the
-// other, and nothing learned from a valve that is as believed.
+// other, nothing learned from a valve that is as believed, and in the static compensation's fade-in
+// a lag alone teaches (controller.deadband_fade_in_rate).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,39 +91,74 @@ TEST(ValveEdges, TheLearnedWideningIsBoundedAndOffInThePapersConfiguration) {
 }
 
 // With static compensation its fade-in changes the loaded crane's references fast (the unloaded
-// crane's not at all): main and knuckle lag it behind valves 1.1 x Table 6, and nothing is learned
-// until it has ended; then the path's own motion teaches.
-TEST(ValveEdges, NothingIsLearnedInTheStaticCompensationsFadeIn) {
+// crane's not at all): main and knuckle follow it behind valves plant_scale x Table 6. In the fade-in
+// only deadband_fade_in_rate (the knuckle's) teaches, and only a lag; then the path's own motion.
+struct FadeIn {
+  double worst_mm = 0.0;              // largest |modified reference - position| in the fade-in [mm]
+  double least = 0.0, most = 0.0;     // the widening's extremes in the fade-in [-]
+  double knuckle_lag_mm = 0.0;        // the knuckle's largest |error| over the second after it [mm]
+  double after = 0.0;                 // the widening at 12 s [-]
+};
+
+FadeIn RunFadeIn(double plant_scale, const std::array<double, 3>& fade_rate) {
   const DeflectionEstimator estimator(test::SmallNetwork(), {}, std::nullopt);
   ControllerConfig cfg;
   cfg.static_compensation = true;
   cfg.dynamic_compensation = cfg.payload_adaptation = false;
+  cfg.deadband_fade_in_rate = fade_rate;
   DeflectionController c(cfg, controller::NominalGeometry(), &estimator);
   const std::array<double, 3> a{0.40, 0.60, 3.0}, b{0.46, 0.60, 3.0};
   c.SetPath(Trajectory(a, b, 0.5, 12.0));
   CraneState s;
   s.position = a;
-  double taught_in_fade = 0.0, worst_in_fade = 0.0, after = 0.0;
+  FadeIn f;
   for (int k = 0; k < 1200; ++k) {
     s.time = k * 0.01;
     const auto& out = c.Step(s);
     for (int i = 0; i < 2; ++i) {
-      const double open = test::ValveOpening(cfg.deadband[i], 1.1, out.command.u[i]);
+      const double open = test::ValveOpening(cfg.deadband[i], plant_scale, out.command.u[i]);
       s.position[i] += open / (open > 0 ? cfg.kff_out[i] : cfg.kff_in[i]) * 0.01;
     }
+    const double knuckle = out.modified_reference[1] - s.position[1];
     if (s.time < cfg.static_fade_in_s) {
-      taught_in_fade = std::max(taught_in_fade, std::abs(out.edge_scale));
+      f.least = std::min(f.least, out.edge_scale);
+      f.most = std::max(f.most, out.edge_scale);
       for (int i = 0; i < 2; ++i) {
-        worst_in_fade = std::max(worst_in_fade, std::abs(out.modified_reference[i] - s.position[i]));
+        f.worst_mm = std::max(f.worst_mm, std::abs(out.modified_reference[i] - s.position[i]) * 1e3);
       }
+    } else if (s.time < cfg.static_fade_in_s + 1.0) {
+      f.knuckle_lag_mm = std::max(f.knuckle_lag_mm, std::abs(knuckle) * 1e3);
     }
-    after = out.edge_scale;
+    f.after = out.edge_scale;
   }
-  std::printf("[ figures  ] in the fade-in: error up to %.3f mm, widening %.4f; at 12 s %.4f\n",
-              worst_in_fade * 1e3, taught_in_fade, after);
-  EXPECT_GT(worst_in_fade, 2.0 * cfg.deadband_adaptation_deadzone) << "the fade-in has something to teach";
-  EXPECT_EQ(taught_in_fade, 0.0);
-  EXPECT_GT(after, 0.05) << "the path teaches";
+  return f;
+}
+
+TEST(ValveEdges, AKnuckleLaggingInTheFadeInWidensTheEdgesItNeedsAfterIt) {
+  const FadeIn off = RunFadeIn(1.1, {0.0, 0.0, 0.0}), on = RunFadeIn(1.1, ControllerConfig{}.deadband_fade_in_rate);
+  std::printf("[ figures  ] valves 1.1 x Table 6: in the fade-in error up to %.3f mm, widening %.4f (rate 0: %.4f);"
+              " the knuckle's lag in the second after it %.3f mm (rate 0: %.3f); at 12 s %.4f\n",
+              on.worst_mm, on.most, off.most, on.knuckle_lag_mm, off.knuckle_lag_mm, on.after);
+  // Without the fade-in's rate nothing is learned there although the cylinders lag (the path's
+  // learning waits for the fade-in's end), and the path teaches afterwards.
+  EXPECT_GT(off.worst_mm, 2e3 * ControllerConfig{}.deadband_adaptation_deadzone) << "something to teach";
+  EXPECT_EQ(off.most, 0.0);
+  EXPECT_EQ(off.least, 0.0);
+  EXPECT_GT(off.after, 0.05) << "the path teaches";
+  // With it the knuckle's lag widens the bank in the fade-in, and the knuckle enters the path closer.
+  EXPECT_GT(on.most, 0.02);
+  EXPECT_LT(on.knuckle_lag_mm, 0.7 * off.knuckle_lag_mm);
+  EXPECT_NEAR(on.after, off.after, 0.03) << "the same edge in the end";
+}
+
+TEST(ValveEdges, ALeadInTheFadeInTeachesNothing) {
+  // Valves 0.9 x Table 6: the cylinders lead the fade-in; a narrower edge is learned on the path only.
+  const FadeIn narrow = RunFadeIn(0.9, ControllerConfig{}.deadband_fade_in_rate);
+  std::printf("[ figures  ] valves 0.9 x Table 6: in the fade-in error up to %.3f mm, widening %.4f .. %.4f;"
+              " at 12 s %.4f\n", narrow.worst_mm, narrow.least, narrow.most, narrow.after);
+  EXPECT_GE(narrow.least, 0.0);
+  EXPECT_LT(narrow.after, -0.05) << "the path narrows it";
+  for (double r : ControllerConfig::Paper().deadband_fade_in_rate) EXPECT_EQ(r, 0.0);
 }
 
 }  // namespace
