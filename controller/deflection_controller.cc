@@ -180,12 +180,17 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const bool compensates = c.static_compensation && compensator_;
   const bool learns = path_moves && (fade_ended_ || !compensates);
   const bool fading = compensates && !fade_ended_ && since_start >= fade_end - c.static_fade_in_s;
+  // All three valves teach first, so that each valve's command sees the same step's belief.
+  std::array<double, 3> v{};
   for (int i = 0; i < 3; ++i) {
-    const double v = std::clamp(u[i], -1.0, 1.0);
+    v[i] = std::clamp(u[i], -1.0, 1.0);
     const double e = out_.modified_reference[i] - s.position[i];
-    if (c.position_control && learns) StepEdge(i, e, velocity[i], v, c.deadband_adaptation_rate[i], false);
-    if (c.position_control && fading) StepEdge(i, e, velocity[i], v, c.deadband_fade_in_rate[i], true);
-    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v) : v, -1.0, 1.0);
+    if (c.position_control && learns) StepEdge(i, e, velocity[i], v[i], c.deadband_adaptation_rate[i], false);
+    if (c.position_control && fading) StepEdge(i, e, velocity[i], v[i], c.deadband_fade_in_rate[i], true);
+  }
+  for (int i = 0; i < 3; ++i) {
+    out_.command.u[i] =
+        std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v[i]) : v[i], -1.0, 1.0);
   }
   out_.edge_scale = edge_scale_;
   return out_;
