@@ -54,6 +54,7 @@ void ControllerConfig::Validate() const {
   Check("controller.deadband_scale", deadband_scale, 0.5, 1.5, "");
   CheckTriple("controller.deadband_adaptation_rate", deadband_adaptation_rate, 0.0, 1000.0, "1/(m s)");
   CheckTriple("controller.deadband_fade_in_rate", deadband_fade_in_rate, 0.0, 1000.0, "1/(m s)");
+  Check("controller.deadband_fade_in_from", deadband_fade_in_from, 0.0, 1.0, "");
   Check("controller.deadband_adaptation_limit", deadband_adaptation_limit, 0.0, 0.9, "");
   Check("controller.deadband_adaptation_deadzone", deadband_adaptation_deadzone, 0.0, 0.01, "m");
   Check("controller.main_area_ratio", main_area_ratio, 0.0, 1.0, "", true);

@@ -175,18 +175,23 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
                                                   : 0.0;
   u[kMain] += out_.u_comp + (adapting ? stiffness_.Pulse(since_start) : 0.0);
 
-  // The valves' edges are learned on the path's own motion; in the static compensation's fade-in
-  // (fast, and the loaded crane's alone) a lag only widens them (ControllerConfig).
+  // The valves' edges are learned on the path's own motion; in the second half of the static
+  // compensation's fade-in (fast, and the loaded crane's alone) a lag only widens them (ControllerConfig).
   const bool compensates = c.static_compensation && compensator_;
   const bool learns = path_moves && (fade_ended_ || !compensates);
-  const bool fading = compensates && !fade_ended_ && since_start >= fade_end - c.static_fade_in_s;
+  const bool fading =
+      compensates && !fade_ended_ && since_start >= fade_end - (1.0 - c.deadband_fade_in_from) * c.static_fade_in_s;
   // All three valves teach first, so that each valve's command sees the same step's belief.
   std::array<double, 3> v{};
   for (int i = 0; i < 3; ++i) {
     v[i] = std::clamp(u[i], -1.0, 1.0);
     const double e = out_.modified_reference[i] - s.position[i];
-    if (c.position_control && learns) StepEdge(i, e, velocity[i], v[i], c.deadband_adaptation_rate[i], false);
-    if (c.position_control && fading) StepEdge(i, e, velocity[i], v[i], c.deadband_fade_in_rate[i], true);
+    if (c.position_control && learns) {
+      StepEdge(i, e, velocity[i], v[i], c.deadband_adaptation_rate[i], c.deadband_adaptation_deadzone, false);
+    }
+    if (c.position_control && fading) {
+      StepEdge(i, e, velocity[i], v[i], c.deadband_fade_in_rate[i], c.deadband_adaptation_deadzone, true);
+    }
   }
   for (int i = 0; i < 3; ++i) {
     out_.command.u[i] =
@@ -203,17 +208,18 @@ Deadband DeflectionController::BelievedDeadband(int i) const {
   return d;
 }
 
-void DeflectionController::StepEdge(int i, double e, double velocity, double v, double rate, bool widen_only) {
+void DeflectionController::StepEdge(int i, double e, double velocity, double v, double rate, double deadzone,
+                                    bool widen_only) {
   const auto& c = config_;
   if (!c.deadband_compensation || rate <= 0.0 || std::abs(velocity) < c.integral_rest_velocity) return;
-  if (std::abs(e) >= c.integral_band || std::abs(e) <= c.deadband_adaptation_deadzone) return;
+  if (std::abs(e) >= c.integral_band || std::abs(e) <= deadzone) return;
   const double sign = velocity > 0.0 ? 1.0 : -1.0;
   const Deadband d = c.ValveDeadband(i);
   // Only a valve commanded open in the reference's direction says where that edge is.
   if (v * sign <= d.transition) return;
   const double width = sign > 0.0 ? d.out : -d.in;
   if (width <= 0.0) return;
-  const double beyond = e - std::copysign(c.deadband_adaptation_deadzone, e);
+  const double beyond = e - std::copysign(deadzone, e);
   if (widen_only && sign * beyond < 0.0) return;
   edge_scale_ = std::clamp(edge_scale_ + rate * sign * beyond * kControlPeriod / width, -c.deadband_adaptation_limit,
                            c.deadband_adaptation_limit);

@@ -180,6 +180,7 @@ std::vector<Key> MakeKeys() {
   add(Number("controller.deadband_scale", 0.5, 1.5, "", CTL(deadband_scale)));
   add(Three("controller.deadband_adaptation_rate", 0.0, 1000.0, "1/(m s)", CTL(deadband_adaptation_rate)));
   add(Three("controller.deadband_fade_in_rate", 0.0, 1000.0, "1/(m s)", CTL(deadband_fade_in_rate)));
+  add(Number("controller.deadband_fade_in_from", 0.0, 1.0, "", CTL(deadband_fade_in_from)));
   add(Number("controller.deadband_adaptation_limit", 0.0, 0.9, "", CTL(deadband_adaptation_limit)));
   add(Number("controller.deadband_adaptation_deadzone", 0.0, 0.01, "m", CTL(deadband_adaptation_deadzone)));
   add(Number("controller.u_comp_limit", 0.0, 1.0, "", CTL(u_comp_limit)));

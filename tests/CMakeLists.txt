@@ -34,6 +34,7 @@ crane_test(plugin_test crane::studies crane::sim crane::plugins crane::hydraulic
 crane_test(plugin_attributes_test crane::sim crane::plugins)
 crane_test(experiment_test crane::studies crane::sim crane::controller)
 crane_test(slow_motion_test crane::studies crane::scenario crane::sim crane::controller)
+crane_test(fade_in_edge_test crane::studies crane::scenario crane::sim crane::controller)
 crane_test(drift_test crane::studies crane::sim crane::controller crane::scenario yaml-cpp)
 crane_test(sensors_test crane::studies crane::sim crane::plugins yaml-cpp)
 crane_test(lifecycle_test crane::sim crane::can crane::runtime)
