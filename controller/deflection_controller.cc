@@ -181,21 +181,16 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const bool learns = path_moves && (fade_ended_ || !compensates);
   const bool fading =
       compensates && !fade_ended_ && since_start >= fade_end - (1.0 - c.deadband_fade_in_from) * c.static_fade_in_s;
-  // All three valves teach first, so that each valve's command sees the same step's belief.
-  std::array<double, 3> v{};
   for (int i = 0; i < 3; ++i) {
-    v[i] = std::clamp(u[i], -1.0, 1.0);
+    const double v = std::clamp(u[i], -1.0, 1.0);
     const double e = out_.modified_reference[i] - s.position[i];
     if (c.position_control && learns) {
-      StepEdge(i, e, velocity[i], v[i], c.deadband_adaptation_rate[i], c.deadband_adaptation_deadzone, false);
+      StepEdge(i, e, velocity[i], v, c.deadband_adaptation_rate[i], c.deadband_adaptation_deadzone, false);
     }
     if (c.position_control && fading) {
-      StepEdge(i, e, velocity[i], v[i], c.deadband_fade_in_rate[i], c.deadband_adaptation_deadzone, true);
+      StepEdge(i, e, velocity[i], v, c.deadband_fade_in_rate[i], c.deadband_adaptation_deadzone, true);
     }
-  }
-  for (int i = 0; i < 3; ++i) {
-    out_.command.u[i] =
-        std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v[i]) : v[i], -1.0, 1.0);
+    out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v) : v, -1.0, 1.0);
   }
   out_.edge_scale = edge_scale_;
   return out_;
