@@ -12,6 +12,7 @@
 # target, not met: 16.7 mm on 2026-12-25 with the valves' edges learned, 13.4 with each crane's own
 # deadbands known, and the settled residual alone puts 7% of these cranes over it during the motion:
 # docs/controller.md, "During the motion", "What is left", "The valves' edges").
+# Each crane calibrated on itself first: sweeps/robustness-calibrated.yaml (8.4 mm over the first 20).
 # Sensitivity to each range: crane batch sweeps/robustness.yaml --one-at-a-time --count 40.
 base: ../scenarios/robustness/recommended.yaml
 spec:

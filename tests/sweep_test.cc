@@ -169,7 +169,7 @@ TEST(Sweep, SetFixesKeysForEveryCase) {
             std::string::npos);
 }
 
-// Every shipped sweep loads; the three robustness studies are 200 cranes each, the same cranes
+// Every shipped sweep loads; the four robustness studies are 200 cranes each, the same cranes
 // case by case, and the two static ones differ only in the controller (docs/controller.md).
 TEST(Sweep, ShippedSweepsLoadAndTheRobustnessStudiesShareTheirCranes) {
   int n = 0;
@@ -181,8 +181,9 @@ TEST(Sweep, ShippedSweepsLoadAndTheRobustnessStudiesShareTheirCranes) {
   EXPECT_GE(n, 5);
   const std::string dir = std::string(CRANE_SOURCE_DIR) + "/sweeps/";
   const auto rec = LoadSweep(dir + "robustness.yaml"), paper = LoadSweep(dir + "robustness-paper.yaml"),
-             dyn = LoadSweep(dir + "robustness-dynamic.yaml");
+             dyn = LoadSweep(dir + "robustness-dynamic.yaml"), cal = LoadSweep(dir + "robustness-calibrated.yaml");
   ASSERT_EQ(rec.cases.size(), 200u);
+  ASSERT_EQ(cal.cases.size(), 200u);
   ASSERT_EQ(paper.cases.size(), 200u);
   ASSERT_EQ(dyn.cases.size(), 200u);
   // The same cranes (the imperfection set's keys); the payload drawn in the recommended and the
@@ -193,6 +194,7 @@ TEST(Sweep, ShippedSweepsLoadAndTheRobustnessStudiesShareTheirCranes) {
     without_payload.pop_back();
     EXPECT_EQ(without_payload, paper.cases[i].varied) << i;
     EXPECT_EQ(rec.cases[i].varied, dyn.cases[i].varied) << i;
+    EXPECT_EQ(rec.cases[i].varied, cal.cases[i].varied) << i;  // each of them calibrated on itself
     EXPECT_EQ(rec.cases[i].scenario.run.plugin_overrides, paper.cases[i].scenario.run.plugin_overrides) << i;
     EXPECT_EQ(rec.cases[i].scenario.run.sensors.pressure_bias, paper.cases[i].scenario.run.sensors.pressure_bias) << i;
     EXPECT_EQ(paper.cases[i].scenario.run.payload_kg, 581.0);
