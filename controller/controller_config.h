@@ -114,16 +114,16 @@ struct ControllerConfig {
   double deadband_adaptation_limit = 0.2;                          // [-]
   double deadband_adaptation_deadzone = 2e-4;                      // [m]
   // Not in the paper: in the static compensation's fade-in (the loaded crane's alone: 3.7 mm of
-  // knuckle in 2 s on the lab path) a cylinder lagging beyond the deadzone widens them at this
-  // rate, as above; it never narrows them there. A wider knuckle valve lags 0.5-0.6 mm through the
-  // fade-in and after it, which learning from the fade-in's end closes only by 5-9 s (k_p / rate,
-  // 4 s); 20 = the knuckle's k_p: a time constant of 1 s, half the fade-in. A lead there is no
-  // narrower valve's sign: Table 6's knuckle leads by 0.17 mm as the minimum-jerk fade-in stops.
-  // Only from this share of the fade-in on, its second half, as its reference slows: in the first
-  // the loaded loops lag
-  // it by their dynamics, up to 0.2 mm behind Table 6's valves at 581 kg and 0.29 mm at 700 kg
-  // (0.0021 learned from that put a crane without the dynamic compensator and with eq. 66's sharp
-  // transition, 0.001, into a limit cycle); in the second an exact valve's cylinder catches up.
+  // knuckle in 2 s on the lab path), from deadband_fade_in_from of it on, a cylinder lagging beyond
+  // the deadzone widens them at deadband_fade_in_rate, as above; it never narrows them there. A
+  // wider knuckle valve lags 0.5-0.6 mm through the fade-in and after it, which learning from the
+  // fade-in's end closes only by 5-9 s (k_p / rate, 4 s); 20 = the knuckle's k_p: a time constant
+  // of 1 s. A lead there is no narrower valve's sign: Table 6's knuckle leads by 0.17 mm as the
+  // minimum-jerk fade-in stops. Its second half only, as its reference slows: in the first the
+  // loaded loops lag it by their dynamics, up to 0.2 mm behind Table 6's valves at 581 kg and 0.29
+  // mm at 700 kg (0.0021 learned from that put a crane without the dynamic compensator and with
+  // eq. 66's sharp transition, 0.001, into a limit cycle); in the second an exact valve's cylinder
+  // catches up.
   std::array<double, 3> deadband_fade_in_rate{0.0, 20.0, 0.0};  // [1/(m s)]
   double deadband_fade_in_from = 0.5;                            // [-]
   // Main cylinder's area ratio A_b / A_a for eq. 52.

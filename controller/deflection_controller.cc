@@ -101,17 +101,18 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   }
   out_.stiffness_scale = stiffness_.scale();
 
-  // Static compensator: modified main and knuckle references.
+  // Static compensator: modified main and knuckle references, faded in after the excitation window.
+  const bool compensates = c.static_compensation && compensator_;
+  const double fade_start = adapting ? c.stiffness.window_s : 0.0;
   out_.delta.setZero();
-  if (c.static_compensation && compensator_) {
+  if (compensates) {
     const auto r =
         compensator_->Modify({ref.position[0], ref.position[1], ref.position[2]}, scale * out_.stiffness_scale);
     out_.delta = r.delta;
     if (r.ok) {
       const double lim = c.reference_change_limit;
-      const double from = adapting ? c.stiffness.window_s : 0.0;  // after the excitation window
-      const double tau = c.static_fade_in_s > 0 ? std::clamp((since_start - from) / c.static_fade_in_s, 0.0, 1.0)
-                                                : (since_start >= from ? 1.0 : 0.0);
+      const double tau = c.static_fade_in_s > 0 ? std::clamp((since_start - fade_start) / c.static_fade_in_s, 0.0, 1.0)
+                                                : (since_start >= fade_start ? 1.0 : 0.0);
       const double fade = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));  // minimum jerk, 0 -> 1
       out_.modified_reference[0] = ref.position[0] + fade * std::clamp(r.modified.x_m - ref.position[0], -lim, lim);
       out_.modified_reference[1] = ref.position[1] + fade * std::clamp(r.modified.x_k - ref.position[1], -lim, lim);
@@ -135,12 +136,12 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
   const bool after_path = s.time >= path_.end() && s.time < path_.end() + c.integral_settle_window;  // settling
   // The static compensation's fade-in has ended (7 mm of knuckle in 2 s on the lab path): the other
   // moment a reference stops a fast change, with the cylinder past it.
-  const double fade_end = (adapting ? c.stiffness.window_s : 0.0) + c.static_fade_in_s;
-  const bool fade_ends = c.static_compensation && compensator_ && !fade_ended_ && since_start >= fade_end;
+  const bool fade_ends = compensates && !fade_ended_ && since_start >= fade_start + c.static_fade_in_s;
   if (fade_ends) fade_ended_ = true;
+  std::array<double, 3> error{};  // modified reference - position [m]
   for (int i = 0; i < 3; ++i) {
     if (c.position_control) {
-      const double e = out_.modified_reference[i] - s.position[i];
+      const double e = error[i] = out_.modified_reference[i] - s.position[i];
       if (c.ki[i] > 0.0) StepIntegral(i, e, velocity[i], path_moves, after_path, path_ends || fade_ends);
       out_.u_fb[i] = c.kp[i] * e + integral_[i];
       const double metered = velocity[i] - (i < 2 ? oil[i] : 0.0);
@@ -177,18 +178,14 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
 
   // The valves' edges are learned on the path's own motion; in the second half of the static
   // compensation's fade-in (fast, and the loaded crane's alone) a lag only widens them (ControllerConfig).
-  const bool compensates = c.static_compensation && compensator_;
   const bool learns = path_moves && (fade_ended_ || !compensates);
   const bool fading =
-      compensates && !fade_ended_ && since_start >= fade_end - (1.0 - c.deadband_fade_in_from) * c.static_fade_in_s;
+      compensates && !fade_ended_ && since_start >= fade_start + c.deadband_fade_in_from * c.static_fade_in_s;
   for (int i = 0; i < 3; ++i) {
     const double v = std::clamp(u[i], -1.0, 1.0);
-    const double e = out_.modified_reference[i] - s.position[i];
-    if (c.position_control && learns) {
-      StepEdge(i, e, velocity[i], v, c.deadband_adaptation_rate[i], c.deadband_adaptation_deadzone, false);
-    }
-    if (c.position_control && fading) {
-      StepEdge(i, e, velocity[i], v, c.deadband_fade_in_rate[i], c.deadband_adaptation_deadzone, true);
+    if (c.position_control && (learns || fading)) {
+      const double rate = fading ? c.deadband_fade_in_rate[i] : c.deadband_adaptation_rate[i];
+      StepEdge(i, error[i], velocity[i], v, rate, fading);
     }
     out_.command.u[i] = std::clamp(c.deadband_compensation ? CompensateDeadband(BelievedDeadband(i), v) : v, -1.0, 1.0);
   }
@@ -203,9 +200,9 @@ Deadband DeflectionController::BelievedDeadband(int i) const {
   return d;
 }
 
-void DeflectionController::StepEdge(int i, double e, double velocity, double v, double rate, double deadzone,
-                                    bool widen_only) {
+void DeflectionController::StepEdge(int i, double e, double velocity, double v, double rate, bool widen_only) {
   const auto& c = config_;
+  const double deadzone = c.deadband_adaptation_deadzone;
   if (!c.deadband_compensation || rate <= 0.0 || std::abs(velocity) < c.integral_rest_velocity) return;
   if (std::abs(e) >= c.integral_band || std::abs(e) <= deadzone) return;
   const double sign = velocity > 0.0 ? 1.0 : -1.0;

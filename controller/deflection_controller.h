@@ -83,9 +83,9 @@ class DeflectionController {
   // Valve i's deadband as the controller believes it now: the configuration's with the learned edges.
   Deadband BelievedDeadband(int i) const;
   // The valves' widening from one step of valve i: its cylinder's error e [m], its reference's
-  // velocity [m/s] and its command v before eq. 66, at rate beyond the deadzone [m]
-  // (deadband_adaptation_*, or deadband_fade_in_* in the fade-in, where it only widens).
-  void StepEdge(int i, double e, double velocity, double v, double rate, double deadzone, bool widen_only);
+  // velocity [m/s] and its command v before eq. 66, at rate (deadband_adaptation_rate, or
+  // deadband_fade_in_rate in the fade-in, where it only widens).
+  void StepEdge(int i, double e, double velocity, double v, double rate, bool widen_only);
 
   ControllerConfig config_;
   kinematics::CraneGeometry geometry_;

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "controller/estimator/estimator.h"
 #include "scenario/scenario.h"
 #include "sim/model.h"
 #include "studies/lockstep.h"
@@ -17,20 +16,14 @@
 namespace crane::studies {
 namespace {
 
-RunSpec SharpValveWithoutDamping() {
-  RunSpec s;
-  s.name = "sharp";
-  s.payload_kg = 700.0;
-  s.from = {0.395, 0.6151, 4.168};  // the laboratory path, as scenarios/configurations/base.yaml
-  s.to = {0.4869, 0.6161, 2.015};
-  s.path_start = 0.5;
-  s.speed_fraction = 0.75;
-  s.duration = 80.0;
-  s.impulses = {Impulse{25.0, 0.1, 4000.0}};
-  s.controller.static_compensation = true;
-  s.controller.dynamic_compensation = false;
-  s.controller.SetTransition(0.001);
-  return s;
+// sweeps/configurations.yaml's base (the laboratory path, the impulse at 25 s) at 700 kg without the
+// dynamic compensator, eq. 66's transition sharp.
+scenario::Scenario SharpValveWithoutDamping() {
+  auto sc = scenario::LoadScenario(scenario::ScenarioDir() + "/configurations/base.yaml");
+  sc.run.payload_kg = 700.0;
+  sc.run.controller.dynamic_compensation = false;
+  sc.run.controller.SetTransition(0.001);
+  return sc;
 }
 
 double LargestWidening(const RunResult& r) {
@@ -41,17 +34,20 @@ double LargestWidening(const RunResult& r) {
 }
 
 TEST(FadeInEdges, TableSixsValvesTeachNothingInTheFadeInAndTheSharpValveSettles) {
-  const auto model = sim::LoadModel(sim::DefaultModelPath(), {});
-  const auto estimator = controller::DeflectionEstimator::Load(scenario::DefaultWeightsPath());
-  const RunSpec shipped = SharpValveWithoutDamping();
+  const auto sc = SharpValveWithoutDamping();
+  ASSERT_TRUE(sc.run.controller.static_compensation);
+  const auto estimator = scenario::EstimatorFor(sc);
+  ASSERT_TRUE(estimator);
+  const auto model = sim::LoadModel(sim::DefaultModelPath(), sc.run.plugin_overrides);
+  const RunSpec& shipped = sc.run;
   RunSpec whole = shipped;  // the whole fade-in teaching
   whole.controller.deadband_fade_in_from = 0.0;
   RunSpec wider = shipped;  // nothing learned, a belief 0.2% wider than the valves
   wider.controller.deadband_adaptation_rate = wider.controller.deadband_fade_in_rate = {0.0, 0.0, 0.0};
   wider.controller.deadband_scale = 1.002;
-  const auto a = RunLockstep(model.get(), shipped, &estimator, "");
-  const auto b = RunLockstep(model.get(), whole, &estimator, "");
-  const auto c = RunLockstep(model.get(), wider, &estimator, "");
+  const auto a = RunLockstep(model.get(), shipped, &*estimator, "");
+  const auto b = RunLockstep(model.get(), whole, &*estimator, "");
+  const auto c = RunLockstep(model.get(), wider, &*estimator, "");
   std::printf("[ figures  ] 700 kg, no dynamic compensator, transition 0.001: widening %.4f, %s; with the "
               "whole fade-in teaching %.4f, %s; believed 1.002 x Table 6: %s\n",
               LargestWidening(a), metrics::VerdictName(a.verdict.verdict), LargestWidening(b),

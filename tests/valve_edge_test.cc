@@ -32,7 +32,6 @@ Following Follow(double rate, double plant_scale, bool back) {
   cfg.deadband_adaptation_rate = {rate, 0.0, 0.0};
   DeflectionController c(cfg, nullptr);
   const std::array<double, 3> a{0.40, 0.6151, 3.0}, b{0.46, 0.6151, 3.0};
-  const double v_out = 1.0 / cfg.kff_out[0], v_in = 1.0 / cfg.kff_in[0];  // Table 7's 1/k_ff [m/s]
   CraneState s;
   s.position = a;
   Following f;
@@ -42,9 +41,7 @@ Following Follow(double rate, double plant_scale, bool back) {
     for (int k = 0; k < 1200; ++k) {
       s.time = t0 + k * 0.01;
       const auto& out = c.Step(s);
-      const double u = out.command.u[0];
-      const double open = test::ValveOpening(cfg.deadband[0], plant_scale, u);
-      s.position[0] += (open > 0 ? v_out : v_in) * open * 0.01;
+      s.position[0] += test::CylinderVelocity(cfg, 0, plant_scale, out.command.u[0]) * 0.01;
       if ((leg == 1 || !back) && k >= 600 && k <= 1000) {
         f.lag_mm = std::max(f.lag_mm, std::abs(out.reference[0] - s.position[0]) * 1e3);
       }
@@ -115,10 +112,7 @@ FadeIn RunFadeIn(double plant_scale, const std::array<double, 3>& fade_rate) {
   for (int k = 0; k < 1200; ++k) {
     s.time = k * 0.01;
     const auto& out = c.Step(s);
-    for (int i = 0; i < 2; ++i) {
-      const double open = test::ValveOpening(cfg.deadband[i], plant_scale, out.command.u[i]);
-      s.position[i] += open / (open > 0 ? cfg.kff_out[i] : cfg.kff_in[i]) * 0.01;
-    }
+    for (int i = 0; i < 2; ++i) s.position[i] += test::CylinderVelocity(cfg, i, plant_scale, out.command.u[i]) * 0.01;
     const double knuckle = out.modified_reference[1] - s.position[1];
     if (s.time < cfg.static_fade_in_s) {
       f.least = std::min(f.least, out.edge_scale);
