@@ -29,6 +29,7 @@ struct ControllerConfig {
     c.SetTransition(0.01);
     c.payload_adaptation = false;
     c.dynamic_pressure_model = false;
+    c.dynamic_acceleration_model = false;
     c.integral_in_slow_motion = false;
     c.compression.enabled = false;
     c.deadband_adaptation_rate = {0.0, 0.0, 0.0};
@@ -162,6 +163,13 @@ struct ControllerConfig {
   // valve for the whole motion, the tip 10-20 mm above the unloaded run's (docs/controller.md,
   // "During the motion"). No effect without static_compensation (the model is the estimator's).
   bool dynamic_pressure_model = true;
+  // Not in the paper, with dynamic_pressure_model and the position loops: that pressure taken as if
+  // gravity were g + a, a the vertical acceleration the modified reference asks of the tip. The
+  // static compensation's fade-in lifts the tip ~0.12 m in 2 s (up to 1.8% of g, ~2 bar of p_L),
+  // which the bandpass took for the mode: u_comp pushed the main ~0.8 mm ahead of its reference
+  // and, through eq. 66 on a valve narrower than Table 6, 1.4 mm (docs/controller.md, "The
+  // fade-in's lift").
+  bool dynamic_acceleration_model = true;
   // Limits: |u_comp| and |modified - reference| per cylinder (a safety bound
   // on what the compensators may add).
   double u_comp_limit = 0.5;                 // [-]

@@ -9,6 +9,10 @@
 
 namespace crane::controller {
 
+namespace {
+constexpr double kMaxReferenceAcceleration = 0.1 * kGravity;  // [m/s^2]
+}  // namespace
+
 DeflectionController::DeflectionController(const ControllerConfig& config, const kinematics::CraneGeometry& geometry,
                                            const DeflectionEstimator* estimator)
     : config_(config), geometry_(geometry), bandpass_(kControlPeriod), dynamic_bandpass_(kControlPeriod),
@@ -30,6 +34,7 @@ void DeflectionController::Reset() {
   dynamic_bandpass_.Reset();
   has_model_pose_ = false;
   model_pressure_ = 0.0;
+  reference_tips_ = 0;
   identifier_.Reset();
   stiffness_.Reset();
   compression_.Reset();
@@ -170,7 +175,32 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     if (has_model_pose_) model_pressure_ += pm.LoadPressure(x, payload) - pm.LoadPressure(model_pose_, payload);
     model_pose_ = x;
     has_model_pose_ = true;
-    dynamic_band = dynamic_bandpass_.Step(out_.p_load_bar - model_pressure_, out_.omega_f);
+    // The load pulls harder while the tip accelerates upward: the model's pressure as if gravity
+    // were g + a, a the vertical acceleration of the modified reference's rigid tip (a second
+    // difference). The payload alone (its share of the pressure) left half of u_comp's response
+    // to the fade-in's lift; the booms' own masses and rotation make up the rest, about as much
+    // as the whole load moving with the tip (docs/controller.md, "The fade-in's lift").
+    double accelerating = 0.0;
+    // Without the position loops the crane does not follow the modified reference.
+    const auto tip = c.dynamic_acceleration_model && c.position_control
+                         ? kinematics::TipOf(geometry_, {out_.modified_reference[0], out_.modified_reference[1],
+                                                         out_.modified_reference[2]})
+                         : std::nullopt;
+    if (tip) {
+      if (reference_tips_ == 2) {
+        // Bounded: a reference that jumps (a path set elsewhere) does not accelerate the load. The
+        // fade-in's lift peaks at 0.018 g.
+        const double a = std::clamp(
+            (tip->z - 2.0 * reference_tip_z_[1] + reference_tip_z_[0]) / (kControlPeriod * kControlPeriod),
+            -kMaxReferenceAcceleration, kMaxReferenceAcceleration);
+        accelerating = pm.LoadPressure(x, payload) * a / kGravity;
+      }
+      reference_tip_z_ = {reference_tip_z_[1], tip->z};
+      reference_tips_ = std::min(reference_tips_ + 1, 2);
+    } else {
+      reference_tips_ = 0;
+    }
+    dynamic_band = dynamic_bandpass_.Step(out_.p_load_bar - model_pressure_ - accelerating, out_.omega_f);
   }
   out_.u_comp = c.dynamic_compensation && !window ? std::clamp(-c.k_pl * dynamic_band, -c.u_comp_limit, c.u_comp_limit)
                                                   : 0.0;

@@ -96,6 +96,8 @@ class DeflectionController {
   Eigen::Vector3d model_pose_ = Eigen::Vector3d::Zero();  // the last step's positions [m]
   bool has_model_pose_ = false;
   double model_pressure_ = 0.0;  // the model's static load pressure's change since the first step [bar]
+  std::array<double, 2> reference_tip_z_{};  // the modified reference's rigid tip z, the last two steps [m]
+  int reference_tips_ = 0;                   // how many of them are there (0..2)
   FrequencyIdentifier identifier_;
   StiffnessAdaptation stiffness_;
   LowPass p_load_filter_;  // the payload estimate's load pressure [bar]

@@ -11,6 +11,7 @@ namespace crane::controller {
 inline constexpr std::array<double, 3> kPositionGain{15.0, 20.0, 2.0};           // k_p [1/m]
 inline constexpr std::array<double, 3> kFeedforwardOut{30.16, 26.51, 3.33};      // k_ff+ [s/m]
 inline constexpr std::array<double, 3> kFeedforwardIn{18.37, 14.72, 3.7};        // k_ff- [s/m]
+inline constexpr double kGravity = 9.81;  // [m/s^2], the controller's (the MJCF's is the plant's)
 inline constexpr double kPressureGain = 0.02;                                    // k_pL [1/bar]
 
 // The laboratory crane's payload (section 7), the one the estimator is trained

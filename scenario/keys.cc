@@ -191,6 +191,7 @@ std::vector<Key> MakeKeys() {
   add(Flag("controller.payload_notch", CTL(payload_notch)));
   add(Flag("controller.frequency_identification", CTL(frequency_identification)));
   add(Flag("controller.dynamic_pressure_model", CTL(dynamic_pressure_model)));
+  add(Flag("controller.dynamic_acceleration_model", CTL(dynamic_acceleration_model)));
   add(Flag("controller.integral_in_slow_motion", CTL(integral_in_slow_motion)));
   add(Flag("controller.compression_feedforward", CTL(compression.enabled)));
   add(Number("controller.compression_bulk_modulus", 1e7, 1e10, "Pa", CTL(compression.bulk_modulus), true));

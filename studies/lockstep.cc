@@ -189,6 +189,7 @@ RunSpec UncompensatedReference(const RunSpec& run) {
   c.static_fade_in_s = defaults.static_fade_in_s;
   c.inverse = defaults.inverse;
   c.dynamic_pressure_model = defaults.dynamic_pressure_model;
+  c.dynamic_acceleration_model = defaults.dynamic_acceleration_model;
   c.stiffness = defaults.stiffness;  // no excitation pulse in the references
   return r;
 }

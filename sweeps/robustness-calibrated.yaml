@@ -3,9 +3,10 @@
 # realistic campaign and crane train's fit; docs/controller.md, "Each crane calibrated on itself"),
 # in the recommended configuration. The motion's spec is issue 24's. About 80 s of CPU per crane:
 # the first 20 (`--count 20`) take about 15 minutes on two cores; all 200 are for Slurm
-# (scripts/slurm_sweep.sh; a shard owns whole cranes). On 2026-12-25 the first 20: motion max
-# p5 / median / p95 / max 2.6 / 6.8 / 8.4 / 8.9 mm, settled residual within 0.53 mm, all in spec;
-# the same 20 with the shipped estimator (sweeps/robustness.yaml) 3.9 / 8.8 / 13.1 / 18.2 mm.
+# (scripts/slurm_sweep.sh; a shard owns whole cranes). On 2026-12-25 the first 40 (`--count 40`,
+# the fade-in's lift modelled): motion max p5 / median / p95 / max 3.4 / 5.3 / 7.2 / 8.8 mm, settled
+# residual within 0.56 mm, all in spec; the same 40 with the shipped estimator
+# (sweeps/robustness.yaml) 3.0 / 6.5 / 12.3 / 19.9 mm.
 base: ../scenarios/robustness/recommended.yaml
 set:
   calibration.campaign: realistic

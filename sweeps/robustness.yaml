@@ -9,10 +9,10 @@
 # cranes (same seed, case by case) at the paper's 581 kg in the paper's configuration.
 # Spec: every crane settles, with at least the paper's 90% reduction; during the motion the tip
 # within 10 mm of the same crane's unloaded run at the 95th percentile of the cranes (issue 24's
-# target, not met: 16.7 mm on 2026-12-25 with the valves' edges learned, 13.4 with each crane's own
-# deadbands known, and the settled residual alone puts 7% of these cranes over it during the motion:
-# docs/controller.md, "During the motion", "What is left", "The valves' edges").
-# Each crane calibrated on itself first: sweeps/robustness-calibrated.yaml (8.4 mm over the first 20).
+# target, not met: 13.7 mm on 2026-12-25 with the fade-in's lift modelled, 7.0 with each crane's
+# static estimate right, and the settled residual alone puts 7% of these cranes over it during the
+# motion: docs/controller.md, "During the motion", "What is left", "The fade-in's lift").
+# Each crane calibrated on itself first: sweeps/robustness-calibrated.yaml (7.2 mm over the first 40).
 # Sensitivity to each range: crane batch sweeps/robustness.yaml --one-at-a-time --count 40.
 base: ../scenarios/robustness/recommended.yaml
 spec:

@@ -183,6 +183,7 @@ TEST(Controller, PressureModelTakesTheMotionsLoadPressureRampOutOfUComp) {
     cfg.static_compensation = cfg.dynamic_compensation = true;
     cfg.payload_adaptation = false;  // scale 1: the model's p1
     cfg.dynamic_pressure_model = model;
+    cfg.dynamic_acceleration_model = false;  // the positions here do not follow the fade-in (the next test)
     DeflectionController c(cfg, controller::NominalGeometry(), &e);
     // x_t 4.0 -> 2.0 m over 20 s at constant speed (0.1 m/s): u_t falls 0.04 per s, p1 0.8 bar/s.
     c.SetPath(Trajectory({0.45, 0.62, 4.0}, {0.45, 0.62, 4.0}, 0.0, 1.0));
@@ -214,6 +215,87 @@ TEST(Controller, PressureModelTakesTheMotionsLoadPressureRampOutOfUComp) {
   const auto paper_ring = run(false, 5.0), ours_ring = run(true, 5.0);
   EXPECT_GT(ours_ring[0], 0.05);
   EXPECT_NEAR(ours_ring[0], paper_ring[0], std::abs(paper[1]) + 1e-3);
+}
+
+// The dynamic compensator in the static compensation's fade-in (beyond the paper, docs/controller.md
+// "The fade-in's lift"): the fade-in lifts the tip 50 mm in 2 s (minimum jerk), and the load
+// pressure of a crane that follows it grows as if gravity were g + a. Without the acceleration
+// model the bandpass takes the lift for the mode and u_comp moves the main valve; with it the lift
+// leaves almost nothing, a load pressure that does not grow leaves what the lift did (the model's
+// term is there and has the lift's sign), and a ringing passes as before.
+TEST(Controller, AccelerationModelTakesTheFadeInsLiftOutOfUComp) {
+  Network n;  // 50 mm down everywhere
+  n.y_min << -1e-9, -0.05 - 1e-9;
+  n.y_max << 1e-9, -0.05 + 1e-9;
+  const PayloadModel pm = FlatPayloadModel();
+  const DeflectionEstimator e(n, {}, pm);
+  const auto& g = controller::NominalGeometry();
+  const kinematics::CylinderPositions ref = controller::kLabPathEnd;
+  const kinematics::CylinderPositions to = StaticCompensator(g, e).Modify(ref).modified;
+  const double lift = kinematics::TipOf(g, to)->z - kinematics::TipOf(g, ref)->z;
+  ASSERT_NEAR(lift, 0.05, 1e-6);
+  auto worst = [&](bool model, bool pressure_grows, double ringing_bar) {
+    ControllerConfig cfg;
+    cfg.static_compensation = cfg.dynamic_compensation = true;
+    cfg.payload_adaptation = false;  // scale 1
+    cfg.dynamic_acceleration_model = model;
+    DeflectionController c(cfg, g, &e);
+    c.SetPath(Trajectory({ref.x_m, ref.x_k, ref.x_t}, {ref.x_m, ref.x_k, ref.x_t}, 10.0, 1.0));
+    const double period = cfg.static_fade_in_s;
+    CraneState s;
+    double most = 0.0;
+    for (int k = 0; k <= 400; ++k) {
+      s.time = k * 0.01;
+      const double tau = std::min(s.time / period, 1.0);
+      const double fade = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+      const double accel = tau < 1.0 ? lift * (60.0 * tau - 180.0 * tau * tau + 120.0 * tau * tau * tau) /
+                                           (period * period)
+                                     : 0.0;
+      s.position = {ref.x_m + fade * (to.x_m - ref.x_m), ref.x_k + fade * (to.x_k - ref.x_k), ref.x_t};
+      const double p_l = pm.LoadPressure({s.position[0], s.position[1], s.position[2]}, pm.payload_kg) *
+                             (1.0 + (pressure_grows ? accel / kGravity : 0.0)) +
+                         ringing_bar * std::sin(6.0 * s.time);
+      s.p_b = {10e5, 10e5, 10e5};
+      s.p_a = {p_l * 1e5 + pm.area_ratio * 10e5, 116e5, 1e5};
+      most = std::max(most, std::abs(c.Step(s).u_comp));
+    }
+    return most;
+  };
+  const double paper = worst(false, true, 0.0), ours = worst(true, true, 0.0);
+  std::printf("[ figures  ] the fade-in's lift: |u_comp| up to %.5f without the model, %.5f with it\n", paper, ours);
+  EXPECT_GT(paper, 5e-3) << "130 bar x 1.4% of g through the bandpass";
+  EXPECT_LT(ours, 0.1 * paper) << "the second difference is a step late: 0.01 s x the jerk, 5% of the peak";
+  EXPECT_NEAR(worst(true, false, 0.0), paper, 0.1 * paper) << "the model's term, alone";
+  EXPECT_LT(worst(false, false, 0.0), 1e-9) << "a pressure that does not grow: nothing, without the model";
+  EXPECT_NEAR(worst(true, true, 5.0), worst(false, false, 5.0), paper) << "a ringing passes";
+  EXPECT_GT(worst(true, true, 5.0), 0.05);
+}
+
+// A path set elsewhere makes the reference jump, which is no acceleration of the load: the
+// model's acceleration is bounded (0.1 g), so the jump does not throw u_comp to its limit.
+TEST(Controller, AReferenceThatJumpsDoesNotKickTheMainValve) {
+  const DeflectionEstimator e(SmallNetwork(), {}, FlatPayloadModel());
+  ControllerConfig cfg;
+  cfg.static_compensation = cfg.dynamic_compensation = true;
+  cfg.payload_adaptation = false;
+  DeflectionController c(cfg, controller::NominalGeometry(), &e);
+  const kinematics::CylinderPositions x = controller::kLabPathEnd;
+  c.SetPath(Trajectory({x.x_m, x.x_k, x.x_t}, {x.x_m, x.x_k, x.x_t}, 0.0, 1.0));
+  CraneState s;
+  s.position = {x.x_m, x.x_k, x.x_t};
+  s.p_a = {130e5 + 0.609375 * 10e5, 116e5, 1e5};
+  s.p_b = {10e5, 10e5, 10e5};
+  double most = 0.0;
+  for (int k = 0; k <= 600; ++k) {
+    s.time = k * 0.01;
+    if (k == 400) c.SetPath(Trajectory({x.x_m, x.x_k + 0.01, x.x_t}, {x.x_m, x.x_k + 0.01, x.x_t}, 0.0, 1.0));
+    const auto& o = c.Step(s);
+    if (k >= 400) most = std::max(most, std::abs(o.u_comp));
+  }
+  std::printf("[ figures  ] the knuckle's reference 10 mm elsewhere in one step: |u_comp| up to %.5f\n", most);
+  // The jump's second differences, +-0.1 g for a step each, through the bandpass: 0.038 for ~0.1 s
+  // (unbounded, 100 m/s^2 and 1300 bar: u_comp_limit's 0.5).
+  EXPECT_LT(most, 0.05);
 }
 
 TEST(Controller, StepAllocatesNothingAndBlocksSwitchIndependently) {
