@@ -200,7 +200,9 @@ void ComparisonRenderer::Render(int k, double time, const mjtNum* solid_qpos, co
   auto mark = [](const TipTrack& t) { return Marked{&t, {t.colour.r, t.colour.g, t.colour.b, 1.0f}}; };
   const Marked solid_m = mark(solid), ghost_m = mark(ghost);
   const mjrRect full{0, 0, s_.width, s_.height};
-  const double dz_solid = (solid.z[k] - reference.z[k]) * 1000.0, dz_ghost = (ghost.z[k] - reference.z[k]) * 1000.0;
+  // In mm, to the label's 0.1 mm: a residual in (-0.05, 0) reads +0.0, not -0.0.
+  auto label_mm = [](double m) { return std::round(m * 1e4) / 10.0 + 0.0; };
+  const double dz_solid = label_mm(solid.z[k] - reference.z[k]), dz_ghost = label_mm(ghost.z[k] - reference.z[k]);
   // The motion's largest |dz| so far (the summary's motion metric is the exact one, on every sample).
   std::string motion;
   if (std::isfinite(s_.motion_from) && s_.motion_to > s_.motion_from && time >= s_.motion_from) {
