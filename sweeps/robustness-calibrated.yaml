@@ -3,10 +3,10 @@
 # realistic campaign and crane train's fit; docs/controller.md, "Each crane calibrated on itself"),
 # in the recommended configuration. The motion's spec is issue 24's. About 80 s of CPU per crane:
 # the first 20 (`--count 20`) take about 15 minutes on two cores; all 200 are for Slurm
-# (scripts/slurm_sweep.sh; a shard owns whole cranes). On 2026-12-25 the first 40 (`--count 40`,
-# the fade-in's lift modelled): motion max p5 / median / p95 / max 3.4 / 5.3 / 7.2 / 8.8 mm, settled
-# residual within 0.56 mm, all in spec; the same 40 with the shipped estimator
-# (sweeps/robustness.yaml) 3.0 / 6.5 / 12.3 / 19.9 mm.
+# (scripts/slurm_sweep.sh; a shard owns whole cranes). On 2026-12-25 all 200 (about 80 min here,
+# the fade-in's lift modelled): motion max p5 / median / p95 / max 3.0 / 5.1 / 7.6 / 8.8 mm, none
+# over 10, settled residual within 1.09 mm, reduction 97.68-99.99%, all in spec (exit 0); the same
+# 200 with the shipped estimator (sweeps/robustness.yaml) 3.2 / 7.1 / 13.7 / 19.9 mm, 42 over 10.
 base: ../scenarios/robustness/recommended.yaml
 set:
   calibration.campaign: realistic

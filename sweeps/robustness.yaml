@@ -12,7 +12,7 @@
 # target, not met: 13.7 mm on 2026-12-25 with the fade-in's lift modelled, 7.0 with each crane's
 # static estimate right, and the settled residual alone puts 7% of these cranes over it during the
 # motion: docs/controller.md, "During the motion", "What is left", "The fade-in's lift").
-# Each crane calibrated on itself first: sweeps/robustness-calibrated.yaml (7.2 mm over the first 40).
+# Each crane calibrated on itself first: sweeps/robustness-calibrated.yaml (p95 7.6 mm, all 200 in spec).
 # Sensitivity to each range: crane batch sweeps/robustness.yaml --one-at-a-time --count 40.
 base: ../scenarios/robustness/recommended.yaml
 spec:
