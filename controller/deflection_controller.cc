@@ -172,7 +172,8 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
     const auto& pm = *estimator_->payload_model();
     const Eigen::Vector3d x(s.position[0], s.position[1], s.position[2]);
     const double payload = scale * pm.payload_kg;
-    if (has_model_pose_) model_pressure_ += pm.LoadPressure(x, payload) - pm.LoadPressure(model_pose_, payload);
+    const double p_model = pm.LoadPressure(x, payload);  // the pose's static pressure now [bar]
+    if (has_model_pose_) model_pressure_ += p_model - pm.LoadPressure(model_pose_, payload);
     model_pose_ = x;
     has_model_pose_ = true;
     // The load pulls harder while the tip accelerates upward: the model's pressure as if gravity
@@ -193,7 +194,7 @@ const ControllerOutput& DeflectionController::Step(const CraneState& s) {
         const double a = std::clamp(
             (tip->z - 2.0 * reference_tip_z_[1] + reference_tip_z_[0]) / (kControlPeriod * kControlPeriod),
             -kMaxReferenceAcceleration, kMaxReferenceAcceleration);
-        accelerating = pm.LoadPressure(x, payload) * a / kGravity;
+        accelerating = p_model * a / kGravity;
       }
       reference_tip_z_ = {reference_tip_z_[1], tip->z};
       reference_tips_ = std::min(reference_tips_ + 1, 2);
